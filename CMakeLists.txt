@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.18)
+project(flightid VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Aircraft system identification: flight-dynamics models, Ceres estimation, validation")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLIGHTID_BUILD_TESTS "Build the test suite" ON)
+option(FLIGHTID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Ceres before glog (Ceres 2.1 brings its own glog/gflags targets).
+find_package(Ceres 2.1 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(gflags REQUIRED)
+find_package(glog QUIET CONFIG)
+find_package(yaml-cpp REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FlightidHelpers)
+include(GNUInstallDirs)
+
+add_subdirectory(lib/flightid)
+add_subdirectory(apps)
+
+if(FLIGHTID_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FLIGHTID_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+# Package export: another CMake project can find_package(flightid) and link flightid::flightid.
+include(CMakePackageConfigHelpers)
+install(EXPORT flightidTargets NAMESPACE flightid::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flightid)
+configure_package_config_file(cmake/flightidConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flightidConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flightid)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flightidConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flightidConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/flightidConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flightid)

@@ -1,0 +1,39 @@
+// The `flightid` subcommand registry. Each subcommand lives in its own file,
+// defines its own gflags there, and registers itself with
+// FLIGHTID_REGISTER_COMMAND; `flightid help <command>` lists the flags whose
+// definition is in that file and nothing else.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace flightid::apps {
+
+// Exit codes (README, "Guarantees").
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure =
+    1;  // the computation could not be done (numerical fault)
+inline constexpr int kExitBadInput =
+    2;  // bad flags, files or tables: nothing was written
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::string
+      usage;  // e.g. "flightid modes --model=<table.csv> [--axes=...] [--json]"
+  std::string
+      flag_file;  // __FILE__ of the command's source, to select its flags
+  int (*run)(const std::vector<std::string>& positional);
+};
+
+std::vector<Command>& Commands();
+
+struct CommandRegistration {
+  explicit CommandRegistration(Command command);
+};
+
+}  // namespace flightid::apps
+
+#define FLIGHTID_REGISTER_COMMAND(id, ...)                            \
+  static ::flightid::apps::CommandRegistration flightid_command_##id( \
+      ::flightid::apps::Command{__VA_ARGS__})

@@ -1,0 +1,120 @@
+// flightid: aircraft system identification from the command line.
+//   flightid <command> [flags] [arguments]      flightid help [command]
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+
+#include "command.h"
+
+namespace flightid::apps {
+
+namespace {
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+const Command* FindCommand(const std::string& name) {
+  for (const auto& c : Commands()) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+void PrintOverview() {
+  std::cout << "flightid - aircraft system identification\n\n"
+               "usage: flightid <command> [flags] [arguments]\n"
+               "       flightid help <command>     the flags of one "
+               "command\n\ncommands:\n";
+  auto commands = Commands();
+  std::sort(commands.begin(), commands.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  for (const auto& c : commands) {
+    std::cout << "  " << c.name
+              << std::string(c.name.size() < 12 ? 12 - c.name.size() : 1, ' ')
+              << c.summary << "\n";
+  }
+}
+
+void PrintCommandHelp(const Command& command) {
+  std::cout << command.summary << "\n\nusage: " << command.usage
+            << "\n\nflags:\n";
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const auto& f : flags) {
+    if (BaseName(f.filename) != BaseName(command.flag_file)) continue;
+    std::cout << "  --" << f.name << " (" << f.type << ", default: "
+              << (f.default_value.empty() ? "\"\"" : f.default_value)
+              << ")\n      " << f.description << "\n";
+  }
+}
+
+// A flag set on the command line that belongs to another command is a usage
+// error.
+bool CheckForeignFlags(const Command& command) {
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const auto& f : flags) {
+    if (f.is_default) continue;
+    for (const auto& other : Commands()) {
+      if (other.name != command.name &&
+          BaseName(f.filename) == BaseName(other.flag_file)) {
+        std::cerr << "flightid " << command.name << ": --" << f.name
+                  << " is a flag of 'flightid " << other.name << "', not of '"
+                  << command.name << "' (see 'flightid help " << command.name
+                  << "')\n";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int Main(int argc, char** argv) {
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = 1;
+  google::InitGoogleLogging(argv[0]);
+  gflags::SetUsageMessage(
+      "flightid <command> [flags]; 'flightid help' lists the commands");
+  if (argc < 2 || std::strcmp(argv[1], "help") == 0 ||
+      std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    if (argc >= 3 && std::strcmp(argv[1], "help") == 0) {
+      const Command* c = FindCommand(argv[2]);
+      if (!c) {
+        std::cerr << "flightid: unknown command '" << argv[2]
+                  << "' (see 'flightid help')\n";
+        return kExitBadInput;
+      }
+      PrintCommandHelp(*c);
+      return kExitOk;
+    }
+    PrintOverview();
+    return argc < 2 ? kExitBadInput : kExitOk;
+  }
+  const Command* command = FindCommand(argv[1]);
+  if (!command) {
+    std::cerr << "flightid: unknown command '" << argv[1]
+              << "' (see 'flightid help')\n";
+    return kExitBadInput;
+  }
+  // Parse the flags after the command name; what is left are positional
+  // arguments.
+  std::vector<char*> args = {argv[0]};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  int count = static_cast<int>(args.size());
+  char** data = args.data();
+  gflags::ParseCommandLineFlags(&count, &data, /*remove_flags=*/true);
+  if (!CheckForeignFlags(*command)) return kExitBadInput;
+  std::vector<std::string> positional(data + 1, data + count);
+  return command->run(positional);
+}
+
+}  // namespace flightid::apps
+
+int main(int argc, char** argv) { return flightid::apps::Main(argc, argv); }

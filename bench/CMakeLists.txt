@@ -1,0 +1,9 @@
+# Google Benchmark programs; run them with `bench/run.sh` (results go to bench/RESULTS.md).
+function(flightid_add_benchmark name)
+  add_executable(${name} ${name}.cc)
+  target_compile_options(${name} PRIVATE ${FLIGHTID_WARNINGS})
+  target_link_libraries(${name} PRIVATE flightid benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE FLIGHTID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+flightid_add_benchmark(modes_benchmark)

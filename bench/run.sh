@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs every benchmark of a Release build and writes bench/RESULTS.md with the machine.
+#   bench/run.sh [build dir]     (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+cmake --build "$build" -j "$(nproc)" >/dev/null
+out=bench/RESULTS.md
+tmp=$(mktemp)
+{
+  echo "# Benchmark results"
+  echo
+  echo "Produced by \`bench/run.sh\` on $(date -u +%Y-%m-%d)."
+  echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
+  echo "$(free -g | awk '/Mem:/{print $2}') GiB; build type: $(grep CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2);"
+  echo "compiler: $(c++ --version | head -1)."
+  for b in "$build"/bench/*_benchmark; do
+    echo
+    echo "## $(basename "$b")"
+    echo
+    echo '```'
+    "$b" --benchmark_min_time=0.2 2>/dev/null
+    echo '```'
+  done
+} > "$tmp"
+mv "$tmp" "$out"
+echo "wrote $out"

@@ -1,0 +1,20 @@
+# Layers, bottom to top (a PUBLIC link means "may include"; see README.md in this folder):
+#   core -> atmosphere, frames -> models -> simulate, trim -> modes -> identify -> validate -> report
+#   io depends on core only; apps may use everything.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(atmosphere)
+add_subdirectory(frames)
+add_subdirectory(models)
+add_subdirectory(simulate)
+add_subdirectory(trim)
+add_subdirectory(modes)
+add_subdirectory(report)
+
+# The umbrella target other projects link: flightid::flightid.
+add_library(flightid INTERFACE)
+set_target_properties(flightid PROPERTIES EXPORT_NAME flightid)
+target_link_libraries(flightid INTERFACE
+  flightid_core flightid_io flightid_atmosphere flightid_frames flightid_models
+  flightid_simulate flightid_trim flightid_modes flightid_report)
+install(TARGETS flightid EXPORT flightidTargets)

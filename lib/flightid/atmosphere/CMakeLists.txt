@@ -1,0 +1,3 @@
+flightid_add_library(atmosphere
+  SOURCES standard_atmosphere.cc
+  DEPS flightid::core)

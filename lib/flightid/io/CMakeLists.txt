@@ -1,0 +1,3 @@
+flightid_add_library(io
+  SOURCES csv.cc parameter_table.cc state_space_file.cc
+  DEPS flightid::core)

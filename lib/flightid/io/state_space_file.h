@@ -1,0 +1,29 @@
+// State-space files, so a user can bring a linearization from another tool to
+// `flightid modes`:
+//
+//   # any comment
+//   states,u,w,q,theta
+//   state_units,ft/s,ft/s,rad/s,rad        (optional; default SI as written)
+//   inputs,de                              (optional)
+//   input_units,rad
+//   A,-0.0391,0.0815,0,-32.17              (one line per state row)
+//   ...
+//   B,0.516                                (one line per state row, when there
+//   are inputs)
+//
+// Values are converted to SI: with x_si = Dx x and u_si = Du u, A_si = Dx A
+// Dx^-1 and B_si = Dx B Du^-1. C = I, D = 0.
+#pragma once
+
+#include <string>
+
+#include "flightid/core/state_space.h"
+
+namespace flightid::io {
+
+// True when the first non-comment line starts with "states,".
+bool LooksLikeStateSpaceFile(const std::string& path);
+
+StateSpaceModel ReadStateSpaceFile(const std::string& path);
+
+}  // namespace flightid::io

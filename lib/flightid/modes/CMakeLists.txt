@@ -1,0 +1,3 @@
+flightid_add_library(modes
+  SOURCES modal_analysis.cc approximations.cc aircraft_modes.cc
+  DEPS flightid::models flightid::simulate)

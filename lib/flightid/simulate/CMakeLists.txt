@@ -1,0 +1,3 @@
+flightid_add_library(simulate
+  SOURCES linear_simulation.cc
+  DEPS flightid::models)

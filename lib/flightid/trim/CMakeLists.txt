@@ -1,0 +1,3 @@
+flightid_add_library(trim
+  SOURCES linear_trim.cc
+  DEPS flightid::models)

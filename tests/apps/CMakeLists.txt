@@ -1,0 +1,11 @@
+flightid_add_test(apps modes_command_test DEPS flightid_commands)
+
+# The executable itself: `help <command>` lists only that command's flags; bad usage exits 2.
+add_test(NAME apps/cli_help_modes COMMAND $<TARGET_FILE:flightid_cli> help modes)
+set_tests_properties(apps/cli_help_modes PROPERTIES
+  PASS_REGULAR_EXPRESSION "--model" FAIL_REGULAR_EXPRESSION "logtostderr|flagfile")
+add_test(NAME apps/cli_unknown_command COMMAND $<TARGET_FILE:flightid_cli> frobnicate)
+set_tests_properties(apps/cli_unknown_command PROPERTIES WILL_FAIL TRUE)
+add_test(NAME apps/cli_demo_model COMMAND $<TARGET_FILE:flightid_cli> modes
+         --model=datasets/aircraft/nt33a/derivatives.csv WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps/cli_demo_model PROPERTIES PASS_REGULAR_EXPRESSION "short period wn \\(rad/s\\)")

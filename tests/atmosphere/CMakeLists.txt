@@ -1,0 +1,1 @@
+flightid_add_test(atmosphere standard_atmosphere_test)

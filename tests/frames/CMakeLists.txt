@@ -1,0 +1,2 @@
+flightid_add_test(frames rotations_test)
+flightid_add_test(frames kinematics_test)

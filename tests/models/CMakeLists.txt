@@ -1,0 +1,3 @@
+flightid_add_test(models linear_models_test)
+flightid_add_test(models coefficients_test)
+flightid_add_test(models derivative_table_test)

@@ -1,0 +1,3 @@
+flightid_add_test(modes modal_analysis_test)
+flightid_add_test(modes approximations_test)
+flightid_add_test(modes aircraft_modes_test)

@@ -1,0 +1,2 @@
+flightid_add_test(report json_writer_test)
+flightid_add_test(report mode_report_test)

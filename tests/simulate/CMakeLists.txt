@@ -1,0 +1,1 @@
+flightid_add_test(simulate linear_simulation_test)

@@ -1,0 +1,31 @@
+// Test main: starts glog and fixes the random seed, so every synthetic-data
+// test is reproducible (COLMAP's seeded test main). The seed can be overridden
+// with FLIGHTID_TEST_SEED.
+#include <glog/logging.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "test_util.h"
+
+namespace flightid::testing {
+unsigned Seed() {
+  const char* s = std::getenv("FLIGHTID_TEST_SEED");
+  return s ? static_cast<unsigned>(std::strtoul(s, nullptr, 10)) : 20261213u;
+}
+std::string SourcePath(const std::string& relative) {
+  const char* root = std::getenv("FLIGHTID_SOURCE_DIR");
+  return std::string(root ? root : ".") + "/" + relative;
+}
+std::string SharedPath(const std::string& relative) {
+  return SourcePath("../shared/" + relative);
+}
+}  // namespace flightid::testing
+
+int main(int argc, char** argv) {
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  ::testing::InitGoogleTest(&argc, argv);
+  std::srand(flightid::testing::Seed());
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,14 @@
+#pragma once
+
+#include <string>
+
+namespace flightid::testing {
+// The fixed seed of this test run.
+unsigned Seed();
+// A path inside the source tree (tests run with the source root as working
+// directory).
+std::string SourcePath(const std::string& relative);
+// A path inside ../shared (present on developer machines and CI, absent in
+// users' clones).
+std::string SharedPath(const std::string& relative);
+}  // namespace flightid::testing

@@ -1,0 +1,1 @@
+flightid_add_test(trim linear_trim_test)

@@ -1,0 +1,1 @@
+flightid_add_test(validation reference_modes_test)
