@@ -9,6 +9,7 @@ add_subdirectory(models)
 add_subdirectory(simulate)
 add_subdirectory(trim)
 add_subdirectory(modes)
+add_subdirectory(identify)
 add_subdirectory(report)
 
 # The umbrella target other projects link: flightid::flightid.
@@ -16,5 +17,5 @@ add_library(flightid INTERFACE)
 set_target_properties(flightid PROPERTIES EXPORT_NAME flightid)
 target_link_libraries(flightid INTERFACE
   flightid_core flightid_io flightid_atmosphere flightid_frames flightid_models
-  flightid_simulate flightid_trim flightid_modes flightid_report)
+  flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report)
 install(TARGETS flightid EXPORT flightidTargets)

@@ -1,0 +1,120 @@
+#include "fit_command.h"
+
+#include <gflags/gflags.h>
+
+#include <iostream>
+
+#include "command.h"
+#include "flightid/core/atomic_file.h"
+#include "flightid/core/error.h"
+#include "flightid/identify/output_error.h"
+#include "flightid/report/fit_report.h"
+
+DEFINE_string(
+    out,
+    "",
+    "Folder for estimates.csv, fit.json and timehistories.csv (written "
+    "atomically: complete or not at all). Empty: print the summary only.");
+DEFINE_bool(quiet, false, "Print only the one-line summary.");
+
+namespace flightid::apps {
+
+int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
+  if (options.experiment.empty()) {
+    err << "flightid fit: give the experiment file: flightid fit "
+           "experiment.yaml --out=DIR\n";
+    return kExitBadInput;
+  }
+  try {
+    const Experiment experiment = LoadExperiment(options.experiment);
+    if (experiment.spec.fit.method != "output_error") {
+      err << "flightid fit: " << experiment.spec.path << ": method '"
+          << experiment.spec.fit.method
+          << "' is not available yet; use method: output_error\n";
+      return kExitBadInput;
+    }
+    const OutputErrorSummary summary = EstimateOutputError(
+        experiment, OutputErrorOptionsFromExperiment(experiment));
+    if (!options.out.empty()) {
+      const std::string dir = options.out + "/";
+      WriteFilesAtomically(
+          {{dir + "estimates.csv", EstimatesCsv(summary)},
+           {dir + "fit.json", FitJson(experiment, summary)},
+           {dir + "timehistories.csv", TimeHistoriesCsv(experiment, summary)}});
+    }
+    out << (options.quiet ? summary.BriefReport() + "\n"
+                          : summary.FullReport());
+    if (!options.out.empty() && !options.quiet) {
+      out << "wrote " << options.out
+          << "/estimates.csv, fit.json, timehistories.csv\n";
+    }
+    return summary.converged ? kExitOk : kExitFailure;
+  } catch (const InputError& e) {
+    err << "flightid fit: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const NumericalError& e) {
+    err << "flightid fit: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+int RunCheck(const std::string& experiment,
+             std::ostream& out,
+             std::ostream& err) {
+  if (experiment.empty()) {
+    err << "flightid check: give the experiment file: flightid check "
+           "experiment.yaml\n";
+    return kExitBadInput;
+  }
+  try {
+    out << DescribeExperiment(LoadExperiment(experiment))
+        << "ok: model, data and channel map are consistent\n";
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "flightid check: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const NumericalError& e) {
+    err << "flightid check: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+namespace {
+
+int FitFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    std::cerr << "flightid fit: expected one experiment file (flightid fit "
+                 "experiment.yaml --out=DIR)\n";
+    return kExitBadInput;
+  }
+  return RunFit({positional[0], FLAGS_out, FLAGS_quiet}, std::cout, std::cerr);
+}
+
+int CheckFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    std::cerr << "flightid check: expected one experiment file (flightid check "
+                 "experiment.yaml)\n";
+    return kExitBadInput;
+  }
+  return RunCheck(positional[0], std::cout, std::cerr);
+}
+
+}  // namespace
+
+FLIGHTID_REGISTER_COMMAND(
+    fit,
+    "fit",
+    "estimate the free parameters of a model from flight data (output error)",
+    "flightid fit <experiment.yaml> [--out=DIR] [--quiet]",
+    __FILE__,
+    &FitFromFlags);
+// `check` takes no flags of its own; its help lists none.
+FLIGHTID_REGISTER_COMMAND(
+    check,
+    "check",
+    "validate an experiment's model, data and channel map without fitting",
+    "flightid check <experiment.yaml>",
+    "check (no flags)",
+    &CheckFromFlags);
+
+}  // namespace flightid::apps

@@ -1,0 +1,214 @@
+// Arithmetic expressions as users write them in model files and channel maps:
+//   alpha_dot = Z0 + Za*alpha + (1 + Zq)*q + Zde*de
+// Grammar (precedence low to high; '^' is right-associative and binds tighter
+// than unary minus, so -x^2 = -(x^2)):
+//   expression := term (('+' | '-') term)*
+//   term       := unary (('*' | '/') unary)*
+//   unary      := ('-' | '+') unary | power
+//   power      := primary ('^' unary)?
+//   primary    := number | name | name '(' expression (',' expression)* ')' |
+//   '(' expression ')'
+// Functions: sin cos tan asin acos atan atan2 sqrt exp log abs min max.
+//
+// An expression is parsed once and compiled onto a Tape: a flat list of
+// register instructions over a slot array (inputs, constants, temporaries).
+// Evaluate<T>() runs the tape with double or ceres::Jet, so the identification
+// back-end differentiates user models exactly.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flightid {
+
+enum class OpCode : unsigned char {
+  kCopy,
+  kNeg,
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kPow,
+  kSquare,
+  kCube,
+  kInverse,
+  kSin,
+  kCos,
+  kTan,
+  kAsin,
+  kAcos,
+  kAtan,
+  kAtan2,
+  kSqrt,
+  kExp,
+  kLog,
+  kAbs,
+  kMin,
+  kMax,
+  kMulAdd
+};
+
+struct Instruction {
+  OpCode op;
+  int dst, a, b, c;  // slots; kMulAdd: dst = a * b + c
+};
+
+// A compiled program over a caller-owned slot array. Slots [0, num_bound) are
+// bound by the caller (states, inputs, parameters, ...), then the program's
+// constants, then temporaries.
+struct Tape {
+  std::vector<Instruction> code;
+  std::vector<std::pair<int, double>>
+      constants;  // (slot, value), loaded once per slot array
+  int num_slots = 0;
+  // Instruction indices where sections end (MarkSection); the last entry is
+  // code.size().
+  std::vector<size_t> section_ends;
+};
+
+// Where an expression came from, for error messages.
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;  // column of the first character of the expression text
+};
+
+// Parses `text` and compiles it onto `builder`'s tape. `resolve` maps a name to
+// its slot, or returns -1 for an unknown name; `known_names` feeds the "did you
+// mean" hint. The result is the slot holding the value. Throws InputError at
+// the exact column of the fault.
+class TapeBuilder {
+ public:
+  explicit TapeBuilder(int num_bound);
+  int Compile(const std::string& text,
+              const SourceLocation& where,
+              const std::function<int(const std::string&)>& resolve,
+              const std::vector<std::string>& known_names);
+  // Appends dst = src (to place a result in a fixed slot).
+  void Copy(int dst, int src);
+  // Reserves a new temporary slot.
+  int NewSlot();
+  // Ends a section: code before this point can be run alone (EvaluateRange).
+  void MarkSection();
+  Tape Finish();
+  int num_slots() const { return next_slot_; }
+
+ private:
+  friend class ExpressionParser;
+  int Constant(double value);
+  int Emit(OpCode op, int a, int b = -1, int c = -1);
+  Tape tape_;
+  int next_slot_;
+};
+
+// The names an expression refers to (for dependency ordering); throws
+// InputError on syntax.
+std::vector<std::string> ReferencedNames(const std::string& text,
+                                         const SourceLocation& where);
+
+template <typename T>
+inline void EvaluateRange(const Tape& tape, size_t begin, size_t end, T* slots);
+
+template <typename T>
+inline void Evaluate(const Tape& tape, T* slots) {
+  EvaluateRange(tape, 0, tape.code.size(), slots);
+}
+
+template <typename T>
+inline void EvaluateRange(const Tape& tape,
+                          size_t begin,
+                          size_t end,
+                          T* slots) {
+  using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos,
+      std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
+  for (size_t k = begin; k < end; ++k) {
+    const Instruction& i = tape.code[k];
+    T& d = slots[i.dst];
+    const T& a = slots[i.a];
+    switch (i.op) {
+      case OpCode::kCopy:
+        d = a;
+        break;
+      case OpCode::kNeg:
+        d = -a;
+        break;
+      case OpCode::kAdd:
+        d = a + slots[i.b];
+        break;
+      case OpCode::kSub:
+        d = a - slots[i.b];
+        break;
+      case OpCode::kMul:
+        d = a * slots[i.b];
+        break;
+      case OpCode::kDiv:
+        d = a / slots[i.b];
+        break;
+      case OpCode::kPow:
+        d = pow(a, slots[i.b]);
+        break;
+      case OpCode::kSquare:
+        d = a * a;
+        break;
+      case OpCode::kCube:
+        d = a * a * a;
+        break;
+      case OpCode::kInverse:
+        d = T(1.0) / a;
+        break;
+      case OpCode::kSin:
+        d = sin(a);
+        break;
+      case OpCode::kCos:
+        d = cos(a);
+        break;
+      case OpCode::kTan:
+        d = tan(a);
+        break;
+      case OpCode::kAsin:
+        d = asin(a);
+        break;
+      case OpCode::kAcos:
+        d = acos(a);
+        break;
+      case OpCode::kAtan:
+        d = atan(a);
+        break;
+      case OpCode::kAtan2:
+        d = atan2(a, slots[i.b]);
+        break;
+      case OpCode::kSqrt:
+        d = sqrt(a);
+        break;
+      case OpCode::kExp:
+        d = exp(a);
+        break;
+      case OpCode::kLog:
+        d = log(a);
+        break;
+      case OpCode::kAbs:
+        d = abs(a);
+        break;
+      case OpCode::kMin:
+        d = a < slots[i.b] ? a : slots[i.b];
+        break;
+      case OpCode::kMax:
+        d = a > slots[i.b] ? a : slots[i.b];
+        break;
+      case OpCode::kMulAdd:
+        d = a * slots[i.b] + slots[i.c];
+        break;
+    }
+  }
+}
+
+// Writes the tape's constants into their slots (once per slot array).
+template <typename T>
+inline void LoadConstants(const Tape& tape, T* slots) {
+  for (const auto& [slot, value] : tape.constants) slots[slot] = T(value);
+}
+
+}  // namespace flightid

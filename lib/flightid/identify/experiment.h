@@ -1,0 +1,53 @@
+// An experiment ready to fit: the compiled model, the fitted outputs and one
+// Segment per maneuver, assembled from an experiment file
+// (flightid/io/experiment_file.h) and its logs.
+//
+// Assembly checks, each an InputError naming the file and line (or row): a
+// model name with no channel, a channel naming a missing column, a fitted
+// output that is not a model output, time that does not increase (duplicate or
+// decreasing stamps), irregular sampling or gaps (unless resampling was
+// requested: linear interpolation onto a uniform grid, stated in the notes),
+// NaN samples in a channel the fit uses, a segment shorter than 3 samples.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flightid/io/experiment_file.h"
+#include "flightid/models/compiled_model.h"
+
+namespace flightid {
+
+struct Segment {
+  std::string name;
+  std::string file;
+  double dt = 0.0;                // s, uniform
+  std::vector<double> time;       // s
+  Eigen::MatrixXd inputs;         // samples x model inputs, SI
+  Eigen::MatrixXd measured;       // samples x fitted outputs, SI
+  Eigen::VectorXd initial_state;  // SI
+  std::vector<bool> initial_state_free;
+  std::vector<int> bias_outputs;  // indices into the fitted outputs
+  int first_row_line = 0;         // file line of the first sample
+  int samples() const { return static_cast<int>(measured.rows()); }
+};
+
+struct Experiment {
+  io::ExperimentSpec spec;
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<int> fit_outputs;  // model output index of each fitted output
+  std::vector<Segment> segments;
+  std::vector<std::string>
+      notes;  // what was done to the data (resampling, shifts)
+};
+
+Experiment LoadExperiment(const io::ExperimentSpec& spec);
+Experiment LoadExperiment(const std::string& experiment_file);
+
+// What `flightid check` prints: model, channels, segments, sampling,
+// parameters.
+std::string DescribeExperiment(const Experiment& experiment);
+
+}  // namespace flightid

@@ -1,0 +1,575 @@
+#include "flightid/identify/output_error.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "flightid/core/error.h"
+#include "flightid/identify/cost_functions/segment_cost.h"
+
+namespace flightid {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Residuals of every segment at the current values (unweighted), samples x
+// outputs each.
+std::vector<Eigen::MatrixXd> RawResiduals(
+    const std::vector<std::unique_ptr<SegmentCost>>& costs,
+    const std::vector<double>& theta,
+    std::vector<std::vector<double>>& local) {
+  std::vector<Eigen::MatrixXd> out;
+  for (size_t s = 0; s < costs.size(); ++s) {
+    out.push_back(costs[s]->Residuals(theta.data(), local[s].data()));
+  }
+  return out;
+}
+
+Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(residuals.front().cols());
+  Eigen::Index n = 0;
+  for (const auto& v : residuals) {
+    sum += v.colwise().squaredNorm().transpose();
+    n += v.rows();
+  }
+  return sum / static_cast<double>(n);
+}
+
+// Morelli & Klein (1997) correction for colored residuals:
+//   Cov = F^-1 [ sum_j sum_k sum_l J_kj^T rho_j(k - l) J_lj ] F^-1
+// with J the weighted sensitivities and rho_j the autocovariance of output j's
+// weighted residuals within each segment (lags up to kMaxLag).
+constexpr Eigen::Index kMaxLag = 500;
+
+Eigen::MatrixXd ColoredResidualMiddle(
+    const std::vector<Eigen::MatrixXd>&
+        jacobians,  // per segment: (samples*ny) x p
+    const std::vector<Eigen::MatrixXd>& weighted_residuals,  // samples x ny
+    Eigen::Index p) {
+  Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
+  for (size_t s = 0; s < jacobians.size(); ++s) {
+    const Eigen::MatrixXd& e = weighted_residuals[s];
+    const Eigen::Index n = e.rows(), ny = e.cols();
+    const Eigen::Index lags = std::min<Eigen::Index>(n - 1, kMaxLag);
+    for (Eigen::Index j = 0; j < ny; ++j) {
+      // Rows of output j: k * ny + j.
+      Eigen::MatrixXd Jj(n, p);
+      for (Eigen::Index k = 0; k < n; ++k)
+        Jj.row(k) = jacobians[s].row(k * ny + j);
+      for (Eigen::Index tau = 0; tau <= lags; ++tau) {
+        const double rho = e.col(j).head(n - tau).dot(e.col(j).tail(n - tau)) /
+                           static_cast<double>(n);
+        const Eigen::MatrixXd A =
+            Jj.topRows(n - tau).transpose() * Jj.bottomRows(n - tau);
+        if (tau == 0) {
+          middle += rho * A;
+        } else {
+          middle += rho * (A + A.transpose());
+        }
+      }
+    }
+  }
+  return middle;
+}
+
+std::string Format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+OutputErrorOptions::OutputErrorOptions() {
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 100;
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+}
+
+bool OutputErrorOptions::Check(std::string* why) const {
+  auto fail = [why](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
+  if (!(convergence > 0 && convergence < 1))
+    return fail("convergence must be in (0, 1)");
+  if (!estimate_noise &&
+      (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
+    return fail(
+        "a fixed noise covariance needs a positive variance for every fitted "
+        "output");
+  }
+  std::string solver_why;
+  if (!solver.IsValid(&solver_why))
+    return fail("solver options: " + solver_why);
+  return true;
+}
+
+OutputErrorOptions OutputErrorOptionsFromExperiment(const Experiment& e) {
+  OutputErrorOptions o;
+  const io::FitSpec& f = e.spec.fit;
+  o.solver.max_num_iterations = f.max_iterations;
+  o.convergence = f.convergence;
+  o.interpolation = f.interpolation == "zoh"
+                        ? InputInterpolation::kZeroOrderHold
+                        : InputInterpolation::kLinear;
+  o.estimate_noise = f.estimate_noise;
+  if (!f.estimate_noise) {
+    o.noise_variance.resize(static_cast<Eigen::Index>(e.fit_outputs.size()));
+    for (size_t j = 0; j < e.fit_outputs.size(); ++j) {
+      const std::string& name =
+          e.model->definition()
+              .outputs[static_cast<size_t>(e.fit_outputs[j])]
+              .name;
+      const auto it = f.noise_variance.find(name);
+      if (it == f.noise_variance.end()) {
+        throw InputError(
+            e.spec.path, f.line, 0,
+            "fit: noise: gives no variance for output '" + name + "'");
+      }
+      o.noise_variance[static_cast<Eigen::Index>(j)] = it->second;
+    }
+  }
+  return o;
+}
+
+OutputErrorSummary EstimateOutputError(const Experiment& e,
+                                       const OutputErrorOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.Check(&why)) throw InputError("output-error options: " + why);
+  const CompiledModel& model = *e.model;
+  const ModelDefinition& def = model.definition();
+  if (e.segments.empty())
+    throw InputError(e.spec.path, 0, 0, "no data segments to fit");
+  const int ny = static_cast<int>(e.fit_outputs.size());
+
+  // Unknowns: the free model parameters (shared), then per segment its free
+  // initial states and output biases.
+  SharedProblem shared;
+  shared.model = &model;
+  shared.outputs = e.fit_outputs;
+  shared.interpolation = options.interpolation;
+  shared.parameter_values.resize(static_cast<size_t>(model.num_parameters()));
+  std::vector<double> theta;
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    const auto& p = def.parameters[static_cast<size_t>(i)];
+    shared.parameter_values[static_cast<size_t>(i)] = p.value;
+    if (p.free) {
+      shared.free_parameters.push_back(i);
+      theta.push_back(p.value);
+    }
+  }
+  const int k = static_cast<int>(theta.size());
+  std::vector<std::vector<double>> local(e.segments.size());
+  std::vector<std::unique_ptr<SegmentCost>> costs;
+  auto weights =
+      std::make_shared<std::vector<double>>(static_cast<size_t>(ny), 1.0);
+  int local_total = 0;
+  for (size_t s = 0; s < e.segments.size(); ++s) {
+    const Segment& seg = e.segments[s];
+    SegmentLayout layout;
+    for (int i = 0; i < model.num_states(); ++i) {
+      if (seg.initial_state_free[static_cast<size_t>(i)]) {
+        layout.free_states.push_back(i);
+        local[s].push_back(seg.initial_state[i]);
+      }
+    }
+    for (int j : seg.bias_outputs) {
+      layout.bias_outputs.push_back(j);
+      local[s].push_back(0.0);
+    }
+    local_total += layout.size();
+    costs.push_back(std::make_unique<SegmentCost>(&shared, &seg, layout));
+  }
+  if (k + local_total == 0)
+    throw InputError(e.spec.path, 0, 0,
+                     "nothing to estimate: every parameter is fixed");
+
+  // The start values must give a finite simulation.
+  for (size_t s = 0; s < costs.size(); ++s) {
+    const int bad =
+        costs[s]->FirstNonFiniteSample(theta.data(), local[s].data());
+    if (bad >= 0) {
+      throw NumericalError(
+          "segment " + e.segments[s].name +
+          ": the simulation with the start values "
+          "diverges (non-finite state or output) at t = " +
+          Format("%.4g", e.segments[s].time[static_cast<size_t>(bad)]) +
+          " s; give start values closer to the aircraft (an equation-error fit "
+          "gives them) or check the model's signs");
+    }
+  }
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned;
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t s = 0; s < costs.size(); ++s) {
+    owned.push_back(
+        std::make_unique<WeightedCost>(costs[s].get(), weights, ny));
+    std::vector<double*> blocks;
+    if (k > 0) blocks.push_back(theta.data());
+    if (!local[s].empty()) {
+      blocks.push_back(local[s].data());
+      ordering->AddElementToGroup(local[s].data(), 0);
+    }
+    problem.AddResidualBlock(owned.back().get(), nullptr, blocks);
+  }
+  if (k > 0) {
+    ordering->AddElementToGroup(theta.data(), 1);
+    for (int i = 0; i < k; ++i) {
+      const auto& p = def.parameters[static_cast<size_t>(
+          shared.free_parameters[static_cast<size_t>(i)])];
+      if (p.lower) problem.SetParameterLowerBound(theta.data(), i, *p.lower);
+      if (p.upper) problem.SetParameterUpperBound(theta.data(), i, *p.upper);
+      if (p.prior_value) {
+        owned.push_back(
+            std::make_unique<PriorCost>(k, i, *p.prior_value, *p.prior_sigma));
+        problem.AddResidualBlock(owned.back().get(), nullptr, theta.data());
+      }
+    }
+  }
+  ceres::Solver::Options solver = options.solver;
+  if (local_total > 0) {
+    solver.linear_solver_type =
+        e.segments.size() > 20 ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+    solver.linear_solver_ordering = ordering;
+  }
+
+  OutputErrorSummary summary;
+  for (int j : e.fit_outputs) {
+    summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
+    summary.output_units.push_back(
+        def.outputs[static_cast<size_t>(j)].DisplayUnit());
+  }
+  Eigen::VectorXd R = options.estimate_noise
+                          ? PooledVariance(RawResiduals(costs, theta, local))
+                          : options.noise_variance;
+  for (Eigen::Index j = 0; j < R.size(); ++j) {
+    if (!(R[j] > 0)) R[j] = 1e-12;  // a perfect start fit: any positive weight
+  }
+  double det_r = R.prod();
+  for (int relax = 0; relax < options.max_relaxations; ++relax) {
+    for (int j = 0; j < ny; ++j)
+      (*weights)[static_cast<size_t>(j)] = 1.0 / std::sqrt(R[j]);
+    ceres::Solver::Summary s;
+    ceres::Solve(solver, &problem, &s);
+    summary.solver_iterations += static_cast<int>(s.iterations.size());
+    summary.relaxations = relax + 1;
+    RelaxationStep step;
+    step.solver_iterations = static_cast<int>(s.iterations.size());
+    step.cost = s.final_cost;
+    if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
+      summary.termination = "solver failed: " + s.message;
+      summary.history.push_back(step);
+      break;
+    }
+    if (!options.estimate_noise) {
+      step.det_r = det_r;
+      summary.history.push_back(step);
+      summary.converged = s.termination_type == ceres::CONVERGENCE;
+      summary.termination = s.message;
+      break;
+    }
+    const Eigen::VectorXd R_new =
+        PooledVariance(RawResiduals(costs, theta, local));
+    const double det_new = R_new.prod();
+    step.det_r = det_new;
+    summary.history.push_back(step);
+    const double change = std::abs(det_new - det_r) / det_r;
+    R = R_new;
+    det_r = det_new;
+    if (change < options.convergence) {
+      summary.converged = s.termination_type == ceres::CONVERGENCE ||
+                          s.termination_type == ceres::NO_CONVERGENCE;
+      summary.termination = "det(R) changed by " + Format("%.2e", change) +
+                            " < " + Format("%.1e", options.convergence) +
+                            " (solver: " + s.message + ")";
+      if (s.termination_type == ceres::NO_CONVERGENCE) {
+        summary.converged = false;
+        summary.termination += "; the last solve hit its iteration limit";
+      }
+      break;
+    }
+    if (relax + 1 == options.max_relaxations) {
+      summary.termination = "stopped after " +
+                            std::to_string(options.max_relaxations) +
+                            " noise relaxations; det(R) still changing by " +
+                            Format("%.2e", change);
+    }
+  }
+  summary.noise_variance = R;
+  for (int j = 0; j < ny; ++j)
+    (*weights)[static_cast<size_t>(j)] = 1.0 / std::sqrt(R[j]);
+
+  // Estimates: every model parameter, then the per-segment unknowns.
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    const auto& p = def.parameters[static_cast<size_t>(i)];
+    EstimatedParameter est;
+    est.name = p.name;
+    est.unit = p.DisplayUnit();
+    est.start = p.value;
+    est.free = p.free;
+    est.value = p.value;
+    est.standard_error = p.free ? kNaN : 0.0;
+    est.corrected_standard_error = est.standard_error;
+    summary.estimates.push_back(est);
+  }
+  for (int i = 0; i < k; ++i) {
+    const int index = shared.free_parameters[static_cast<size_t>(i)];
+    auto& est = summary.estimates[static_cast<size_t>(index)];
+    est.value = theta[static_cast<size_t>(i)];
+    const auto& p = def.parameters[static_cast<size_t>(index)];
+    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
+    est.at_bound = (p.lower && est.value - *p.lower < tol) ||
+                   (p.upper && *p.upper - est.value < tol);
+    summary.free_indices.push_back(index);
+  }
+  for (size_t s = 0; s < e.segments.size(); ++s) {
+    const SegmentLayout& layout = costs[s]->layout();
+    size_t c = 0;
+    for (int i : layout.free_states) {
+      EstimatedParameter est;
+      est.kind = "initial_state";
+      est.segment = e.segments[s].name;
+      est.name = def.states[static_cast<size_t>(i)].name + "0";
+      est.unit = def.states[static_cast<size_t>(i)].DisplayUnit();
+      est.start = e.segments[s].initial_state[i];
+      est.value = local[s][c++];
+      summary.free_indices.push_back(
+          static_cast<int>(summary.estimates.size()));
+      summary.estimates.push_back(est);
+    }
+    for (int j : layout.bias_outputs) {
+      EstimatedParameter est;
+      est.kind = "bias";
+      est.segment = e.segments[s].name;
+      est.name = "bias_" + summary.output_names[static_cast<size_t>(j)];
+      est.unit = summary.output_units[static_cast<size_t>(j)];
+      est.start = 0.0;
+      est.value = local[s][c++];
+      summary.free_indices.push_back(
+          static_cast<int>(summary.estimates.size()));
+      summary.estimates.push_back(est);
+    }
+  }
+
+  // Fisher information from the weighted sensitivities at the solution: F = J^T
+  // J.
+  ceres::Problem::EvaluateOptions eval;
+  if (k > 0) eval.parameter_blocks.push_back(theta.data());
+  for (auto& l : local) {
+    if (!l.empty()) eval.parameter_blocks.push_back(l.data());
+  }
+  ceres::CRSMatrix crs;
+  problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs);
+  const Eigen::Index p = k + local_total;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int q = crs.rows[static_cast<size_t>(r)];
+         q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
+      J(r, crs.cols[static_cast<size_t>(q)]) =
+          crs.values[static_cast<size_t>(q)];
+    }
+  }
+  const Eigen::MatrixXd F = J.transpose() * J;
+  // Scale to unit diagonal, then an eigen-decomposition finds what the data
+  // cannot determine.
+  const Eigen::VectorXd scale =
+      F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Fs = scale.asDiagonal() * F * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Fs);
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  const double lambda_max = lambda.maxCoeff();
+  Eigen::MatrixXd Fs_pinv = Eigen::MatrixXd::Zero(p, p);
+  std::vector<bool> unidentifiable(static_cast<size_t>(p), false);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const Eigen::VectorXd v = eig.eigenvectors().col(i);
+    if (lambda[i] > 1e-10 * lambda_max) {
+      Fs_pinv += v * v.transpose() / lambda[i];
+    } else {
+      for (Eigen::Index q = 0; q < p; ++q) {
+        if (std::abs(v[q]) > 0.2) unidentifiable[static_cast<size_t>(q)] = true;
+      }
+    }
+  }
+  for (Eigen::Index q = 0; q < p; ++q) {
+    if (F(q, q) <= 0.0) unidentifiable[static_cast<size_t>(q)] = true;
+  }
+  summary.covariance = scale.asDiagonal() * Fs_pinv * scale.asDiagonal();
+  // Colored-residual correction uses the segment blocks of J (rows in segment
+  // order).
+  {
+    std::vector<Eigen::MatrixXd> jac_segments, weighted;
+    Eigen::Index row = 0;
+    const auto raw = RawResiduals(costs, theta, local);
+    for (size_t s = 0; s < costs.size(); ++s) {
+      const Eigen::Index rows = raw[s].rows() * ny;
+      jac_segments.push_back(J.middleRows(row, rows));
+      row += rows;
+      Eigen::MatrixXd w = raw[s];
+      for (int j = 0; j < ny; ++j)
+        w.col(j) *= (*weights)[static_cast<size_t>(j)];
+      weighted.push_back(w);
+      summary.model_outputs.push_back(e.segments[s].measured - raw[s]);
+    }
+    const Eigen::MatrixXd corrected =
+        summary.covariance * ColoredResidualMiddle(jac_segments, weighted, p) *
+        summary.covariance;
+    summary.correlation = summary.covariance;
+    for (Eigen::Index a = 0; a < p; ++a) {
+      EstimatedParameter& est = summary.estimates[static_cast<size_t>(
+          summary.free_indices[static_cast<size_t>(a)])];
+      est.identifiable = !unidentifiable[static_cast<size_t>(a)];
+      est.standard_error =
+          est.identifiable ? std::sqrt(summary.covariance(a, a)) : kNaN;
+      est.corrected_standard_error =
+          est.identifiable ? std::sqrt(std::max(0.0, corrected(a, a))) : kNaN;
+      for (Eigen::Index b = 0; b < p; ++b) {
+        const double d =
+            std::sqrt(summary.covariance(a, a) * summary.covariance(b, b));
+        summary.correlation(a, b) = d > 0 ? summary.covariance(a, b) / d : kNaN;
+      }
+    }
+    // Fit quality per output and segment.
+    for (size_t s = 0; s < costs.size(); ++s) {
+      const Segment& seg = e.segments[s];
+      for (int j = 0; j < ny; ++j) {
+        const Eigen::VectorXd z = seg.measured.col(j), v = raw[s].col(j),
+                              y = z - v;
+        OutputFit fit;
+        fit.segment = seg.name;
+        fit.output = summary.output_names[static_cast<size_t>(j)];
+        fit.unit = summary.output_units[static_cast<size_t>(j)];
+        fit.samples = static_cast<int>(z.size());
+        const double n = static_cast<double>(z.size());
+        fit.rms = std::sqrt(v.squaredNorm() / n);
+        fit.theil = fit.rms / (std::sqrt(z.squaredNorm() / n) +
+                               std::sqrt(y.squaredNorm() / n));
+        const double variance = (z.array() - z.mean()).square().sum();
+        fit.r_squared = variance > 0 ? 1.0 - v.squaredNorm() / variance : kNaN;
+        summary.fits.push_back(fit);
+      }
+    }
+  }
+  // Warnings: identifiability, correlations, bounds.
+  for (Eigen::Index a = 0; a < p; ++a) {
+    const auto& est = summary.estimates[static_cast<size_t>(
+        summary.free_indices[static_cast<size_t>(a)])];
+    const std::string label =
+        est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
+    if (!est.identifiable) {
+      summary.warnings.push_back(
+          label +
+          " is not identifiable from these data (the information "
+          "matrix is singular in its direction): fix it or add excitation");
+    }
+    if (est.at_bound)
+      summary.warnings.push_back(
+          label + " is at its bound; its standard error is not meaningful");
+    for (Eigen::Index b = a + 1; b < p; ++b) {
+      const auto& other = summary.estimates[static_cast<size_t>(
+          summary.free_indices[static_cast<size_t>(b)])];
+      if (std::abs(summary.correlation(a, b)) > options.correlation_warning) {
+        summary.warnings.push_back(
+            "|correlation(" + label + ", " + other.name +
+            (other.segment.empty() ? "" : " (" + other.segment + ")") +
+            ")| = " + Format("%.3f", std::abs(summary.correlation(a, b))) +
+            " > " + Format("%.2f", options.correlation_warning));
+      }
+    }
+  }
+  if (!summary.converged)
+    summary.warnings.push_back(
+        "the fit did not converge: " + summary.termination +
+        "; the values are the best so far");
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return summary;
+}
+
+bool OutputErrorSummary::IsSolutionUsable() const {
+  if (!converged) return false;
+  for (const auto& e : estimates) {
+    if (e.free && !e.identifiable) return false;
+  }
+  return true;
+}
+
+std::string OutputErrorSummary::BriefReport() const {
+  std::ostringstream o;
+  o << "output error: " << (converged ? "converged" : "NOT converged")
+    << " after " << relaxations << " noise relaxations, " << solver_iterations
+    << " solver iterations, " << Format("%.3g", wall_time_s * 1000.0) << " ms; "
+    << termination;
+  return o.str();
+}
+
+std::string OutputErrorSummary::FullReport() const {
+  std::ostringstream o;
+  o << BriefReport() << "\n\n";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "  %-12s %-10s %14s %12s %12s %8s %14s  %s\n",
+                "parameter", "segment", "estimate", "std error", "corrected",
+                "% sigma", "start", "unit");
+  o << buf;
+  for (const auto& e : estimates) {
+    if (!e.free) {
+      std::snprintf(buf, sizeof(buf),
+                    "  %-12s %-10s %14.6g %12s %12s %8s %14.6g  %s (fixed)\n",
+                    e.name.c_str(), e.segment.c_str(), e.value, "-", "-", "-",
+                    e.start, e.unit.c_str());
+    } else if (!e.identifiable) {
+      std::snprintf(buf, sizeof(buf),
+                    "  %-12s %-10s %14.6g %12s %12s %8s %14.6g  %s\n",
+                    e.name.c_str(), e.segment.c_str(), e.value, "not identif.",
+                    "-", "-", e.start, e.unit.c_str());
+    } else {
+      std::snprintf(
+          buf, sizeof(buf),
+          "  %-12s %-10s %14.6g %12.3g %12.3g %8.2f %14.6g  %s%s\n",
+          e.name.c_str(), e.segment.c_str(), e.value, e.standard_error,
+          e.corrected_standard_error,
+          100.0 * e.standard_error / std::max(1e-300, std::abs(e.value)),
+          e.start, e.unit.c_str(), e.at_bound ? " (at bound)" : "");
+    }
+    o << buf;
+  }
+  o << "\n  noise covariance R (diagonal):";
+  for (Eigen::Index j = 0; j < noise_variance.size(); ++j) {
+    o << " " << output_names[static_cast<size_t>(j)] << " "
+      << Format("%.4g", noise_variance[j]) << " ("
+      << output_units[static_cast<size_t>(j)] << ")^2";
+  }
+  o << "\n\n";
+  std::snprintf(buf, sizeof(buf), "  %-10s %-8s %8s %14s %8s %8s\n", "segment",
+                "output", "samples", "rms", "Theil", "R^2");
+  o << buf;
+  for (const auto& f : fits) {
+    std::snprintf(buf, sizeof(buf),
+                  "  %-10s %-8s %8d %10.4g %-3s %8.4f %8.4f\n",
+                  f.segment.c_str(), f.output.c_str(), f.samples, f.rms,
+                  f.unit.c_str(), f.theil, f.r_squared);
+    o << buf;
+  }
+  for (const auto& w : warnings) o << "warning: " << w << "\n";
+  return o.str();
+}
+
+}  // namespace flightid

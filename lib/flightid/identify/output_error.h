@@ -1,0 +1,112 @@
+// Output-error maximum-likelihood estimation (Maine & Iliff, NASA RP-1168,
+// 1986; Jategaonkar, "Flight Vehicle System Identification", 2nd ed., AIAA
+// 2015, ch. 4; Klein & Morelli, "Aircraft System Identification", AIAA 2006,
+// ch. 6).
+//
+// For measurement noise covariance R, the negative log-likelihood is, up to
+// constants,
+//   J = 1/2 sum_k (z_k - y_k)^T R^-1 (z_k - y_k) + N/2 ln det R,
+// minimized over the parameters theta (and per-maneuver initial states and
+// output biases) with y_k simulated from the measured inputs
+// (flightid/identify/simulation.h). R is relaxed: the parameters are solved
+// with Ceres (Levenberg-Marquardt) for fixed R, then R = diag((1/N) sum_k v_k
+// v_k^T) over all maneuvers, until det R changes by less than the convergence
+// tolerance. Sensitivities dy/dtheta come from ceres::Jet through the whole
+// simulation: no finite differences.
+//
+// Each maneuver is one residual block on [shared parameters | its own initial
+// states and biases]; Ceres' Schur complement eliminates the per-maneuver
+// blocks, so the cost grows linearly with the number of maneuvers.
+//
+// Uncertainty: Cramer-Rao bounds sqrt(diag(F^-1)), F = sum_k H_k^T R^-1 H_k
+// (plus prior information). Parameters the data cannot determine
+// (rank-deficient F, |correlation| > 0.95, active bounds) are reported by name.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "flightid/identify/experiment.h"
+#include "flightid/identify/simulation.h"
+
+namespace flightid {
+
+struct OutputErrorOptions {
+  ceres::Solver::Options
+      solver;  // defaults set by the constructor (LM, DENSE_QR/SCHUR)
+  int max_relaxations = 30;   // R updates
+  double convergence = 1e-6;  // relative change of det R between relaxations
+  bool estimate_noise = true;
+  Eigen::VectorXd
+      noise_variance;  // per fitted output, when not estimated (SI^2)
+  InputInterpolation interpolation = InputInterpolation::kLinear;
+  double correlation_warning = 0.95;
+  OutputErrorOptions();
+  bool Check(std::string* why) const;
+};
+
+struct EstimatedParameter {
+  std::string name;
+  std::string unit;
+  std::string kind = "parameter";  // parameter | initial_state | bias
+  std::string segment;             // for initial states and biases
+  double start = 0, value = 0;
+  double standard_error = 0;  // Cramer-Rao bound; NaN when not identifiable
+  double corrected_standard_error =
+      0;  // for colored residuals (Morelli & Klein 1997); NaN if not computed
+  bool free = true;
+  bool at_bound = false;
+  bool identifiable = true;
+};
+
+struct OutputFit {
+  std::string segment, output, unit;
+  int samples = 0;
+  double rms = 0;        // residual RMS, output unit
+  double theil = 0;      // Theil inequality coefficient, 0 perfect .. 1
+  double r_squared = 0;  // 1 - sum v^2 / sum (z - mean z)^2
+};
+
+struct RelaxationStep {
+  int solver_iterations = 0;
+  double cost = 0;   // 1/2 sum v^T R^-1 v with the R of this step
+  double det_r = 0;  // det of the R estimated after the step
+};
+
+struct OutputErrorSummary {
+  bool converged = false;
+  std::string termination;  // why it stopped
+  int relaxations = 0;
+  int solver_iterations = 0;
+  double wall_time_s = 0;
+  std::vector<EstimatedParameter>
+      estimates;  // all model parameters, then per-segment values
+  std::vector<int> free_indices;  // into estimates, in covariance order
+  Eigen::MatrixXd covariance, correlation;  // of the free values
+  std::vector<std::string> output_names, output_units;
+  Eigen::VectorXd noise_variance;  // R diagonal (SI^2)
+  std::vector<RelaxationStep> history;
+  std::vector<OutputFit> fits;
+  std::vector<Eigen::MatrixXd>
+      model_outputs;  // per segment, samples x fitted outputs
+  std::vector<std::string> warnings;
+
+  bool IsSolutionUsable() const;
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+// Throws InputError for inconsistent options, NumericalError when the start
+// values already make the simulation diverge (the message names the segment,
+// the time and the state).
+OutputErrorSummary EstimateOutputError(const Experiment& experiment,
+                                       const OutputErrorOptions& options);
+
+// The options an experiment file asks for.
+OutputErrorOptions OutputErrorOptionsFromExperiment(
+    const Experiment& experiment);
+
+}  // namespace flightid

@@ -1,0 +1,213 @@
+#include "flightid/io/model_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include "flightid/core/error.h"
+#include "flightid/core/names.h"
+#include "flightid/io/yaml_reader.h"
+
+namespace flightid::io {
+
+namespace {
+
+class Reader : public YamlReader {
+ public:
+  using YamlReader::YamlReader;
+
+  // A name with a unit; `unit_node` is null when no unit is written ("-").
+  DeclaredQuantity Declare(const YAML::Node& key,
+                           const YAML::Node& unit_node) const {
+    DeclaredQuantity q;
+    q.name = key.as<std::string>();
+    q.where = Where(key, 0);
+    q.unit_text = unit_node && !unit_node.IsNull()
+                      ? Scalar(unit_node, "unit of " + q.name)
+                      : "-";
+    q.unit = ParseUnitAt(unit_node && !unit_node.IsNull() ? unit_node : key,
+                         q.unit_text);
+    return q;
+  }
+
+  // name: unit   or   name: {unit: ...}
+  DeclaredQuantity Quantity(const YAML::Node& key,
+                            const YAML::Node& value) const {
+    if (value.IsMap()) {
+      CheckKeys(value, {"unit"}, key.as<std::string>());
+      return Declare(key, value["unit"]);
+    }
+    return Declare(key, value);
+  }
+
+  EquationText Equation(const YAML::Node& node, const std::string& what) const {
+    const std::string text = Scalar(node, what);
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos)
+      Fail(node, what + " must read 'name = expression'");
+    EquationText e;
+    e.target = text.substr(0, eq);
+    e.target.erase(0, e.target.find_first_not_of(" \t"));
+    e.target.erase(e.target.find_last_not_of(" \t") + 1);
+    e.expression = text.substr(eq + 1);
+    e.where = Where(node, eq + 1);
+    if (e.target.empty()) Fail(node, what + " has no name before '='");
+    return e;
+  }
+
+  ModelDefinition Read(const YAML::Node& root) const {
+    if (!root.IsMap()) {
+      if (root.IsNull()) throw InputError(path(), 0, 0, "empty model file");
+      Fail(root,
+           "a model file is a YAML mapping (name:, states:, equations:, ...)");
+    }
+    CheckKeys(root,
+              {"name", "description", "states", "inputs", "parameters",
+               "constants", "definitions", "equations", "outputs"},
+              "the model file");
+    ModelDefinition m;
+    m.file = path();
+    if (root["name"]) m.name = Scalar(root["name"], "name");
+    if (root["description"])
+      m.description = Scalar(root["description"], "description");
+    auto map_of = [&](const char* key) {
+      const YAML::Node n = root[key];
+      if (n && !n.IsMap() && !n.IsNull())
+        Fail(n, std::string(key) + " must be a mapping name: ...");
+      return n;
+    };
+    if (const YAML::Node n = map_of("states")) {
+      for (const auto& kv : n)
+        m.states.push_back(Quantity(kv.first, kv.second));
+    }
+    if (const YAML::Node n = map_of("inputs")) {
+      for (const auto& kv : n)
+        m.inputs.push_back(Quantity(kv.first, kv.second));
+    }
+    if (const YAML::Node n = map_of("parameters")) {
+      for (const auto& kv : n)
+        m.parameters.push_back(Parameter(kv.first, kv.second));
+    }
+    if (const YAML::Node n = map_of("constants")) {
+      for (const auto& kv : n) {
+        ConstantDeclaration c;
+        if (kv.second.IsMap()) {
+          CheckKeys(kv.second, {"value", "unit"}, kv.first.as<std::string>());
+          static_cast<DeclaredQuantity&>(c) =
+              Declare(kv.first, kv.second["unit"]);
+          if (!kv.second["value"])
+            Fail(kv.first, "constant " + c.name + " needs a value");
+          c.value =
+              Number(kv.second["value"], "value of " + c.name) * c.unit.to_si;
+        } else {
+          static_cast<DeclaredQuantity&>(c) = Declare(kv.first, YAML::Node());
+          c.value = Number(kv.second, "value of " + c.name);
+        }
+        m.constants.push_back(c);
+      }
+    }
+    for (const char* key : {"definitions", "equations"}) {
+      const YAML::Node n = root[key];
+      if (!n || n.IsNull()) continue;
+      if (!n.IsSequence())
+        Fail(n, std::string(key) + " must be a list of '- name = expression'");
+      for (const auto& item : n) {
+        (std::string(key) == "equations" ? m.equations : m.definitions)
+            .push_back(Equation(item, std::string(key) == "equations"
+                                          ? "an equation"
+                                          : "a definition"));
+      }
+    }
+    if (const YAML::Node n = map_of("outputs")) {
+      for (const auto& kv : n) {
+        OutputDeclaration o;
+        if (kv.second.IsMap()) {
+          CheckKeys(kv.second, {"unit", "equation"},
+                    "output " + kv.first.as<std::string>());
+          if (!kv.second["unit"])
+            Fail(kv.first,
+                 "output " + kv.first.as<std::string>() + " needs a unit");
+          static_cast<DeclaredQuantity&>(o) =
+              Declare(kv.first, kv.second["unit"]);
+        } else {
+          static_cast<DeclaredQuantity&>(o) = Declare(kv.first, kv.second);
+        }
+        const YAML::Node eq =
+            kv.second.IsMap() ? kv.second["equation"] : YAML::Node();
+        o.equation.target = o.name;
+        if (eq && !eq.IsNull()) {
+          o.equation.expression = Scalar(eq, "equation of output " + o.name);
+          o.equation.where = Where(eq, 0);
+        } else {
+          o.equation.expression = o.name;
+          o.equation.where = Where(kv.first, 0);
+        }
+        m.outputs.push_back(o);
+      }
+    }
+    return m;
+  }
+
+  ParameterDeclaration Parameter(const YAML::Node& key,
+                                 const YAML::Node& value) const {
+    ParameterDeclaration p;
+    if (!value.IsMap()) {
+      static_cast<DeclaredQuantity&>(p) = Declare(key, YAML::Node());
+      p.value = Number(value, "start value of " + p.name);
+      return p;
+    }
+    CheckKeys(value, {"value", "unit", "free", "bounds", "prior"},
+              "parameter " + key.as<std::string>());
+    static_cast<DeclaredQuantity&>(p) = Declare(key, value["unit"]);
+    if (!value["value"])
+      Fail(key, "parameter " + p.name + " needs a start value (value: ...)");
+    const double f = p.unit.to_si;
+    p.value = Number(value["value"], "value of " + p.name) * f;
+    if (value["free"]) {
+      const std::string s = Scalar(value["free"], "free");
+      if (s != "true" && s != "false")
+        Fail(value["free"], "free must be true or false");
+      p.free = s == "true";
+    }
+    if (const YAML::Node b = value["bounds"]) {
+      if (!b.IsSequence() || b.size() != 2)
+        Fail(b, "bounds must be [lower, upper] (use null for none)");
+      if (!b[0].IsNull() && b[0].Scalar() != "null")
+        p.lower = Number(b[0], "lower bound") * f;
+      if (!b[1].IsNull() && b[1].Scalar() != "null")
+        p.upper = Number(b[1], "upper bound") * f;
+      if (p.lower && p.upper && !(*p.lower < *p.upper))
+        Fail(b, "lower bound must be below the upper bound");
+      if ((p.lower && p.value < *p.lower) || (p.upper && p.value > *p.upper)) {
+        Fail(value["value"],
+             "start value of " + p.name + " is outside its bounds");
+      }
+    }
+    if (const YAML::Node pr = value["prior"]) {
+      if (!pr.IsMap() || !pr["value"] || !pr["sigma"])
+        Fail(pr, "prior must be {value: ..., sigma: ...}");
+      CheckKeys(pr, {"value", "sigma"}, "prior of " + p.name);
+      p.prior_value = Number(pr["value"], "prior value") * f;
+      p.prior_sigma = Number(pr["sigma"], "prior sigma") * f;
+      if (!(*p.prior_sigma > 0))
+        Fail(pr["sigma"], "prior sigma must be positive");
+    }
+    return p;
+  }
+};
+
+}  // namespace
+
+ModelDefinition ParseModelFile(const std::string& text,
+                               const std::string& path) {
+  const YAML::Node root = YamlReader::Load(text, path);
+  try {
+    return Reader(path).Read(root);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+}
+
+ModelDefinition ReadModelFile(const std::string& path) {
+  return ParseModelFile(YamlReader::Slurp(path, "model file"), path);
+}
+
+}  // namespace flightid::io

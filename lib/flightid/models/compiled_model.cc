@@ -1,0 +1,184 @@
+#include "flightid/models/compiled_model.h"
+
+#include <functional>
+#include <map>
+#include <set>
+
+#include "flightid/core/error.h"
+#include "flightid/core/names.h"
+
+namespace flightid {
+
+namespace {
+
+const std::set<std::string>& ReservedNames() {
+  static const std::set<std::string> r = {
+      "sin",  "cos", "tan", "asin", "acos", "atan", "atan2",
+      "sqrt", "exp", "log", "abs",  "min",  "max"};
+  return r;
+}
+
+}  // namespace
+
+CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
+  const ModelDefinition& m = definition_;
+  const std::string& file = m.file;
+  auto fail = [&](const SourceLocation& w, const std::string& message) -> void {
+    throw InputError(w.file.empty() ? file : w.file, w.line, w.column, message);
+  };
+  if (m.states.empty())
+    throw InputError(file, 0, 0, "the model declares no states");
+  if (m.outputs.empty())
+    throw InputError(file, 0, 0, "the model declares no outputs");
+
+  // Symbols and their slots.
+  std::map<std::string, int> slot;
+  std::map<std::string, SourceLocation> declared_at;
+  std::vector<std::string> known;
+  auto declare = [&](const std::string& name, const SourceLocation& w, int s) {
+    if (ReservedNames().count(name))
+      fail(w, "'" + name + "' is a function name; choose another name");
+    if (declared_at.count(name)) {
+      fail(w, "duplicate name '" + name + "' (first declared on line " +
+                  std::to_string(declared_at[name].line) + ")");
+    }
+    declared_at[name] = w;
+    if (s >= 0) slot[name] = s;
+    known.push_back(name);
+  };
+  int next = 0;
+  for (const auto& s : m.states) declare(s.name, s.where, next++);
+  input_base_ = next;
+  for (const auto& s : m.inputs) declare(s.name, s.where, next++);
+  parameter_base_ = next;
+  for (const auto& s : m.parameters) declare(s.name, s.where, next++);
+  constant_base_ = next;
+  for (const auto& s : m.constants) declare(s.name, s.where, next++);
+  std::map<std::string, const EquationText*> definitions;
+  for (const auto& e : m.definitions) {
+    declare(e.target, e.where, -1);
+    definitions[e.target] = &e;
+  }
+
+  // One equation per state.
+  std::vector<const EquationText*> state_equation(m.states.size(), nullptr);
+  for (const auto& e : m.equations) {
+    const std::string suffix = "_dot";
+    const bool has_suffix = e.target.size() > suffix.size() &&
+                            e.target.compare(e.target.size() - suffix.size(),
+                                             suffix.size(), suffix) == 0;
+    const std::string state =
+        has_suffix ? e.target.substr(0, e.target.size() - suffix.size()) : "";
+    int index = -1;
+    for (size_t i = 0; i < m.states.size(); ++i) {
+      if (m.states[i].name == state) index = static_cast<int>(i);
+    }
+    if (index < 0) {
+      std::vector<std::string> targets;
+      for (const auto& s : m.states) targets.push_back(s.name + "_dot");
+      fail(e.where,
+           "'" + e.target +
+               "' is not the derivative of a state (equations are written "
+               "'<state>_dot = ...')" +
+               DidYouMean(e.target, targets));
+    }
+    if (state_equation[static_cast<size_t>(index)]) {
+      fail(e.where,
+           "second equation for " + e.target + " (first on line " +
+               std::to_string(
+                   state_equation[static_cast<size_t>(index)]->where.line) +
+               ")");
+    }
+    state_equation[static_cast<size_t>(index)] = &e;
+  }
+  for (size_t i = 0; i < m.states.size(); ++i) {
+    if (!state_equation[i]) {
+      fail(m.states[i].where,
+           "state '" + m.states[i].name + "' has no equation (add '- " +
+               m.states[i].name + "_dot = ...' under equations)");
+    }
+  }
+
+  TapeBuilder builder(next);
+  // Definitions are compiled on first use, depth first; `visiting` finds
+  // cycles.
+  std::vector<std::string> visiting;
+  std::function<int(const std::string&)> resolve;
+  std::vector<std::string> output_known = known;
+  bool outputs_section = false;
+  std::map<std::string, int> derivative_slot;
+  resolve = [&](const std::string& name) -> int {
+    if (const auto it = slot.find(name); it != slot.end()) return it->second;
+    if (outputs_section) {
+      if (const auto it = derivative_slot.find(name);
+          it != derivative_slot.end())
+        return it->second;
+    }
+    const auto def = definitions.find(name);
+    if (def == definitions.end()) {
+      return -1;
+    }
+    for (size_t i = 0; i < visiting.size(); ++i) {
+      if (visiting[i] == name) {
+        std::string cycle;
+        for (size_t j = i; j < visiting.size(); ++j)
+          cycle += visiting[j] + " -> ";
+        fail(def->second->where, "circular definitions: " + cycle + name);
+      }
+    }
+    visiting.push_back(name);
+    const int s =
+        builder.Compile(def->second->expression, def->second->where, resolve,
+                        outputs_section ? output_known : known);
+    visiting.pop_back();
+    slot[name] = s;
+    return s;
+  };
+  for (size_t i = 0; i < m.states.size(); ++i) {
+    const EquationText& e = *state_equation[i];
+    const int s = builder.Compile(e.expression, e.where, resolve, known);
+    derivative_slots_.push_back(s);
+    derivative_slot[m.states[i].name + "_dot"] = s;
+    output_known.push_back(m.states[i].name + "_dot");
+  }
+  builder.MarkSection();
+  outputs_section = true;
+  for (const auto& o : m.outputs) {
+    output_slots_.push_back(builder.Compile(
+        o.equation.expression, o.equation.where, resolve, output_known));
+  }
+  // Definitions nothing uses are still checked, so a typo in them is not
+  // silently ignored.
+  for (const auto& e : m.definitions) {
+    if (!slot.count(e.target)) resolve(e.target);
+  }
+  tape_ = builder.Finish();
+  dynamics_end_ = tape_.section_ends.front();
+}
+
+int CompiledModel::FindState(const std::string& name) const {
+  for (int i = 0; i < num_states(); ++i) {
+    if (definition_.states[static_cast<size_t>(i)].name == name) return i;
+  }
+  return -1;
+}
+int CompiledModel::FindInput(const std::string& name) const {
+  for (int i = 0; i < num_inputs(); ++i) {
+    if (definition_.inputs[static_cast<size_t>(i)].name == name) return i;
+  }
+  return -1;
+}
+int CompiledModel::FindParameter(const std::string& name) const {
+  for (int i = 0; i < num_parameters(); ++i) {
+    if (definition_.parameters[static_cast<size_t>(i)].name == name) return i;
+  }
+  return -1;
+}
+int CompiledModel::FindOutput(const std::string& name) const {
+  for (int i = 0; i < num_outputs(); ++i) {
+    if (definition_.outputs[static_cast<size_t>(i)].name == name) return i;
+  }
+  return -1;
+}
+
+}  // namespace flightid

@@ -1,0 +1,97 @@
+// A model definition (flightid/core/model_definition.h) compiled onto one
+// expression tape, in two sections: the dynamics (the definitions the state
+// equations need, then x' = f(x, u, p)) and the outputs (the remaining
+// definitions, then y = h(x, u, p, x')). The simulation runs the dynamics
+// section at every Runge-Kutta stage and the whole tape once per sample.
+//
+// Slot layout of the workspace: [states | inputs | parameters | constants |
+// temporaries]. Outputs may use "<state>_dot" (the state derivative);
+// definitions are evaluated in dependency order, whatever their order in the
+// file.
+//
+// Compilation checks (each an InputError naming file, line and column): unknown
+// symbol (with the closest known name), duplicate name, a state without
+// equation, an equation for a name that is not a state, circular definitions
+// (the cycle is printed), a name that is a function.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "flightid/core/expression.h"
+#include "flightid/core/model_definition.h"
+
+namespace flightid {
+
+class CompiledModel {
+ public:
+  explicit CompiledModel(ModelDefinition definition);
+
+  const ModelDefinition& definition() const { return definition_; }
+  int num_states() const { return static_cast<int>(definition_.states.size()); }
+  int num_inputs() const { return static_cast<int>(definition_.inputs.size()); }
+  int num_parameters() const {
+    return static_cast<int>(definition_.parameters.size());
+  }
+  int num_outputs() const {
+    return static_cast<int>(definition_.outputs.size());
+  }
+  int workspace_size() const { return tape_.num_slots; }
+  size_t num_instructions() const { return tape_.code.size(); }
+  const Tape& tape() const { return tape_; }
+
+  int FindState(const std::string& name) const;
+  int FindInput(const std::string& name) const;
+  int FindParameter(const std::string& name) const;
+  int FindOutput(const std::string& name) const;
+
+  // Loads the constants; call once per workspace before evaluating.
+  template <typename T>
+  void InitializeWorkspace(T* workspace) const {
+    for (int i = 0; i < static_cast<int>(definition_.constants.size()); ++i) {
+      workspace[constant_base_ + i] = T(definition_.constants[i].value);
+    }
+    LoadConstants(tape_, workspace);
+  }
+
+  template <typename T>
+  void Derivatives(
+      const T* x, const T* u, const T* p, T* workspace, T* xdot) const {
+    Bind(x, u, p, workspace);
+    EvaluateRange(tape_, 0, dynamics_end_, workspace);
+    for (int i = 0; i < num_states(); ++i)
+      xdot[i] = workspace[derivative_slots_[i]];
+  }
+
+  // The state derivatives of the last Outputs() call on this workspace.
+  template <typename T>
+  void ReadDerivatives(const T* workspace, T* xdot) const {
+    for (int i = 0; i < num_states(); ++i)
+      xdot[i] = workspace[derivative_slots_[i]];
+  }
+
+  // Evaluates the whole tape: the outputs, and the state derivatives
+  // (ReadDerivatives).
+  template <typename T>
+  void Outputs(const T* x, const T* u, const T* p, T* workspace, T* y) const {
+    Bind(x, u, p, workspace);
+    Evaluate(tape_, workspace);
+    for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
+  }
+
+ private:
+  template <typename T>
+  void Bind(const T* x, const T* u, const T* p, T* w) const {
+    for (int i = 0; i < num_states(); ++i) w[i] = x[i];
+    for (int i = 0; i < num_inputs(); ++i) w[input_base_ + i] = u[i];
+    for (int i = 0; i < num_parameters(); ++i) w[parameter_base_ + i] = p[i];
+  }
+
+  ModelDefinition definition_;
+  Tape tape_;
+  size_t dynamics_end_ = 0;
+  int input_base_ = 0, parameter_base_ = 0, constant_base_ = 0;
+  std::vector<int> derivative_slots_, output_slots_;
+};
+
+}  // namespace flightid
