@@ -1,3 +1,5 @@
 flightid_add_test(core units_test)
 flightid_add_test(core names_test)
 flightid_add_test(core state_space_test)
+flightid_add_test(core expression_test DEPS Ceres::ceres)
+flightid_add_test(core atomic_file_test)

@@ -1,3 +1,6 @@
 flightid_add_test(io csv_test)
 flightid_add_test(io parameter_table_test)
 flightid_add_test(io state_space_file_test)
+flightid_add_test(io model_file_test)
+flightid_add_test(io flight_log_test)
+flightid_add_test(io experiment_file_test)

@@ -1,3 +1,4 @@
 flightid_add_test(models linear_models_test)
 flightid_add_test(models coefficients_test)
 flightid_add_test(models derivative_table_test)
+flightid_add_test(models compiled_model_test)

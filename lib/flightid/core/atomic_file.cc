@@ -17,6 +17,14 @@ void WriteFilesAtomically(
   auto cleanup = [&] {
     for (const auto& t : temporaries) std::remove(t.c_str());
   };
+  // Renaming onto a folder would fail after earlier files were replaced: refuse
+  // up front.
+  for (const auto& [path, contents] : files) {
+    if (std::filesystem::is_directory(path)) {
+      throw InputError(path, 0, 0,
+                       "cannot write the output: a folder of that name exists");
+    }
+  }
   for (const auto& [path, contents] : files) {
     const std::filesystem::path parent =
         std::filesystem::path(path).parent_path();

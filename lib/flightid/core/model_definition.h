@@ -35,9 +35,10 @@ struct ConstantDeclaration : DeclaredQuantity {
 };
 
 struct EquationText {
-  std::string target;      // "alpha_dot", "qbar", or an output name
-  std::string expression;  // right-hand side
-  SourceLocation where;    // of the right-hand side
+  std::string target;           // "alpha_dot", "qbar", or an output name
+  std::string expression;       // right-hand side
+  SourceLocation where;         // of the first character of the right-hand side
+  SourceLocation target_where;  // of the name before '='
 };
 
 struct OutputDeclaration : DeclaredQuantity {

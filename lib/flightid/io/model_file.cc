@@ -47,8 +47,11 @@ class Reader : public YamlReader {
     e.target = text.substr(0, eq);
     e.target.erase(0, e.target.find_first_not_of(" \t"));
     e.target.erase(e.target.find_last_not_of(" \t") + 1);
-    e.expression = text.substr(eq + 1);
-    e.where = Where(node, eq + 1);
+    size_t rhs = eq + 1;
+    while (rhs < text.size() && (text[rhs] == ' ' || text[rhs] == '\t')) ++rhs;
+    e.expression = text.substr(rhs);
+    e.where = Where(node, rhs);
+    e.target_where = Where(node, text.find_first_not_of(" \t"));
     if (e.target.empty()) Fail(node, what + " has no name before '='");
     return e;
   }

@@ -56,7 +56,7 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   for (const auto& s : m.constants) declare(s.name, s.where, next++);
   std::map<std::string, const EquationText*> definitions;
   for (const auto& e : m.definitions) {
-    declare(e.target, e.where, -1);
+    declare(e.target, e.target_where, -1);
     definitions[e.target] = &e;
   }
 
@@ -76,14 +76,14 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
     if (index < 0) {
       std::vector<std::string> targets;
       for (const auto& s : m.states) targets.push_back(s.name + "_dot");
-      fail(e.where,
+      fail(e.target_where,
            "'" + e.target +
                "' is not the derivative of a state (equations are written "
                "'<state>_dot = ...')" +
                DidYouMean(e.target, targets));
     }
     if (state_equation[static_cast<size_t>(index)]) {
-      fail(e.where,
+      fail(e.target_where,
            "second equation for " + e.target + " (first on line " +
                std::to_string(
                    state_equation[static_cast<size_t>(index)]->where.line) +

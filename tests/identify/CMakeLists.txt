@@ -1,0 +1,9 @@
+add_library(flightid_test_synthetic STATIC synthetic.cc)
+target_link_libraries(flightid_test_synthetic PUBLIC flightid_test_main)
+target_include_directories(flightid_test_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+flightid_add_test(identify experiment_test)
+flightid_add_test(identify output_error_test DEPS flightid_test_synthetic)
+flightid_add_test(identify segment_cost_test DEPS flightid_test_synthetic)
+flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic)
+flightid_add_test(identify attas_test)

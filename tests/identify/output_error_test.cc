@@ -1,0 +1,155 @@
+#include "flightid/identify/output_error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flightid/core/error.h"
+#include "synthetic.h"
+
+namespace flightid {
+namespace {
+
+// The ATTAS estimates (Jategaonkar 2015) as the truth of a synthetic
+// short-period aircraft.
+const std::vector<double> kTruth = {-8.98779e-3, -0.483362, 0.104198, 0.676322,
+                                    0.475234,    -4.92651,  -2.00573, -7.20806};
+
+testing::SyntheticOptions ShortPeriod(unsigned seed, double start_factor) {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = kTruth;
+  for (double v : kTruth) o.start.push_back(v * start_factor);
+  o.noise_sigma = {0.0015, 0.003};  // rad, rad/s: the ATTAS residual levels
+  o.seed = seed;
+  o.segments = 2;
+  return o;
+}
+
+// Start values 30 % off; the estimates must lie within 3 standard errors of the
+// truth, and the estimated noise variances near the simulated ones.
+TEST(OutputError, RecoversTheTruthWithin3SigmaFrom30PercentOff) {
+  const Experiment e = testing::MakeSyntheticExperiment(ShortPeriod(11, 1.3));
+  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged) << s.FullReport();
+  EXPECT_TRUE(s.IsSolutionUsable());
+  for (size_t i = 0; i < kTruth.size(); ++i) {
+    const auto& est = s.estimates[i];
+    EXPECT_LT(std::abs(est.value - kTruth[i]), 3.0 * est.standard_error)
+        << est.name << " = " << est.value << " +- " << est.standard_error
+        << ", truth " << kTruth[i];
+    std::printf(
+        "  %-4s truth %-10.6g estimate %-10.6g  sigma %-9.3g  (%+.2f sigma)\n",
+        est.name.c_str(), kTruth[i], est.value, est.standard_error,
+        (est.value - kTruth[i]) / est.standard_error);
+  }
+  // R from 2 x 501 samples per output: relative standard error of a variance
+  // sqrt(2/1002) = 4.5 %.
+  EXPECT_NEAR(s.noise_variance[0] / (0.0015 * 0.0015), 1.0, 4 * 0.045);
+  EXPECT_NEAR(s.noise_variance[1] / (0.003 * 0.003), 1.0, 4 * 0.045);
+  // With white noise the colored-residual correction changes little.
+  for (size_t i = 0; i < kTruth.size(); ++i) {
+    EXPECT_NEAR(
+        s.estimates[i].corrected_standard_error / s.estimates[i].standard_error,
+        1.0, 0.3);
+  }
+}
+
+TEST(OutputError, EstimatedInitialStatesAndBiases) {
+  testing::SyntheticOptions o = ShortPeriod(5, 1.2);
+  o.estimate_initial_state = true;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  // A constant offset of 0.01 rad on the measured alpha of segment 1, estimated
+  // as a bias.
+  e.segments[0].measured.col(0).array() += 0.01;
+  for (auto& seg : e.segments) seg.bias_outputs = {0};
+  // Z0 and a bias on alpha are not separable if both are free everywhere; fix
+  // Z0 at the truth.
+  ModelDefinition def = e.model->definition();
+  def.parameters[0].free = false;
+  def.parameters[0].value = kTruth[0];
+  e.model = std::make_shared<const CompiledModel>(def);
+  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged) << s.FullReport();
+  int biases = 0;
+  for (const auto& est : s.estimates) {
+    if (est.kind == "bias") {
+      const double truth = est.segment == "m1" ? 0.01 : 0.0;
+      EXPECT_LT(std::abs(est.value - truth), 3 * est.standard_error)
+          << est.name << " " << est.segment;
+      ++biases;
+    }
+    if (est.kind == "initial_state") {
+      EXPECT_LT(std::abs(est.value), 3 * est.standard_error) << est.name;
+    }
+  }
+  EXPECT_EQ(biases, 2);
+}
+
+// Without elevator input Mde and Zde cannot be determined: they are named, not
+// printed.
+TEST(OutputError, UnexcitedParametersAreReportedAsNotIdentifiable) {
+  Experiment e = testing::MakeSyntheticExperiment(ShortPeriod(3, 1.1));
+  for (auto& seg : e.segments) {
+    seg.inputs.setZero();
+    seg.initial_state << 0.02,
+        0.01;  // a free response still shows the short period
+  }
+  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  EXPECT_FALSE(s.estimates[3].identifiable);  // Zde
+  EXPECT_FALSE(s.estimates[7].identifiable);  // Mde
+  EXPECT_TRUE(std::isnan(s.estimates[7].standard_error));
+  EXPECT_FALSE(s.IsSolutionUsable());
+  bool named = false;
+  for (const auto& w : s.warnings)
+    named = named || w.find("Mde is not identifiable") != std::string::npos;
+  EXPECT_TRUE(named) << s.FullReport();
+}
+
+TEST(OutputError, BoundsAndPriors) {
+  Experiment e = testing::MakeSyntheticExperiment(ShortPeriod(8, 1.0));
+  ModelDefinition def = e.model->definition();
+  def.parameters[6].upper =
+      -2.2;  // Mq: truth -2.006 lies outside, so the bound is active
+  def.parameters[6].value = -2.5;
+  def.parameters[5].prior_value = kTruth[5];  // a tight prior on Ma
+  def.parameters[5].prior_sigma = 1e-4;
+  e.model = std::make_shared<const CompiledModel>(def);
+  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  EXPECT_TRUE(s.estimates[6].at_bound);
+  EXPECT_NEAR(s.estimates[6].value, -2.2, 1e-9);
+  EXPECT_LT(s.estimates[5].standard_error,
+            1e-4 * 1.0001);  // the prior dominates the information
+}
+
+TEST(OutputError, DivergingStartIsANumericalErrorNamingTheTime) {
+  std::vector<double> start = kTruth;
+  start[5] = +400.0;  // Ma > 0: lambda ~ +20 1/s, e^(20 t) overflows a double
+                      // within 40 s
+  testing::SyntheticOptions o = ShortPeriod(2, 1.0);
+  o.start = start;
+  o.duration_s = 60;
+  const Experiment e = testing::MakeSyntheticExperiment(o);
+  try {
+    EstimateOutputError(e, OutputErrorOptions());
+    FAIL() << "expected a NumericalError";
+  } catch (const NumericalError& err) {
+    EXPECT_NE(
+        std::string(err.what())
+            .find("segment m1: the simulation with the start values diverges"),
+        std::string::npos)
+        << err.what();
+  }
+}
+
+TEST(OutputError, OptionsCheck) {
+  OutputErrorOptions o;
+  std::string why;
+  EXPECT_TRUE(o.Check(&why));
+  o.estimate_noise = false;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("noise"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flightid

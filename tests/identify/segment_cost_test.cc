@@ -1,0 +1,88 @@
+#include "flightid/identify/cost_functions/segment_cost.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include "synthetic.h"
+
+namespace flightid {
+namespace {
+
+// ceres::GradientChecker compares the Jet Jacobians with central differences on
+// every block: shared parameters, initial states and biases, and the noise
+// weighting.
+TEST(SegmentCost, JacobiansAgreeWithFiniteDifferences) {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = {-0.009, -0.48, 0.10, 0.68, 0.48, -4.9, -2.0, -7.2};
+  o.noise_sigma = {0.0015, 0.003};
+  o.duration_s = 6.0;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  SharedProblem shared;
+  shared.model = e.model.get();
+  shared.outputs = e.fit_outputs;
+  shared.parameter_values = o.truth;
+  for (int i = 0; i < 8; ++i) shared.free_parameters.push_back(i);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  layout.bias_outputs = {1};
+  const SegmentCost cost(&shared, &e.segments[0], layout);
+  std::vector<double> theta = o.truth, local = {0.01, -0.02, 0.001};
+  std::vector<double*> blocks = {theta.data(), local.data()};
+  ceres::NumericDiffOptions numeric;
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      numeric);
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+
+  auto weights = std::make_shared<std::vector<double>>(
+      std::vector<double>{1.0 / 0.0015, 1.0 / 0.003});
+  const WeightedCost weighted(&cost, weights, 2);
+  const ceres::GradientChecker weighted_checker(
+      &weighted,
+      static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      numeric);
+  EXPECT_TRUE(weighted_checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+
+  const PriorCost prior(8, 3, 0.5, 0.1);
+  const ceres::GradientChecker prior_checker(
+      &prior, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      numeric);
+  EXPECT_TRUE(prior_checker.Probe(blocks.data(), 1e-8, &results))
+      << results.error_log;
+}
+
+// Over 32 unknowns the Jacobian is built in chunks of 32; it must equal the
+// one-pass result.
+TEST(SegmentCost, ChunkedJacobianMatches) {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = {-0.009, -0.48, 0.10, 0.68, 0.48, -4.9, -2.0, -7.2};
+  o.noise_sigma = {0.0, 0.0};
+  o.duration_s = 2.0;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  SharedProblem shared;
+  shared.model = e.model.get();
+  shared.outputs = e.fit_outputs;
+  shared.parameter_values = o.truth;
+  for (int i = 0; i < 8; ++i) shared.free_parameters.push_back(i);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  // 26 biases on the same output make 36 unknowns: two chunks.
+  for (int i = 0; i < 26; ++i) layout.bias_outputs.push_back(i % 2);
+  const SegmentCost cost(&shared, &e.segments[0], layout);
+  std::vector<double> theta = o.truth, local(28, 0.001);
+  std::vector<double*> blocks = {theta.data(), local.data()};
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+}
+
+}  // namespace
+}  // namespace flightid

@@ -1,0 +1,68 @@
+#include "flightid/io/experiment_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "flightid/core/error.h"
+
+namespace flightid::io {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ExperimentFile, ResolvesPathsAndReadsOptions) {
+  const std::string path = Write(
+      "exp.yaml",
+      "model: m.yaml\ntime: t\ndata:\n  - {name: a, file: a.csv, window: [1, "
+      "2]}\n"
+      "  - b.csv\nchannels:\n  alpha: {column: AOA, unit: deg, shift: -0.02}\n"
+      "  da: {expression: \"(r - l)/2\", unit: deg}\n"
+      "fit:\n  outputs: [alpha]\n  noise: {alpha: 1e-6}\n  interpolation: "
+      "zoh\n");
+  const ExperimentSpec e = ReadExperimentFile(path);
+  EXPECT_EQ(e.model_file, ::testing::TempDir() + "m.yaml");
+  ASSERT_EQ(e.data.size(), 2u);
+  EXPECT_EQ(e.data[1].name, "segment2");
+  EXPECT_DOUBLE_EQ(*e.data[0].window_end, 2.0);
+  EXPECT_NEAR(e.channels[0].to_si, 3.14159265358979323846 / 180, 1e-16);
+  EXPECT_DOUBLE_EQ(e.channels[0].shift, -0.02);
+  EXPECT_EQ(e.channels[1].expression, "(r - l)/2");
+  EXPECT_FALSE(e.fit.estimate_noise);
+  EXPECT_EQ(e.fit.interpolation, "zoh");
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ReadExperimentFile(Write("bad.yaml", text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ExperimentFile, Errors) {
+  const std::string p = ::testing::TempDir() + "bad.yaml";
+  EXPECT_EQ(
+      ErrorOf("model: m.yaml\ndata: [a.csv]\nfit:\n  methd: output_error\n"),
+      p + ":4:3: unknown key 'methd' in fit (did you mean 'method'?) (expected "
+          "method, outputs, "
+          "initial_state, noise, biases, interpolation, max_iterations, "
+          "convergence, resample_hz)");
+  EXPECT_EQ(
+      ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
+      p + ":3:15: method must be output_error or equation_error");
+  EXPECT_EQ(ErrorOf("model: m.yaml\n"),
+            p + ":1:1: the experiment has no data (data: - {file: log.csv})");
+  EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "
+                    "x, expression: y}\n"),
+            p + ":4:3: channel de needs exactly one of column: or expression:");
+  EXPECT_EQ(ErrorOf(""), p + ": empty experiment file");
+}
+
+}  // namespace
+}  // namespace flightid::io

@@ -1,0 +1,79 @@
+#include "flightid/io/model_file.h"
+
+#include <gtest/gtest.h>
+
+#include "flightid/core/error.h"
+#include "test_util.h"
+
+namespace flightid::io {
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseModelFile(text, "m.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelFile, ReadsTheBundledShortPeriodModel) {
+  const ModelDefinition m = ReadModelFile(
+      testing::SourcePath("datasets/models/short_period_bias.yaml"));
+  EXPECT_EQ(m.name, "short_period_bias");
+  ASSERT_EQ(m.states.size(), 2u);
+  EXPECT_EQ(m.states[1].name, "q");
+  EXPECT_EQ(m.states[1].DisplayUnit(), "rad/s");
+  ASSERT_EQ(m.parameters.size(), 8u);
+  EXPECT_DOUBLE_EQ(m.parameters[5].value, -2.73646);
+  ASSERT_EQ(m.equations.size(), 2u);
+  EXPECT_EQ(m.equations[0].target, "alpha_dot");
+  EXPECT_EQ(m.equations[0].expression, "Z0 + Za*alpha + (1 + Zq)*q + Zde*de");
+  // "  - alpha_dot = Z0 ...": the item starts at column 5, its expression 12
+  // characters later.
+  EXPECT_EQ(m.equations[0].where.column, 5 + 12);
+  EXPECT_EQ(m.equations[0].target_where.column, 5);
+  ASSERT_EQ(m.outputs.size(), 2u);
+  EXPECT_EQ(m.outputs[0].equation.expression, "alpha");
+}
+
+TEST(ModelFile, ParametersWithUnitsBoundsAndPriors) {
+  const ModelDefinition m = ParseModelFile(
+      "states: {u: m/s}\nparameters:\n  Xu: {value: -0.05, unit: 1/s, bounds: "
+      "[-1, 0], prior: {value: -0.04, sigma: 0.01}}\n"
+      "  V0: {value: 100, unit: kt, free: false}\nconstants:\n  g: {value: "
+      "32.174, unit: ft/s^2}\n",
+      "m.yaml");
+  EXPECT_DOUBLE_EQ(*m.parameters[0].lower, -1.0);
+  EXPECT_DOUBLE_EQ(*m.parameters[0].prior_sigma, 0.01);
+  EXPECT_FALSE(m.parameters[1].free);
+  EXPECT_DOUBLE_EQ(m.parameters[1].value, 100 * 1852.0 / 3600.0);
+  EXPECT_EQ(m.parameters[1].DisplayUnit(), "m/s");
+  EXPECT_NEAR(m.constants[0].value, 32.174 * 0.3048, 1e-12);
+}
+
+TEST(ModelFile, ErrorsNameLineAndColumn) {
+  EXPECT_EQ(ErrorOf("states: {alpha: rad}\nequatons: []\n"),
+            "m.yaml:2:1: unknown key 'equatons' in the model file (did you "
+            "mean 'equations'?) "
+            "(expected name, description, states, inputs, parameters, "
+            "constants, definitions, "
+            "equations, outputs)");
+  EXPECT_EQ(
+      ErrorOf("states:\n  alpha: radd\n"),
+      "m.yaml:2:10: column 1 of unit 'radd': unknown unit 'radd' (known: m ft "
+      "in km nmi kg "
+      "slug lbm s min h K N lbf Pa hPa psf psi rad deg kt mph g Hz rpm -)");
+  EXPECT_NE(ErrorOf("states: [alpha\n").find("m.yaml:2:1: YAML syntax"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("parameters:\n  Mq: {value: abc}\n"),
+            "m.yaml:2:15: value of Mq 'abc' is not a number");
+  EXPECT_EQ(ErrorOf("parameters:\n  Mq: {value: -1, bounds: [0, 1]}\n"),
+            "m.yaml:2:15: start value of Mq is outside its bounds");
+  EXPECT_EQ(ErrorOf("equations:\n  - alpha_dot\n"),
+            "m.yaml:2:5: an equation must read 'name = expression'");
+  EXPECT_EQ(ErrorOf(""), "m.yaml: empty model file");
+}
+
+}  // namespace
+}  // namespace flightid::io

@@ -1,0 +1,104 @@
+#include "flightid/models/compiled_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flightid/core/error.h"
+#include "flightid/io/model_file.h"
+
+namespace flightid {
+namespace {
+
+CompiledModel Compile(const std::string& yaml) {
+  return CompiledModel(io::ParseModelFile(yaml, "m.yaml"));
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    Compile(yaml);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kPointMass = R"(states: {V: m/s, gamma: rad}
+inputs: {T: N}
+parameters:
+  CD0: {value: 0.03}
+  CL: {value: 0.5}
+constants:
+  m: {value: 1000, unit: kg}
+  S: {value: 16, unit: m^2}
+  rho: {value: 1.225, unit: kg/m^3}
+  g: {value: 9.80665, unit: m/s^2}
+definitions:
+  - D = qbar*S*CD
+  - CD = CD0 + 0.05*CL^2
+  - qbar = 0.5*rho*V^2
+equations:
+  - V_dot = (T - D)/m - g*sin(gamma)
+  - gamma_dot = (qbar*S*CL/m - g*cos(gamma))/V
+outputs:
+  V: m/s
+  ax: {unit: m/s^2, equation: V_dot + g*sin(gamma)}
+)";
+
+TEST(CompiledModel, DefinitionsInDependencyOrderAndDerivativesInOutputs) {
+  const CompiledModel model = Compile(kPointMass);
+  std::vector<double> w(static_cast<size_t>(model.workspace_size()));
+  model.InitializeWorkspace(w.data());
+  const double x[] = {50.0, 0.05}, u[] = {2000.0}, p[] = {0.03, 0.5};
+  double xdot[2], y[2];
+  model.Derivatives(x, u, p, w.data(), xdot);
+  const double qbar = 0.5 * 1.225 * 2500, D = qbar * 16 * (0.03 + 0.05 * 0.25);
+  EXPECT_NEAR(xdot[0], (2000 - D) / 1000 - 9.80665 * std::sin(0.05), 1e-12);
+  EXPECT_NEAR(xdot[1], (qbar * 16 * 0.5 / 1000 - 9.80665 * std::cos(0.05)) / 50,
+              1e-12);
+  model.Outputs(x, u, p, w.data(), y);
+  EXPECT_DOUBLE_EQ(y[0], 50.0);
+  EXPECT_NEAR(y[1], (2000 - D) / 1000,
+              1e-12);  // the specific force along the path
+}
+
+TEST(CompiledModel, EachKindOfModelError) {
+  // Unknown symbol with the closest known name, at its column.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\nparameters: {Mq: -1}\nequations:\n  - "
+                    "q_dot = Mqq*q\noutputs: {q: rad/s}\n"),
+            "m.yaml:4:13: unknown symbol 'Mqq' (did you mean 'Mq'?)");
+  // Duplicate name.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\nparameters: {q: 1}\nequations: [q_dot "
+                    "= q]\noutputs: {q: rad/s}\n"),
+            "m.yaml:2:14: duplicate name 'q' (first declared on line 1)");
+  // Missing equation for a state.
+  EXPECT_EQ(ErrorOf("states: {alpha: rad, q: rad/s}\nequations: [q_dot = "
+                    "-q]\noutputs: {q: rad/s}\n"),
+            "m.yaml:1:10: state 'alpha' has no equation (add '- alpha_dot = "
+            "...' under equations)");
+  // Circular definitions, with the cycle.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\ndefinitions: [a = b + 1, b = "
+                    "2*a]\nequations: [q_dot = a]\noutputs: {q: rad/s}\n"),
+            "m.yaml:2:19: circular definitions: a -> b -> a");
+  // An equation for something that is not a state.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\nequations: [q_dot = -q, r_dot = "
+                    "0]\noutputs: {q: rad/s}\n"),
+            "m.yaml:2:25: 'r_dot' is not the derivative of a state (equations "
+            "are written "
+            "'<state>_dot = ...') (did you mean 'q_dot'?)");
+  // A function name used as a symbol.
+  EXPECT_EQ(ErrorOf("states: {sin: rad}\nequations: [sin_dot = 0]\noutputs: "
+                    "{sin: rad}\n"),
+            "m.yaml:1:10: 'sin' is a function name; choose another name");
+  // A state derivative is known only in outputs.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\ndefinitions: [a = q_dot]\nequations: "
+                    "[q_dot = a]\noutputs: {q: rad/s}\n"),
+            "m.yaml:2:19: unknown symbol 'q_dot'");
+  // A typo in a definition nothing uses is still an error.
+  EXPECT_EQ(ErrorOf("states: {q: rad/s}\ndefinitions: [unused = "
+                    "qq]\nequations: [q_dot = -q]\noutputs: {q: rad/s}\n"),
+            "m.yaml:2:24: unknown symbol 'qq' (did you mean 'q'?)");
+}
+
+}  // namespace
+}  // namespace flightid
