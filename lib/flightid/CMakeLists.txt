@@ -6,16 +6,18 @@ add_subdirectory(io)
 add_subdirectory(atmosphere)
 add_subdirectory(frames)
 add_subdirectory(models)
+add_subdirectory(inputs)
 add_subdirectory(simulate)
 add_subdirectory(trim)
 add_subdirectory(modes)
 add_subdirectory(identify)
 add_subdirectory(report)
+add_subdirectory(validate)
 
 # The umbrella target other projects link: flightid::flightid.
 add_library(flightid INTERFACE)
 set_target_properties(flightid PROPERTIES EXPORT_NAME flightid)
 target_link_libraries(flightid INTERFACE
   flightid_core flightid_io flightid_atmosphere flightid_frames flightid_models
-  flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report)
+  flightid_inputs flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report flightid_validate)
 install(TARGETS flightid EXPORT flightidTargets)

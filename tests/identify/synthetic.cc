@@ -1,7 +1,7 @@
 #include "synthetic.h"
 
-#include "flightid/identify/simulation.h"
 #include "flightid/io/model_file.h"
+#include "flightid/simulate/model_simulation.h"
 #include "test_util.h"
 
 namespace flightid::testing {

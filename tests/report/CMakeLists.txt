@@ -1,2 +1,1 @@
-flightid_add_test(report json_writer_test)
 flightid_add_test(report mode_report_test)

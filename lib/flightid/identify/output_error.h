@@ -8,11 +8,11 @@
 //   J = 1/2 sum_k (z_k - y_k)^T R^-1 (z_k - y_k) + N/2 ln det R,
 // minimized over the parameters theta (and per-maneuver initial states and
 // output biases) with y_k simulated from the measured inputs
-// (flightid/identify/simulation.h). R is relaxed: the parameters are solved
-// with Ceres (Levenberg-Marquardt) for fixed R, then R = diag((1/N) sum_k v_k
-// v_k^T) over all maneuvers, until det R changes by less than the convergence
-// tolerance. Sensitivities dy/dtheta come from ceres::Jet through the whole
-// simulation: no finite differences.
+// (flightid/simulate/model_simulation.h). R is relaxed: the parameters are
+// solved with Ceres (Levenberg-Marquardt) for fixed R, then R = diag((1/N)
+// sum_k v_k v_k^T) over all maneuvers, until det R changes by less than the
+// convergence tolerance. Sensitivities dy/dtheta come from ceres::Jet through
+// the whole simulation: no finite differences.
 //
 // Each maneuver is one residual block on [shared parameters | its own initial
 // states and biases]; Ceres' Schur complement eliminates the per-maneuver
@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "flightid/identify/experiment.h"
-#include "flightid/identify/simulation.h"
+#include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
 

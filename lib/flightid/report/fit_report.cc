@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "flightid/report/json_writer.h"
+#include "flightid/core/json_writer.h"
 
 namespace flightid {
 

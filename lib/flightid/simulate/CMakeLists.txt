@@ -1,3 +1,3 @@
 flightid_add_library(simulate
-  SOURCES linear_simulation.cc
-  DEPS flightid::models)
+  SOURCES linear_simulation.cc maneuver_file.cc synthetic_log.cc
+  DEPS flightid::models flightid::inputs flightid::io)

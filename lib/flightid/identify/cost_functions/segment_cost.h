@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "flightid/identify/experiment.h"
-#include "flightid/identify/simulation.h"
+#include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
 

@@ -1,4 +1,4 @@
-#include "flightid/report/json_writer.h"
+#include "flightid/core/json_writer.h"
 
 #include <cmath>
 #include <cstdio>

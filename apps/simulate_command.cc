@@ -1,0 +1,65 @@
+// `flightid simulate`: a flight-test-like log from a model file and a maneuver
+// file.
+#include <gflags/gflags.h>
+
+#include <iostream>
+
+#include "command.h"
+#include "flightid/core/atomic_file.h"
+#include "flightid/core/error.h"
+#include "flightid/simulate/synthetic_log.h"
+
+DEFINE_string(maneuver,
+              "",
+              "Maneuver file (YAML: model, truth table, inputs, recorded "
+              "channels with noise).");
+DEFINE_string(
+    log,
+    "",
+    "Output CSV log; the truth table is written beside it as <log>.truth.csv.");
+DEFINE_uint64(
+    seed,
+    1,
+    "Seed of the sensor noise; the same seed gives a byte-identical log.");
+
+namespace flightid::apps {
+namespace {
+
+int RunSimulate(const std::vector<std::string>& positional) {
+  if (!positional.empty() || FLAGS_maneuver.empty() || FLAGS_log.empty()) {
+    std::cerr << "flightid simulate: usage: flightid simulate "
+                 "--maneuver=<maneuver.yaml> --log=<log.csv> [--seed=N]\n";
+    return kExitBadInput;
+  }
+  try {
+    const SyntheticLog log =
+        GenerateSyntheticLog(ReadManeuverFile(FLAGS_maneuver), FLAGS_seed);
+    std::string truth = FLAGS_log;
+    if (truth.size() > 4 && truth.compare(truth.size() - 4, 4, ".csv") == 0)
+      truth.resize(truth.size() - 4);
+    truth += ".truth.csv";
+    WriteFilesAtomically({{FLAGS_log, log.csv}, {truth, log.truth}});
+    std::cout << "wrote " << FLAGS_log << " (" << log.samples
+              << " samples) and " << truth << "\n";
+    return kExitOk;
+  } catch (const InputError& e) {
+    std::cerr << "flightid simulate: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const NumericalError& e) {
+    std::cerr << "flightid simulate: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+FLIGHTID_REGISTER_COMMAND(
+    simulate,
+    "simulate",
+    "fly a model file through a maneuver and write a flight-test-like CSV log "
+    "with its truth",
+    "flightid simulate --maneuver=<maneuver.yaml> --log=<log.csv> [--seed=N]",
+    __FILE__,
+    &RunSimulate);
+
+}  // namespace flightid::apps

@@ -1,0 +1,3 @@
+flightid_add_library(inputs
+  SOURCES signals.cc
+  DEPS flightid::core)

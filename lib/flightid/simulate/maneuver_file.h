@@ -1,0 +1,48 @@
+// Maneuver files: what `flightid simulate` flies and records. YAML, paths
+// relative to the file:
+//
+//   model: ../models/nt33a_longitudinal_body.yaml
+//   truth: ../aircraft/nt33a/derivatives.csv   # parameter values by name (else
+//   the model's) duration: 30                                # s sample_rate:
+//   50                             # Hz initial_state: {u: 0, w: 0} # SI,
+//   others 0 inputs:
+//     de: {signal: 3211, start: 2, time_unit: 0.9, amplitude: 1.5, unit: deg}
+//   channels:                                   # recorded: model inputs and
+//   outputs
+//     alpha: {column: alpha_deg, unit: deg, noise: 0.1, bias: 0.05}
+//     de: {column: elevator_deg, unit: deg, noise: 0.02}
+//
+// noise (standard deviation) and bias are in the channel's unit.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flightid/inputs/signals.h"
+
+namespace flightid {
+
+struct SensorSpec {
+  std::string model_name;
+  std::string column;
+  std::string unit_text;  // of the recorded column
+  double to_si = 1.0;
+  double noise = 0.0;  // column unit
+  double bias = 0.0;   // column unit
+};
+
+struct ManeuverSpec {
+  std::string path;
+  std::string model_file;
+  std::string truth_table;  // empty: the model file's values
+  double duration = 10.0;
+  double sample_rate = 50.0;
+  std::vector<std::pair<std::string, double>> initial_state;
+  std::vector<std::pair<std::string, SignalSpec>> inputs;
+  std::vector<SensorSpec> channels;
+};
+
+ManeuverSpec ReadManeuverFile(const std::string& path);
+
+}  // namespace flightid
