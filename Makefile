@@ -20,10 +20,11 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The main job on the bundled default data (grows with the identification issues).
-DEMO_MODEL ?= datasets/aircraft/nt33a/derivatives.csv
+# The main job on the bundled data: the NT-33A's published modes, then fit, validate and report
+# its two flight-test-like maneuvers (apps/demo_command.cc).
 demo: build
-	@$(BUILD_DIR)/apps/flightid modes --model=$(DEMO_MODEL)
+	@$(BUILD_DIR)/apps/flightid modes --model=datasets/aircraft/nt33a/derivatives.csv
+	@$(BUILD_DIR)/apps/flightid demo --datasets=datasets --demo_out=$(BUILD_DIR)/demo
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300

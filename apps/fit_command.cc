@@ -16,6 +16,7 @@ DEFINE_string(
     "Folder for estimates.csv, fit.json and timehistories.csv (written "
     "atomically: complete or not at all). Empty: print the summary only.");
 DEFINE_bool(quiet, false, "Print only the one-line summary.");
+DEFINE_bool(report, false, "Also write DIR/report.html (needs --out).");
 
 namespace flightid::apps {
 
@@ -47,6 +48,14 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
     if (!options.out.empty() && !options.quiet) {
       out << "wrote " << options.out
           << "/estimates.csv, fit.json, timehistories.csv\n";
+    }
+    if (options.report) {
+      if (options.out.empty()) {
+        err << "flightid fit: --report needs --out=DIR\n";
+        return kExitBadInput;
+      }
+      const int code = WriteReport(options.out, "", out, err);
+      if (code != kExitOk) return code;
     }
     return summary.converged ? kExitOk : kExitFailure;
   } catch (const InputError& e) {
@@ -87,7 +96,8 @@ int FitFromFlags(const std::vector<std::string>& positional) {
                  "experiment.yaml --out=DIR)\n";
     return kExitBadInput;
   }
-  return RunFit({positional[0], FLAGS_out, FLAGS_quiet}, std::cout, std::cerr);
+  return RunFit({positional[0], FLAGS_out, FLAGS_quiet, FLAGS_report},
+                std::cout, std::cerr);
 }
 
 int CheckFromFlags(const std::vector<std::string>& positional) {
@@ -105,7 +115,7 @@ FLIGHTID_REGISTER_COMMAND(
     fit,
     "fit",
     "estimate the free parameters of a model from flight data (output error)",
-    "flightid fit <experiment.yaml> [--out=DIR] [--quiet]",
+    "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
     __FILE__,
     &FitFromFlags);
 // `check` takes no flags of its own; its help lists none.

@@ -11,8 +11,8 @@ add_subdirectory(simulate)
 add_subdirectory(trim)
 add_subdirectory(modes)
 add_subdirectory(identify)
-add_subdirectory(report)
 add_subdirectory(validate)
+add_subdirectory(report)
 
 # The umbrella target other projects link: flightid::flightid.
 add_library(flightid INTERFACE)

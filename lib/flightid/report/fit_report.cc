@@ -150,7 +150,7 @@ std::string TimeHistoriesCsv(const Experiment& e, const OutputErrorSummary& s) {
   for (size_t seg = 0; seg < e.segments.size(); ++seg) {
     const Segment& g = e.segments[seg];
     for (int k = 0; k < g.samples(); ++k) {
-      o << Quote(g.name) << "," << Num(g.time[static_cast<size_t>(k)]);
+      o << seg + 1 << "," << Num(g.time[static_cast<size_t>(k)]);
       for (int i = 0; i < g.inputs.cols(); ++i) o << "," << Num(g.inputs(k, i));
       for (Eigen::Index j = 0; j < g.measured.cols(); ++j) {
         const double z = g.measured(k, j), y = s.model_outputs[seg](k, j);

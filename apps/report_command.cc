@@ -1,0 +1,59 @@
+// `flightid report`: the HTML report (and Markdown summary) of a fit's output
+// folder.
+#include <gflags/gflags.h>
+
+#include <iostream>
+
+#include "command.h"
+#include "flightid/core/atomic_file.h"
+#include "flightid/core/error.h"
+#include "flightid/report/html_report.h"
+
+DEFINE_string(html,
+              "",
+              "Report file to write (default DIR/report.html); the Markdown "
+              "summary goes beside it (.md).");
+
+namespace flightid::apps {
+
+int WriteReport(const std::string& dir,
+                const std::string& html_path,
+                std::ostream& out,
+                std::ostream& err) {
+  try {
+    const std::string html =
+        html_path.empty() ? dir + "/report.html" : html_path;
+    std::string md = html;
+    if (md.size() > 5 && md.compare(md.size() - 5, 5, ".html") == 0)
+      md.resize(md.size() - 5);
+    md += ".md";
+    const IdentificationReport r = BuildIdentificationReport(dir);
+    WriteFilesAtomically({{html, r.html}, {md, r.markdown}});
+    out << "wrote " << html << " and " << md << "\n";
+    return kExitOk;
+  } catch (const InputError& e) {
+    err << "flightid report: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+namespace {
+int ReportFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    std::cerr << "flightid report: usage: flightid report <fit output folder> "
+                 "[--html=report.html]\n";
+    return kExitBadInput;
+  }
+  return WriteReport(positional[0], FLAGS_html, std::cout, std::cerr);
+}
+}  // namespace
+
+FLIGHTID_REGISTER_COMMAND(
+    report,
+    "report",
+    "write the self-contained HTML report of a fit (and a Markdown summary)",
+    "flightid report <DIR> [--html=report.html]",
+    __FILE__,
+    &ReportFromFlags);
+
+}  // namespace flightid::apps
