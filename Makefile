@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 GENERATOR := $(shell command -v ninja >/dev/null 2>&1 && echo Ninja || echo "Unix Makefiles")
 
-.PHONY: all deps configure build demo test clean
+.PHONY: all deps test-deps configure build demo test clean
 
 all: build
 
@@ -26,7 +26,10 @@ demo: build
 	@$(BUILD_DIR)/apps/flightid modes --model=datasets/aircraft/nt33a/derivatives.csv
 	@$(BUILD_DIR)/apps/flightid demo --datasets=datasets --demo_out=$(BUILD_DIR)/demo
 
-test: build
+test-deps:
+	@bash cmake/install_dependencies.sh test
+
+test: build test-deps
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300
 
 clean:

@@ -1,17 +1,30 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages flightid needs, and only those that are missing, so a second
 # run does nothing. Needs root (or sudo) only when something is missing.
+#   install_dependencies.sh          the build (make demo)
+#   install_dependencies.sh test     also Debian's chromium for the report test, where it can be
+#                                    installed (the test skips, saying so, where it cannot)
 set -euo pipefail
 packages=(build-essential cmake libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev)
+optional=()
+[ "${1:-}" = "test" ] && optional=(chromium)
+missing_optional=()
+for p in "${optional[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing_optional+=("$p")
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-echo "flightid: installing missing Debian packages: ${missing[*]}"
+[ ${#missing[@]} -eq 0 ] && [ ${#missing_optional[@]} -eq 0 ] && exit 0
+[ ${#missing[@]} -gt 0 ] && echo "flightid: installing missing Debian packages: ${missing[*]}"
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "flightid: optional ${missing_optional[*]} not installed (not root): the browser test will skip"
+    exit 0
+  fi
   if command -v sudo >/dev/null 2>&1; then sudo_cmd=(sudo); else
     echo "flightid: these packages are missing and you are not root: ${missing[*]}" >&2
     echo "flightid: run 'make demo' as root, or install them with apt-get." >&2
@@ -20,4 +33,11 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ ${#missing_optional[@]} -gt 0 ]; then
+  echo "flightid: installing ${missing_optional[*]} for the report's browser test"
+  "${sudo_cmd[@]}" apt-get install -y -qq "${missing_optional[@]}" ||
+    echo "flightid: could not install ${missing_optional[*]}: the browser test will skip"
+fi

@@ -2,6 +2,6 @@ add_library(flightid_test_main STATIC test_main.cc)
 target_include_directories(flightid_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flightid_test_main PUBLIC GTest::gtest glog::glog flightid)
 
-foreach(area core io atmosphere frames models simulate trim modes identify report validation apps consumer)
+foreach(area core io atmosphere frames inputs models simulate trim modes identify validate report validation apps consumer)
   add_subdirectory(${area})
 endforeach()

@@ -1,3 +1,4 @@
 flightid_add_test(modes modal_analysis_test)
 flightid_add_test(modes approximations_test)
 flightid_add_test(modes aircraft_modes_test)
+flightid_add_test(modes mode_uncertainty_test)

@@ -1,1 +1,2 @@
 flightid_add_test(simulate linear_simulation_test)
+flightid_add_test(simulate synthetic_log_test)

@@ -93,9 +93,12 @@ td.corr{width:2.6em;text-align:center;font-size:.75em}.small{color:#666;font-siz
 
 }  // namespace
 
-IdentificationReport BuildIdentificationReport(const std::string& dir) {
+namespace {
+IdentificationReport Build(const std::string& dir) {
   const YAML::Node fit = LoadJson(dir + "/fit.json", true);
-  const YAML::Node validation = LoadJson(dir + "/validation.json", false);
+  const YAML::Node validation_file = LoadJson(dir + "/validation.json", false);
+  // A default YAML::Node converts to true: test for the mapping itself.
+  const bool validation = validation_file.IsMap();
   const io::FlightLog th = io::ReadFlightLog(dir + "/timehistories.csv");
   std::ostringstream h, md;
   const std::string model_file = S(fit["model_file"]);
@@ -226,7 +229,7 @@ IdentificationReport BuildIdentificationReport(const std::string& dir) {
   // Estimates with the reference comparison.
   std::map<std::string, YAML::Node> checks;
   if (validation) {
-    for (const auto& c : validation["derivatives"])
+    for (const auto& c : validation_file["derivatives"])
       checks[S(c["name"])] = static_cast<const YAML::Node&>(c);
   }
   h << "<h2>Estimates</h2><table><tr><th class=\"l\">parameter</th><th "
@@ -280,12 +283,12 @@ IdentificationReport BuildIdentificationReport(const std::string& dir) {
   }
   h << "</table>";
   if (validation) {
-    h << "<p>Reference: <code>" << HtmlEscape(S(validation["reference"]))
+    h << "<p>Reference: <code>" << HtmlEscape(S(validation_file["reference"]))
       << "</code>; rule |estimate &minus; reference| &lt; "
-      << Num(D(validation["sigma_limit"]))
+      << Num(D(validation_file["sigma_limit"]))
       << " combined &sigma; or the table's tolerance: "
-      << S(validation["passed"]) << " pass, " << S(validation["failed"])
-      << " fail.</p>";
+      << S(validation_file["passed"]) << " pass, "
+      << S(validation_file["failed"]) << " fail.</p>";
   }
   h << "<h3>Noise covariance R</h3><table><tr><th "
        "class=\"l\">output</th><th>variance</th><th>&sigma;</th><th "
@@ -392,14 +395,14 @@ IdentificationReport BuildIdentificationReport(const std::string& dir) {
     << plots.str();
 
   // Modes.
-  if (validation && validation["modes"].size() > 0) {
+  if (validation && validation_file["modes"].size() > 0) {
     h << "<h2>Modes of the identified model</h2><table><tr><th "
          "class=\"l\">mode</th><th>eigenvalue (1/s)</th>"
       << "<th>&omega;<sub>n</sub> (rad/s)</th><th>&zeta; (-)</th><th>1/&tau; "
          "(1/s)</th></tr>";
     md << "\n## Modes (1 sigma)\n\n| mode | wn (rad/s) | zeta | 1/tau (1/s) "
           "|\n|---|---|---|---|\n";
-    for (const auto& m : validation["modes"]) {
+    for (const auto& m : validation_file["modes"]) {
       const bool osc = D(m["eigenvalue_imag_per_s"]) != 0;
       h << "<tr><td class=\"l\">" << HtmlEscape(S(m["kind"])) << "</td><td>"
         << Num(D(m["eigenvalue_real_per_s"]))
@@ -423,12 +426,12 @@ IdentificationReport BuildIdentificationReport(const std::string& dir) {
     h << "</table><p class=\"small\">Confidence intervals: first order from "
          "the parameter covariance (eigenvalue "
          "sensitivities).</p>";
-    if (validation["mode_checks"].size() > 0) {
+    if (validation_file["mode_checks"].size() > 0) {
       h << "<table><tr><th class=\"l\">published "
            "value</th><th>identified</th><th>&sigma;</th><th>published</th>"
         << "<th>relative</th><th>in &sigma;</th><th "
            "class=\"l\">source</th></tr>";
-      for (const auto& c : validation["mode_checks"]) {
+      for (const auto& c : validation_file["mode_checks"]) {
         h << "<tr><td class=\"l\">"
           << HtmlEscape(S(c["mode"]) + " " + S(c["quantity"]) + " (" +
                         S(c["unit"]) + ")")
@@ -454,6 +457,18 @@ IdentificationReport BuildIdentificationReport(const std::string& dir) {
   }
   h << "</table></body></html>\n";
   return {h.str(), md.str()};
+}
+}  // namespace
+
+IdentificationReport BuildIdentificationReport(const std::string& dir) {
+  try {
+    return Build(dir);
+  } catch (const YAML::Exception& e) {
+    throw InputError(
+        dir, 0, 0,
+        "the fit results are incomplete or from another version (" + e.msg +
+            "): run 'flightid fit ... --out=" + dir + "' again");
+  }
 }
 
 }  // namespace flightid

@@ -1,0 +1,1 @@
+flightid_add_test(inputs signals_test)

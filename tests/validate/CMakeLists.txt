@@ -1,0 +1,1 @@
+flightid_add_test(validate validation_test)
