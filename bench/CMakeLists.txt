@@ -7,3 +7,5 @@ function(flightid_add_benchmark name)
 endfunction()
 
 flightid_add_benchmark(modes_benchmark)
+flightid_add_benchmark(identify_benchmark)
+flightid_add_benchmark(io_benchmark)

@@ -92,12 +92,15 @@ class ExpressionParser {
                    const SourceLocation& where,
                    TapeBuilder* builder,
                    const std::function<int(const std::string&)>* resolve,
-                   const std::vector<std::string>* known)
+                   const std::vector<std::string>* known,
+                   const std::function<bool(const std::string&, double*)>*
+                       constant = nullptr)
       : text_(text),
         where_(where),
         builder_(builder),
         resolve_(resolve),
-        known_(known) {}
+        known_(known),
+        constant_(constant) {}
 
   Operand Parse() {
     SkipSpace();
@@ -262,6 +265,10 @@ class ExpressionParser {
     names_.push_back(name);
     Operand o;
     if (!builder_) return o;
+    if (constant_ && *constant_ && (*constant_)(name, &o.value)) {
+      o.is_constant = true;
+      return o;
+    }
     o.slot = (*resolve_)(name);
     if (o.slot < 0)
       Fail(start, "unknown symbol '" + name + "'" + DidYouMean(name, *known_));
@@ -326,6 +333,7 @@ class ExpressionParser {
   TapeBuilder* builder_;
   const std::function<int(const std::string&)>* resolve_;
   const std::vector<std::string>* known_;
+  const std::function<bool(const std::string&, double*)>* constant_;
   size_t pos_ = 0;
   std::vector<std::string> names_;
 };
@@ -361,8 +369,23 @@ int TapeBuilder::Compile(const std::string& text,
                          const SourceLocation& where,
                          const std::function<int(const std::string&)>& resolve,
                          const std::vector<std::string>& known_names) {
-  ExpressionParser parser(text, where, this, &resolve, &known_names);
+  bool folded = false;
+  double value = 0.0;
+  return Compile(text, where, resolve, known_names, nullptr, &folded, &value);
+}
+
+int TapeBuilder::Compile(
+    const std::string& text,
+    const SourceLocation& where,
+    const std::function<int(const std::string&)>& resolve,
+    const std::vector<std::string>& known_names,
+    const std::function<bool(const std::string&, double*)>& constant,
+    bool* folded,
+    double* value) {
+  ExpressionParser parser(text, where, this, &resolve, &known_names, &constant);
   const Operand result = parser.Parse();
+  *folded = result.is_constant;
+  *value = result.value;
   return result.is_constant ? Constant(result.value) : result.slot;
 }
 

@@ -87,6 +87,17 @@ class TapeBuilder {
               const SourceLocation& where,
               const std::function<int(const std::string&)>& resolve,
               const std::vector<std::string>& known_names);
+  // With named constants: `constant(name, &value)` returns true for a name
+  // whose value is known at compile time; such names fold like number literals.
+  // `*folded` is set when the whole expression reduced to a constant (its value
+  // in `*value`).
+  int Compile(const std::string& text,
+              const SourceLocation& where,
+              const std::function<int(const std::string&)>& resolve,
+              const std::vector<std::string>& known_names,
+              const std::function<bool(const std::string&, double*)>& constant,
+              bool* folded,
+              double* value);
   // Appends dst = src (to place a result in a fixed slot).
   void Copy(int dst, int src);
   // Reserves a new temporary slot.

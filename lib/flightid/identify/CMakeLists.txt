@@ -1,3 +1,3 @@
 flightid_add_library(identify
-  SOURCES experiment.cc output_error.cc cost_functions/segment_cost.cc
-  DEPS flightid::models flightid::simulate flightid::io Ceres::ceres)
+  SOURCES experiment.cc output_error.cc synthetic_experiment.cc cost_functions/segment_cost.cc
+  DEPS flightid::models flightid::inputs flightid::simulate flightid::io Ceres::ceres)

@@ -42,37 +42,48 @@ Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
 }
 
 // Morelli & Klein (1997) correction for colored residuals:
-//   Cov = F^-1 [ sum_j sum_k sum_l J_kj^T rho_j(k - l) J_lj ] F^-1
-// with J the weighted sensitivities and rho_j the autocovariance of output j's
-// weighted residuals within each segment (lags up to kMaxLag).
-constexpr Eigen::Index kMaxLag = 500;
+//   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
+// with J_j the weighted sensitivities of output j and rho_j the autocovariance
+// of its weighted residuals within each segment, for lags up to `max_lag`. P_j
+// J_j is accumulated lag by lag (O(n L p) per output instead of the O(n L p^2)
+// of a product per lag). The weighted Jacobian of one segment on the columns it
+// touches.
+struct SegmentJacobian {
+  std::vector<int> cols;  // global column of each block column
+  Eigen::MatrixXd J;      // (samples * ny) x cols.size()
+};
 
 Eigen::MatrixXd ColoredResidualMiddle(
-    const std::vector<Eigen::MatrixXd>&
-        jacobians,  // per segment: (samples*ny) x p
+    const std::vector<SegmentJacobian>& jacobians,
     const std::vector<Eigen::MatrixXd>& weighted_residuals,  // samples x ny
-    Eigen::Index p) {
+    Eigen::Index p,
+    Eigen::Index max_lag) {
   Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
   for (size_t s = 0; s < jacobians.size(); ++s) {
     const Eigen::MatrixXd& e = weighted_residuals[s];
-    const Eigen::Index n = e.rows(), ny = e.cols();
-    const Eigen::Index lags = std::min<Eigen::Index>(n - 1, kMaxLag);
+    const Eigen::Index n = e.rows(), ny = e.cols(),
+                       c = static_cast<Eigen::Index>(jacobians[s].cols.size());
+    const Eigen::Index lags = std::min<Eigen::Index>(n - 1, max_lag);
+    Eigen::MatrixXd local = Eigen::MatrixXd::Zero(c, c);
     for (Eigen::Index j = 0; j < ny; ++j) {
       // Rows of output j: k * ny + j.
-      Eigen::MatrixXd Jj(n, p);
+      Eigen::MatrixXd Jj(n, c);
       for (Eigen::Index k = 0; k < n; ++k)
-        Jj.row(k) = jacobians[s].row(k * ny + j);
-      for (Eigen::Index tau = 0; tau <= lags; ++tau) {
+        Jj.row(k) = jacobians[s].J.row(k * ny + j);
+      const double rho0 = e.col(j).squaredNorm() / static_cast<double>(n);
+      Eigen::MatrixXd PJ = rho0 * Jj;
+      for (Eigen::Index tau = 1; tau <= lags; ++tau) {
         const double rho = e.col(j).head(n - tau).dot(e.col(j).tail(n - tau)) /
                            static_cast<double>(n);
-        const Eigen::MatrixXd A =
-            Jj.topRows(n - tau).transpose() * Jj.bottomRows(n - tau);
-        if (tau == 0) {
-          middle += rho * A;
-        } else {
-          middle += rho * (A + A.transpose());
-        }
+        PJ.topRows(n - tau) += rho * Jj.bottomRows(n - tau);
+        PJ.bottomRows(n - tau) += rho * Jj.topRows(n - tau);
       }
+      local += Jj.transpose() * PJ;
+    }
+    for (Eigen::Index a = 0; a < c; ++a) {
+      for (Eigen::Index b = 0; b < c; ++b)
+        middle(jacobians[s].cols[static_cast<size_t>(a)],
+               jacobians[s].cols[static_cast<size_t>(b)]) += local(a, b);
     }
   }
   return middle;
@@ -379,15 +390,56 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
   ceres::CRSMatrix crs;
   problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs);
   const Eigen::Index p = k + local_total;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r) {
+  // Each segment's rows touch only the shared parameters and its own unknowns:
+  // keep them as dense blocks on those columns (memory ~ rows x (k + local),
+  // not rows x p), and assemble F from the blocks; the remaining rows (priors)
+  // are added as sparse outer products.
+  std::vector<SegmentJacobian> blocks;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
+  int row = 0;
+  for (size_t seg = 0; seg < costs.size(); ++seg) {
+    const int rows = costs[seg]->num_residuals();
+    SegmentJacobian b;
+    std::vector<int> position(static_cast<size_t>(p), -1);
+    for (int r = row; r < row + rows; ++r) {
+      for (int q = crs.rows[static_cast<size_t>(r)];
+           q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
+        const int c = crs.cols[static_cast<size_t>(q)];
+        if (position[static_cast<size_t>(c)] < 0) {
+          position[static_cast<size_t>(c)] = static_cast<int>(b.cols.size());
+          b.cols.push_back(c);
+        }
+      }
+    }
+    b.J = Eigen::MatrixXd::Zero(rows, static_cast<Eigen::Index>(b.cols.size()));
+    for (int r = row; r < row + rows; ++r) {
+      for (int q = crs.rows[static_cast<size_t>(r)];
+           q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
+        b.J(r - row,
+            position[static_cast<size_t>(crs.cols[static_cast<size_t>(q)])]) =
+            crs.values[static_cast<size_t>(q)];
+      }
+    }
+    const Eigen::MatrixXd block = b.J.transpose() * b.J;
+    for (size_t a = 0; a < b.cols.size(); ++a) {
+      for (size_t c = 0; c < b.cols.size(); ++c)
+        F(b.cols[a], b.cols[c]) +=
+            block(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c));
+    }
+    blocks.push_back(std::move(b));
+    row += rows;
+  }
+  for (int r = row; r < crs.num_rows; ++r) {
     for (int q = crs.rows[static_cast<size_t>(r)];
          q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
-      J(r, crs.cols[static_cast<size_t>(q)]) =
-          crs.values[static_cast<size_t>(q)];
+      for (int t = crs.rows[static_cast<size_t>(r)];
+           t < crs.rows[static_cast<size_t>(r) + 1]; ++t) {
+        F(crs.cols[static_cast<size_t>(q)], crs.cols[static_cast<size_t>(t)]) +=
+            crs.values[static_cast<size_t>(q)] *
+            crs.values[static_cast<size_t>(t)];
+      }
     }
   }
-  const Eigen::MatrixXd F = J.transpose() * J;
   // Scale to unit diagonal, then an eigen-decomposition finds what the data
   // cannot determine.
   const Eigen::VectorXd scale =
@@ -415,22 +467,23 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
   // Colored-residual correction uses the segment blocks of J (rows in segment
   // order).
   {
-    std::vector<Eigen::MatrixXd> jac_segments, weighted;
-    Eigen::Index row = 0;
+    std::vector<Eigen::MatrixXd> weighted;
     const auto raw = RawResiduals(costs, theta, local);
     for (size_t s = 0; s < costs.size(); ++s) {
-      const Eigen::Index rows = raw[s].rows() * ny;
-      jac_segments.push_back(J.middleRows(row, rows));
-      row += rows;
       Eigen::MatrixXd w = raw[s];
       for (int j = 0; j < ny; ++j)
         w.col(j) *= (*weights)[static_cast<size_t>(j)];
       weighted.push_back(w);
       summary.model_outputs.push_back(e.segments[s].measured - raw[s]);
     }
+    const bool correct = options.colored_residual_lags > 0;
     const Eigen::MatrixXd corrected =
-        summary.covariance * ColoredResidualMiddle(jac_segments, weighted, p) *
-        summary.covariance;
+        correct ? Eigen::MatrixXd(
+                      summary.covariance *
+                      ColoredResidualMiddle(blocks, weighted, p,
+                                            options.colored_residual_lags) *
+                      summary.covariance)
+                : Eigen::MatrixXd::Constant(p, p, kNaN);
     summary.correlation = summary.covariance;
     for (Eigen::Index a = 0; a < p; ++a) {
       EstimatedParameter& est = summary.estimates[static_cast<size_t>(
@@ -439,7 +492,9 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       est.standard_error =
           est.identifiable ? std::sqrt(summary.covariance(a, a)) : kNaN;
       est.corrected_standard_error =
-          est.identifiable ? std::sqrt(std::max(0.0, corrected(a, a))) : kNaN;
+          est.identifiable && correct
+              ? std::sqrt(std::max(0.0, corrected(a, a)))
+              : kNaN;
       for (Eigen::Index b = 0; b < p; ++b) {
         const double d =
             std::sqrt(summary.covariance(a, a) * summary.covariance(b, b));

@@ -44,6 +44,10 @@ struct OutputErrorOptions {
       noise_variance;  // per fitted output, when not estimated (SI^2)
   InputInterpolation interpolation = InputInterpolation::kLinear;
   double correlation_warning = 0.95;
+  // Lags of the residual autocorrelation used by the colored-residual
+  // correction of the standard errors (Morelli & Klein 1997); 0 turns the
+  // correction off (reported as NaN).
+  int colored_residual_lags = 200;
   OutputErrorOptions();
   bool Check(std::string* why) const;
 };

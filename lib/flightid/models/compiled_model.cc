@@ -99,6 +99,10 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
     }
   }
 
+  // Named constants, and definitions that reduce to constants, are folded at
+  // compile time.
+  std::map<std::string, double> constant_values;
+  for (const auto& c : m.constants) constant_values[c.name] = c.value;
   TapeBuilder builder(next);
   // Definitions are compiled on first use, depth first; `visiting` finds
   // cycles.
@@ -107,6 +111,26 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   std::vector<std::string> output_known = known;
   bool outputs_section = false;
   std::map<std::string, int> derivative_slot;
+  std::function<bool(const std::string&, double*)> constant;
+  constant = [&](const std::string& name, double* value) {
+    if (!constant_values.count(name) && definitions.count(name) &&
+        !slot.count(name))
+      resolve(name);
+    const auto it = constant_values.find(name);
+    if (it == constant_values.end()) return false;
+    *value = it->second;
+    return true;
+  };
+  auto compile = [&](const EquationText& e,
+                     const std::vector<std::string>& names,
+                     const std::string& target) {
+    bool folded = false;
+    double value = 0.0;
+    const int s = builder.Compile(e.expression, e.where, resolve, names,
+                                  constant, &folded, &value);
+    if (folded && !target.empty()) constant_values[target] = value;
+    return s;
+  };
   resolve = [&](const std::string& name) -> int {
     if (const auto it = slot.find(name); it != slot.end()) return it->second;
     if (outputs_section) {
@@ -128,15 +152,14 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
     }
     visiting.push_back(name);
     const int s =
-        builder.Compile(def->second->expression, def->second->where, resolve,
-                        outputs_section ? output_known : known);
+        compile(*def->second, outputs_section ? output_known : known, name);
     visiting.pop_back();
     slot[name] = s;
     return s;
   };
   for (size_t i = 0; i < m.states.size(); ++i) {
     const EquationText& e = *state_equation[i];
-    const int s = builder.Compile(e.expression, e.where, resolve, known);
+    const int s = compile(e, known, "");
     derivative_slots_.push_back(s);
     derivative_slot[m.states[i].name + "_dot"] = s;
     output_known.push_back(m.states[i].name + "_dot");
@@ -144,8 +167,7 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   builder.MarkSection();
   outputs_section = true;
   for (const auto& o : m.outputs) {
-    output_slots_.push_back(builder.Compile(
-        o.equation.expression, o.equation.where, resolve, output_known));
+    output_slots_.push_back(compile(o.equation, output_known, ""));
   }
   // Definitions nothing uses are still checked, so a typo in them is not
   // silently ignored.

@@ -1,0 +1,64 @@
+// Flight-log loading (issue #4): a CSV of 40 columns, 10^3 .. 10^6 rows, parsed
+// from memory and from disk. Memory: the numbers alone are rows x 40 x 8 bytes.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "flightid/io/flight_log.h"
+
+namespace {
+
+std::string MakeCsv(int rows) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-100, 100);
+  std::string s = "time_s";
+  for (int c = 1; c < 40; ++c) s += ",ch" + std::to_string(c);
+  s += "\n";
+  char buf[32];
+  for (int r = 0; r < rows; ++r) {
+    std::snprintf(buf, sizeof(buf), "%.4f", r * 0.01);
+    s += buf;
+    for (int c = 1; c < 40; ++c) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", u(rng));
+      s += buf;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+void BM_ParseCsv(benchmark::State& state) {
+  const std::string text = MakeCsv(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        flightid::io::ParseFlightLog(text, "bench.csv").rows());
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(text.size()));
+  state.counters["rows"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_ParseCsv)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond);
+
+void BM_ReadCsvFile(benchmark::State& state) {
+  const std::string path =
+      "/tmp/flightid_bench_" + std::to_string(state.range(0)) + ".csv";
+  std::ofstream(path) << MakeCsv(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(flightid::io::ReadFlightLog(path).rows());
+  std::remove(path.c_str());
+}
+BENCHMARK(BM_ReadCsvFile)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,76 @@
+#include "flightid/identify/synthetic_experiment.h"
+
+#include <cmath>
+#include <random>
+
+#include "flightid/core/error.h"
+#include "flightid/inputs/signals.h"
+#include "flightid/simulate/model_simulation.h"
+
+namespace flightid {
+
+double Synthetic3211(double t, double t0, double T, double a) {
+  SignalSpec s;
+  s.kind = "3211";
+  s.start = t0, s.time_unit = T, s.amplitude = a;
+  return SignalValue(s, t);
+}
+
+Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
+  const CompiledModel truth_model(o.model);
+  if (o.truth.size() != static_cast<size_t>(truth_model.num_parameters()) ||
+      o.noise_sigma.size() != static_cast<size_t>(truth_model.num_outputs()) ||
+      (!o.start.empty() && o.start.size() != o.truth.size())) {
+    throw InputError(
+        "synthetic experiment: truth, start and noise sizes do not match the "
+        "model " +
+        o.model.name);
+  }
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Experiment e;
+  const int n = static_cast<int>(o.duration_s / o.dt + 0.5) + 1;
+  for (int i = 0; i < truth_model.num_outputs(); ++i)
+    e.fit_outputs.push_back(i);
+  for (int s = 0; s < o.segments; ++s) {
+    Segment seg;
+    seg.name = "m" + std::to_string(s + 1);
+    seg.file = "synthetic";
+    seg.dt = o.dt;
+    seg.inputs.resize(n, truth_model.num_inputs());
+    for (int k = 0; k < n; ++k) {
+      seg.time.push_back(k * o.dt);
+      for (int i = 0; i < truth_model.num_inputs(); ++i) {
+        seg.inputs(k, i) = Synthetic3211(k * o.dt, 1.0 + 0.7 * i + 0.3 * s,
+                                         0.35 + 0.1 * i, o.amplitude);
+      }
+    }
+    seg.initial_state = Eigen::VectorXd::Zero(truth_model.num_states());
+    seg.initial_state_free.assign(static_cast<size_t>(truth_model.num_states()),
+                                  o.estimate_initial_state);
+    std::vector<double> y(static_cast<size_t>(n * truth_model.num_outputs())),
+        workspace;
+    SimulateOutputs(truth_model, seg.inputs, o.dt, InputInterpolation::kLinear,
+                    o.truth.data(), seg.initial_state.data(), e.fit_outputs,
+                    workspace, y.data());
+    seg.measured.resize(n, truth_model.num_outputs());
+    for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < truth_model.num_outputs(); ++j) {
+        seg.measured(k, j) =
+            y[static_cast<size_t>(k * truth_model.num_outputs() + j)] +
+            o.noise_sigma[static_cast<size_t>(j)] * normal(rng);
+      }
+    }
+    e.segments.push_back(std::move(seg));
+  }
+  ModelDefinition start_model = o.model;
+  const std::vector<double>& start = o.start.empty() ? o.truth : o.start;
+  for (size_t i = 0; i < start_model.parameters.size(); ++i)
+    start_model.parameters[i].value = start[i];
+  e.model = std::make_shared<const CompiledModel>(start_model);
+  e.spec.path = "synthetic";
+  e.spec.model_file = o.model.file;
+  return e;
+}
+
+}  // namespace flightid
