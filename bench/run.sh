@@ -14,6 +14,9 @@ tmp=$(mktemp)
   echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
   echo "$(free -g | awk '/Mem:/{print $2}') GiB; build type: $(grep CMAKE_BUILD_TYPE: "$build/CMakeCache.txt" | cut -d= -f2);"
   echo "compiler: $(c++ --version | head -1)."
+  echo
+  echo "Peak memory of loading a 10^6-row, 40-column log (454 MB of text, 320 MB of numbers), measured"
+  echo "with \`/usr/bin/time -v flightid check\` on such a file: see the closing note of issue #4."
   for b in "$build"/bench/*_benchmark; do
     echo
     echo "## $(basename "$b")"
