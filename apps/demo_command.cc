@@ -6,7 +6,9 @@
 //   and compare the
 //      identified short-period, phugoid, roll, spiral and Dutch-roll modes with
 //      the published ones;
-//   3. write the HTML reports.
+//   3. predict a maneuver not used in the fit (an elevator multisine) with the
+//   identified model;
+//   4. write the HTML reports.
 #include <gflags/gflags.h>
 
 #include <iostream>
@@ -53,6 +55,15 @@ int RunDemo(const std::vector<std::string>& positional) {
     const int validate = RunValidate(out, reference, 3.0, std::cout, std::cerr);
     if (validate == kExitBadInput) return validate;
     if (fit != kExitOk || validate != kExitOk) status = kExitFailure;
+    if (std::string(job.name) == "longitudinal") {
+      const std::string prediction =
+          FLAGS_datasets +
+          "/experiments/nt33a-longitudinal-multisine/experiment.yaml";
+      std::cout << "\n=== " << job.name << ": flightid predict " << prediction
+                << " --parameters=" << out << "\n";
+      if (RunPredict(prediction, out, std::cout, std::cerr) != kExitOk)
+        status = kExitFailure;
+    }
     if (WriteReport(out, "", std::cout, std::cerr) != kExitOk)
       return kExitBadInput;
   }

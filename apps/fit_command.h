@@ -18,6 +18,10 @@ int WriteReport(const std::string& dir,
                 const std::string& html_path,
                 std::ostream& out,
                 std::ostream& err);
+int RunPredict(const std::string& experiment_file,
+               const std::string& fit_dir,
+               std::ostream& out,
+               std::ostream& err);
 int RunValidate(const std::string& estimates,
                 const std::string& reference,
                 double sigma_limit,

@@ -22,7 +22,8 @@ std::string Read(const std::string& path) {
 // file names (seed 2026), so every log in datasets/flights is reproducible.
 TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
   for (const char* flight :
-       {"nt33a-longitudinal-3211", "nt33a-lateral-doublets"}) {
+       {"nt33a-longitudinal-3211", "nt33a-lateral-doublets",
+        "nt33a-longitudinal-multisine"}) {
     const std::string dir = "datasets/flights/" + std::string(flight) + "/";
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README

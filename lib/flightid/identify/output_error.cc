@@ -502,25 +502,8 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       }
     }
     // Fit quality per output and segment.
-    for (size_t s = 0; s < costs.size(); ++s) {
-      const Segment& seg = e.segments[s];
-      for (int j = 0; j < ny; ++j) {
-        const Eigen::VectorXd z = seg.measured.col(j), v = raw[s].col(j),
-                              y = z - v;
-        OutputFit fit;
-        fit.segment = seg.name;
-        fit.output = summary.output_names[static_cast<size_t>(j)];
-        fit.unit = summary.output_units[static_cast<size_t>(j)];
-        fit.samples = static_cast<int>(z.size());
-        const double n = static_cast<double>(z.size());
-        fit.rms = std::sqrt(v.squaredNorm() / n);
-        fit.theil = fit.rms / (std::sqrt(z.squaredNorm() / n) +
-                               std::sqrt(y.squaredNorm() / n));
-        const double variance = (z.array() - z.mean()).square().sum();
-        fit.r_squared = variance > 0 ? 1.0 - v.squaredNorm() / variance : kNaN;
-        summary.fits.push_back(fit);
-      }
-    }
+    summary.fits = ComputeFitMetrics(
+        e, summary.model_outputs, summary.output_names, summary.output_units);
   }
   // Warnings: identifiability, correlations, bounds.
   for (Eigen::Index a = 0; a < p; ++a) {

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "flightid/identify/experiment.h"
+#include "flightid/identify/fit_metrics.h"
 #include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
@@ -64,14 +65,6 @@ struct EstimatedParameter {
   bool free = true;
   bool at_bound = false;
   bool identifiable = true;
-};
-
-struct OutputFit {
-  std::string segment, output, unit;
-  int samples = 0;
-  double rms = 0;        // residual RMS, output unit
-  double theil = 0;      // Theil inequality coefficient, 0 perfect .. 1
-  double r_squared = 0;  // 1 - sum v^2 / sum (z - mean z)^2
 };
 
 struct RelaxationStep {

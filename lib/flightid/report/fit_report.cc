@@ -23,6 +23,39 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
+void WriteFitMetrics(JsonWriter& j, const OutputFit& f) {
+  j.BeginObject()
+      .Field("segment", f.segment)
+      .Field("output", f.output)
+      .Field("unit", f.unit)
+      .Field("samples", f.samples)
+      .Field("rms", f.rms)
+      .Field("theil", f.theil)
+      .Field("r_squared", f.r_squared)
+      .Field("whiteness_lags_outside", f.whiteness_outside)
+      .Field("lags", f.lags)
+      .Field("max_input_correlation", f.max_input_correlation)
+      .Field("most_correlated_input", f.most_correlated_input)
+      .Field("correlation_bound", f.correlation_bound)
+      .EndObject();
+}
+
+std::string PredictionJson(const Experiment& e,
+                           const std::string& fit_dir,
+                           const PredictionSummary& p) {
+  JsonWriter j;
+  j.BeginObject()
+      .Field("experiment", e.spec.path)
+      .Field("parameters_from", fit_dir);
+  j.Key("parameters_not_given").BeginArray();
+  for (const auto& n : p.parameters_not_given) j.String(n);
+  j.EndArray();
+  j.Key("fits").BeginArray();
+  for (const auto& f : p.fits) WriteFitMetrics(j, f);
+  j.EndArray().EndObject();
+  return j.str();
+}
+
 std::string EstimatesCsv(const OutputErrorSummary& s) {
   std::ostringstream o;
   o << "name,kind,segment,value,unit,standard_error,corrected_standard_error,"
@@ -101,17 +134,7 @@ std::string FitJson(const Experiment& e, const OutputErrorSummary& s) {
   }
   j.EndArray();
   j.Key("fits").BeginArray();
-  for (const auto& f : s.fits) {
-    j.BeginObject()
-        .Field("segment", f.segment)
-        .Field("output", f.output)
-        .Field("unit", f.unit)
-        .Field("samples", f.samples)
-        .Field("rms", f.rms)
-        .Field("theil", f.theil)
-        .Field("r_squared", f.r_squared)
-        .EndObject();
-  }
+  for (const auto& f : s.fits) WriteFitMetrics(j, f);
   j.EndArray();
   j.Key("segments").BeginArray();
   for (const auto& seg : e.segments) {

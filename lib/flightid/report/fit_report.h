@@ -11,7 +11,9 @@
 
 #include <string>
 
+#include "flightid/core/json_writer.h"
 #include "flightid/identify/output_error.h"
+#include "flightid/identify/prediction.h"
 
 namespace flightid {
 
@@ -20,5 +22,11 @@ std::string FitJson(const Experiment& experiment,
                     const OutputErrorSummary& summary);
 std::string TimeHistoriesCsv(const Experiment& experiment,
                              const OutputErrorSummary& summary);
+// prediction.json: the fit metrics of a prediction
+// (flightid/identify/prediction.h).
+std::string PredictionJson(const Experiment& experiment,
+                           const std::string& fit_dir,
+                           const PredictionSummary& prediction);
+void WriteFitMetrics(JsonWriter& json, const OutputFit& fit);
 
 }  // namespace flightid

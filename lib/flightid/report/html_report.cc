@@ -327,7 +327,8 @@ IdentificationReport Build(const std::string& dir) {
   h << "<h2>Measured and model outputs</h2><table><tr><th "
        "class=\"l\">segment</th><th class=\"l\">output</th><th>rms</th>"
     << "<th class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th><th>whiteness: "
-       "lags outside &plusmn;2/&radic;N</th></tr>";
+       "lags outside &plusmn;2/&radic;N</th><th>max |r(residual, "
+       "input)|</th></tr>";
   std::ostringstream plots;
   for (size_t s = 0; s < ranges.size(); ++s) {
     const auto t = column("time_s", ranges[s].first, ranges[s].second);
@@ -383,7 +384,9 @@ IdentificationReport Build(const std::string& dir) {
             << Num(D(f["r_squared"]), "%.4f") << "</td><td>" << outside
             << " of " << (ac.size() - 1) << " ("
             << Num(100.0 * outside / std::max<size_t>(1, ac.size() - 1), "%.0f")
-            << " %)</td></tr>";
+            << " %)</td><td>" << Num(D(f["max_input_correlation"]), "%.3f")
+            << " (" << HtmlEscape(S(f["most_correlated_input"])) << "; bound "
+            << Num(D(f["correlation_bound"]), "%.3f") << ")</td></tr>";
         }
       }
     }
@@ -447,6 +450,34 @@ IdentificationReport Build(const std::string& dir) {
   }
 
   // Convergence.
+  const YAML::Node prediction = LoadJson(dir + "/prediction.json", false);
+  if (prediction.IsMap()) {
+    h << "<h2>Prediction</h2><p>The identified model flown through <code>"
+      << HtmlEscape(S(prediction["experiment"]))
+      << "</code>, which the fit did not use.</p><table><tr><th "
+         "class=\"l\">segment</th><th class=\"l\">output</th>"
+      << "<th>rms</th><th "
+         "class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th><th>whiteness</th>"
+      << "<th>max |r(residual, input)|</th></tr>";
+    md << "\n## Prediction (" << S(prediction["experiment"])
+       << ")\n\n| segment | output | rms | unit | Theil | R^2 "
+          "|\n|---|---|---|---|---|---|\n";
+    for (const auto& f : prediction["fits"]) {
+      h << "<tr><td class=\"l\">" << HtmlEscape(S(f["segment"]))
+        << "</td><td class=\"l\">" << HtmlEscape(S(f["output"])) << "</td><td>"
+        << Num(D(f["rms"])) << "</td><td class=\"l\">"
+        << HtmlEscape(S(f["unit"])) << "</td><td>" << Num(D(f["theil"]), "%.4f")
+        << "</td><td>" << Num(D(f["r_squared"]), "%.4f") << "</td><td>"
+        << Num(100 * D(f["whiteness_lags_outside"]), "%.0f") << " %</td><td>"
+        << Num(D(f["max_input_correlation"]), "%.3f") << "</td></tr>";
+      md << "| " << S(f["segment"]) << " | " << S(f["output"]) << " | "
+         << Num(D(f["rms"])) << " | " << S(f["unit"]) << " | "
+         << Num(D(f["theil"]), "%.4f") << " | "
+         << Num(D(f["r_squared"]), "%.4f") << " |\n";
+    }
+    h << "</table>";
+  }
+
   h << "<h2>Convergence</h2><table><tr><th>relaxation</th><th>solver "
        "iterations</th><th>cost</th><th>det R</th></tr>";
   int k = 0;
