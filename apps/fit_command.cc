@@ -7,7 +7,9 @@
 #include "command.h"
 #include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
+#include "flightid/identify/equation_error.h"
 #include "flightid/identify/output_error.h"
+#include "flightid/identify/prediction.h"
 #include "flightid/report/fit_report.h"
 
 DEFINE_string(
@@ -27,15 +29,48 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   try {
-    const Experiment experiment = LoadExperiment(options.experiment);
-    if (experiment.spec.fit.method != "output_error") {
-      err << "flightid fit: " << experiment.spec.path << ": method '"
-          << experiment.spec.fit.method
-          << "' is not available yet; use method: output_error\n";
-      return kExitBadInput;
+    Experiment experiment = LoadExperiment(options.experiment);
+    const io::FitSpec& fit = experiment.spec.fit;
+    OutputErrorSummary summary;
+    if (fit.method == "equation_error" ||
+        fit.start_values == "equation_error") {
+      summary = EstimateEquationError(experiment);
+      // Fly the equation-error estimates through the data: time histories and
+      // fit metrics.
+      std::map<std::string, double> values;
+      for (const auto& p : summary.estimates) values[p.name] = p.value;
+      if (fit.method == "equation_error") {
+        const PredictionSummary flown = Predict(experiment, values);
+        summary.model_outputs = flown.model_outputs;
+        summary.fits = flown.fits;
+        summary.output_names = flown.output_names;
+        summary.output_units = flown.output_units;
+        // R of the flown estimates (the regression's own residuals are per
+        // state equation).
+        summary.noise_variance = Eigen::VectorXd::Zero(
+            static_cast<Eigen::Index>(flown.output_names.size()));
+        Eigen::Index samples = 0;
+        for (size_t g = 0; g < experiment.segments.size(); ++g) {
+          summary.noise_variance +=
+              (experiment.segments[g].measured - flown.model_outputs[g])
+                  .colwise()
+                  .squaredNorm()
+                  .transpose();
+          samples += experiment.segments[g].measured.rows();
+        }
+        summary.noise_variance /= static_cast<double>(samples);
+      } else {
+        out << "start values from equation error (" << summary.estimates.size()
+            << " parameters)\n";
+        ModelDefinition def = experiment.model->definition();
+        for (auto& p : def.parameters) p.value = values[p.name];
+        experiment.model = std::make_shared<const CompiledModel>(def);
+      }
     }
-    const OutputErrorSummary summary = EstimateOutputError(
-        experiment, OutputErrorOptionsFromExperiment(experiment));
+    if (fit.method == "output_error") {
+      summary = EstimateOutputError(
+          experiment, OutputErrorOptionsFromExperiment(experiment));
+    }
     if (!options.out.empty()) {
       const std::string dir = options.out + "/";
       WriteFilesAtomically(

@@ -12,6 +12,7 @@ Experiment MakeSyntheticExperiment(const SyntheticOptions& o) {
   s.segments = o.segments, s.duration_s = o.duration_s, s.dt = o.dt,
   s.seed = o.seed;
   s.estimate_initial_state = o.estimate_initial_state;
+  s.input = o.input;
   return flightid::MakeSyntheticExperiment(s);
 }
 

@@ -17,6 +17,7 @@ struct SyntheticOptions {
   double dt = 0.04;
   unsigned seed = 1;
   bool estimate_initial_state = false;
+  std::string input = "3211";
 };
 
 Experiment MakeSyntheticExperiment(const SyntheticOptions& options);

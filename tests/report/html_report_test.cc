@@ -49,6 +49,8 @@ TEST(HtmlReport, SelfContainedWithEverySection) {
           5u *
               3u);  // inputs + 5 outputs x (history, residual, autocorrelation)
   EXPECT_NE(h.find("alpha (rad)"), std::string::npos);
+  EXPECT_NE(h.find("column <code>alpha_deg</code>"),
+            std::string::npos);  // the channel map
   EXPECT_NE(h.find("time (s)"), std::string::npos);
   EXPECT_NE(h.find("class=\"pass\">pass"), std::string::npos);
   // No external resources: the only URL is the SVG namespace.

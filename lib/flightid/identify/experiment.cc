@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -286,27 +287,31 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec) {
         s.measured(k, static_cast<Eigen::Index>(j)) = v[static_cast<size_t>(k)];
     }
     s.initial_state = Eigen::VectorXd::Zero(model.num_states());
+    s.measured_states = Eigen::MatrixXd::Constant(
+        n, model.num_states(), std::numeric_limits<double>::quiet_NaN());
     s.initial_state_free.assign(static_cast<size_t>(model.num_states()),
                                 spec.fit.initial_state == "estimate");
     for (int i = 0; i < model.num_states(); ++i) {
       const std::string& name =
           model.definition().states[static_cast<size_t>(i)].name;
+      const bool mapped = channels.Spec(name) != nullptr || log.Find(name) >= 0;
+      if (mapped) {
+        const std::vector<double> v = signal(name);
+        for (Eigen::Index k = 0; k < n; ++k)
+          s.measured_states(k, i) = v[static_cast<size_t>(k)];
+        s.initial_state[i] = v.front();
+      }
       if (const auto it = d.initial_state.find(name);
           it != d.initial_state.end()) {
         s.initial_state[i] = it->second;
         s.initial_state_free[static_cast<size_t>(i)] = false;
-        continue;
-      }
-      const bool mapped = channels.Spec(name) != nullptr || log.Find(name) >= 0;
-      if (mapped) {
-        s.initial_state[i] = signal(name).front();
-      } else if (spec.fit.initial_state == "first_sample") {
+      } else if (!mapped && spec.fit.initial_state == "first_sample") {
         throw InputError(spec.path, d.line, 0,
                          "state '" + name + "' of segment " + d.name +
-                             " has no channel to take its "
-                             "initial value from: map it under channels:, give "
-                             "initial_state: in the "
-                             "data item, or set fit: initial_state: estimate");
+                             " has no channel to take its initial value from: "
+                             "map it under channels:, give "
+                             "initial_state: in the data item, or set fit: "
+                             "initial_state: estimate");
       }
     }
     s.bias_outputs = bias_outputs;

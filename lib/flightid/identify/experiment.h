@@ -30,7 +30,10 @@ struct Segment {
   Eigen::VectorXd initial_state;  // SI
   std::vector<bool> initial_state_free;
   std::vector<int> bias_outputs;  // indices into the fitted outputs
-  int first_row_line = 0;         // file line of the first sample
+  // The states where a channel measures them (equation error), samples x
+  // states; columns of unmeasured states are NaN.
+  Eigen::MatrixXd measured_states;
+  int first_row_line = 0;  // file line of the first sample
   int samples() const { return static_cast<int>(measured.rows()); }
 };
 

@@ -552,6 +552,11 @@ bool OutputErrorSummary::IsSolutionUsable() const {
 
 std::string OutputErrorSummary::BriefReport() const {
   std::ostringstream o;
+  if (method == "equation_error") {
+    o << "equation error: " << termination << ", "
+      << Format("%.3g", wall_time_s * 1000.0) << " ms";
+    return o.str();
+  }
   o << "output error: " << (converged ? "converged" : "NOT converged")
     << " after " << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << Format("%.3g", wall_time_s * 1000.0) << " ms; "

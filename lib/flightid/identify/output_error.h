@@ -74,6 +74,8 @@ struct RelaxationStep {
 };
 
 struct OutputErrorSummary {
+  std::string method = "output_error";  // or "equation_error"
+                                        // (flightid/identify/equation_error.h)
   bool converged = false;
   std::string termination;  // why it stopped
   int relaxations = 0;

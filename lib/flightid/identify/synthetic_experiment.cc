@@ -41,8 +41,18 @@ Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
     for (int k = 0; k < n; ++k) {
       seg.time.push_back(k * o.dt);
       for (int i = 0; i < truth_model.num_inputs(); ++i) {
-        seg.inputs(k, i) = Synthetic3211(k * o.dt, 1.0 + 0.7 * i + 0.3 * s,
-                                         0.35 + 0.1 * i, o.amplitude);
+        if (o.input == "multisine") {
+          SignalSpec m;
+          m.kind = "multisine";
+          m.f0 = 0.1, m.f1 = 1.0, m.duration = o.duration_s,
+          m.amplitude = o.amplitude;
+          m.harmonic_offset = i + 1 + s,
+          m.harmonic_stride = truth_model.num_inputs();
+          seg.inputs(k, i) = SignalValue(m, k * o.dt);
+        } else {
+          seg.inputs(k, i) = Synthetic3211(k * o.dt, 1.0 + 0.7 * i + 0.3 * s,
+                                           0.35 + 0.1 * i, o.amplitude);
+        }
       }
     }
     seg.initial_state = Eigen::VectorXd::Zero(truth_model.num_states());
@@ -60,6 +70,15 @@ Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
             y[static_cast<size_t>(k * truth_model.num_outputs() + j)] +
             o.noise_sigma[static_cast<size_t>(j)] * normal(rng);
       }
+    }
+    // States measured by an output of the same name (equation error needs
+    // them).
+    seg.measured_states =
+        Eigen::MatrixXd::Constant(n, truth_model.num_states(), std::nan(""));
+    for (int i = 0; i < truth_model.num_states(); ++i) {
+      const int j =
+          truth_model.FindOutput(o.model.states[static_cast<size_t>(i)].name);
+      if (j >= 0) seg.measured_states.col(i) = seg.measured.col(j);
     }
     e.segments.push_back(std::move(seg));
   }

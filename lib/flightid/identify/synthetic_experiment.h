@@ -6,6 +6,7 @@
 // segments are not collinear.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "flightid/core/model_definition.h"
@@ -24,14 +25,18 @@ struct SyntheticExperimentOptions {
   unsigned long long seed = 1;
   bool estimate_initial_state = false;
   double amplitude = 0.02;
+  // "3211" (steps), or "multisine": smooth Schroeder multisines from 0.1 to 1
+  // Hz, input i of segment s on harmonics i+1+s, stepping by the number of
+  // inputs, of 1/duration.
+  std::string input = "3211";
 };
 
 // 3-2-1-1 of amplitude a and time unit T starting at t0
 // (flightid/inputs/signals.h).
 double Synthetic3211(double t, double t0, double T, double a);
 
-// Every model output is fitted. Throws InputError when sizes disagree with the
-// model.
+// Every model output is fitted; a state is measured by the output of the same
+// name, if any. Throws InputError when sizes disagree with the model.
 Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& options);
 
 }  // namespace flightid

@@ -125,7 +125,8 @@ class ExperimentReader : public YamlReader {
     if (!fit.IsMap()) Fail(fit, "fit must be a mapping of options");
     CheckKeys(fit,
               {"method", "outputs", "initial_state", "noise", "biases",
-               "interpolation", "max_iterations", "convergence", "resample_hz"},
+               "interpolation", "max_iterations", "convergence", "resample_hz",
+               "start_values"},
               "fit");
     if (fit["method"]) {
       f.method = Scalar(fit["method"], "method");
@@ -134,6 +135,13 @@ class ExperimentReader : public YamlReader {
       }
     }
     f.outputs = StringList(fit["outputs"], "outputs");
+    if (fit["start_values"]) {
+      f.start_values = Scalar(fit["start_values"], "start_values");
+      if (f.start_values != "model" && f.start_values != "equation_error") {
+        Fail(fit["start_values"],
+             "start_values must be model or equation_error");
+      }
+    }
     if (fit["initial_state"]) {
       f.initial_state = Scalar(fit["initial_state"], "initial_state");
       if (f.initial_state != "first_sample" && f.initial_state != "estimate") {

@@ -13,12 +13,12 @@
 //     da: {expression: "(ail_right - ail_left)/2", unit: deg}
 //   fit:
 //     method: output_error             # or equation_error
-//     outputs: [alpha, q]
-//     initial_state: first_sample      # first_sample | estimate | given per
-//     data item noise: estimate                  # or {alpha: 1e-6, q: 4e-6}
-//     (variances, SI) biases: []                       # outputs with a bias
-//     per segment interpolation: linear            # inputs between samples:
-//     linear | zoh max_iterations: 100 convergence: 1e-6                #
+//     start_values: model              # or equation_error (output error starts
+//     from its estimates) outputs: [alpha, q] initial_state: first_sample #
+//     first_sample | estimate | given per data item noise: estimate # or
+//     {alpha: 1e-6, q: 4e-6} (variances, SI) biases: []                       #
+//     outputs with a bias per segment interpolation: linear            # inputs
+//     between samples: linear | zoh max_iterations: 100 convergence: 1e-6 #
 //     relative change of det(R) between relaxations resample_hz: 0 # resample
 //     to a uniform rate (linear), only on request
 //
@@ -57,6 +57,7 @@ struct DataSpec {
 
 struct FitSpec {
   std::string method = "output_error";
+  std::string start_values = "model";  // model | equation_error
   std::vector<std::string> outputs;
   std::string initial_state = "first_sample";
   bool estimate_noise = true;

@@ -76,7 +76,7 @@ std::string FitJson(const Experiment& e, const OutputErrorSummary& s) {
   j.Field("experiment", e.spec.path)
       .Field("model_file", e.spec.model_file)
       .Field("model", e.model->definition().name)
-      .Field("method", "output_error");
+      .Field("method", s.method);
   j.Field("converged", s.converged)
       .Field("termination", s.termination)
       .Field("relaxations", s.relaxations)
@@ -135,6 +135,17 @@ std::string FitJson(const Experiment& e, const OutputErrorSummary& s) {
   j.EndArray();
   j.Key("fits").BeginArray();
   for (const auto& f : s.fits) WriteFitMetrics(j, f);
+  j.EndArray();
+  j.Key("channels").BeginArray();
+  for (const auto& c : e.spec.channels) {
+    j.BeginObject()
+        .Field("model_name", c.model_name)
+        .Field("column", c.column)
+        .Field("expression", c.expression)
+        .Field("unit", c.unit_text.empty() ? std::string("SI") : c.unit_text)
+        .Field("shift_s", c.shift)
+        .EndObject();
+  }
   j.EndArray();
   j.Key("segments").BeginArray();
   for (const auto& seg : e.segments) {

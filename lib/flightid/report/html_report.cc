@@ -153,6 +153,22 @@ IdentificationReport Build(const std::string& dir) {
       << Num(1 / D(s["dt_s"])) << "</td></tr>";
   }
   h << "</table>";
+  if (fit["channels"] && fit["channels"].size() > 0) {
+    h << "<table><tr><th class=\"l\">model name</th><th "
+         "class=\"l\">from</th><th class=\"l\">unit in the log</th>"
+      << "<th>time shift (s)</th></tr>";
+    for (const auto& c : fit["channels"]) {
+      const std::string from =
+          S(c["column"]).empty()
+              ? "expression <code>" + HtmlEscape(S(c["expression"])) + "</code>"
+              : "column <code>" + HtmlEscape(S(c["column"])) + "</code>";
+      h << "<tr><td class=\"l\"><code>" << HtmlEscape(S(c["model_name"]))
+        << "</code></td><td class=\"l\">" << from << "</td><td class=\"l\">"
+        << HtmlEscape(S(c["unit"])) << "</td><td>" << Num(D(c["shift_s"]))
+        << "</td></tr>";
+    }
+    h << "</table>";
+  }
   // Columns of the time histories by segment.
   const int seg_col = th.Find("segment");
   (void)seg_col;

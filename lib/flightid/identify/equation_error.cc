@@ -1,0 +1,231 @@
+#include "flightid/identify/equation_error.h"
+
+#include <ceres/jet.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "flightid/core/error.h"
+
+namespace flightid {
+
+namespace {
+
+constexpr int kJet = 8;
+using Jet = ceres::Jet<double, kJet>;
+
+// Regressors of one sample: rows = states, columns = free parameters; and the
+// constant part.
+void Regressors(const CompiledModel& model,
+                const std::vector<int>& free,
+                std::vector<double> values,
+                const double* x,
+                const double* u,
+                Eigen::MatrixXd* phi,
+                Eigen::VectorXd* constant) {
+  const int n = model.num_states(), m = model.num_inputs(),
+            k = static_cast<int>(free.size());
+  for (int i : free)
+    values[static_cast<size_t>(i)] = 0.0;  // evaluate at theta = 0
+  std::vector<Jet> xj(static_cast<size_t>(n)), uj(static_cast<size_t>(m)),
+      pj(values.size()), xdot(static_cast<size_t>(n));
+  std::vector<Jet> w(static_cast<size_t>(model.workspace_size()));
+  model.InitializeWorkspace(w.data());
+  for (int i = 0; i < n; ++i) xj[static_cast<size_t>(i)] = Jet(x[i]);
+  for (int i = 0; i < m; ++i) uj[static_cast<size_t>(i)] = Jet(u[i]);
+  phi->resize(n, k);
+  for (int chunk = 0; chunk < std::max(k, 1); chunk += kJet) {
+    for (size_t i = 0; i < values.size(); ++i) pj[i] = Jet(values[i]);
+    for (int j = chunk; j < std::min(k, chunk + kJet); ++j)
+      pj[static_cast<size_t>(free[static_cast<size_t>(j)])].v[j - chunk] = 1.0;
+    model.Derivatives(xj.data(), uj.data(), pj.data(), w.data(), xdot.data());
+    for (int r = 0; r < n; ++r) {
+      for (int j = chunk; j < std::min(k, chunk + kJet); ++j)
+        (*phi)(r, j) = xdot[static_cast<size_t>(r)].v[j - chunk];
+    }
+  }
+  constant->resize(n);
+  for (int r = 0; r < n; ++r) (*constant)[r] = xdot[static_cast<size_t>(r)].a;
+}
+
+}  // namespace
+
+OutputErrorSummary EstimateEquationError(const Experiment& e) {
+  const auto started = std::chrono::steady_clock::now();
+  const CompiledModel& model = *e.model;
+  const ModelDefinition& def = model.definition();
+  const int n = model.num_states();
+  std::vector<int> free;
+  std::vector<double> values;
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    values.push_back(def.parameters[static_cast<size_t>(i)].value);
+    if (def.parameters[static_cast<size_t>(i)].free) free.push_back(i);
+  }
+  const int k = static_cast<int>(free.size());
+  if (k == 0)
+    throw InputError(e.spec.path, 0, 0,
+                     "nothing to estimate: every parameter is fixed");
+  for (const Segment& s : e.segments) {
+    for (int i = 0; i < n; ++i) {
+      if (s.measured_states.rows() == 0 ||
+          !std::isfinite(s.measured_states(0, i))) {
+        throw InputError(e.spec.path, 0, 0,
+                         "equation error needs every state measured: state '" +
+                             def.states[static_cast<size_t>(i)].name +
+                             "' of segment " + s.name +
+                             " has no channel (map it under channels:)");
+      }
+    }
+  }
+  // Rows: every state equation at every interior sample (two samples are lost
+  // at each end).
+  std::vector<Eigen::MatrixXd> phi_rows;
+  std::vector<Eigen::VectorXd> y_rows;
+  std::vector<double> perturbed = values;
+  for (int j : free)
+    perturbed[static_cast<size_t>(j)] =
+        values[static_cast<size_t>(j)] + 0.37 + 0.1 * j;
+  for (const Segment& s : e.segments) {
+    if (s.samples() < 5)
+      throw InputError(
+          e.spec.path, 0, 0,
+          "segment " + s.name +
+              " is too short for numerical differentiation (5 samples)");
+    for (int t = 2; t + 2 < s.samples(); ++t) {
+      const Eigen::VectorXd x = s.measured_states.row(t).transpose();
+      const Eigen::VectorXd u = s.inputs.row(t).transpose();
+      const Eigen::VectorXd xdot =
+          (-2 * s.measured_states.row(t - 2) - s.measured_states.row(t - 1) +
+           s.measured_states.row(t + 1) + 2 * s.measured_states.row(t + 2))
+              .transpose() /
+          (10 * s.dt);
+      Eigen::MatrixXd phi;
+      Eigen::VectorXd c;
+      Regressors(model, free, values, x.data(), u.data(), &phi, &c);
+      {  // every sample: a parameter may multiply a signal that is zero at the
+         // first ones
+        Eigen::MatrixXd phi2;
+        Eigen::VectorXd c2;
+        // Regressors at other parameter values (theta = 0 is imposed inside):
+        // compare df/dtheta.
+        std::vector<double> moved = perturbed;
+        Regressors(model, {}, moved, x.data(), u.data(), &phi2,
+                   &c2);  // f at perturbed theta
+        const Eigen::VectorXd theta = [&] {
+          Eigen::VectorXd v(k);
+          for (int j = 0; j < k; ++j)
+            v[j] = perturbed[static_cast<size_t>(free[static_cast<size_t>(j)])];
+          return v;
+        }();
+        const Eigen::VectorXd predicted = c + phi * theta;
+        if ((predicted - c2).norm() > 1e-8 * (1 + c2.norm())) {
+          throw InputError(def.file, 0, 0,
+                           "equation error needs state equations linear in the "
+                           "free parameters; " +
+                               def.name + " is not (use method: output_error)");
+        }
+      }
+      phi_rows.push_back(phi);
+      y_rows.push_back(xdot - c);
+    }
+  }
+  const Eigen::Index rows = static_cast<Eigen::Index>(phi_rows.size());
+  Eigen::MatrixXd Phi(rows * n, k);
+  Eigen::VectorXd Y(rows * n);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    Phi.middleRows(r * n, n) = phi_rows[static_cast<size_t>(r)];
+    Y.segment(r * n, n) = y_rows[static_cast<size_t>(r)];
+  }
+  // Two passes: unweighted, then weighted by each equation's residual variance.
+  Eigen::VectorXd weight = Eigen::VectorXd::Ones(n), theta, variance(n);
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::MatrixXd A = Phi;
+    Eigen::VectorXd b = Y;
+    for (Eigen::Index r = 0; r < rows * n; ++r) {
+      A.row(r) *= weight[r % n];
+      b[r] *= weight[r % n];
+    }
+    theta = A.colPivHouseholderQr().solve(b);
+    const Eigen::VectorXd v = Y - Phi * theta;
+    for (int i = 0; i < n; ++i) {
+      double s2 = 0;
+      for (Eigen::Index r = 0; r < rows; ++r) s2 += v[r * n + i] * v[r * n + i];
+      variance[i] = std::max(s2 / static_cast<double>(rows), 1e-300);
+      weight[i] = 1.0 / std::sqrt(variance[i]);
+    }
+  }
+  Eigen::MatrixXd A = Phi;
+  for (Eigen::Index r = 0; r < rows * n; ++r) A.row(r) *= weight[r % n];
+  const Eigen::MatrixXd F = A.transpose() * A;
+  OutputErrorSummary s;
+  s.method = "equation_error";
+  s.converged = true;
+  s.termination =
+      "linear least squares (weighted by each state equation's residual "
+      "variance)";
+  const Eigen::VectorXd scale =
+      F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      scale.asDiagonal() * F * scale.asDiagonal());
+  Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(k, k);
+  std::vector<bool> unidentifiable(static_cast<size_t>(k), false);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::VectorXd vec = eig.eigenvectors().col(i);
+    if (eig.eigenvalues()[i] > 1e-10 * eig.eigenvalues().maxCoeff()) {
+      pinv += vec * vec.transpose() / eig.eigenvalues()[i];
+    } else {
+      for (Eigen::Index q = 0; q < k; ++q)
+        unidentifiable[static_cast<size_t>(q)] =
+            unidentifiable[static_cast<size_t>(q)] || std::abs(vec[q]) > 0.2;
+    }
+  }
+  s.covariance = scale.asDiagonal() * pinv * scale.asDiagonal();
+  s.correlation = s.covariance;
+  for (Eigen::Index a = 0; a < k; ++a) {
+    for (Eigen::Index b = 0; b < k; ++b)
+      s.correlation(a, b) = s.covariance(a, b) /
+                            std::sqrt(s.covariance(a, a) * s.covariance(b, b));
+  }
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    const auto& p = def.parameters[static_cast<size_t>(i)];
+    EstimatedParameter est;
+    est.name = p.name;
+    est.unit = p.DisplayUnit();
+    est.start = p.value;
+    est.value = p.value;
+    est.free = p.free;
+    est.standard_error = 0.0;
+    est.corrected_standard_error = std::nan("");
+    s.estimates.push_back(est);
+  }
+  for (int j = 0; j < k; ++j) {
+    EstimatedParameter& est =
+        s.estimates[static_cast<size_t>(free[static_cast<size_t>(j)])];
+    est.value = theta[j];
+    est.identifiable = !unidentifiable[static_cast<size_t>(j)];
+    est.standard_error =
+        est.identifiable ? std::sqrt(s.covariance(j, j)) : std::nan("");
+    s.free_indices.push_back(free[static_cast<size_t>(j)]);
+    if (!est.identifiable) {
+      s.warnings.push_back(est.name +
+                           " is not identifiable from these data by equation "
+                           "error (collinear regressors)");
+    }
+  }
+  for (const auto& st : def.states) {
+    s.output_names.push_back(st.name + "_dot");
+    s.output_units.push_back(
+        st.unit.dimension.SiUnit() == "-" ? "1/s" : st.DisplayUnit() + "/s");
+  }
+  s.noise_variance = variance;
+  s.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return s;
+}
+
+}  // namespace flightid

@@ -1,0 +1,26 @@
+// Equation-error identification (linear regression; Klein & Morelli 2006, ch.
+// 5; SIDPAC's lesq): for models whose state equations are linear in the free
+// parameters,
+//   x'_i(t_k) = c_i(x_k, u_k) + sum_j phi_ij(x_k, u_k) theta_j,
+// with x and u measured and x' from a smoothed numerical derivative of the
+// measured states (5-point least-squares slope, (-2 x_k-2 - x_k-1 + x_k+1 + 2
+// x_k+2) / (10 dt)). The regressors phi = df/dtheta and c = f(theta = 0) come
+// from the compiled model by automatic differentiation, so no regression is
+// written twice; linearity in theta is verified (the regressors must not change
+// when theta does) rather than assumed. All state equations are stacked and
+// weighted by their residual variance (two passes); standard errors are
+// sqrt(diag((Phi^T W Phi)^-1)). The result is the start value of output error
+// when the experiment asks for it (fit: start_values: equation_error).
+#pragma once
+
+#include "flightid/identify/output_error.h"
+
+namespace flightid {
+
+// Fills the estimates, covariance, correlation, warnings and fits (per state
+// equation) of a summary; `summary.method` is "equation_error". Throws
+// InputError when a state is not measured or the model is not linear in its
+// free parameters.
+OutputErrorSummary EstimateEquationError(const Experiment& experiment);
+
+}  // namespace flightid
