@@ -14,3 +14,6 @@ flightid_add_test(apps fit_command_test DEPS flightid_commands)
 add_test(NAME apps/demo_main_job COMMAND $<TARGET_FILE:flightid_cli> demo --datasets=datasets
          --demo_out=${CMAKE_BINARY_DIR}/test-demo WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/demo_main_job PROPERTIES PASS_REGULAR_EXPRESSION "12 of 12 derivatives pass")
+# The hostile-input corpus (tests/data/bad): every file refused cleanly.
+add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/run.sh $<TARGET_FILE:flightid_cli>
+         ${PROJECT_SOURCE_DIR}/tests/data/bad)

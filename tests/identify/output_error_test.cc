@@ -134,10 +134,10 @@ TEST(OutputError, DivergingStartIsANumericalErrorNamingTheTime) {
     EstimateOutputError(e, OutputErrorOptions());
     FAIL() << "expected a NumericalError";
   } catch (const NumericalError& err) {
-    EXPECT_NE(
-        std::string(err.what())
-            .find("segment m1: the simulation with the start values diverges"),
-        std::string::npos)
+    EXPECT_NE(std::string(err.what())
+                  .find(": segment m1 (synthetic): the simulation with the "
+                        "start values diverges"),
+              std::string::npos)
         << err.what();
   }
 }

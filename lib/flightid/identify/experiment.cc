@@ -16,6 +16,10 @@ namespace flightid {
 
 namespace {
 
+// No aircraft signal in SI exceeds this; a larger value is a recorder fault or
+// a unit error, and would overflow the noise covariance.
+constexpr double kAbsurdMagnitude = 1e100;
+
 // Value of a sampled signal at time t (linear, held at the ends).
 double Interpolate(const std::vector<double>& t,
                    const std::vector<double>& v,
@@ -249,16 +253,25 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec) {
     auto signal = [&](const std::string& name) {
       const std::vector<double> raw = channels.Raw(name);
       std::vector<double> windowed;
-      std::vector<int> nan_lines;
+      std::vector<int> nan_lines, absurd_lines;
       for (size_t k = 0; k < rows.size(); ++k) {
         windowed.push_back(raw[rows[k]]);
         if (!std::isfinite(raw[rows[k]])) nan_lines.push_back(lines[k]);
+        if (std::abs(raw[rows[k]]) > kAbsurdMagnitude)
+          absurd_lines.push_back(lines[k]);
       }
       if (!nan_lines.empty()) {
         throw InputError(d.file, nan_lines[0], 0,
                          "channel " + name +
                              " has missing or non-finite samples on lines " +
                              Rows(nan_lines));
+      }
+      if (!absurd_lines.empty()) {
+        throw InputError(
+            d.file, absurd_lines[0], 0,
+            "channel " + name +
+                " has absurd magnitudes (over 1e100 in SI) on lines " +
+                Rows(absurd_lines) + ": check the column and its unit");
       }
       const double shift = channels.Shift(name);
       if (!resample && shift == 0.0) return windowed;

@@ -216,12 +216,14 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
         costs[s]->FirstNonFiniteSample(theta.data(), local[s].data());
     if (bad >= 0) {
       throw NumericalError(
-          "segment " + e.segments[s].name +
-          ": the simulation with the start values "
-          "diverges (non-finite state or output) at t = " +
+          def.file + ": segment " + e.segments[s].name + " (" +
+          e.segments[s].file +
+          "): the simulation with the start values diverges (non-finite state "
+          "or output) at t = " +
           Format("%.4g", e.segments[s].time[static_cast<size_t>(bad)]) +
           " s; give start values closer to the aircraft (an equation-error fit "
-          "gives them) or check the model's signs");
+          "gives them) or "
+          "check the model's signs and divisions");
     }
   }
 

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs flightid on every bad input of cases.tsv and checks what the README promises:
+#   a non-zero exit, exactly one message line that contains the expected fragment (which names
+#   the file and, where there is one, the line and column), no output written, the input untouched.
+# usage: run.sh <flightid> <this folder>
+set -uo pipefail
+flightid=$1; here=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+passed=0; failed=0
+while IFS=$'\t' read -r file kind expected; do
+  [ -z "$file" ] || [ "${file:0:1}" = "#" ] && continue
+  dir="$work/$file.d"; mkdir -p "$dir"
+  cp "$here/support/good.csv" "$here/support/good_model.yaml" "$dir/"
+  if [ "$file" = "log_long_line.csv" ]; then
+    { printf 'time,alpha,q,de\n0,0,0,0\n0.04,'; head -c 1000000 /dev/zero | tr '\0' '7'; printf ',0,0\n'; } > "$dir/$file"
+  else
+    cp "$here/$file" "$dir/"
+  fi
+  before=$(sha256sum "$dir/$file" | cut -d' ' -f1)
+  case "$kind" in
+    log)
+      printf 'model: good_model.yaml\ntime: time\ndata: [%s]\nchannels: {alpha: alpha, q: q, de: de}\nfit: {outputs: [alpha, q]}\n' "$file" > "$dir/exp.yaml"
+      cmd=("$flightid" fit "$dir/exp.yaml" --out="$dir/out") ;;
+    model|model_fit)
+      printf 'model: %s\ntime: time\ndata: [good.csv]\nchannels: {alpha: alpha, q: q, de: de}\nfit: {outputs: [alpha, q]}\n' "$file" > "$dir/exp.yaml"
+      cmd=("$flightid" fit "$dir/exp.yaml" --out="$dir/out") ;;
+    exp)   cmd=("$flightid" fit "$dir/$file" --out="$dir/out") ;;
+    table) cmd=("$flightid" modes --model="$dir/$file") ;;
+    *) echo "unknown kind $kind for $file"; failed=$((failed + 1)); continue ;;
+  esac
+  "${cmd[@]}" > "$dir/stdout" 2> "$dir/stderr" < /dev/null
+  code=$?
+  problems=()
+  [ "$code" -ne 0 ] || problems+=("exit code 0")
+  [ "$code" -lt 128 ] || problems+=("crashed (exit $code)")
+  lines=$(wc -l < "$dir/stderr")
+  [ "$lines" -eq 1 ] || problems+=("$lines message lines")
+  grep -qF -- "$expected" "$dir/stderr" || problems+=("message lacks: $expected")
+  [ ! -e "$dir/out" ] || problems+=("an output folder was written")
+  [ "$(sha256sum "$dir/$file" | cut -d' ' -f1)" = "$before" ] || problems+=("the input was modified")
+  if [ ${#problems[@]} -eq 0 ]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    printf 'FAIL %s: %s\n  got: %s\n' "$file" "$(IFS='; '; echo "${problems[*]}")" "$(head -c 400 "$dir/stderr")"
+  fi
+done < "$here/cases.tsv"
+echo "bad inputs: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
