@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "flightid/core/error.h"
+#include "flightid/identify/information.h"
 
 namespace flightid {
 
@@ -167,29 +168,10 @@ OutputErrorSummary EstimateEquationError(const Experiment& e) {
   s.termination =
       "linear least squares (weighted by each state equation's residual "
       "variance)";
-  const Eigen::VectorXd scale =
-      F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-      scale.asDiagonal() * F * scale.asDiagonal());
-  Eigen::MatrixXd pinv = Eigen::MatrixXd::Zero(k, k);
-  std::vector<bool> unidentifiable(static_cast<size_t>(k), false);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const Eigen::VectorXd vec = eig.eigenvectors().col(i);
-    if (eig.eigenvalues()[i] > 1e-10 * eig.eigenvalues().maxCoeff()) {
-      pinv += vec * vec.transpose() / eig.eigenvalues()[i];
-    } else {
-      for (Eigen::Index q = 0; q < k; ++q)
-        unidentifiable[static_cast<size_t>(q)] =
-            unidentifiable[static_cast<size_t>(q)] || std::abs(vec[q]) > 0.2;
-    }
-  }
-  s.covariance = scale.asDiagonal() * pinv * scale.asDiagonal();
-  s.correlation = s.covariance;
-  for (Eigen::Index a = 0; a < k; ++a) {
-    for (Eigen::Index b = 0; b < k; ++b)
-      s.correlation(a, b) = s.covariance(a, b) /
-                            std::sqrt(s.covariance(a, a) * s.covariance(b, b));
-  }
+  const InformationAnalysis information = AnalyzeInformation(F);
+  const std::vector<bool>& unidentifiable = information.unidentifiable;
+  s.covariance = information.covariance;
+  s.correlation = CorrelationFromCovariance(s.covariance);
   for (int i = 0; i < model.num_parameters(); ++i) {
     const auto& p = def.parameters[static_cast<size_t>(i)];
     EstimatedParameter est;

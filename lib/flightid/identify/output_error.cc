@@ -11,6 +11,7 @@
 
 #include "flightid/core/error.h"
 #include "flightid/identify/cost_functions/segment_cost.h"
+#include "flightid/identify/information.h"
 
 namespace flightid {
 
@@ -442,30 +443,9 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       }
     }
   }
-  // Scale to unit diagonal, then an eigen-decomposition finds what the data
-  // cannot determine.
-  const Eigen::VectorXd scale =
-      F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd Fs = scale.asDiagonal() * F * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Fs);
-  const Eigen::VectorXd lambda = eig.eigenvalues();
-  const double lambda_max = lambda.maxCoeff();
-  Eigen::MatrixXd Fs_pinv = Eigen::MatrixXd::Zero(p, p);
-  std::vector<bool> unidentifiable(static_cast<size_t>(p), false);
-  for (Eigen::Index i = 0; i < p; ++i) {
-    const Eigen::VectorXd v = eig.eigenvectors().col(i);
-    if (lambda[i] > 1e-10 * lambda_max) {
-      Fs_pinv += v * v.transpose() / lambda[i];
-    } else {
-      for (Eigen::Index q = 0; q < p; ++q) {
-        if (std::abs(v[q]) > 0.2) unidentifiable[static_cast<size_t>(q)] = true;
-      }
-    }
-  }
-  for (Eigen::Index q = 0; q < p; ++q) {
-    if (F(q, q) <= 0.0) unidentifiable[static_cast<size_t>(q)] = true;
-  }
-  summary.covariance = scale.asDiagonal() * Fs_pinv * scale.asDiagonal();
+  const InformationAnalysis information = AnalyzeInformation(F);
+  const std::vector<bool>& unidentifiable = information.unidentifiable;
+  summary.covariance = information.covariance;
   // Colored-residual correction uses the segment blocks of J (rows in segment
   // order).
   {
@@ -486,7 +466,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
                                             options.colored_residual_lags) *
                       summary.covariance)
                 : Eigen::MatrixXd::Constant(p, p, kNaN);
-    summary.correlation = summary.covariance;
+    summary.correlation = CorrelationFromCovariance(summary.covariance);
     for (Eigen::Index a = 0; a < p; ++a) {
       EstimatedParameter& est = summary.estimates[static_cast<size_t>(
           summary.free_indices[static_cast<size_t>(a)])];
@@ -497,11 +477,6 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
           est.identifiable && correct
               ? std::sqrt(std::max(0.0, corrected(a, a)))
               : kNaN;
-      for (Eigen::Index b = 0; b < p; ++b) {
-        const double d =
-            std::sqrt(summary.covariance(a, a) * summary.covariance(b, b));
-        summary.correlation(a, b) = d > 0 ? summary.covariance(a, b) / d : kNaN;
-      }
     }
     // Fit quality per output and segment.
     summary.fits = ComputeFitMetrics(

@@ -44,18 +44,32 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   return r;
 }
 
+void SegmentCost::Unknowns(const double* theta,
+                           const double* local,
+                           std::vector<double>* p,
+                           std::vector<double>* x0,
+                           std::vector<double>* bias) const {
+  const SharedProblem& s = *shared_;
+  *p = s.parameter_values;
+  for (int i = 0; i < num_free_; ++i)
+    (*p)[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
+        theta[i];
+  x0->assign(segment_->initial_state.data(),
+             segment_->initial_state.data() + segment_->initial_state.size());
+  bias->assign(s.outputs.size(), 0.0);
+  for (size_t q = 0; q < layout_.free_states.size(); ++q)
+    (*x0)[static_cast<size_t>(layout_.free_states[q])] = local[q];
+  for (size_t q = 0; q < layout_.bias_outputs.size(); ++q) {
+    (*bias)[static_cast<size_t>(layout_.bias_outputs[q])] =
+        local[layout_.free_states.size() + q];
+  }
+}
+
 int SegmentCost::FirstNonFiniteSample(const double* theta,
                                       const double* local) const {
   const SharedProblem& s = *shared_;
-  std::vector<double> p = s.parameter_values;
-  for (int i = 0; i < num_free_; ++i)
-    p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
-        theta[i];
-  std::vector<double> x0(
-      segment_->initial_state.data(),
-      segment_->initial_state.data() + segment_->initial_state.size());
-  for (size_t i = 0; i < layout_.free_states.size(); ++i)
-    x0[static_cast<size_t>(layout_.free_states[i])] = local[i];
+  std::vector<double> p, x0, bias;
+  Unknowns(theta, local, &p, &x0, &bias);
   std::vector<double> y(static_cast<size_t>(num_residuals())), workspace;
   return SimulateOutputs(*s.model, segment_->inputs, segment_->dt,
                          s.interpolation, p.data(), x0.data(), s.outputs,
@@ -131,21 +145,9 @@ bool SegmentCost::Evaluate(double const* const* parameters,
   const double* local = Local(parameters);
   if (jacobians == nullptr) {
     const SharedProblem& s = *shared_;
-    std::vector<double> p = s.parameter_values;
-    for (int i = 0; i < num_free_; ++i)
-      p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
-          theta[i];
-    std::vector<double> x0(
-        segment_->initial_state.data(),
-        segment_->initial_state.data() + segment_->initial_state.size());
     const int ny = static_cast<int>(s.outputs.size());
-    std::vector<double> bias(static_cast<size_t>(ny), 0.0);
-    for (size_t q = 0; q < layout_.free_states.size(); ++q)
-      x0[static_cast<size_t>(layout_.free_states[q])] = local[q];
-    for (size_t q = 0; q < layout_.bias_outputs.size(); ++q) {
-      bias[static_cast<size_t>(layout_.bias_outputs[q])] =
-          local[layout_.free_states.size() + q];
-    }
+    std::vector<double> p, x0, bias;
+    Unknowns(theta, local, &p, &x0, &bias);
     std::vector<double> workspace;
     if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt,
                         s.interpolation, p.data(), x0.data(), s.outputs,

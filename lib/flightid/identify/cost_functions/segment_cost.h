@@ -63,6 +63,13 @@ class SegmentCost : public ceres::CostFunction {
                         double* residuals,
                         double** jacobians) const;
   const double* Local(double const* const* parameters) const;
+  // The model parameters, initial state and output biases of the current
+  // unknowns (double).
+  void Unknowns(const double* theta,
+                const double* local,
+                std::vector<double>* p,
+                std::vector<double>* x0,
+                std::vector<double>* bias) const;
 
   const SharedProblem* shared_;
   const Segment* segment_;
