@@ -14,8 +14,9 @@ unsigned Seed() {
   return s ? static_cast<unsigned>(std::strtoul(s, nullptr, 10)) : 20261213u;
 }
 std::string SourcePath(const std::string& relative) {
+  // ctest sets FLIGHTID_SOURCE_DIR; a test binary run by hand uses the tree it was built from.
   const char* root = std::getenv("FLIGHTID_SOURCE_DIR");
-  return std::string(root ? root : ".") + "/" + relative;
+  return std::string(root ? root : FLIGHTID_DEFAULT_SOURCE_DIR) + "/" + relative;
 }
 std::string SharedPath(const std::string& relative) {
   return SourcePath("../shared/" + relative);
