@@ -12,6 +12,7 @@ endif()
 
 option(FLIGHTID_BUILD_TESTS "Build the test suite" ON)
 option(FLIGHTID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FLIGHTID_BUILD_FUZZERS "Build the libFuzzer targets (clang only; see tests/fuzz)" OFF)
 
 # Ceres before glog (Ceres 2.1 brings its own glog/gflags targets).
 find_package(Ceres 2.1 REQUIRED)
@@ -27,6 +28,9 @@ include(GNUInstallDirs)
 add_subdirectory(lib/flightid)
 add_subdirectory(apps)
 
+if(FLIGHTID_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 if(FLIGHTID_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -14,9 +14,11 @@ unsigned Seed() {
   return s ? static_cast<unsigned>(std::strtoul(s, nullptr, 10)) : 20261213u;
 }
 std::string SourcePath(const std::string& relative) {
-  // ctest sets FLIGHTID_SOURCE_DIR; a test binary run by hand uses the tree it was built from.
+  // ctest sets FLIGHTID_SOURCE_DIR; a test binary run by hand uses the tree it
+  // was built from.
   const char* root = std::getenv("FLIGHTID_SOURCE_DIR");
-  return std::string(root ? root : FLIGHTID_DEFAULT_SOURCE_DIR) + "/" + relative;
+  return std::string(root ? root : FLIGHTID_DEFAULT_SOURCE_DIR) + "/" +
+         relative;
 }
 std::string SharedPath(const std::string& relative) {
   return SourcePath("../shared/" + relative);

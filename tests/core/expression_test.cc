@@ -112,6 +112,19 @@ TEST(Expression, ErrorsNameTheColumn) {
   EXPECT_EQ(ErrorOf("1.2.3"), "f.yaml:7:10: malformed number '1.2.3'");
 }
 
+// A hostile file must not exhaust the stack: nesting beyond 200 levels is
+// refused at its column.
+TEST(Expression, DeepNestingIsRefused) {
+  EXPECT_DOUBLE_EQ(
+      Eval(std::string(150, '(') + "x" + std::string(150, ')'), 2.0), 2.0);
+  EXPECT_NE(ErrorOf(std::string(100000, '(') + "x" + std::string(100000, ')'))
+                .find("nested more than 200 levels deep"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(100000, '-') + "x")
+                .find("nested more than 200 levels deep"),
+            std::string::npos);
+}
+
 TEST(Expression, DivisionByZeroAtEvaluationIsNotFiniteNotACrash) {
   EXPECT_TRUE(std::isinf(Eval("1/x", 0.0)));
   EXPECT_TRUE(std::isnan(Eval("sqrt(x)", -1.0)));

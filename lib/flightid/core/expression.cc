@@ -139,7 +139,22 @@ class ExpressionParser {
     }
   }
 
+  // Nesting deeper than this is refused, not recursed into: a hand-typed model
+  // never needs it, and a hostile file must not exhaust the stack.
+  static constexpr int kMaxDepth = 200;
+  struct DepthGuard {
+    DepthGuard(ExpressionParser* p, size_t at) : parser(p) {
+      if (++parser->depth_ > kMaxDepth) {
+        parser->Fail(at, "expression nested more than " +
+                             std::to_string(kMaxDepth) + " levels deep");
+      }
+    }
+    ~DepthGuard() { --parser->depth_; }
+    ExpressionParser* parser;
+  };
+
   Operand Unary() {
+    const DepthGuard guard(this, pos_);
     SkipSpace();
     if (pos_ < text_.size() && (text_[pos_] == '-' || text_[pos_] == '+')) {
       const bool negate = text_[pos_++] == '-';
@@ -335,6 +350,7 @@ class ExpressionParser {
   const std::vector<std::string>* known_;
   const std::function<bool(const std::string&, double*)>* constant_;
   size_t pos_ = 0;
+  int depth_ = 0;
   std::vector<std::string> names_;
 };
 

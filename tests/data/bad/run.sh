@@ -13,6 +13,12 @@ while IFS=$'\t' read -r file kind expected; do
   cp "$here/support/good.csv" "$here/support/good_model.yaml" "$dir/"
   if [ "$file" = "log_long_line.csv" ]; then
     { printf 'time,alpha,q,de\n0,0,0,0\n0.04,'; head -c 1000000 /dev/zero | tr '\0' '7'; printf ',0,0\n'; } > "$dir/$file"
+  elif [ "$file" = "model_deep_nesting.yaml" ]; then
+    { printf 'states: {alpha: rad, q: rad/s}\ninputs: {de: rad}\nparameters: {Mq: -1}\nequations:\n'
+      printf '  - alpha_dot = q\n  - q_dot = Mq*'; head -c 200000 /dev/zero | tr '\0' '('; printf 'q'
+      head -c 200000 /dev/zero | tr '\0' ')'; printf '\noutputs: {alpha: rad, q: rad/s}\n'; } > "$dir/$file"
+  elif [ "$file" = "model_deep_yaml.yaml" ]; then
+    { printf 'states: '; head -c 100000 /dev/zero | tr '\0' '['; printf '\n'; } > "$dir/$file"
   else
     cp "$here/$file" "$dir/"
   fi

@@ -1,0 +1,3 @@
+model: no_such_model.yaml
+data: [good.csv]
+channels: {alpha: alpha, q: q, de: de}

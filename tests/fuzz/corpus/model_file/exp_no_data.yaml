@@ -1,0 +1,1 @@
+model: good_model.yaml

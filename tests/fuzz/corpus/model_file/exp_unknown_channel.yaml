@@ -1,0 +1,3 @@
+model: good_model.yaml
+data: [good.csv]
+channels: {alpha: alpha, q: q, de: de, beta: b}

@@ -1,0 +1,2 @@
+inputs: {de: rad}
+outputs: {de: rad}

@@ -1,0 +1,2 @@
+states: {alpha: rad
+equations: [alpha_dot = 0]
