@@ -149,7 +149,8 @@ int CheckFromFlags(const std::vector<std::string>& positional) {
 FLIGHTID_REGISTER_COMMAND(
     fit,
     "fit",
-    "estimate the free parameters of a model from flight data (output error)",
+    "estimate the free parameters of a model from flight data (output or "
+    "equation error)",
     "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
     __FILE__,
     &FitFromFlags);

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "flightid/core/names.h"
 
 namespace flightid::apps {
 
@@ -102,6 +103,36 @@ int Main(int argc, char** argv) {
     std::cerr << "flightid: unknown command '" << argv[1]
               << "' (see 'flightid help')\n";
     return kExitBadInput;
+  }
+  // An unknown flag is a usage error (exit 2) with the closest flag of this
+  // command; gflags alone would exit 1.
+  std::vector<std::string> own_flags;
+  {
+    std::vector<gflags::CommandLineFlagInfo> flags;
+    gflags::GetAllFlags(&flags);
+    for (const auto& f : flags) {
+      if (BaseName(f.filename) == BaseName(command->flag_file))
+        own_flags.push_back(f.name);
+    }
+  }
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') continue;
+    arg.erase(0, arg.find_first_not_of('-'));
+    const std::string name = arg.substr(0, arg.find('='));
+    gflags::CommandLineFlagInfo info;
+    const bool known =
+        gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
+        (name.rfind("no", 0) == 0 &&
+         gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) &&
+         info.type == "bool");
+    if (!known) {
+      std::cerr << "flightid " << command->name << ": unknown flag --" << name
+                << DidYouMean(name, own_flags) << " (see 'flightid help "
+                << command->name << "')\n";
+      return kExitBadInput;
+    }
   }
   // Parse the flags after the command name; what is left are positional
   // arguments.

@@ -17,3 +17,6 @@ set_tests_properties(apps/demo_main_job PROPERTIES PASS_REGULAR_EXPRESSION "12 o
 # The hostile-input corpus (tests/data/bad): every file refused cleanly.
 add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/run.sh $<TARGET_FILE:flightid_cli>
          ${PROJECT_SOURCE_DIR}/tests/data/bad)
+# A misspelled flag is a usage error: exit 2 and the closest flag of the command.
+add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err.txt; code=$?; grep -q \"did you mean 'json'\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
