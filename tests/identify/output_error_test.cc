@@ -130,8 +130,10 @@ TEST(OutputError, DivergingStartIsANumericalErrorNamingTheTime) {
   o.start = start;
   o.duration_s = 60;
   const Experiment e = testing::MakeSyntheticExperiment(o);
+  OutputErrorOptions plain;
+  plain.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
   try {
-    EstimateOutputError(e, OutputErrorOptions());
+    EstimateOutputError(e, plain);
     FAIL() << "expected a NumericalError";
   } catch (const NumericalError& err) {
     EXPECT_NE(std::string(err.what())
@@ -139,6 +141,62 @@ TEST(OutputError, DivergingStartIsANumericalErrorNamingTheTime) {
                         "start values diverges"),
               std::string::npos)
         << err.what();
+  }
+}
+
+// A statically unstable aircraft (Ma = +2 1/s^2: a real root near +0.43 1/s; 6
+// s of data, in which alpha grows 13-fold), start values 30 % off: multiple
+// shooting (12 pieces of 1 s) recovers every parameter within 3 sigma of the
+// truth and says what it did.
+TEST(OutputError, UnstableAircraftByMultipleShooting) {
+  std::vector<double> truth = kTruth;
+  truth[5] = 2.0;
+  testing::SyntheticOptions o = ShortPeriod(4, 1.0);
+  o.truth = truth;
+  o.start.clear();
+  for (double v : truth) o.start.push_back(1.3 * v);
+  o.duration_s = 6.0;
+  const Experiment e = testing::MakeSyntheticExperiment(o);
+  OutputErrorOptions options;
+  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kAlways;
+  const OutputErrorSummary s = EstimateOutputError(e, options);
+  ASSERT_TRUE(s.converged) << s.FullReport();
+  EXPECT_NE(s.warnings.at(0).find("multiple shooting: 12 pieces"),
+            std::string::npos)
+      << s.warnings[0];
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const auto& est = s.estimates[i];
+    std::printf(
+        "  %-4s truth %-10.6g estimate %-10.6g sigma %-9.3g (%+.2f sigma)\n",
+        est.name.c_str(), truth[i], est.value, est.standard_error,
+        (est.value - truth[i]) / est.standard_error);
+    EXPECT_LT(std::abs(est.value - truth[i]), 3.0 * est.standard_error)
+        << est.name;
+  }
+}
+
+// Start values so poor (Ma = +8 instead of -4.9) that the simulation runs away
+// from the data: plain output error cannot start; the automatic switch to
+// multiple shooting finds the region of the optimum, and plain output error
+// from there gives the maximum-likelihood estimates.
+TEST(OutputError, RunawayStartSwitchesToMultipleShooting) {
+  std::vector<double> start = kTruth;
+  start[5] = 8.0;
+  testing::SyntheticOptions o = ShortPeriod(6, 1.0);
+  o.start = start;
+  const Experiment e = testing::MakeSyntheticExperiment(o);
+  OutputErrorOptions plain;
+  plain.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
+  EXPECT_THROW(EstimateOutputError(e, plain), NumericalError);
+  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged) << s.FullReport();
+  EXPECT_NE(s.warnings.at(0).find("switched to multiple shooting"),
+            std::string::npos)
+      << s.warnings[0];
+  for (size_t i = 0; i < kTruth.size(); ++i) {
+    EXPECT_LT(std::abs(s.estimates[i].value - kTruth[i]),
+              3.0 * s.estimates[i].standard_error)
+        << s.estimates[i].name;
   }
 }
 

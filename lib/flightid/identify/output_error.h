@@ -49,6 +49,18 @@ struct OutputErrorOptions {
   // correction of the standard errors (Morelli & Klein 1997); 0 turns the
   // correction off (reported as NaN).
   int colored_residual_lags = 200;
+  // Multiple shooting (Bock & Plitt 1984; for unstable aircraft see Jategaonkar
+  // 2015, ch. 9): each maneuver is cut into pieces of `shooting_interval_s`,
+  // every piece's initial state is estimated, and continuity residuals w
+  // (x_end(piece k) - x0(piece k+1)) tie them together, w = continuity_weight /
+  // rms(measured state). kAuto switches to it when the simulation from the
+  // start values diverges (non-finite, or an output 10 x its measured range
+  // away from the data), and says so; plain output error is then retried from
+  // its estimates.
+  enum class MultipleShooting { kOff, kAuto, kAlways };
+  MultipleShooting multiple_shooting = MultipleShooting::kAuto;
+  double shooting_interval_s = 1.0;
+  double continuity_weight = 1000.0;
   OutputErrorOptions();
   bool Check(std::string* why) const;
 };

@@ -32,7 +32,8 @@ int SimulateOutputs(const CompiledModel& model,
                     const T* x0,
                     const std::vector<int>& outputs,
                     std::vector<T>& workspace,
-                    T* y) {
+                    T* y,
+                    T* final_state = nullptr) {
   using std::isfinite;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
@@ -71,6 +72,9 @@ int SimulateOutputs(const CompiledModel& model,
       x[i] += sixth_dt * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
       if (!isfinite(x[i])) return static_cast<int>(k + 1);
     }
+  }
+  if (final_state) {
+    for (int i = 0; i < n; ++i) final_state[i] = x[i];
   }
   return -1;
 }

@@ -66,15 +66,44 @@ void SegmentCost::Unknowns(const double* theta,
 }
 
 int SegmentCost::FirstNonFiniteSample(const double* theta,
-                                      const double* local) const {
+                                      const double* local,
+                                      bool envelope) const {
   const SharedProblem& s = *shared_;
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
   std::vector<double> y(static_cast<size_t>(num_residuals())), workspace;
-  return SimulateOutputs(*s.model, segment_->inputs, segment_->dt,
-                         s.interpolation, p.data(), x0.data(), s.outputs,
-                         workspace, y.data());
+  const int bad =
+      SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
+                      p.data(), x0.data(), s.outputs, workspace, y.data());
+  if (bad >= 0 || !envelope) return bad;
+  // The envelope: an output more than 10 x its measured range away from the
+  // data has run away.
+  const int ny = static_cast<int>(s.outputs.size());
+  for (int j = 0; j < ny; ++j) {
+    const double range = segment_->measured.col(j).maxCoeff() -
+                         segment_->measured.col(j).minCoeff();
+    const double limit = 10.0 * std::max(range, 1e-12);
+    for (int k = 0; k < segment_->samples(); ++k) {
+      if (std::abs(y[static_cast<size_t>(k * ny + j)] -
+                   segment_->measured(k, j)) > limit)
+        return k;
+    }
+  }
+  return -1;
 }
+
+ContinuityFunctor::ContinuityFunctor(const SharedProblem* shared,
+                                     const Segment* piece,
+                                     SegmentLayout piece_layout,
+                                     const Segment* next,
+                                     SegmentLayout next_layout,
+                                     Eigen::VectorXd weights)
+    : shared_(shared),
+      piece_(piece),
+      next_(next),
+      piece_layout_(std::move(piece_layout)),
+      next_layout_(std::move(next_layout)),
+      weights_(std::move(weights)) {}
 
 template <int N>
 bool SegmentCost::EvaluateWithJets(const double* theta,

@@ -53,8 +53,11 @@ class SegmentCost : public ceres::CostFunction {
   const SegmentLayout& layout() const { return layout_; }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
-  // -1, or the first sample where the simulation is not finite.
-  int FirstNonFiniteSample(const double* theta, const double* local) const;
+  // -1, or the first sample where the simulation is not finite or leaves the
+  // envelope (an output more than 10 x its measured range away from the data).
+  int FirstNonFiniteSample(const double* theta,
+                           const double* local,
+                           bool envelope = true) const;
 
  private:
   template <int N>
@@ -75,6 +78,64 @@ class SegmentCost : public ceres::CostFunction {
   const Segment* segment_;
   SegmentLayout layout_;
   int num_free_;  // shared unknowns
+};
+
+// Multiple shooting: w_i (x_end,i(theta, x0 of this piece) - x0_i(next piece)),
+// on the blocks [shared parameters], [this piece's unknowns], [the next piece's
+// unknowns]. Used through ceres::DynamicAutoDiffCostFunction, so the simulation
+// runs with Jets.
+class ContinuityFunctor {
+ public:
+  ContinuityFunctor(const SharedProblem* shared,
+                    const Segment* piece,
+                    SegmentLayout piece_layout,
+                    const Segment* next,
+                    SegmentLayout next_layout,
+                    Eigen::VectorXd weights);
+
+  template <typename T>
+  bool operator()(T const* const* parameters, T* residuals) const {
+    const SharedProblem& s = *shared_;
+    const int k = static_cast<int>(s.free_parameters.size());
+    const T* theta = k > 0 ? parameters[0] : nullptr;
+    const T* mine = parameters[k > 0 ? 1 : 0];
+    const T* theirs = parameters[k > 0 ? 2 : 1];
+    std::vector<T> p(s.parameter_values.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = T(s.parameter_values[i]);
+    for (int i = 0; i < k; ++i)
+      p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
+          theta[i];
+    const Eigen::Index n = piece_->initial_state.size();
+    std::vector<T> x0(static_cast<size_t>(n)), next0(static_cast<size_t>(n)),
+        xf(static_cast<size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      x0[static_cast<size_t>(i)] = T(piece_->initial_state[i]);
+      next0[static_cast<size_t>(i)] = T(next_->initial_state[i]);
+    }
+    for (size_t q = 0; q < piece_layout_.free_states.size(); ++q)
+      x0[static_cast<size_t>(piece_layout_.free_states[q])] = mine[q];
+    for (size_t q = 0; q < next_layout_.free_states.size(); ++q)
+      next0[static_cast<size_t>(next_layout_.free_states[q])] = theirs[q];
+    std::vector<T> y(static_cast<size_t>(piece_->samples()) * s.outputs.size()),
+        workspace;
+    if (SimulateOutputs(*s.model, piece_->inputs, piece_->dt, s.interpolation,
+                        p.data(), x0.data(), s.outputs, workspace, y.data(),
+                        xf.data()) >= 0) {
+      return false;
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      residuals[i] = T(weights_[i]) * (xf[static_cast<size_t>(i)] -
+                                       next0[static_cast<size_t>(i)]);
+    }
+    return true;
+  }
+
+ private:
+  const SharedProblem* shared_;
+  const Segment* piece_;
+  const Segment* next_;
+  SegmentLayout piece_layout_, next_layout_;
+  Eigen::VectorXd weights_;
 };
 
 class WeightedCost : public ceres::CostFunction {
