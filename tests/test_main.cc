@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include "test_util.h"
 
@@ -19,6 +21,12 @@ std::string SourcePath(const std::string& relative) {
   const char* root = std::getenv("FLIGHTID_SOURCE_DIR");
   return std::string(root ? root : FLIGHTID_DEFAULT_SOURCE_DIR) + "/" +
          relative;
+}
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 std::string SharedPath(const std::string& relative) {
   return SourcePath("../shared/" + relative);

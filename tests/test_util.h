@@ -8,6 +8,8 @@ unsigned Seed();
 // A path inside the source tree (tests run with the source root as working
 // directory).
 std::string SourcePath(const std::string& relative);
+// The whole file as bytes ("" when it cannot be read).
+std::string ReadFile(const std::string& path);
 // A path inside ../shared (present on developer machines and CI, absent in
 // users' clones).
 std::string SharedPath(const std::string& relative);

@@ -12,13 +12,6 @@
 namespace flightid::apps {
 namespace {
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(FitCommand, WritesTheThreeOutputsAndTheReport) {
   const std::string out = ::testing::TempDir() + "fit_cmd_ok";
   std::filesystem::remove_all(out);
@@ -33,7 +26,7 @@ TEST(FitCommand, WritesTheThreeOutputsAndTheReport) {
                         "report.html", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
-  EXPECT_EQ(Read(out + "/estimates.csv")
+  EXPECT_EQ(testing::ReadFile(out + "/estimates.csv")
                 .rfind("name,kind,segment,value,unit,standard_error", 0),
             0u);
 }
@@ -58,7 +51,7 @@ TEST(FitCommand, BadExperimentLosesNothing) {
                          ":3: fit output 'qq' is not an output of the model "
                          "(did you mean 'q'?)\n");
   EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_EQ(Read(exp), text);
+  EXPECT_EQ(testing::ReadFile(exp), text);
 }
 
 TEST(CheckCommand, DescribesTheBundledExperiment) {

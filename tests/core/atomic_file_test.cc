@@ -7,23 +7,17 @@
 #include <sstream>
 
 #include "flightid/core/error.h"
+#include "test_util.h"
 
 namespace flightid {
 namespace {
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(AtomicFile, WritesAllFilesAndCreatesTheFolder) {
   const std::string dir = ::testing::TempDir() + "atomic_ok/sub";
   std::filesystem::remove_all(dir);
   WriteFilesAtomically({{dir + "/a.csv", "a\n"}, {dir + "/b.json", "{}\n"}});
-  EXPECT_EQ(Read(dir + "/a.csv"), "a\n");
-  EXPECT_EQ(Read(dir + "/b.json"), "{}\n");
+  EXPECT_EQ(testing::ReadFile(dir + "/a.csv"), "a\n");
+  EXPECT_EQ(testing::ReadFile(dir + "/b.json"), "{}\n");
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos)
         << entry.path();
@@ -39,7 +33,7 @@ TEST(AtomicFile, AFailureReplacesNothing) {
   EXPECT_THROW(WriteFilesAtomically(
                    {{dir + "/a.csv", "new\n"}, {dir + "/is_a_folder", "x"}}),
                InputError);
-  EXPECT_EQ(Read(dir + "/a.csv"), "old\n");
+  EXPECT_EQ(testing::ReadFile(dir + "/a.csv"), "old\n");
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     (void)entry;

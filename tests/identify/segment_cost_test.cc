@@ -8,21 +8,32 @@
 namespace flightid {
 namespace {
 
+// A short-period flight and the shared problem with all eight parameters free.
+struct ShortPeriod {
+  ShortPeriod(double noise, double duration) {
+    options.model_file = "datasets/models/short_period_bias.yaml";
+    options.truth = {-0.009, -0.48, 0.10, 0.68, 0.48, -4.9, -2.0, -7.2};
+    options.noise_sigma = {noise, 2 * noise};
+    options.duration_s = duration;
+    experiment = testing::MakeSyntheticExperiment(options);
+    shared.model = experiment.model.get();
+    shared.outputs = experiment.fit_outputs;
+    shared.parameter_values = options.truth;
+    for (int i = 0; i < 8; ++i) shared.free_parameters.push_back(i);
+  }
+  testing::SyntheticOptions options;
+  Experiment experiment;
+  SharedProblem shared;
+};
+
 // ceres::GradientChecker compares the Jet Jacobians with central differences on
 // every block: shared parameters, initial states and biases, and the noise
 // weighting.
 TEST(SegmentCost, JacobiansAgreeWithFiniteDifferences) {
-  testing::SyntheticOptions o;
-  o.model_file = "datasets/models/short_period_bias.yaml";
-  o.truth = {-0.009, -0.48, 0.10, 0.68, 0.48, -4.9, -2.0, -7.2};
-  o.noise_sigma = {0.0015, 0.003};
-  o.duration_s = 6.0;
-  Experiment e = testing::MakeSyntheticExperiment(o);
-  SharedProblem shared;
-  shared.model = e.model.get();
-  shared.outputs = e.fit_outputs;
-  shared.parameter_values = o.truth;
-  for (int i = 0; i < 8; ++i) shared.free_parameters.push_back(i);
+  const ShortPeriod sp(0.0015, 6.0);
+  const Experiment& e = sp.experiment;
+  const SharedProblem& shared = sp.shared;
+  const testing::SyntheticOptions& o = sp.options;
   SegmentLayout layout;
   layout.free_states = {0, 1};
   layout.bias_outputs = {1};
@@ -58,17 +69,10 @@ TEST(SegmentCost, JacobiansAgreeWithFiniteDifferences) {
 // Over 32 unknowns the Jacobian is built in chunks of 32; it must equal the
 // one-pass result.
 TEST(SegmentCost, ChunkedJacobianMatches) {
-  testing::SyntheticOptions o;
-  o.model_file = "datasets/models/short_period_bias.yaml";
-  o.truth = {-0.009, -0.48, 0.10, 0.68, 0.48, -4.9, -2.0, -7.2};
-  o.noise_sigma = {0.0, 0.0};
-  o.duration_s = 2.0;
-  Experiment e = testing::MakeSyntheticExperiment(o);
-  SharedProblem shared;
-  shared.model = e.model.get();
-  shared.outputs = e.fit_outputs;
-  shared.parameter_values = o.truth;
-  for (int i = 0; i < 8; ++i) shared.free_parameters.push_back(i);
+  const ShortPeriod sp(0.0, 2.0);
+  const Experiment& e = sp.experiment;
+  const SharedProblem& shared = sp.shared;
+  const testing::SyntheticOptions& o = sp.options;
   SegmentLayout layout;
   layout.free_states = {0, 1};
   // 26 biases on the same output make 36 unknowns: two chunks.

@@ -11,13 +11,6 @@
 namespace flightid {
 namespace {
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The bundled flights regenerate byte for byte with the command their truth
 // file names (seed 2026), so every log in datasets/flights is reproducible.
 TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
@@ -28,9 +21,11 @@ TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README
     const SyntheticLog log = GenerateSyntheticLog(m, 2026);
-    EXPECT_TRUE(log.csv == Read(testing::SourcePath(dir + "log.csv")))
+    EXPECT_TRUE(log.csv ==
+                testing::ReadFile(testing::SourcePath(dir + "log.csv")))
         << flight << ": log.csv differs";
-    EXPECT_TRUE(log.truth == Read(testing::SourcePath(dir + "log.truth.csv")))
+    EXPECT_TRUE(log.truth ==
+                testing::ReadFile(testing::SourcePath(dir + "log.truth.csv")))
         << flight << ": truth differs";
   }
 }

@@ -173,15 +173,11 @@ OutputErrorSummary EstimateEquationError(const Experiment& e) {
   s.covariance = information.covariance;
   s.correlation = CorrelationFromCovariance(s.covariance);
   for (int i = 0; i < model.num_parameters(); ++i) {
-    const auto& p = def.parameters[static_cast<size_t>(i)];
-    EstimatedParameter est;
-    est.name = p.name;
-    est.unit = p.DisplayUnit();
-    est.start = p.value;
-    est.value = p.value;
-    est.free = p.free;
-    est.standard_error = 0.0;
-    est.corrected_standard_error = std::nan("");
+    EstimatedParameter est =
+        DeclaredEstimate(def.parameters[static_cast<size_t>(i)]);
+    est.standard_error = 0.0;  // the free ones are set below
+    est.corrected_standard_error =
+        std::nan("");  // no colored-residual correction here
     s.estimates.push_back(est);
   }
   for (int j = 0; j < k; ++j) {

@@ -364,16 +364,8 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
 
   // Estimates: every model parameter, then the per-segment unknowns.
   for (int i = 0; i < model.num_parameters(); ++i) {
-    const auto& p = def.parameters[static_cast<size_t>(i)];
-    EstimatedParameter est;
-    est.name = p.name;
-    est.unit = p.DisplayUnit();
-    est.start = p.value;
-    est.free = p.free;
-    est.value = p.value;
-    est.standard_error = p.free ? kNaN : 0.0;
-    est.corrected_standard_error = est.standard_error;
-    summary.estimates.push_back(est);
+    summary.estimates.push_back(
+        DeclaredEstimate(def.parameters[static_cast<size_t>(i)]));
   }
   for (int i = 0; i < k; ++i) {
     const int index = shared.free_parameters[static_cast<size_t>(i)];
@@ -551,6 +543,18 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
 }
 
 }  // namespace internal
+
+EstimatedParameter DeclaredEstimate(const ParameterDeclaration& p) {
+  EstimatedParameter est;
+  est.name = p.name;
+  est.unit = p.DisplayUnit();
+  est.start = p.value;
+  est.value = p.value;
+  est.free = p.free;
+  est.standard_error = p.free ? kNaN : 0.0;
+  est.corrected_standard_error = est.standard_error;
+  return est;
+}
 
 bool OutputErrorSummary::IsSolutionUsable() const {
   if (!converged) return false;

@@ -79,6 +79,10 @@ struct EstimatedParameter {
   bool identifiable = true;
 };
 
+// A parameter as declared, before estimation: value = start value, sigma NaN
+// when free, 0 when fixed.
+EstimatedParameter DeclaredEstimate(const ParameterDeclaration& parameter);
+
 struct RelaxationStep {
   int solver_iterations = 0;
   double cost = 0;   // 1/2 sum v^T R^-1 v with the R of this step
