@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "flightid/core/memory.h"
 #include "flightid/core/names.h"
 
 namespace flightid::apps {
@@ -148,4 +149,7 @@ int Main(int argc, char** argv) {
 
 }  // namespace flightid::apps
 
-int main(int argc, char** argv) { return flightid::apps::Main(argc, argv); }
+int main(int argc, char** argv) {
+  flightid::RetainFreedMemory();
+  return flightid::apps::Main(argc, argv);
+}

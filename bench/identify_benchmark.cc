@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <string>
 
+#include "flightid/core/memory.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/synthetic_experiment.h"
 #include "flightid/io/model_file.h"
@@ -142,4 +143,12 @@ BENCHMARK_TEMPLATE(BM_HandWritten, Jet8);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As the flightid program does (flightid/core/memory.h).
+int main(int argc, char** argv) {
+  flightid::RetainFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

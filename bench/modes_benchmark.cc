@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "flightid/core/memory.h"
 #include "flightid/modes/aircraft_modes.h"
 #include "flightid/simulate/linear_simulation.h"
 
@@ -51,4 +52,12 @@ BENCHMARK(BM_StepResponse)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As the flightid program does (flightid/core/memory.h).
+int main(int argc, char** argv) {
+  flightid::RetainFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

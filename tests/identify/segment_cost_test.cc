@@ -50,7 +50,7 @@ TEST(SegmentCost, JacobiansAgreeWithFiniteDifferences) {
 
   auto weights = std::make_shared<std::vector<double>>(
       std::vector<double>{1.0 / 0.0015, 1.0 / 0.003});
-  const WeightedCost weighted(&cost, weights, 2);
+  const SegmentCost weighted(&shared, &e.segments[0], layout, weights);
   const ceres::GradientChecker weighted_checker(
       &weighted,
       static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),

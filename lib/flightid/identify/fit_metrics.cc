@@ -7,15 +7,14 @@ namespace flightid {
 
 namespace {
 
-// Normalized cross-covariance of a and b at lag tau (b shifted later by tau).
-double CrossCorrelation(const Eigen::VectorXd& a,
-                        const Eigen::VectorXd& b,
+// Normalized cross-covariance at lag tau (b shifted later by tau) of two
+// demeaned sequences with norm = |da| |db|.
+double CrossCorrelation(const Eigen::VectorXd& da,
+                        const Eigen::VectorXd& db,
+                        double norm,
                         Eigen::Index tau) {
-  const Eigen::Index n = a.size();
-  const Eigen::VectorXd da = a.array() - a.mean(), db = b.array() - b.mean();
-  const double norm = std::sqrt(da.squaredNorm() * db.squaredNorm());
   if (!(norm > 0)) return 0.0;
-  const Eigen::Index m = n - std::abs(tau);
+  const Eigen::Index m = da.size() - std::abs(tau);
   const double s =
       tau >= 0 ? da.head(m).dot(db.tail(m)) : da.tail(m).dot(db.head(m));
   return s / norm;
@@ -51,15 +50,20 @@ std::vector<OutputFit> ComputeFitMetrics(
           variance > 0 ? 1.0 - v.squaredNorm() / variance : std::nan("");
       f.lags = std::min<int>(max_lag, f.samples / 4);
       f.correlation_bound = 2.0 / std::sqrt(n);
+      const Eigen::VectorXd dv = v.array() - v.mean();
       int outside = 0;
-      for (int tau = 1; tau <= f.lags; ++tau)
-        outside += std::abs(CrossCorrelation(v, v, tau)) > f.correlation_bound;
+      for (int tau = 1; tau <= f.lags; ++tau) {
+        outside += std::abs(CrossCorrelation(dv, dv, dv.squaredNorm(), tau)) >
+                   f.correlation_bound;
+      }
       f.whiteness_outside =
           f.lags > 0 ? static_cast<double>(outside) / f.lags : 0.0;
       for (Eigen::Index i = 0; i < seg.inputs.cols(); ++i) {
-        const Eigen::VectorXd u = seg.inputs.col(i);
+        const Eigen::VectorXd du =
+            seg.inputs.col(i).array() - seg.inputs.col(i).mean();
+        const double norm = std::sqrt(dv.squaredNorm() * du.squaredNorm());
         for (int tau = -f.lags; tau <= f.lags; ++tau) {
-          const double c = std::abs(CrossCorrelation(v, u, tau));
+          const double c = std::abs(CrossCorrelation(dv, du, norm, tau));
           if (c > f.max_input_correlation) {
             f.max_input_correlation = c;
             f.most_correlated_input = def.inputs[static_cast<size_t>(i)].name;

@@ -1,8 +1,11 @@
 #include "flightid/identify/information.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
+#include <unsupported/Eigen/FFT>
 
 namespace flightid {
 
@@ -44,6 +47,63 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& c) {
     }
   }
   return r;
+}
+
+Eigen::MatrixXd ColoredResidualProduct(const Eigen::MatrixXd& J,
+                                       const Eigen::VectorXd& e,
+                                       Eigen::Index max_lag) {
+  using Complex = std::complex<double>;
+  const Eigen::Index n = J.rows(), p = J.cols();
+  const Eigen::Index lags =
+      std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
+  Eigen::Index N = 1;
+  while (N < n + lags) N *= 2;
+  Eigen::FFT<double> fft;
+  // Real sequences: the half spectrum, bins 0..N/2, holds everything.
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  // Autocovariance by the periodogram of the zero-padded residuals: with
+  // N >= n + lags the circular lags 0..lags equal the linear ones.
+  std::vector<double> padded(static_cast<size_t>(N), 0.0), back;
+  for (Eigen::Index k = 0; k < n; ++k) padded[static_cast<size_t>(k)] = e[k];
+  std::vector<Complex> spectrum;
+  fft.fwd(spectrum, padded);
+  for (auto& s : spectrum) s = std::norm(s);
+  fft.inv(back, spectrum, N);
+  // The symmetric kernel rho(|tau|), tau = -lags..lags, placed circularly.
+  std::fill(padded.begin(), padded.end(), 0.0);
+  for (Eigen::Index t = 0; t <= lags; ++t) {
+    const double rho = back[static_cast<size_t>(t)] / static_cast<double>(n);
+    padded[static_cast<size_t>(t)] = rho;
+    if (t > 0) padded[static_cast<size_t>(N - t)] = rho;
+  }
+  std::vector<Complex> kernel;
+  fft.fwd(kernel, padded);
+  std::vector<std::vector<Complex>> columns(static_cast<size_t>(p));
+  for (Eigen::Index a = 0; a < p; ++a) {
+    std::fill(padded.begin(), padded.end(), 0.0);
+    for (Eigen::Index k = 0; k < n; ++k)
+      padded[static_cast<size_t>(k)] = J(k, a);
+    fft.fwd(columns[static_cast<size_t>(a)], padded);
+  }
+  // Parseval: a^T (kernel * b) = (1/N) sum_f conj(A_f) K_f B_f over all N
+  // bins; K is real and the bins f and N - f are conjugate, so the inner bins
+  // of the half spectrum count twice.
+  const size_t half = static_cast<size_t>(N / 2);
+  Eigen::MatrixXd product(p, p);
+  for (Eigen::Index a = 0; a < p; ++a) {
+    for (Eigen::Index b = a; b < p; ++b) {
+      const auto& A = columns[static_cast<size_t>(a)];
+      const auto& B = columns[static_cast<size_t>(b)];
+      double sum = 0.0;
+      for (size_t f = 0; f <= half; ++f) {
+        const double term = kernel[f].real() * (A[f].real() * B[f].real() +
+                                                A[f].imag() * B[f].imag());
+        sum += (f == 0 || f == half) ? term : 2.0 * term;
+      }
+      product(a, b) = product(b, a) = sum / static_cast<double>(N);
+    }
+  }
+  return product;
 }
 
 }  // namespace flightid

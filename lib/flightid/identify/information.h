@@ -21,4 +21,15 @@ InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& fisher);
 // rho_ab = C_ab / sqrt(C_aa C_bb) (NaN where a variance is 0).
 Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 
+// The middle term of the Morelli & Klein (1997) covariance for colored
+// residuals, J^T P J with P_kl = rho(|k - l|) for |k - l| <= max_lag (and 0
+// beyond), rho the biased autocovariance of the residual sequence e:
+//   rho(tau) = (1/n) sum_k e_k e_{k+tau}.
+// J is n x p, the sensitivities of one output. Computed exactly (to rounding)
+// with zero-padded FFTs, N >= n + max_lag: p transforms and p^2 N products
+// instead of the 2 n max_lag p of the direct sum.
+Eigen::MatrixXd ColoredResidualProduct(const Eigen::MatrixXd& J,
+                                       const Eigen::VectorXd& e,
+                                       Eigen::Index max_lag);
+
 }  // namespace flightid

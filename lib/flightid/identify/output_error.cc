@@ -46,10 +46,9 @@ Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
 // Morelli & Klein (1997) correction for colored residuals:
 //   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
 // with J_j the weighted sensitivities of output j and rho_j the autocovariance
-// of its weighted residuals within each segment, for lags up to `max_lag`. P_j
-// J_j is accumulated lag by lag (O(n L p) per output instead of the O(n L p^2)
-// of a product per lag). The weighted Jacobian of one segment on the columns it
-// touches.
+// of its weighted residuals within each segment, for lags up to `max_lag`
+// (ColoredResidualProduct, by FFT). The weighted Jacobian of one segment on the
+// columns it touches.
 struct SegmentJacobian {
   std::vector<int> cols;  // global column of each block column
   Eigen::MatrixXd J;      // (samples * ny) x cols.size()
@@ -72,15 +71,7 @@ Eigen::MatrixXd ColoredResidualMiddle(
       Eigen::MatrixXd Jj(n, c);
       for (Eigen::Index k = 0; k < n; ++k)
         Jj.row(k) = jacobians[s].J.row(k * ny + j);
-      const double rho0 = e.col(j).squaredNorm() / static_cast<double>(n);
-      Eigen::MatrixXd PJ = rho0 * Jj;
-      for (Eigen::Index tau = 1; tau <= lags; ++tau) {
-        const double rho = e.col(j).head(n - tau).dot(e.col(j).tail(n - tau)) /
-                           static_cast<double>(n);
-        PJ.topRows(n - tau) += rho * Jj.bottomRows(n - tau);
-        PJ.bottomRows(n - tau) += rho * Jj.topRows(n - tau);
-      }
-      local += Jj.transpose() * PJ;
+      local += ColoredResidualProduct(Jj, e.col(j), lags);
     }
     for (Eigen::Index a = 0; a < c; ++a) {
       for (Eigen::Index b = 0; b < c; ++b)
@@ -102,7 +93,10 @@ std::string Format(const char* fmt, double v) {
 OutputErrorOptions::OutputErrorOptions() {
   solver.minimizer_type = ceres::TRUST_REGION;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  // Gauss-Newton on the normal equations (the information matrix J^T W J), as
+  // in the classic output-error programs (Maine & Iliff 1986; SIDPAC oe.m);
+  // Ceres' Jacobi column scaling keeps them well conditioned.
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver.max_num_iterations = 100;
   solver.function_tolerance = 1e-12;
   solver.gradient_tolerance = 1e-14;
@@ -209,7 +203,8 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       local[s].push_back(0.0);
     }
     local_total += layout.size();
-    costs.push_back(std::make_unique<SegmentCost>(&shared, &seg, layout));
+    costs.push_back(
+        std::make_unique<SegmentCost>(&shared, &seg, layout, weights));
   }
   if (k + local_total == 0)
     throw InputError(e.spec.path, 0, 0,
@@ -238,17 +233,17 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t s = 0; s < costs.size(); ++s) {
-    owned.push_back(
-        std::make_unique<WeightedCost>(costs[s].get(), weights, ny));
     std::vector<double*> blocks;
     if (k > 0) blocks.push_back(theta.data());
     if (!local[s].empty()) {
       blocks.push_back(local[s].data());
       ordering->AddElementToGroup(local[s].data(), 0);
     }
-    problem.AddResidualBlock(owned.back().get(), nullptr, blocks);
+    problem.AddResidualBlock(costs[s].get(), nullptr, blocks);
   }
   std::vector<std::unique_ptr<ceres::CostFunction>> continuity_costs;
+  // The residual blocks other than the segments' (continuity, priors).
+  std::vector<ceres::ResidualBlockId> other_blocks;
   for (const auto& [a, b] : continuity.pairs) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<ContinuityFunctor, 8>(
         new ContinuityFunctor(&shared, &e.segments[static_cast<size_t>(a)],
@@ -269,7 +264,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     blocks.push_back(local[static_cast<size_t>(b)].data());
     cost->SetNumResiduals(static_cast<int>(continuity.weights.size()));
     continuity_costs.emplace_back(cost);
-    problem.AddResidualBlock(cost, nullptr, blocks);
+    other_blocks.push_back(problem.AddResidualBlock(cost, nullptr, blocks));
   }
   if (k > 0) {
     ordering->AddElementToGroup(theta.data(), 1);
@@ -281,7 +276,8 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       if (p.prior_value) {
         owned.push_back(
             std::make_unique<PriorCost>(k, i, *p.prior_value, *p.prior_sigma));
-        problem.AddResidualBlock(owned.back().get(), nullptr, theta.data());
+        other_blocks.push_back(problem.AddResidualBlock(owned.back().get(),
+                                                        nullptr, theta.data()));
       }
     }
   }
@@ -309,11 +305,23 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     if (!(R[j] > 0)) R[j] = 1e-12;  // a perfect start fit: any positive weight
   }
   double det_r = R.prod();
+  // While R still moves (the first pass, and any after a change of det(R)
+  // over 1e-3) the solve for theta need not be tight: its optimum moves with
+  // R. Those passes stop at a relative cost change of 1e-6; the passes that
+  // decide convergence run at the solver's own tolerance.
+  double last_change = 1.0;
   for (int relax = 0; relax < options.max_relaxations; ++relax) {
     for (int j = 0; j < ny; ++j)
       (*weights)[static_cast<size_t>(j)] = 1.0 / std::sqrt(R[j]);
+    ceres::Solver::Options pass = solver;
+    const bool loose = options.estimate_noise && last_change > 1e-3;
+    if (loose) {
+      pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
+      pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
+    }
     ceres::Solver::Summary s;
-    ceres::Solve(solver, &problem, &s);
+    ceres::Solve(pass, &problem, &s);
+
     summary.solver_iterations += static_cast<int>(s.iterations.size());
     summary.relaxations = relax + 1;
     RelaxationStep step;
@@ -337,8 +345,14 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     step.det_r = det_new;
     summary.history.push_back(step);
     const double change = std::abs(det_new - det_r) / det_r;
+    last_change = change;
     R = R_new;
     det_r = det_new;
+    if (change < options.convergence && loose &&
+        relax + 1 < options.max_relaxations) {
+      last_change = 0.0;  // converged on a loose pass: confirm with a tight one
+      continue;
+    }
     if (change < options.convergence) {
       summary.converged = s.termination_type == ceres::CONVERGENCE ||
                           s.termination_type == ceres::NO_CONVERGENCE;
@@ -408,61 +422,70 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
 
   // Fisher information from the weighted sensitivities at the solution: F = J^T
   // J.
-  ceres::Problem::EvaluateOptions eval;
-  if (k > 0) eval.parameter_blocks.push_back(theta.data());
-  for (auto& l : local) {
-    if (!l.empty()) eval.parameter_blocks.push_back(l.data());
-  }
-  ceres::CRSMatrix crs;
-  problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs);
   const Eigen::Index p = k + local_total;
   // Each segment's rows touch only the shared parameters and its own unknowns:
   // keep them as dense blocks on those columns (memory ~ rows x (k + local),
-  // not rows x p), and assemble F from the blocks; the remaining rows (priors)
-  // are added as sparse outer products.
+  // not rows x p), evaluated straight from the segment costs, and assemble F
+  // from the blocks; the other rows (continuity, priors) are added from a
+  // sparse evaluation of those residual blocks alone.
   std::vector<SegmentJacobian> blocks;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
-  int row = 0;
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  int column = k;
   for (size_t seg = 0; seg < costs.size(); ++seg) {
     const int rows = costs[seg]->num_residuals();
+    const int nl = costs[seg]->layout().size();
     SegmentJacobian b;
-    std::vector<int> position(static_cast<size_t>(p), -1);
-    for (int r = row; r < row + rows; ++r) {
-      for (int q = crs.rows[static_cast<size_t>(r)];
-           q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
-        const int c = crs.cols[static_cast<size_t>(q)];
-        if (position[static_cast<size_t>(c)] < 0) {
-          position[static_cast<size_t>(c)] = static_cast<int>(b.cols.size());
-          b.cols.push_back(c);
-        }
-      }
+    for (int c = 0; c < k; ++c) b.cols.push_back(c);
+    for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
+    column += nl;
+    RowMajor jt(rows, k), jl(rows, nl);
+    std::vector<double> r(static_cast<size_t>(rows));
+    std::vector<double*> parameters, jacobians;
+    if (k > 0)
+      parameters.push_back(theta.data()), jacobians.push_back(jt.data());
+    if (nl > 0) {
+      parameters.push_back(local[seg].data());
+      jacobians.push_back(jl.data());
     }
-    b.J = Eigen::MatrixXd::Zero(rows, static_cast<Eigen::Index>(b.cols.size()));
-    for (int r = row; r < row + rows; ++r) {
-      for (int q = crs.rows[static_cast<size_t>(r)];
-           q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
-        b.J(r - row,
-            position[static_cast<size_t>(crs.cols[static_cast<size_t>(q)])]) =
-            crs.values[static_cast<size_t>(q)];
-      }
+    if (!costs[seg]->Evaluate(parameters.data(), r.data(), jacobians.data())) {
+      throw NumericalError("the simulation of segment '" +
+                           e.segments[seg].name +
+                           "' failed at the solution (sensitivities)");
     }
-    const Eigen::MatrixXd block = b.J.transpose() * b.J;
+    b.J.resize(rows, k + nl);
+    b.J.leftCols(k) = jt;
+    b.J.rightCols(nl) = jl;
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(k + nl, k + nl);
+    block.selfadjointView<Eigen::Lower>().rankUpdate(b.J.transpose());
+    block = block.selfadjointView<Eigen::Lower>();
     for (size_t a = 0; a < b.cols.size(); ++a) {
       for (size_t c = 0; c < b.cols.size(); ++c)
         F(b.cols[a], b.cols[c]) +=
             block(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c));
     }
     blocks.push_back(std::move(b));
-    row += rows;
   }
-  for (int r = row; r < crs.num_rows; ++r) {
-    for (int q = crs.rows[static_cast<size_t>(r)];
-         q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
-      for (int t = crs.rows[static_cast<size_t>(r)];
-           t < crs.rows[static_cast<size_t>(r) + 1]; ++t) {
-        F(crs.cols[static_cast<size_t>(q)], crs.cols[static_cast<size_t>(t)]) +=
-            crs.values[static_cast<size_t>(q)] *
-            crs.values[static_cast<size_t>(t)];
+  if (!other_blocks.empty()) {
+    ceres::Problem::EvaluateOptions eval;
+    if (k > 0) eval.parameter_blocks.push_back(theta.data());
+    for (auto& l : local) {
+      if (!l.empty()) eval.parameter_blocks.push_back(l.data());
+    }
+    eval.residual_blocks = other_blocks;
+    ceres::CRSMatrix crs;
+    problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs);
+    for (int r = 0; r < crs.num_rows; ++r) {
+      for (int q = crs.rows[static_cast<size_t>(r)];
+           q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {
+        for (int t = crs.rows[static_cast<size_t>(r)];
+             t < crs.rows[static_cast<size_t>(r) + 1]; ++t) {
+          F(crs.cols[static_cast<size_t>(q)],
+            crs.cols[static_cast<size_t>(t)]) +=
+              crs.values[static_cast<size_t>(q)] *
+              crs.values[static_cast<size_t>(t)];
+        }
       }
     }
   }

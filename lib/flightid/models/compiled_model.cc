@@ -1,5 +1,6 @@
 #include "flightid/models/compiled_model.h"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -176,6 +177,65 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   }
   tape_ = builder.Finish();
   dynamics_end_ = tape_.section_ends.front();
+  HoistInvariants();
+}
+
+void CompiledModel::HoistInvariants() {
+  // Each slot's dependence on (x, u): none (parameters, constants), affine, or
+  // nonlinear. The tape is in SSA form (every temporary written once), so the
+  // invariant instructions can move ahead of the others unchanged.
+  constexpr unsigned char kInvariant = 0, kAffine = 1, kNonlinear = 2;
+  std::vector<unsigned char> kind(static_cast<size_t>(tape_.num_slots),
+                                  kInvariant);
+  for (int i = 0; i < parameter_base_; ++i)
+    kind[static_cast<size_t>(i)] = kAffine;  // states and inputs
+  auto of = [&](int s) {
+    return s >= 0 ? kind[static_cast<size_t>(s)] : kInvariant;
+  };
+  std::vector<Instruction> prologue, dynamics, outputs;
+  for (size_t k = 0; k < tape_.code.size(); ++k) {
+    const Instruction& i = tape_.code[k];
+    const unsigned char a = of(i.a), b = of(i.b), c = of(i.c);
+    unsigned char d = kNonlinear;
+    switch (i.op) {
+      case OpCode::kCopy:
+      case OpCode::kNeg:
+        d = a;
+        break;
+      case OpCode::kAdd:
+      case OpCode::kSub:
+        d = std::max(a, b);
+        break;
+      case OpCode::kMul:
+        d = a == kInvariant || b == kInvariant ? std::max(a, b) : kNonlinear;
+        break;
+      case OpCode::kMulAdd:
+        d = a == kInvariant || b == kInvariant ? std::max(a, b) : kNonlinear;
+        d = std::max(d, c);
+        break;
+      case OpCode::kDiv:
+        d = b == kInvariant ? a : kNonlinear;
+        break;
+      default:  // functions, powers, min/max: invariant only when their
+                // arguments are
+        d = std::max(a, b) == kInvariant ? kInvariant : kNonlinear;
+        break;
+    }
+    kind[static_cast<size_t>(i.dst)] = d;
+    (d == kInvariant     ? prologue
+     : k < dynamics_end_ ? dynamics
+                         : outputs)
+        .push_back(i);
+  }
+  affine_ = true;
+  for (int s : derivative_slots_) affine_ = affine_ && of(s) != kNonlinear;
+  for (int s : output_slots_) affine_ = affine_ && of(s) != kNonlinear;
+  prologue_end_ = prologue.size();
+  dynamics_end_ = prologue_end_ + dynamics.size();
+  tape_.code = std::move(prologue);
+  tape_.code.insert(tape_.code.end(), dynamics.begin(), dynamics.end());
+  tape_.code.insert(tape_.code.end(), outputs.begin(), outputs.end());
+  tape_.section_ends = {prologue_end_, dynamics_end_, tape_.code.size()};
 }
 
 int CompiledModel::FindState(const std::string& name) const {

@@ -54,13 +54,36 @@ class CompiledModel {
     LoadConstants(tape_, workspace);
   }
 
+  // Evaluation for one parameter set, as the simulation does it: bind the
+  // parameters once (this also runs the loop-invariant instructions, those
+  // depending on parameters and constants only), then evaluate at each
+  // (x, u). The input scalar U may be double while T is a Jet.
+  template <typename T>
+  void BindParameters(const T* p, T* workspace) const {
+    for (int i = 0; i < num_parameters(); ++i)
+      workspace[parameter_base_ + i] = p[i];
+    EvaluateRange(tape_, 0, prologue_end_, workspace);
+  }
+  template <typename T, typename U>
+  void BoundDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
+    BindStatesAndInputs(x, u, workspace);
+    EvaluateRange(tape_, prologue_end_, dynamics_end_, workspace);
+    ReadDerivatives(workspace, xdot);
+  }
+  // The outputs; the state derivatives are then available (ReadDerivatives).
+  template <typename T, typename U>
+  void BoundOutputs(const T* x, const U* u, T* workspace, T* y) const {
+    BindStatesAndInputs(x, u, workspace);
+    EvaluateRange(tape_, prologue_end_, tape_.code.size(), workspace);
+    for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
+  }
+
+  // One-shot evaluation (binds everything each call).
   template <typename T>
   void Derivatives(
       const T* x, const T* u, const T* p, T* workspace, T* xdot) const {
-    Bind(x, u, p, workspace);
-    EvaluateRange(tape_, 0, dynamics_end_, workspace);
-    for (int i = 0; i < num_states(); ++i)
-      xdot[i] = workspace[derivative_slots_[i]];
+    BindParameters(p, workspace);
+    BoundDerivatives(x, u, workspace, xdot);
   }
 
   // The state derivatives of the last Outputs() call on this workspace.
@@ -74,22 +97,32 @@ class CompiledModel {
   // (ReadDerivatives).
   template <typename T>
   void Outputs(const T* x, const T* u, const T* p, T* workspace, T* y) const {
-    Bind(x, u, p, workspace);
-    Evaluate(tape_, workspace);
-    for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
+    BindParameters(p, workspace);
+    BoundOutputs(x, u, workspace, y);
   }
 
+  // True when x' = f(x, u) and y = h(x, u) are affine in the states and inputs
+  // for every parameter value (no product, quotient or function of states and
+  // inputs): the linear models. The simulation then propagates the exact
+  // Runge-Kutta transition matrices instead of evaluating the tape per stage.
+  bool is_affine() const { return affine_; }
+  // Instructions run once per parameter set, and per evaluation.
+  size_t num_invariant_instructions() const { return prologue_end_; }
+
  private:
-  template <typename T>
-  void Bind(const T* x, const T* u, const T* p, T* w) const {
+  template <typename T, typename U>
+  void BindStatesAndInputs(const T* x, const U* u, T* w) const {
     for (int i = 0; i < num_states(); ++i) w[i] = x[i];
-    for (int i = 0; i < num_inputs(); ++i) w[input_base_ + i] = u[i];
-    for (int i = 0; i < num_parameters(); ++i) w[parameter_base_ + i] = p[i];
+    for (int i = 0; i < num_inputs(); ++i) w[input_base_ + i] = T(u[i]);
   }
+  // Sorts the tape into [invariant | dynamics | outputs] and decides
+  // is_affine().
+  void HoistInvariants();
 
   ModelDefinition definition_;
   Tape tape_;
-  size_t dynamics_end_ = 0;
+  size_t prologue_end_ = 0, dynamics_end_ = 0;
+  bool affine_ = false;
   int input_base_ = 0, parameter_base_ = 0, constant_base_ = 0;
   std::vector<int> derivative_slots_, output_slots_;
 };

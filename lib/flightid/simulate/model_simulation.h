@@ -10,7 +10,10 @@
 // the state at sample k.
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -19,6 +22,281 @@
 namespace flightid {
 
 enum class InputInterpolation { kLinear, kZeroOrderHold };
+
+namespace internal {
+
+// Runge-Kutta over the tape: four model evaluations per step.
+template <typename T, typename Sink>
+int SimulateRungeKutta(const CompiledModel& model,
+                       const Eigen::MatrixXd& inputs,
+                       double dt,
+                       InputInterpolation interpolation,
+                       const std::vector<int>& outputs,
+                       T* w,
+                       const T* x0,
+                       Sink&& sink,
+                       T* final_state) {
+  using std::isfinite;
+  const int n = model.num_states(), m = model.num_inputs(),
+            ny = static_cast<int>(outputs.size());
+  const Eigen::Index samples = inputs.rows();
+  std::vector<T> x(x0, x0 + n), k1(n), k2(n), k3(n), k4(n), tmp(n),
+      all_outputs(static_cast<size_t>(model.num_outputs())), yk(ny);
+  std::vector<double> u(static_cast<size_t>(m));
+  const bool linear = interpolation == InputInterpolation::kLinear;
+  const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
+    model.BoundOutputs(x.data(), u.data(), w, all_outputs.data());
+    for (int j = 0; j < ny; ++j) {
+      yk[j] = all_outputs[outputs[j]];
+      if (!isfinite(yk[j])) return static_cast<int>(k);
+    }
+    sink(k, yk.data());
+    if (k + 1 == samples) break;
+    // k1 at (x, u_k): the output pass above already evaluated the derivatives.
+    model.ReadDerivatives(w, k1.data());
+    for (int i = 0; i < m; ++i)
+      u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
+    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k1[i];
+    model.BoundDerivatives(tmp.data(), u.data(), w, k2.data());
+    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k2[i];
+    model.BoundDerivatives(tmp.data(), u.data(), w, k3.data());
+    if (linear) {
+      for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
+    }
+    for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
+    model.BoundDerivatives(tmp.data(), u.data(), w, k4.data());
+    for (int i = 0; i < n; ++i) {
+      x[i] += sixth_dt * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+      if (!isfinite(x[i])) return static_cast<int>(k + 1);
+    }
+  }
+  if (final_state) std::copy(x.begin(), x.end(), final_state);
+  return -1;
+}
+
+// *acc += a * b; for Jets without the temporaries of the operator form, and
+// with half the work when a factor has no derivative part (a double).
+inline void MultiplyAdd(double a, double b, double* acc) { *acc += a * b; }
+template <typename S, int N>
+inline void MultiplyAdd(const ceres::Jet<S, N>& a,
+                        const ceres::Jet<S, N>& b,
+                        ceres::Jet<S, N>* acc) {
+  acc->a += a.a * b.a;
+  acc->v.noalias() += a.a * b.v + b.a * a.v;
+}
+template <typename S, int N>
+inline void MultiplyAdd(const ceres::Jet<S, N>& a,
+                        double b,
+                        ceres::Jet<S, N>* acc) {
+  acc->a += a.a * b;
+  acc->v.noalias() += b * a.v;
+}
+template <typename S, int N>
+inline void MultiplyAdd(double a,
+                        const ceres::Jet<S, N>& b,
+                        ceres::Jet<S, N>* acc) {
+  acc->a += a * b.a;
+  acc->v.noalias() += a * b.v;
+}
+template <typename S, int N>
+inline void MultiplyAdd(double a, double b, ceres::Jet<S, N>* acc) {
+  acc->a += a * b;
+}
+
+inline bool HasDerivative(double) { return false; }
+template <typename S, int N>
+inline bool HasDerivative(const ceres::Jet<S, N>& a) {
+  return (a.v.array() != 0.0).any();
+}
+inline double ValueOf(double a) { return a; }
+template <typename S, int N>
+inline double ValueOf(const ceres::Jet<S, N>& a) {
+  return a.a;
+}
+
+// One coefficient of a sparse product: out[row] += value * source[col].
+template <typename V>
+struct Term {
+  int row, col;
+  V value;
+};
+
+// The nonzero entries of M: with a derivative part, and without (as double).
+template <typename T>
+void SplitTerms(const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& M,
+                std::vector<Term<T>>* varying,
+                std::vector<Term<double>>* constant) {
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      const T& v = M(r, c);
+      const int row = static_cast<int>(r), col = static_cast<int>(c);
+      if (HasDerivative(v)) {
+        varying->push_back({row, col, v});
+      } else if (ValueOf(v) != 0.0) {
+        constant->push_back({row, col, ValueOf(v)});
+      }
+    }
+  }
+}
+
+// The same Runge-Kutta scheme for a model affine in (x, u):
+//   x' = A x + B u + c,   y = C x + D u + e.
+// One step of RK4 with the input at the start, midpoints and end of the step
+// is linear in (x, w0, wm, w1), w = B u + c:
+//   x+ = Phi x + G0 w0 + Gm wm + G1 w1,
+// with Phi = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and G0, Gm, G1 its input
+// weights. The matrices are formed once (exactly, from the tape's affine
+// decomposition) and each step costs two small matrix-vector products.
+template <typename T, typename Sink>
+int SimulateAffine(const CompiledModel& model,
+                   const Eigen::MatrixXd& inputs,
+                   double dt,
+                   InputInterpolation interpolation,
+                   const std::vector<int>& outputs,
+                   T* w,
+                   const T* x0,
+                   Sink&& sink,
+                   T* final_state) {
+  using std::isfinite;
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  const int n = model.num_states(), m = model.num_inputs(),
+            ny = static_cast<int>(outputs.size());
+  const Eigen::Index samples = inputs.rows();
+  // The affine decomposition: evaluations at 0 and at the unit vectors. As the
+  // tape is affine, the differences are the coefficients (to rounding).
+  Matrix A(n, n), B(n, m), C(ny, n), D(ny, m);
+  Vector c(n), e(ny);
+  std::vector<T> x(static_cast<size_t>(n), T(0.0)), xdot(n),
+      all(static_cast<size_t>(model.num_outputs()));
+  std::vector<double> u(static_cast<size_t>(m), 0.0);
+  auto evaluate = [&](Vector* f, Vector* h) {
+    model.BoundOutputs(x.data(), u.data(), w, all.data());
+    model.ReadDerivatives(w, xdot.data());
+    for (int i = 0; i < n; ++i) (*f)[i] = xdot[static_cast<size_t>(i)];
+    for (int j = 0; j < ny; ++j) (*h)[j] = all[static_cast<size_t>(outputs[j])];
+  };
+  evaluate(&c, &e);
+  Vector f(n), h(ny);
+  for (int i = 0; i < n + m; ++i) {
+    if (i < n) {
+      x[static_cast<size_t>(i)] = T(1.0);
+    } else {
+      u[static_cast<size_t>(i - n)] = 1.0;
+    }
+    evaluate(&f, &h);
+    if (i < n) {
+      A.col(i) = f - c, C.col(i) = h - e;
+      x[static_cast<size_t>(i)] = T(0.0);
+    } else {
+      B.col(i - n) = f - c, D.col(i - n) = h - e;
+      u[static_cast<size_t>(i - n)] = 0.0;
+    }
+  }
+  // The RK4 step's matrices: Phi from (x, 0, 0, 0), G0/Gm/G1 from unit w's.
+  const T half(0.5 * dt), full(dt), sixth(dt / 6.0);
+  auto step = [&](const Matrix& x_in, const Matrix& w0, const Matrix& wm,
+                  const Matrix& w1) -> Matrix {
+    const Matrix k1 = A * x_in + w0;
+    const Matrix k2 = A * (x_in + half * k1) + wm;
+    const Matrix k3 = A * (x_in + half * k2) + wm;
+    const Matrix k4 = A * (x_in + full * k3) + w1;
+    return x_in + sixth * (k1 + T(2.0) * (k2 + k3) + k4);
+  };
+  const Matrix I = Matrix::Identity(n, n), Z = Matrix::Zero(n, n);
+  const Matrix Phi = step(I, Z, Z, Z), G0 = step(Z, I, Z, Z),
+               Gm = step(Z, Z, I, Z), G1 = step(Z, Z, Z, I);
+  const Vector g = (G0 + Gm + G1) * c;
+  // x+ = Phi x + P u_k + Q u_k+1 + g (linear interpolation: u_m is the mean).
+  Matrix P, Q;
+  if (interpolation == InputInterpolation::kLinear) {
+    P = (G0 + T(0.5) * Gm) * B, Q = (T(0.5) * Gm + G1) * B;
+  } else {
+    P = (G0 + Gm + G1) * B, Q = Matrix::Zero(n, m);
+  }
+  // The per-sample products as lists of nonzero terms, split into those with
+  // derivatives and those without (kept as doubles: half the work of a Jet
+  // product). Outputs that are states make C a constant selection: one term
+  // per output instead of a row of Jet products.
+  std::vector<Term<T>> c_var, d_var, phi_var, p_var, q_var;
+  std::vector<Term<double>> c_con, d_con, phi_con, p_con, q_con;
+  SplitTerms(C, &c_var, &c_con), SplitTerms(D, &d_var, &d_con);
+  SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
+  SplitTerms(Q, &q_var, &q_con);
+  auto apply = [](const auto& var, const auto& con, const auto& source,
+                  std::vector<T>* out) {
+    for (const auto& t : var)
+      MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
+                  &(*out)[static_cast<size_t>(t.row)]);
+    for (const auto& t : con)
+      MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
+                  &(*out)[static_cast<size_t>(t.row)]);
+  };
+  std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
+      yk(static_cast<size_t>(ny));
+  std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
+    for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
+    apply(c_var, c_con, xk, &yk);
+    apply(d_var, d_con, uk, &yk);
+    for (int j = 0; j < ny; ++j) {
+      if (!isfinite(yk[static_cast<size_t>(j)])) return static_cast<int>(k);
+    }
+    sink(k, yk.data());
+    if (k + 1 == samples) break;
+    for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
+    for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
+    apply(phi_var, phi_con, xk, &next);
+    apply(p_var, p_con, uk, &next);
+    apply(q_var, q_con, un, &next);
+    for (int r = 0; r < n; ++r) {
+      if (!isfinite(next[static_cast<size_t>(r)]))
+        return static_cast<int>(k + 1);
+    }
+    xk.swap(next);
+  }
+  if (final_state) {
+    for (int i = 0; i < n; ++i) final_state[i] = xk[i];
+  }
+  return -1;
+}
+
+}  // namespace internal
+
+// Simulates the model over the input history from x0, calling
+// sink(k, y_k) with the outputs `outputs` at each sample k. Returns the first
+// sample index at which the state or an output is not finite (the sink is not
+// called for it), or -1. Models affine in (x, u) take the transition-matrix
+// form of the same scheme (internal::SimulateAffine); `affine = false` forces
+// the stage-by-stage evaluation.
+template <typename T, typename Sink>
+int SimulateModel(const CompiledModel& model,
+                  const Eigen::MatrixXd& inputs,
+                  double dt,
+                  InputInterpolation interpolation,
+                  const T* parameters,
+                  const T* x0,
+                  const std::vector<int>& outputs,
+                  std::vector<T>& workspace,
+                  Sink&& sink,
+                  T* final_state = nullptr,
+                  bool affine = true) {
+  if (static_cast<int>(workspace.size()) < model.workspace_size()) {
+    workspace.assign(static_cast<size_t>(model.workspace_size()), T(0.0));
+  }
+  T* w = workspace.data();
+  model.InitializeWorkspace(w);
+  model.BindParameters(parameters, w);
+  if (affine && model.is_affine()) {
+    return internal::SimulateAffine(model, inputs, dt, interpolation, outputs,
+                                    w, x0, sink, final_state);
+  }
+  return internal::SimulateRungeKutta(model, inputs, dt, interpolation, outputs,
+                                      w, x0, sink, final_state);
+}
 
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model
 // outputs `outputs`. Returns the first sample index at which the state or an
@@ -33,50 +311,15 @@ int SimulateOutputs(const CompiledModel& model,
                     const std::vector<int>& outputs,
                     std::vector<T>& workspace,
                     T* y,
-                    T* final_state = nullptr) {
-  using std::isfinite;
-  const int n = model.num_states(), m = model.num_inputs(),
-            ny = static_cast<int>(outputs.size());
-  const int no = model.num_outputs();
-  const Eigen::Index samples = inputs.rows();
-  if (static_cast<int>(workspace.size()) < model.workspace_size()) {
-    workspace.assign(static_cast<size_t>(model.workspace_size()), T(0.0));
-  }
-  model.InitializeWorkspace(workspace.data());
-  std::vector<T> x(x0, x0 + n), k1(n), k2(n), k3(n), k4(n), tmp(n), u(m),
-      all_outputs(no);
-  T* w = workspace.data();
-  const T half_dt(0.5 * dt), sixth_dt(dt / 6.0), full_dt(dt);
-  for (Eigen::Index k = 0; k < samples; ++k) {
-    for (int i = 0; i < m; ++i) u[i] = T(inputs(k, i));
-    model.Outputs(x.data(), u.data(), parameters, w, all_outputs.data());
-    for (int j = 0; j < ny; ++j) {
-      y[k * ny + j] = all_outputs[outputs[j]];
-      if (!isfinite(y[k * ny + j])) return static_cast<int>(k);
-    }
-    if (k + 1 == samples) break;
-    // k1 at (x, u_k): the output pass above already evaluated the derivatives.
-    model.ReadDerivatives(w, k1.data());
-    const bool linear = interpolation == InputInterpolation::kLinear;
-    for (int i = 0; i < m; ++i)
-      u[i] = T(linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i));
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k1[i];
-    model.Derivatives(tmp.data(), u.data(), parameters, w, k2.data());
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k2[i];
-    model.Derivatives(tmp.data(), u.data(), parameters, w, k3.data());
-    for (int i = 0; i < m; ++i)
-      u[i] = T(linear ? inputs(k + 1, i) : inputs(k, i));
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + full_dt * k3[i];
-    model.Derivatives(tmp.data(), u.data(), parameters, w, k4.data());
-    for (int i = 0; i < n; ++i) {
-      x[i] += sixth_dt * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
-      if (!isfinite(x[i])) return static_cast<int>(k + 1);
-    }
-  }
-  if (final_state) {
-    for (int i = 0; i < n; ++i) final_state[i] = x[i];
-  }
-  return -1;
+                    T* final_state = nullptr,
+                    bool affine = true) {
+  const size_t ny = outputs.size();
+  return SimulateModel(
+      model, inputs, dt, interpolation, parameters, x0, outputs, workspace,
+      [y, ny](Eigen::Index k, const T* yk) {
+        std::copy(yk, yk + ny, y + static_cast<size_t>(k) * ny);
+      },
+      final_state, affine);
 }
 
 }  // namespace flightid

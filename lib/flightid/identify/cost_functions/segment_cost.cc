@@ -1,15 +1,18 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace flightid {
 
 SegmentCost::SegmentCost(const SharedProblem* shared,
                          const Segment* segment,
-                         SegmentLayout layout)
+                         SegmentLayout layout,
+                         std::shared_ptr<const std::vector<double>> weights)
     : shared_(shared),
       segment_(segment),
       layout_(std::move(layout)),
+      weights_(std::move(weights)),
       num_free_(static_cast<int>(shared->free_parameters.size())) {
   set_num_residuals(segment->samples() *
                     static_cast<int>(shared->outputs.size()));
@@ -33,7 +36,7 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   if (num_free_ > 0) blocks.push_back(t.data());
   if (layout_.size() > 0) blocks.push_back(l.data());
   std::vector<double> flat(static_cast<size_t>(num_residuals()));
-  if (!Evaluate(blocks.data(), flat.data(), nullptr)) {
+  if (!EvaluateWeighted(blocks.data(), flat.data(), nullptr, nullptr)) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
     return r;
   }
@@ -112,12 +115,11 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
                                    double** jacobians) const {
   using J = ceres::Jet<double, N>;
   const SharedProblem& s = *shared_;
-  const int ny = static_cast<int>(s.outputs.size()),
-            samples = segment_->samples();
+  const int ny = static_cast<int>(s.outputs.size());
   const int nl = layout_.size(), total = num_free_ + nl;
   std::vector<J> p(s.parameter_values.size()),
       x0(static_cast<size_t>(s.model->num_states()));
-  std::vector<J> y(static_cast<size_t>(samples * ny)), workspace;
+  std::vector<J> workspace;
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(s.parameter_values[i]);
     for (int i = 0; i < num_free_; ++i) {
@@ -141,27 +143,37 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
                                  layout_.free_states.size()])] = v;
       }
     }
-    if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt,
-                        s.interpolation, p.data(), x0.data(), s.outputs,
-                        workspace, y.data()) >= 0) {
-      return false;
-    }
-    for (int k = 0; k < samples; ++k) {
+    // The residual rows and their Jacobian rows are written as the simulation
+    // produces each sample (no history of Jets is kept).
+    double* jt = num_free_ > 0 ? jacobians[0] : nullptr;
+    double* jl = nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
+    // Columns [chunk, chunk + N) of the unknowns: the shared ones, then this
+    // segment's.
+    const int shared_end = std::clamp(num_free_ - chunk, 0, N);
+    const int local_end = std::clamp(total - chunk, 0, N);
+    auto sink = [&](Eigen::Index k, const J* yk) {
       for (int j = 0; j < ny; ++j) {
-        const int row = k * ny + j;
-        const J model =
-            y[static_cast<size_t>(row)] + bias[static_cast<size_t>(j)];
-        if (chunk == 0) residuals[row] = segment_->measured(k, j) - model.a;
-        for (int d = 0; d < N && chunk + d < total; ++d) {
-          const int col = chunk + d;
-          if (col < num_free_) {
-            if (jacobians[0]) jacobians[0][row * num_free_ + col] = -model.v[d];
-          } else {
-            double* jl = jacobians[num_free_ > 0 ? 1 : 0];
-            if (jl) jl[row * nl + (col - num_free_)] = -model.v[d];
-          }
+        const int row = static_cast<int>(k) * ny + j;
+        const J& y = yk[j];
+        if (chunk == 0) {
+          residuals[row] =
+              segment_->measured(k, j) - (y.a + bias[static_cast<size_t>(j)].a);
+        }
+        // d(residual)/d(unknown) = -(dy + dbias); dbias is a unit vector.
+        if (jt) {
+          double* out = jt + row * num_free_ + chunk;
+          for (int d = 0; d < shared_end; ++d) out[d] = -y.v[d];
+        }
+        if (jl) {
+          double* out = jl + row * nl + (chunk - num_free_);
+          for (int d = shared_end; d < local_end; ++d)
+            out[d] = -(y.v[d] + bias[static_cast<size_t>(j)].v[d]);
         }
       }
+    };
+    if (SimulateModel(*s.model, segment_->inputs, segment_->dt, s.interpolation,
+                      p.data(), x0.data(), s.outputs, workspace, sink) >= 0) {
+      return false;
     }
   }
   return true;
@@ -170,9 +182,21 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 bool SegmentCost::Evaluate(double const* const* parameters,
                            double* residuals,
                            double** jacobians) const {
+  return EvaluateWeighted(parameters, residuals, jacobians,
+                          weights_ ? weights_->data() : nullptr);
+}
+
+bool SegmentCost::EvaluateWeighted(double const* const* parameters,
+                                   double* residuals,
+                                   double** jacobians,
+                                   const double* w) const {
   const double* theta = num_free_ > 0 ? parameters[0] : nullptr;
   const double* local = Local(parameters);
-  if (jacobians == nullptr) {
+  const bool cached =
+      cache_.valid &&
+      std::equal(cache_.theta.begin(), cache_.theta.end(), theta) &&
+      std::equal(cache_.local.begin(), cache_.local.end(), local);
+  if (jacobians == nullptr && !cached) {
     const SharedProblem& s = *shared_;
     const int ny = static_cast<int>(s.outputs.size());
     std::vector<double> p, x0, bias;
@@ -186,52 +210,68 @@ bool SegmentCost::Evaluate(double const* const* parameters,
     for (int k = 0; k < segment_->samples(); ++k) {
       for (int j = 0; j < ny; ++j) {
         double& r = residuals[k * ny + j];
-        r = segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]);
+        r = (w ? w[j] : 1.0) *
+            (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
       }
     }
     return true;
   }
-  const int total = num_free_ + layout_.size();
-  if (total <= 4)
-    return EvaluateWithJets<4>(theta, local, residuals, jacobians);
-  if (total <= 8)
-    return EvaluateWithJets<8>(theta, local, residuals, jacobians);
-  if (total <= 12)
-    return EvaluateWithJets<12>(theta, local, residuals, jacobians);
-  if (total <= 16)
-    return EvaluateWithJets<16>(theta, local, residuals, jacobians);
-  if (total <= 24)
-    return EvaluateWithJets<24>(theta, local, residuals, jacobians);
-  return EvaluateWithJets<32>(theta, local, residuals, jacobians);
-}
-
-WeightedCost::WeightedCost(const ceres::CostFunction* inner,
-                           std::shared_ptr<const std::vector<double>> weights,
-                           int outputs)
-    : inner_(inner), weights_(std::move(weights)), outputs_(outputs) {
-  set_num_residuals(inner->num_residuals());
-  *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
-}
-
-bool WeightedCost::Evaluate(double const* const* parameters,
-                            double* residuals,
-                            double** jacobians) const {
-  if (!inner_->Evaluate(parameters, residuals, jacobians)) return false;
-  const auto& w = *weights_;
+  if (!cached && !Linearize(theta, local)) return false;
+  const int ny = static_cast<int>(shared_->outputs.size()), nl = layout_.size();
   const int rows = num_residuals();
-  for (int r = 0; r < rows; ++r)
-    residuals[r] *= w[static_cast<size_t>(r % outputs_)];
-  if (jacobians) {
-    for (size_t b = 0; b < parameter_block_sizes().size(); ++b) {
-      if (!jacobians[b]) continue;
-      const int cols = parameter_block_sizes()[b];
-      for (int r = 0; r < rows; ++r) {
-        const double wr = w[static_cast<size_t>(r % outputs_)];
-        for (int c = 0; c < cols; ++c) jacobians[b][r * cols + c] *= wr;
+  double* jt = jacobians && num_free_ > 0 ? jacobians[0] : nullptr;
+  double* jl = jacobians && nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
+  for (int r = 0; r < rows; ++r) {
+    const double wr = w ? w[r % ny] : 1.0;
+    residuals[r] = wr * cache_.residuals[static_cast<size_t>(r)];
+    if (jt) {
+      for (int c = 0; c < num_free_; ++c) {
+        const size_t q = static_cast<size_t>(r * num_free_ + c);
+        jt[q] = wr * cache_.jt[q];
+      }
+    }
+    if (jl) {
+      for (int c = 0; c < nl; ++c) {
+        const size_t q = static_cast<size_t>(r * nl + c);
+        jl[q] = wr * cache_.jl[q];
       }
     }
   }
   return true;
+}
+
+bool SegmentCost::Linearize(const double* theta, const double* local) const {
+  const int nl = layout_.size();
+  Linearization& c = cache_;
+  c.valid = false;
+  c.theta.assign(theta, theta + num_free_);
+  c.local.assign(local, local + nl);
+  const size_t rows = static_cast<size_t>(num_residuals());
+  c.residuals.resize(rows);
+  c.jt.resize(rows * static_cast<size_t>(num_free_));
+  c.jl.resize(rows * static_cast<size_t>(nl));
+  double* blocks[2] = {nullptr, nullptr};
+  int b = 0;
+  if (num_free_ > 0) blocks[b++] = c.jt.data();
+  if (nl > 0) blocks[b++] = c.jl.data();
+  const int total = num_free_ + nl;
+  double* r = c.residuals.data();
+  bool ok = false;
+  if (total <= 4) {
+    ok = EvaluateWithJets<4>(theta, local, r, blocks);
+  } else if (total <= 8) {
+    ok = EvaluateWithJets<8>(theta, local, r, blocks);
+  } else if (total <= 12) {
+    ok = EvaluateWithJets<12>(theta, local, r, blocks);
+  } else if (total <= 16) {
+    ok = EvaluateWithJets<16>(theta, local, r, blocks);
+  } else if (total <= 24) {
+    ok = EvaluateWithJets<24>(theta, local, r, blocks);
+  } else {
+    ok = EvaluateWithJets<32>(theta, local, r, blocks);
+  }
+  c.valid = ok;
+  return ok;
 }
 
 PriorCost::PriorCost(int block_size, int index, double mean, double sigma)

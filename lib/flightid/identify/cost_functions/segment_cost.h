@@ -5,11 +5,11 @@
 // on the parameter blocks [free model parameters] and [this segment's free
 // initial states and biases]. The Jacobian is exact: the simulation runs with
 // ceres::Jet<double, N>, N the smallest compiled size that holds the unknowns
-// (more unknowns are taken in chunks of 32, one simulation each). WeightedCost:
-// multiplies the residual of output j by 1/sqrt(R_jj), the measurement-noise
-// weighting, outside the simulation functor (as COLMAP's covariance-weighted
-// cost functions). PriorCost: (theta_i - mu) / sigma, a Gaussian prior on one
-// parameter.
+// (more unknowns are taken in chunks of 32, one simulation each). With
+// `weights` the residual of output j is multiplied by w_j = 1/sqrt(R_jj), the
+// measurement-noise weighting (the weights are shared and updated between
+// noise relaxations). PriorCost: (theta_i - mu) / sigma, a Gaussian prior on
+// one parameter.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -44,7 +44,8 @@ class SegmentCost : public ceres::CostFunction {
  public:
   SegmentCost(const SharedProblem* shared,
               const Segment* segment,
-              SegmentLayout layout);
+              SegmentLayout layout,
+              std::shared_ptr<const std::vector<double>> weights = nullptr);
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -60,6 +61,15 @@ class SegmentCost : public ceres::CostFunction {
                            bool envelope = true) const;
 
  private:
+  // Residuals (weighted when w is not null) and, with jacobians, their
+  // derivatives.
+  bool EvaluateWeighted(double const* const* parameters,
+                        double* residuals,
+                        double** jacobians,
+                        const double* w) const;
+  // The unweighted residuals and full Jacobian at (theta, local), through the
+  // cache.
+  bool Linearize(const double* theta, const double* local) const;
   template <int N>
   bool EvaluateWithJets(const double* theta,
                         const double* local,
@@ -77,7 +87,18 @@ class SegmentCost : public ceres::CostFunction {
   const SharedProblem* shared_;
   const Segment* segment_;
   SegmentLayout layout_;
+  std::shared_ptr<const std::vector<double>> weights_;
   int num_free_;  // shared unknowns
+  // The last Jet evaluation, unweighted. A relaxation pass starts where the
+  // previous one ended (only the weights differ) and the information matrix is
+  // evaluated there once more: those Jacobians are copies, not simulations.
+  // Ceres evaluates each residual block from one thread at a time, so the
+  // cache needs no lock.
+  struct Linearization {
+    bool valid = false;
+    std::vector<double> theta, local, residuals, jt, jl;
+  };
+  mutable Linearization cache_;
 };
 
 // Multiple shooting: w_i (x_end,i(theta, x0 of this piece) - x0_i(next piece)),
@@ -136,21 +157,6 @@ class ContinuityFunctor {
   const Segment* next_;
   SegmentLayout piece_layout_, next_layout_;
   Eigen::VectorXd weights_;
-};
-
-class WeightedCost : public ceres::CostFunction {
- public:
-  WeightedCost(const ceres::CostFunction* inner,
-               std::shared_ptr<const std::vector<double>> weights,
-               int outputs);
-  bool Evaluate(double const* const* parameters,
-                double* residuals,
-                double** jacobians) const override;
-
- private:
-  const ceres::CostFunction* inner_;
-  std::shared_ptr<const std::vector<double>> weights_;
-  int outputs_;
 };
 
 class PriorCost : public ceres::CostFunction {
