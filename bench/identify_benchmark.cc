@@ -19,6 +19,8 @@
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/synthetic_experiment.h"
 #include "flightid/io/model_file.h"
+#include "flightid/models/native_model.h"
+#include "flightid/simulate/model_simulation.h"
 
 namespace {
 
@@ -65,6 +67,37 @@ void BM_FitLongitudinal6000(benchmark::State& state) {
 }
 BENCHMARK(BM_FitLongitudinal6000)->Unit(benchmark::kMillisecond);
 
+// The nonlinear longitudinal point-mass model file
+// (datasets/models/longitudinal_point_mass.yaml), 11 free coefficients, 600
+// samples (60 s at 10 Hz), 7 outputs, elevator and thrust 3-2-1-1, start values
+// 20 % off: the case of tests/identify/nonlinear_model_test.cc.
+void BM_FitNonlinear600(benchmark::State& state) {
+  flightid::SyntheticExperimentOptions o;
+  o.model = flightid::io::ReadModelFile(
+      Source("datasets/models/longitudinal_point_mass.yaml"));
+  for (const auto& p : o.model.parameters) {
+    o.truth.push_back(p.value);
+    o.start.push_back(0.01 * static_cast<double>(state.range(0)) * p.value);
+  }
+  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
+  o.duration_s = 59.9;
+  o.dt = 0.1;
+  o.input_scale = {1.0, 40000.0};
+  o.initial_state = {104.67, 0.05, 0.05, 0.0};
+  o.input_offset = {-0.02, 8000.0};
+  const flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
+  const auto s =
+      flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
+  state.SetLabel(s.method + ", " + std::to_string(s.solver_iterations) +
+                 " iterations");
+  Fit(state, e);
+}
+BENCHMARK(BM_FitNonlinear600)
+    ->Arg(105)
+    ->Arg(110)
+    ->Arg(120)
+    ->Unit(benchmark::kMillisecond);
+
 void BM_FitAttas(benchmark::State& state) {
   const std::string exp =
       Source("datasets/experiments/attas-short-period/experiment.yaml");
@@ -109,21 +142,49 @@ void HandWritten(const T* x, const T* u, const T* p, T* xdot) {
   xdot[0] = p[0] + p[1] * x[0] + (T(1.0) + p[2]) * x[1] + p[3] * u[0];
   xdot[1] = p[4] + p[5] * x[0] + p[6] * x[1] + p[7] * u[0];
 }
+struct ShortPeriod {
+  template <typename T>
+  void Derivatives(const T* x, const T* u, const T* p, T* xdot) const {
+    HandWritten(x, u, p, xdot);
+  }
+  template <typename T>
+  void Outputs(const T* x, const T*, const T*, const T*, T* y) const {
+    y[0] = x[0], y[1] = x[1];
+  }
+};
 
+flightid::ModelDefinition ShortPeriodDefinition() {
+  return flightid::io::ReadModelFile(
+      Source("datasets/models/short_period_bias.yaml"));
+}
+
+// One evaluation of x' = f(x, u) as the simulation makes it: parameters bound
+// once per run, then f at each Runge-Kutta stage.
 template <typename T>
-void BM_ModelFile(benchmark::State& state) {
-  const flightid::CompiledModel model(flightid::io::ReadModelFile(
-      Source("datasets/models/short_period_bias.yaml")));
+void Evaluate(benchmark::State& state, const flightid::CompiledModel& model) {
   std::vector<T> w(static_cast<size_t>(model.workspace_size())), p(8);
   model.InitializeWorkspace(w.data());
   for (int i = 0; i < 8; ++i) p[static_cast<size_t>(i)] = T(0.1 * (i + 1));
+  model.BindParameters(p.data(), w.data());
   T x[2] = {T(0.03), T(0.01)}, u[1] = {T(0.02)}, xdot[2];
   for (auto _ : state) {
-    model.Derivatives(x, u, p.data(), w.data(), xdot);
+    model.BoundDerivatives(x, u, w.data(), xdot);
     benchmark::DoNotOptimize(xdot);
     x[0] = x[0] + T(1e-12);
   }
 }
+template <typename T>
+void BM_ModelFile(benchmark::State& state) {
+  Evaluate<T>(state, flightid::CompiledModel(ShortPeriodDefinition()));
+}
+// The hand-written model through the C++ API (one virtual call).
+template <typename T>
+void BM_NativeModel(benchmark::State& state) {
+  Evaluate<T>(state, flightid::CompiledModel(
+                         ShortPeriodDefinition(),
+                         flightid::MakeNativeDynamics(ShortPeriod{})));
+}
+// The hand-written function inlined into the loop.
 template <typename T>
 void BM_HandWritten(benchmark::State& state) {
   std::vector<T> p(8);
@@ -137,9 +198,72 @@ void BM_HandWritten(benchmark::State& state) {
 }
 using Jet8 = ceres::Jet<double, 8>;
 BENCHMARK_TEMPLATE(BM_ModelFile, double);
+BENCHMARK_TEMPLATE(BM_NativeModel, double);
 BENCHMARK_TEMPLATE(BM_HandWritten, double);
 BENCHMARK_TEMPLATE(BM_ModelFile, Jet8);
+BENCHMARK_TEMPLATE(BM_NativeModel, Jet8);
 BENCHMARK_TEMPLATE(BM_HandWritten, Jet8);
+
+// A whole sensitivity simulation (6000 RK4 steps with Jets over the 8
+// parameters), as one Jacobian evaluation of output error runs it:
+//   0 model file, stage by stage   1 model file, transition matrices (affine)
+//   2 hand-written (native) model
+void BM_SimulateJets(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const flightid::CompiledModel model =
+      kind == 2
+          ? flightid::CompiledModel(ShortPeriodDefinition(),
+                                    flightid::MakeNativeDynamics(ShortPeriod{}))
+          : flightid::CompiledModel(ShortPeriodDefinition());
+  Eigen::MatrixXd inputs(6000, 1);
+  for (int k = 0; k < 6000; ++k) inputs(k, 0) = 0.02 * std::sin(0.01 * k);
+  std::vector<Jet8> p(8), x0 = {Jet8(0.0), Jet8(0.0)}, y(12000), w;
+  for (int i = 0; i < 8; ++i)
+    p[static_cast<size_t>(i)] = Jet8(0.1 * (i + 1), i);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(flightid::SimulateOutputs(
+        model, inputs, 0.01, flightid::InputInterpolation::kLinear, p.data(),
+        x0.data(), {0, 1}, w, y.data(), static_cast<Jet8*>(nullptr),
+        kind == 1));
+  }
+}
+BENCHMARK(BM_SimulateJets)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond);
+
+// The same simulation written out by hand around the inlined function: the
+// fastest plain C++ (RK4, linear input interpolation, outputs = states).
+void BM_SimulateJetsHandWritten(benchmark::State& state) {
+  Eigen::MatrixXd inputs(6000, 1);
+  for (int k = 0; k < 6000; ++k) inputs(k, 0) = 0.02 * std::sin(0.01 * k);
+  std::vector<Jet8> p(8), y(12000);
+  for (int i = 0; i < 8; ++i)
+    p[static_cast<size_t>(i)] = Jet8(0.1 * (i + 1), i);
+  const double dt = 0.01;
+  for (auto _ : state) {
+    Jet8 x[2] = {Jet8(0.0), Jet8(0.0)}, k1[2], k2[2], k3[2], k4[2], t[2], u[1];
+    for (int k = 0; k < 6000; ++k) {
+      y[2 * k] = x[0], y[2 * k + 1] = x[1];
+      if (k + 1 == 6000) break;
+      u[0] = Jet8(inputs(k, 0));
+      HandWritten(x, u, p.data(), k1);
+      u[0] = Jet8(0.5 * (inputs(k, 0) + inputs(k + 1, 0)));
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + (0.5 * dt) * k1[i];
+      HandWritten(t, u, p.data(), k2);
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + (0.5 * dt) * k2[i];
+      HandWritten(t, u, p.data(), k3);
+      u[0] = Jet8(inputs(k + 1, 0));
+      for (int i = 0; i < 2; ++i) t[i] = x[i] + dt * k3[i];
+      HandWritten(t, u, p.data(), k4);
+      for (int i = 0; i < 2; ++i)
+        x[i] += (dt / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_SimulateJetsHandWritten)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -13,6 +13,9 @@ Experiment MakeSyntheticExperiment(const SyntheticOptions& o) {
   s.seed = o.seed;
   s.estimate_initial_state = o.estimate_initial_state;
   s.input = o.input;
+  s.amplitude = o.amplitude;
+  s.initial_state = o.initial_state, s.input_offset = o.input_offset,
+  s.input_scale = o.input_scale;
   return flightid::MakeSyntheticExperiment(s);
 }
 

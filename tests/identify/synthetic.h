@@ -18,6 +18,8 @@ struct SyntheticOptions {
   unsigned seed = 1;
   bool estimate_initial_state = false;
   std::string input = "3211";
+  double amplitude = 0.02;
+  std::vector<double> initial_state, input_offset, input_scale;
 };
 
 Experiment MakeSyntheticExperiment(const SyntheticOptions& options);

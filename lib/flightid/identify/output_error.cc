@@ -314,6 +314,13 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     for (int j = 0; j < ny; ++j)
       (*weights)[static_cast<size_t>(j)] = 1.0 / std::sqrt(R[j]);
     ceres::Solver::Options pass = solver;
+    // Start from Gauss-Newton steps, as the classic output-error programs do:
+    // a tiny Levenberg-Marquardt damping, which a failed step increases (a
+    // failed step costs one simulation without sensitivities). Ceres' default
+    // radius (1e4) damps the directions of highly correlated parameters and
+    // makes LM crawl along them, a factor 3 per step.
+    pass.initial_trust_region_radius =
+        std::max(solver.initial_trust_region_radius, 1e12);
     const bool loose = options.estimate_noise && last_change > 1e-3;
     if (loose) {
       pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);

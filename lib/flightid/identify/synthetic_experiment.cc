@@ -18,9 +18,15 @@ double Synthetic3211(double t, double t0, double T, double a) {
 
 Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
   const CompiledModel truth_model(o.model);
+  const size_t m = static_cast<size_t>(truth_model.num_inputs());
   if (o.truth.size() != static_cast<size_t>(truth_model.num_parameters()) ||
       o.noise_sigma.size() != static_cast<size_t>(truth_model.num_outputs()) ||
-      (!o.start.empty() && o.start.size() != o.truth.size())) {
+      (!o.start.empty() && o.start.size() != o.truth.size()) ||
+      (!o.initial_state.empty() &&
+       o.initial_state.size() !=
+           static_cast<size_t>(truth_model.num_states())) ||
+      (!o.input_offset.empty() && o.input_offset.size() != m) ||
+      (!o.input_scale.empty() && o.input_scale.size() != m)) {
     throw InputError(
         "synthetic experiment: truth, start and noise sizes do not match the "
         "model " +
@@ -53,9 +59,14 @@ Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
           seg.inputs(k, i) = Synthetic3211(k * o.dt, 1.0 + 0.7 * i + 0.3 * s,
                                            0.35 + 0.1 * i, o.amplitude);
         }
+        const size_t u = static_cast<size_t>(i);
+        if (!o.input_scale.empty()) seg.inputs(k, i) *= o.input_scale[u];
+        if (!o.input_offset.empty()) seg.inputs(k, i) += o.input_offset[u];
       }
     }
     seg.initial_state = Eigen::VectorXd::Zero(truth_model.num_states());
+    for (size_t i = 0; i < o.initial_state.size(); ++i)
+      seg.initial_state[static_cast<Eigen::Index>(i)] = o.initial_state[i];
     seg.initial_state_free.assign(static_cast<size_t>(truth_model.num_states()),
                                   o.estimate_initial_state);
     std::vector<double> y(static_cast<size_t>(n * truth_model.num_outputs())),

@@ -25,6 +25,10 @@ struct SyntheticExperimentOptions {
   unsigned long long seed = 1;
   bool estimate_initial_state = false;
   double amplitude = 0.02;
+  // Absolute-state models (nonlinear): the trim state x0 each segment starts
+  // from (empty: zero), the trim inputs the signals are added to (empty: zero)
+  // and a scale per input multiplying the signal (empty: one).
+  std::vector<double> initial_state, input_offset, input_scale;
   // "3211" (steps), or "multisine": smooth Schroeder multisines from 0.1 to 1
   // Hz, input i of segment s on harmonics i+1+s, stepping by the number of
   // inputs, of 1/duration.

@@ -180,6 +180,26 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   HoistInvariants();
 }
 
+CompiledModel::CompiledModel(ModelDefinition d,
+                             std::shared_ptr<const NativeDynamics> native)
+    : definition_(std::move(d)), native_(std::move(native)) {
+  const ModelDefinition& m = definition_;
+  if (!native_) throw InputError(m.file, 0, 0, "no native model was given");
+  if (m.states.empty())
+    throw InputError(m.file, 0, 0, "the model declares no states");
+  if (m.outputs.empty())
+    throw InputError(m.file, 0, 0, "the model declares no outputs");
+  // Workspace: [states | inputs | parameters | constants | x' | y].
+  input_base_ = num_states();
+  parameter_base_ = input_base_ + num_inputs();
+  constant_base_ = parameter_base_ + num_parameters();
+  int next = constant_base_ + static_cast<int>(m.constants.size());
+  for (int i = 0; i < num_states(); ++i) derivative_slots_.push_back(next++);
+  for (int i = 0; i < num_outputs(); ++i) output_slots_.push_back(next++);
+  tape_.num_slots = next;
+  tape_.section_ends = {0, 0, 0};
+}
+
 void CompiledModel::HoistInvariants() {
   // Each slot's dependence on (x, u): none (parameters, constants), affine, or
   // nonlinear. The tape is in SSA form (every temporary written once), so the

@@ -20,12 +20,17 @@
 
 #include "flightid/core/expression.h"
 #include "flightid/core/model_definition.h"
+#include "flightid/models/native_model.h"
 
 namespace flightid {
 
 class CompiledModel {
  public:
   explicit CompiledModel(ModelDefinition definition);
+  // A hand-written model (flightid/models/native_model.h) with the names,
+  // units and parameters of `definition`; its equations are not used.
+  CompiledModel(ModelDefinition definition,
+                std::shared_ptr<const NativeDynamics> native);
 
   const ModelDefinition& definition() const { return definition_; }
   int num_states() const { return static_cast<int>(definition_.states.size()); }
@@ -67,14 +72,28 @@ class CompiledModel {
   template <typename T, typename U>
   void BoundDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
     BindStatesAndInputs(x, u, workspace);
-    EvaluateRange(tape_, prologue_end_, dynamics_end_, workspace);
+    if (native_) {
+      T* w = workspace;
+      native_->Derivatives(w, w + input_base_, w + parameter_base_,
+                           w + derivative_slots_.front());
+    } else {
+      EvaluateRange(tape_, prologue_end_, dynamics_end_, workspace);
+    }
     ReadDerivatives(workspace, xdot);
   }
   // The outputs; the state derivatives are then available (ReadDerivatives).
   template <typename T, typename U>
   void BoundOutputs(const T* x, const U* u, T* workspace, T* y) const {
     BindStatesAndInputs(x, u, workspace);
-    EvaluateRange(tape_, prologue_end_, tape_.code.size(), workspace);
+    if (native_) {
+      T* w = workspace;
+      T* xdot = w + derivative_slots_.front();
+      native_->Derivatives(w, w + input_base_, w + parameter_base_, xdot);
+      native_->Outputs(w, w + input_base_, w + parameter_base_, xdot,
+                       w + output_slots_.front());
+    } else {
+      EvaluateRange(tape_, prologue_end_, tape_.code.size(), workspace);
+    }
     for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
   }
 
@@ -106,6 +125,7 @@ class CompiledModel {
   // inputs): the linear models. The simulation then propagates the exact
   // Runge-Kutta transition matrices instead of evaluating the tape per stage.
   bool is_affine() const { return affine_; }
+  bool is_native() const { return native_ != nullptr; }
   // Instructions run once per parameter set, and per evaluation.
   size_t num_invariant_instructions() const { return prologue_end_; }
 
@@ -120,6 +140,7 @@ class CompiledModel {
   void HoistInvariants();
 
   ModelDefinition definition_;
+  std::shared_ptr<const NativeDynamics> native_;
   Tape tape_;
   size_t prologue_end_ = 0, dynamics_end_ = 0;
   bool affine_ = false;
