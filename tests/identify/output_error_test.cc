@@ -211,3 +211,50 @@ TEST(OutputError, OptionsCheck) {
 
 }  // namespace
 }  // namespace flightid
+
+namespace flightid {
+namespace {
+
+// Spikes of 25 sigma on 3 % of the samples (a recorder's dropouts and
+// glitches): the Huber M-estimate stays within 3 sigma of the truth and closer
+// to it than plain least squares.
+TEST(OutputError, RobustLossResistsOutliers) {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = {-8.98779e-3, -0.483362, 0.104198, 0.676322,
+             0.475234,    -4.92651,  -2.00573, -7.20806};
+  for (double v : o.truth) o.start.push_back(1.2 * v);
+  o.noise_sigma = {0.0015, 0.003};
+  o.seed = 23;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  Eigen::MatrixXd& z = e.segments[0].measured;
+  for (Eigen::Index k = 7; k < z.rows(); k += 33) {
+    z(k, 0) += 25 * 0.0015 * (k % 2 ? 1 : -1);
+    z(k, 1) += 25 * 0.003;
+  }
+  OutputErrorOptions robust;
+  robust.robust_loss = OutputErrorOptions::RobustLoss::kHuber;
+  const OutputErrorSummary plain = EstimateOutputError(e, OutputErrorOptions());
+  const OutputErrorSummary huber = EstimateOutputError(e, robust);
+  ASSERT_TRUE(plain.converged && huber.converged) << huber.FullReport();
+  double plain_error = 0, huber_error = 0;
+  for (size_t i = 0; i < o.truth.size(); ++i) {
+    const auto& h = huber.estimates[i];
+    EXPECT_LT(std::abs(h.value - o.truth[i]), 3.0 * h.standard_error)
+        << h.name << " = " << h.value << " +- " << h.standard_error;
+    plain_error +=
+        std::pow((plain.estimates[i].value - o.truth[i]) / h.standard_error, 2);
+    huber_error += std::pow((h.value - o.truth[i]) / h.standard_error, 2);
+  }
+  EXPECT_LT(huber_error, plain_error);
+  // 3 % of the samples are spikes: about that many are down-weighted.
+  EXPECT_GT(huber.downweighted_fraction, 0.02);
+  EXPECT_LT(huber.downweighted_fraction, 0.08);
+  std::printf(
+      "  error^2 in sigmas: plain %.2f, huber %.2f; %.1f %% weighted "
+      "below 0.5\n",
+      plain_error, huber_error, 100 * huber.downweighted_fraction);
+}
+
+}  // namespace
+}  // namespace flightid

@@ -52,7 +52,7 @@ TEST(ExperimentFile, Errors) {
       p + ":4:3: unknown key 'methd' in fit (did you mean 'method'?) (expected "
           "method, outputs, "
           "initial_state, noise, biases, interpolation, max_iterations, "
-          "convergence, resample_hz, start_values)");
+          "convergence, resample_hz, start_values, robust_loss, robust_scale)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
       p + ":3:15: method must be output_error or equation_error");

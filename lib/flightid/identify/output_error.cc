@@ -43,6 +43,54 @@ Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
   return sum / static_cast<double>(n);
 }
 
+// R_j = sum w v^2 / sum w with the robust weights w (rows k * ny + j, stored
+// as square roots).
+Eigen::VectorXd WeightedVariance(
+    const std::vector<Eigen::MatrixXd>& residuals,
+    const std::vector<std::shared_ptr<std::vector<double>>>& root_weights) {
+  const Eigen::Index ny = residuals.front().cols();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(ny), total = sum;
+  for (size_t s = 0; s < residuals.size(); ++s) {
+    const auto& v = residuals[s];
+    for (Eigen::Index k = 0; k < v.rows(); ++k) {
+      for (Eigen::Index j = 0; j < ny; ++j) {
+        const double w =
+            std::pow((*root_weights[s])[static_cast<size_t>(k * ny + j)], 2);
+        sum[j] += w * v(k, j) * v(k, j);
+        total[j] += w;
+      }
+    }
+  }
+  return sum.cwiseQuotient(total);
+}
+
+// The IRLS weights psi(e)/e of the robust loss at e = v / sqrt(R_j); returns
+// the fraction of residuals weighted below 0.5.
+double UpdateRobustWeights(
+    const OutputErrorOptions& o,
+    const std::vector<Eigen::MatrixXd>& residuals,
+    const Eigen::VectorXd& R,
+    std::vector<std::shared_ptr<std::vector<double>>>* root_weights) {
+  const bool huber = o.robust_loss == OutputErrorOptions::RobustLoss::kHuber;
+  const double c = o.robust_scale > 0 ? o.robust_scale : huber ? 1.345 : 2.385;
+  size_t low = 0, count = 0;
+  for (size_t s = 0; s < residuals.size(); ++s) {
+    const auto& v = residuals[s];
+    std::vector<double>& w = *(*root_weights)[s];
+    for (Eigen::Index k = 0; k < v.rows(); ++k) {
+      for (Eigen::Index j = 0; j < v.cols(); ++j) {
+        const double e = std::abs(v(k, j)) / std::sqrt(R[j]);
+        const double weight =
+            huber ? (e <= c ? 1.0 : c / e) : 1.0 / (1.0 + (e / c) * (e / c));
+        w[static_cast<size_t>(k * v.cols() + j)] = std::sqrt(weight);
+        low += weight < 0.5;
+        ++count;
+      }
+    }
+  }
+  return count ? static_cast<double>(low) / static_cast<double>(count) : 0.0;
+}
+
 // Morelli & Klein (1997) correction for colored residuals:
 //   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
 // with J_j the weighted sensitivities of output j and rho_j the autocovariance
@@ -111,6 +159,12 @@ bool OutputErrorOptions::Check(std::string* why) const {
     return false;
   };
   if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
+  if (robust_loss != RobustLoss::kNone && !estimate_noise) {
+    return fail(
+        "a robust loss reweights between noise relaxations: it needs the noise "
+        "covariance estimated (fit: noise: estimate)");
+  }
+  if (robust_scale < 0) return fail("robust_scale must be positive");
   if (!(convergence > 0 && convergence < 1))
     return fail("convergence must be in (0, 1)");
   if (!estimate_noise &&
@@ -134,6 +188,11 @@ OutputErrorOptions OutputErrorOptionsFromExperiment(const Experiment& e) {
                         ? InputInterpolation::kZeroOrderHold
                         : InputInterpolation::kLinear;
   o.estimate_noise = f.estimate_noise;
+  o.robust_loss =
+      f.robust_loss == "huber"    ? OutputErrorOptions::RobustLoss::kHuber
+      : f.robust_loss == "cauchy" ? OutputErrorOptions::RobustLoss::kCauchy
+                                  : OutputErrorOptions::RobustLoss::kNone;
+  o.robust_scale = f.robust_scale;
   if (!f.estimate_noise) {
     o.noise_variance.resize(static_cast<Eigen::Index>(e.fit_outputs.size()));
     for (size_t j = 0; j < e.fit_outputs.size(); ++j) {
@@ -209,6 +268,15 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   if (k + local_total == 0)
     throw InputError(e.spec.path, 0, 0,
                      "nothing to estimate: every parameter is fixed");
+  const bool robust =
+      options.robust_loss != OutputErrorOptions::RobustLoss::kNone;
+  std::vector<std::shared_ptr<std::vector<double>>> root_weights;
+
+  for (auto& cost : costs) {
+    root_weights.push_back(std::make_shared<std::vector<double>>(
+        static_cast<size_t>(cost->num_residuals()), 1.0));
+    if (robust) cost->set_sample_weights(root_weights.back());
+  }
 
   // The start values must give a finite simulation.
   for (size_t s = 0; s < costs.size(); ++s) {
@@ -293,6 +361,12 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   }
 
   OutputErrorSummary summary;
+  if (robust) {
+    summary.robust_loss =
+        options.robust_loss == OutputErrorOptions::RobustLoss::kHuber
+            ? "huber"
+            : "cauchy";
+  }
   for (int j : e.fit_outputs) {
     summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
     summary.output_units.push_back(
@@ -346,8 +420,13 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       summary.termination = s.message;
       break;
     }
+    const std::vector<Eigen::MatrixXd> raw = RawResiduals(costs, theta, local);
     const Eigen::VectorXd R_new =
-        PooledVariance(RawResiduals(costs, theta, local));
+        robust ? WeightedVariance(raw, root_weights) : PooledVariance(raw);
+    if (robust) {
+      summary.downweighted_fraction =
+          UpdateRobustWeights(options, raw, R_new, &root_weights);
+    }
     const double det_new = R_new.prod();
     step.det_r = det_new;
     summary.history.push_back(step);
@@ -605,6 +684,11 @@ std::string OutputErrorSummary::BriefReport() const {
     << " after " << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << Format("%.3g", wall_time_s * 1000.0) << " ms; "
     << termination;
+  if (robust_loss != "none") {
+    o << "; robust " << robust_loss
+      << " loss: " << Format("%.2f", 100.0 * downweighted_fraction)
+      << " % of the samples weighted below 0.5";
+  }
   return o.str();
 }
 

@@ -57,6 +57,16 @@ struct OutputErrorOptions {
   // start values diverges (non-finite, or an output 10 x its measured range
   // away from the data), and says so; plain output error is then retried from
   // its estimates.
+  // Robust estimation against outlying samples (spikes, dropouts): an
+  // M-estimator by iteratively reweighted least squares. After each noise
+  // relaxation every residual e = v / sigma_j gets the weight psi(e)/e of the
+  // loss: Huber min(1, c/|e|), Cauchy 1/(1 + (e/c)^2), with c =
+  // robust_scale (1.345 and 2.385 by default: 95 % efficiency for Gaussian
+  // noise; Huber 1981, Holland & Welsch 1977); R is re-estimated with those
+  // weights. The standard errors are those of the weighted fit.
+  enum class RobustLoss { kNone, kHuber, kCauchy };
+  RobustLoss robust_loss = RobustLoss::kNone;
+  double robust_scale = 0.0;  // 0: the default of the loss
   enum class MultipleShooting { kOff, kAuto, kAlways };
   MultipleShooting multiple_shooting = MultipleShooting::kAuto;
   double shooting_interval_s = 1.0;
@@ -108,6 +118,9 @@ struct OutputErrorSummary {
   std::vector<Eigen::MatrixXd>
       model_outputs;  // per segment, samples x fitted outputs
   std::vector<std::string> warnings;
+  std::string robust_loss = "none";  // none | huber | cauchy
+  // With a robust loss: the fraction of samples down-weighted below 0.5.
+  double downweighted_fraction = 0.0;
 
   bool IsSolutionUsable() const;
   std::string BriefReport() const;

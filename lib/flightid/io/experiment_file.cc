@@ -126,7 +126,7 @@ class ExperimentReader : public YamlReader {
     CheckKeys(fit,
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
-               "start_values"},
+               "start_values", "robust_loss", "robust_scale"},
               "fit");
     if (fit["method"]) {
       f.method = Scalar(fit["method"], "method");
@@ -183,6 +183,19 @@ class ExperimentReader : public YamlReader {
       f.convergence = Number(fit["convergence"], "convergence");
       if (!(f.convergence > 0 && f.convergence < 1))
         Fail(fit["convergence"], "convergence must be in (0, 1)");
+    }
+    if (fit["robust_loss"]) {
+      f.robust_loss = Scalar(fit["robust_loss"], "robust_loss");
+      if (f.robust_loss != "none" && f.robust_loss != "huber" &&
+          f.robust_loss != "cauchy") {
+        Fail(fit["robust_loss"], "robust_loss must be none, huber or cauchy");
+      }
+    }
+    if (fit["robust_scale"]) {
+      f.robust_scale = Number(fit["robust_scale"], "robust_scale");
+      if (!(f.robust_scale > 0))
+        Fail(fit["robust_scale"],
+             "robust_scale must be positive (noise standard deviations)");
     }
     if (fit["resample_hz"]) {
       f.resample_hz = Number(fit["resample_hz"], "resample_hz");

@@ -21,6 +21,8 @@
 //     between samples: linear | zoh max_iterations: 100 convergence: 1e-6 #
 //     relative change of det(R) between relaxations resample_hz: 0 # resample
 //     to a uniform rate (linear), only on request
+//     robust_loss: none                # huber | cauchy (outlying samples)
+//     robust_scale: 1.345              # in noise sigmas (default per loss)
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel
@@ -67,6 +69,8 @@ struct FitSpec {
   int max_iterations = 100;
   double convergence = 1e-6;
   double resample_hz = 0.0;
+  std::string robust_loss = "none";  // none | huber | cauchy
+  double robust_scale = 0.0;         // in noise standard deviations; 0: default
   int line = 0;
 };
 

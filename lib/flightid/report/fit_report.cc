@@ -82,7 +82,9 @@ std::string FitJson(const Experiment& e, const OutputErrorSummary& s) {
       .Field("relaxations", s.relaxations)
       .Field("solver_iterations", s.solver_iterations)
       .Field("wall_time_s", s.wall_time_s)
-      .Field("usable", s.IsSolutionUsable());
+      .Field("usable", s.IsSolutionUsable())
+      .Field("robust_loss", s.robust_loss)
+      .Field("downweighted_fraction", s.downweighted_fraction);
   j.Key("estimates").BeginArray();
   for (const auto& p : s.estimates) {
     j.BeginObject()

@@ -182,8 +182,28 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 bool SegmentCost::Evaluate(double const* const* parameters,
                            double* residuals,
                            double** jacobians) const {
-  return EvaluateWeighted(parameters, residuals, jacobians,
-                          weights_ ? weights_->data() : nullptr);
+  if (!EvaluateWeighted(parameters, residuals, jacobians,
+                        weights_ ? weights_->data() : nullptr)) {
+    return false;
+  }
+  if (sample_weights_) {
+    const std::vector<double>& sw = *sample_weights_;
+    const int nl = layout_.size();
+    for (int r = 0; r < num_residuals(); ++r) {
+      const double f = sw[static_cast<size_t>(r)];
+      residuals[r] *= f;
+      if (!jacobians) continue;
+      if (num_free_ > 0 && jacobians[0]) {
+        for (int c = 0; c < num_free_; ++c)
+          jacobians[0][r * num_free_ + c] *= f;
+      }
+      double* jl = nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
+      if (jl) {
+        for (int c = 0; c < nl; ++c) jl[r * nl + c] *= f;
+      }
+    }
+  }
+  return true;
 }
 
 bool SegmentCost::EvaluateWeighted(double const* const* parameters,

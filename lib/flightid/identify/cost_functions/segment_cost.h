@@ -52,6 +52,11 @@ class SegmentCost : public ceres::CostFunction {
                 double** jacobians) const override;
 
   const SegmentLayout& layout() const { return layout_; }
+  // Per-row factors on top of the output weights (robust reweighting, the
+  // square roots of the IRLS weights); null: none.
+  void set_sample_weights(std::shared_ptr<const std::vector<double>> weights) {
+    sample_weights_ = std::move(weights);
+  }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
   // -1, or the first sample where the simulation is not finite or leaves the
@@ -87,7 +92,7 @@ class SegmentCost : public ceres::CostFunction {
   const SharedProblem* shared_;
   const Segment* segment_;
   SegmentLayout layout_;
-  std::shared_ptr<const std::vector<double>> weights_;
+  std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
   int num_free_;  // shared unknowns
   // The last Jet evaluation, unweighted. A relaxation pass starts where the
   // previous one ended (only the weights differ) and the information matrix is
