@@ -17,6 +17,16 @@ tmp=$(mktemp)
   echo
   echo "Peak memory of loading a 10^6-row, 40-column log (454 MB of text, 320 MB of numbers), measured"
   echo "with \`/usr/bin/time -v flightid check\` on such a file: see the closing note of issue #4."
+  echo
+  echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %."
+  echo "The headline fits are therefore also run 7 times; their medians are in the first table."
+  echo
+  echo "## Headline fits (median of 7 runs)"
+  echo
+  echo '```'
+  "$build"/bench/identify_benchmark --benchmark_filter='Longitudinal6000|Nonlinear600|Attas' \
+    --benchmark_repetitions=7 --benchmark_report_aggregates_only=true 2>/dev/null | grep -E 'Benchmark|---|median'
+  echo '```'
   for b in "$build"/bench/*_benchmark; do
     echo
     echo "## $(basename "$b")"
