@@ -100,5 +100,47 @@ TEST(CompiledModel, EachKindOfModelError) {
             "m.yaml:2:24: unknown symbol 'qq' (did you mean 'q'?)");
 }
 
+// An affine model binds into x' = c + A x + B u; that product must equal the
+// tape's value (to rounding: the coefficients are differences of tape values),
+// and the models with a product of states must not be classified affine.
+TEST(CompiledModel, AffineFormEqualsTheTape) {
+  const CompiledModel model(Compile(R"(states: {a: rad, q: rad/s}
+inputs: {de: rad}
+parameters:
+  Z0: {value: 0.01}
+  Za: {value: -0.8}
+  Mq: {value: -2.0}
+  Mde: {value: -7.0}
+constants:
+  k: {value: 3}
+definitions:
+  - gain = k*Mq/2
+equations:
+  - a_dot = Z0 + Za*a + (1 + Z0)*q - 0.2*de/k
+  - q_dot = -Za*4*a + gain*q + Mde*de
+outputs:
+  a: rad
+)"));
+  ASSERT_TRUE(model.is_affine());
+  EXPECT_GT(model.num_invariant_instructions(), 0u);  // 1 + Z0, k*Mq/2, ...
+  const std::vector<double> p = {0.01, -0.8, -2.0, -7.0};
+  std::vector<double> w(static_cast<size_t>(model.workspace_size())), f(2),
+      g(2);
+  model.InitializeWorkspace(w.data());
+  const double x[2] = {0.3, -0.7}, u[1] = {0.05};
+  model.Derivatives(x, u, p.data(), w.data(), f.data());
+  model.BindParameters(p.data(), w.data());
+  model.BoundDerivatives(x, u, w.data(), g.data());
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(g[i], f[i], 1e-14) << i;
+  EXPECT_FALSE(Compile(R"(states: {a: rad, q: rad/s}
+parameters: {Z: {value: 1}}
+equations:
+  - a_dot = Z*a*q
+  - q_dot = a
+outputs: {a: rad}
+)")
+                   .is_affine());
+}
+
 }  // namespace
 }  // namespace flightid

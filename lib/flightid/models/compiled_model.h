@@ -41,7 +41,7 @@ class CompiledModel {
   int num_outputs() const {
     return static_cast<int>(definition_.outputs.size());
   }
-  int workspace_size() const { return tape_.num_slots; }
+  int workspace_size() const { return tape_.num_slots + affine_block_size(); }
   size_t num_instructions() const { return tape_.code.size(); }
   const Tape& tape() const { return tape_; }
 
@@ -63,23 +63,28 @@ class CompiledModel {
   // parameters once (this also runs the loop-invariant instructions, those
   // depending on parameters and constants only), then evaluate at each
   // (x, u). The input scalar U may be double while T is a Jet.
+  // For an affine model, binding also forms x' = c + A x + B u from the tape
+  // (1 + n + m evaluations of the dynamics), and BoundDerivatives is then that
+  // small matrix product.
   template <typename T>
   void BindParameters(const T* p, T* workspace) const {
-    for (int i = 0; i < num_parameters(); ++i)
-      workspace[parameter_base_ + i] = p[i];
-    EvaluateRange(tape_, 0, prologue_end_, workspace);
+    BindParameterSlots(p, workspace);
+    if (affine_ && !native_) FormAffineBlock(workspace);
   }
   template <typename T, typename U>
   void BoundDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
-    BindStatesAndInputs(x, u, workspace);
-    if (native_) {
-      T* w = workspace;
-      native_->Derivatives(w, w + input_base_, w + parameter_base_,
-                           w + derivative_slots_.front());
-    } else {
-      EvaluateRange(tape_, prologue_end_, dynamics_end_, workspace);
+    if (affine_ && !native_) {
+      const int n = num_states(), m = num_inputs(), stride = 1 + n + m;
+      const T* M = workspace + tape_.num_slots;
+      for (int r = 0; r < n; ++r, M += stride) {
+        T acc = M[0];
+        for (int j = 0; j < n; ++j) acc += M[1 + j] * x[j];
+        for (int j = 0; j < m; ++j) acc += M[1 + n + j] * u[j];
+        xdot[r] = acc;
+      }
+      return;
     }
-    ReadDerivatives(workspace, xdot);
+    TapeDerivatives(x, u, workspace, xdot);
   }
   // The outputs; the state derivatives are then available (ReadDerivatives).
   template <typename T, typename U>
@@ -97,12 +102,12 @@ class CompiledModel {
     for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
   }
 
-  // One-shot evaluation (binds everything each call).
+  // One-shot evaluation (binds everything each call, evaluates the tape).
   template <typename T>
   void Derivatives(
       const T* x, const T* u, const T* p, T* workspace, T* xdot) const {
-    BindParameters(p, workspace);
-    BoundDerivatives(x, u, workspace, xdot);
+    BindParameterSlots(p, workspace);
+    TapeDerivatives(x, u, workspace, xdot);
   }
 
   // The state derivatives of the last Outputs() call on this workspace.
@@ -116,7 +121,7 @@ class CompiledModel {
   // (ReadDerivatives).
   template <typename T>
   void Outputs(const T* x, const T* u, const T* p, T* workspace, T* y) const {
-    BindParameters(p, workspace);
+    BindParameterSlots(p, workspace);
     BoundOutputs(x, u, workspace, y);
   }
 
@@ -130,6 +135,49 @@ class CompiledModel {
   size_t num_invariant_instructions() const { return prologue_end_; }
 
  private:
+  template <typename T>
+  void BindParameterSlots(const T* p, T* workspace) const {
+    for (int i = 0; i < num_parameters(); ++i)
+      workspace[parameter_base_ + i] = p[i];
+    EvaluateRange(tape_, 0, prologue_end_, workspace);
+  }
+  template <typename T, typename U>
+  void TapeDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
+    BindStatesAndInputs(x, u, workspace);
+    if (native_) {
+      T* w = workspace;
+      native_->Derivatives(w, w + input_base_, w + parameter_base_,
+                           w + derivative_slots_.front());
+    } else {
+      EvaluateRange(tape_, prologue_end_, dynamics_end_, workspace);
+    }
+    ReadDerivatives(workspace, xdot);
+  }
+  // [c | A | B] row by row after the tape's slots: the dynamics at x = 0,
+  // u = 0 and the differences at the unit vectors (exact for an affine tape,
+  // to rounding).
+  template <typename T>
+  void FormAffineBlock(T* w) const {
+    const int n = num_states(), m = num_inputs(), stride = 1 + n + m;
+    T* M = w + tape_.num_slots;
+    for (int i = 0; i < n; ++i) w[i] = T(0.0);
+    for (int i = 0; i < m; ++i) w[input_base_ + i] = T(0.0);
+    EvaluateRange(tape_, prologue_end_, dynamics_end_, w);
+    for (int r = 0; r < n; ++r) M[r * stride] = w[derivative_slots_[r]];
+    for (int c = 0; c < n + m; ++c) {
+      T& unit = c < n ? w[c] : w[input_base_ + c - n];
+      unit = T(1.0);
+      EvaluateRange(tape_, prologue_end_, dynamics_end_, w);
+      for (int r = 0; r < n; ++r)
+        M[r * stride + 1 + c] = w[derivative_slots_[r]] - M[r * stride];
+      unit = T(0.0);
+    }
+  }
+  int affine_block_size() const {
+    return affine_ && !native_
+               ? num_states() * (1 + num_states() + num_inputs())
+               : 0;
+  }
   template <typename T, typename U>
   void BindStatesAndInputs(const T* x, const U* u, T* w) const {
     for (int i = 0; i < num_states(); ++i) w[i] = x[i];
