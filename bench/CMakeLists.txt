@@ -1,8 +1,11 @@
 # Google Benchmark programs; run them with `bench/run.sh` (results go to bench/RESULTS.md).
+add_library(flightid_bench_main STATIC bench_main.cc)
+target_link_libraries(flightid_bench_main PUBLIC flightid benchmark::benchmark)
+
 function(flightid_add_benchmark name)
   add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE ${FLIGHTID_WARNINGS})
-  target_link_libraries(${name} PRIVATE flightid benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE flightid_bench_main)
   target_compile_definitions(${name} PRIVATE FLIGHTID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 

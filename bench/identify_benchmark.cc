@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <string>
 
-#include "flightid/core/memory.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/synthetic_experiment.h"
 #include "flightid/io/model_file.h"
@@ -267,12 +266,4 @@ BENCHMARK(BM_SimulateJetsHandWritten)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-// As the flightid program does (flightid/core/memory.h).
-int main(int argc, char** argv) {
-  flightid::RetainFreedMemory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc.

@@ -7,7 +7,6 @@
 #include <random>
 #include <string>
 
-#include "flightid/core/memory.h"
 #include "flightid/io/flight_log.h"
 
 namespace {
@@ -62,12 +61,4 @@ BENCHMARK(BM_ReadCsvFile)
 
 }  // namespace
 
-// As the flightid program does (flightid/core/memory.h).
-int main(int argc, char** argv) {
-  flightid::RetainFreedMemory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc.

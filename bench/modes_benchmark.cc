@@ -5,7 +5,6 @@
 
 #include <string>
 
-#include "flightid/core/memory.h"
 #include "flightid/modes/aircraft_modes.h"
 #include "flightid/simulate/linear_simulation.h"
 
@@ -52,12 +51,4 @@ BENCHMARK(BM_StepResponse)
 
 }  // namespace
 
-// As the flightid program does (flightid/core/memory.h).
-int main(int argc, char** argv) {
-  flightid::RetainFreedMemory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc.
