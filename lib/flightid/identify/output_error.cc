@@ -13,6 +13,7 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 #include "flightid/identify/information.h"
 #include "flightid/identify/output_error_internal.h"
+#include "flightid/identify/robust_loss.h"
 
 namespace flightid {
 
@@ -41,54 +42,6 @@ Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
     n += v.rows();
   }
   return sum / static_cast<double>(n);
-}
-
-// R_j = sum w v^2 / sum w with the robust weights w (rows k * ny + j, stored
-// as square roots).
-Eigen::VectorXd WeightedVariance(
-    const std::vector<Eigen::MatrixXd>& residuals,
-    const std::vector<std::shared_ptr<std::vector<double>>>& root_weights) {
-  const Eigen::Index ny = residuals.front().cols();
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(ny), total = sum;
-  for (size_t s = 0; s < residuals.size(); ++s) {
-    const auto& v = residuals[s];
-    for (Eigen::Index k = 0; k < v.rows(); ++k) {
-      for (Eigen::Index j = 0; j < ny; ++j) {
-        const double w =
-            std::pow((*root_weights[s])[static_cast<size_t>(k * ny + j)], 2);
-        sum[j] += w * v(k, j) * v(k, j);
-        total[j] += w;
-      }
-    }
-  }
-  return sum.cwiseQuotient(total);
-}
-
-// The IRLS weights psi(e)/e of the robust loss at e = v / sqrt(R_j); returns
-// the fraction of residuals weighted below 0.5.
-double UpdateRobustWeights(
-    const OutputErrorOptions& o,
-    const std::vector<Eigen::MatrixXd>& residuals,
-    const Eigen::VectorXd& R,
-    std::vector<std::shared_ptr<std::vector<double>>>* root_weights) {
-  const bool huber = o.robust_loss == OutputErrorOptions::RobustLoss::kHuber;
-  const double c = o.robust_scale > 0 ? o.robust_scale : huber ? 1.345 : 2.385;
-  size_t low = 0, count = 0;
-  for (size_t s = 0; s < residuals.size(); ++s) {
-    const auto& v = residuals[s];
-    std::vector<double>& w = *(*root_weights)[s];
-    for (Eigen::Index k = 0; k < v.rows(); ++k) {
-      for (Eigen::Index j = 0; j < v.cols(); ++j) {
-        const double e = std::abs(v(k, j)) / std::sqrt(R[j]);
-        const double weight =
-            huber ? (e <= c ? 1.0 : c / e) : 1.0 / (1.0 + (e / c) * (e / c));
-        w[static_cast<size_t>(k * v.cols() + j)] = std::sqrt(weight);
-        low += weight < 0.5;
-        ++count;
-      }
-    }
-  }
-  return count ? static_cast<double>(low) / static_cast<double>(count) : 0.0;
 }
 
 // Morelli & Klein (1997) correction for colored residuals:
@@ -422,10 +375,11 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     }
     const std::vector<Eigen::MatrixXd> raw = RawResiduals(costs, theta, local);
     const Eigen::VectorXd R_new =
-        robust ? WeightedVariance(raw, root_weights) : PooledVariance(raw);
+        robust ? internal::WeightedVariance(raw, root_weights)
+               : PooledVariance(raw);
     if (robust) {
       summary.downweighted_fraction =
-          UpdateRobustWeights(options, raw, R_new, &root_weights);
+          internal::UpdateRobustWeights(options, raw, R_new, &root_weights);
     }
     const double det_new = R_new.prod();
     step.det_r = det_new;

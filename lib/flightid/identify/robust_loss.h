@@ -1,0 +1,28 @@
+// Robust output error (OutputErrorOptions::robust_loss): the weights of
+// iteratively reweighted least squares and the weighted noise covariance,
+// between the noise relaxations of flightid/identify/output_error.cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "flightid/identify/output_error.h"
+
+namespace flightid::internal {
+
+// R_j = sum w v^2 / sum w over the residuals v (samples x outputs, per
+// segment) with the robust weights w (rows k * ny + j, stored as square roots).
+Eigen::VectorXd WeightedVariance(
+    const std::vector<Eigen::MatrixXd>& residuals,
+    const std::vector<std::shared_ptr<std::vector<double>>>& root_weights);
+
+// Sets the square roots of the IRLS weights psi(e)/e of the robust loss at
+// e = v / sqrt(R_j); returns the fraction of residuals weighted below 0.5.
+double UpdateRobustWeights(
+    const OutputErrorOptions& options,
+    const std::vector<Eigen::MatrixXd>& residuals,
+    const Eigen::VectorXd& R,
+    std::vector<std::shared_ptr<std::vector<double>>>* root_weights);
+
+}  // namespace flightid::internal
