@@ -56,16 +56,10 @@ Eigen::MatrixXd ColoredResidualProduct(const Eigen::MatrixXd& J,
   const Eigen::Index n = J.rows(), p = J.cols();
   const Eigen::Index lags =
       std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
-  // The smallest N >= n + lags with factors 2, 3 and 5 only (fast radices of
-  // the transform); even, so the half spectrum ends at the Nyquist bin.
-  auto smooth = [](Eigen::Index v) {
-    for (Eigen::Index f : {2, 3, 5}) {
-      while (v % f == 0) v /= f;
-    }
-    return v == 1;
-  };
-  Eigen::Index N = std::max<Eigen::Index>(2, n + lags);
-  while (N % 2 != 0 || !smooth(N)) ++N;
+  // A power of two N >= n + lags: kissfft's radix-5 butterflies made the
+  // smaller 2^a 3^b 5^c lengths slower, not faster.
+  Eigen::Index N = 2;
+  while (N < n + lags) N *= 2;
   Eigen::FFT<double> fft;
   // Real sequences: the half spectrum, bins 0..N/2, holds everything.
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);

@@ -333,7 +333,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   }
   double det_r = R.prod();
   // While R still moves (the first pass, and any after a change of det(R)
-  // over 1e-3) the solve for theta need not be tight: its optimum moves with
+  // over 1e-2) the solve for theta need not be tight: its optimum moves with
   // R. Those passes stop at a relative cost change of 1e-6; the passes that
   // decide convergence run at the solver's own tolerance.
   double last_change = 1.0;
@@ -348,7 +348,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     // makes LM crawl along them, a factor 3 per step.
     pass.initial_trust_region_radius =
         std::max(solver.initial_trust_region_radius, 1e12);
-    const bool loose = options.estimate_noise && last_change > 1e-3;
+    const bool loose = options.estimate_noise && last_change > 1e-2;
     if (loose) {
       pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
       pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
