@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "flightid/core/error.h"
+#include "flightid/identify/cost_functions/segment_cost.h"
+#include "flightid/io/model_file.h"
 #include "synthetic.h"
 
 namespace flightid {
@@ -254,6 +256,61 @@ TEST(OutputError, RobustLossResistsOutliers) {
       "  error^2 in sigmas: plain %.2f, huber %.2f; %.1f %% weighted "
       "below 0.5\n",
       plain_error, huber_error, 100 * huber.downweighted_fraction);
+}
+
+}  // namespace
+}  // namespace flightid
+
+namespace flightid {
+namespace {
+
+// A numerical fault in mid-fit: the control power is sqrt(K), and the first
+// Gauss-Newton step from K = 400 (truth 51.84, sqrt 7.2) lands at
+// K = -K0 + 2 sqrt(K0) 7.2 = -112, where the simulation is NaN. The cost must
+// refuse that point (not return NaN residuals), the solver must reject the
+// step and go on, and the fit must still recover the truth.
+TEST(OutputError, RejectsStepsWhereTheSimulationIsNotFinite) {
+  SyntheticExperimentOptions o;
+  o.model = io::ParseModelFile(R"(states: {alpha: rad, q: rad/s}
+inputs: {de: rad}
+parameters:
+  Za:  {value: -0.48}
+  Ma:  {value: -4.9}
+  Mq:  {value: -2.0}
+  K:   {value: 51.84}
+equations:
+  - alpha_dot = Za*alpha + q + 0.1*de
+  - q_dot = Ma*alpha + Mq*q - sqrt(K)*de
+outputs: {alpha: rad, q: rad/s}
+)",
+                               "sqrt.yaml");
+  o.truth = {-0.48, -4.9, -2.0, 51.84};
+  o.start = {-0.48, -4.9, -2.0, 400.0};
+  o.noise_sigma = {0.0015, 0.003};
+  o.seed = 29;
+  const Experiment e = MakeSyntheticExperiment(o);
+
+  SharedProblem shared;
+  shared.model = e.model.get();
+  shared.outputs = e.fit_outputs;
+  shared.parameter_values = o.start;
+  shared.free_parameters = {0, 1, 2, 3};
+  const SegmentCost cost(&shared, &e.segments[0], SegmentLayout());
+  std::vector<double> at_nan = {-0.48, -4.9, -2.0, -112.0};
+  std::vector<double*> blocks = {at_nan.data()};
+  std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
+  EXPECT_FALSE(cost.Evaluate(blocks.data(), r.data(), nullptr));
+
+  OutputErrorOptions options;
+  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
+  const OutputErrorSummary s = EstimateOutputError(e, options);
+  ASSERT_TRUE(s.converged) << s.FullReport();
+  EXPECT_GE(s.history.front().rejected_steps, 1);
+  for (size_t i = 0; i < o.truth.size(); ++i) {
+    const auto& est = s.estimates[i];
+    EXPECT_LT(std::abs(est.value - o.truth[i]), 3.0 * est.standard_error)
+        << est.name << " = " << est.value << " +- " << est.standard_error;
+  }
 }
 
 }  // namespace

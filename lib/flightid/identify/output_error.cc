@@ -360,6 +360,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     summary.relaxations = relax + 1;
     RelaxationStep step;
     step.solver_iterations = static_cast<int>(s.iterations.size());
+    step.rejected_steps = s.num_unsuccessful_steps;
     step.cost = s.final_cost;
     if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
       summary.termination = "solver failed: " + s.message;

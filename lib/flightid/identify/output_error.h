@@ -95,6 +95,9 @@ EstimatedParameter DeclaredEstimate(const ParameterDeclaration& parameter);
 
 struct RelaxationStep {
   int solver_iterations = 0;
+  // Steps the solver tried and rejected: a higher cost, or a simulation that
+  // was not finite there (the region shrinks and the step is retried).
+  int rejected_steps = 0;
   double cost = 0;   // 1/2 sum v^T R^-1 v with the R of this step
   double det_r = 0;  // det of the R estimated after the step
 };

@@ -130,6 +130,7 @@ std::string FitJson(const Experiment& e, const OutputErrorSummary& s) {
   for (const auto& h : s.history) {
     j.BeginObject()
         .Field("solver_iterations", h.solver_iterations)
+        .Field("rejected_steps", h.rejected_steps)
         .Field("cost", h.cost)
         .Field("det_R", h.det_r)
         .EndObject();
