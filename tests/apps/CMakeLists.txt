@@ -20,3 +20,13 @@ add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/
 # A misspelled flag is a usage error: exit 2 and the closest flag of the command.
 add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err.txt; code=$?; grep -q \"did you mean 'json'\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# `flightid trim` of the point-mass model file at its design point (alpha 0.05 rad, de -0.02 rad,
+# FE 8000 N: datasets/models/longitudinal_point_mass.yaml), and a bad --given refused with exit 2.
+add_test(NAME apps/cli_trim COMMAND $<TARGET_FILE:flightid_cli> trim
+         datasets/models/longitudinal_point_mass.yaml --given=V=104.67,theta=0.05,FE=1000
+         --free=alpha,de,FE --zero=V_dot,alpha_dot,q_dot --linearize
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps/cli_trim PROPERTIES PASS_REGULAR_EXPRESSION
+  "input    FE +7999\\.99[0-9]* +N +\\(solved\\).*phugoid")
+add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err.txt; code=$?; grep -q \"is not name=value\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,1 +1,2 @@
 flightid_add_test(trim linear_trim_test)
+flightid_add_test(trim model_trim_test)

@@ -1,3 +1,3 @@
 flightid_add_library(trim
-  SOURCES linear_trim.cc
-  DEPS flightid::models)
+  SOURCES linear_trim.cc model_trim.cc
+  DEPS flightid::models Ceres::ceres)
