@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -46,6 +47,60 @@ TEST(SyntheticLog, UnknownChannelIsAnInputError) {
       ReadManeuverFile("datasets/flights/nt33a-lateral-doublets/maneuver.yaml");
   m.channels.push_back({"alpha", "alpha_deg", "deg", 0.0174, 0.0, 0.0});
   EXPECT_THROW(GenerateSyntheticLog(m, 1), InputError);
+}
+
+// One column of a generated log (empty cells as NaN).
+std::vector<double> Column(const std::string& csv, size_t column) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    if (line.back() == ',') cells.push_back("");
+    values.push_back(cells[column].empty() ? std::nan("")
+                                           : std::stod(cells[column]));
+  }
+  return values;
+}
+
+// Scale factor, delay, quantization and dropouts, each against the clean
+// recording of the same channel (noise and bias off).
+TEST(SyntheticLog, SensorErrors) {
+  ManeuverSpec m =
+      ReadManeuverFile("datasets/flights/nt33a-lateral-doublets/maneuver.yaml");
+  for (auto& c : m.channels) c.noise = 0, c.bias = 0;
+  const std::vector<double> clean = Column(GenerateSyntheticLog(m, 1).csv, 1);
+  const size_t n = clean.size();
+  const double dt = 1.0 / m.sample_rate;
+  auto with = [&](auto set) {
+    ManeuverSpec e = m;
+    set(e.channels[0]);
+    return Column(GenerateSyntheticLog(e, 1).csv, 1);
+  };
+  const auto scaled = with([](SensorSpec& s) { s.scale = 0.1; });
+  const auto lagged = with([&](SensorSpec& s) { s.delay = 2 * dt; });
+  const auto coarse = with([](SensorSpec& s) { s.resolution = 0.5; });
+  const auto gappy = with([](SensorSpec& s) { s.dropout = 0.1; });
+  int dropped = 0;
+  for (size_t k = 0; k < n; ++k) {
+    // The log prints 9 significant digits.
+    EXPECT_NEAR(scaled[k], 1.1 * clean[k], 1e-8 * (1 + std::abs(clean[k])));
+    if (k >= 2) {
+      EXPECT_NEAR(lagged[k], clean[k - 2], 1e-8 * (1 + std::abs(clean[k])));
+    }
+    EXPECT_NEAR(coarse[k], 0.5 * std::round(clean[k] / 0.5), 1e-12);
+    dropped += std::isnan(gappy[k]);
+    if (!std::isnan(gappy[k])) {
+      EXPECT_EQ(gappy[k], clean[k]);
+    }
+  }
+  // Binomial(n, 0.1): within 4 standard deviations.
+  const double mean = 0.1 * n, sd = std::sqrt(n * 0.1 * 0.9);
+  EXPECT_NEAR(dropped, mean, 4 * sd);
 }
 
 }  // namespace

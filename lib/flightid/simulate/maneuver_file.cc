@@ -59,7 +59,9 @@ class ManeuverReader : public io::YamlReader {
       s.model_name = kv.first.as<std::string>();
       s.column = s.model_name;
       if (kv.second.IsMap()) {
-        CheckKeys(kv.second, {"column", "unit", "noise", "bias"},
+        CheckKeys(kv.second,
+                  {"column", "unit", "noise", "bias", "scale", "delay",
+                   "resolution", "dropout"},
                   "channel " + s.model_name);
         if (kv.second["column"])
           s.column = Scalar(kv.second["column"], "column");
@@ -72,6 +74,24 @@ class ManeuverReader : public io::YamlReader {
         if (s.noise < 0)
           Fail(kv.second["noise"],
                "noise is a standard deviation: it cannot be negative");
+        if (kv.second["scale"]) s.scale = Number(kv.second["scale"], "scale");
+        if (kv.second["delay"]) {
+          s.delay = Number(kv.second["delay"], "delay");
+          if (s.delay < 0)
+            Fail(kv.second["delay"], "delay is a lag in seconds: not negative");
+        }
+        if (kv.second["resolution"]) {
+          s.resolution = Number(kv.second["resolution"], "resolution");
+          if (s.resolution < 0)
+            Fail(kv.second["resolution"],
+                 "resolution is a quantization step: not negative");
+        }
+        if (kv.second["dropout"]) {
+          s.dropout = Number(kv.second["dropout"], "dropout");
+          if (!(s.dropout >= 0 && s.dropout < 1))
+            Fail(kv.second["dropout"],
+                 "dropout is a probability per sample, in [0, 1)");
+        }
       } else if (!kv.second.IsNull()) {
         s.column = Scalar(kv.second, "column");
       }

@@ -12,7 +12,16 @@
 //     alpha: {column: alpha_deg, unit: deg, noise: 0.1, bias: 0.05}
 //     de: {column: elevator_deg, unit: deg, noise: 0.02}
 //
-// noise (standard deviation) and bias are in the channel's unit.
+// noise (standard deviation) and bias are in the channel's unit. Further
+// sensor errors, each off by default:
+//     q: {column: q_dps, unit: deg/s, scale: 0.01, delay: 0.02,
+//         resolution: 0.05, dropout: 0.001}
+// scale: scale-factor error (recorded = (1 + scale) x true); delay: the
+// channel lags the truth by this many seconds (linear interpolation; the
+// first samples hold the initial value); resolution: quantization step in the
+// channel's unit; dropout: probability of an empty cell per sample (the log
+// importer then reports those rows, as it would for a real recorder). The
+// recorded value is quantize((1 + scale) x(t - delay) + bias + noise).
 #pragma once
 
 #include <string>
@@ -28,8 +37,12 @@ struct SensorSpec {
   std::string column;
   std::string unit_text;  // of the recorded column
   double to_si = 1.0;
-  double noise = 0.0;  // column unit
-  double bias = 0.0;   // column unit
+  double noise = 0.0;       // column unit
+  double bias = 0.0;        // column unit
+  double scale = 0.0;       // fraction
+  double delay = 0.0;       // s
+  double resolution = 0.0;  // column unit; 0: none
+  double dropout = 0.0;     // probability per sample
 };
 
 struct ManeuverSpec {

@@ -1,5 +1,6 @@
 #include "flightid/simulate/synthetic_log.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -125,6 +126,22 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     columns.push_back({&s, in >= 0, in >= 0 ? in : out});
   }
   Gaussian noise(seed);
+  // Dropouts draw from their own stream, so switching them on leaves the
+  // noise of every other sample as it was.
+  std::mt19937_64 dropouts(seed ^ 0x9e3779b97f4a7c15ULL);
+  auto sample = [&](const Column& c, int k) {
+    return c.is_input
+               ? inputs(k, c.index)
+               : y[static_cast<size_t>(k * model.num_outputs() + c.index)];
+  };
+  // The truth at t (linear between samples; the first value before t = 0).
+  auto delayed = [&](const Column& c, double t) {
+    if (t <= 0) return sample(c, 0);
+    const int k = std::min(static_cast<int>(t / dt), n - 1);
+    if (k + 1 >= n) return sample(c, n - 1);
+    const double f = t / dt - k;
+    return (1 - f) * sample(c, k) + f * sample(c, k + 1);
+  };
   std::ostringstream csv;
   csv << "time_s";
   for (const auto& c : columns) csv << "," << c.sensor->column;
@@ -132,13 +149,16 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
   for (int k = 0; k < n; ++k) {
     csv << Num(k * dt);
     for (const auto& c : columns) {
+      const SensorSpec& s = *c.sensor;
       const double si =
-          c.is_input
-              ? inputs(k, c.index)
-              : y[static_cast<size_t>(k * model.num_outputs() + c.index)];
-      csv << ","
-          << Num(si / c.sensor->to_si + c.sensor->bias +
-                 c.sensor->noise * noise());
+          s.delay > 0 ? delayed(c, k * dt - s.delay) : sample(c, k);
+      double v = (1 + s.scale) * si / s.to_si + s.bias + s.noise * noise();
+      if (s.resolution > 0) v = s.resolution * std::round(v / s.resolution);
+      const bool dropped =
+          s.dropout > 0 &&
+          static_cast<double>(dropouts() >> 11) * 0x1.0p-53 < s.dropout;
+      csv << ",";
+      if (!dropped) csv << Num(v);
     }
     csv << "\n";
   }
@@ -153,7 +173,12 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
   for (const auto& s : m.channels) {
     truth << "# channel " << s.model_name << " -> " << s.column << " ["
           << (s.unit_text.empty() ? "SI" : s.unit_text) << "] noise sigma "
-          << Num(s.noise) << ", bias " << Num(s.bias) << "\n";
+          << Num(s.noise) << ", bias " << Num(s.bias);
+    if (s.scale != 0) truth << ", scale " << Num(s.scale);
+    if (s.delay != 0) truth << ", delay " << Num(s.delay) << " s";
+    if (s.resolution != 0) truth << ", resolution " << Num(s.resolution);
+    if (s.dropout != 0) truth << ", dropout " << Num(s.dropout);
+    truth << "\n";
   }
   for (const auto& q : def.parameters) {
     truth << q.name << "," << Num(q.value) << "," << q.unit.dimension.SiUnit()
