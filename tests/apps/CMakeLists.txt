@@ -30,3 +30,8 @@ set_tests_properties(apps/cli_trim PROPERTIES PASS_REGULAR_EXPRESSION
   "input    FE +7999\\.99[0-9]* +N +\\(solved\\).*phugoid")
 add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err.txt; code=$?; grep -q \"is not name=value\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME apps/cli_montecarlo COMMAND $<TARGET_FILE:flightid_cli> montecarlo
+         datasets/experiments/nt33a-longitudinal/experiment.yaml --runs=20
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps/cli_montecarlo PROPERTIES PASS_REGULAR_EXPRESSION
+  "20 of 20 refits converged.*Mde .*95 % intervals cover the truth")

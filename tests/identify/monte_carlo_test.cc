@@ -1,6 +1,8 @@
 // Monte Carlo over noise realizations: the reported Cramer-Rao standard errors
 // must match the observed scatter of the estimates, and the 95 % intervals must
 // cover the truth about 95 % of the time.
+#include "flightid/identify/monte_carlo.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,6 +60,32 @@ TEST(MonteCarlo, StandardErrorsMatchTheScatterAndIntervalsCover) {
               trials);
   EXPECT_GE(coverage, 0.90);
   EXPECT_LE(coverage, 0.99);
+}
+
+}  // namespace
+}  // namespace flightid
+
+namespace flightid {
+namespace {
+
+// RunMonteCarlo (what `flightid montecarlo` prints) on the bundled NT-33A
+// experiment: 100 refits. A sample standard deviation of 100 runs has a
+// relative standard error of 1/sqrt(2 x 99) = 7 %: the ratio band is 4 of
+// those; coverage as in the test above.
+TEST(MonteCarlo, RunMonteCarloOnTheBundledExperiment) {
+  const Experiment e = LoadExperiment(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
+  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
+  const OutputErrorSummary fit = EstimateOutputError(e, options);
+  ASSERT_TRUE(fit.converged);
+  const MonteCarloSummary mc = RunMonteCarlo(e, options, fit, 100, 7);
+  EXPECT_EQ(mc.converged_runs, 100);
+  ASSERT_EQ(mc.parameters.size(), 10u);
+  for (const auto& p : mc.parameters) {
+    EXPECT_NEAR(p.scatter / p.mean_sigma, 1.0, 0.28) << p.name;
+  }
+  EXPECT_GE(mc.coverage, 0.90);
+  EXPECT_LE(mc.coverage, 0.99);
 }
 
 }  // namespace
