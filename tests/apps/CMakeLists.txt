@@ -35,3 +35,7 @@ add_test(NAME apps/cli_montecarlo COMMAND $<TARGET_FILE:flightid_cli> montecarlo
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_montecarlo PROPERTIES PASS_REGULAR_EXPRESSION
   "20 of 20 refits converged.*Mde .*95 % intervals cover the truth")
+# `flightid batch`: two bundled experiments on two threads, then the same manifest again: both
+# rows are skipped (resumption); then a bad --shard is refused with exit 2.
+add_test(NAME apps/cli_batch COMMAND bash -c "rm -rf batch && mkdir batch && printf 'experiment,out\\n%s,lon\\n%s,lat\\n' \"$1/datasets/experiments/nt33a-longitudinal/experiment.yaml\" \"$1/datasets/experiments/nt33a-lateral/experiment.yaml\" > batch/m.csv && \"$0\" batch batch/m.csv --jobs=2 | grep -q '2 rows (shard 0/1), 0 failed' && test -f batch/lat/fit.json && \"$0\" batch batch/m.csv | grep -c 'skipped' | grep -q 2 && { \"$0\" batch batch/m.csv --shard=3/2; test $? -eq 2; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
