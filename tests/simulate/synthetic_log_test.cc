@@ -103,5 +103,34 @@ TEST(SyntheticLog, SensorErrors) {
   EXPECT_NEAR(dropped, mean, 4 * sd);
 }
 
+// The envelope: a wide one changes nothing; a tight one refuses the flight,
+// naming the output, the time and the bound; an unknown output is named.
+TEST(SyntheticLog, EnvelopeGuard) {
+  ManeuverSpec m = ReadManeuverFile(
+      "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml");
+  const std::string free_flight = GenerateSyntheticLog(m, 3).csv;
+  m.envelope = {{"alpha", -1.0, 1.0, 7}};
+  EXPECT_EQ(GenerateSyntheticLog(m, 3).csv, free_flight);
+  m.envelope = {{"alpha", -0.001, 0.001, 7}};
+  try {
+    GenerateSyntheticLog(m, 3);
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("leaves the envelope at t = "), std::string::npos);
+    EXPECT_NE(what.find("alpha = "), std::string::npos) << what;
+    EXPECT_NE(what.find(":7:"), std::string::npos) << what;
+  }
+  m.envelope = {{"alpah", -1.0, 1.0, 7}};
+  try {
+    GenerateSyntheticLog(m, 3);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'alpha'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace flightid

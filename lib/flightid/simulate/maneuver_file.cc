@@ -20,7 +20,7 @@ class ManeuverReader : public io::YamlReader {
            "...)");
     CheckKeys(root,
               {"model", "truth", "duration", "sample_rate", "initial_state",
-               "inputs", "channels"},
+               "inputs", "channels", "envelope"},
               "the maneuver file");
     ManeuverSpec m;
     m.path = path();
@@ -43,6 +43,22 @@ class ManeuverReader : public io::YamlReader {
       for (const auto& kv : x0)
         m.initial_state.push_back(
             {kv.first.as<std::string>(), Number(kv.second, "initial state")});
+    }
+    if (const YAML::Node env = root["envelope"]) {
+      if (!env.IsMap())
+        Fail(env, "envelope maps outputs to [lower, upper] (SI)");
+      for (const auto& kv : env) {
+        if (!kv.second.IsSequence() || kv.second.size() != 2)
+          Fail(kv.second, "an envelope limit is [lower, upper] (SI)");
+        EnvelopeLimit e;
+        e.output = kv.first.as<std::string>();
+        e.lower = Number(kv.second[0], "lower limit");
+        e.upper = Number(kv.second[1], "upper limit");
+        e.line = kv.first.Mark().line + 1;
+        if (!(e.lower < e.upper))
+          Fail(kv.second, "the lower limit must be below the upper one");
+        m.envelope.push_back(e);
+      }
     }
     if (const YAML::Node in = root["inputs"]) {
       if (!in.IsMap()) Fail(in, "inputs maps model inputs to signals");

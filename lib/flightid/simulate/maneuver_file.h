@@ -12,6 +12,10 @@
 //     alpha: {column: alpha_deg, unit: deg, noise: 0.1, bias: 0.05}
 //     de: {column: elevator_deg, unit: deg, noise: 0.02}
 //
+// An optional envelope bounds model outputs (SI); a simulation that leaves it
+// is an error naming the output, the time and the bound:
+//   envelope: {alpha: [-0.35, 0.6], V: [40, 250]}
+//
 // noise (standard deviation) and bias are in the channel's unit. Further
 // sensor errors, each off by default:
 //     q: {column: q_dps, unit: deg/s, scale: 0.01, delay: 0.02,
@@ -45,6 +49,14 @@ struct SensorSpec {
   double dropout = 0.0;     // probability per sample
 };
 
+// A flight-envelope limit on a model output (SI): the simulation is refused
+// when the output leaves [lower, upper].
+struct EnvelopeLimit {
+  std::string output;
+  double lower = 0, upper = 0;
+  int line = 0;
+};
+
 struct ManeuverSpec {
   std::string path;
   std::string model_file;
@@ -54,6 +66,7 @@ struct ManeuverSpec {
   std::vector<std::pair<std::string, double>> initial_state;
   std::vector<std::pair<std::string, SignalSpec>> inputs;
   std::vector<SensorSpec> channels;
+  std::vector<EnvelopeLimit> envelope;  // envelope: {alpha: [-0.3, 0.6], ...}
 };
 
 ManeuverSpec ReadManeuverFile(const std::string& path);

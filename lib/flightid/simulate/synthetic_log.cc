@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "flightid/core/error.h"
+#include "flightid/core/names.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/models/compiled_model.h"
@@ -105,6 +106,28 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
         "the simulation of " + def.name +
         " diverges (non-finite state) at t = " + Num(bad * dt) +
         " s: check the model's parameters and the input amplitudes");
+  }
+  // The envelope: the first sample where an output leaves its limits.
+  for (const EnvelopeLimit& e : m.envelope) {
+    const int j = model.FindOutput(e.output);
+    if (j < 0) {
+      std::vector<std::string> names;
+      for (const auto& o : def.outputs) names.push_back(o.name);
+      throw InputError(m.path, e.line, 1,
+                       "envelope: '" + e.output + "' is not an output of " +
+                           def.name + DidYouMean(e.output, names));
+    }
+    for (int k = 0; k < n; ++k) {
+      const double v = y[static_cast<size_t>(k * model.num_outputs() + j)];
+      if (v < e.lower || v > e.upper) {
+        throw NumericalError(
+            m.path + ":" + std::to_string(e.line) + ": the simulation leaves " +
+            "the envelope at t = " + Num(k * dt) + " s: " + e.output + " = " +
+            Num(v) + (v < e.lower ? " < " : " > ") +
+            Num(v < e.lower ? e.lower : e.upper) +
+            " (SI): reduce the input amplitudes or check the model");
+      }
+    }
   }
   // Each recorded channel: a model input or output, in its unit, plus bias and
   // noise.
