@@ -34,16 +34,6 @@ std::vector<Eigen::MatrixXd> RawResiduals(
   return out;
 }
 
-Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(residuals.front().cols());
-  Eigen::Index n = 0;
-  for (const auto& v : residuals) {
-    sum += v.colwise().squaredNorm().transpose();
-    n += v.rows();
-  }
-  return sum / static_cast<double>(n);
-}
-
 // Morelli & Klein (1997) correction for colored residuals:
 //   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
 // with J_j the weighted sensitivities of output j and rho_j the autocovariance
@@ -325,9 +315,10 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     summary.output_units.push_back(
         def.outputs[static_cast<size_t>(j)].DisplayUnit());
   }
-  Eigen::VectorXd R = options.estimate_noise
-                          ? PooledVariance(RawResiduals(costs, theta, local))
-                          : options.noise_variance;
+  Eigen::VectorXd R =
+      options.estimate_noise
+          ? internal::PooledVariance(RawResiduals(costs, theta, local))
+          : options.noise_variance;
   for (Eigen::Index j = 0; j < R.size(); ++j) {
     if (!(R[j] > 0)) R[j] = 1e-12;  // a perfect start fit: any positive weight
   }
@@ -377,7 +368,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     const std::vector<Eigen::MatrixXd> raw = RawResiduals(costs, theta, local);
     const Eigen::VectorXd R_new =
         robust ? internal::WeightedVariance(raw, root_weights)
-               : PooledVariance(raw);
+               : internal::PooledVariance(raw);
     if (robust) {
       summary.downweighted_fraction =
           internal::UpdateRobustWeights(options, raw, R_new, &root_weights);

@@ -4,6 +4,16 @@
 
 namespace flightid::internal {
 
+Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals) {
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(residuals.front().cols());
+  Eigen::Index n = 0;
+  for (const auto& v : residuals) {
+    sum += v.colwise().squaredNorm().transpose();
+    n += v.rows();
+  }
+  return sum / static_cast<double>(n);
+}
+
 Eigen::VectorXd WeightedVariance(
     const std::vector<Eigen::MatrixXd>& residuals,
     const std::vector<std::shared_ptr<std::vector<double>>>& root_weights) {

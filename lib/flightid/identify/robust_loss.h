@@ -1,6 +1,7 @@
-// Robust output error (OutputErrorOptions::robust_loss): the weights of
-// iteratively reweighted least squares and the weighted noise covariance,
-// between the noise relaxations of flightid/identify/output_error.cc.
+// The noise covariance of output error between relaxations
+// (flightid/identify/output_error.cc): pooled over segments, or weighted by
+// the IRLS weights of a robust loss (OutputErrorOptions::robust_loss), and
+// those weights.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +11,9 @@
 #include "flightid/identify/output_error.h"
 
 namespace flightid::internal {
+
+// R_j = (1/N) sum v^2 over the residuals of all segments (samples x outputs).
+Eigen::VectorXd PooledVariance(const std::vector<Eigen::MatrixXd>& residuals);
 
 // R_j = sum w v^2 / sum w over the residuals v (samples x outputs, per
 // segment) with the robust weights w (rows k * ny + j, stored as square roots).
