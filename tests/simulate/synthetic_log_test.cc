@@ -112,24 +112,15 @@ TEST(SyntheticLog, EnvelopeGuard) {
   m.envelope = {{"alpha", -1.0, 1.0, 7}};
   EXPECT_EQ(GenerateSyntheticLog(m, 3).csv, free_flight);
   m.envelope = {{"alpha", -0.001, 0.001, 7}};
-  try {
-    GenerateSyntheticLog(m, 3);
-    FAIL() << "no error";
-  } catch (const NumericalError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("leaves the envelope at t = "), std::string::npos);
-    EXPECT_NE(what.find("alpha = "), std::string::npos) << what;
-    EXPECT_NE(what.find(":7:"), std::string::npos) << what;
-  }
+  const std::string what =
+      testing::MessageOf<NumericalError>([&] { GenerateSyntheticLog(m, 3); });
+  EXPECT_NE(what.find("leaves the envelope at t = "), std::string::npos);
+  EXPECT_NE(what.find("alpha = "), std::string::npos) << what;
+  EXPECT_NE(what.find(":7:"), std::string::npos) << what;
   m.envelope = {{"alpah", -1.0, 1.0, 7}};
-  try {
-    GenerateSyntheticLog(m, 3);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("did you mean 'alpha'"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string unknown =
+      testing::MessageOf<InputError>([&] { GenerateSyntheticLog(m, 3); });
+  EXPECT_NE(unknown.find("did you mean 'alpha'"), std::string::npos) << unknown;
 }
 
 }  // namespace

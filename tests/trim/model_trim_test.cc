@@ -62,14 +62,9 @@ TEST(ModelTrim, NamesAreChecked) {
   TrimSpec spec;
   spec.free = {"alpah"};
   spec.zero = {"V_dot"};
-  try {
-    TrimModel(model, Values(model), spec);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("did you mean 'alpha'"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string what = testing::MessageOf<InputError>(
+      [&] { TrimModel(model, Values(model), spec); });
+  EXPECT_NE(what.find("did you mean 'alpha'"), std::string::npos) << what;
 }
 
 }  // namespace

@@ -87,6 +87,24 @@ OutputErrorSummary MultipleShootingFit(const Experiment& e,
 
 }  // namespace
 
+namespace {
+
+// The experiment with the model's start values replaced by a fit's parameter
+// estimates: plain output error again, from where multiple shooting ended.
+Experiment StartingFrom(const Experiment& e, const OutputErrorSummary& fit) {
+  ModelDefinition def = e.model->definition();
+  for (auto& p : def.parameters) {
+    for (const auto& est : fit.estimates) {
+      if (est.kind == "parameter" && est.name == p.name) p.value = est.value;
+    }
+  }
+  Experiment retry = e;
+  retry.model = std::make_shared<const CompiledModel>(def);
+  return retry;
+}
+
+}  // namespace
+
 OutputErrorSummary EstimateOutputError(const Experiment& e,
                                        const OutputErrorOptions& options) {
   using MS = OutputErrorOptions::MultipleShooting;
@@ -105,14 +123,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
           ")";
     OutputErrorSummary ms = MultipleShootingFit(e, options);
     if (!ms.IsSolutionUsable()) return plain;
-    ModelDefinition def = e.model->definition();
-    for (auto& p : def.parameters) {
-      for (const auto& est : ms.estimates) {
-        if (est.kind == "parameter" && est.name == p.name) p.value = est.value;
-      }
-    }
-    Experiment retry = e;
-    retry.model = std::make_shared<const CompiledModel>(def);
+    const Experiment retry = StartingFrom(e, ms);
     try {
       OutputErrorSummary again =
           internal::EstimateOutputErrorCore(retry, options, {});
@@ -141,14 +152,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
           "; multiple shooting from these start values diverges too");
     }
     // Plain output error again, from the multiple-shooting estimates.
-    ModelDefinition def = e.model->definition();
-    for (auto& p : def.parameters) {
-      for (const auto& est : ms.estimates) {
-        if (est.kind == "parameter" && est.name == p.name) p.value = est.value;
-      }
-    }
-    Experiment retry = e;
-    retry.model = std::make_shared<const CompiledModel>(def);
+    const Experiment retry = StartingFrom(e, ms);
     why = std::string(diverged.what());
     try {
       OutputErrorSummary s =

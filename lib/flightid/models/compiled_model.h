@@ -63,9 +63,9 @@ class CompiledModel {
   // parameters once (this also runs the loop-invariant instructions, those
   // depending on parameters and constants only), then evaluate at each
   // (x, u). The input scalar U may be double while T is a Jet.
-  // For an affine model, binding also forms x' = c + A x + B u from the tape
-  // (1 + n + m evaluations of the dynamics), and BoundDerivatives is then that
-  // small matrix product.
+  // For an affine model, binding also forms x' = c + A x + B u and
+  // y = e + C x + D u from the tape (1 + n + m evaluations), and
+  // BoundDerivatives is then that small matrix product.
   template <typename T>
   void BindParameters(const T* p, T* workspace) const {
     BindParameterSlots(p, workspace);
@@ -131,6 +131,13 @@ class CompiledModel {
   // Runge-Kutta transition matrices instead of evaluating the tape per stage.
   bool is_affine() const { return affine_; }
   bool is_native() const { return native_ != nullptr; }
+  // For an affine model after BindParameters: rows [c | A | B] of x'
+  // (0 .. n-1), then [e | C | D] of y (n .. n + num_outputs() - 1), row-major
+  // with stride 1 + n + m.
+  template <typename T>
+  const T* AffineCoefficients(const T* workspace) const {
+    return workspace + tape_.num_slots;
+  }
   // Instructions run once per parameter set, and per evaluation.
   size_t num_invariant_instructions() const { return prologue_end_; }
 
@@ -153,30 +160,35 @@ class CompiledModel {
     }
     ReadDerivatives(workspace, xdot);
   }
-  // [c | A | B] row by row after the tape's slots: the dynamics at x = 0,
-  // u = 0 and the differences at the unit vectors (exact for an affine tape,
-  // to rounding).
+  // The affine block after the tape's slots (AffineCoefficients): the whole
+  // tape at x = 0, u = 0 and the differences at the unit vectors (exact for an
+  // affine tape, to rounding).
   template <typename T>
   void FormAffineBlock(T* w) const {
     const int n = num_states(), m = num_inputs(), stride = 1 + n + m;
+    const int rows = n + num_outputs();
     T* M = w + tape_.num_slots;
+    auto slot = [&](int r) {
+      return r < n ? derivative_slots_[static_cast<size_t>(r)]
+                   : output_slots_[static_cast<size_t>(r - n)];
+    };
     for (int i = 0; i < n; ++i) w[i] = T(0.0);
     for (int i = 0; i < m; ++i) w[input_base_ + i] = T(0.0);
-    EvaluateRange(tape_, prologue_end_, dynamics_end_, w);
-    for (int r = 0; r < n; ++r) M[r * stride] = w[derivative_slots_[r]];
+    EvaluateRange(tape_, prologue_end_, tape_.code.size(), w);
+    for (int r = 0; r < rows; ++r) M[r * stride] = w[slot(r)];
     for (int c = 0; c < n + m; ++c) {
       T& unit = c < n ? w[c] : w[input_base_ + c - n];
       unit = T(1.0);
-      EvaluateRange(tape_, prologue_end_, dynamics_end_, w);
-      for (int r = 0; r < n; ++r)
-        M[r * stride + 1 + c] = w[derivative_slots_[r]] - M[r * stride];
+      EvaluateRange(tape_, prologue_end_, tape_.code.size(), w);
+      for (int r = 0; r < rows; ++r)
+        M[r * stride + 1 + c] = w[slot(r)] - M[r * stride];
       unit = T(0.0);
     }
   }
   int affine_block_size() const {
-    return affine_ && !native_
-               ? num_states() * (1 + num_states() + num_inputs())
-               : 0;
+    return affine_ && !native_ ? (num_states() + num_outputs()) *
+                                     (1 + num_states() + num_inputs())
+                               : 0;
   }
   template <typename T, typename U>
   void BindStatesAndInputs(const T* x, const U* u, T* w) const {

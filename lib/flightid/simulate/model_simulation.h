@@ -165,35 +165,26 @@ int SimulateAffine(const CompiledModel& model,
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
   const Eigen::Index samples = inputs.rows();
-  // The affine decomposition: evaluations at 0 and at the unit vectors. As the
-  // tape is affine, the differences are the coefficients (to rounding).
+  // The affine decomposition BindParameters formed.
+  const T* K = model.AffineCoefficients(w);
+  const int stride = 1 + n + m;
   Matrix A(n, n), B(n, m), C(ny, n), D(ny, m);
   Vector c(n), e(ny);
-  std::vector<T> x(static_cast<size_t>(n), T(0.0)), xdot(n),
-      all(static_cast<size_t>(model.num_outputs()));
-  std::vector<double> u(static_cast<size_t>(m), 0.0);
-  auto evaluate = [&](Vector* f, Vector* h) {
-    model.BoundOutputs(x.data(), u.data(), w, all.data());
-    model.ReadDerivatives(w, xdot.data());
-    for (int i = 0; i < n; ++i) (*f)[i] = xdot[static_cast<size_t>(i)];
-    for (int j = 0; j < ny; ++j) (*h)[j] = all[static_cast<size_t>(outputs[j])];
+  auto fill = [&](const T* row, T* constant, auto&& state, auto&& input) {
+    *constant = row[0];
+    for (int i = 0; i < n; ++i) state(i) = row[1 + i];
+    for (int i = 0; i < m; ++i) input(i) = row[1 + n + i];
   };
-  evaluate(&c, &e);
-  Vector f(n), h(ny);
-  for (int i = 0; i < n + m; ++i) {
-    if (i < n) {
-      x[static_cast<size_t>(i)] = T(1.0);
-    } else {
-      u[static_cast<size_t>(i - n)] = 1.0;
-    }
-    evaluate(&f, &h);
-    if (i < n) {
-      A.col(i) = f - c, C.col(i) = h - e;
-      x[static_cast<size_t>(i)] = T(0.0);
-    } else {
-      B.col(i - n) = f - c, D.col(i - n) = h - e;
-      u[static_cast<size_t>(i - n)] = 0.0;
-    }
+  for (int r = 0; r < n; ++r) {
+    fill(
+        K + r * stride, &c[r], [&](int i) -> T& { return A(r, i); },
+        [&](int i) -> T& { return B(r, i); });
+  }
+  for (int j = 0; j < ny; ++j) {
+    fill(
+        K + (n + outputs[static_cast<size_t>(j)]) * stride, &e[j],
+        [&](int i) -> T& { return C(j, i); },
+        [&](int i) -> T& { return D(j, i); });
   }
   // The RK4 step's matrices: Phi from (x, 0, 0, 0), G0/Gm/G1 from unit w's.
   const T half(0.5 * dt), full(dt), sixth(dt / 6.0);

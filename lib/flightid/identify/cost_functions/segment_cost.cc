@@ -36,7 +36,7 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   if (num_free_ > 0) blocks.push_back(t.data());
   if (layout_.size() > 0) blocks.push_back(l.data());
   std::vector<double> flat(static_cast<size_t>(num_residuals()));
-  if (!EvaluateWeighted(blocks.data(), flat.data(), nullptr, nullptr)) {
+  if (!EvaluateWeighted(blocks.data(), flat.data(), nullptr, false)) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
     return r;
   }
@@ -182,34 +182,20 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 bool SegmentCost::Evaluate(double const* const* parameters,
                            double* residuals,
                            double** jacobians) const {
-  if (!EvaluateWeighted(parameters, residuals, jacobians,
-                        weights_ ? weights_->data() : nullptr)) {
-    return false;
-  }
-  if (sample_weights_) {
-    const std::vector<double>& sw = *sample_weights_;
-    const int nl = layout_.size();
-    for (int r = 0; r < num_residuals(); ++r) {
-      const double f = sw[static_cast<size_t>(r)];
-      residuals[r] *= f;
-      if (!jacobians) continue;
-      if (num_free_ > 0 && jacobians[0]) {
-        for (int c = 0; c < num_free_; ++c)
-          jacobians[0][r * num_free_ + c] *= f;
-      }
-      double* jl = nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
-      if (jl) {
-        for (int c = 0; c < nl; ++c) jl[r * nl + c] *= f;
-      }
-    }
-  }
-  return true;
+  return EvaluateWeighted(parameters, residuals, jacobians, true);
+}
+
+double SegmentCost::RowWeight(int row, bool weighted) const {
+  if (!weighted) return 1.0;
+  const int ny = static_cast<int>(shared_->outputs.size());
+  return (weights_ ? (*weights_)[static_cast<size_t>(row % ny)] : 1.0) *
+         (sample_weights_ ? (*sample_weights_)[static_cast<size_t>(row)] : 1.0);
 }
 
 bool SegmentCost::EvaluateWeighted(double const* const* parameters,
                                    double* residuals,
                                    double** jacobians,
-                                   const double* w) const {
+                                   bool weighted) const {
   const double* theta = num_free_ > 0 ? parameters[0] : nullptr;
   const double* local = Local(parameters);
   const bool cached =
@@ -230,19 +216,19 @@ bool SegmentCost::EvaluateWeighted(double const* const* parameters,
     for (int k = 0; k < segment_->samples(); ++k) {
       for (int j = 0; j < ny; ++j) {
         double& r = residuals[k * ny + j];
-        r = (w ? w[j] : 1.0) *
+        r = RowWeight(k * ny + j, weighted) *
             (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
       }
     }
     return true;
   }
   if (!cached && !Linearize(theta, local)) return false;
-  const int ny = static_cast<int>(shared_->outputs.size()), nl = layout_.size();
+  const int nl = layout_.size();
   const int rows = num_residuals();
   double* jt = jacobians && num_free_ > 0 ? jacobians[0] : nullptr;
   double* jl = jacobians && nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
   for (int r = 0; r < rows; ++r) {
-    const double wr = w ? w[r % ny] : 1.0;
+    const double wr = RowWeight(r, weighted);
     residuals[r] = wr * cache_.residuals[static_cast<size_t>(r)];
     if (jt) {
       for (int c = 0; c < num_free_; ++c) {

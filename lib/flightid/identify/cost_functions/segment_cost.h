@@ -66,12 +66,13 @@ class SegmentCost : public ceres::CostFunction {
                            bool envelope = true) const;
 
  private:
-  // Residuals (weighted when w is not null) and, with jacobians, their
-  // derivatives.
+  // Residuals (weighted or not) and, with jacobians, their derivatives.
   bool EvaluateWeighted(double const* const* parameters,
                         double* residuals,
                         double** jacobians,
-                        const double* w) const;
+                        bool weighted) const;
+  // The factor of residual row k * ny + j: w_j times the row's robust weight.
+  double RowWeight(int row, bool weighted) const;
   // The unweighted residuals and full Jacobian at (theta, local), through the
   // cache.
   bool Linearize(const double* theta, const double* local) const;
