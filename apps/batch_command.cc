@@ -6,8 +6,15 @@
 // skipped (resumption). `--shard=i/n` takes rows i, i+n, i+2n, ... (0-based),
 // so a Slurm array runs `flightid batch m.csv --shard=$SLURM_ARRAY_TASK_ID/N`
 // and GNU parallel `parallel flightid batch m.csv --shard={}/8 ::: {0..7}`.
+//
+// The summary of every row of the shard, finished now or before: a table on
+// the terminal (one line per fit: converged or not, each free model
+// parameter's estimate and standard error) and the same in long form,
+// one line per estimate, in --summary (default <manifest>.summary.csv, or
+// <manifest>.shard-i-of-n.summary.csv for a shard), written atomically.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -19,10 +26,16 @@
 
 #include "command.h"
 #include "fit_command.h"
+#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
+#include "flightid/validate/validation.h"
 
 DEFINE_int32(jobs, 0, "Fits run at once (0: one per core).");
 DEFINE_string(shard, "", "i/n: only rows i, i+n, i+2n, ... (0-based).");
+DEFINE_string(summary,
+              "",
+              "CSV of every estimate of every row (default: "
+              "<manifest>.summary.csv, per shard <manifest>.shard-i-of-n...).");
 
 namespace flightid::apps {
 namespace {
@@ -54,6 +67,87 @@ std::vector<Row> ReadManifest(const std::string& path) {
   }
   if (rows.empty()) throw InputError(path, 0, 0, "the manifest has no rows");
   return rows;
+}
+
+std::string CsvQuoted(const std::string& field) {
+  if (field.find_first_of(",\"\n") == std::string::npos) return field;
+  std::string q = "\"";
+  for (char c : field) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string Number(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+// The table of the fits that left a fit.json: on `out` one line per fit,
+// the long form as CSV text in the return value.
+std::string Summarize(const std::vector<Row>& rows, std::ostream& out) {
+  std::vector<std::string> names, units;  // free model parameters, in order
+  std::vector<FitResult> fits(rows.size());
+  std::vector<bool> read(rows.size(), false);
+  std::ostringstream csv;
+  csv << "experiment,out,converged,name,kind,segment,value,unit,"
+         "standard_error,corrected_standard_error\n";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (!std::filesystem::exists(rows[i].out + "/fit.json")) continue;
+    try {
+      fits[i] = ReadFitResult(rows[i].out);
+      read[i] = true;
+    } catch (const InputError&) {
+      continue;  // reported with the row above; the table has no line for it
+    }
+    for (const auto& e : fits[i].estimates) {
+      csv << CsvQuoted(rows[i].experiment) << "," << CsvQuoted(rows[i].out)
+          << "," << (fits[i].converged ? "yes" : "no") << "," << e.name << ","
+          << e.kind << "," << e.segment << "," << Number("%.12g", e.value)
+          << "," << CsvQuoted(e.unit) << ","
+          << Number("%.6g", e.free ? e.standard_error : 0.0) << ","
+          << Number("%.6g", e.free ? e.corrected_standard_error : 0.0) << "\n";
+      if (e.kind != "parameter" || !e.free ||
+          std::find(names.begin(), names.end(), e.name) != names.end())
+        continue;
+      names.push_back(e.name);
+      units.push_back(e.unit);
+    }
+  }
+  // Columns: fit, converged, then one per parameter, as wide as its widest
+  // cell.
+  std::vector<std::vector<std::string>> table = {{"fit", "converged"}};
+  for (size_t j = 0; j < names.size(); ++j)
+    table[0].push_back(names[j] + " (" + units[j] + ")");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (!read[i]) continue;
+    std::vector<std::string> line = {
+        std::filesystem::path(rows[i].out).filename().string(),
+        fits[i].converged ? "yes" : "NO"};
+    for (const auto& name : names) {
+      std::string cell = "-";
+      for (const auto& e : fits[i].estimates) {
+        if (e.name == name && e.kind == "parameter" && e.free)
+          cell = Number("%.5g", e.value) + " (" +
+                 Number("%.2g", e.standard_error) + ")";
+      }
+      line.push_back(cell);
+    }
+    table.push_back(line);
+  }
+  std::vector<size_t> width(table[0].size(), 0);
+  for (const auto& line : table) {
+    for (size_t c = 0; c < line.size(); ++c)
+      width[c] = std::max(width[c], line[c].size());
+  }
+  out << "\nestimates (standard error) of the free model parameters:\n";
+  for (const auto& line : table) {
+    for (size_t c = 0; c < line.size(); ++c) {
+      const std::string pad(width[c] - line[c].size(), ' ');
+      out << (c == 0 ? line[c] + pad : "  " + pad + line[c]);
+    }
+    out << "\n";
+  }
+  return csv.str();
 }
 
 int RunBatch(const std::vector<std::string>& positional) {
@@ -114,8 +208,19 @@ int RunBatch(const std::vector<std::string>& positional) {
                 << results[i] << "\n";
       failed += codes[i] != kExitOk;
     }
+    const std::string summary = Summarize(rows, std::cout);
+    std::string stem = positional[0];
+    if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".csv") == 0)
+      stem.resize(stem.size() - 4);
+    const std::string summary_path =
+        !FLAGS_summary.empty() ? FLAGS_summary
+        : shards == 1          ? stem + ".summary.csv"
+                      : stem + ".shard-" + std::to_string(shard) + "-of-" +
+                            std::to_string(shards) + ".summary.csv";
+    WriteFilesAtomically({{summary_path, summary}});
     std::cout << rows.size() << " rows (shard " << shard << "/" << shards
-              << "), " << failed << " failed or not converged\n";
+              << "), " << failed << " failed or not converged; wrote "
+              << summary_path << "\n";
     return failed ? kExitFailure : kExitOk;
   } catch (const InputError& e) {
     std::cerr << "flightid batch: " << e.what() << "\n";
@@ -130,7 +235,7 @@ FLIGHTID_REGISTER_COMMAND(
     "batch",
     "fit every experiment of a manifest (experiment,out rows) on all cores; "
     "finished rows are skipped, --shard=i/n splits the manifest",
-    "flightid batch <manifest.csv> [--jobs=N] [--shard=i/n]",
+    "flightid batch <manifest.csv> [--jobs=N] [--shard=i/n] [--summary=F]",
     __FILE__,
     &RunBatch);
 

@@ -1,5 +1,5 @@
 # Google Benchmark programs; run them with `bench/run.sh` (results go to bench/RESULTS.md).
-add_library(flightid_bench_main STATIC bench_main.cc)
+add_library(flightid_bench_main STATIC bench_main.cc heap_tracker.cc)
 target_link_libraries(flightid_bench_main PUBLIC flightid benchmark::benchmark)
 
 function(flightid_add_benchmark name)

@@ -1,14 +1,16 @@
-// Identification speed: the cases of issue #5 and the model-file evaluation of
-// issue #4.
-//   BM_FitLongitudinal6000   NT-33A 4-state longitudinal model file, 10 free
-//   parameters, one
-//                            maneuver of 6000 samples (100 Hz, 60 s), 4
-//                            outputs, start 30 % off
-//   BM_FitAttas              the ATTAS short period, real data (skipped without
-//   ../shared) BM_FitSamples            one maneuver, 10^3 .. 10^5 samples
-//   (cost linear in N) BM_FitManeuvers          1 .. 100 maneuvers of 500
-//   samples with per-maneuver initial states BM_ModelFile / BM_HandWritten one
-//   evaluation of the short-period dynamics, double and Jet
+// Identification speed: the cases of issue #5 and the model-file evaluation
+// of issue #4.
+//  - BM_FitLongitudinal6000: NT-33A 4-state longitudinal model file, 10 free
+//    parameters, one maneuver of 6000 samples (100 Hz, 60 s), 4 outputs,
+//    start 30 % off.
+//  - BM_FitAttas: the ATTAS short period, real data (skipped without
+//    ../shared).
+//  - BM_FitSamples: one maneuver, 10^3 .. 10^5 samples (cost linear in N).
+//  - BM_FitManeuvers: 1 .. 100 maneuvers of 500 samples with per-maneuver
+//    initial states.
+//  - BM_ModelFile / BM_NativeModel / BM_HandWritten: one evaluation of the
+//    short-period dynamics, double and Jet.
+// The fits also report their peak heap against their Jacobian (CountMemory).
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
@@ -20,6 +22,7 @@
 #include "flightid/io/model_file.h"
 #include "flightid/models/native_model.h"
 #include "flightid/simulate/model_simulation.h"
+#include "heap_tracker.h"
 
 namespace {
 
@@ -50,6 +53,36 @@ flightid::Experiment Longitudinal(int samples,
   return flightid::MakeSyntheticExperiment(o);
 }
 
+// The memory of one more fit, outside the timed loop (issue #7: a fit within 2x
+// the size of its Jacobian): heap_MB the peak heap the fit held beyond its
+// input (bench/heap_tracker.h), jacobian_MB the nonzeros of the output-error
+// Jacobian, sum over segments of samples x fitted outputs x (free model
+// parameters + that segment's own unknowns) x 8 bytes.
+void CountMemory(benchmark::State& state,
+                 const flightid::Experiment& e,
+                 const flightid::OutputErrorOptions& options) {
+  int64_t peak = 0;
+  flightid::OutputErrorSummary s;
+  {
+    flightid::bench::HeapTracker tracker;
+    s = flightid::EstimateOutputError(e, options);
+    peak = tracker.PeakBytes();
+  }
+  int shared = 0;
+  for (const auto& est : s.estimates)
+    shared += est.free && est.kind == "parameter";
+  double jacobian = 0;
+  for (const auto& seg : e.segments) {
+    int local = static_cast<int>(seg.bias_outputs.size());
+    for (bool f : seg.initial_state_free) local += f;
+    jacobian += 8.0 * seg.samples() *
+                static_cast<double>(e.fit_outputs.size()) * (shared + local);
+  }
+  state.counters["heap_MB"] = static_cast<double>(peak) / 1e6;
+  state.counters["jacobian_MB"] = jacobian / 1e6;
+  state.counters["heap/jacobian"] = static_cast<double>(peak) / jacobian;
+}
+
 void Fit(benchmark::State& state, const flightid::Experiment& e) {
   const flightid::OutputErrorOptions options;
   bool converged = true;
@@ -59,6 +92,7 @@ void Fit(benchmark::State& state, const flightid::Experiment& e) {
     benchmark::DoNotOptimize(s.estimates.size());
   }
   if (!converged) state.SkipWithError("a fit did not converge");
+  CountMemory(state, e, options);
 }
 
 void BM_FitLongitudinal6000(benchmark::State& state) {
@@ -110,6 +144,7 @@ void BM_FitAttas(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(
         flightid::EstimateOutputError(e, options).estimates.size());
+  CountMemory(state, e, options);
 }
 BENCHMARK(BM_FitAttas)->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Runs every benchmark of a Release build and writes bench/RESULTS.md with the machine.
+# Runs every benchmark of a Release build and the Python peer comparison (bench/peer), and
+# writes bench/RESULTS.md with the machine.
 #   bench/run.sh [build dir]     (default: build)
+# The peer comparison needs Debian's python3-numpy and python3-scipy
+# (bash cmake/install_dependencies.sh test installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -20,6 +23,17 @@ tmp=$(mktemp)
   echo
   echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %."
   echo "The headline fits are therefore also run 7 times; their medians are in the first table."
+  echo
+  echo "## Peer comparison (headline)"
+  echo
+  echo "The bundled NT-33A longitudinal fit (datasets/experiments/nt33a-longitudinal: 1501 samples,"
+  echo "5 outputs, 10 derivatives) by flightid and by the same output-error fit written in Python"
+  echo "with Debian's numpy/scipy (bench/peer/nt33a_longitudinal.py), timed in this run by"
+  echo "\`bench/peer/compare.py $build/apps/flightid\`. The Python times exclude loading the data;"
+  echo "the flightid command time includes process start, CSV import and writing its three files."
+  echo
+  /usr/bin/python3 bench/peer/compare.py "$build/apps/flightid" ||
+    echo "(peer comparison not run: see the message above)"
   echo
   echo "## Headline fits (median of 7 runs)"
   echo

@@ -2,13 +2,14 @@
 # Installs the Debian 12 packages flightid needs, and only those that are missing, so a second
 # run does nothing. Needs root (or sudo) only when something is missing.
 #   install_dependencies.sh          the build (make demo)
-#   install_dependencies.sh test     also Debian's chromium for the report test, where it can be
-#                                    installed (the test skips, saying so, where it cannot)
+#   install_dependencies.sh test     also Debian's chromium for the report test and python3-numpy,
+#                                    python3-scipy for the peer comparison (bench/peer), where they
+#                                    can be installed (those tests skip, saying so, where not)
 set -euo pipefail
 packages=(build-essential cmake libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev)
 optional=()
-[ "${1:-}" = "test" ] && optional=(chromium)
+[ "${1:-}" = "test" ] && optional=(chromium python3-numpy python3-scipy)
 missing_optional=()
 for p in "${optional[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing_optional+=("$p")
@@ -22,7 +23,7 @@ done
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "flightid: optional ${missing_optional[*]} not installed (not root): the browser test will skip"
+    echo "flightid: optional ${missing_optional[*]} not installed (not root): the browser and peer tests will skip"
     exit 0
   fi
   if command -v sudo >/dev/null 2>&1; then sudo_cmd=(sudo); else
@@ -37,7 +38,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 if [ ${#missing_optional[@]} -gt 0 ]; then
-  echo "flightid: installing ${missing_optional[*]} for the report's browser test"
-  "${sudo_cmd[@]}" apt-get install -y -qq "${missing_optional[@]}" ||
-    echo "flightid: could not install ${missing_optional[*]}: the browser test will skip"
+  echo "flightid: installing ${missing_optional[*]} for the report's browser test and the peer comparison"
+  for p in "${missing_optional[@]}"; do
+    "${sudo_cmd[@]}" apt-get install -y -qq "$p" ||
+      echo "flightid: could not install $p: the test that needs it will skip"
+  done
 fi

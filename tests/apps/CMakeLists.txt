@@ -35,7 +35,24 @@ add_test(NAME apps/cli_montecarlo COMMAND $<TARGET_FILE:flightid_cli> montecarlo
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_montecarlo PROPERTIES PASS_REGULAR_EXPRESSION
   "20 of 20 refits converged.*Mde .*95 % intervals cover the truth")
-# `flightid batch`: two bundled experiments on two threads, then the same manifest again: both
-# rows are skipped (resumption); then a bad --shard is refused with exit 2.
-add_test(NAME apps/cli_batch COMMAND bash -c "rm -rf batch && mkdir batch && printf 'experiment,out\\n%s,lon\\n%s,lat\\n' \"$1/datasets/experiments/nt33a-longitudinal/experiment.yaml\" \"$1/datasets/experiments/nt33a-lateral/experiment.yaml\" > batch/m.csv && \"$0\" batch batch/m.csv --jobs=2 | grep -q '2 rows (shard 0/1), 0 failed' && test -f batch/lat/fit.json && \"$0\" batch batch/m.csv | grep -c 'skipped' | grep -q 2 && { \"$0\" batch batch/m.csv --shard=3/2; test $? -eq 2; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+# The planned maneuver: the bundled 3-2-1-1 flown 20 times and fitted, on 2 threads.
+add_test(NAME apps/cli_montecarlo_plan COMMAND $<TARGET_FILE:flightid_cli> montecarlo
+         datasets/experiments/nt33a-longitudinal/experiment.yaml --runs=20 --threads=2
+         --plan=datasets/flights/nt33a-longitudinal-3211/maneuver.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps/cli_montecarlo_plan PROPERTIES PASS_REGULAR_EXPRESSION
+  "20 of 20 refits converged \\(truth: datasets/flights/nt33a-longitudinal-3211/maneuver.yaml.*Mde ")
+# `flightid batch`: two bundled experiments on two threads (the summary CSV holds both fits'
+# estimates), then the same manifest again: both rows are skipped (resumption); then a bad
+# --shard is refused with exit 2.
+add_test(NAME apps/cli_batch COMMAND bash -c "rm -rf batch && mkdir batch && printf 'experiment,out\\n%s,lon\\n%s,lat\\n' \"$1/datasets/experiments/nt33a-longitudinal/experiment.yaml\" \"$1/datasets/experiments/nt33a-lateral/experiment.yaml\" > batch/m.csv && \"$0\" batch batch/m.csv --jobs=2 | grep -q '2 rows (shard 0/1), 0 failed' && test -f batch/lat/fit.json && grep -q ',yes,Mde,parameter,' batch/m.summary.csv && grep -q ',yes,Ndr_prime,parameter,' batch/m.summary.csv && \"$0\" batch batch/m.csv | grep -c 'skipped' | grep -q 2 && { \"$0\" batch batch/m.csv --shard=3/2; test $? -eq 2; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The Python peer comparison of issue #7 (bench/peer): the textbook scipy and the careful numpy
+# output-error fits land on flightid's estimates to 4 significant digits. Skips (exit 77) where
+# Debian's python3-numpy / python3-scipy are not installed; the timings are bench/run.sh's.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME apps/peer_agreement COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/peer/compare.py
+           $<TARGET_FILE:flightid_cli> --check-only)
+  set_tests_properties(apps/peer_agreement PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "the same to 4 significant digits")
+endif()

@@ -6,8 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
+#include "flightid/core/error.h"
 #include "flightid/identify/output_error.h"
+#include "flightid/io/experiment_file.h"
+#include "flightid/simulate/maneuver_file.h"
 #include "synthetic.h"
 #include "test_util.h"
 
@@ -78,7 +84,7 @@ TEST(MonteCarlo, RunMonteCarloOnTheBundledExperiment) {
   const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
   const OutputErrorSummary fit = EstimateOutputError(e, options);
   ASSERT_TRUE(fit.converged);
-  const MonteCarloSummary mc = RunMonteCarlo(e, options, fit, 100, 7);
+  const MonteCarloSummary mc = RunMonteCarlo(e, options, fit, {100, 7, 2});
   EXPECT_EQ(mc.converged_runs, 100);
   ASSERT_EQ(mc.parameters.size(), 10u);
   for (const auto& p : mc.parameters) {
@@ -86,6 +92,82 @@ TEST(MonteCarlo, RunMonteCarloOnTheBundledExperiment) {
   }
   EXPECT_GE(mc.coverage, 0.90);
   EXPECT_LE(mc.coverage, 0.99);
+}
+
+// The runs are spread over threads, but run r's noise depends on (seed, r)
+// only: one thread and three give the same numbers, bit for bit.
+TEST(MonteCarlo, TheThreadCountDoesNotChangeTheResult) {
+  const Experiment e = LoadExperiment(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
+  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
+  const OutputErrorSummary fit = EstimateOutputError(e, options);
+  const MonteCarloSummary one = RunMonteCarlo(e, options, fit, {7, 3, 1});
+  const MonteCarloSummary three = RunMonteCarlo(e, options, fit, {7, 3, 3});
+  ASSERT_EQ(one.parameters.size(), three.parameters.size());
+  EXPECT_EQ(one.converged_runs, three.converged_runs);
+  for (size_t q = 0; q < one.parameters.size(); ++q) {
+    EXPECT_EQ(one.parameters[q].mean, three.parameters[q].mean);
+    EXPECT_EQ(one.parameters[q].scatter, three.parameters[q].scatter);
+    EXPECT_EQ(one.parameters[q].mean_sigma, three.parameters[q].mean_sigma);
+  }
+}
+
+// A planned maneuver: the bundled 3-2-1-1 (datasets/flights/
+// nt33a-longitudinal-3211/maneuver.yaml) flown 100 times with fresh sensor
+// noise and fitted by the bundled experiment. The truth is now the CR-2144
+// table the maneuver flies, not a fit: the estimates must be unbiased (mean
+// within 4 standard errors of the mean, scatter/sqrt(100), of the truth),
+// their scatter must match the reported sigma (band as above) and the 95 %
+// intervals must cover the truth 90-99 % of the time. The Cramer-Rao bound
+// assumes the input is known exactly: the maneuver's elevator noise (0.005
+// deg) is set to zero here. With it, Xu scatters 1.2-1.26 times its bound
+// (200 runs, seeds 21 and 31): errors in the input variable, which output
+// error does not model -- what this Monte Carlo is for.
+TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
+  const io::ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.model_name == "de") channel.noise = 0;
+  }
+  const MonteCarloSummary mc = RunPlannedMonteCarlo(spec, maneuver, {100, 11});
+  EXPECT_EQ(mc.converged_runs, 100);
+  ASSERT_EQ(mc.parameters.size(), 10u);
+  for (const auto& p : mc.parameters) {
+    std::printf("  %-4s truth %+.5g mean %+.5g scatter %.3g sigma %.3g\n",
+                p.name.c_str(), p.truth, p.mean, p.scatter, p.mean_sigma);
+    EXPECT_NEAR(p.mean, p.truth, 4 * p.scatter / std::sqrt(100.0)) << p.name;
+    EXPECT_NEAR(p.scatter / p.mean_sigma, 1.0, 0.28) << p.name;
+  }
+  EXPECT_GE(mc.coverage, 0.90);
+  EXPECT_LE(mc.coverage, 0.99);
+}
+
+// A maneuver whose model lacks a free parameter of the fitted model has no
+// truth for it: refused, naming the parameter.
+TEST(MonteCarlo, APlannedManeuverNeedsATruthForEveryFreeParameter) {
+  const io::ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml"));
+  // The same model with Xde renamed: the fitted model's Xde has no truth.
+  std::ifstream in(maneuver.model_file);
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  for (size_t at = text.find("Xde"); at != std::string::npos;
+       at = text.find("Xde", at + 1))
+    text.replace(at, 3, "Xdl");
+  const std::string renamed =
+      (std::filesystem::temp_directory_path() / "monte_carlo_renamed.yaml")
+          .string();
+  std::ofstream(renamed) << text;
+  maneuver.model_file = renamed;
+  maneuver.truth_table.clear();
+  const std::string message = testing::MessageOf<InputError>([&] {
+    RunPlannedMonteCarlo(spec, maneuver, {4, 1});
+  });
+  EXPECT_NE(message.find("no parameter 'Xde'"), std::string::npos) << message;
 }
 
 }  // namespace

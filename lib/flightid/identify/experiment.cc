@@ -114,6 +114,11 @@ class ChannelResolver {
 }  // namespace
 
 Experiment LoadExperiment(const io::ExperimentSpec& spec) {
+  return LoadExperiment(spec, {});
+}
+
+Experiment LoadExperiment(const io::ExperimentSpec& spec,
+                          const std::map<std::string, io::FlightLog>& given) {
   Experiment e;
   e.spec = spec;
   e.model =
@@ -158,7 +163,7 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec) {
     }
   }
 
-  std::map<std::string, io::FlightLog> logs;
+  std::map<std::string, io::FlightLog> logs = given;
   for (const auto& d : spec.data) {
     if (!logs.count(d.file)) logs.emplace(d.file, io::ReadFlightLog(d.file));
     const io::FlightLog& log = logs.at(d.file);

@@ -11,11 +11,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "flightid/io/experiment_file.h"
+#include "flightid/io/flight_log.h"
 #include "flightid/models/compiled_model.h"
 
 namespace flightid {
@@ -47,6 +49,10 @@ struct Experiment {
 };
 
 Experiment LoadExperiment(const io::ExperimentSpec& spec);
+// The same with some data files already read: `logs` maps a data file path,
+// as the spec holds it (resolved), to its log; the others are read.
+Experiment LoadExperiment(const io::ExperimentSpec& spec,
+                          const std::map<std::string, io::FlightLog>& logs);
 Experiment LoadExperiment(const std::string& experiment_file);
 
 // What `flightid check` prints: model, channels, segments, sampling,

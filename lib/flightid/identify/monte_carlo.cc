@@ -1,19 +1,104 @@
 #include "flightid/identify/monte_carlo.h"
 
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <random>
+#include <thread>
 
 #include "flightid/core/error.h"
+#include "flightid/io/flight_log.h"
+#include "flightid/io/parameter_table.h"
 #include "flightid/simulate/model_simulation.h"
+#include "flightid/simulate/synthetic_log.h"
 
 namespace flightid {
+namespace {
+
+struct RunResult {
+  bool converged = false;
+  std::vector<double> value, sigma;  // per Monte Carlo parameter
+};
+
+// Runs fit(r) for r = 0 .. runs-1 on `threads` threads and reduces the
+// results in run order. mc.parameters[q] holds name, unit and truth of the
+// model parameter index[q]; fit(r) returns run r's estimates.
+MonteCarloSummary Reduce(
+    MonteCarloSummary mc,
+    const std::vector<int>& index,
+    const MonteCarloOptions& options,
+    const std::function<OutputErrorSummary(int run)>& fit) {
+  if (options.runs < 2)
+    throw InputError("montecarlo: at least 2 runs are needed");
+  mc.runs = options.runs;
+  std::vector<RunResult> results(static_cast<size_t>(options.runs));
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  auto worker = [&] {
+    for (int r = next++; r < options.runs && !failed; r = next++) {
+      try {
+        const OutputErrorSummary s = fit(r);
+        RunResult& out = results[static_cast<size_t>(r)];
+        out.converged = s.converged;
+        for (int i : index) {
+          out.value.push_back(s.estimates[static_cast<size_t>(i)].value);
+          out.sigma.push_back(
+              s.estimates[static_cast<size_t>(i)].standard_error);
+        }
+      } catch (...) {
+        if (!failed.exchange(true)) failure = std::current_exception();
+      }
+    }
+  };
+  const int threads = std::max(
+      1, std::min(options.runs,
+                  options.threads > 0
+                      ? options.threads
+                      : static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  const size_t p = index.size();
+  std::vector<double> sum(p, 0), sum2(p, 0);
+  std::vector<int> covered(p, 0);
+  for (const RunResult& r : results) {
+    if (!r.converged) continue;
+    ++mc.converged_runs;
+    for (size_t q = 0; q < p; ++q) {
+      const double d = r.value[q] - mc.parameters[q].truth;
+      sum[q] += d, sum2[q] += d * d;
+      mc.parameters[q].mean_sigma += r.sigma[q];
+      covered[q] += std::abs(d) < 1.959964 * r.sigma[q];
+    }
+  }
+  const double n = mc.converged_runs;
+  int total_covered = 0;
+  for (size_t q = 0; q < p && n > 1; ++q) {
+    MonteCarloParameter& m = mc.parameters[q];
+    const double mean = sum[q] / n;
+    m.mean = m.truth + mean;
+    m.scatter = std::sqrt(std::max(0.0, (sum2[q] - n * mean * mean) / (n - 1)));
+    m.mean_sigma /= n;
+    m.coverage = covered[q] / n;
+    total_covered += covered[q];
+  }
+  if (n > 1 && p > 0)
+    mc.coverage = total_covered / (n * static_cast<double>(p));
+  return mc;
+}
+
+}  // namespace
 
 MonteCarloSummary RunMonteCarlo(const Experiment& e,
                                 const OutputErrorOptions& options,
                                 const OutputErrorSummary& fit,
-                                int runs,
-                                unsigned long long seed) {
-  if (runs < 2) throw InputError("montecarlo: at least 2 runs are needed");
+                                const MonteCarloOptions& mc_options) {
+  if (mc_options.runs < 2)
+    throw InputError("montecarlo: at least 2 runs are needed");
   const CompiledModel& model = *e.model;
   const int np = model.num_parameters();
   // The truth: the fitted parameters, initial states and biases.
@@ -53,21 +138,22 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
     clean.push_back(z);
   }
   MonteCarloSummary mc;
-  mc.runs = runs;
-  std::vector<int> free;
+  std::vector<int> index;
   for (int i = 0; i < np; ++i) {
     const auto& est = fit.estimates[static_cast<size_t>(i)];
     if (!est.free || !est.identifiable) continue;
-    free.push_back(i);
+    index.push_back(i);
     MonteCarloParameter p;
     p.name = est.name, p.unit = est.unit, p.truth = est.value;
     mc.parameters.push_back(p);
   }
-  std::vector<double> sum(free.size(), 0), sum2(free.size(), 0);
-  std::vector<int> covered(free.size(), 0);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (int run = 0; run < runs; ++run) {
+  const auto seed = mc_options.seed;
+  return Reduce(mc, index, mc_options, [&](int run) {
+    std::seed_seq seq{static_cast<unsigned>(seed),
+                      static_cast<unsigned>(seed >> 32),
+                      static_cast<unsigned>(run)};
+    std::mt19937_64 rng(seq);
+    std::normal_distribution<double> normal(0.0, 1.0);
     Experiment copy = e;
     for (size_t s = 0; s < copy.segments.size(); ++s) {
       Eigen::MatrixXd& z = copy.segments[s].measured;
@@ -77,31 +163,55 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
               clean[s](k, j) + std::sqrt(fit.noise_variance[j]) * normal(rng);
       }
     }
-    const OutputErrorSummary r = EstimateOutputError(copy, options);
-    if (!r.converged) continue;
-    ++mc.converged_runs;
-    for (size_t q = 0; q < free.size(); ++q) {
-      const auto& est = r.estimates[static_cast<size_t>(free[q])];
-      const double d = est.value - mc.parameters[q].truth;
-      sum[q] += d, sum2[q] += d * d;
-      mc.parameters[q].mean_sigma += est.standard_error;
-      covered[q] += std::abs(d) < 1.959964 * est.standard_error;
+    return EstimateOutputError(copy, options);
+  });
+}
+
+MonteCarloSummary RunPlannedMonteCarlo(const io::ExperimentSpec& spec,
+                                       const ManeuverSpec& maneuver,
+                                       const MonteCarloOptions& mc_options) {
+  // Run 0 first: it checks the maneuver against the experiment before any
+  // thread starts, and gives the model, the options and the truth.
+  auto fly = [&](int run) {
+    const SyntheticLog flight = GenerateSyntheticLog(
+        maneuver, mc_options.seed + static_cast<unsigned long long>(run));
+    const io::FlightLog log = io::ParseFlightLog(
+        flight.csv, maneuver.path + " (simulated flight, seed " +
+                        std::to_string(mc_options.seed + run) + ")");
+    std::map<std::string, io::FlightLog> logs;
+    for (const auto& d : spec.data) logs.emplace(d.file, log);
+    return std::make_pair(LoadExperiment(spec, logs), flight.truth);
+  };
+  if (mc_options.runs < 2)
+    throw InputError("montecarlo: at least 2 runs are needed");
+  const auto flown = fly(0);
+  const Experiment& first = flown.first;
+  const io::ParameterTable truth =
+      io::ParseParameterTable(flown.second, maneuver.path + " (truth)");
+  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(first);
+  MonteCarloSummary mc;
+  std::vector<int> index;
+  const auto& parameters = first.model->definition().parameters;
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    if (!parameters[i].free) continue;
+    const io::TableEntry* t = truth.Find(parameters[i].name);
+    if (t == nullptr) {
+      throw InputError(maneuver.path, 0, 0,
+                       "the maneuver's model has no parameter '" +
+                           parameters[i].name +
+                           "', a free parameter of the experiment's model: "
+                           "there is no truth to compare its estimates with");
     }
+    index.push_back(static_cast<int>(i));
+    MonteCarloParameter p;
+    p.name = parameters[i].name;
+    p.unit = parameters[i].DisplayUnit();
+    p.truth = t->value;
+    mc.parameters.push_back(p);
   }
-  const double n = mc.converged_runs;
-  int total_covered = 0;
-  for (size_t q = 0; q < free.size() && n > 1; ++q) {
-    MonteCarloParameter& p = mc.parameters[q];
-    const double mean = sum[q] / n;
-    p.mean = p.truth + mean;
-    p.scatter = std::sqrt(std::max(0.0, (sum2[q] - n * mean * mean) / (n - 1)));
-    p.mean_sigma /= n;
-    p.coverage = covered[q] / n;
-    total_covered += covered[q];
-  }
-  if (n > 1 && !free.empty())
-    mc.coverage = total_covered / (n * static_cast<double>(free.size()));
-  return mc;
+  return Reduce(mc, index, mc_options, [&](int run) {
+    return EstimateOutputError(run == 0 ? first : fly(run).first, options);
+  });
 }
 
 }  // namespace flightid

@@ -1,22 +1,38 @@
-// Simulation check of the uncertainty a fit reports (the Monte Carlo of
-// Morelli & Klein 2016, sec. 6.5): the fitted model is taken as the truth.
-// Each run replaces the measurements of every segment by the truth's outputs
-// plus white Gaussian noise of the fitted covariance R, fits again from the
-// experiment's start values, and records the estimates. The scatter of the
-// estimates is then compared with the mean reported standard error, and the
-// 95 % intervals with the truth.
+// Monte Carlo of output error (Morelli & Klein 2016, sec. 6.5): many simulated
+// flights, each fitted from the experiment's start values; the scatter of the
+// estimates is compared with the mean reported standard error (the Cramer-Rao
+// bound), and the 95 % intervals with the truth.
+//
+//  - RunMonteCarlo: the check of a fit. The fitted model is the truth; each
+//    run replaces the measurements of every segment by its outputs plus white
+//    Gaussian noise of the fitted covariance R.
+//  - RunPlannedMonteCarlo: the tool for an input design before a flight. Each
+//    run flies a maneuver file (flightid/simulate/synthetic_log.h: its inputs,
+//    its sensors' noise, biases, delays ...) with its own seed, puts that
+//    flight in place of every data file of the experiment, and fits. The
+//    truth is the maneuver's parameter values.
+//
+// The runs are independent and go on `threads` threads; the noise of run r
+// depends on (seed, r) only, so the result does not depend on the thread count.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "flightid/identify/output_error.h"
+#include "flightid/simulate/maneuver_file.h"
 
 namespace flightid {
 
+struct MonteCarloOptions {
+  int runs = 100;
+  unsigned long long seed = 1;
+  int threads = 0;  // 0: one per core
+};
+
 struct MonteCarloParameter {
   std::string name, unit;
-  double truth = 0;       // the fit's estimate
+  double truth = 0;       // SI
   double mean = 0;        // of the runs' estimates
   double scatter = 0;     // their sample standard deviation
   double mean_sigma = 0;  // the mean reported standard error
@@ -34,7 +50,14 @@ struct MonteCarloSummary {
 MonteCarloSummary RunMonteCarlo(const Experiment& experiment,
                                 const OutputErrorOptions& options,
                                 const OutputErrorSummary& fit,
-                                int runs,
-                                unsigned long long seed);
+                                const MonteCarloOptions& mc);
+
+// Run r flies `maneuver` with seed mc.seed + r. The maneuver's model may differ
+// from the experiment's (a study of model-structure error); every free
+// parameter of the experiment's model needs a value of that name in the
+// maneuver's truth. Throws InputError otherwise, or when runs < 2.
+MonteCarloSummary RunPlannedMonteCarlo(const io::ExperimentSpec& experiment,
+                                       const ManeuverSpec& maneuver,
+                                       const MonteCarloOptions& mc);
 
 }  // namespace flightid

@@ -61,6 +61,7 @@ FitResult ReadFitResult(const std::string& dir) {
   try {
     r.model_file = root["model_file"].as<std::string>();
     r.experiment = root["experiment"].as<std::string>();
+    r.converged = root["converged"].as<bool>();
     for (const auto& e : root["estimates"]) {
       EstimatedParameter p;
       p.name = e["name"].as<std::string>();

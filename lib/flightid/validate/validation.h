@@ -26,6 +26,7 @@ namespace flightid {
 // What `flightid fit --out=DIR` wrote, read back from DIR/fit.json.
 struct FitResult {
   std::string dir, model_file, experiment;
+  bool converged = false;
   std::vector<EstimatedParameter> estimates;
   std::vector<std::string>
       covariance_names;  // free values, "name" or "name@segment"

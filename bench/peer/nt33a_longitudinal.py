@@ -1,0 +1,184 @@
+#!/usr/bin/python3
+"""The bundled NT-33A longitudinal output-error fit written the way engineers write it in Python.
+
+The fit of datasets/experiments/nt33a-longitudinal/experiment.yaml: the linear body-axis model of
+datasets/models/nt33a_longitudinal_body.yaml (states u, w, q, theta; input de; outputs u, alpha, q,
+theta, az; 10 free derivatives, Mwdot fixed), 1501 samples at 25 Hz, initial state zero, the
+criterion of maximum-likelihood output error with an unknown diagonal noise covariance R
+(Maine & Iliff 1986; Jategaonkar 2015, ch. 4): minimize sum_k v_k' R^-1 v_k with R the mean square
+residual per output, re-estimated until det R stops changing. The simulation is that of flightid:
+classic RK4 at the sample step, the input linear between samples.
+
+Two peers, both with finite-difference sensitivities:
+  textbook  scipy.optimize.least_squares with its default '2-point' Jacobian, one simulation per
+            parameter perturbation, the noise relaxation around it;
+  careful   Gauss-Newton in numpy that propagates the nominal and all perturbed parameter vectors
+            through one vectorized RK4 loop (one Python loop over time for the whole Jacobian),
+            R re-estimated at every iteration as SIDPAC's oe.m does (Morelli & Klein 2016, ch. 6).
+
+    nt33a_longitudinal.py textbook|careful LOG.CSV START.CSV   -> JSON on stdout
+START.CSV is flightid's estimates.csv (columns name, value, start, ...): the start values are read
+from it, so both programs start from the same point.
+"""
+import csv
+import json
+import sys
+import time
+
+import numpy as np
+from scipy.optimize import least_squares
+
+FT = 0.3048
+DEG = np.pi / 180.0
+G = 9.80665
+V = 228.0 * FT
+ALPHA0 = 2.20 * DEG
+THETA0 = ALPHA0  # gamma0 = 0
+U0, W0 = V * np.cos(ALPHA0), V * np.sin(ALPHA0)
+FREE = ["Xu", "Xw", "Zu", "Zw", "Mu", "Mw", "Mq", "Xde", "Zde", "Mde"]
+MWDOT, ZWDOT, ZQ = -0.004987, 0.0, 0.0
+
+
+def load(path):
+    data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    t = data["time_s"]
+    de = data["elevator_deg"] * DEG
+    z = np.column_stack([data["u_mps"], data["alpha_deg"] * DEG, data["q_dps"] * DEG,
+                         data["theta_deg"] * DEG, data["az_mps2"]])
+    return t, de, z
+
+
+def matrices(theta):
+    """A, B, C, D of the model file for parameter rows theta (P x 10): arrays (P,4,4) ... ."""
+    theta = np.atleast_2d(theta)
+    Xu, Xw, Zu, Zw, Mu, Mw, Mq, Xde, Zde, Mde = theta.T
+    P = theta.shape[0]
+    one, zero = np.ones(P), np.zeros(P)
+    s = 1.0 / (1.0 - ZWDOT)
+    w_row = np.stack([Zu * s, Zw * s, (U0 + ZQ) * s * one, -G * np.sin(THETA0) * s * one], axis=1)
+    w_b = Zde * s
+    A = np.stack([
+        np.stack([Xu, Xw, -W0 * one, -G * np.cos(THETA0) * one], axis=1),
+        w_row,
+        np.stack([Mu, Mw, Mq, zero], axis=1) + MWDOT * w_row,
+        np.stack([zero, zero, one, zero], axis=1),
+    ], axis=1)
+    B = np.stack([Xde, w_b, Mde + MWDOT * w_b, zero], axis=1)
+    C = np.zeros((P, 5, 4))
+    C[:, 0, 0] = 1.0
+    C[:, 1, 0], C[:, 1, 1] = -W0 / V**2, U0 / V**2
+    C[:, 2, 2] = 1.0
+    C[:, 3, 3] = 1.0
+    C[:, 4, :] = w_row + np.array([0.0, 0.0, -U0, G * np.sin(THETA0)])
+    D = np.zeros((P, 5))
+    D[:, 4] = w_b
+    return A, B, C, D
+
+
+# ----------------------------------------------------------------------------------------------
+# textbook: one parameter vector at a time, scipy least_squares
+def simulate(theta, t, de):
+    A, B, C, D = (m[0] for m in matrices(theta))
+    dt = t[1] - t[0]
+    x = np.zeros(4)
+    xs = np.empty((len(t), 4))
+    f = lambda x, u: A @ x + B * u
+    for k in range(len(t)):
+        xs[k] = x
+        if k + 1 == len(t):
+            break
+        u0, u1 = de[k], de[k + 1]
+        um = 0.5 * (u0 + u1)
+        k1 = f(x, u0)
+        k2 = f(x + 0.5 * dt * k1, um)
+        k3 = f(x + 0.5 * dt * k2, um)
+        k4 = f(x + dt * k3, u1)
+        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return xs @ C.T + np.outer(de, D)
+
+
+def textbook(t, de, z, start):
+    theta = start.copy()
+    R = np.mean((z - simulate(theta, t, de)) ** 2, axis=0)
+    for _ in range(30):
+        w = 1.0 / np.sqrt(R)
+        fun = lambda th: ((z - simulate(th, t, de)) * w).ravel()
+        sol = least_squares(fun, theta)
+        theta = sol.x
+        R_new = np.mean((z - simulate(theta, t, de)) ** 2, axis=0)
+        change = abs(np.prod(R_new) - np.prod(R)) / np.prod(R)
+        R = R_new
+        if change < 1e-6:
+            break
+    J = sol.jac  # of the weighted residuals at the solution
+    sigma = np.sqrt(np.diag(np.linalg.inv(J.T @ J)))
+    return theta, sigma, {"function_evaluations": int(sol.nfev)}
+
+
+# ----------------------------------------------------------------------------------------------
+# careful: every perturbation in one vectorized simulation, Gauss-Newton, SIDPAC-style R update
+def simulate_batch(thetas, t, de):
+    A, B, C, D = matrices(thetas)
+    dt = t[1] - t[0]
+    X = np.zeros((thetas.shape[0], 4))
+    xs = np.empty((len(t), thetas.shape[0], 4))
+    f = lambda X, u: np.matmul(A, X[:, :, None])[:, :, 0] + B * u
+    for k in range(len(t)):
+        xs[k] = X
+        if k + 1 == len(t):
+            break
+        u0, u1 = de[k], de[k + 1]
+        um = 0.5 * (u0 + u1)
+        k1 = f(X, u0)
+        k2 = f(X + 0.5 * dt * k1, um)
+        k3 = f(X + 0.5 * dt * k2, um)
+        k4 = f(X + dt * k3, u1)
+        X = X + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return np.einsum("pij,kpj->kpi", C, xs) + de[:, None, None] * D[None, :, :]
+
+
+def careful(t, de, z, start):
+    theta = start.copy()
+    n = len(theta)
+    det_old = np.inf
+    for iteration in range(100):
+        h = 1e-6 * np.maximum(np.abs(theta), 1e-4)
+        thetas = np.vstack([theta, theta + np.diag(h)])
+        Y = simulate_batch(thetas, t, de)
+        v = z - Y[:, 0, :]
+        R = np.mean(v**2, axis=0)
+        det = np.prod(R)  # the ML criterion once R is estimated: log det R
+        if det > det_old * (1 + 1e-12):  # the step went too far: halve it
+            step *= 0.5
+            theta = theta - step
+            continue
+        S = (Y[:, 1:, :] - Y[:, :1, :]) / h[None, :, None]  # (N, n, outputs) sensitivities
+        J = (S / np.sqrt(R)[None, None, :]).transpose(0, 2, 1).reshape(-1, n)
+        r = (v / np.sqrt(R)).reshape(-1)
+        M = J.T @ J
+        step = np.linalg.solve(M, J.T @ r)
+        small = np.max(np.abs(step) / np.maximum(np.abs(theta), 1e-12)) < 1e-7
+        if abs(det - det_old) / det < 1e-9 and small:
+            break
+        det_old = det
+        theta = theta + step
+    sigma = np.sqrt(np.diag(np.linalg.inv(M)))
+    return theta, sigma, {"iterations": iteration + 1}
+
+
+def main():
+    method, log, start_csv = sys.argv[1], sys.argv[2], sys.argv[3]
+    t, de, z = load(log)
+    with open(start_csv) as f:
+        rows = {r["name"]: r for r in csv.DictReader(f)}
+    start = np.array([float(rows[p]["start"]) for p in FREE])
+    fit = {"textbook": textbook, "careful": careful}[method]
+    t0 = time.perf_counter()
+    theta, sigma, info = fit(t, de, z, start)
+    seconds = time.perf_counter() - t0
+    json.dump({"method": method, "seconds": seconds, "names": FREE, "estimates": theta.tolist(),
+               "standard_errors": sigma.tolist(), **info}, sys.stdout)
+
+
+if __name__ == "__main__":
+    main()
