@@ -6,6 +6,23 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Build type Sanitize: the test suite under AddressSanitizer (with LeakSanitizer) and
+# UndefinedBehaviorSanitizer, every finding fatal (`make test` runs it in build-asan). UBSan's
+# null, object-size and vptr checks are left to ASan (a null or out-of-bounds access is an ASan
+# report) and alignment to Eigen's own alignment assertions, which this build keeps (no
+# NDEBUG): those four checks doubled the build time of the Eigen/Ceres-heavy files.
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: Eigen turns its use of glibc's 16-byte aligned malloc off
+# under ASan and stores an offset before each block instead; Debian's libceres (not
+# instrumented) does not, and a matrix it allocates and our code frees would be misread.
+set(CMAKE_CXX_FLAGS_SANITIZE
+    "-O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize=null,object-size,vptr,alignment -fno-sanitize-recover=all -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+    CACHE STRING "Compiler flags of the Sanitize build type")
+set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined"
+    CACHE STRING "Linker flags of the Sanitize build type")
+set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined"
+    CACHE STRING "Linker flags of the Sanitize build type")
+mark_as_advanced(CMAKE_CXX_FLAGS_SANITIZE CMAKE_EXE_LINKER_FLAGS_SANITIZE
+                 CMAKE_SHARED_LINKER_FLAGS_SANITIZE)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

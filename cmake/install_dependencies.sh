@@ -5,11 +5,13 @@
 #   install_dependencies.sh test     also Debian's chromium for the report test and python3-numpy,
 #                                    python3-scipy for the peer comparison (bench/peer), where they
 #                                    can be installed (those tests skip, saying so, where not)
+#   install_dependencies.sh fuzz     also clang and its sanitizer/libFuzzer runtime (make fuzz)
 set -euo pipefail
 packages=(build-essential cmake libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev)
 optional=()
 [ "${1:-}" = "test" ] && optional=(chromium python3-numpy python3-scipy)
+[ "${1:-}" = "fuzz" ] && packages+=(clang libclang-rt-14-dev)
 missing_optional=()
 for p in "${optional[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing_optional+=("$p")

@@ -23,6 +23,22 @@ Eigen::MatrixXd DirectProduct(const Eigen::MatrixXd& J,
   return J.transpose() * P * J;
 }
 
+// J as output error passes it: the rows of one output inside a Jacobian of
+// two interleaved outputs (the other output's rows are NaN: never read).
+Eigen::MatrixXd Product(const Eigen::MatrixXd& J,
+                        const Eigen::VectorXd& e,
+                        Eigen::Index lags) {
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> both(
+      2 * J.rows(), J.cols());
+  for (Eigen::Index k = 0; k < J.rows(); ++k) {
+    both.row(2 * k) = J.row(k);
+    both.row(2 * k + 1).setConstant(std::nan(""));
+  }
+  const StridedRows rows(both.data(), J.rows(), J.cols(),
+                         Eigen::OuterStride<>(2 * J.cols()));
+  return ColoredResidualProduct(rows, e, lags);
+}
+
 TEST(ColoredResidualProduct, EqualsTheDirectSum) {
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
@@ -37,7 +53,7 @@ TEST(ColoredResidualProduct, EqualsTheDirectSum) {
       e[k] = previous;
     }
     const Eigen::MatrixXd direct = DirectProduct(J, e, std::min(n - 1, lags));
-    const Eigen::MatrixXd fft = ColoredResidualProduct(J, e, lags);
+    const Eigen::MatrixXd fft = Product(J, e, lags);
     // Rounding of N-point transforms: a few 1e-16 relative per level.
     EXPECT_LT((fft - direct).norm(), 1e-12 * direct.norm())
         << "n " << n << " lags " << lags;
@@ -49,7 +65,7 @@ TEST(ColoredResidualProduct, WhiteResidualsGiveTheFisherTerm) {
   Eigen::MatrixXd J = Eigen::MatrixXd::Random(50, 3);
   Eigen::VectorXd e = Eigen::VectorXd::Random(50);
   const double rho0 = e.squaredNorm() / 50.0;
-  EXPECT_LT((ColoredResidualProduct(J, e, 0) - rho0 * J.transpose() * J).norm(),
+  EXPECT_LT((Product(J, e, 0) - rho0 * J.transpose() * J).norm(),
             1e-13 * (J.transpose() * J).norm());
 }
 

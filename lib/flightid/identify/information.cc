@@ -49,7 +49,7 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& c) {
   return r;
 }
 
-Eigen::MatrixXd ColoredResidualProduct(const Eigen::MatrixXd& J,
+Eigen::MatrixXd ColoredResidualProduct(const StridedRows& J,
                                        const Eigen::VectorXd& e,
                                        Eigen::Index max_lag) {
   using Complex = std::complex<double>;

@@ -25,10 +25,16 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 // residuals, J^T P J with P_kl = rho(|k - l|) for |k - l| <= max_lag (and 0
 // beyond), rho the biased autocovariance of the residual sequence e:
 //   rho(tau) = (1/n) sum_k e_k e_{k+tau}.
-// J is n x p, the sensitivities of one output. Computed exactly (to rounding)
+// J is n x p, the sensitivities of one output (any row stride: the rows of
+// one output inside a Jacobian of several). Computed exactly (to rounding)
 // with zero-padded FFTs, N >= n + max_lag: p transforms and p^2 N products
 // instead of the 2 n max_lag p of the direct sum.
-Eigen::MatrixXd ColoredResidualProduct(const Eigen::MatrixXd& J,
+using StridedRows = Eigen::Map<
+    const Eigen::
+        Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>,
+    0,
+    Eigen::OuterStride<>>;
+Eigen::MatrixXd ColoredResidualProduct(const StridedRows& J,
                                        const Eigen::VectorXd& e,
                                        Eigen::Index max_lag);
 

@@ -42,27 +42,29 @@ std::vector<Eigen::MatrixXd> RawResiduals(
 // columns it touches.
 struct SegmentJacobian {
   std::vector<int> cols;  // global column of each block column
-  Eigen::MatrixXd J;      // (samples * ny) x cols.size()
+  // (samples * ny) x cols.size()
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J;
 };
 
 Eigen::MatrixXd ColoredResidualMiddle(
     const std::vector<SegmentJacobian>& jacobians,
-    const std::vector<Eigen::MatrixXd>& weighted_residuals,  // samples x ny
+    const std::vector<Eigen::MatrixXd>& residuals,  // samples x ny, unweighted
+    const std::vector<double>& weights,             // per output
     Eigen::Index p,
     Eigen::Index max_lag) {
   Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
   for (size_t s = 0; s < jacobians.size(); ++s) {
-    const Eigen::MatrixXd& e = weighted_residuals[s];
+    const Eigen::MatrixXd& e = residuals[s];
     const Eigen::Index n = e.rows(), ny = e.cols(),
                        c = static_cast<Eigen::Index>(jacobians[s].cols.size());
     const Eigen::Index lags = std::min<Eigen::Index>(n - 1, max_lag);
     Eigen::MatrixXd local = Eigen::MatrixXd::Zero(c, c);
     for (Eigen::Index j = 0; j < ny; ++j) {
-      // Rows of output j: k * ny + j.
-      Eigen::MatrixXd Jj(n, c);
-      for (Eigen::Index k = 0; k < n; ++k)
-        Jj.row(k) = jacobians[s].J.row(k * ny + j);
-      local += ColoredResidualProduct(Jj, e.col(j), lags);
+      // Rows of output j: k * ny + j, a view with row stride ny * c.
+      const StridedRows Jj(jacobians[s].J.data() + j * c, n, c,
+                           Eigen::OuterStride<>(ny * c));
+      local += ColoredResidualProduct(
+          Jj, weights[static_cast<size_t>(j)] * e.col(j), lags);
     }
     for (Eigen::Index a = 0; a < c; ++a) {
       for (Eigen::Index b = 0; b < c; ++b)
@@ -243,6 +245,9 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   ceres::Problem problem(problem_options);
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  // Each segment enters Ceres in square-root information form: p + 1
+  // residuals instead of samples x outputs (segment_cost.h).
+  std::vector<std::unique_ptr<CompressedSegmentCost>> compressed;
   for (size_t s = 0; s < costs.size(); ++s) {
     std::vector<double*> blocks;
     if (k > 0) blocks.push_back(theta.data());
@@ -250,7 +255,9 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       blocks.push_back(local[s].data());
       ordering->AddElementToGroup(local[s].data(), 0);
     }
-    problem.AddResidualBlock(costs[s].get(), nullptr, blocks);
+    compressed.push_back(
+        std::make_unique<CompressedSegmentCost>(costs[s].get()));
+    problem.AddResidualBlock(compressed.back().get(), nullptr, blocks);
   }
   std::vector<std::unique_ptr<ceres::CostFunction>> continuity_costs;
   // The residual blocks other than the segments' (continuity, priors).
@@ -372,6 +379,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     if (robust) {
       summary.downweighted_fraction =
           internal::UpdateRobustWeights(options, raw, R_new, &root_weights);
+      for (auto& c : compressed) c->Invalidate();
     }
     const double det_new = R_new.prod();
     step.det_r = det_new;
@@ -462,8 +470,6 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   // sparse evaluation of those residual blocks alone.
   std::vector<SegmentJacobian> blocks;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
-  using RowMajor =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   int column = k;
   for (size_t seg = 0; seg < costs.size(); ++seg) {
     const int rows = costs[seg]->num_residuals();
@@ -472,23 +478,14 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     for (int c = 0; c < k; ++c) b.cols.push_back(c);
     for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
     column += nl;
-    RowMajor jt(rows, k), jl(rows, nl);
+    b.J.resize(rows, k + nl);
     std::vector<double> r(static_cast<size_t>(rows));
-    std::vector<double*> parameters, jacobians;
-    if (k > 0)
-      parameters.push_back(theta.data()), jacobians.push_back(jt.data());
-    if (nl > 0) {
-      parameters.push_back(local[seg].data());
-      jacobians.push_back(jl.data());
-    }
-    if (!costs[seg]->Evaluate(parameters.data(), r.data(), jacobians.data())) {
+    if (!costs[seg]->WeightedJacobian(theta.data(), local[seg].data(), r.data(),
+                                      b.J.data())) {
       throw NumericalError("the simulation of segment '" +
                            e.segments[seg].name +
                            "' failed at the solution (sensitivities)");
     }
-    b.J.resize(rows, k + nl);
-    b.J.leftCols(k) = jt;
-    b.J.rightCols(nl) = jl;
     Eigen::MatrixXd block = Eigen::MatrixXd::Zero(k + nl, k + nl);
     block.selfadjointView<Eigen::Lower>().rankUpdate(b.J.transpose());
     block = block.selfadjointView<Eigen::Lower>();
@@ -527,20 +524,14 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   // Colored-residual correction uses the segment blocks of J (rows in segment
   // order).
   {
-    std::vector<Eigen::MatrixXd> weighted;
     const auto raw = RawResiduals(costs, theta, local);
-    for (size_t s = 0; s < costs.size(); ++s) {
-      Eigen::MatrixXd w = raw[s];
-      for (int j = 0; j < ny; ++j)
-        w.col(j) *= (*weights)[static_cast<size_t>(j)];
-      weighted.push_back(w);
+    for (size_t s = 0; s < costs.size(); ++s)
       summary.model_outputs.push_back(e.segments[s].measured - raw[s]);
-    }
     const bool correct = options.colored_residual_lags > 0;
     const Eigen::MatrixXd corrected =
         correct ? Eigen::MatrixXd(
                       summary.covariance *
-                      ColoredResidualMiddle(blocks, weighted, p,
+                      ColoredResidualMiddle(blocks, raw, *weights, p,
                                             options.colored_residual_lags) *
                       summary.covariance)
                 : Eigen::MatrixXd::Constant(p, p, kNaN);

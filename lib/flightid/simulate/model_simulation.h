@@ -187,25 +187,29 @@ int SimulateAffine(const CompiledModel& model,
         [&](int i) -> T& { return D(j, i); });
   }
   // The RK4 step's matrices: Phi from (x, 0, 0, 0), G0/Gm/G1 from unit w's.
+  // These n x n products run once per simulation: coefficient-wise
+  // (lazyProduct), which spares instantiating Eigen's blocked GEMM for every
+  // Jet size (a third of the build time of the Jet code).
   const T half(0.5 * dt), full(dt), sixth(dt / 6.0);
   auto step = [&](const Matrix& x_in, const Matrix& w0, const Matrix& wm,
                   const Matrix& w1) -> Matrix {
-    const Matrix k1 = A * x_in + w0;
-    const Matrix k2 = A * (x_in + half * k1) + wm;
-    const Matrix k3 = A * (x_in + half * k2) + wm;
-    const Matrix k4 = A * (x_in + full * k3) + w1;
+    const Matrix k1 = A.lazyProduct(x_in) + w0;
+    const Matrix k2 = A.lazyProduct(x_in + half * k1) + wm;
+    const Matrix k3 = A.lazyProduct(x_in + half * k2) + wm;
+    const Matrix k4 = A.lazyProduct(x_in + full * k3) + w1;
     return x_in + sixth * (k1 + T(2.0) * (k2 + k3) + k4);
   };
   const Matrix I = Matrix::Identity(n, n), Z = Matrix::Zero(n, n);
   const Matrix Phi = step(I, Z, Z, Z), G0 = step(Z, I, Z, Z),
                Gm = step(Z, Z, I, Z), G1 = step(Z, Z, Z, I);
-  const Vector g = (G0 + Gm + G1) * c;
+  const Vector g = (G0 + Gm + G1).lazyProduct(c);
   // x+ = Phi x + P u_k + Q u_k+1 + g (linear interpolation: u_m is the mean).
   Matrix P, Q;
   if (interpolation == InputInterpolation::kLinear) {
-    P = (G0 + T(0.5) * Gm) * B, Q = (T(0.5) * Gm + G1) * B;
+    P = (G0 + T(0.5) * Gm).lazyProduct(B);
+    Q = (T(0.5) * Gm + G1).lazyProduct(B);
   } else {
-    P = (G0 + Gm + G1) * B, Q = Matrix::Zero(n, m);
+    P = (G0 + Gm + G1).lazyProduct(B), Q = Matrix::Zero(n, m);
   }
   // The per-sample products as lists of nonzero terms, split into those with
   // derivatives and those without (kept as doubles: half the work of a Jet

@@ -30,13 +30,8 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
                                        const double* local) const {
   const int ny = static_cast<int>(shared_->outputs.size());
   Eigen::MatrixXd r(segment_->samples(), ny);
-  std::vector<double*> blocks;
-  std::vector<double> t(theta, theta + num_free_),
-      l(local, local + layout_.size());
-  if (num_free_ > 0) blocks.push_back(t.data());
-  if (layout_.size() > 0) blocks.push_back(l.data());
   std::vector<double> flat(static_cast<size_t>(num_residuals()));
-  if (!EvaluateWeighted(blocks.data(), flat.data(), nullptr, false)) {
+  if (!WeightedResiduals(theta, local, flat.data(), false)) {
     r.setConstant(std::numeric_limits<double>::quiet_NaN());
     return r;
   }
@@ -45,6 +40,30 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
       r(k, j) = flat[static_cast<size_t>(k * ny + j)];
   }
   return r;
+}
+
+bool SegmentCost::WeightedResiduals(const double* theta,
+                                    const double* local,
+                                    double* residuals,
+                                    bool weighted) const {
+  const SharedProblem& s = *shared_;
+  const int ny = static_cast<int>(s.outputs.size());
+  std::vector<double> p, x0, bias;
+  Unknowns(theta, local, &p, &x0, &bias);
+  std::vector<double> workspace;
+  if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
+                      p.data(), x0.data(), s.outputs, workspace,
+                      residuals) >= 0) {
+    return false;
+  }
+  for (int k = 0; k < segment_->samples(); ++k) {
+    for (int j = 0; j < ny; ++j) {
+      double& r = residuals[k * ny + j];
+      r = RowWeight(k * ny + j, weighted) *
+          (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
+    }
+  }
+  return true;
 }
 
 void SegmentCost::Unknowns(const double* theta,
@@ -111,8 +130,7 @@ ContinuityFunctor::ContinuityFunctor(const SharedProblem* shared,
 template <int N>
 bool SegmentCost::EvaluateWithJets(const double* theta,
                                    const double* local,
-                                   double* residuals,
-                                   double** jacobians) const {
+                                   SampleRows* rows) const {
   using J = ceres::Jet<double, N>;
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
@@ -120,6 +138,8 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
   std::vector<J> p(s.parameter_values.size()),
       x0(static_cast<size_t>(s.model->num_states()));
   std::vector<J> workspace;
+  std::vector<double> r(static_cast<size_t>(ny)),
+      d(static_cast<size_t>(ny * N));
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(s.parameter_values[i]);
     for (int i = 0; i < num_free_; ++i) {
@@ -143,33 +163,20 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
                                  layout_.free_states.size()])] = v;
       }
     }
-    // The residual rows and their Jacobian rows are written as the simulation
-    // produces each sample (no history of Jets is kept).
-    double* jt = num_free_ > 0 ? jacobians[0] : nullptr;
-    double* jl = nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
-    // Columns [chunk, chunk + N) of the unknowns: the shared ones, then this
-    // segment's.
-    const int shared_end = std::clamp(num_free_ - chunk, 0, N);
-    const int local_end = std::clamp(total - chunk, 0, N);
+    // Each sample's rows go out as the simulation produces them (no history
+    // of Jets is kept). Columns [chunk, c1) of the unknowns: the shared ones,
+    // then this segment's; d(residual)/d(unknown) = -(dy + dbias).
+    const int c1 = std::min(total, chunk + N), width = c1 - chunk;
     auto sink = [&](Eigen::Index k, const J* yk) {
       for (int j = 0; j < ny; ++j) {
-        const int row = static_cast<int>(k) * ny + j;
         const J& y = yk[j];
-        if (chunk == 0) {
-          residuals[row] =
-              segment_->measured(k, j) - (y.a + bias[static_cast<size_t>(j)].a);
-        }
-        // d(residual)/d(unknown) = -(dy + dbias); dbias is a unit vector.
-        if (jt) {
-          double* out = jt + row * num_free_ + chunk;
-          for (int d = 0; d < shared_end; ++d) out[d] = -y.v[d];
-        }
-        if (jl) {
-          double* out = jl + row * nl + (chunk - num_free_);
-          for (int d = shared_end; d < local_end; ++d)
-            out[d] = -(y.v[d] + bias[static_cast<size_t>(j)].v[d]);
-        }
+        const J& b = bias[static_cast<size_t>(j)];
+        r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
+        double* out = d.data() + j * width;
+        for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
       }
+      rows->Sample(static_cast<int>(k), chunk, c1,
+                   chunk == 0 ? r.data() : nullptr, d.data());
     };
     if (SimulateModel(*s.model, segment_->inputs, segment_->dt, s.interpolation,
                       p.data(), x0.data(), s.outputs, workspace, sink) >= 0) {
@@ -179,105 +186,102 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
   return true;
 }
 
-bool SegmentCost::Evaluate(double const* const* parameters,
-                           double* residuals,
-                           double** jacobians) const {
-  return EvaluateWeighted(parameters, residuals, jacobians, true);
+bool SegmentCost::SimulateRows(const double* theta,
+                               const double* local,
+                               SampleRows* rows) const {
+  const int total = num_unknowns();
+  if (total <= 4) return EvaluateWithJets<4>(theta, local, rows);
+  if (total <= 8) return EvaluateWithJets<8>(theta, local, rows);
+  if (total <= 12) return EvaluateWithJets<12>(theta, local, rows);
+  if (total <= 16) return EvaluateWithJets<16>(theta, local, rows);
+  if (total <= 24) return EvaluateWithJets<24>(theta, local, rows);
+  return EvaluateWithJets<32>(theta, local, rows);
 }
 
 double SegmentCost::RowWeight(int row, bool weighted) const {
   if (!weighted) return 1.0;
   const int ny = static_cast<int>(shared_->outputs.size());
-  return (weights_ ? (*weights_)[static_cast<size_t>(row % ny)] : 1.0) *
-         (sample_weights_ ? (*sample_weights_)[static_cast<size_t>(row)] : 1.0);
+  return OutputWeight(row % ny) * SampleWeight(row);
 }
 
-bool SegmentCost::EvaluateWeighted(double const* const* parameters,
-                                   double* residuals,
-                                   double** jacobians,
-                                   bool weighted) const {
+namespace {
+
+// Weighted rows into Ceres' blocks [shared] and [local] (either may be null:
+// a constant block), or with `combined` into one row-major matrix on all the
+// unknowns.
+class WeightedRows : public SampleRows {
+ public:
+  WeightedRows(const SegmentCost& cost,
+               int ny,
+               int shared,
+               double* residuals,
+               double* shared_block,
+               double* local_block,
+               bool combined)
+      : cost_(cost),
+        ny_(ny),
+        shared_(combined ? cost.num_unknowns() : shared),
+        local_(cost.num_unknowns() - shared_),
+        residuals_(residuals),
+        shared_block_(shared_block),
+        local_block_(local_block) {}
+
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double* residuals,
+              const double* derivatives) override {
+    const int width = c1 - c0;
+    for (int j = 0; j < ny_; ++j) {
+      const size_t row = static_cast<size_t>(k * ny_ + j);
+      const double w = cost_.RowWeight(static_cast<int>(row), true);
+      if (residuals) residuals_[row] = w * residuals[j];
+      const double* g = derivatives + j * width;
+      for (int c = c0; c < c1; ++c) {
+        if (c < shared_) {
+          if (shared_block_)
+            shared_block_[row * static_cast<size_t>(shared_) +
+                          static_cast<size_t>(c)] = w * g[c - c0];
+        } else if (local_block_) {
+          local_block_[row * static_cast<size_t>(local_) +
+                       static_cast<size_t>(c - shared_)] = w * g[c - c0];
+        }
+      }
+    }
+  }
+
+ private:
+  const SegmentCost& cost_;
+  const int ny_;
+  const int shared_, local_;
+  double* residuals_;
+  double* shared_block_;
+  double* local_block_;
+};
+
+}  // namespace
+
+bool SegmentCost::Evaluate(double const* const* parameters,
+                           double* residuals,
+                           double** jacobians) const {
   const double* theta = num_free_ > 0 ? parameters[0] : nullptr;
   const double* local = Local(parameters);
-  const bool cached =
-      cache_.valid &&
-      std::equal(cache_.theta.begin(), cache_.theta.end(), theta) &&
-      std::equal(cache_.local.begin(), cache_.local.end(), local);
-  if (jacobians == nullptr && !cached) {
-    const SharedProblem& s = *shared_;
-    const int ny = static_cast<int>(s.outputs.size());
-    std::vector<double> p, x0, bias;
-    Unknowns(theta, local, &p, &x0, &bias);
-    std::vector<double> workspace;
-    if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt,
-                        s.interpolation, p.data(), x0.data(), s.outputs,
-                        workspace, residuals) >= 0) {
-      return false;
-    }
-    for (int k = 0; k < segment_->samples(); ++k) {
-      for (int j = 0; j < ny; ++j) {
-        double& r = residuals[k * ny + j];
-        r = RowWeight(k * ny + j, weighted) *
-            (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
-      }
-    }
-    return true;
-  }
-  if (!cached && !Linearize(theta, local)) return false;
+  if (jacobians == nullptr)
+    return WeightedResiduals(theta, local, residuals, true);
   const int nl = layout_.size();
-  const int rows = num_residuals();
-  double* jt = jacobians && num_free_ > 0 ? jacobians[0] : nullptr;
-  double* jl = jacobians && nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr;
-  for (int r = 0; r < rows; ++r) {
-    const double wr = RowWeight(r, weighted);
-    residuals[r] = wr * cache_.residuals[static_cast<size_t>(r)];
-    if (jt) {
-      for (int c = 0; c < num_free_; ++c) {
-        const size_t q = static_cast<size_t>(r * num_free_ + c);
-        jt[q] = wr * cache_.jt[q];
-      }
-    }
-    if (jl) {
-      for (int c = 0; c < nl; ++c) {
-        const size_t q = static_cast<size_t>(r * nl + c);
-        jl[q] = wr * cache_.jl[q];
-      }
-    }
-  }
-  return true;
+  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
+                    residuals, num_free_ > 0 ? jacobians[0] : nullptr,
+                    nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr, false);
+  return SimulateRows(theta, local, &rows);
 }
 
-bool SegmentCost::Linearize(const double* theta, const double* local) const {
-  const int nl = layout_.size();
-  Linearization& c = cache_;
-  c.valid = false;
-  c.theta.assign(theta, theta + num_free_);
-  c.local.assign(local, local + nl);
-  const size_t rows = static_cast<size_t>(num_residuals());
-  c.residuals.resize(rows);
-  c.jt.resize(rows * static_cast<size_t>(num_free_));
-  c.jl.resize(rows * static_cast<size_t>(nl));
-  double* blocks[2] = {nullptr, nullptr};
-  int b = 0;
-  if (num_free_ > 0) blocks[b++] = c.jt.data();
-  if (nl > 0) blocks[b++] = c.jl.data();
-  const int total = num_free_ + nl;
-  double* r = c.residuals.data();
-  bool ok = false;
-  if (total <= 4) {
-    ok = EvaluateWithJets<4>(theta, local, r, blocks);
-  } else if (total <= 8) {
-    ok = EvaluateWithJets<8>(theta, local, r, blocks);
-  } else if (total <= 12) {
-    ok = EvaluateWithJets<12>(theta, local, r, blocks);
-  } else if (total <= 16) {
-    ok = EvaluateWithJets<16>(theta, local, r, blocks);
-  } else if (total <= 24) {
-    ok = EvaluateWithJets<24>(theta, local, r, blocks);
-  } else {
-    ok = EvaluateWithJets<32>(theta, local, r, blocks);
-  }
-  c.valid = ok;
-  return ok;
+bool SegmentCost::WeightedJacobian(const double* theta,
+                                   const double* local,
+                                   double* residuals,
+                                   double* jacobian) const {
+  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
+                    residuals, jacobian, nullptr, true);
+  return SimulateRows(theta, local, &rows);
 }
 
 PriorCost::PriorCost(int block_size, int index, double mean, double sigma)

@@ -8,8 +8,24 @@
 // (more unknowns are taken in chunks of 32, one simulation each). With
 // `weights` the residual of output j is multiplied by w_j = 1/sqrt(R_jj), the
 // measurement-noise weighting (the weights are shared and updated between
-// noise relaxations). PriorCost: (theta_i - mu) / sigma, a Gaussian prior on
-// one parameter.
+// noise relaxations).
+//
+// CompressedSegmentCost: the same least-squares term in square-root
+// information form (Bierman 1977, ch. 5; the "data compression" of Maine &
+// Iliff's MMLE, which accumulates the information matrix instead of keeping
+// the sensitivities). With r the m weighted residuals and J = dr/du their
+// Jacobian on the p unknowns, A = J^T J = R^T R and b = J^T r, the p + 1
+// residuals
+//     [ R^-T b ;  sqrt(r^T r - |R^-T b|^2) ]   with Jacobian   [ R ; 0 ]
+// have the same cost |r|^2 / 2, gradient J^T r and Gauss-Newton model
+// |r + J d|^2 as the m original ones (the last residual is the part of r
+// outside the range of J), so Levenberg-Marquardt takes the same steps. A, b
+// and r^T r are accumulated per output while the sensitivities are simulated;
+// no m x p matrix is ever formed, for Ceres or for the cost. The returned
+// Jacobian is that of the linear model, not the derivative of R^-T b: use
+// SegmentCost for gradient checks.
+//
+// PriorCost: (theta_i - mu) / sigma, a Gaussian prior on one parameter.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -40,6 +56,19 @@ struct SegmentLayout {
   }
 };
 
+// Receives the simulated rows of one sample k: the ny unweighted residuals
+// (first chunk only, else null) and d(residual)/d(unknown) for the unknown
+// columns [c0, c1), row-major ny x (c1 - c0).
+class SampleRows {
+ public:
+  virtual ~SampleRows() = default;
+  virtual void Sample(int k,
+                      int c0,
+                      int c1,
+                      const double* residuals,
+                      const double* derivatives) = 0;
+};
+
 class SegmentCost : public ceres::CostFunction {
  public:
   SegmentCost(const SharedProblem* shared,
@@ -52,36 +81,51 @@ class SegmentCost : public ceres::CostFunction {
                 double** jacobians) const override;
 
   const SegmentLayout& layout() const { return layout_; }
+  int num_unknowns() const { return num_free_ + layout_.size(); }
+  int num_shared() const { return num_free_; }
+  int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
   // Per-row factors on top of the output weights (robust reweighting, the
   // square roots of the IRLS weights); null: none.
   void set_sample_weights(std::shared_ptr<const std::vector<double>> weights) {
     sample_weights_ = std::move(weights);
   }
+  // The factor of residual row k * ny + j: w_j times the row's robust weight.
+  double RowWeight(int row, bool weighted) const;
+  double SampleWeight(int row) const {
+    return sample_weights_ ? (*sample_weights_)[static_cast<size_t>(row)] : 1.0;
+  }
+  double OutputWeight(int j) const {
+    return weights_ ? (*weights_)[static_cast<size_t>(j)] : 1.0;
+  }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
+  // The weighted residuals (num_residuals()) and their Jacobian on all the
+  // unknowns, [shared | local], row-major num_residuals() x num_unknowns().
+  bool WeightedJacobian(const double* theta,
+                        const double* local,
+                        double* residuals,
+                        double* jacobian) const;
+  // Simulates the sensitivities and hands every sample's rows to `rows`.
+  bool SimulateRows(const double* theta,
+                    const double* local,
+                    SampleRows* rows) const;
   // -1, or the first sample where the simulation is not finite or leaves the
   // envelope (an output more than 10 x its measured range away from the data).
   int FirstNonFiniteSample(const double* theta,
                            const double* local,
                            bool envelope = true) const;
+  // The weighted (or not) residuals from a simulation with doubles.
+  bool WeightedResiduals(const double* theta,
+                         const double* local,
+                         double* residuals,
+                         bool weighted) const;
+  const double* Local(double const* const* parameters) const;
 
  private:
-  // Residuals (weighted or not) and, with jacobians, their derivatives.
-  bool EvaluateWeighted(double const* const* parameters,
-                        double* residuals,
-                        double** jacobians,
-                        bool weighted) const;
-  // The factor of residual row k * ny + j: w_j times the row's robust weight.
-  double RowWeight(int row, bool weighted) const;
-  // The unweighted residuals and full Jacobian at (theta, local), through the
-  // cache.
-  bool Linearize(const double* theta, const double* local) const;
   template <int N>
   bool EvaluateWithJets(const double* theta,
                         const double* local,
-                        double* residuals,
-                        double** jacobians) const;
-  const double* Local(double const* const* parameters) const;
+                        SampleRows* rows) const;
   // The model parameters, initial state and output biases of the current
   // unknowns (double).
   void Unknowns(const double* theta,
@@ -95,18 +139,39 @@ class SegmentCost : public ceres::CostFunction {
   SegmentLayout layout_;
   std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
   int num_free_;  // shared unknowns
-  // The last Jet evaluation, unweighted. A relaxation pass starts where the
-  // previous one ended (only the weights differ) and the information matrix is
-  // evaluated there once more: those Jacobians are copies, not simulations.
-  // Ceres evaluates each residual block from one thread at a time, so the
-  // cache needs no lock.
-  struct Linearization {
-    bool valid = false;
-    std::vector<double> theta, local, residuals, jt, jl;
-  };
-  mutable Linearization cache_;
 };
 
+class CompressedSegmentCost : public ceres::CostFunction {
+ public:
+  // `cost` must outlive this.
+  explicit CompressedSegmentCost(const SegmentCost* cost);
+
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override;
+
+  // The sums depend on the robust sample weights: call after changing them.
+  // (The output weights are applied when the residuals are formed: the sums
+  // of a relaxation pass's start point serve the next pass too.)
+  void Invalidate() const { sums_.valid = false; }
+
+ private:
+  // Per fitted output j over its rows: A_j = sum g g^T, b_j = sum g r,
+  // c_j = sum r^2, with g = s * dr/du and r = s * residual (s the robust
+  // sample weight), at the unknowns (theta, local). Ceres evaluates a residual
+  // block from one thread at a time, so the cache needs no lock.
+  struct Sums {
+    bool valid = false;
+    std::vector<double> theta, local;
+    std::vector<Eigen::MatrixXd> A;
+    std::vector<Eigen::VectorXd> b;
+    std::vector<double> c;
+  };
+  bool Accumulate(const double* theta, const double* local) const;
+
+  const SegmentCost* cost_;
+  mutable Sums sums_;
+};
 // Multiple shooting: w_i (x_end,i(theta, x0 of this piece) - x0_i(next piece)),
 // on the blocks [shared parameters], [this piece's unknowns], [the next piece's
 // unknowns]. Used through ceres::DynamicAutoDiffCostFunction, so the simulation
