@@ -5,17 +5,21 @@
 //    start 30 % off.
 //  - BM_FitAttas: the ATTAS short period, real data (skipped without
 //    ../shared).
-//  - BM_FitSamples: one maneuver, 10^3 .. 10^5 samples (cost linear in N).
+//  - BM_FitSamples: one maneuver, 10^3 .. 10^6 samples (cost linear in N).
 //  - BM_FitManeuvers: 1 .. 100 maneuvers of 500 samples with per-maneuver
 //    initial states.
 //  - BM_ModelFile / BM_NativeModel / BM_HandWritten: one evaluation of the
 //    short-period dynamics, double and Jet.
+//  - BM_Simulate / BM_SimulateHandWritten: 6000 RK4 steps of it, double and
+//    Jet.
 // The fits also report their peak heap against their Jacobian (CountMemory).
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
 #include <filesystem>
 #include <string>
+#include <thread>
+#include <type_traits>
 
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/synthetic_experiment.h"
@@ -83,8 +87,11 @@ void CountMemory(benchmark::State& state,
   state.counters["heap/jacobian"] = static_cast<double>(peak) / jacobian;
 }
 
-void Fit(benchmark::State& state, const flightid::Experiment& e) {
-  const flightid::OutputErrorOptions options;
+void Fit(benchmark::State& state,
+         const flightid::Experiment& e,
+         int threads = 1) {
+  flightid::OutputErrorOptions options;
+  options.solver.num_threads = threads;
   bool converged = true;
   for (auto _ : state) {
     const auto s = flightid::EstimateOutputError(e, options);
@@ -156,6 +163,7 @@ BENCHMARK(BM_FitSamples)
     ->Arg(1000)
     ->Arg(10000)
     ->Arg(100000)
+    ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
 
@@ -169,6 +177,19 @@ BENCHMARK(BM_FitManeuvers)
     ->Arg(100)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
+
+// The same on every core: Ceres evaluates the maneuvers' residual blocks in
+// parallel (solver.num_threads; `flightid fit` sets it for multi-maneuver
+// fits). Wall time, not CPU time, is what the user waits for.
+void BM_FitManeuversAllCores(benchmark::State& state) {
+  Fit(state, Longitudinal(500, 0.02, static_cast<int>(state.range(0)), true),
+      static_cast<int>(std::thread::hardware_concurrency()));
+}
+BENCHMARK(BM_FitManeuversAllCores)
+    ->Arg(10)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The short-period dynamics, from the model file and hand-written.
 template <typename T>
@@ -238,11 +259,21 @@ BENCHMARK_TEMPLATE(BM_ModelFile, Jet8);
 BENCHMARK_TEMPLATE(BM_NativeModel, Jet8);
 BENCHMARK_TEMPLATE(BM_HandWritten, Jet8);
 
-// A whole sensitivity simulation (6000 RK4 steps with Jets over the 8
-// parameters), as one Jacobian evaluation of output error runs it:
+// A whole simulation, 6000 RK4 steps, as output error runs it: with doubles
+// (the cost alone) and with Jets over the 8 parameters (one Jacobian):
 //   0 model file, stage by stage   1 model file, transition matrices (affine)
 //   2 hand-written (native) model
-void BM_SimulateJets(benchmark::State& state) {
+template <typename T>
+T Seeded(double value, int i) {
+  if constexpr (std::is_same_v<T, double>) {
+    return value;
+  } else {
+    return T(value, i);
+  }
+}
+
+template <typename T>
+void BM_Simulate(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0));
   const flightid::CompiledModel model =
       kind == 2
@@ -251,17 +282,21 @@ void BM_SimulateJets(benchmark::State& state) {
           : flightid::CompiledModel(ShortPeriodDefinition());
   Eigen::MatrixXd inputs(6000, 1);
   for (int k = 0; k < 6000; ++k) inputs(k, 0) = 0.02 * std::sin(0.01 * k);
-  std::vector<Jet8> p(8), x0 = {Jet8(0.0), Jet8(0.0)}, y(12000), w;
+  std::vector<T> p(8), x0 = {T(0.0), T(0.0)}, y(12000), w;
   for (int i = 0; i < 8; ++i)
-    p[static_cast<size_t>(i)] = Jet8(0.1 * (i + 1), i);
+    p[static_cast<size_t>(i)] = Seeded<T>(0.1 * (i + 1), i);
   for (auto _ : state) {
     benchmark::DoNotOptimize(flightid::SimulateOutputs(
         model, inputs, 0.01, flightid::InputInterpolation::kLinear, p.data(),
-        x0.data(), {0, 1}, w, y.data(), static_cast<Jet8*>(nullptr),
-        kind == 1));
+        x0.data(), {0, 1}, w, y.data(), static_cast<T*>(nullptr), kind == 1));
   }
 }
-BENCHMARK(BM_SimulateJets)
+BENCHMARK_TEMPLATE(BM_Simulate, double)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Simulate, Jet8)
     ->Arg(0)
     ->Arg(1)
     ->Arg(2)
@@ -269,26 +304,27 @@ BENCHMARK(BM_SimulateJets)
 
 // The same simulation written out by hand around the inlined function: the
 // fastest plain C++ (RK4, linear input interpolation, outputs = states).
-void BM_SimulateJetsHandWritten(benchmark::State& state) {
+template <typename T>
+void BM_SimulateHandWritten(benchmark::State& state) {
   Eigen::MatrixXd inputs(6000, 1);
   for (int k = 0; k < 6000; ++k) inputs(k, 0) = 0.02 * std::sin(0.01 * k);
-  std::vector<Jet8> p(8), y(12000);
+  std::vector<T> p(8), y(12000);
   for (int i = 0; i < 8; ++i)
-    p[static_cast<size_t>(i)] = Jet8(0.1 * (i + 1), i);
+    p[static_cast<size_t>(i)] = Seeded<T>(0.1 * (i + 1), i);
   const double dt = 0.01;
   for (auto _ : state) {
-    Jet8 x[2] = {Jet8(0.0), Jet8(0.0)}, k1[2], k2[2], k3[2], k4[2], t[2], u[1];
+    T x[2] = {T(0.0), T(0.0)}, k1[2], k2[2], k3[2], k4[2], t[2], u[1];
     for (int k = 0; k < 6000; ++k) {
       y[2 * k] = x[0], y[2 * k + 1] = x[1];
       if (k + 1 == 6000) break;
-      u[0] = Jet8(inputs(k, 0));
+      u[0] = T(inputs(k, 0));
       HandWritten(x, u, p.data(), k1);
-      u[0] = Jet8(0.5 * (inputs(k, 0) + inputs(k + 1, 0)));
+      u[0] = T(0.5 * (inputs(k, 0) + inputs(k + 1, 0)));
       for (int i = 0; i < 2; ++i) t[i] = x[i] + (0.5 * dt) * k1[i];
       HandWritten(t, u, p.data(), k2);
       for (int i = 0; i < 2; ++i) t[i] = x[i] + (0.5 * dt) * k2[i];
       HandWritten(t, u, p.data(), k3);
-      u[0] = Jet8(inputs(k + 1, 0));
+      u[0] = T(inputs(k + 1, 0));
       for (int i = 0; i < 2; ++i) t[i] = x[i] + dt * k3[i];
       HandWritten(t, u, p.data(), k4);
       for (int i = 0; i < 2; ++i)
@@ -297,7 +333,9 @@ void BM_SimulateJetsHandWritten(benchmark::State& state) {
     benchmark::DoNotOptimize(y.data());
   }
 }
-BENCHMARK(BM_SimulateJetsHandWritten)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_SimulateHandWritten, double)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_SimulateHandWritten, Jet8)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

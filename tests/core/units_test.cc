@@ -51,6 +51,15 @@ TEST(Units, UnknownUnitNamesTheSymbolAndColumn) {
   EXPECT_NE(why.find("exponent"), std::string::npos) << why;
   EXPECT_FALSE(ParseUnit("(ft", &why).has_value());
   EXPECT_FALSE(ParseUnit("ft)", &why).has_value());
+  // Exponents past int once escaped as std::out_of_range (found by the
+  // model-file fuzzer): now a refusal naming the exponent.
+  EXPECT_FALSE(ParseUnit("m^99999999999", &why).has_value());
+  EXPECT_NE(why.find("exponent 99999999999 out of range"), std::string::npos)
+      << why;
+  EXPECT_FALSE(ParseUnit("m^-65", &why).has_value());
+  ASSERT_TRUE(ParseUnit("m^+2", &why).has_value()) << why;
+  EXPECT_EQ(ParseUnit("m^+2", &why)->dimension,
+            ParseUnit("m^2", &why)->dimension);
 }
 
 TEST(Units, SiUnitStrings) {

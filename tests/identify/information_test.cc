@@ -23,20 +23,14 @@ Eigen::MatrixXd DirectProduct(const Eigen::MatrixXd& J,
   return J.transpose() * P * J;
 }
 
-// J as output error passes it: the rows of one output inside a Jacobian of
-// two interleaved outputs (the other output's rows are NaN: never read).
+// J as output error passes it: one vector per column.
 Eigen::MatrixXd Product(const Eigen::MatrixXd& J,
                         const Eigen::VectorXd& e,
                         Eigen::Index lags) {
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> both(
-      2 * J.rows(), J.cols());
-  for (Eigen::Index k = 0; k < J.rows(); ++k) {
-    both.row(2 * k) = J.row(k);
-    both.row(2 * k + 1).setConstant(std::nan(""));
-  }
-  const StridedRows rows(both.data(), J.rows(), J.cols(),
-                         Eigen::OuterStride<>(2 * J.cols()));
-  return ColoredResidualProduct(rows, e, lags);
+  std::vector<std::vector<double>> columns;
+  for (Eigen::Index a = 0; a < J.cols(); ++a)
+    columns.emplace_back(J.col(a).data(), J.col(a).data() + J.rows());
+  return ColoredResidualProduct(std::move(columns), e, lags);
 }
 
 TEST(ColoredResidualProduct, EqualsTheDirectSum) {
@@ -57,6 +51,28 @@ TEST(ColoredResidualProduct, EqualsTheDirectSum) {
     // Rounding of N-point transforms: a few 1e-16 relative per level.
     EXPECT_LT((fft - direct).norm(), 1e-12 * direct.norm())
         << "n " << n << " lags " << lags;
+  }
+}
+
+// The lagged products by FFT equal the direct sums sum_k a_k b_(k+tau).
+TEST(LaggedProducts, EqualTheDirectSums) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (const auto& [n, lags] :
+       {std::pair<int, int>{300, 40}, {64, 63}, {10, 0}, {100, 500}}) {
+    Eigen::VectorXd a(n), b(n);
+    for (int k = 0; k < n; ++k) a[k] = normal(rng), b[k] = normal(rng) + 0.3;
+    const std::vector<double> fft = LaggedProducts(a, b, lags);
+    ASSERT_EQ(fft.size(), static_cast<size_t>(2 * lags + 1));
+    for (int tau = -lags; tau <= lags; ++tau) {
+      double direct = 0;
+      for (int k = 0; k < n; ++k) {
+        if (k + tau >= 0 && k + tau < n) direct += a[k] * b[k + tau];
+      }
+      // Lags beyond n - 1 have no terms: 0.
+      EXPECT_NEAR(fft[static_cast<size_t>(lags + tau)], direct, 1e-12 * n)
+          << "n " << n << " tau " << tau;
+    }
   }
 }
 

@@ -88,5 +88,73 @@ TEST(SegmentCost, ChunkedJacobianMatches) {
       << results.error_log;
 }
 
+// CompressedSegmentCost's Jacobian is that of the Gauss-Newton model, not the
+// derivative of its residuals (segment_cost.h), so GradientChecker does not
+// apply; what must hold is the algebra: with (r, J) the weighted residuals
+// and Jacobian of SegmentCost (which GradientChecker verifies above) and
+// (c, R) the compressed ones, |c|^2 = |r|^2, R^T R = J^T J and R^T c = J^T r.
+// Checked with output and robust sample weights, and past 32 unknowns (the
+// chunked path), where repeated biases make J^T J singular.
+void ExpectSameModel(const SegmentCost& full,
+                     int unknowns,
+                     std::vector<double*> blocks) {
+  const CompressedSegmentCost compressed(&full);
+  const int m = full.num_residuals(), k = full.num_shared(), nl = unknowns - k;
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor Jt(m, k), Jl(m, nl), Ct(unknowns + 1, k), Cl(unknowns + 1, nl);
+  Eigen::VectorXd r(m), c(unknowns + 1), c_cost_only(unknowns + 1);
+  double* jf[2] = {Jt.data(), Jl.data()};
+  double* jc[2] = {Ct.data(), Cl.data()};
+  ASSERT_TRUE(full.Evaluate(blocks.data(), r.data(), jf));
+  ASSERT_TRUE(compressed.Evaluate(blocks.data(), c_cost_only.data(), nullptr));
+  ASSERT_TRUE(compressed.Evaluate(blocks.data(), c.data(), jc));
+  Eigen::MatrixXd J(m, unknowns), C(unknowns + 1, unknowns);
+  J << Jt, Jl;
+  C << Ct, Cl;
+  const double rr = r.squaredNorm();
+  EXPECT_NEAR(c.squaredNorm(), rr, 1e-12 * rr);
+  EXPECT_NEAR(c_cost_only.squaredNorm(), rr, 1e-12 * rr);
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  EXPECT_LT((C.transpose() * C - JtJ).norm(), 1e-10 * JtJ.norm());
+  const Eigen::VectorXd Jtr = J.transpose() * r;
+  EXPECT_LT((C.transpose() * c - Jtr).norm(), 1e-10 * J.norm() * r.norm());
+  // Cached: the same point again gives the same cost without a simulation.
+  Eigen::VectorXd again(unknowns + 1);
+  ASSERT_TRUE(compressed.Evaluate(blocks.data(), again.data(), nullptr));
+  EXPECT_NEAR(again.squaredNorm(), rr, 1e-12 * rr);
+}
+
+TEST(CompressedSegmentCost, SameCostGradientAndGaussNewtonModel) {
+  const ShortPeriod sp(0.0015, 6.0);
+  const Experiment& e = sp.experiment;
+  auto weights = std::make_shared<std::vector<double>>(
+      std::vector<double>{1.0 / 0.0015, 1.0 / 0.003});
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  layout.bias_outputs = {1};
+  SegmentCost cost(&sp.shared, &e.segments[0], layout, weights);
+  auto sample = std::make_shared<std::vector<double>>(
+      static_cast<size_t>(cost.num_residuals()));
+  for (size_t i = 0; i < sample->size(); ++i)
+    (*sample)[i] = 0.5 + static_cast<double>(i % 7) / 6.0;
+  cost.set_sample_weights(sample);
+  std::vector<double> theta = sp.options.truth, local = {0.01, -0.02, 0.001};
+  for (double& v : theta) v *= 1.1;  // away from the truth: r not small
+  ExpectSameModel(cost, 11, {theta.data(), local.data()});
+}
+
+TEST(CompressedSegmentCost, ChunkedAndSingular) {
+  const ShortPeriod sp(0.001, 2.0);
+  const Experiment& e = sp.experiment;
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  for (int i = 0; i < 26; ++i) layout.bias_outputs.push_back(i % 2);
+  const SegmentCost cost(&sp.shared, &e.segments[0], layout);
+  std::vector<double> theta = sp.options.truth, local(28, 0.001);
+  for (double& v : theta) v *= 0.9;
+  ExpectSameModel(cost, 36, {theta.data(), local.data()});
+}
+
 }  // namespace
 }  // namespace flightid

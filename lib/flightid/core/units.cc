@@ -1,6 +1,7 @@
 #include "flightid/core/units.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <map>
 
@@ -157,8 +158,20 @@ class UnitParser {
           !std::isdigit(static_cast<unsigned char>(text_[pos_ - 1]))) {
         return Fail("expected an integer exponent after '^'");
       }
-      const int exponent =
-          std::stoi(std::string(text_.substr(start, pos_ - start)));
+      // An exponent beyond +-64 is no physical unit (and past int would not
+      // parse): refused rather than thrown as std::out_of_range (a libFuzzer
+      // find, tests/fuzz/corpus/model_file/crash-exponent-out-of-range).
+      int exponent = 0;
+      const char* first = text_.data() + start;
+      if (*first == '+') ++first;
+      const auto [end, error] =
+          std::from_chars(first, text_.data() + pos_, exponent);
+      if (error != std::errc() || end != text_.data() + pos_ || exponent > 64 ||
+          exponent < -64) {
+        return Fail("exponent " +
+                    std::string(text_.substr(start, pos_ - start)) +
+                    " out of range (at most 64 in magnitude)");
+      }
       base->to_si = std::pow(base->to_si, exponent);
       base->dimension = base->dimension.Power(exponent);
     }

@@ -3,24 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flightid/identify/information.h"
+
 namespace flightid {
-
-namespace {
-
-// Normalized cross-covariance at lag tau (b shifted later by tau) of two
-// demeaned sequences with norm = |da| |db|.
-double CrossCorrelation(const Eigen::VectorXd& da,
-                        const Eigen::VectorXd& db,
-                        double norm,
-                        Eigen::Index tau) {
-  if (!(norm > 0)) return 0.0;
-  const Eigen::Index m = da.size() - std::abs(tau);
-  const double s =
-      tau >= 0 ? da.head(m).dot(db.tail(m)) : da.tail(m).dot(db.head(m));
-  return s / norm;
-}
-
-}  // namespace
 
 std::vector<OutputFit> ComputeFitMetrics(
     const Experiment& e,
@@ -50,20 +35,29 @@ std::vector<OutputFit> ComputeFitMetrics(
           variance > 0 ? 1.0 - v.squaredNorm() / variance : std::nan("");
       f.lags = std::min<int>(max_lag, f.samples / 4);
       f.correlation_bound = 2.0 / std::sqrt(n);
+      // Normalized auto- and cross-covariances of the demeaned residuals
+      // (and inputs), by FFT (LaggedProducts).
       const Eigen::VectorXd dv = v.array() - v.mean();
+      const double vv = dv.squaredNorm();
       int outside = 0;
-      for (int tau = 1; tau <= f.lags; ++tau) {
-        outside += std::abs(CrossCorrelation(dv, dv, dv.squaredNorm(), tau)) >
-                   f.correlation_bound;
+      if (f.lags > 0 && vv > 0) {
+        const std::vector<double> auto_sums = LaggedProducts(dv, dv, f.lags);
+        for (int tau = 1; tau <= f.lags; ++tau) {
+          outside += std::abs(auto_sums[static_cast<size_t>(f.lags + tau)] /
+                              vv) > f.correlation_bound;
+        }
       }
       f.whiteness_outside =
           f.lags > 0 ? static_cast<double>(outside) / f.lags : 0.0;
       for (Eigen::Index i = 0; i < seg.inputs.cols(); ++i) {
         const Eigen::VectorXd du =
             seg.inputs.col(i).array() - seg.inputs.col(i).mean();
-        const double norm = std::sqrt(dv.squaredNorm() * du.squaredNorm());
-        for (int tau = -f.lags; tau <= f.lags; ++tau) {
-          const double c = std::abs(CrossCorrelation(dv, du, norm, tau));
+        const double norm = std::sqrt(vv * du.squaredNorm());
+        if (!(norm > 0)) continue;
+        // sum_k dv_k du_(k+tau): the input shifted later by tau.
+        const std::vector<double> sums = LaggedProducts(dv, du, f.lags);
+        for (double sum : sums) {
+          const double c = std::abs(sum / norm);
           if (c > f.max_input_correlation) {
             f.max_input_correlation = c;
             f.most_correlated_input = def.inputs[static_cast<size_t>(i)].name;

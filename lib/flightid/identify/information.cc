@@ -49,11 +49,41 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& c) {
   return r;
 }
 
-Eigen::MatrixXd ColoredResidualProduct(const StridedRows& J,
+std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
+                                   const Eigen::VectorXd& b,
+                                   Eigen::Index max_lag) {
+  using Complex = std::complex<double>;
+  const Eigen::Index n = a.size();
+  const Eigen::Index lags =
+      std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
+  Eigen::Index N = 2;
+  while (N < n + lags) N *= 2;
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<double> padded(static_cast<size_t>(N), 0.0), back;
+  std::vector<Complex> A, B;
+  std::copy(a.data(), a.data() + n, padded.begin());
+  fft.fwd(A, padded);
+  std::fill(padded.begin(), padded.end(), 0.0);
+  std::copy(b.data(), b.data() + n, padded.begin());
+  fft.fwd(B, padded);
+  // sum_k a_k b_(k+tau) is the circular cross-correlation: conj(A) B; with
+  // N >= n + lags the lags -lags..lags do not wrap.
+  for (size_t f = 0; f < A.size(); ++f) A[f] = std::conj(A[f]) * B[f];
+  fft.inv(back, A, N);
+  std::vector<double> out(static_cast<size_t>(2 * max_lag + 1), 0.0);
+  for (Eigen::Index t = -lags; t <= lags; ++t) {
+    out[static_cast<size_t>(max_lag + t)] =
+        back[static_cast<size_t>(t >= 0 ? t : N + t)];
+  }
+  return out;
+}
+
+Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
                                        const Eigen::VectorXd& e,
                                        Eigen::Index max_lag) {
   using Complex = std::complex<double>;
-  const Eigen::Index n = J.rows(), p = J.cols();
+  const Eigen::Index p = static_cast<Eigen::Index>(J.size()), n = e.size();
   const Eigen::Index lags =
       std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
   // A power of two N >= n + lags: kissfft's radix-5 butterflies made the
@@ -82,9 +112,10 @@ Eigen::MatrixXd ColoredResidualProduct(const StridedRows& J,
   fft.fwd(kernel, padded);
   std::vector<std::vector<Complex>> columns(static_cast<size_t>(p));
   for (Eigen::Index a = 0; a < p; ++a) {
+    std::vector<double>& column = J[static_cast<size_t>(a)];
     std::fill(padded.begin(), padded.end(), 0.0);
-    for (Eigen::Index k = 0; k < n; ++k)
-      padded[static_cast<size_t>(k)] = J(k, a);
+    std::copy(column.begin(), column.end(), padded.begin());
+    std::vector<double>().swap(column);  // released: its transform replaces it
     fft.fwd(columns[static_cast<size_t>(a)], padded);
   }
   // Parseval: a^T (kernel * b) = (1/N) sum_f conj(A_f) K_f B_f over all N

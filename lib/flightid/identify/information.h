@@ -25,16 +25,19 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 // residuals, J^T P J with P_kl = rho(|k - l|) for |k - l| <= max_lag (and 0
 // beyond), rho the biased autocovariance of the residual sequence e:
 //   rho(tau) = (1/n) sum_k e_k e_{k+tau}.
-// J is n x p, the sensitivities of one output (any row stride: the rows of
-// one output inside a Jacobian of several). Computed exactly (to rounding)
-// with zero-padded FFTs, N >= n + max_lag: p transforms and p^2 N products
-// instead of the 2 n max_lag p of the direct sum.
-using StridedRows = Eigen::Map<
-    const Eigen::
-        Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>,
-    0,
-    Eigen::OuterStride<>>;
-Eigen::MatrixXd ColoredResidualProduct(const StridedRows& J,
+// J holds the p columns (n samples each) of the sensitivities of one output;
+// each column is released once transformed, so the transforms (p x (N/2 + 1)
+// complex) take the place of the columns instead of adding to them. Computed
+// exactly (to rounding) with zero-padded FFTs, N >= n + max_lag: p transforms
+// and p^2 N products instead of the 2 n max_lag p of the direct sum. Lagged
+// products s(tau) = sum_k a_k b_(k+tau) for tau = -max_lag .. max_lag (element
+// max_lag + tau), by zero-padded FFT: exact to rounding, O(N log N) instead of
+// O(n max_lag). a and b have the same length.
+std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
+                                   const Eigen::VectorXd& b,
+                                   Eigen::Index max_lag);
+
+Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
                                        const Eigen::VectorXd& e,
                                        Eigen::Index max_lag);
 

@@ -42,34 +42,34 @@ std::vector<Eigen::MatrixXd> RawResiduals(
 // columns it touches.
 struct SegmentJacobian {
   std::vector<int> cols;  // global column of each block column
-  // (samples * ny) x cols.size()
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J;
+  // [output][block column][sample]: released by ColoredResidualMiddle
+  SegmentCost::Columns columns;
 };
 
+// Consumes the columns of `jacobians` (each is released once transformed).
 Eigen::MatrixXd ColoredResidualMiddle(
-    const std::vector<SegmentJacobian>& jacobians,
+    std::vector<SegmentJacobian>* jacobians,
     const std::vector<Eigen::MatrixXd>& residuals,  // samples x ny, unweighted
     const std::vector<double>& weights,             // per output
     Eigen::Index p,
     Eigen::Index max_lag) {
   Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
-  for (size_t s = 0; s < jacobians.size(); ++s) {
+  for (size_t s = 0; s < jacobians->size(); ++s) {
+    SegmentJacobian& segment = (*jacobians)[s];
     const Eigen::MatrixXd& e = residuals[s];
     const Eigen::Index n = e.rows(), ny = e.cols(),
-                       c = static_cast<Eigen::Index>(jacobians[s].cols.size());
+                       c = static_cast<Eigen::Index>(segment.cols.size());
     const Eigen::Index lags = std::min<Eigen::Index>(n - 1, max_lag);
     Eigen::MatrixXd local = Eigen::MatrixXd::Zero(c, c);
     for (Eigen::Index j = 0; j < ny; ++j) {
-      // Rows of output j: k * ny + j, a view with row stride ny * c.
-      const StridedRows Jj(jacobians[s].J.data() + j * c, n, c,
-                           Eigen::OuterStride<>(ny * c));
       local += ColoredResidualProduct(
-          Jj, weights[static_cast<size_t>(j)] * e.col(j), lags);
+          std::move(segment.columns[static_cast<size_t>(j)]),
+          weights[static_cast<size_t>(j)] * e.col(j), lags);
     }
     for (Eigen::Index a = 0; a < c; ++a) {
       for (Eigen::Index b = 0; b < c; ++b)
-        middle(jacobians[s].cols[static_cast<size_t>(a)],
-               jacobians[s].cols[static_cast<size_t>(b)]) += local(a, b);
+        middle(segment.cols[static_cast<size_t>(a)],
+               segment.cols[static_cast<size_t>(b)]) += local(a, b);
     }
   }
   return middle;
@@ -335,6 +335,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   // R. Those passes stop at a relative cost change of 1e-6; the passes that
   // decide convergence run at the solver's own tolerance.
   double last_change = 1.0;
+  double carried_radius = std::numeric_limits<double>::infinity();
   for (int relax = 0; relax < options.max_relaxations; ++relax) {
     for (int j = 0; j < ny; ++j)
       (*weights)[static_cast<size_t>(j)] = 1.0 / std::sqrt(R[j]);
@@ -344,8 +345,12 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     // failed step costs one simulation without sensitivities). Ceres' default
     // radius (1e4) damps the directions of highly correlated parameters and
     // makes LM crawl along them, a factor 3 per step.
-    pass.initial_trust_region_radius =
-        std::max(solver.initial_trust_region_radius, 1e12);
+    // A later pass starts where the last one ended, and with its final
+    // radius when that was smaller: a pass that had to damp its steps (an
+    // active bound, which the projected steps of LM keep running into) would
+    // otherwise spend its first iterations rejecting undamped ones again.
+    pass.initial_trust_region_radius = std::min(
+        std::max(solver.initial_trust_region_radius, 1e12), carried_radius);
     const bool loose = options.estimate_noise && last_change > 1e-2;
     if (loose) {
       pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
@@ -353,6 +358,8 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     }
     ceres::Solver::Summary s;
     ceres::Solve(pass, &problem, &s);
+    if (!s.iterations.empty())
+      carried_radius = std::max(s.iterations.back().trust_region_radius, 1e-8);
 
     summary.solver_iterations += static_cast<int>(s.iterations.size());
     summary.relaxations = relax + 1;
@@ -478,16 +485,25 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     for (int c = 0; c < k; ++c) b.cols.push_back(c);
     for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
     column += nl;
-    b.J.resize(rows, k + nl);
-    std::vector<double> r(static_cast<size_t>(rows));
-    if (!costs[seg]->WeightedJacobian(theta.data(), local[seg].data(), r.data(),
-                                      b.J.data())) {
+    if (!costs[seg]->WeightedColumns(theta.data(), local[seg].data(),
+                                     &b.columns)) {
       throw NumericalError("the simulation of segment '" +
                            e.segments[seg].name +
                            "' failed at the solution (sensitivities)");
     }
-    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(k + nl, k + nl);
-    block.selfadjointView<Eigen::Lower>().rankUpdate(b.J.transpose());
+    // The segment's J^T J, output by output, column by column.
+    const Eigen::Index q = k + nl;
+    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(q, q);
+    for (const auto& output : b.columns) {
+      for (Eigen::Index a = 0; a < q; ++a) {
+        const Eigen::Map<const Eigen::VectorXd> ca(
+            output[static_cast<size_t>(a)].data(), rows / ny);
+        for (Eigen::Index c = 0; c <= a; ++c) {
+          block(a, c) += ca.dot(Eigen::Map<const Eigen::VectorXd>(
+              output[static_cast<size_t>(c)].data(), rows / ny));
+        }
+      }
+    }
     block = block.selfadjointView<Eigen::Lower>();
     for (size_t a = 0; a < b.cols.size(); ++a) {
       for (size_t c = 0; c < b.cols.size(); ++c)
@@ -531,7 +547,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     const Eigen::MatrixXd corrected =
         correct ? Eigen::MatrixXd(
                       summary.covariance *
-                      ColoredResidualMiddle(blocks, raw, *weights, p,
+                      ColoredResidualMiddle(&blocks, raw, *weights, p,
                                             options.colored_residual_lags) *
                       summary.covariance)
                 : Eigen::MatrixXd::Constant(p, p, kNaN);

@@ -259,7 +259,47 @@ class WeightedRows : public SampleRows {
   double* local_block_;
 };
 
+// Weighted rows into one column per output and unknown.
+class WeightedColumnRows : public SampleRows {
+ public:
+  WeightedColumnRows(const SegmentCost& cost, SegmentCost::Columns* columns)
+      : cost_(cost), ny_(cost.num_outputs()), columns_(*columns) {
+    columns_.assign(static_cast<size_t>(ny_),
+                    std::vector<std::vector<double>>(
+                        static_cast<size_t>(cost.num_unknowns()),
+                        std::vector<double>(static_cast<size_t>(
+                            cost.num_residuals() / std::max(ny_, 1)))));
+  }
+
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double*,
+              const double* derivatives) override {
+    const int width = c1 - c0;
+    for (int j = 0; j < ny_; ++j) {
+      const double w = cost_.RowWeight(k * ny_ + j, true);
+      for (int c = c0; c < c1; ++c) {
+        columns_[static_cast<size_t>(j)][static_cast<size_t>(c)]
+                [static_cast<size_t>(k)] = w * derivatives[j * width + c - c0];
+      }
+    }
+  }
+
+ private:
+  const SegmentCost& cost_;
+  const int ny_;
+  SegmentCost::Columns& columns_;
+};
+
 }  // namespace
+
+bool SegmentCost::WeightedColumns(const double* theta,
+                                  const double* local,
+                                  Columns* columns) const {
+  WeightedColumnRows rows(*this, columns);
+  return SimulateRows(theta, local, &rows);
+}
 
 bool SegmentCost::Evaluate(double const* const* parameters,
                            double* residuals,

@@ -105,6 +105,12 @@ class SegmentCost : public ceres::CostFunction {
                         const double* local,
                         double* residuals,
                         double* jacobian) const;
+  // The weighted Jacobian by output and unknown, [shared | local]:
+  // (*columns)[j][c][k] = w d(residual of output j at sample k)/du_c.
+  using Columns = std::vector<std::vector<std::vector<double>>>;
+  bool WeightedColumns(const double* theta,
+                       const double* local,
+                       Columns* columns) const;
   // Simulates the sensitivities and hands every sample's rows to `rows`.
   bool SimulateRows(const double* theta,
                     const double* local,

@@ -1,0 +1,25 @@
+# Short-period model with [bias terms, states [alpha, q], input elevator (Jategaonkar 2015,
+# sec. 9.x, the ATTAS example; ../../shared/flight-data/attas-short-period/README.md).
+# Z-derivatives are those of alpha-dot (divided by airspeed); Z0 and M0 absorb trim and
+# sensor offsets. Start values are the book's.
+name: short_period_bias
+description: Linear short-period model with bias terms (alpha-dot and q-dot equations)
+states:
+  alpha: rad
+  q: rad/s
+inputs:
+  de: rad
+parameters:
+  Z좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋좋0:  {value: -2.52504e-3, unit: rad/s}
+  Za:  {value: -0.213832, unit: 1/s}
+  Zq:  {value: 2.78189e-2, unit: "-"}
+  Zde: {value: 0.166147, unit: 1/s}
+  M0:  {value: 0.271618, unit: rad/s^20000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000}
+  Ma:  {value: -2.73646, unit: 1/s^2}
+  Mq:  {value: -1.08034, unit: 1/s}
+  Mde: {value: -3.18940, un뿃텨掛뙔2}
+equations:
+  - alpha_dot = Z0 + Za*alpha + (1 + Zq)*q + Zde*de
+outputs:
+  alpha: rad
+  q: rad/s
