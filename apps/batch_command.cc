@@ -187,7 +187,7 @@ int RunBatch(const std::vector<std::string>& positional) {
         if (std::filesystem::exists(r.out + "/fit.json")) {
           results[i] = "skipped (" + r.out + "/fit.json exists)";
         } else {
-          codes[i] = RunFit({r.experiment, r.out, true, false}, out, err);
+          codes[i] = RunFit({r.experiment, r.out, true, false, 1}, out, err);
           std::string text = out.str() + err.str();
           while (!text.empty() && text.back() == '\n') text.pop_back();
           results[i] = text;

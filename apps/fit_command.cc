@@ -2,7 +2,9 @@
 
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <iostream>
+#include <thread>
 
 #include "command.h"
 #include "flightid/core/atomic_file.h"
@@ -68,8 +70,18 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
       }
     }
     if (fit.method == "output_error") {
-      summary = EstimateOutputError(
-          experiment, OutputErrorOptionsFromExperiment(experiment));
+      OutputErrorOptions oe = OutputErrorOptionsFromExperiment(experiment);
+      // Several maneuvers: Ceres evaluates their residual blocks on every
+      // core (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole
+      // fits in parallel instead and asks for one thread each.
+      if (experiment.segments.size() > 1) {
+        oe.solver.num_threads =
+            options.threads > 0
+                ? options.threads
+                : std::max(
+                      1, static_cast<int>(std::thread::hardware_concurrency()));
+      }
+      summary = EstimateOutputError(experiment, oe);
     }
     if (!options.out.empty()) {
       const std::string dir = options.out + "/";

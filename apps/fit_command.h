@@ -11,6 +11,7 @@ struct FitOptions {
   std::string out;  // output folder; empty: print only
   bool quiet = false;
   bool report = false;  // also write DIR/report.html
+  int threads = 0;      // Ceres threads of a multi-maneuver fit; 0: all cores
 };
 
 // apps/report_command.cc and apps/validate_command.cc (the demo chains them).
