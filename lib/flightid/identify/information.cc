@@ -49,15 +49,30 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& c) {
   return r;
 }
 
+namespace {
+
+// The lags that exist (at most n - 1) and the transform length for them: a
+// power of two N >= n + lags, so that circular lags up to `lags` equal the
+// linear ones (kissfft's radix-5 butterflies made the smaller 2^a 3^b 5^c
+// lengths slower, not faster).
+Eigen::Index PaddedLength(Eigen::Index n,
+                          Eigen::Index max_lag,
+                          Eigen::Index* lags) {
+  *lags = std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
+  Eigen::Index N = 2;
+  while (N < n + *lags) N *= 2;
+  return N;
+}
+
+}  // namespace
+
 std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
                                    const Eigen::VectorXd& b,
                                    Eigen::Index max_lag) {
   using Complex = std::complex<double>;
   const Eigen::Index n = a.size();
-  const Eigen::Index lags =
-      std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
-  Eigen::Index N = 2;
-  while (N < n + lags) N *= 2;
+  Eigen::Index lags = 0;
+  const Eigen::Index N = PaddedLength(n, max_lag, &lags);
   Eigen::FFT<double> fft;
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   std::vector<double> padded(static_cast<size_t>(N), 0.0), back;
@@ -84,12 +99,8 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
                                        Eigen::Index max_lag) {
   using Complex = std::complex<double>;
   const Eigen::Index p = static_cast<Eigen::Index>(J.size()), n = e.size();
-  const Eigen::Index lags =
-      std::max<Eigen::Index>(0, std::min<Eigen::Index>(n - 1, max_lag));
-  // A power of two N >= n + lags: kissfft's radix-5 butterflies made the
-  // smaller 2^a 3^b 5^c lengths slower, not faster.
-  Eigen::Index N = 2;
-  while (N < n + lags) N *= 2;
+  Eigen::Index lags = 0;
+  const Eigen::Index N = PaddedLength(n, max_lag, &lags);
   Eigen::FFT<double> fft;
   // Real sequences: the half spectrum, bins 0..N/2, holds everything.
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
