@@ -26,11 +26,11 @@ tmp=$(mktemp)
   echo
   echo "## Peer comparison (headline)"
   echo
-  echo "The bundled NT-33A longitudinal fit (datasets/experiments/nt33a-longitudinal: 1501 samples,"
-  echo "5 outputs, 10 derivatives) by flightid and by the same output-error fit written in Python"
-  echo "with Debian's numpy/scipy (bench/peer/nt33a_longitudinal.py), timed in this run by"
-  echo "\`bench/peer/compare.py $build/apps/flightid\`. The Python times exclude loading the data;"
-  echo "the flightid command time includes process start, CSV import and writing its three files."
+  echo "Two NT-33A longitudinal output-error fits (10 derivatives) by flightid and by the same fit"
+  echo "written in Python with Debian's numpy/scipy (bench/peer/nt33a_longitudinal.py), timed in"
+  echo "this run by \`bench/peer/compare.py $build/apps/flightid\`. The Python times exclude loading"
+  echo "the data; the flightid command time includes process start, CSV import and writing its"
+  echo "three files."
   echo
   /usr/bin/python3 bench/peer/compare.py "$build/apps/flightid" ||
     echo "(peer comparison not run: see the message above)"

@@ -16,9 +16,10 @@ Two peers, both with finite-difference sensitivities:
             through one vectorized RK4 loop (one Python loop over time for the whole Jacobian),
             R re-estimated at every iteration as SIDPAC's oe.m does (Morelli & Klein 2016, ch. 6).
 
-    nt33a_longitudinal.py textbook|careful LOG.CSV START.CSV   -> JSON on stdout
+    nt33a_longitudinal.py textbook|careful LOG.CSV START.CSV [OUTPUTS]   -> JSON on stdout
 START.CSV is flightid's estimates.csv (columns name, value, start, ...): the start values are read
-from it, so both programs start from the same point.
+from it, so both programs start from the same point. OUTPUTS: the fitted outputs, a subset of
+u,alpha,q,theta,az (default all five), as in the experiment's `fit: outputs:`.
 """
 import csv
 import json
@@ -39,12 +40,17 @@ FREE = ["Xu", "Xw", "Zu", "Zw", "Mu", "Mw", "Mq", "Xde", "Zde", "Mde"]
 MWDOT, ZWDOT, ZQ = -0.004987, 0.0, 0.0
 
 
+OUTPUTS = ["u", "alpha", "q", "theta", "az"]
+COLUMNS = {"u": ("u_mps", 1.0), "alpha": ("alpha_deg", DEG), "q": ("q_dps", DEG),
+           "theta": ("theta_deg", DEG), "az": ("az_mps2", 1.0)}
+FITTED = list(range(5))  # indices into OUTPUTS, set by main()
+
+
 def load(path):
     data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
     t = data["time_s"]
     de = data["elevator_deg"] * DEG
-    z = np.column_stack([data["u_mps"], data["alpha_deg"] * DEG, data["q_dps"] * DEG,
-                         data["theta_deg"] * DEG, data["az_mps2"]])
+    z = np.column_stack([data[COLUMNS[OUTPUTS[i]][0]] * COLUMNS[OUTPUTS[i]][1] for i in FITTED])
     return t, de, z
 
 
@@ -72,7 +78,7 @@ def matrices(theta):
     C[:, 4, :] = w_row + np.array([0.0, 0.0, -U0, G * np.sin(THETA0)])
     D = np.zeros((P, 5))
     D[:, 4] = w_b
-    return A, B, C, D
+    return A, B, C[:, FITTED, :], D[:, FITTED]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -168,6 +174,8 @@ def careful(t, de, z, start):
 
 def main():
     method, log, start_csv = sys.argv[1], sys.argv[2], sys.argv[3]
+    if len(sys.argv) > 4:
+        FITTED[:] = [OUTPUTS.index(name) for name in sys.argv[4].split(",")]
     t, de, z = load(log)
     with open(start_csv) as f:
         rows = {r["name"]: r for r in csv.DictReader(f)}

@@ -121,6 +121,10 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   }
   std::vector<Complex> kernel;
   fft.fwd(kernel, padded);
+  // The periodogram and the autocovariance are done with: their memory goes
+  // before the p column transforms are made.
+  std::vector<Complex>().swap(spectrum);
+  std::vector<double>().swap(back);
   std::vector<std::vector<Complex>> columns(static_cast<size_t>(p));
   for (Eigen::Index a = 0; a < p; ++a) {
     std::vector<double>& column = J[static_cast<size_t>(a)];

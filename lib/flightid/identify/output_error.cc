@@ -255,6 +255,12 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       blocks.push_back(local[s].data());
       ordering->AddElementToGroup(local[s].data(), 0);
     }
+    // A segment with no more samples than unknowns (the pieces of multiple
+    // shooting) is smaller as its rows than as its per-output sums.
+    if (e.segments[s].samples() <= costs[s]->num_unknowns()) {
+      problem.AddResidualBlock(costs[s].get(), nullptr, blocks);
+      continue;
+    }
     compressed.push_back(
         std::make_unique<CompressedSegmentCost>(costs[s].get()));
     problem.AddResidualBlock(compressed.back().get(), nullptr, blocks);
