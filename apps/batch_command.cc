@@ -76,12 +76,6 @@ std::string CsvQuoted(const std::string& field) {
   return q + "\"";
 }
 
-std::string Number(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
 // The table of the fits that left a fit.json: on `out` one line per fit,
 // the long form as CSV text in the return value.
 std::string Summarize(const std::vector<Row>& rows, std::ostream& out) {
@@ -102,10 +96,11 @@ std::string Summarize(const std::vector<Row>& rows, std::ostream& out) {
     for (const auto& e : fits[i].estimates) {
       csv << CsvQuoted(rows[i].experiment) << "," << CsvQuoted(rows[i].out)
           << "," << (fits[i].converged ? "yes" : "no") << "," << e.name << ","
-          << e.kind << "," << e.segment << "," << Number("%.12g", e.value)
+          << e.kind << "," << e.segment << "," << FormatNumber("%.12g", e.value)
           << "," << CsvQuoted(e.unit) << ","
-          << Number("%.6g", e.free ? e.standard_error : 0.0) << ","
-          << Number("%.6g", e.free ? e.corrected_standard_error : 0.0) << "\n";
+          << FormatNumber("%.6g", e.free ? e.standard_error : 0.0) << ","
+          << FormatNumber("%.6g", e.free ? e.corrected_standard_error : 0.0)
+          << "\n";
       if (e.kind != "parameter" || !e.free ||
           std::find(names.begin(), names.end(), e.name) != names.end())
         continue;
@@ -127,8 +122,8 @@ std::string Summarize(const std::vector<Row>& rows, std::ostream& out) {
       std::string cell = "-";
       for (const auto& e : fits[i].estimates) {
         if (e.name == name && e.kind == "parameter" && e.free)
-          cell = Number("%.5g", e.value) + " (" +
-                 Number("%.2g", e.standard_error) + ")";
+          cell = FormatNumber("%.5g", e.value) + " (" +
+                 FormatNumber("%.2g", e.standard_error) + ")";
       }
       line.push_back(cell);
     }

@@ -1,6 +1,14 @@
 #include "flightid/core/error.h"
 
+#include <cstdio>
+
 namespace flightid {
+
+std::string FormatNumber(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
 
 std::string FormatLocation(const std::string& file, int line, int column) {
   std::string where = file;

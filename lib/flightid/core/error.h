@@ -40,5 +40,7 @@ class NumericalError : public std::runtime_error {
 
 // "file:line:column: " with the parts that are known.
 std::string FormatLocation(const std::string& file, int line, int column);
+// One number in printf style for a message, e.g. FormatNumber("%.4g", t).
+std::string FormatNumber(const char* format, double value);
 
 }  // namespace flightid

@@ -7,18 +7,13 @@
 #include <memory>
 #include <string>
 
+#include "flightid/core/error.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/output_error_internal.h"
 
 namespace flightid {
 
 namespace {
-
-std::string Format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 // Multiple shooting: every segment cut into pieces of about
 // `shooting_interval_s` that share their boundary sample; each piece starts
@@ -80,7 +75,7 @@ OutputErrorSummary MultipleShootingFit(const Experiment& e,
   s.warnings.insert(
       s.warnings.begin(),
       "multiple shooting: " + std::to_string(pieces.segments.size()) +
-          " pieces of " + Format("%.3g", options.shooting_interval_s) +
+          " pieces of " + FormatNumber("%.3g", options.shooting_interval_s) +
           " s with estimated initial states and continuity constraints");
   return s;
 }

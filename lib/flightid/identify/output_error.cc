@@ -75,12 +75,6 @@ Eigen::MatrixXd ColoredResidualMiddle(
   return middle;
 }
 
-std::string Format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 }  // namespace
 
 OutputErrorOptions::OutputErrorOptions() {
@@ -233,7 +227,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
           e.segments[s].file +
           "): the simulation with the start values diverges (non-finite state "
           "or output) at t = " +
-          Format("%.4g", e.segments[s].time[static_cast<size_t>(bad)]) +
+          FormatNumber("%.4g", e.segments[s].time[static_cast<size_t>(bad)]) +
           " s; give start values closer to the aircraft (an equation-error fit "
           "gives them) or "
           "check the model's signs and divisions");
@@ -409,8 +403,9 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     if (change < options.convergence) {
       summary.converged = s.termination_type == ceres::CONVERGENCE ||
                           s.termination_type == ceres::NO_CONVERGENCE;
-      summary.termination = "det(R) changed by " + Format("%.2e", change) +
-                            " < " + Format("%.1e", options.convergence) +
+      summary.termination = "det(R) changed by " +
+                            FormatNumber("%.2e", change) + " < " +
+                            FormatNumber("%.1e", options.convergence) +
                             " (solver: " + s.message + ")";
       if (s.termination_type == ceres::NO_CONVERGENCE) {
         summary.converged = false;
@@ -422,7 +417,7 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       summary.termination = "stopped after " +
                             std::to_string(options.max_relaxations) +
                             " noise relaxations; det(R) still changing by " +
-                            Format("%.2e", change);
+                            FormatNumber("%.2e", change);
     }
   }
   summary.noise_variance = R;
@@ -473,14 +468,12 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
     }
   }
 
-  // Fisher information from the weighted sensitivities at the solution: F = J^T
-  // J.
-  const Eigen::Index p = k + local_total;
-  // Each segment's rows touch only the shared parameters and its own unknowns:
-  // keep them as dense blocks on those columns (memory ~ rows x (k + local),
-  // not rows x p), evaluated straight from the segment costs, and assemble F
-  // from the blocks; the other rows (continuity, priors) are added from a
+  // Fisher information F = J^T J of the weighted sensitivities at the solution.
+  // A segment's rows touch only the shared parameters and its own unknowns: its
+  // J is kept by output and column on those (memory ~ rows x (k + local)) and F
+  // assembled from the blocks; continuity and prior rows are added from a
   // sparse evaluation of those residual blocks alone.
+  const Eigen::Index p = k + local_total;
   std::vector<SegmentJacobian> blocks;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
   int column = k;
@@ -595,8 +588,9 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
         summary.warnings.push_back(
             "|correlation(" + label + ", " + other.name +
             (other.segment.empty() ? "" : " (" + other.segment + ")") +
-            ")| = " + Format("%.3f", std::abs(summary.correlation(a, b))) +
-            " > " + Format("%.2f", options.correlation_warning));
+            ")| = " +
+            FormatNumber("%.3f", std::abs(summary.correlation(a, b))) + " > " +
+            FormatNumber("%.2f", options.correlation_warning));
       }
     }
   }
@@ -636,16 +630,16 @@ std::string OutputErrorSummary::BriefReport() const {
   std::ostringstream o;
   if (method == "equation_error") {
     o << "equation error: " << termination << ", "
-      << Format("%.3g", wall_time_s * 1000.0) << " ms";
+      << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
   o << "output error: " << (converged ? "converged" : "NOT converged")
     << " after " << relaxations << " noise relaxations, " << solver_iterations
-    << " solver iterations, " << Format("%.3g", wall_time_s * 1000.0) << " ms; "
-    << termination;
+    << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
+    << " ms; " << termination;
   if (robust_loss != "none") {
     o << "; robust " << robust_loss
-      << " loss: " << Format("%.2f", 100.0 * downweighted_fraction)
+      << " loss: " << FormatNumber("%.2f", 100.0 * downweighted_fraction)
       << " % of the samples weighted below 0.5";
   }
   return o.str();
@@ -684,7 +678,7 @@ std::string OutputErrorSummary::FullReport() const {
   o << "\n  noise covariance R (diagonal):";
   for (Eigen::Index j = 0; j < noise_variance.size(); ++j) {
     o << " " << output_names[static_cast<size_t>(j)] << " "
-      << Format("%.4g", noise_variance[j]) << " ("
+      << FormatNumber("%.4g", noise_variance[j]) << " ("
       << output_units[static_cast<size_t>(j)] << ")^2";
   }
   o << "\n\n";
