@@ -81,17 +81,14 @@ def matrices(theta):
     return A, B, C[:, FITTED, :], D[:, FITTED]
 
 
-# ----------------------------------------------------------------------------------------------
-# textbook: one parameter vector at a time, scipy least_squares
-def simulate(theta, t, de):
-    A, B, C, D = (m[0] for m in matrices(theta))
-    dt = t[1] - t[0]
-    x = np.zeros(4)
-    xs = np.empty((len(t), 4))
-    f = lambda x, u: A @ x + B * u
-    for k in range(len(t)):
+def rk4_history(f, x0, de, dt):
+    """States at every sample: classic RK4 at the sample step, the input linear between samples
+    (the mean at the half step). x0 is one state vector or a batch of them (P x 4)."""
+    xs = np.empty((len(de),) + x0.shape)
+    x = x0
+    for k in range(len(de)):
         xs[k] = x
-        if k + 1 == len(t):
+        if k + 1 == len(de):
             break
         u0, u1 = de[k], de[k + 1]
         um = 0.5 * (u0 + u1)
@@ -100,6 +97,14 @@ def simulate(theta, t, de):
         k3 = f(x + 0.5 * dt * k2, um)
         k4 = f(x + dt * k3, u1)
         x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return xs
+
+
+# ----------------------------------------------------------------------------------------------
+# textbook: one parameter vector at a time, scipy least_squares
+def simulate(theta, t, de):
+    A, B, C, D = (m[0] for m in matrices(theta))
+    xs = rk4_history(lambda x, u: A @ x + B * u, np.zeros(4), de, t[1] - t[0])
     return xs @ C.T + np.outer(de, D)
 
 
@@ -125,21 +130,8 @@ def textbook(t, de, z, start):
 # careful: every perturbation in one vectorized simulation, Gauss-Newton, SIDPAC-style R update
 def simulate_batch(thetas, t, de):
     A, B, C, D = matrices(thetas)
-    dt = t[1] - t[0]
-    X = np.zeros((thetas.shape[0], 4))
-    xs = np.empty((len(t), thetas.shape[0], 4))
-    f = lambda X, u: np.matmul(A, X[:, :, None])[:, :, 0] + B * u
-    for k in range(len(t)):
-        xs[k] = X
-        if k + 1 == len(t):
-            break
-        u0, u1 = de[k], de[k + 1]
-        um = 0.5 * (u0 + u1)
-        k1 = f(X, u0)
-        k2 = f(X + 0.5 * dt * k1, um)
-        k3 = f(X + 0.5 * dt * k2, um)
-        k4 = f(X + dt * k3, u1)
-        X = X + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    xs = rk4_history(lambda X, u: np.matmul(A, X[:, :, None])[:, :, 0] + B * u,
+                     np.zeros((thetas.shape[0], 4)), de, t[1] - t[0])
     return np.einsum("pij,kpj->kpi", C, xs) + de[:, None, None] * D[None, :, :]
 
 

@@ -119,7 +119,7 @@ void ExpectSameModel(const SegmentCost& full,
   EXPECT_LT((C.transpose() * C - JtJ).norm(), 1e-10 * JtJ.norm());
   const Eigen::VectorXd Jtr = J.transpose() * r;
   EXPECT_LT((C.transpose() * c - Jtr).norm(), 1e-10 * J.norm() * r.norm());
-  // Cached: the same point again gives the same cost without a simulation.
+  // The same point again (served from the cached sums) gives the same cost.
   Eigen::VectorXd again(unknowns + 1);
   ASSERT_TRUE(compressed.Evaluate(blocks.data(), again.data(), nullptr));
   EXPECT_NEAR(again.squaredNorm(), rr, 1e-12 * rr);
