@@ -151,7 +151,7 @@ int RunBatch(const std::vector<std::string>& positional) {
                  "[--jobs=N] [--shard=i/n]\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("batch", std::cerr, [&]() -> int {
     int shard = 0, shards = 1;
     if (!FLAGS_shard.empty()) {
       char slash = 0;
@@ -217,10 +217,7 @@ int RunBatch(const std::vector<std::string>& positional) {
               << "), " << failed << " failed or not converged; wrote "
               << summary_path << "\n";
     return failed ? kExitFailure : kExitOk;
-  } catch (const InputError& e) {
-    std::cerr << "flightid batch: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace

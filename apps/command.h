@@ -4,6 +4,9 @@
 // definition is in that file and nothing else.
 #pragma once
 
+#include <functional>
+#include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,19 @@ struct Command {
 };
 
 std::vector<Command>& Commands();
+
+// Runs a command's body and turns the library's errors into the README's
+// promise (one message line, "flightid <command>: <what>", on err): an
+// InputError exits kExitBadInput, a NumericalError kExitFailure.
+int Guarded(const std::string& command,
+            std::ostream& err,
+            const std::function<int()>& body);
+
+// Flag values: "a,b,c" -> {a, b, c}; "x=1,y=2.5" -> {x: 1, y: 2.5} (SI
+// numbers; InputError naming --flag and the item otherwise).
+std::vector<std::string> SplitList(const std::string& text);
+std::map<std::string, double> NameValues(const std::string& flag,
+                                         const std::string& text);
 
 struct CommandRegistration {
   explicit CommandRegistration(Command command);

@@ -30,7 +30,7 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
            "experiment.yaml --out=DIR\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("fit", err, [&]() -> int {
     Experiment experiment = LoadExperiment(options.experiment);
     const io::FitSpec& fit = experiment.spec.fit;
     OutputErrorSummary summary;
@@ -105,13 +105,7 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
       if (code != kExitOk) return code;
     }
     return summary.converged ? kExitOk : kExitFailure;
-  } catch (const InputError& e) {
-    err << "flightid fit: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    err << "flightid fit: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 int RunCheck(const std::string& experiment,
@@ -122,17 +116,11 @@ int RunCheck(const std::string& experiment,
            "experiment.yaml\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("check", err, [&]() -> int {
     out << DescribeExperiment(LoadExperiment(experiment))
         << "ok: model, data and channel map are consistent\n";
     return kExitOk;
-  } catch (const InputError& e) {
-    err << "flightid check: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    err << "flightid check: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 namespace {

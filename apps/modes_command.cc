@@ -37,7 +37,7 @@ int RunModes(const ModesOptions& options,
            "help modes')\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("modes", err, [&]() -> int {
     AircraftModes modes;
     if (io::LooksLikeStateSpaceFile(options.model)) {
       if (options.axes != "native") {
@@ -56,13 +56,7 @@ int RunModes(const ModesOptions& options,
     out << (options.json ? FormatModesJson(modes, report)
                          : FormatModesText(modes, report));
     return kExitOk;
-  } catch (const InputError& e) {
-    err << "flightid modes: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    err << "flightid modes: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 namespace {

@@ -33,7 +33,7 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
                  "[--threads=T]\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("montecarlo", std::cerr, [&]() -> int {
     const MonteCarloOptions mc_options{FLAGS_runs, FLAGS_noise_seed,
                                        FLAGS_threads};
     MonteCarloSummary mc;
@@ -85,13 +85,7 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
                   mc.converged_runs * static_cast<int>(mc.parameters.size()));
     std::cout << b;
     return kExitOk;
-  } catch (const InputError& e) {
-    std::cerr << "flightid montecarlo: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    std::cerr << "flightid montecarlo: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 }  // namespace

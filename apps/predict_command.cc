@@ -29,7 +29,7 @@ int RunPredict(const std::string& experiment_file,
            "--parameters=DIR\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("predict", err, [&]() -> int {
     const FitResult fit = ReadFitResult(fit_dir);
     const Experiment e = LoadExperiment(experiment_file);
     std::map<std::string, double> values;
@@ -63,13 +63,7 @@ int RunPredict(const std::string& experiment_file,
     }
     out << "wrote " << fit_dir << "/prediction.json\n";
     return kExitOk;
-  } catch (const InputError& e) {
-    err << "flightid predict: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    err << "flightid predict: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 namespace {

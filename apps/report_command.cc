@@ -20,7 +20,7 @@ int WriteReport(const std::string& dir,
                 const std::string& html_path,
                 std::ostream& out,
                 std::ostream& err) {
-  try {
+  return Guarded("report", err, [&]() -> int {
     const std::string html =
         html_path.empty() ? dir + "/report.html" : html_path;
     std::string md = html;
@@ -31,10 +31,7 @@ int WriteReport(const std::string& dir,
     WriteFilesAtomically({{html, r.html}, {md, r.markdown}});
     out << "wrote " << html << " and " << md << "\n";
     return kExitOk;
-  } catch (const InputError& e) {
-    err << "flightid report: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  });
 }
 
 namespace {

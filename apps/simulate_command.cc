@@ -31,7 +31,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
                  "--maneuver=<maneuver.yaml> --log=<log.csv> [--seed=N]\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("simulate", std::cerr, [&]() -> int {
     const SyntheticLog log =
         GenerateSyntheticLog(ReadManeuverFile(FLAGS_maneuver), FLAGS_seed);
     std::string truth = FLAGS_log;
@@ -42,13 +42,7 @@ int RunSimulate(const std::vector<std::string>& positional) {
     std::cout << "wrote " << FLAGS_log << " (" << log.samples
               << " samples) and " << truth << "\n";
     return kExitOk;
-  } catch (const InputError& e) {
-    std::cerr << "flightid simulate: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    std::cerr << "flightid simulate: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
 #include "flightid/io/model_file.h"
 #include "flightid/models/linearize.h"
@@ -28,6 +29,10 @@ DEFINE_string(
     hold,
     "",
     "Outputs to hold, SI, comma-separated name=value (e.g. V=104.67).");
+DEFINE_string(operating_point,
+              "",
+              "Also write the trimmed states and inputs as a table "
+              "(name,value,unit: flightid linearize --at reads it).");
 DEFINE_bool(linearize,
             false,
             "Also linearize the model at the trim point and print its modes.");
@@ -35,47 +40,20 @@ DEFINE_bool(linearize,
 namespace flightid::apps {
 namespace {
 
-std::vector<std::string> Split(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    if (!item.empty()) parts.push_back(item);
-  }
-  return parts;
-}
-
-std::map<std::string, double> Values(const std::string& flag,
-                                     const std::string& text) {
-  std::map<std::string, double> values;
-  for (const auto& item : Split(text)) {
-    const size_t eq = item.find('=');
-    char* end = nullptr;
-    const double v = eq == std::string::npos
-                         ? 0.0
-                         : std::strtod(item.c_str() + eq + 1, &end);
-    if (eq == std::string::npos || end == item.c_str() + eq + 1 || *end) {
-      throw InputError("--" + flag + ": '" + item +
-                       "' is not name=value (a number in SI units)");
-    }
-    values[item.substr(0, eq)] = v;
-  }
-  return values;
-}
-
 int RunTrim(const std::vector<std::string>& positional) {
   if (positional.size() != 1) {
-    std::cerr << "flightid trim: usage: flightid trim <model.yaml> "
-                 "--free=a,b --zero=x_dot,... [--given=n=v,...] "
-                 "[--hold=output=v,...] [--linearize]\n";
+    std::cerr
+        << "flightid trim: usage: flightid trim <model.yaml> "
+           "--free=a,b --zero=x_dot,... [--given=n=v,...] "
+           "[--hold=output=v,...] [--operating_point=<csv>] [--linearize]\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("trim", std::cerr, [&]() -> int {
     TrimSpec spec;  // the flags first: a bad flag is reported before the file
-    spec.given = Values("given", FLAGS_given);
-    spec.hold = Values("hold", FLAGS_hold);
-    spec.free = Split(FLAGS_free);
-    spec.zero = Split(FLAGS_zero);
+    spec.given = NameValues("given", FLAGS_given);
+    spec.hold = NameValues("hold", FLAGS_hold);
+    spec.free = SplitList(FLAGS_free);
+    spec.zero = SplitList(FLAGS_zero);
     const CompiledModel model(io::ReadModelFile(positional[0]));
     std::vector<double> parameters;
     for (const auto& p : model.definition().parameters)
@@ -105,6 +83,21 @@ int RunTrim(const std::vector<std::string>& positional) {
                    "variables\n";
       return kExitFailure;
     }
+    if (!FLAGS_operating_point.empty()) {
+      std::string table = "name,value,unit,note\n# trim of " + positional[0] +
+                          " (flightid trim), residual " +
+                          FormatNumber("%.3g", t.residual_norm) + " SI\n";
+      auto add = [&](const DeclaredQuantity& q, double v, const char* kind) {
+        table += q.name + "," + FormatNumber("%.17g", v) + "," +
+                 q.DisplayUnit() + "," + kind + "\n";
+      };
+      for (size_t i = 0; i < d.states.size(); ++i)
+        add(d.states[i], t.x[i], "state");
+      for (size_t i = 0; i < d.inputs.size(); ++i)
+        add(d.inputs[i], t.u[i], "input");
+      WriteFilesAtomically({{FLAGS_operating_point, table}});
+      std::cout << "wrote " << FLAGS_operating_point << "\n";
+    }
     if (FLAGS_linearize) {
       const StateSpaceModel ss = LinearizeModel(model, parameters, t.x, t.u);
       std::cout << "\n"
@@ -113,13 +106,7 @@ int RunTrim(const std::vector<std::string>& positional) {
                        ModeReportOptions());
     }
     return kExitOk;
-  } catch (const InputError& e) {
-    std::cerr << "flightid trim: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    std::cerr << "flightid trim: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 }  // namespace
@@ -129,7 +116,7 @@ FLIGHTID_REGISTER_COMMAND(
     "trim",
     "the operating point of a model file, and its modes there (--linearize)",
     "flightid trim <model.yaml> --free=... --zero=... [--given=...] "
-    "[--hold=...] [--linearize]",
+    "[--hold=...] [--operating_point=<csv>] [--linearize]",
     __FILE__,
     &RunTrim);
 

@@ -39,20 +39,14 @@ int RunValidate(const std::string& estimates,
     err << "flightid validate: --sigma_limit must be positive\n";
     return kExitBadInput;
   }
-  try {
+  return Guarded("validate", err, [&]() -> int {
     const ValidationReport report =
         Validate(ReadFitResult(estimates), reference, sigma_limit);
     WriteFilesAtomically({{estimates + "/validation.json", report.ToJson()}});
     out << report.FormatText();
     out << "wrote " << estimates << "/validation.json\n";
     return report.failed() == 0 ? kExitOk : kExitFailure;
-  } catch (const InputError& e) {
-    err << "flightid validate: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const NumericalError& e) {
-    err << "flightid validate: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  });
 }
 
 namespace {

@@ -1,8 +1,11 @@
 # Nonlinear six-degree-of-freedom rigid-body model in nondimensional coefficients: flat, non-
-# rotating Earth, still air, body axes with the product of inertia Ixz (Stevens, Lewis & Johnson
+# rotating Earth, body axes with the product of inertia Ixz (Stevens, Lewis & Johnson
 # 2016, eqs. 1.7-18 to 1.7-26; Etkin & Reid 1996, ch. 4). States: body velocities u v w, body
-# rates p q r, Euler angles phi theta psi (3-2-1). Inputs: elevator, aileron, rudder, thrust FE
-# inclined by sigmaT to the body x axis.
+# rates p q r, Euler angles phi theta psi (3-2-1), position north east h (NED, h = -down).
+# Inputs: elevator, aileron, rudder, thrust FE inclined by sigmaT to the body x axis, and the
+# gust velocities ug vg wg and rates pg qg rg (body axes; zero in still air, Dryden turbulence
+# from `turbulence:` in a maneuver file): the aerodynamics see the air-relative velocity
+# (u - ug, v - vg, w - wg) and rates (p - pg, q - qg, r - rg).
 #   forces  X = qbar S (-CD cos(alpha) + CL sin(alpha)),  Y = qbar S CY,
 #           Z = qbar S (-CD sin(alpha) - CL cos(alpha))   (CD, CL in stability axes, CY body)
 #   moments L = qbar S b Cl,  M = qbar S cbar Cm,  N = qbar S b Cn
@@ -23,11 +26,20 @@ states:
   phi: rad
   theta: rad
   psi: rad
+  north: m
+  east: m
+  h: m
 inputs:
   de: rad
   da: rad
   dr: rad
   FE: N
+  ug: m/s
+  vg: m/s
+  wg: m/s
+  pg: rad/s
+  qg: rad/s
+  rg: rad/s
 parameters:
   CD0:  {value: 0.0431717, unit: "-"}
   CDa:  {value: 0.3, unit: 1/rad}
@@ -64,13 +76,16 @@ constants:
   g:      {value: 9.80665, unit: m/s^2}
   sigmaT: {value: 3.0, unit: deg}
 definitions:
-  - V = sqrt(u^2 + v^2 + w^2)
-  - alpha = atan2(w, u)
-  - beta = asin(v/V)
+  - ua = u - ug
+  - va = v - vg
+  - wa = w - wg
+  - V = sqrt(ua^2 + va^2 + wa^2)
+  - alpha = atan2(wa, ua)
+  - beta = asin(va/V)
   - qbar = 0.5*rho*V^2
-  - phat = p*b/(2*V)
-  - qhat = q*cbar/(2*V)
-  - rhat = r*b/(2*V)
+  - phat = (p - pg)*b/(2*V)
+  - qhat = (q - qg)*cbar/(2*V)
+  - rhat = (r - rg)*b/(2*V)
   - CD = CD0 + CDa*alpha
   - CL = CL0 + CLa*alpha + CLq*qhat + CLde*de
   - Cm = Cm0 + Cma*alpha + Cmq*qhat + Cmde*de
@@ -94,6 +109,9 @@ equations:
   - phi_dot = p + (q*sin(phi) + r*cos(phi))*tan(theta)
   - theta_dot = q*cos(phi) - r*sin(phi)
   - psi_dot = (q*sin(phi) + r*cos(phi))/cos(theta)
+  - north_dot = u*cos(theta)*cos(psi) + v*(sin(phi)*sin(theta)*cos(psi) - cos(phi)*sin(psi)) + w*(cos(phi)*sin(theta)*cos(psi) + sin(phi)*sin(psi))
+  - east_dot = u*cos(theta)*sin(psi) + v*(sin(phi)*sin(theta)*sin(psi) + cos(phi)*cos(psi)) + w*(cos(phi)*sin(theta)*sin(psi) - sin(phi)*cos(psi))
+  - h_dot = u*sin(theta) - v*sin(phi)*cos(theta) - w*cos(phi)*cos(theta)
 outputs:
   V: {unit: m/s, equation: V}
   alpha: {unit: rad, equation: alpha}
@@ -104,6 +122,7 @@ outputs:
   phi: rad
   theta: rad
   psi: rad
+  h: m
   ax: {unit: m/s^2, equation: X/m}
   ay: {unit: m/s^2, equation: Y/m}
   az: {unit: m/s^2, equation: Z/m}

@@ -56,3 +56,12 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(apps/peer_agreement PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "the same to 4 significant digits")
 endif()
+# `flightid design`: three orthogonal multisines on interleaved harmonics, peak 2 deg, phases of
+# minimized peak factor (below Schroeder's for each); the CSV has the header and 1001 rows.
+add_test(NAME apps/cli_design COMMAND bash -c "\"$0\" design --inputs=de,da,dr --band=0.1,2 --period=20 --limit=2 --unit=deg --signals=design.csv > design.txt && grep -q '^time_s,de_deg,da_deg,dr_deg$' design.csv && test $(wc -l < design.csv) -eq 1002 && grep -Ec 'multisine band .*peak (1\\.99[0-9]*|2) deg, relative peak factor 1\\.[01][0-9]* \\(Schroeder 1\\.[23]' design.txt | grep -q 3" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# `flightid trim` writes the operating point of the 6-DOF model, `flightid linearize` reads it:
+# stability-axis blocks that decouple (wings level), the Dutch roll among their modes, and a
+# state-space file that `flightid modes` reads back.
+add_test(NAME apps/cli_trim_linearize COMMAND bash -c "\"$0\" trim \"$1/datasets/models/six_dof.yaml\" --given=u=100,theta=0.05,FE=1000 --free=u,w,de,FE --zero=u_dot,w_dot,q_dot --hold=V=104.67 --operating_point=op.csv > /dev/null && \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=op.csv --state_space=ss.csv > lin.txt && grep -q 'Dutch roll' lin.txt && grep -q 'short period' lin.txt && grep -q '^  Lp. .* 1/s$' lin.txt && grep -q 'they are the whole linear model' lin.txt && \"$0\" modes --model=ss.csv | grep -q '0.1525 .* 1.711j' && { \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=thteta=0.1 2> err.txt; test $? -eq 2 && grep -q \"did you mean 'theta'\" err.txt; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 namespace flightid {
 namespace {
@@ -82,6 +85,76 @@ TEST(Signals, CheckRejectsBadSpecs) {
   s.kind = "sweep";
   s.f0 = 2, s.f1 = 1;
   EXPECT_FALSE(s.Check(&why));
+}
+
+// The DFT coefficient of samples v at harmonic k of a period of N samples.
+std::complex<double> Bin(const std::vector<double>& v, int k) {
+  std::complex<double> sum = 0;
+  const double N = static_cast<double>(v.size());
+  for (size_t n = 0; n < v.size(); ++n)
+    sum += v[n] * std::polar(1.0, -2 * kPi * k * static_cast<double>(n) / N);
+  return sum;
+}
+
+// Peak-factor minimization changes the phases only: each input keeps its
+// harmonics with equal amplitudes and no power elsewhere, so inputs on
+// interleaved harmonics stay orthogonal over the period, and the relative peak
+// factor drops below Schroeder's.
+TEST(Signals, MinimizedPeakFactorKeepsTheSpectrum) {
+  const double dt = 0.02;
+  const int N = 1000;  // one 20 s period
+  std::vector<std::vector<double>> inputs;
+  for (int i = 0; i < 3; ++i) {
+    SignalSpec s;
+    s.kind = "multisine";
+    s.f0 = 0.1, s.f1 = 2.0, s.duration = 20.0, s.amplitude = 1.0;
+    s.harmonic_offset = 2 + i, s.harmonic_stride = 3;
+    const double schroeder = RelativePeakFactor(SampleSignal(s, dt, N));
+    s.phases = MinimizePeakFactor(s, dt);
+    ASSERT_TRUE(s.Check(nullptr));
+    const std::vector<double> v = SampleSignal(s, dt, N);
+    EXPECT_LT(RelativePeakFactor(v), schroeder - 0.05) << "input " << i;
+    EXPECT_GE(RelativePeakFactor(v), 1.0);  // no signal of these bins beats it
+    const std::vector<int> h = MultisineHarmonics(s);
+    // Amplitude a / sqrt(M) per harmonic (rms a / sqrt(2)): |bin| = N/2 of it.
+    const double want = 0.5 * N / std::sqrt(static_cast<double>(h.size()));
+    for (int k = 1; k < N / 2; ++k) {
+      const bool excited = std::find(h.begin(), h.end(), k) != h.end();
+      EXPECT_NEAR(std::abs(Bin(v, k)), excited ? want : 0.0, 1e-9 * N)
+          << "input " << i << ", harmonic " << k;
+    }
+    inputs.push_back(v);
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      double dot = 0;
+      for (int n = 0; n < N; ++n) dot += inputs[i][n] * inputs[j][n];
+      EXPECT_NEAR(dot / N, 0.0, 1e-12) << i << " and " << j;
+    }
+  }
+}
+
+// A sinusoid over T has the half-power main lobe of the rectangular window,
+// 0.886 / T wide (Harris, Proc. IEEE 66(1), 1978, table 1), sampled on the
+// band's grid of 1 / (4 T).
+TEST(Signals, HalfPowerBandOfASinusoid) {
+  const double dt = 0.02, T = 20.0;
+  std::vector<double> v;
+  for (int n = 0; n < 1000; ++n) v.push_back(std::sin(2 * kPi * 1.0 * n * dt));
+  const FrequencyBand band = HalfPowerBand(v, dt);
+  EXPECT_NEAR(band.low, 1.0, 0.443 / T + 0.25 / T);
+  EXPECT_NEAR(band.high, 1.0, 0.443 / T + 0.25 / T);
+  EXPECT_LT(band.low, 1.0);
+  EXPECT_GT(band.high, 1.0);
+}
+
+TEST(Signals, OffsetAndLength) {
+  SignalSpec s;
+  s.kind = "3211";
+  s.time_unit = 0.5, s.amplitude = 1.0, s.offset = -0.02, s.start = 1.0;
+  EXPECT_EQ(SignalValue(s, 0.0), -0.02);  // the trim value before the start
+  EXPECT_EQ(SignalValue(s, 1.1), 0.98);
+  EXPECT_EQ(SignalLength(s), 3.5);
 }
 
 }  // namespace

@@ -31,16 +31,26 @@ void Set(const CompiledModel& m,
   (*p)[static_cast<size_t>(i)] = v;
 }
 
-// u v w p q r phi theta psi; de da dr FE.
-const std::vector<double> kTrimState = {
-    kV * std::cos(kAlpha), 0, kV* std::sin(kAlpha), 0, 0, 0, 0, kAlpha, 0};
-const std::vector<double> kTrimInput = {kDe, 0, 0, kThrust};
+// u v w p q r phi theta psi north east h; de da dr FE, still air.
+const std::vector<double> kTrimState = {kV * std::cos(kAlpha),
+                                        0,
+                                        kV* std::sin(kAlpha),
+                                        0,
+                                        0,
+                                        0,
+                                        0,
+                                        kAlpha,
+                                        0,
+                                        0,
+                                        0,
+                                        4000};
+const std::vector<double> kTrimInput = {kDe, 0, 0, kThrust, 0, 0, 0, 0, 0, 0};
 
 TEST(SixDof, ParametersTrimTheAircraft) {
   const CompiledModel model(
       io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml")));
   const std::vector<double> p = Values(model);
-  std::vector<double> w(static_cast<size_t>(model.workspace_size())), xdot(9);
+  std::vector<double> w(static_cast<size_t>(model.workspace_size())), xdot(12);
   model.InitializeWorkspace(w.data());
   model.Derivatives(kTrimState.data(), kTrimInput.data(), p.data(), w.data(),
                     xdot.data());
@@ -48,6 +58,11 @@ TEST(SixDof, ParametersTrimTheAircraft) {
   EXPECT_LT(std::abs(xdot[0]), 1e-6);
   EXPECT_LT(std::abs(xdot[2]), 1e-6);
   for (int i : {1, 3, 4, 5, 6, 7, 8}) EXPECT_LT(std::abs(xdot[i]), 1e-12) << i;
+  // Level flight due north at theta = alpha: the ground speed is V, no climb
+  // (the NED kinematics, rounding of 1e-16 x V).
+  EXPECT_NEAR(xdot[9], kV, 1e-12);
+  EXPECT_LT(std::abs(xdot[10]), 1e-12);
+  EXPECT_LT(std::abs(xdot[11]), 1e-12);
 }
 
 TEST(SixDof, LinearizationDecouplesAndMatchesThePointMassModel) {

@@ -1,2 +1,4 @@
 flightid_add_test(simulate linear_simulation_test)
 flightid_add_test(simulate synthetic_log_test)
+flightid_add_test(simulate adaptive_simulation_test)
+flightid_add_test(simulate turbulence_test)

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -17,7 +19,7 @@ namespace {
 TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
   for (const char* flight :
        {"nt33a-longitudinal-3211", "nt33a-lateral-doublets",
-        "nt33a-longitudinal-multisine"}) {
+        "nt33a-longitudinal-multisine", "six-dof-turbulence"}) {
     const std::string dir = "datasets/flights/" + std::string(flight) + "/";
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README
@@ -121,6 +123,71 @@ TEST(SyntheticLog, EnvelopeGuard) {
   const std::string unknown =
       testing::MessageOf<InputError>([&] { GenerateSyntheticLog(m, 3); });
   EXPECT_NE(unknown.find("did you mean 'alpha'"), std::string::npos) << unknown;
+}
+
+// Accelerometers away from the c.g. against the rigid-body formula, exact:
+// a body turning at constant angular accelerations (p = P t, ...) whose c.g.
+// specific force is zero, so an accelerometer at r records w' x r + w x (w x r)
+// with w = (P t, Q t, R t) known in closed form.
+TEST(SyntheticLog, OffsetAccelerometers) {
+  const std::string dir = ::testing::TempDir() + "/flightid_offset_acc";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/spin.yaml") << R"(
+name: spin
+states: {p: rad/s, q: rad/s, r: rad/s}
+inputs: {f: m/s^2}
+parameters:
+  P: {value: 0.3, unit: rad/s^2}
+  Q: {value: -0.2, unit: rad/s^2}
+  R: {value: 0.1, unit: rad/s^2}
+equations:
+  - p_dot = P
+  - q_dot = Q
+  - r_dot = R
+outputs:
+  ax: {unit: m/s^2, equation: f}
+  ay: {unit: m/s^2, equation: f}
+  az: {unit: m/s^2, equation: f}
+)";
+  std::ofstream(dir + "/spin_maneuver.yaml") << R"(
+model: spin.yaml
+duration: 4
+sample_rate: 10
+channels:
+  ax: {column: ax_g, unit: g, at: [1.5, -0.5, 0.25]}
+  ay: {column: ay_mps2, unit: m/s^2, at: [1.5, -0.5, 0.25]}
+  az: {column: az_mps2, unit: m/s^2, at: [1.5, -0.5, 0.25]}
+)";
+  const SyntheticLog log =
+      GenerateSyntheticLog(ReadManeuverFile(dir + "/spin_maneuver.yaml"), 1);
+  const Eigen::Vector3d r(1.5, -0.5, 0.25), wdot(0.3, -0.2, 0.1);
+  const std::vector<double> ax = Column(log.csv, 1), ay = Column(log.csv, 2),
+                            az = Column(log.csv, 3);
+  ASSERT_EQ(ax.size(), 41u);
+  for (size_t k = 0; k < ax.size(); ++k) {
+    const Eigen::Vector3d w = wdot * (0.1 * static_cast<double>(k));
+    const Eigen::Vector3d a = wdot.cross(r) + w.cross(w.cross(r));
+    // RK4 integrates p = P t exactly; the log prints 9 digits.
+    EXPECT_NEAR(ax[k] * 9.80665, a.x(), 1e-8 * (1 + std::abs(a.x()))) << k;
+    EXPECT_NEAR(ay[k], a.y(), 1e-8 * (1 + std::abs(a.y()))) << k;
+    EXPECT_NEAR(az[k], a.z(), 1e-8 * (1 + std::abs(a.z()))) << k;
+  }
+  EXPECT_NE(log.truth.find("accelerometer axis x at [1.5, -0.5, 0.25] m"),
+            std::string::npos);
+}
+
+// Turbulence draws from its own stream: switching it on changes the response
+// but not the noise of a recorded input; the seed fixes both.
+TEST(SyntheticLog, TurbulenceHasItsOwnStream) {
+  ManeuverSpec m =
+      ReadManeuverFile("datasets/flights/six-dof-turbulence/maneuver.yaml");
+  m.duration = 8;
+  const std::string rough = GenerateSyntheticLog(m, 5).csv;
+  EXPECT_EQ(GenerateSyntheticLog(m, 5).csv, rough);
+  m.turbulent = false;
+  const std::string calm = GenerateSyntheticLog(m, 5).csv;
+  EXPECT_EQ(Column(rough, 1), Column(calm, 1));  // elevator_deg
+  EXPECT_NE(Column(rough, 5), Column(calm, 5));  // alpha_deg
 }
 
 }  // namespace

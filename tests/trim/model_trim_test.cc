@@ -53,7 +53,11 @@ TEST(ModelTrim, SixDofLevelFlightHoldingAirspeed) {
   EXPECT_NEAR(t.x[2], 104.67 * std::sin(0.05), 1e-5);
   EXPECT_NEAR(t.u[0], -0.02, 1e-7);
   EXPECT_NEAR(t.u[3], 8000.0, 0.05);
-  for (double v : t.xdot) EXPECT_LT(std::abs(v), 1e-9);
+  // The nine rigid-body rates vanish; the position rates (north, east, h) are
+  // the flight path: ground speed V due north, level.
+  for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(t.xdot[i]), 1e-9) << i;
+  EXPECT_NEAR(t.xdot[9], 104.67, 1e-5);
+  EXPECT_LT(std::abs(t.xdot[11]), 1e-5);  // as u and w above, m/s
 }
 
 TEST(ModelTrim, NamesAreChecked) {

@@ -1,6 +1,7 @@
 #include "flightid/io/state_space_file.h"
 
 #include <fstream>
+#include <sstream>
 
 #include "flightid/core/error.h"
 #include "flightid/core/units.h"
@@ -136,6 +137,36 @@ StateSpaceModel ReadStateSpaceFile(const std::string& path) {
   model.D = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), model.B.cols());
   model.outputs = model.states;
   return model;
+}
+
+std::string FormatStateSpaceFile(const StateSpaceModel& m,
+                                 const std::string& comment) {
+  std::string text;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
+  auto names = [&](const char* key, const std::vector<Signal>& signals,
+                   bool units) {
+    text += key;
+    for (const Signal& s : signals) text += "," + (units ? s.unit : s.name);
+    text += "\n";
+  };
+  names("states", m.states, false);
+  names("state_units", m.states, true);
+  if (m.num_inputs() > 0) {
+    names("inputs", m.inputs, false);
+    names("input_units", m.inputs, true);
+  }
+  auto rows = [&](const char* key, const Eigen::MatrixXd& M) {
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      text += key;
+      for (Eigen::Index j = 0; j < M.cols(); ++j)
+        text += "," + FormatNumber("%.17g", M(i, j));
+      text += "\n";
+    }
+  };
+  rows("A", m.A);
+  if (m.num_inputs() > 0) rows("B", m.B);
+  return text;
 }
 
 }  // namespace flightid::io

@@ -26,4 +26,9 @@ bool LooksLikeStateSpaceFile(const std::string& path);
 
 StateSpaceModel ReadStateSpaceFile(const std::string& path);
 
+// The file text of A and B (SI, with their names and units), after `comment`
+// lines; ReadStateSpaceFile reads it back to 17 significant digits.
+std::string FormatStateSpaceFile(const StateSpaceModel& model,
+                                 const std::string& comment);
+
 }  // namespace flightid::io

@@ -20,7 +20,7 @@ class ManeuverReader : public io::YamlReader {
            "...)");
     CheckKeys(root,
               {"model", "truth", "duration", "sample_rate", "initial_state",
-               "inputs", "channels", "envelope"},
+               "inputs", "channels", "envelope", "integrator", "turbulence"},
               "the maneuver file");
     ManeuverSpec m;
     m.path = path();
@@ -37,6 +37,7 @@ class ManeuverReader : public io::YamlReader {
       Fail(root["duration"], "duration must be positive (s)");
     if (!(m.sample_rate > 0))
       Fail(root["sample_rate"], "sample_rate must be positive (Hz)");
+    sample_rate_ = m.sample_rate;
     if (const YAML::Node x0 = root["initial_state"]) {
       if (!x0.IsMap())
         Fail(x0, "initial_state maps state names to values (SI)");
@@ -60,6 +61,8 @@ class ManeuverReader : public io::YamlReader {
         m.envelope.push_back(e);
       }
     }
+    if (const YAML::Node in = root["integrator"]) Integrator(in, &m);
+    if (const YAML::Node t = root["turbulence"]) Turbulence(t, &m);
     if (const YAML::Node in = root["inputs"]) {
       if (!in.IsMap()) Fail(in, "inputs maps model inputs to signals");
       for (const auto& kv : in)
@@ -73,11 +76,12 @@ class ManeuverReader : public io::YamlReader {
     for (const auto& kv : ch) {
       SensorSpec s;
       s.model_name = kv.first.as<std::string>();
+      s.line = kv.first.Mark().line + 1;
       s.column = s.model_name;
       if (kv.second.IsMap()) {
         CheckKeys(kv.second,
                   {"column", "unit", "noise", "bias", "scale", "delay",
-                   "resolution", "dropout"},
+                   "resolution", "dropout", "at", "axis"},
                   "channel " + s.model_name);
         if (kv.second["column"])
           s.column = Scalar(kv.second["column"], "column");
@@ -108,6 +112,24 @@ class ManeuverReader : public io::YamlReader {
             Fail(kv.second["dropout"],
                  "dropout is a probability per sample, in [0, 1)");
         }
+        if (const YAML::Node at = kv.second["at"]) {
+          if (!at.IsSequence() || at.size() != 3)
+            Fail(at,
+                 "at is the accelerometer's position from the c.g., "
+                 "[x, y, z] in m (body axes)");
+          s.offset = true;
+          for (int i = 0; i < 3; ++i)
+            s.position[i] = Number(at[static_cast<size_t>(i)], "position");
+          const std::string axis = kv.second["axis"]
+                                       ? Scalar(kv.second["axis"], "axis")
+                                       : std::string(1, s.model_name.back());
+          if (axis != "x" && axis != "y" && axis != "z")
+            Fail(kv.second["axis"] ? kv.second["axis"] : at,
+                 "the accelerometer's axis is x, y or z (axis: x)");
+          s.axis = axis[0] - 'x';
+        } else if (kv.second["axis"]) {
+          Fail(kv.second["axis"], "axis goes with at: [x, y, z] (m)");
+        }
       } else if (!kv.second.IsNull()) {
         s.column = Scalar(kv.second, "column");
       }
@@ -117,23 +139,130 @@ class ManeuverReader : public io::YamlReader {
   }
 
  private:
+  void Integrator(const YAML::Node& n, ManeuverSpec* m) const {
+    std::string method;
+    if (n.IsMap()) {
+      CheckKeys(n, {"method", "relative_tolerance", "absolute_tolerance"},
+                "the integrator");
+      if (n["method"]) method = Scalar(n["method"], "method");
+      auto tolerance = [&](const char* key, double* value) {
+        if (!n[key]) return;
+        *value = Number(n[key], key);
+        if (!(*value > 0)) Fail(n[key], std::string(key) + " must be positive");
+      };
+      tolerance("relative_tolerance", &m->tolerances.relative_tolerance);
+      tolerance("absolute_tolerance", &m->tolerances.absolute_tolerance);
+    } else {
+      method = Scalar(n, "integrator");
+    }
+    if (method == "rk45") {
+      m->adaptive = true;
+    } else if (method != "rk4") {
+      Fail(n, "integrator: '" + method +
+                  "' is not one: use rk4 (fixed step 1/sample_rate) or rk45 "
+                  "(adaptive Dormand-Prince)");
+    }
+  }
+
+  void Turbulence(const YAML::Node& n, ManeuverSpec* m) const {
+    if (!n.IsMap())
+      Fail(n,
+           "turbulence is {intensity:, altitude:, airspeed:, span:, inputs:} "
+           "or {sigma:, length:, airspeed:, inputs:}");
+    CheckKeys(n,
+              {"intensity", "altitude", "airspeed", "span", "sigma", "sigma_u",
+               "sigma_v", "sigma_w", "length", "length_u", "length_v",
+               "length_w", "inputs"},
+              "turbulence");
+    if (!n["airspeed"])
+      Fail(n, "turbulence needs the mean airspeed (airspeed: m/s)");
+    const double airspeed = Number(n["airspeed"], "airspeed");
+    const double span = n["span"] ? Number(n["span"], "span") : 0.0;
+    DrydenTurbulence& t = m->turbulence;
+    if (n["intensity"]) {
+      if (!n["altitude"])
+        Fail(n["intensity"],
+             "an intensity needs the altitude above ground (altitude: m)");
+      try {
+        t = DrydenLowAltitude(Scalar(n["intensity"], "intensity"),
+                              Number(n["altitude"], "altitude"), airspeed,
+                              span);
+      } catch (const InputError& e) {
+        Fail(n["intensity"], e.what());
+      }
+    } else {
+      if (!n["sigma"] && !n["sigma_w"])
+        Fail(n, "turbulence needs intensity and altitude, or sigma (m/s)");
+      t.airspeed = airspeed;
+      t.span = span;
+      auto pick = [&](const char* key, const char* fallback) {
+        if (n[key]) return Number(n[key], key);
+        if (n[fallback]) return Number(n[fallback], fallback);
+        Fail(n, std::string("turbulence needs ") + key + " or " + fallback);
+      };
+      t.sigma_u = pick("sigma_u", "sigma");
+      t.sigma_v = pick("sigma_v", "sigma");
+      t.sigma_w = pick("sigma_w", "sigma");
+      t.length_u = pick("length_u", "length");
+      t.length_v = pick("length_v", "length");
+      t.length_w = pick("length_w", "length");
+    }
+    if (const std::string why = t.Problem(); !why.empty()) Fail(n, why);
+    const YAML::Node in = n["inputs"];
+    if (!in || !in.IsMap())
+      Fail(n,
+           "turbulence.inputs maps gust components (u v w p q r) to model "
+           "inputs, e.g. {u: ug, v: vg, w: wg}");
+    static const char* kComponents[] = {"u", "v", "w", "p", "q", "r"};
+    for (const auto& kv : in) {
+      const std::string c = kv.first.as<std::string>();
+      int index = -1;
+      for (int i = 0; i < 6; ++i) {
+        if (c == kComponents[i]) index = i;
+      }
+      if (index < 0)
+        Fail(kv.first, "'" + c + "' is not a gust component: u v w p q r");
+      if (index >= 3 && !(span > 0))
+        Fail(kv.first, "the rotary gust " + c + " needs the span (span: m)");
+      m->gust_inputs.push_back({index, Scalar(kv.second, "model input")});
+    }
+    m->turbulent = true;
+  }
+
   SignalSpec Signal(const YAML::Node& n) const {
     if (!n.IsMap())
       Fail(n,
            "a signal is {signal: 3211, start:, time_unit:, amplitude:, unit:}");
     CheckKeys(n,
-              {"signal", "start", "time_unit", "amplitude", "unit", "f0", "f1",
-               "duration", "harmonic_offset", "harmonic_stride"},
+              {"signal", "start", "time_unit", "natural_frequency", "amplitude",
+               "limit", "offset", "unit", "f0", "f1", "duration",
+               "harmonic_offset", "harmonic_stride", "phases"},
               "a signal");
     SignalSpec s;
     if (n["signal"]) s.kind = Scalar(n["signal"], "signal");
     double to_si = 1.0;
-    if (n["unit"])
-      to_si = ParseUnitAt(n["unit"], Scalar(n["unit"], "unit")).to_si;
+    if (n["unit"]) {
+      s.unit = Scalar(n["unit"], "unit");
+      to_si = ParseUnitAt(n["unit"], s.unit).to_si;
+      s.to_si = to_si;
+    }
     if (n["start"]) s.start = Number(n["start"], "start");
     if (n["time_unit"]) s.time_unit = Number(n["time_unit"], "time_unit");
+    if (const YAML::Node wn = n["natural_frequency"]) {
+      // The mode to excite (rad/s) sets the 3-2-1-1 time unit.
+      if (n["time_unit"])
+        Fail(wn, "give time_unit or natural_frequency, not both");
+      const double value = Number(wn, "natural_frequency");
+      if (!(value > 0)) Fail(wn, "natural_frequency must be positive (rad/s)");
+      s.time_unit = TimeUnitFor3211(value);
+    }
+    if (n["amplitude"] && n["limit"])
+      Fail(n["limit"],
+           "give amplitude or limit (the peak the signal may reach), not "
+           "both");
     if (n["amplitude"])
       s.amplitude = Number(n["amplitude"], "amplitude") * to_si;
+    if (n["offset"]) s.offset = Number(n["offset"], "offset") * to_si;
     if (n["f0"]) s.f0 = Number(n["f0"], "f0");
     if (n["f1"]) s.f1 = Number(n["f1"], "f1");
     if (n["duration"]) s.duration = Number(n["duration"], "duration");
@@ -145,11 +274,64 @@ class ManeuverReader : public io::YamlReader {
           static_cast<int>(Number(n["harmonic_stride"], "harmonic_stride"));
     std::string why;
     if (!s.Check(&why)) Fail(n, why);
+    if (const YAML::Node ph = n["phases"]) {
+      if (s.kind != "multisine") Fail(ph, "phases are for a multisine");
+      const std::string kind = ph.IsScalar() ? ph.as<std::string>() : "";
+      if (kind == "minimized") {
+        s.phases = MinimizePeakFactor(s, 1.0 / sample_rate_);
+      } else if (ph.IsSequence()) {
+        for (const auto& v : ph) s.phases.push_back(Number(v, "phase"));
+        if (!s.Check(&why)) Fail(ph, why);
+      } else if (kind != "schroeder") {
+        Fail(ph,
+             "phases is schroeder, minimized (relative peak factor) or a "
+             "list in rad");
+      }
+    }
+    if (const YAML::Node limit = n["limit"]) {
+      // Scale the signal so its largest excursion reaches the limit.
+      const double peak = Number(limit, "limit") * to_si;
+      if (!(peak > 0)) Fail(limit, "limit must be positive");
+      s.amplitude = 1.0;
+      const double offset = s.offset, length = SignalLength(s);
+      s.offset = 0;
+      double largest = 0;
+      for (double t = 0; t <= length; t += 0.1 / sample_rate_)
+        largest = std::max(largest, std::abs(SignalValue(s, s.start + t)));
+      s.amplitude = largest > 0 ? peak / largest : 0.0;
+      s.offset = offset;
+    }
     return s;
   }
+
+ private:
+  mutable double sample_rate_ = 50.0;  // for phases and limits
 };
 
 }  // namespace
+
+std::string ManeuverSpec::Describe() const {
+  std::string text =
+      adaptive ? "integrator rk45 (relative tolerance " +
+                     FormatNumber("%.3g", tolerances.relative_tolerance) +
+                     ", absolute " +
+                     FormatNumber("%.3g", tolerances.absolute_tolerance) + ")"
+               : "integrator rk4 (fixed step " +
+                     FormatNumber("%.6g", 1.0 / sample_rate) + " s)";
+  if (turbulent) {
+    const DrydenTurbulence& t = turbulence;
+    text += "; Dryden turbulence (MIL-F-8785C) at V " +
+            FormatNumber("%.6g", t.airspeed) + " m/s: sigma u/v/w " +
+            FormatNumber("%.4g", t.sigma_u) + "/" +
+            FormatNumber("%.4g", t.sigma_v) + "/" +
+            FormatNumber("%.4g", t.sigma_w) + " m/s, L u/v/w " +
+            FormatNumber("%.5g", t.length_u) + "/" +
+            FormatNumber("%.5g", t.length_v) + "/" +
+            FormatNumber("%.5g", t.length_w) + " m, span " +
+            FormatNumber("%.4g", t.span) + " m";
+  }
+  return text;
+}
 
 ManeuverSpec ReadManeuverFile(const std::string& path) {
   const YAML::Node root =

@@ -26,6 +26,23 @@
 // channel's unit; dropout: probability of an empty cell per sample (the log
 // importer then reports those rows, as it would for a real recorder). The
 // recorded value is quantize((1 + scale) x(t - delay) + bias + noise).
+//
+// An accelerometer away from the c.g. (body axes, m, the model's output being
+// the specific force at the c.g. in m/s^2 and the model having states p q r):
+//     ax: {column: ax_g, unit: g, at: [1.2, 0.1, -0.3]}
+// records a + w' x r + w x (w x r) (Klein & Morelli 2006, eq. 10.19).
+//
+// The integrator (default rk4, the fixed step 1/sample_rate) may be the
+// adaptive Dormand-Prince pair (flightid/simulate/adaptive_simulation.h):
+//   integrator: {method: rk45, relative_tolerance: 1e-9,
+//                absolute_tolerance: 1e-12}
+// and the model inputs u, v, w (p, q, r) given under turbulence.inputs
+// receive Dryden gusts (flightid/simulate/turbulence.h), from their own
+// random stream of the seed:
+//   turbulence: {intensity: moderate, altitude: 150, airspeed: 104.67,
+//                span: 14.5, inputs: {u: ug, v: vg, w: wg, p: pg}}
+// or, for any altitude, sigma: 1.5 (m/s) and length: 533 (m) in place of
+// intensity and altitude (sigma_u, sigma_v, sigma_w, length_u, ... each).
 #pragma once
 
 #include <string>
@@ -33,6 +50,8 @@
 #include <vector>
 
 #include "flightid/inputs/signals.h"
+#include "flightid/simulate/adaptive_simulation.h"
+#include "flightid/simulate/turbulence.h"
 
 namespace flightid {
 
@@ -47,6 +66,11 @@ struct SensorSpec {
   double delay = 0.0;       // s
   double resolution = 0.0;  // column unit; 0: none
   double dropout = 0.0;     // probability per sample
+  bool offset = false;      // an accelerometer at `position` (body axes, m)
+  double position[3] = {0, 0, 0};
+  int axis = 0;  // of the accelerometer: 0 x, 1 y, 2 z (axis:, else the
+                 // last letter of the name)
+  int line = 0;
 };
 
 // A flight-envelope limit on a model output (SI): the simulation is refused
@@ -67,6 +91,13 @@ struct ManeuverSpec {
   std::vector<std::pair<std::string, SignalSpec>> inputs;
   std::vector<SensorSpec> channels;
   std::vector<EnvelopeLimit> envelope;  // envelope: {alpha: [-0.3, 0.6], ...}
+  bool adaptive = false;                // integrator: rk45
+  AdaptiveStepOptions tolerances;
+  bool turbulent = false;
+  DrydenTurbulence turbulence;
+  // Gust component (0..5: u v w p q r) -> model input name.
+  std::vector<std::pair<int, std::string>> gust_inputs;
+  std::string Describe() const;  // the integrator and turbulence settings
 };
 
 ManeuverSpec ReadManeuverFile(const std::string& path);

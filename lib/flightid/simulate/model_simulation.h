@@ -259,6 +259,19 @@ int SimulateAffine(const CompiledModel& model,
   return -1;
 }
 
+// The model's workspace, sized, initialized and bound to the parameters.
+template <typename T>
+T* BindWorkspace(const CompiledModel& model,
+                 const T* parameters,
+                 std::vector<T>& workspace) {
+  if (static_cast<int>(workspace.size()) < model.workspace_size())
+    workspace.assign(static_cast<size_t>(model.workspace_size()), T(0.0));
+  T* w = workspace.data();
+  model.InitializeWorkspace(w);
+  model.BindParameters(parameters, w);
+  return w;
+}
+
 }  // namespace internal
 
 // Simulates the model over the input history from x0, calling
@@ -279,12 +292,7 @@ int SimulateModel(const CompiledModel& model,
                   Sink&& sink,
                   T* final_state = nullptr,
                   bool affine = true) {
-  if (static_cast<int>(workspace.size()) < model.workspace_size()) {
-    workspace.assign(static_cast<size_t>(model.workspace_size()), T(0.0));
-  }
-  T* w = workspace.data();
-  model.InitializeWorkspace(w);
-  model.BindParameters(parameters, w);
+  T* w = internal::BindWorkspace(model, parameters, workspace);
   if (affine && model.is_affine()) {
     return internal::SimulateAffine(model, inputs, dt, interpolation, outputs,
                                     w, x0, sink, final_state);

@@ -11,40 +11,80 @@
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/models/compiled_model.h"
+#include "flightid/simulate/adaptive_simulation.h"
+#include "flightid/simulate/gaussian_noise.h"
 #include "flightid/simulate/model_simulation.h"
+#include "flightid/simulate/turbulence.h"
 
 namespace flightid {
 
 namespace {
 
-// Box-Muller on a std::mt19937_64 stream: N(0, 1) samples defined by the
-// standard alone.
-class Gaussian {
- public:
-  explicit Gaussian(unsigned long long seed) : rng_(seed) {}
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * 3.14159265358979323846 * u2);
-    has_spare_ = true;
-    return r * std::cos(2.0 * 3.14159265358979323846 * u2);
-  }
-
- private:
-  std::mt19937_64 rng_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
-
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.9g", v);
   return buf;
+}
+
+// The specific force an accelerometer at r from the c.g. senses, from the one
+// at the c.g.: a + w' x r + w x (w x r), component `axis` (Klein & Morelli
+// 2006, eq. 10.19), as model-file expression text.
+std::string OffsetAccelerometer(const std::string& at_cg,
+                                int axis,
+                                const double r[3]) {
+  const std::string x = "(" + Num(r[0]) + ")", y = "(" + Num(r[1]) + ")",
+                    z = "(" + Num(r[2]) + ")";
+  const char* terms[3] = {"-(q^2 + r^2)*X + (p*q - r_dot)*Y + (p*r + q_dot)*Z",
+                          "(p*q + r_dot)*X - (p^2 + r^2)*Y + (q*r - p_dot)*Z",
+                          "(p*r - q_dot)*X + (q*r + p_dot)*Y - (p^2 + q^2)*Z"};
+  std::string e = terms[axis];
+  std::string out;
+  for (char c : e) {
+    out += c == 'X' ? x : c == 'Y' ? y : c == 'Z' ? z : std::string(1, c);
+  }
+  return "(" + at_cg + ") + " + out;
+}
+
+// Adds an output for each offset accelerometer to the model; returns the
+// output each channel records.
+std::vector<std::string> AddAccelerometers(const ManeuverSpec& m,
+                                           ModelDefinition* def) {
+  std::vector<std::string> recorded;
+  for (const SensorSpec& s : m.channels) {
+    recorded.push_back(s.model_name);
+    if (!s.offset) continue;
+    const OutputDeclaration* at_cg = nullptr;
+    for (const auto& o : def->outputs) {
+      if (o.name == s.model_name) at_cg = &o;
+    }
+    if (at_cg == nullptr || at_cg->unit.dimension != dim::kAcceleration) {
+      throw InputError(m.path, s.line, 1,
+                       "channel " + s.model_name +
+                           ": an accelerometer at an offset (at:) records a "
+                           "model output in m/s^2, the specific force at the "
+                           "c.g.");
+    }
+    for (const char* rate : {"p", "q", "r"}) {
+      bool found = false;
+      for (const auto& x : def->states) found = found || x.name == rate;
+      if (!found)
+        throw InputError(m.path, s.line, 1,
+                         "channel " + s.model_name +
+                             ": an accelerometer at an offset needs the body "
+                             "rates as states p, q, r; " +
+                             def->name + " has no state " + rate);
+    }
+    OutputDeclaration o = *at_cg;
+    o.name = s.model_name + "@" + s.column;
+    o.equation.target = o.name;
+    o.equation.expression = OffsetAccelerometer(
+        at_cg->equation.expression.empty() ? at_cg->name
+                                           : at_cg->equation.expression,
+        s.axis, s.position);
+    def->outputs.push_back(o);
+    recorded.back() = o.name;
+  }
+  return recorded;
 }
 
 }  // namespace
@@ -70,6 +110,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     }
     truth_note = std::to_string(taken) + " values from " + m.truth_table;
   }
+  const std::vector<std::string> recorded = AddAccelerometers(m, &def);
   const CompiledModel model(def);
   const double dt = 1.0 / m.sample_rate;
   const int n =
@@ -82,6 +123,22 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
           m.path, 0, 0,
           "input '" + name + "' is not an input of the model " + def.name);
     for (int k = 0; k < n; ++k) inputs(k, i) = SignalValue(signal, k * dt);
+  }
+  if (m.turbulent) {
+    // Its own stream: turbulence on or off leaves the sensor noise alone.
+    const Eigen::MatrixXd gusts =
+        SimulateDryden(m.turbulence, dt, n, seed ^ 0x5851f42d4c957f2dULL);
+    for (const auto& [component, name] : m.gust_inputs) {
+      const int i = model.FindInput(name);
+      if (i < 0) {
+        std::vector<std::string> names;
+        for (const auto& q : def.inputs) names.push_back(q.name);
+        throw InputError(m.path, 0, 0,
+                         "turbulence: '" + name + "' is not an input of " +
+                             def.name + DidYouMean(name, names));
+      }
+      inputs.col(i) += gusts.col(component);
+    }
   }
   std::vector<double> x0(static_cast<size_t>(model.num_states()), 0.0);
   for (const auto& [name, value] : m.initial_state) {
@@ -98,9 +155,17 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
   for (int i = 0; i < model.num_outputs(); ++i) outputs.push_back(i);
   std::vector<double> y(static_cast<size_t>(n * model.num_outputs())),
       workspace;
+  const int ny = model.num_outputs();
   const int bad =
-      SimulateOutputs(model, inputs, dt, InputInterpolation::kLinear, p.data(),
-                      x0.data(), outputs, workspace, y.data());
+      m.adaptive
+          ? SimulateModelAdaptive(model, inputs, dt,
+                                  InputInterpolation::kLinear, p.data(),
+                                  x0.data(), outputs, m.tolerances, workspace,
+                                  [&](Eigen::Index k, const double* yk) {
+                                    std::copy(yk, yk + ny, y.data() + k * ny);
+                                  })
+          : SimulateOutputs(model, inputs, dt, InputInterpolation::kLinear,
+                            p.data(), x0.data(), outputs, workspace, y.data());
   if (bad >= 0) {
     throw NumericalError(
         "the simulation of " + def.name +
@@ -137,9 +202,10 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     int index;
   };
   std::vector<Column> columns;
-  for (const auto& s : m.channels) {
-    const int in = model.FindInput(s.model_name),
-              out = model.FindOutput(s.model_name);
+  for (size_t c = 0; c < m.channels.size(); ++c) {
+    const SensorSpec& s = m.channels[c];
+    const int in = model.FindInput(recorded[c]),
+              out = model.FindOutput(recorded[c]);
     if (in < 0 && out < 0) {
       throw InputError(m.path, 0, 0,
                        "channel '" + s.model_name +
@@ -148,7 +214,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     }
     columns.push_back({&s, in >= 0, in >= 0 ? in : out});
   }
-  Gaussian noise(seed);
+  GaussianNoise noise(seed);
   // Dropouts draw from their own stream, so switching them on leaves the
   // noise of every other sample as it was.
   std::mt19937_64 dropouts(seed ^ 0x9e3779b97f4a7c15ULL);
@@ -191,6 +257,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
         << m.path << "\n";
   truth << "# parameters: " << truth_note << "; seed " << seed << "; " << n
         << " samples at " << Num(m.sample_rate) << " Hz\n";
+  truth << "# " << m.Describe() << "\n";
   truth << "# regenerate: flightid simulate --maneuver=" << m.path
         << " --seed=" << seed << " --log=<log.csv>\n";
   for (const auto& s : m.channels) {
@@ -201,6 +268,10 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     if (s.delay != 0) truth << ", delay " << Num(s.delay) << " s";
     if (s.resolution != 0) truth << ", resolution " << Num(s.resolution);
     if (s.dropout != 0) truth << ", dropout " << Num(s.dropout);
+    if (s.offset)
+      truth << ", accelerometer axis "
+            << "xyz"[s.axis] << " at [" << Num(s.position[0]) << ", "
+            << Num(s.position[1]) << ", " << Num(s.position[2]) << "] m";
     truth << "\n";
   }
   for (const auto& q : def.parameters) {

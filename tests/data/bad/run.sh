@@ -32,6 +32,7 @@ while IFS=$'\t' read -r file kind expected; do
       cmd=("$flightid" fit "$dir/exp.yaml" --out="$dir/out") ;;
     exp)   cmd=("$flightid" fit "$dir/$file" --out="$dir/out") ;;
     table) cmd=("$flightid" modes --model="$dir/$file") ;;
+    maneuver) cmd=("$flightid" simulate --maneuver="$dir/$file" --log="$dir/out") ;;
     *) echo "unknown kind $kind for $file"; failed=$((failed + 1)); continue ;;
   esac
   "${cmd[@]}" > "$dir/stdout" 2> "$dir/stderr" < /dev/null

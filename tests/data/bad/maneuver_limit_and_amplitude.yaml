@@ -1,0 +1,6 @@
+model: good_model.yaml
+duration: 5
+sample_rate: 50
+channels: {alpha: {column: alpha_deg, unit: deg}}
+inputs:
+  de: {signal: doublet, time_unit: 0.5, amplitude: 1, limit: 2, unit: deg}

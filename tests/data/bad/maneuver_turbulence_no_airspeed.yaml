@@ -1,0 +1,5 @@
+model: good_model.yaml
+duration: 5
+sample_rate: 50
+channels: {alpha: {column: alpha_deg, unit: deg}}
+turbulence: {intensity: light, altitude: 100, inputs: {w: wg}}
