@@ -13,6 +13,10 @@ DEFINE_string(maneuver,
               "",
               "Maneuver file (YAML: model, truth table, inputs, recorded "
               "channels with noise).");
+DEFINE_string(aircraft,
+              "",
+              "Model file to fly in place of the maneuver's model: one "
+              "maneuver, several aircraft.");
 DEFINE_string(
     log,
     "",
@@ -28,12 +32,18 @@ namespace {
 int RunSimulate(const std::vector<std::string>& positional) {
   if (!positional.empty() || FLAGS_maneuver.empty() || FLAGS_log.empty()) {
     std::cerr << "flightid simulate: usage: flightid simulate "
-                 "--maneuver=<maneuver.yaml> --log=<log.csv> [--seed=N]\n";
+                 "--maneuver=<maneuver.yaml> --log=<log.csv> "
+                 "[--aircraft=<model.yaml>] "
+                 "[--seed=N]\n";
     return kExitBadInput;
   }
   return Guarded("simulate", std::cerr, [&]() -> int {
-    const SyntheticLog log =
-        GenerateSyntheticLog(ReadManeuverFile(FLAGS_maneuver), FLAGS_seed);
+    ManeuverSpec maneuver = ReadManeuverFile(FLAGS_maneuver);
+    if (!FLAGS_aircraft.empty()) {
+      maneuver.model_file = FLAGS_aircraft;
+      maneuver.aircraft_override = FLAGS_aircraft;
+    }
+    const SyntheticLog log = GenerateSyntheticLog(maneuver, FLAGS_seed);
     std::string truth = FLAGS_log;
     if (truth.size() > 4 && truth.compare(truth.size() - 4, 4, ".csv") == 0)
       truth.resize(truth.size() - 4);
@@ -52,7 +62,8 @@ FLIGHTID_REGISTER_COMMAND(
     "simulate",
     "fly a model file through a maneuver and write a flight-test-like CSV log "
     "with its truth",
-    "flightid simulate --maneuver=<maneuver.yaml> --log=<log.csv> [--seed=N]",
+    "flightid simulate --maneuver=<maneuver.yaml> --log=<log.csv> "
+    "[--aircraft=<model.yaml>] [--seed=N]",
     __FILE__,
     &RunSimulate);
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "flightid/core/error.h"
 #include "test_util.h"
 
@@ -58,7 +61,7 @@ TEST(ModelFile, ErrorsNameLineAndColumn) {
             "mean 'equations'?) "
             "(expected name, description, states, inputs, parameters, "
             "constants, definitions, "
-            "equations, outputs)");
+            "equations, outputs, tables, include)");
   EXPECT_EQ(
       ErrorOf("states:\n  alpha: radd\n"),
       "m.yaml:2:10: column 1 of unit 'radd': unknown unit 'radd' (known: m ft "
@@ -73,6 +76,35 @@ TEST(ModelFile, ErrorsNameLineAndColumn) {
   EXPECT_EQ(ErrorOf("equations:\n  - alpha_dot\n"),
             "m.yaml:2:5: an equation must read 'name = expression'");
   EXPECT_EQ(ErrorOf(""), "m.yaml: empty model file");
+}
+
+// include: the included file's declarations come first and keep their own
+// file in error locations; a missing file and a cycle are named.
+TEST(ModelFile, IncludeMergesAndReportsWhere) {
+  const std::string dir = ::testing::TempDir() + "/flightid_include";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/common.yaml")
+      << "states: {alpha: rad}\nparameters: {Ma: -4.0}\n";
+  std::ofstream(dir + "/top.yaml")
+      << "include: common.yaml\nstates: {q: rad/s}\nequations:\n"
+         "  - alpha_dot = q\n  - q_dot = Ma*alpha\noutputs: {q: rad/s}\n";
+  const ModelDefinition m = ReadModelFile(dir + "/top.yaml");
+  ASSERT_EQ(m.states.size(), 2u);
+  EXPECT_EQ(m.states[0].name, "alpha");
+  EXPECT_EQ(m.states[0].where.file, dir + "/common.yaml");
+  EXPECT_EQ(m.parameters[0].name, "Ma");
+  std::ofstream(dir + "/missing.yaml") << "include: [nowhere.yaml]\n";
+  const std::string missing = testing::MessageOf<InputError>(
+      [&] { ReadModelFile(dir + "/missing.yaml"); });
+  EXPECT_NE(missing.find("missing.yaml:1:10: cannot read the included model "
+                         "file"),
+            std::string::npos)
+      << missing;
+  std::ofstream(dir + "/self.yaml") << "include: self.yaml\n";
+  const std::string cycle = testing::MessageOf<InputError>(
+      [&] { ReadModelFile(dir + "/self.yaml"); });
+  EXPECT_NE(cycle.find("include nests deeper than 8 files"), std::string::npos)
+      << cycle;
 }
 
 }  // namespace

@@ -88,6 +88,9 @@ TEST(AircraftLinearization, TrimmedSixDofGivesBackTheTableDerivativesAndModes) {
   NamedValues expected = DimensionalFromCoefficients(stability, ref);
   expected["XFE"] = std::cos(kSigmaT) / kMass;
   expected["ZFE"] = -std::sin(kSigmaT) / kMass;
+  // The throttle: T = kT rho V^lamT dT, lamT = 0 (a jet), kT = 24400 N m^3/kg.
+  expected["XdT"] = 24400 * kRho * std::cos(kSigmaT) / kMass;
+  expected["ZdT"] = -24400 * kRho * std::sin(kSigmaT) / kMass;
   // Primed moment derivatives from the unprimed ones (Ixz of the body axes,
   // which are the stability axes here).
   for (const char* x : {"b", "p", "r", "da", "dr"}) {
@@ -151,6 +154,59 @@ TEST(AircraftLinearization, TrimmedSixDofGivesBackTheTableDerivativesAndModes) {
       EXPECT_LT(std::abs(a[i] - b[i]), 1e-6 * std::abs(b[i]))
           << got->description << ": " << a[i] << " vs " << b[i];
   }
+}
+
+// Propeller thrust, T = kT rho V^lamT dT with lamT = -1: trimmed on the
+// throttle instead of a measured thrust, the speed derivatives gain
+// dT/dV = kT rho lamT V^(lamT - 1) dT along the thrust line (cos and -sin
+// sigmaT), and the throttle derivative is kT rho V^lamT cos(sigmaT) / m.
+TEST(AircraftLinearization, PropellerThrustEntersTheSpeedDerivatives) {
+  CompiledModel model(
+      io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml")));
+  std::vector<double> p;
+  for (const auto& d : model.definition().parameters) p.push_back(d.value);
+  auto set = [&](const char* n, double v) {
+    p[static_cast<size_t>(model.FindParameter(n))] = v;
+  };
+  const double qS = 0.5 * kRho * kV * kV * kS, CD0 = 0.0431717, kT = 24400;
+  const double thrust = qS * CD0 / std::cos(kSigmaT);
+  set("CL0", (kMass * kG - thrust * std::sin(kSigmaT)) / qS);
+  set("Cm0", 0.0);
+  auto blocks = [&](const char* throttle, double start) {
+    TrimSpec spec;
+    spec.given = {{"u", kV}, {throttle, start}};
+    spec.free = {"w", "de", throttle};
+    spec.zero = {"u_dot", "w_dot", "q_dot"};
+    const TrimResult t = TrimModel(model, p, spec);
+    EXPECT_TRUE(t.converged);
+    EXPECT_LT(t.residual_norm, 1e-9);
+    return std::pair{
+        ExtractAircraftBlocks(LinearizeModel(model, p, t.x, t.u), t.x),
+        t.u[static_cast<size_t>(model.FindInput(throttle))]};
+  };
+  auto value = [](const AircraftBlocks& b, const std::string& name) {
+    for (const auto& d : b.derivatives) {
+      if (d.name == name) return d.value;
+    }
+    ADD_FAILURE() << name << " missing";
+    return 0.0;
+  };
+  const auto [jet, fe] = blocks("FE", 5000.0);
+  set("lamT", -1.0);
+  const auto [prop, dT] = blocks("dT", 0.5);
+  EXPECT_NEAR(fe, thrust, 1e-6 * thrust);
+  EXPECT_NEAR(kT * kRho / kV * dT, thrust, 1e-6 * thrust);  // same thrust
+  const double dTdV = kT * kRho * -1.0 / (kV * kV) * dT;
+  const double dXu = value(prop, "Xu") - value(jet, "Xu"),
+               dZu = value(prop, "Zu") - value(jet, "Zu");
+  EXPECT_NEAR(dXu, dTdV * std::cos(kSigmaT) / kMass, 1e-6 * std::abs(dXu));
+  EXPECT_NEAR(dZu, -dTdV * std::sin(kSigmaT) / kMass, 1e-6 * std::abs(dZu));
+  const double XdT = kT * kRho / kV * std::cos(kSigmaT) / kMass;
+  EXPECT_NEAR(value(prop, "XdT"), XdT, 1e-6 * XdT);
+  // The aerodynamic derivatives do not change.
+  for (const char* n : {"Za", "Ma", "Mq", "Lp'", "Nr'"})
+    EXPECT_NEAR(value(prop, n), value(jet, n), 1e-9 * std::abs(value(jet, n)))
+        << n;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "flightid/io/model_file.h"
 #include "flightid/models/linearize.h"
+#include "flightid/simulate/adaptive_simulation.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -31,7 +32,7 @@ void Set(const CompiledModel& m,
   (*p)[static_cast<size_t>(i)] = v;
 }
 
-// u v w p q r phi theta psi north east h; de da dr FE, still air.
+// u v w p q r phi theta psi north east h; de da dr FE dT, still air.
 const std::vector<double> kTrimState = {kV * std::cos(kAlpha),
                                         0,
                                         kV* std::sin(kAlpha),
@@ -44,7 +45,8 @@ const std::vector<double> kTrimState = {kV * std::cos(kAlpha),
                                         0,
                                         0,
                                         4000};
-const std::vector<double> kTrimInput = {kDe, 0, 0, kThrust, 0, 0, 0, 0, 0, 0};
+const std::vector<double> kTrimInput = {kDe, 0, 0, kThrust, 0, 0,
+                                        0,   0, 0, 0,       0};
 
 TEST(SixDof, ParametersTrimTheAircraft) {
   const CompiledModel model(
@@ -139,6 +141,87 @@ TEST(SixDof, LinearizationDecouplesAndMatchesThePointMassModel) {
   EXPECT_DOUBLE_EQ(el[0].imag(), 0.0);
   EXPECT_LT(el[3].real(), -1.0) << el[3];
   EXPECT_DOUBLE_EQ(el[3].imag(), 0.0);
+}
+
+// The quaternion model (datasets/models/six_dof_quaternion.yaml) is the same
+// aircraft as the Euler-angle one: flown through a rolling, pitching maneuver
+// from the same initial attitude, every output agrees to the integration
+// tolerance (both by adaptive Dormand-Prince at 1e-11), and its quaternion
+// keeps unit norm.
+TEST(SixDof, QuaternionModelFliesAsTheEulerModel) {
+  const CompiledModel euler(
+      io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml")));
+  const CompiledModel quat(io::ReadModelFile(
+      testing::SourcePath("datasets/models/six_dof_quaternion.yaml")));
+  const int n = 501;  // 10 s at 50 Hz
+  const double dt = 0.02;
+  Eigen::MatrixXd inputs = Eigen::MatrixXd::Zero(n, euler.num_inputs());
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    inputs(k, 0) = kDe + (t > 1 && t < 3 ? -0.03 : 0.0);  // de
+    inputs(k, 1) = t > 1 && t < 4 ? 0.08 : 0.0;           // da
+    inputs(k, 2) = t > 2 && t < 3 ? 0.03 : 0.0;           // dr
+    inputs(k, 3) = kThrust;                               // FE
+  }
+  std::vector<double> p = Values(euler), xe = kTrimState;
+  // The quaternion of (phi, theta, psi) = (0, alpha, 0): [cos(a/2), 0,
+  // sin(a/2), 0].
+  std::vector<double> xq = {xe[0],
+                            xe[1],
+                            xe[2],
+                            xe[3],
+                            xe[4],
+                            xe[5],
+                            std::cos(kAlpha / 2),
+                            0,
+                            std::sin(kAlpha / 2),
+                            0,
+                            0,
+                            0,
+                            4000};
+  AdaptiveStepOptions options;
+  options.relative_tolerance = options.absolute_tolerance = 1e-11;
+  auto fly = [&](const CompiledModel& m, const std::vector<double>& x0) {
+    std::vector<int> outputs;
+    for (const auto& o : euler.definition().outputs) {
+      outputs.push_back(m.FindOutput(o.name));
+      if (outputs.back() < 0) {
+        ADD_FAILURE() << m.definition().name << " has no output " << o.name;
+        return std::vector<double>();
+      }
+    }
+    const size_t ny = outputs.size();
+    std::vector<double> y(n * ny), w;
+    EXPECT_EQ(SimulateModelAdaptive(m, inputs, dt, InputInterpolation::kLinear,
+                                    p.data(), x0.data(), outputs, options, w,
+                                    [&](Eigen::Index k, const double* yk) {
+                                      std::copy(yk, yk + ny, y.data() + k * ny);
+                                    }),
+              -1);
+    return y;
+  };
+  const std::vector<double> ye = fly(euler, xe), yq = fly(quat, xq);
+  const size_t ny = euler.definition().outputs.size();
+  ASSERT_EQ(ye.size(), n * ny);
+  ASSERT_EQ(yq.size(), n * ny);
+  double bank = 0;
+  for (int k = 0; k < n; ++k) {
+    for (size_t j = 0; j < ny; ++j) {
+      const double a = ye[k * ny + j], b = yq[k * ny + j];
+      EXPECT_NEAR(a, b, 1e-7 * (1 + std::abs(a)))
+          << euler.definition().outputs[j].name << " at t = " << k * dt;
+    }
+    bank = std::max(bank, std::abs(ye[k * ny + 9]));  // phi
+  }
+  EXPECT_GT(bank, 0.3);  // the maneuver rolls past 17 deg
+  // The norm, from the model's own output.
+  std::vector<double> norm(n), w;
+  ASSERT_EQ(
+      SimulateOutputs(quat, inputs, dt, InputInterpolation::kLinear, p.data(),
+                      xq.data(), {quat.FindOutput("quaternion_norm")}, w,
+                      norm.data()),
+      -1);
+  for (int k = 0; k < n; ++k) EXPECT_NEAR(norm[k], 1.0, 1e-9) << k * dt;
 }
 
 }  // namespace

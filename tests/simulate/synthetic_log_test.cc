@@ -190,5 +190,69 @@ TEST(SyntheticLog, TurbulenceHasItsOwnStream) {
   EXPECT_NE(Column(rough, 5), Column(calm, 5));  // alpha_deg
 }
 
+// A run that blows up names the time and the state, with either integrator:
+// x' = x^2 + y, y' = 0 from x = 1 is infinite at t = 1.
+TEST(SyntheticLog, DivergenceNamesTheTimeAndTheState) {
+  const std::string dir = ::testing::TempDir() + "/flightid_blowup";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/blowup.yaml") << R"(
+name: blowup
+states: {y: m, x: m}
+inputs: {f: m/s}
+parameters: {k: {value: 1.0, unit: 1/(m*s)}}
+equations:
+  - y_dot = f
+  - x_dot = k*x^2
+outputs: {x: m}
+)";
+  std::ofstream(dir + "/fly.yaml") << "model: blowup.yaml\nduration: 3\n"
+                                      "sample_rate: 10\n"
+                                      "initial_state: {x: 1}\n"
+                                      "channels: {x: {column: x_m}}\n";
+  ManeuverSpec m = ReadManeuverFile(dir + "/fly.yaml");
+  for (bool adaptive : {false, true}) {
+    m.adaptive = adaptive;
+    const std::string what =
+        testing::MessageOf<NumericalError>([&] { GenerateSyntheticLog(m, 1); });
+    // RK4 steps past the pole (t = 1.3 s, x not finite); the adaptive pair
+    // stops before it (t = 1.1 s, the first sample it cannot reach) with x
+    // the largest state.
+    EXPECT_NE(
+        what.find(adaptive ? "diverges at t = 1.1 s: the largest state, x,"
+                           : "diverges at t = 1.3 s: state x is not "
+                             "finite"),
+        std::string::npos)
+        << what;
+  }
+}
+
+// The stated input interpolation: x' = f with f a unit step at t = 0.05 s,
+// sampled at 10 Hz (f_0 = 0, f_k = 1 after). Linear between samples, f ramps
+// over the first interval and x_k = dt/2 + (k - 1) dt; held (zoh), f stays 0
+// there and x_k = (k - 1) dt. RK4 integrates both exactly (Simpson's rule on
+// a piecewise-linear input); the log prints 9 digits.
+TEST(SyntheticLog, InputInterpolationIsTheStatedOne) {
+  const std::string dir = ::testing::TempDir() + "/flightid_interp";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/integrator.yaml")
+      << "name: integrator\nstates: {x: m}\ninputs: {f: m/s}\n"
+         "equations:\n  - x_dot = f\noutputs: {x: m}\n";
+  for (const char* how : {"linear", "zoh"}) {
+    std::ofstream(dir + "/step.yaml")
+        << "model: integrator.yaml\nduration: 2\nsample_rate: 10\n"
+           "interpolation: "
+        << how
+        << "\ninputs:\n  f: {signal: step, start: 0.05, amplitude: 1}\n"
+           "channels: {x: {column: x_m}}\n";
+    const std::vector<double> x = Column(
+        GenerateSyntheticLog(ReadManeuverFile(dir + "/step.yaml"), 1).csv, 1);
+    ASSERT_EQ(x.size(), 21u);
+    const double dt = 0.1, first = std::string(how) == "linear" ? dt / 2 : 0.0;
+    EXPECT_EQ(x[0], 0.0);
+    for (size_t k = 1; k < x.size(); ++k)
+      EXPECT_NEAR(x[k], first + (k - 1) * dt, 1e-9) << how << " " << k;
+  }
+}
+
 }  // namespace
 }  // namespace flightid

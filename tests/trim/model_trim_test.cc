@@ -71,5 +71,88 @@ TEST(ModelTrim, NamesAreChecked) {
   EXPECT_NE(what.find("did you mean 'alpha'"), std::string::npos) << what;
 }
 
+const CompiledModel& SixDof() {
+  static const CompiledModel model(
+      io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml")));
+  return model;
+}
+
+double Output(const TrimResult& t, const char* name) {
+  return t.y[static_cast<size_t>(SixDof().FindOutput(name))];
+}
+
+// The rigid-body rates of a steady flight vanish (the position rates are the
+// flight path).
+const std::vector<std::string> kSteady = {"u_dot", "v_dot", "w_dot",
+                                          "p_dot", "q_dot", "r_dot"};
+
+// A steady climb at gamma = 3 deg: theta = alpha + gamma wings level, more
+// thrust than level flight.
+TEST(ModelTrim, SixDofSteadyClimb) {
+  TrimSpec spec;
+  spec.given = {{"u", 104.0}, {"w", 5.0}, {"theta", 0.1}, {"FE", 8000.0}};
+  spec.free = {"u", "w", "theta", "de", "FE"};
+  spec.zero = {"u_dot", "w_dot", "q_dot"};
+  spec.hold = {{"V", 104.67}, {"gamma", 3.0 * M_PI / 180}};
+  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.converged);
+  EXPECT_LT(t.residual_norm, 1e-9);
+  EXPECT_NEAR(Output(t, "theta") - Output(t, "alpha"), 3.0 * M_PI / 180, 1e-9);
+  // Thrust balances drag plus the weight's component W sin(gamma), less the
+  // thrust line's share: at least 7472 kg g sin(3 deg) = 3835 N above level.
+  EXPECT_GT(t.u[3], 8000.0 + 3800.0);
+}
+
+// A level turn at 3 deg/s with zero sideslip. A steady turn has constant
+// Euler rates psi_dot, phi_dot = theta_dot = 0, so the body rates are
+// p = -psi_dot sin(theta), q = psi_dot cos(theta) sin(phi), r = psi_dot
+// cos(theta) cos(phi) (Stevens, Lewis & Johnson 2016, eq. 3.6-3); and with
+// v = 0 the side-force balance reads psi_dot (u cos(theta) cos(phi) + w
+// sin(theta)) = g cos(theta) sin(phi) + ay, ay the side force per mass (the
+// rudder's; with none it is the textbook tan(phi) = G / cos(alpha)).
+TEST(ModelTrim, SixDofCoordinatedTurn) {
+  const double rate = 3.0 * M_PI / 180, V = 104.67, g = 9.80665;
+  TrimSpec spec;
+  spec.given = {
+      {"u", 104.0}, {"w", 5.0}, {"theta", 0.05}, {"phi", 0.5}, {"FE", 8000.0}};
+  spec.free = {"u",   "v",     "w",  "p",  "q",  "r",
+               "phi", "theta", "de", "da", "dr", "FE"};
+  spec.zero = kSteady;
+  spec.zero.push_back("phi_dot");
+  spec.zero.push_back("theta_dot");
+  spec.hold = {{"V", V}, {"beta", 0.0}, {"turn_rate", rate}, {"gamma", 0.0}};
+  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.converged);
+  EXPECT_LT(t.residual_norm, 1e-9);
+  const double u = t.x[0], w = t.x[2], phi = t.x[6], theta = t.x[7];
+  EXPECT_NEAR(t.x[3], -rate * std::sin(theta), 1e-10);
+  EXPECT_NEAR(t.x[4], rate * std::cos(theta) * std::sin(phi), 1e-10);
+  EXPECT_NEAR(t.x[5], rate * std::cos(theta) * std::cos(phi), 1e-10);
+  EXPECT_NEAR(
+      rate * (u * std::cos(theta) * std::cos(phi) + w * std::sin(theta)),
+      g * std::cos(theta) * std::sin(phi) + Output(t, "ay"), 1e-8);
+  // About 29 deg of bank: the textbook tan(phi) = psi_dot V / g = 0.559 to
+  // 2 % (the rest is alpha and the rudder's side force), more than 1 g.
+  EXPECT_NEAR(std::tan(phi), rate * V / g, 0.01);
+  EXPECT_GT(Output(t, "nz"), 1.1);
+}
+
+// The bottom of a steady 2 g pull-up, wings level, level path: from w_dot = 0,
+// q u = nz g - g cos(theta), and the elevator is further up than in level
+// flight (-0.02 rad).
+TEST(ModelTrim, SixDofPullUp) {
+  TrimSpec spec;
+  spec.given = {{"u", 104.0}, {"w", 5.0}, {"theta", 0.1}, {"FE", 8000.0}};
+  spec.free = {"u", "w", "theta", "q", "de", "FE"};
+  spec.zero = {"u_dot", "w_dot", "q_dot"};
+  spec.hold = {{"V", 104.67}, {"nz", 2.0}, {"gamma", 0.0}};
+  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.converged);
+  EXPECT_LT(t.residual_norm, 1e-9);
+  const double g = 9.80665;
+  EXPECT_NEAR(t.x[4] * t.x[0], 2.0 * g - g * std::cos(t.x[7]), 1e-8);
+  EXPECT_LT(t.u[0], -0.02);
+}
+
 }  // namespace
 }  // namespace flightid

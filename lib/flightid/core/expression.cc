@@ -244,10 +244,18 @@ class ExpressionParser {
     SkipSpace();
     if (pos_ < text_.size() && text_[pos_] == '(') {
       const auto f = Functions().find(name);
-      if (f == Functions().end()) {
-        std::vector<std::string> fn;
-        for (const auto& [n, info] : Functions()) fn.push_back(n);
-        Fail(start, "unknown function '" + name + "'" + DidYouMean(name, fn));
+      int table = -1;
+      if (f == Functions().end() && builder_) {
+        const auto& tables = builder_->tape_.tables;
+        for (size_t t = 0; t < tables.size(); ++t) {
+          if (tables[t].name == name) table = static_cast<int>(t);
+        }
+        if (table < 0) {
+          std::vector<std::string> fn;
+          for (const auto& [n, info] : Functions()) fn.push_back(n);
+          for (const auto& t : tables) fn.push_back(t.name);
+          Fail(start, "unknown function '" + name + "'" + DidYouMean(name, fn));
+        }
       }
       ++pos_;
       std::vector<Operand> args;
@@ -269,6 +277,9 @@ class ExpressionParser {
           Fail(pos_, "expected ',' or ')' in the arguments of " + name);
         }
       }
+      // Names only (ReferencedNames): any function; the compiler checks it.
+      if (!builder_) return {};
+      if (table >= 0) return Table(table, args, start);
       if (static_cast<int>(args.size()) != f->second.arity) {
         Fail(start, name + " takes " + std::to_string(f->second.arity) +
                         " argument" + (f->second.arity == 1 ? "" : "s") +
@@ -287,6 +298,28 @@ class ExpressionParser {
     o.slot = (*resolve_)(name);
     if (o.slot < 0)
       Fail(start, "unknown symbol '" + name + "'" + DidYouMean(name, *known_));
+    return o;
+  }
+
+  Operand Table(int index, const std::vector<Operand>& args, size_t start) {
+    const LookupTable& t = builder_->tape_.tables[static_cast<size_t>(index)];
+    if (static_cast<int>(args.size()) != t.arity()) {
+      Fail(start, "table " + t.name + " is " + std::to_string(t.arity()) +
+                      "-D: it takes " + std::to_string(t.arity()) +
+                      " argument" + (t.arity() == 1 ? "" : "s") + ", got " +
+                      std::to_string(args.size()));
+    }
+    const Operand& a = args[0];
+    const Operand& b = args.size() > 1 ? args[1] : args[0];
+    if (a.is_constant && b.is_constant) {
+      Operand o;
+      o.is_constant = true;
+      o.value = t(a.value, b.value);
+      return o;
+    }
+    Operand o;
+    o.slot = builder_->Emit(OpCode::kTable, Materialize(a),
+                            args.size() > 1 ? Materialize(b) : -1, index);
     return o;
   }
 
@@ -377,6 +410,10 @@ void TapeBuilder::MarkSection() {
   tape_.section_ends.push_back(tape_.code.size());
 }
 
+void TapeBuilder::SetTables(std::vector<LookupTable> tables) {
+  tape_.tables = std::move(tables);
+}
+
 void TapeBuilder::Copy(int dst, int src) {
   tape_.code.push_back({OpCode::kCopy, dst, src, -1, -1});
 }
@@ -411,7 +448,7 @@ Tape TapeBuilder::Finish() {
   // there.
   std::vector<int> uses(static_cast<size_t>(next_slot_), 0);
   for (const auto& i : tape_.code) {
-    for (int s : {i.a, i.b, i.c}) {
+    for (int s : {i.a, i.b, i.op == OpCode::kTable ? -1 : i.c}) {
       if (s >= 0) ++uses[static_cast<size_t>(s)];
     }
   }

@@ -8,7 +8,8 @@
 //   power      := primary ('^' unary)?
 //   primary    := number | name | name '(' expression (',' expression)* ')' |
 //   '(' expression ')'
-// Functions: sin cos tan asin acos atan atan2 sqrt exp log abs min max.
+// Functions: sin cos tan asin acos atan atan2 sqrt exp log abs min max, and
+// the model's lookup tables (LookupTable) by name.
 //
 // An expression is parsed once and compiled onto a Tape: a flat list of
 // register instructions over a slot array (inputs, constants, temporaries).
@@ -48,13 +49,77 @@ enum class OpCode : unsigned char {
   kAbs,
   kMin,
   kMax,
-  kMulAdd
+  kMulAdd,
+  kTable  // dst = tables[c](a) or tables[c](a, b)
 };
 
 struct Instruction {
   OpCode op;
-  int dst, a, b, c;  // slots; kMulAdd: dst = a * b + c
+  int dst, a, b, c;  // slots; kMulAdd: dst = a * b + c; kTable: c is the
+                     // table's index, b is -1 for a 1-D table
 };
+
+// Where an expression came from, for error messages.
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;  // column of the first character of the expression text
+};
+
+// A 1-D or 2-D table of a model file, called like a function: linear (1-D) or
+// bilinear (2-D) interpolation between breakpoints, held at the end values
+// outside them (as JSBSim's tables do). With ceres::Jet arguments the result
+// carries the slope of the cell, so tables are differentiated exactly (the
+// derivative jumps at breakpoints and is zero outside).
+struct LookupTable {
+  std::string name;
+  std::vector<double> x, y;    // breakpoints, strictly increasing, SI; y
+                               // empty for a 1-D table
+  std::vector<double> values;  // SI; 2-D: row-major, x.size() rows
+  SourceLocation where;
+  int arity() const { return y.empty() ? 1 : 2; }
+
+  template <typename T>
+  T operator()(const T& a, const T& b) const;
+
+ private:
+  // The cell [bp[i], bp[i+1]] holding v (the argument, already clamped).
+  template <typename T>
+  static size_t Cell(const std::vector<double>& bp, const T& v) {
+    size_t lo = 0, hi = bp.size() - 1;
+    while (hi - lo > 1) {
+      const size_t mid = (lo + hi) / 2;
+      if (v < bp[mid]) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+    return lo;
+  }
+  template <typename T>
+  static T Clamp(const std::vector<double>& bp, const T& v) {
+    if (v < bp.front()) return T(bp.front());
+    if (v > bp.back()) return T(bp.back());
+    return v;
+  }
+};
+
+template <typename T>
+T LookupTable::operator()(const T& a_in, const T& b_in) const {
+  const T a = Clamp(x, a_in);
+  const size_t i = Cell(x, a);
+  const T sx = (a - x[i]) / (x[i + 1] - x[i]);
+  if (y.empty()) return T(values[i]) + sx * (values[i + 1] - values[i]);
+  const T b = Clamp(y, b_in);
+  const size_t j = Cell(y, b);
+  const T sy = (b - y[j]) / (y[j + 1] - y[j]);
+  const size_t n = y.size();
+  const double f00 = values[i * n + j], f01 = values[i * n + j + 1],
+               f10 = values[(i + 1) * n + j], f11 = values[(i + 1) * n + j + 1];
+  return T(f00) + sx * (f10 - f00) + sy * (f01 - f00) +
+         sx * sy * (f11 - f10 - f01 + f00);
+}
 
 // A compiled program over a caller-owned slot array. Slots [0, num_bound) are
 // bound by the caller (states, inputs, parameters, ...), then the program's
@@ -67,13 +132,7 @@ struct Tape {
   // Instruction indices where sections end (MarkSection); the last entry is
   // code.size().
   std::vector<size_t> section_ends;
-};
-
-// Where an expression came from, for error messages.
-struct SourceLocation {
-  std::string file;
-  int line = 0;
-  int column = 0;  // column of the first character of the expression text
+  std::vector<LookupTable> tables;  // called by kTable
 };
 
 // Parses `text` and compiles it onto `builder`'s tape. `resolve` maps a name to
@@ -98,6 +157,8 @@ class TapeBuilder {
               const std::function<bool(const std::string&, double*)>& constant,
               bool* folded,
               double* value);
+  // The tables expressions may call by name (kept in the tape).
+  void SetTables(std::vector<LookupTable> tables);
   // Appends dst = src (to place a result in a fixed slot).
   void Copy(int dst, int src);
   // Reserves a new temporary slot.
@@ -208,6 +269,9 @@ inline void EvaluateRange(const Tape& tape,
         break;
       case OpCode::kMax:
         d = a > slots[i.b] ? a : slots[i.b];
+        break;
+      case OpCode::kTable:
+        d = tape.tables[static_cast<size_t>(i.c)](a, i.b >= 0 ? slots[i.b] : a);
         break;
       case OpCode::kMulAdd:
         d = a * slots[i.b] + slots[i.c];

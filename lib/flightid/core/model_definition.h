@@ -56,6 +56,7 @@ struct ModelDefinition {
       definitions;  // intermediate values, any order (sorted by use)
   std::vector<EquationText> equations;  // "<state>_dot = ..."
   std::vector<OutputDeclaration> outputs;
+  std::vector<LookupTable> tables;  // called in expressions by name
 };
 
 }  // namespace flightid

@@ -4,15 +4,37 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
+#include "flightid/io/experiment_file.h"
 #include "flightid/io/yaml_reader.h"
 
 namespace flightid::io {
 
 namespace {
 
+ModelDefinition ParseModelFileAt(const std::string& text,
+                                 const std::string& path,
+                                 int depth);
+
+// The declarations of `from` appended to `to` (an included file's come first).
+void Merge(ModelDefinition from, ModelDefinition* to) {
+  auto append = [](auto& source, auto& target) {
+    target.insert(target.end(), std::make_move_iterator(source.begin()),
+                  std::make_move_iterator(source.end()));
+  };
+  append(from.states, to->states);
+  append(from.inputs, to->inputs);
+  append(from.parameters, to->parameters);
+  append(from.constants, to->constants);
+  append(from.definitions, to->definitions);
+  append(from.equations, to->equations);
+  append(from.outputs, to->outputs);
+  append(from.tables, to->tables);
+}
+
 class Reader : public YamlReader {
  public:
-  using YamlReader::YamlReader;
+  Reader(std::string path, int depth)
+      : YamlReader(std::move(path)), depth_(depth) {}
 
   // A name with a unit; `unit_node` is null when no unit is written ("-").
   DeclaredQuantity Declare(const YAML::Node& key,
@@ -62,12 +84,32 @@ class Reader : public YamlReader {
       Fail(root,
            "a model file is a YAML mapping (name:, states:, equations:, ...)");
     }
-    CheckKeys(root,
-              {"name", "description", "states", "inputs", "parameters",
-               "constants", "definitions", "equations", "outputs"},
-              "the model file");
+    CheckKeys(
+        root,
+        {"name", "description", "states", "inputs", "parameters", "constants",
+         "definitions", "equations", "outputs", "tables", "include"},
+        "the model file");
     ModelDefinition m;
     m.file = path();
+    // include: [file, ...]: those files' declarations first (paths relative
+    // to this file), so several models share their aerodynamics.
+    if (const YAML::Node inc = root["include"]) {
+      const std::vector<std::string> files =
+          inc.IsSequence() ? StringList(inc, "include")
+                           : std::vector<std::string>{Scalar(inc, "include")};
+      for (const std::string& f : files) {
+        if (depth_ >= 8)
+          Fail(inc, "include nests deeper than 8 files: is there a cycle?");
+        const std::string resolved = ResolvePath(path(), f);
+        std::string text;
+        try {
+          text = Slurp(resolved, "model file");
+        } catch (const InputError&) {
+          Fail(inc, "cannot read the included model file " + resolved);
+        }
+        Merge(ParseModelFileAt(text, resolved, depth_ + 1), &m);
+      }
+    }
     if (root["name"]) m.name = Scalar(root["name"], "name");
     if (root["description"])
       m.description = Scalar(root["description"], "description");
@@ -119,6 +161,9 @@ class Reader : public YamlReader {
                                           : "a definition"));
       }
     }
+    if (const YAML::Node n = map_of("tables")) {
+      for (const auto& kv : n) m.tables.push_back(Table(kv.first, kv.second));
+    }
     if (const YAML::Node n = map_of("outputs")) {
       for (const auto& kv : n) {
         OutputDeclaration o;
@@ -147,6 +192,63 @@ class Reader : public YamlReader {
       }
     }
     return m;
+  }
+
+  // name: {breakpoints: [..] or [[..], [..]], breakpoint_unit: u or [u, v],
+  //        values: [..] or [[..], ..] (a row per first breakpoint), unit: u}
+  LookupTable Table(const YAML::Node& key, const YAML::Node& value) const {
+    LookupTable t;
+    t.name = key.as<std::string>();
+    t.where = Where(key, 0);
+    const std::string what = "table " + t.name;
+    if (!value.IsMap())
+      Fail(key, what + " is {breakpoints: [...], values: [...], unit: ...}");
+    CheckKeys(value, {"breakpoints", "breakpoint_unit", "values", "unit"},
+              what);
+    const YAML::Node bp = value["breakpoints"], v = value["values"];
+    if (!bp || !bp.IsSequence() || bp.size() == 0)
+      Fail(key, what + " needs breakpoints: [x0, x1, ...] (or two lists)");
+    if (!v || !v.IsSequence()) Fail(key, what + " needs values: [...]");
+    const bool two = bp[0].IsSequence();
+    if (two && bp.size() != 2)
+      Fail(bp, what + ": a 2-D table has two breakpoint lists");
+    const YAML::Node bu = value["breakpoint_unit"];
+    if (bu && two != bu.IsSequence())
+      Fail(bu, what + ": give one breakpoint unit per breakpoint list");
+    auto unit_of = [&](const YAML::Node& u) {
+      return u && !u.IsNull() ? ParseUnitAt(u, Scalar(u, "unit")).to_si : 1.0;
+    };
+    const double value_si = unit_of(value["unit"]);
+    auto breakpoints = [&](const YAML::Node& list, double to_si) {
+      if (!list.IsSequence() || list.size() < 2)
+        Fail(list, what + ": a breakpoint list has at least two values");
+      std::vector<double> out;
+      for (const auto& x : list) {
+        out.push_back(Number(x, "breakpoint") * to_si);
+        if (out.size() > 1 && !(out.back() > out[out.size() - 2]))
+          Fail(x, what + ": breakpoints must increase strictly");
+      }
+      return out;
+    };
+    auto row = [&](const YAML::Node& list, size_t n) {
+      if (!list.IsSequence() || list.size() != n)
+        Fail(list, what + ": expected " + std::to_string(n) +
+                       " values, one per breakpoint");
+      for (const auto& x : list)
+        t.values.push_back(Number(x, "value") * value_si);
+    };
+    if (!two) {
+      t.x = breakpoints(bp, unit_of(bu));
+      row(v, t.x.size());
+    } else {
+      t.x = breakpoints(bp[0], bu ? unit_of(bu[0]) : 1.0);
+      t.y = breakpoints(bp[1], bu ? unit_of(bu[1]) : 1.0);
+      if (v.size() != t.x.size())
+        Fail(v, what + ": expected " + std::to_string(t.x.size()) +
+                    " rows, one per first breakpoint");
+      for (const auto& r : v) row(r, t.y.size());
+    }
+    return t;
   }
 
   ParameterDeclaration Parameter(const YAML::Node& key,
@@ -195,18 +297,27 @@ class Reader : public YamlReader {
     }
     return p;
   }
+
+ private:
+  int depth_ = 0;
 };
+
+ModelDefinition ParseModelFileAt(const std::string& text,
+                                 const std::string& path,
+                                 int depth) {
+  const YAML::Node root = YamlReader::Load(text, path);
+  try {
+    return Reader(path, depth).Read(root);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+}
 
 }  // namespace
 
 ModelDefinition ParseModelFile(const std::string& text,
                                const std::string& path) {
-  const YAML::Node root = YamlReader::Load(text, path);
-  try {
-    return Reader(path).Read(root);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
-  }
+  return ParseModelFileAt(text, path, 0);
 }
 
 ModelDefinition ReadModelFile(const std::string& path) {

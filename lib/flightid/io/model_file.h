@@ -19,6 +19,18 @@
 //     alpha: rad                      (the state of that name)
 //     qdot: {unit: rad/s^2, equation: q_dot}
 //
+// Lookup tables for nonlinear data are called like functions, 1-D or 2-D
+// (flightid/core/expression.h, LookupTable):
+//   tables:
+//     CL_table: {breakpoints: [-4, 0, 8, 16], breakpoint_unit: deg,
+//                values: [-0.2, 0.1, 0.7, 1.1]}
+//     Cm_table: {breakpoints: [[-4, 0, 8], [-10, 10]], breakpoint_unit: [deg,
+//                deg], values: [[..2..], [..2..], [..2..]]}   (a row per x)
+//   definitions: [CL = CL_table(alpha), Cm = Cm_table(alpha, de)]
+// and `include: [common.yaml]` takes another file's declarations first (paths
+// relative to this file), as the 6-DOF models share their aerodynamics
+// (datasets/models/six_dof_body.yaml).
+//
 // Values are converted to SI with their units. Errors (YAML syntax, unknown
 // keys, units) name the file, line and column; expression errors are found when
 // the model is compiled (flightid/models/compiled_model.h) with the same

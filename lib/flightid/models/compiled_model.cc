@@ -32,6 +32,23 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   if (m.outputs.empty())
     throw InputError(file, 0, 0, "the model declares no outputs");
 
+  for (const auto& t : m.tables) {
+    if (ReservedNames().count(t.name))
+      fail(t.where, "table '" + t.name +
+                        "' has a function's name; choose "
+                        "another name");
+    for (const auto& u : m.tables) {
+      if (&u != &t && u.name == t.name && u.where.line > t.where.line)
+        fail(u.where, "duplicate table '" + u.name + "' (first on line " +
+                          std::to_string(t.where.line) + ")");
+    }
+  }
+  auto is_table = [&](const std::string& name) {
+    for (const auto& t : m.tables) {
+      if (t.name == name) return true;
+    }
+    return false;
+  };
   // Symbols and their slots.
   std::map<std::string, int> slot;
   std::map<std::string, SourceLocation> declared_at;
@@ -39,6 +56,8 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   auto declare = [&](const std::string& name, const SourceLocation& w, int s) {
     if (ReservedNames().count(name))
       fail(w, "'" + name + "' is a function name; choose another name");
+    if (is_table(name))
+      fail(w, "'" + name + "' is the name of a table; choose another name");
     if (declared_at.count(name)) {
       fail(w, "duplicate name '" + name + "' (first declared on line " +
                   std::to_string(declared_at[name].line) + ")");
@@ -105,6 +124,7 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   std::map<std::string, double> constant_values;
   for (const auto& c : m.constants) constant_values[c.name] = c.value;
   TapeBuilder builder(next);
+  builder.SetTables(m.tables);
   // Definitions are compiled on first use, depth first; `visiting` finds
   // cycles.
   std::vector<std::string> visiting;
@@ -215,7 +235,8 @@ void CompiledModel::HoistInvariants() {
   std::vector<Instruction> prologue, dynamics, outputs;
   for (size_t k = 0; k < tape_.code.size(); ++k) {
     const Instruction& i = tape_.code[k];
-    const unsigned char a = of(i.a), b = of(i.b), c = of(i.c);
+    const unsigned char a = of(i.a), b = of(i.b),
+                        c = i.op == OpCode::kTable ? kInvariant : of(i.c);
     unsigned char d = kNonlinear;
     switch (i.op) {
       case OpCode::kCopy:

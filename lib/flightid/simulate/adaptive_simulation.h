@@ -66,7 +66,8 @@ struct DormandPrince {
 // As SimulateModel (flightid/simulate/model_simulation.h): calls sink(k, y_k)
 // with the outputs `outputs` at every sample and returns the first sample
 // index at which the state or an output is not finite, or at which the step
-// size collapsed, else -1.
+// size collapsed, else -1. final_state, when given, receives the state at the
+// end, or on failure the last state reached.
 template <typename T, typename Sink>
 int SimulateModelAdaptive(const CompiledModel& model,
                           const Eigen::MatrixXd& inputs,
@@ -78,7 +79,8 @@ int SimulateModelAdaptive(const CompiledModel& model,
                           const AdaptiveStepOptions& options,
                           std::vector<T>& workspace,
                           Sink&& sink,
-                          AdaptiveStepStatistics* statistics = nullptr) {
+                          AdaptiveStepStatistics* statistics = nullptr,
+                          T* final_state = nullptr) {
   using internal::DormandPrince;
   using internal::ValueOf;
   using std::isfinite;
@@ -109,7 +111,10 @@ int SimulateModelAdaptive(const CompiledModel& model,
     for (int i = 0; i < ny; ++i) {
       yk[static_cast<size_t>(i)] =
           all_outputs[static_cast<size_t>(outputs[static_cast<size_t>(i)])];
-      if (!isfinite(yk[static_cast<size_t>(i)])) return static_cast<int>(j);
+      if (!isfinite(yk[static_cast<size_t>(i)])) {
+        if (final_state) std::copy(x.begin(), x.end(), final_state);
+        return static_cast<int>(j);
+      }
     }
     sink(j, yk.data());
     if (j + 1 == samples) break;
@@ -168,11 +173,13 @@ int SimulateModelAdaptive(const CompiledModel& model,
       if (h < options.min_step_fraction * dt ||
           stats.accepted + stats.rejected > options.max_steps) {
         if (statistics) *statistics = stats;
+        if (final_state) std::copy(x.begin(), x.end(), final_state);
         return static_cast<int>(j + 1);
       }
     }
   }
   if (statistics) *statistics = stats;
+  if (final_state) std::copy(x.begin(), x.end(), final_state);
   return -1;
 }
 

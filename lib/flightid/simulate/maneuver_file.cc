@@ -18,10 +18,11 @@ class ManeuverReader : public io::YamlReader {
       Fail(root,
            "a maneuver file is a YAML mapping (model:, inputs:, channels:, "
            "...)");
-    CheckKeys(root,
-              {"model", "truth", "duration", "sample_rate", "initial_state",
-               "inputs", "channels", "envelope", "integrator", "turbulence"},
-              "the maneuver file");
+    CheckKeys(
+        root,
+        {"model", "truth", "duration", "sample_rate", "initial_state", "inputs",
+         "channels", "envelope", "integrator", "turbulence", "interpolation"},
+        "the maneuver file");
     ManeuverSpec m;
     m.path = path();
     if (!root["model"])
@@ -59,6 +60,16 @@ class ManeuverReader : public io::YamlReader {
         if (!(e.lower < e.upper))
           Fail(kv.second, "the lower limit must be below the upper one");
         m.envelope.push_back(e);
+      }
+    }
+    if (const YAML::Node in = root["interpolation"]) {
+      const std::string how = Scalar(in, "interpolation");
+      if (how == "zoh") {
+        m.interpolation = InputInterpolation::kZeroOrderHold;
+      } else if (how != "linear") {
+        Fail(in,
+             "interpolation is linear (between samples) or zoh (each "
+             "sample held to the next)");
       }
     }
     if (const YAML::Node in = root["integrator"]) Integrator(in, &m);
@@ -312,12 +323,15 @@ class ManeuverReader : public io::YamlReader {
 
 std::string ManeuverSpec::Describe() const {
   std::string text =
-      adaptive ? "integrator rk45 (relative tolerance " +
-                     FormatNumber("%.3g", tolerances.relative_tolerance) +
-                     ", absolute " +
-                     FormatNumber("%.3g", tolerances.absolute_tolerance) + ")"
-               : "integrator rk4 (fixed step " +
-                     FormatNumber("%.6g", 1.0 / sample_rate) + " s)";
+      std::string(interpolation == InputInterpolation::kLinear
+                      ? "inputs linear between samples; "
+                      : "inputs held from sample to sample (zoh); ") +
+      (adaptive ? "integrator rk45 (relative tolerance " +
+                      FormatNumber("%.3g", tolerances.relative_tolerance) +
+                      ", absolute " +
+                      FormatNumber("%.3g", tolerances.absolute_tolerance) + ")"
+                : "integrator rk4 (fixed step " +
+                      FormatNumber("%.6g", 1.0 / sample_rate) + " s)");
   if (turbulent) {
     const DrydenTurbulence& t = turbulence;
     text += "; Dryden turbulence (MIL-F-8785C) at V " +

@@ -32,7 +32,9 @@
 //     ax: {column: ax_g, unit: g, at: [1.2, 0.1, -0.3]}
 // records a + w' x r + w x (w x r) (Klein & Morelli 2006, eq. 10.19).
 //
-// The integrator (default rk4, the fixed step 1/sample_rate) may be the
+// The inputs are linear between samples unless `interpolation: zoh` holds
+// each sample to the next. The integrator (default rk4, the fixed step
+// 1/sample_rate) may be the
 // adaptive Dormand-Prince pair (flightid/simulate/adaptive_simulation.h):
 //   integrator: {method: rk45, relative_tolerance: 1e-9,
 //                absolute_tolerance: 1e-12}
@@ -91,7 +93,12 @@ struct ManeuverSpec {
   std::vector<std::pair<std::string, SignalSpec>> inputs;
   std::vector<SensorSpec> channels;
   std::vector<EnvelopeLimit> envelope;  // envelope: {alpha: [-0.3, 0.6], ...}
-  bool adaptive = false;                // integrator: rk45
+  // How the recorded inputs are read between samples (interpolation: linear
+  // or zoh).
+  InputInterpolation interpolation = InputInterpolation::kLinear;
+  // Set when `flightid simulate --aircraft` replaced the file's model.
+  std::string aircraft_override;
+  bool adaptive = false;  // integrator: rk45
   AdaptiveStepOptions tolerances;
   bool turbulent = false;
   DrydenTurbulence turbulence;

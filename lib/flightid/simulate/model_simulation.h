@@ -50,7 +50,10 @@ int SimulateRungeKutta(const CompiledModel& model,
     model.BoundOutputs(x.data(), u.data(), w, all_outputs.data());
     for (int j = 0; j < ny; ++j) {
       yk[j] = all_outputs[outputs[j]];
-      if (!isfinite(yk[j])) return static_cast<int>(k);
+      if (!isfinite(yk[j])) {
+        if (final_state) std::copy(x.begin(), x.end(), final_state);
+        return static_cast<int>(k);
+      }
     }
     sink(k, yk.data());
     if (k + 1 == samples) break;
@@ -69,7 +72,10 @@ int SimulateRungeKutta(const CompiledModel& model,
     model.BoundDerivatives(tmp.data(), u.data(), w, k4.data());
     for (int i = 0; i < n; ++i) {
       x[i] += sixth_dt * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-      if (!isfinite(x[i])) return static_cast<int>(k + 1);
+      if (!isfinite(x[i])) {
+        if (final_state) std::copy(x.begin(), x.end(), final_state);
+        return static_cast<int>(k + 1);
+      }
     }
   }
   if (final_state) std::copy(x.begin(), x.end(), final_state);
@@ -238,7 +244,10 @@ int SimulateAffine(const CompiledModel& model,
     apply(c_var, c_con, xk, &yk);
     apply(d_var, d_con, uk, &yk);
     for (int j = 0; j < ny; ++j) {
-      if (!isfinite(yk[static_cast<size_t>(j)])) return static_cast<int>(k);
+      if (!isfinite(yk[static_cast<size_t>(j)])) {
+        if (final_state) std::copy(xk.begin(), xk.end(), final_state);
+        return static_cast<int>(k);
+      }
     }
     sink(k, yk.data());
     if (k + 1 == samples) break;
@@ -248,8 +257,10 @@ int SimulateAffine(const CompiledModel& model,
     apply(p_var, p_con, uk, &next);
     apply(q_var, q_con, un, &next);
     for (int r = 0; r < n; ++r) {
-      if (!isfinite(next[static_cast<size_t>(r)]))
+      if (!isfinite(next[static_cast<size_t>(r)])) {
+        if (final_state) std::copy(next.begin(), next.end(), final_state);
         return static_cast<int>(k + 1);
+      }
     }
     xk.swap(next);
   }
@@ -277,7 +288,9 @@ T* BindWorkspace(const CompiledModel& model,
 // Simulates the model over the input history from x0, calling
 // sink(k, y_k) with the outputs `outputs` at each sample k. Returns the first
 // sample index at which the state or an output is not finite (the sink is not
-// called for it), or -1. Models affine in (x, u) take the transition-matrix
+// called for it), or -1. final_state, when given, receives the state at the
+// end, or on failure the state that was not finite (or whose outputs were
+// not). Models affine in (x, u) take the transition-matrix
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
 // the stage-by-stage evaluation.
 template <typename T, typename Sink>

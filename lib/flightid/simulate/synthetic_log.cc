@@ -156,21 +156,40 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
   std::vector<double> y(static_cast<size_t>(n * model.num_outputs())),
       workspace;
   const int ny = model.num_outputs();
-  const int bad =
-      m.adaptive
-          ? SimulateModelAdaptive(model, inputs, dt,
-                                  InputInterpolation::kLinear, p.data(),
-                                  x0.data(), outputs, m.tolerances, workspace,
-                                  [&](Eigen::Index k, const double* yk) {
-                                    std::copy(yk, yk + ny, y.data() + k * ny);
-                                  })
-          : SimulateOutputs(model, inputs, dt, InputInterpolation::kLinear,
-                            p.data(), x0.data(), outputs, workspace, y.data());
+  std::vector<double> reached(x0.size());
+  const int bad = m.adaptive
+                      ? SimulateModelAdaptive(
+                            model, inputs, dt, m.interpolation, p.data(),
+                            x0.data(), outputs, m.tolerances, workspace,
+                            [&](Eigen::Index k, const double* yk) {
+                              std::copy(yk, yk + ny, y.data() + k * ny);
+                            },
+                            nullptr, reached.data())
+                      : SimulateOutputs(model, inputs, dt, m.interpolation,
+                                        p.data(), x0.data(), outputs, workspace,
+                                        y.data(), reached.data());
   if (bad >= 0) {
+    // Name the state that blew up: the first non-finite one, else (a step
+    // size that collapsed, or an output) the largest.
+    size_t worst = 0;
+    for (size_t i = 0; i < reached.size(); ++i) {
+      if (!std::isfinite(reached[i])) {
+        worst = i;
+        break;
+      }
+      if (std::abs(reached[i]) > std::abs(reached[worst])) worst = i;
+    }
+    const bool finite = std::isfinite(reached[worst]);
     throw NumericalError(
-        "the simulation of " + def.name +
-        " diverges (non-finite state) at t = " + Num(bad * dt) +
-        " s: check the model's parameters and the input amplitudes");
+        "the simulation of " + def.name + " diverges at t = " + Num(bad * dt) +
+        " s: " +
+        (finite
+             ? "the largest state, " + def.states[worst].name + ", is " +
+                   Num(reached[worst]) + " " + def.states[worst].DisplayUnit() +
+                   " (an output is not finite, or the adaptive step "
+                   "collapsed)"
+             : "state " + def.states[worst].name + " is not finite") +
+        "; check the model's parameters and the input amplitudes");
   }
   // The envelope: the first sample where an output leaves its limits.
   for (const EnvelopeLimit& e : m.envelope) {
@@ -259,6 +278,8 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
         << " samples at " << Num(m.sample_rate) << " Hz\n";
   truth << "# " << m.Describe() << "\n";
   truth << "# regenerate: flightid simulate --maneuver=" << m.path
+        << (m.aircraft_override.empty() ? ""
+                                        : " --aircraft=" + m.aircraft_override)
         << " --seed=" << seed << " --log=<log.csv>\n";
   for (const auto& s : m.channels) {
     truth << "# channel " << s.model_name << " -> " << s.column << " ["
