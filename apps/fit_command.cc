@@ -12,6 +12,7 @@
 #include "flightid/identify/equation_error.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/prediction.h"
+#include "flightid/identify/stepwise_regression.h"
 #include "flightid/report/fit_report.h"
 
 DEFINE_string(
@@ -34,14 +35,24 @@ int RunFit(const FitOptions& options, std::ostream& out, std::ostream& err) {
     Experiment experiment = LoadExperiment(options.experiment);
     const io::FitSpec& fit = experiment.spec.fit;
     OutputErrorSummary summary;
-    if (fit.method == "equation_error" ||
-        fit.start_values == "equation_error") {
+    if (fit.method == "stepwise_regression") {
+      // Choose the terms, then estimate the chosen model by equation error
+      // with the others fixed at 0.
+      const StepwiseResult chosen =
+          SelectTermsStepwise(experiment, {fit.f_in, fit.f_out});
+      out << FormatStepwise(chosen);
+      experiment = WithoutDroppedTerms(experiment, chosen);
+    }
+    const bool regression =
+        fit.method == "equation_error" || fit.method == "stepwise_regression";
+    if (regression || fit.start_values == "equation_error") {
       summary = EstimateEquationError(experiment);
       // Fly the equation-error estimates through the data: time histories and
       // fit metrics.
       std::map<std::string, double> values;
       for (const auto& p : summary.estimates) values[p.name] = p.value;
-      if (fit.method == "equation_error") {
+      if (regression) {
+        summary.method = fit.method;
         const PredictionSummary flown = Predict(experiment, values);
         summary.model_outputs = flown.model_outputs;
         summary.fits = flown.fits;
@@ -149,8 +160,8 @@ int CheckFromFlags(const std::vector<std::string>& positional) {
 FLIGHTID_REGISTER_COMMAND(
     fit,
     "fit",
-    "estimate the free parameters of a model from flight data (output or "
-    "equation error)",
+    "estimate the free parameters of a model from flight data (output error, "
+    "equation error, stepwise regression)",
     "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
     __FILE__,
     &FitFromFlags);

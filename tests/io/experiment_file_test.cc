@@ -52,10 +52,12 @@ TEST(ExperimentFile, Errors) {
       p + ":4:3: unknown key 'methd' in fit (did you mean 'method'?) (expected "
           "method, outputs, "
           "initial_state, noise, biases, interpolation, max_iterations, "
-          "convergence, resample_hz, start_values, robust_loss, robust_scale)");
+          "convergence, resample_hz, start_values, robust_loss, robust_scale, "
+          "f_in, f_out)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
-      p + ":3:15: method must be output_error or equation_error");
+      p + ":3:15: method must be output_error, equation_error or "
+          "stepwise_regression");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),
             p + ":1:1: the experiment has no data (data: - {file: log.csv})");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "

@@ -9,6 +9,7 @@
 
 #include "flightid/core/error.h"
 #include "flightid/io/model_file.h"
+#include "flightid/trim/linear_trim.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -152,6 +153,44 @@ TEST(ModelTrim, SixDofPullUp) {
   const double g = 9.80665;
   EXPECT_NEAR(t.x[4] * t.x[0], 2.0 * g - g * std::cos(t.x[7]), 1e-8);
   EXPECT_LT(t.u[0], -0.02);
+}
+
+// In the linear range the Ceres trim of the bundled point-mass aircraft is the
+// foundation's linear trim formula (flightid/trim/linear_trim.h) at every
+// speed, once the lift carries W cos(gamma) less the lift of the inclined
+// thrust, FE sin(alpha + sigmaT): its coefficients are linear in alpha and
+// de (CLV, CDV, CmV set to 0 for the comparison), the pitch attitude is held
+// at 0.05 rad (so gamma = theta - alpha climbs or descends) and q = 0.
+TEST(ModelTrim, PointMassMatchesTheLinearTrimFormulaAgainstSpeed) {
+  const CompiledModel model(io::ReadModelFile(
+      testing::SourcePath("datasets/models/longitudinal_point_mass.yaml")));
+  std::vector<double> p = Values(model);
+  auto value = [&](const char* n) {
+    return p[static_cast<size_t>(model.FindParameter(n))];
+  };
+  for (const char* n : {"CLV", "CDV", "CmV"})
+    p[static_cast<size_t>(model.FindParameter(n))] = 0.0;
+  LinearCoefficientModel lin;
+  lin.CLa = value("CLa"), lin.alpha0 = -value("CL0") / value("CLa");
+  lin.CLde = 0.0, lin.Cm0 = value("Cm0"), lin.Cma = value("Cma");
+  lin.Cmde = value("Cmde");
+  const double m = 7472, g = 9.80665, rho = 0.81935, S = 30.48;
+  const double sigmaT = 3.0 * M_PI / 180;
+  for (double V : {90.0, 104.67, 130.0, 160.0}) {
+    TrimSpec spec;
+    spec.given = {{"V", V}, {"alpha", 0.05}, {"theta", 0.05}, {"FE", 8000}};
+    spec.free = {"alpha", "de", "FE"};
+    spec.zero = {"V_dot", "alpha_dot", "q_dot"};
+    const TrimResult t = TrimModel(model, p, spec);
+    ASSERT_TRUE(t.converged) << V;
+    for (double a : t.xdot) EXPECT_LT(std::abs(a), 1e-8) << V;  // residuals
+    const double alpha = t.x[1], FE = t.u[1], gamma = 0.05 - alpha;
+    const LinearTrimPoint want =
+        LinearTrim(lin, m * g * std::cos(gamma) - FE * std::sin(alpha + sigmaT),
+                   rho, S, V);
+    EXPECT_NEAR(alpha, want.alpha, 1e-9) << V;
+    EXPECT_NEAR(t.u[0], want.elevator, 1e-9) << V;
+  }
 }
 
 }  // namespace

@@ -55,8 +55,7 @@ void Regressors(const CompiledModel& model,
 
 }  // namespace
 
-OutputErrorSummary EstimateEquationError(const Experiment& e) {
-  const auto started = std::chrono::steady_clock::now();
+EquationRegression BuildEquationRegression(const Experiment& e) {
   const CompiledModel& model = *e.model;
   const ModelDefinition& def = model.definition();
   const int n = model.num_states();
@@ -85,7 +84,7 @@ OutputErrorSummary EstimateEquationError(const Experiment& e) {
   // Rows: every state equation at every interior sample (two samples are lost
   // at each end).
   std::vector<Eigen::MatrixXd> phi_rows;
-  std::vector<Eigen::VectorXd> y_rows;
+  std::vector<Eigen::VectorXd> y_rows, xdot_rows;
   std::vector<double> perturbed = values;
   for (int j : free)
     perturbed[static_cast<size_t>(j)] =
@@ -132,15 +131,35 @@ OutputErrorSummary EstimateEquationError(const Experiment& e) {
       }
       phi_rows.push_back(phi);
       y_rows.push_back(xdot - c);
+      xdot_rows.push_back(xdot);
     }
   }
-  const Eigen::Index rows = static_cast<Eigen::Index>(phi_rows.size());
-  Eigen::MatrixXd Phi(rows * n, k);
-  Eigen::VectorXd Y(rows * n);
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    Phi.middleRows(r * n, n) = phi_rows[static_cast<size_t>(r)];
-    Y.segment(r * n, n) = y_rows[static_cast<size_t>(r)];
+  EquationRegression out;
+  out.rows = static_cast<Eigen::Index>(phi_rows.size());
+  out.states = n;
+  out.free = free;
+  out.Phi.resize(out.rows * n, k);
+  out.Y.resize(out.rows * n);
+  out.Xdot.resize(out.rows * n);
+  for (Eigen::Index r = 0; r < out.rows; ++r) {
+    out.Phi.middleRows(r * n, n) = phi_rows[static_cast<size_t>(r)];
+    out.Y.segment(r * n, n) = y_rows[static_cast<size_t>(r)];
+    out.Xdot.segment(r * n, n) = xdot_rows[static_cast<size_t>(r)];
   }
+  return out;
+}
+
+OutputErrorSummary EstimateEquationError(const Experiment& e) {
+  const auto started = std::chrono::steady_clock::now();
+  const CompiledModel& model = *e.model;
+  const ModelDefinition& def = model.definition();
+  const int n = model.num_states();
+  const EquationRegression regression = BuildEquationRegression(e);
+  const Eigen::MatrixXd& Phi = regression.Phi;
+  const Eigen::VectorXd& Y = regression.Y;
+  const Eigen::Index rows = regression.rows;
+  const std::vector<int>& free = regression.free;
+  const int k = static_cast<int>(free.size());
   // Two passes: unweighted, then weighted by each equation's residual variance.
   Eigen::VectorXd weight = Eigen::VectorXd::Ones(n), theta, variance(n);
   for (int pass = 0; pass < 2; ++pass) {

@@ -23,4 +23,17 @@ namespace flightid {
 // free parameters.
 OutputErrorSummary EstimateEquationError(const Experiment& experiment);
 
+// The stacked regression: rows t * states + i hold state equation i at
+// interior sample t (all segments), x'_i - c_i = phi_i theta over the free
+// parameters `free` (model indices). Throws as EstimateEquationError.
+struct EquationRegression {
+  Eigen::MatrixXd Phi;
+  Eigen::VectorXd Y;
+  Eigen::VectorXd Xdot;   // the measured state derivatives, as Y
+  Eigen::Index rows = 0;  // samples
+  int states = 0;
+  std::vector<int> free;
+};
+EquationRegression BuildEquationRegression(const Experiment& experiment);
+
 }  // namespace flightid

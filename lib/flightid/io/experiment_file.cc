@@ -126,14 +126,28 @@ class ExperimentReader : public YamlReader {
     CheckKeys(fit,
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
-               "start_values", "robust_loss", "robust_scale"},
+               "start_values", "robust_loss", "robust_scale", "f_in", "f_out"},
               "fit");
     if (fit["method"]) {
       f.method = Scalar(fit["method"], "method");
-      if (f.method != "output_error" && f.method != "equation_error") {
-        Fail(fit["method"], "method must be output_error or equation_error");
+      if (f.method != "output_error" && f.method != "equation_error" &&
+          f.method != "stepwise_regression") {
+        Fail(fit["method"],
+             "method must be output_error, equation_error or "
+             "stepwise_regression");
       }
     }
+    for (const char* key : {"f_in", "f_out"}) {
+      if (!fit[key]) continue;
+      const double v = Number(fit[key], key);
+      if (!(v > 0))
+        Fail(fit[key], std::string(key) + " is a partial F threshold: > 0");
+      (std::string(key) == "f_in" ? f.f_in : f.f_out) = v;
+    }
+    if (f.f_out > f.f_in)
+      Fail(fit["f_out"] ? fit["f_out"] : fit,
+           "f_out must not exceed f_in, or a term could enter and leave "
+           "forever");
     f.outputs = StringList(fit["outputs"], "outputs");
     if (fit["start_values"]) {
       f.start_values = Scalar(fit["start_values"], "start_values");

@@ -12,17 +12,24 @@
 //     de: {column: elevator_deg, unit: deg, shift: -0.02}
 //     da: {expression: "(ail_right - ail_left)/2", unit: deg}
 //   fit:
-//     method: output_error             # or equation_error
-//     start_values: model              # or equation_error (output error starts
-//     from its estimates) outputs: [alpha, q] initial_state: first_sample #
-//     first_sample | estimate | given per data item noise: estimate # or
-//     {alpha: 1e-6, q: 4e-6} (variances, SI) biases: []                       #
-//     outputs with a bias per segment interpolation: linear            # inputs
-//     between samples: linear | zoh max_iterations: 100 convergence: 1e-6 #
-//     relative change of det(R) between relaxations resample_hz: 0 # resample
-//     to a uniform rate (linear), only on request
-//     robust_loss: none                # huber | cauchy (outlying samples)
-//     robust_scale: 1.345              # in noise sigmas (default per loss)
+//     method: output_error      # or equation_error, stepwise_regression
+//     f_in: 4                   # stepwise: partial F to enter ...
+//     f_out: 4                  # ... and to stay
+//     start_values: model       # or equation_error (output error starts
+//                               # from its estimates)
+//     outputs: [alpha, q]
+//     initial_state: first_sample   # first_sample | estimate | given per
+//                                   # data item
+//     noise: estimate           # or {alpha: 1e-6, q: 4e-6} (variances, SI)
+//     biases: []                # outputs with a bias per segment
+//     interpolation: linear     # inputs between samples: linear | zoh
+//     max_iterations: 100
+//     convergence: 1e-6         # relative change of det(R) between
+//                               # relaxations
+//     resample_hz: 0            # resample to a uniform rate (linear), only
+//                               # on request
+//     robust_loss: none         # huber | cauchy (outlying samples)
+//     robust_scale: 1.345       # in noise sigmas (default per loss)
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel
@@ -71,6 +78,9 @@ struct FitSpec {
   double resample_hz = 0.0;
   std::string robust_loss = "none";  // none | huber | cauchy
   double robust_scale = 0.0;         // in noise standard deviations; 0: default
+  // Stepwise regression (method: stepwise_regression): partial F to enter
+  // and to stay.
+  double f_in = 4.0, f_out = 4.0;
   int line = 0;
 };
 

@@ -74,14 +74,8 @@ class CompiledModel {
   template <typename T, typename U>
   void BoundDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
     if (affine_ && !native_) {
-      const int n = num_states(), m = num_inputs(), stride = 1 + n + m;
-      const T* M = workspace + tape_.num_slots;
-      for (int r = 0; r < n; ++r, M += stride) {
-        T acc = M[0];
-        for (int j = 0; j < n; ++j) acc += M[1 + j] * x[j];
-        for (int j = 0; j < m; ++j) acc += M[1 + n + j] * u[j];
-        xdot[r] = acc;
-      }
+      AffineProduct(num_states(), num_inputs(), workspace + tape_.num_slots, x,
+                    u, xdot);
       return;
     }
     TapeDerivatives(x, u, workspace, xdot);
@@ -142,6 +136,25 @@ class CompiledModel {
   size_t num_invariant_instructions() const { return prologue_end_; }
 
  private:
+  // xdot = c + A x + B u from the rows [c | A | B] (stride 1 + n + m). The
+  // pointers do not alias (restrict), so the compiler keeps the rows'
+  // products in registers and overlaps successive calls, as it does for a
+  // hand-written function.
+  template <typename T, typename U>
+  static void AffineProduct(int n,
+                            int m,
+                            const T* __restrict M,
+                            const T* __restrict x,
+                            const U* __restrict u,
+                            T* __restrict xdot) {
+    const int stride = 1 + n + m;
+    for (int r = 0; r < n; ++r, M += stride) {
+      T acc = M[0];
+      for (int j = 0; j < n; ++j) acc += M[1 + j] * x[j];
+      for (int j = 0; j < m; ++j) acc += M[1 + n + j] * u[j];
+      xdot[r] = acc;
+    }
+  }
   template <typename T>
   void BindParameterSlots(const T* p, T* workspace) const {
     for (int i = 0; i < num_parameters(); ++i)
