@@ -225,7 +225,10 @@ void Evaluate(benchmark::State& state, const flightid::CompiledModel& model) {
   for (auto _ : state) {
     model.BoundDerivatives(x, u, w.data(), xdot);
     benchmark::DoNotOptimize(xdot);
-    x[0] = x[0] + T(1e-12);
+    // Every argument moves, so no part of f is loop-invariant (with x[0]
+    // alone moving, the compiler hoists the rest of the inlined hand-written
+    // f out of the loop and times two of its eight products).
+    x[0] = x[0] + T(1e-12), x[1] = x[1] + T(1e-12), u[0] = u[0] + T(1e-12);
   }
 }
 template <typename T>
@@ -248,7 +251,10 @@ void BM_HandWritten(benchmark::State& state) {
   for (auto _ : state) {
     HandWritten(x, u, p.data(), xdot);
     benchmark::DoNotOptimize(xdot);
-    x[0] = x[0] + T(1e-12);
+    // Every argument moves, so no part of f is loop-invariant (with x[0]
+    // alone moving, the compiler hoists the rest of the inlined hand-written
+    // f out of the loop and times two of its eight products).
+    x[0] = x[0] + T(1e-12), x[1] = x[1] + T(1e-12), u[0] = u[0] + T(1e-12);
   }
 }
 using Jet8 = ceres::Jet<double, 8>;

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "flightid/core/error.h"
 #include "flightid/io/model_file.h"
@@ -140,6 +144,54 @@ equations:
 outputs: {a: rad}
 )")
                    .is_affine());
+}
+
+// The affine product after binding (unrolled for n <= 4 states and m < 8
+// inputs, a loop otherwise) equals the tape's evaluation for every shape:
+// x_i' = c_i + sum_j a_ij x_j + sum_j b_ij u_j with distinct coefficients.
+TEST(CompiledModel, AffineProductOfEveryShapeMatchesTheTape) {
+  for (const auto& [n, m] : std::vector<std::pair<int, int>>{{1, 0},
+                                                             {2, 1},
+                                                             {2, 2},
+                                                             {3, 1},
+                                                             {4, 1},
+                                                             {4, 2},
+                                                             {4, 3},
+                                                             {5, 2},
+                                                             {1, 9},
+                                                             {2, 8}}) {
+    std::string text = "states: {";
+    for (int i = 0; i < n; ++i)
+      text += (i ? ", x" : "x") + std::to_string(i) + ": m";
+    text += "}\ninputs: {";
+    for (int j = 0; j < m; ++j)
+      text += (j ? ", u" : "u") + std::to_string(j) + ": m";
+    text += "}\nequations:\n";
+    for (int i = 0; i < n; ++i) {
+      text += "  - x" + std::to_string(i) +
+              "_dot = " + std::to_string(0.1 * i + 0.05);
+      for (int j = 0; j < n; ++j)
+        text += " + " + std::to_string(0.01 * (7 * i + j + 1)) + "*x" +
+                std::to_string(j);
+      for (int j = 0; j < m; ++j)
+        text += " - " + std::to_string(0.03 * (5 * i + j + 1)) + "*u" +
+                std::to_string(j);
+      text += "\n";
+    }
+    text += "outputs: {x0: m}\n";
+    const CompiledModel model = Compile(text);
+    ASSERT_TRUE(model.is_affine()) << n << "x" << m;
+    std::vector<double> w(static_cast<size_t>(model.workspace_size())), f(n),
+        g(n), x(n), u(std::max(m, 1)), p;
+    for (int i = 0; i < n; ++i) x[i] = 0.3 - 0.2 * i;
+    for (int j = 0; j < m; ++j) u[j] = 0.05 + 0.01 * j;
+    model.InitializeWorkspace(w.data());
+    model.Derivatives(x.data(), u.data(), p.data(), w.data(), f.data());
+    model.BindParameters(p.data(), w.data());
+    model.BoundDerivatives(x.data(), u.data(), w.data(), g.data());
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(g[i], f[i], 1e-14) << n << "x" << m << " row " << i;
+  }
 }
 
 }  // namespace

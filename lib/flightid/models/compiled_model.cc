@@ -271,6 +271,11 @@ void CompiledModel::HoistInvariants() {
   affine_ = true;
   for (int s : derivative_slots_) affine_ = affine_ && of(s) != kNonlinear;
   for (int s : output_slots_) affine_ = affine_ && of(s) != kNonlinear;
+  // The shape picks an unrolled product for small models (compiled_model.h,
+  // AffineProduct); 0 is the general loop.
+  affine_shape_ = !affine_           ? -1
+                  : num_inputs() < 8 ? num_states() * 8 + num_inputs()
+                                     : 0;
   prologue_end_ = prologue.size();
   dynamics_end_ = prologue_end_ + dynamics.size();
   tape_.code = std::move(prologue);

@@ -73,9 +73,10 @@ class CompiledModel {
   }
   template <typename T, typename U>
   void BoundDerivatives(const T* x, const U* u, T* workspace, T* xdot) const {
-    if (affine_ && !native_) {
-      AffineProduct(num_states(), num_inputs(), workspace + tape_.num_slots, x,
-                    u, xdot);
+    if (affine_shape_ >= 0) {
+      // The states take slots [0, n) and the inputs [n, n + m).
+      AffineProduct(affine_shape_, input_base_, parameter_base_ - input_base_,
+                    workspace + tape_.num_slots, x, u, xdot);
       return;
     }
     TapeDerivatives(x, u, workspace, xdot);
@@ -141,17 +142,52 @@ class CompiledModel {
   // products in registers and overlaps successive calls, as it does for a
   // hand-written function.
   template <typename T, typename U>
-  static void AffineProduct(int n,
+  static void AffineProduct(int shape,
+                            int n,
                             int m,
                             const T* __restrict M,
                             const T* __restrict x,
                             const U* __restrict u,
                             T* __restrict xdot) {
+    if constexpr (std::is_same_v<T, double> && std::is_same_v<U, double>) {
+      // Small models (the short-period and 4-state linear ones) with the
+      // sizes known: unrolled, as a hand-written function is.
+      switch (shape) {  // n * 8 + m
+        case 2 * 8 + 1:
+          return AffineFixed<2, 1>(M, x, u, xdot);
+        case 2 * 8 + 2:
+          return AffineFixed<2, 2>(M, x, u, xdot);
+        case 3 * 8 + 1:
+          return AffineFixed<3, 1>(M, x, u, xdot);
+        case 4 * 8 + 1:
+          return AffineFixed<4, 1>(M, x, u, xdot);
+        case 4 * 8 + 2:
+          return AffineFixed<4, 2>(M, x, u, xdot);
+        case 4 * 8 + 3:
+          return AffineFixed<4, 3>(M, x, u, xdot);
+        default:
+          break;
+      }
+    }
     const int stride = 1 + n + m;
     for (int r = 0; r < n; ++r, M += stride) {
       T acc = M[0];
       for (int j = 0; j < n; ++j) acc += M[1 + j] * x[j];
       for (int j = 0; j < m; ++j) acc += M[1 + n + j] * u[j];
+      xdot[r] = acc;
+    }
+  }
+  template <int N, int M>
+  static void AffineFixed(const double* __restrict K,
+                          const double* __restrict x,
+                          const double* __restrict u,
+                          double* __restrict xdot) {
+    constexpr int stride = 1 + N + M;
+    for (int r = 0; r < N; ++r) {
+      const double* row = K + r * stride;
+      double acc = row[0];
+      for (int j = 0; j < N; ++j) acc += row[1 + j] * x[j];
+      for (int j = 0; j < M; ++j) acc += row[1 + N + j] * u[j];
       xdot[r] = acc;
     }
   }
@@ -217,6 +253,9 @@ class CompiledModel {
   Tape tape_;
   size_t prologue_end_ = 0, dynamics_end_ = 0;
   bool affine_ = false;
+  // n * 8 + m of an affine tape model with m < 8, 0 for a larger affine one,
+  // -1 otherwise.
+  int affine_shape_ = -1;
   int input_base_ = 0, parameter_base_ = 0, constant_base_ = 0;
   std::vector<int> derivative_slots_, output_slots_;
 };
