@@ -628,12 +628,10 @@ bool OutputErrorSummary::IsSolutionUsable() const {
 
 std::string OutputErrorSummary::BriefReport() const {
   std::ostringstream o;
-  if (method == "equation_error" || method == "stepwise_regression") {
-    o << (method == "equation_error" ? "equation error: "
-                                     : "stepwise regression, then equation "
-                                       "error: ")
-      << termination << ", " << FormatNumber("%.3g", wall_time_s * 1000.0)
-      << " ms";
+  if (method != "output_error") {  // equation error, after stepwise or not
+    o << (method == "equation_error" ? "" : "stepwise regression, then ")
+      << "equation error: " << termination << ", "
+      << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
   o << "output error: " << (converged ? "converged" : "NOT converged")

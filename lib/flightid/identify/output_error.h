@@ -103,8 +103,9 @@ struct RelaxationStep {
 };
 
 struct OutputErrorSummary {
-  std::string method = "output_error";  // or "equation_error"
-                                        // (flightid/identify/equation_error.h)
+  // output_error, equation_error or stepwise_regression
+  // (flightid/identify/equation_error.h, stepwise_regression.h).
+  std::string method = "output_error";
   bool converged = false;
   std::string termination;  // why it stopped
   int relaxations = 0;
