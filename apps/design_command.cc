@@ -43,10 +43,6 @@ DEFINE_string(phases,
 namespace flightid::apps {
 namespace {
 
-std::string Num(const char* format, double v) {
-  return FormatNumber(format, v);
-}
-
 // The orthogonal multisines of the flag form.
 std::vector<std::pair<std::string, SignalSpec>> MultisinesFromFlags(
     double* duration) {
@@ -84,11 +80,8 @@ std::vector<std::pair<std::string, SignalSpec>> MultisinesFromFlags(
                        std::to_string(names.size()) + "th harmonic)");
     if (FLAGS_phases == "minimized")
       s.phases = MinimizePeakFactor(s, 1.0 / FLAGS_sample_rate);
-    s.amplitude = 1.0;
-    double peak = 0;
-    for (double t = 0; t < s.duration; t += 0.1 / FLAGS_sample_rate)
-      peak = std::max(peak, std::abs(SignalValue(s, t)));
-    s.amplitude = FLAGS_limit * unit->to_si / peak;
+    s.amplitude =
+        AmplitudeForPeak(s, FLAGS_limit * unit->to_si, 0.1 / FLAGS_sample_rate);
     signals.push_back({names[i], s});
   }
   *duration = FLAGS_period;
@@ -124,7 +117,8 @@ int RunDesign(const std::vector<std::string>& positional) {
     std::ostringstream report;
     report << "flightid design: " << signals.size() << " input"
            << (signals.size() == 1 ? "" : "s") << ", " << n << " samples at "
-           << Num("%.6g", rate) << " Hz (" << Num("%.6g", duration) << " s)\n";
+           << FormatNumber("%.6g", rate) << " Hz ("
+           << FormatNumber("%.6g", duration) << " s)\n";
     for (const auto& [name, s] : signals) {
       columns.push_back(SampleSignal(s, dt, n));
       // The excursion about the offset, in the signal's unit.
@@ -174,11 +168,11 @@ int RunDesign(const std::vector<std::string>& positional) {
       csv << "," << name << (s.unit.empty() ? "" : "_" + s.unit);
     csv << "\n";
     for (int k = 0; k < n; ++k) {
-      csv << Num("%.9g", k * dt);
+      csv << FormatNumber("%.9g", k * dt);
       for (size_t i = 0; i < signals.size(); ++i)
         csv << ","
-            << Num("%.9g", columns[i][static_cast<size_t>(k)] /
-                               signals[i].second.to_si);
+            << FormatNumber("%.9g", columns[i][static_cast<size_t>(k)] /
+                                        signals[i].second.to_si);
       csv << "\n";
     }
     WriteFilesAtomically({{FLAGS_signals, csv.str()}});

@@ -230,6 +230,15 @@ double Shape(const SignalSpec& s, double t) {
 
 }  // namespace
 
+double AmplitudeForPeak(SignalSpec s, double peak, double step) {
+  s.amplitude = 1.0, s.offset = 0.0;
+  const double length = SignalLength(s);
+  double largest = 0;
+  for (double t = 0; t <= length; t += step)
+    largest = std::max(largest, std::abs(SignalValue(s, s.start + t)));
+  return largest > 0 ? peak / largest : 0.0;
+}
+
 double SignalValue(const SignalSpec& s, double t) {
   return s.offset + Shape(s, t);
 }

@@ -61,6 +61,11 @@ double TimeUnitFor3211(double natural_frequency);
 // 3-2-1-1, the duration for sweeps and multisines.
 double SignalLength(const SignalSpec& spec);
 
+// The amplitude that makes the signal's largest excursion about its offset
+// equal `peak` (SI), sampled every `step` seconds over its active length:
+// how a maneuver's `limit:` and `flightid design --limit` scale a signal.
+double AmplitudeForPeak(SignalSpec spec, double peak, double step);
+
 // Value at time t.
 double SignalValue(const SignalSpec& spec, double t);
 

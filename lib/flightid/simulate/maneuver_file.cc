@@ -303,14 +303,7 @@ class ManeuverReader : public io::YamlReader {
       // Scale the signal so its largest excursion reaches the limit.
       const double peak = Number(limit, "limit") * to_si;
       if (!(peak > 0)) Fail(limit, "limit must be positive");
-      s.amplitude = 1.0;
-      const double offset = s.offset, length = SignalLength(s);
-      s.offset = 0;
-      double largest = 0;
-      for (double t = 0; t <= length; t += 0.1 / sample_rate_)
-        largest = std::max(largest, std::abs(SignalValue(s, s.start + t)));
-      s.amplitude = largest > 0 ? peak / largest : 0.0;
-      s.offset = offset;
+      s.amplitude = AmplitudeForPeak(s, peak, 0.1 / sample_rate_);
     }
     return s;
   }
