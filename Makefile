@@ -40,6 +40,10 @@ test: build test-deps
 	@$(MAKE) --no-print-directory sanitize
 
 SANITIZE_DIR ?= build-asan
+# Tests labelled `long` (about 107 s each under the sanitizers, tests/identify/CMakeLists.txt) are
+# left out of the Sanitize half to keep `make test` within CI's budget; run them with
+#   make sanitize SANITIZE_CTEST_ARGS=
+SANITIZE_CTEST_ARGS ?= -LE long
 sanitize: deps test-deps
 	@if [ ! -f $(SANITIZE_DIR)/CMakeCache.txt ]; then \
 	  cmake -S . -B $(SANITIZE_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Sanitize \
@@ -48,7 +52,7 @@ sanitize: deps test-deps
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) --timeout 600
+	  ctest --output-on-failure -j $(JOBS) --timeout 600 $(SANITIZE_CTEST_ARGS)
 
 FUZZ_SECONDS ?= 60
 fuzz:

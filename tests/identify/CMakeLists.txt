@@ -5,7 +5,11 @@ target_include_directories(flightid_test_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE
 flightid_add_test(identify experiment_test)
 flightid_add_test(identify output_error_test DEPS flightid_test_synthetic)
 flightid_add_test(identify segment_cost_test DEPS flightid_test_synthetic)
-flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic)
+# Label `long`: a hundred fits (monte_carlo_test) and a 12-state fit with 22 Jet parameters
+# (turbulence_fit_test) take 1-2 s here but about 107 s each under the sanitizers, most of the
+# Sanitize half of `make test`. That half skips the label (Makefile SANITIZE_CTEST_ARGS); their
+# code paths run sanitized in cli_montecarlo, cli_montecarlo_plan and nonlinear_model_test.
+flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic LABELS long)
 flightid_add_test(identify attas_test)
 flightid_add_test(identify prediction_test)
 flightid_add_test(identify fit_metrics_test)
@@ -15,4 +19,4 @@ flightid_add_test(identify native_model_test DEPS flightid_test_synthetic)
 flightid_add_test(identify nonlinear_model_test DEPS flightid_test_synthetic)
 flightid_add_test(identify lateral_test DEPS flightid_test_synthetic)
 flightid_add_test(identify stepwise_regression_test)
-flightid_add_test(identify turbulence_fit_test)
+flightid_add_test(identify turbulence_fit_test LABELS long)
