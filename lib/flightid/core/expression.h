@@ -183,10 +183,100 @@ std::vector<std::string> ReferencedNames(const std::string& text,
 
 template <typename T>
 inline void EvaluateRange(const Tape& tape, size_t begin, size_t end, T* slots);
+// With ceres::Jet slots, flightid/models/jet_tape.h has a faster overload.
 
 template <typename T>
 inline void Evaluate(const Tape& tape, T* slots) {
   EvaluateRange(tape, 0, tape.code.size(), slots);
+}
+
+// One instruction of the tape (inlined into the loops that run tapes: as a
+// call per instruction it made the double tape 40 % slower).
+template <typename T>
+[[gnu::always_inline]] inline void ExecuteInstruction(const Tape& tape,
+                                                      const Instruction& i,
+                                                      T* slots) {
+  using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos,
+      std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
+  T& d = slots[i.dst];
+  const T& a = slots[i.a];
+  switch (i.op) {
+    case OpCode::kCopy:
+      d = a;
+      break;
+    case OpCode::kNeg:
+      d = -a;
+      break;
+    case OpCode::kAdd:
+      d = a + slots[i.b];
+      break;
+    case OpCode::kSub:
+      d = a - slots[i.b];
+      break;
+    case OpCode::kMul:
+      d = a * slots[i.b];
+      break;
+    case OpCode::kDiv:
+      d = a / slots[i.b];
+      break;
+    case OpCode::kPow:
+      d = pow(a, slots[i.b]);
+      break;
+    case OpCode::kSquare:
+      d = a * a;
+      break;
+    case OpCode::kCube:
+      d = a * a * a;
+      break;
+    case OpCode::kInverse:
+      d = T(1.0) / a;
+      break;
+    case OpCode::kSin:
+      d = sin(a);
+      break;
+    case OpCode::kCos:
+      d = cos(a);
+      break;
+    case OpCode::kTan:
+      d = tan(a);
+      break;
+    case OpCode::kAsin:
+      d = asin(a);
+      break;
+    case OpCode::kAcos:
+      d = acos(a);
+      break;
+    case OpCode::kAtan:
+      d = atan(a);
+      break;
+    case OpCode::kAtan2:
+      d = atan2(a, slots[i.b]);
+      break;
+    case OpCode::kSqrt:
+      d = sqrt(a);
+      break;
+    case OpCode::kExp:
+      d = exp(a);
+      break;
+    case OpCode::kLog:
+      d = log(a);
+      break;
+    case OpCode::kAbs:
+      d = abs(a);
+      break;
+    case OpCode::kMin:
+      d = a < slots[i.b] ? a : slots[i.b];
+      break;
+    case OpCode::kMax:
+      d = a > slots[i.b] ? a : slots[i.b];
+      break;
+    case OpCode::kTable:
+      d = tape.tables[static_cast<size_t>(i.c)](a, i.b >= 0 ? slots[i.b] : a);
+      break;
+    case OpCode::kMulAdd:
+      d = a * slots[i.b] + slots[i.c];
+      break;
+  }
 }
 
 template <typename T>
@@ -194,90 +284,8 @@ inline void EvaluateRange(const Tape& tape,
                           size_t begin,
                           size_t end,
                           T* slots) {
-  using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos,
-      std::exp, std::log, std::pow, std::sin, std::sqrt, std::tan;
-  for (size_t k = begin; k < end; ++k) {
-    const Instruction& i = tape.code[k];
-    T& d = slots[i.dst];
-    const T& a = slots[i.a];
-    switch (i.op) {
-      case OpCode::kCopy:
-        d = a;
-        break;
-      case OpCode::kNeg:
-        d = -a;
-        break;
-      case OpCode::kAdd:
-        d = a + slots[i.b];
-        break;
-      case OpCode::kSub:
-        d = a - slots[i.b];
-        break;
-      case OpCode::kMul:
-        d = a * slots[i.b];
-        break;
-      case OpCode::kDiv:
-        d = a / slots[i.b];
-        break;
-      case OpCode::kPow:
-        d = pow(a, slots[i.b]);
-        break;
-      case OpCode::kSquare:
-        d = a * a;
-        break;
-      case OpCode::kCube:
-        d = a * a * a;
-        break;
-      case OpCode::kInverse:
-        d = T(1.0) / a;
-        break;
-      case OpCode::kSin:
-        d = sin(a);
-        break;
-      case OpCode::kCos:
-        d = cos(a);
-        break;
-      case OpCode::kTan:
-        d = tan(a);
-        break;
-      case OpCode::kAsin:
-        d = asin(a);
-        break;
-      case OpCode::kAcos:
-        d = acos(a);
-        break;
-      case OpCode::kAtan:
-        d = atan(a);
-        break;
-      case OpCode::kAtan2:
-        d = atan2(a, slots[i.b]);
-        break;
-      case OpCode::kSqrt:
-        d = sqrt(a);
-        break;
-      case OpCode::kExp:
-        d = exp(a);
-        break;
-      case OpCode::kLog:
-        d = log(a);
-        break;
-      case OpCode::kAbs:
-        d = abs(a);
-        break;
-      case OpCode::kMin:
-        d = a < slots[i.b] ? a : slots[i.b];
-        break;
-      case OpCode::kMax:
-        d = a > slots[i.b] ? a : slots[i.b];
-        break;
-      case OpCode::kTable:
-        d = tape.tables[static_cast<size_t>(i.c)](a, i.b >= 0 ? slots[i.b] : a);
-        break;
-      case OpCode::kMulAdd:
-        d = a * slots[i.b] + slots[i.c];
-        break;
-    }
-  }
+  for (size_t k = begin; k < end; ++k)
+    ExecuteInstruction(tape, tape.code[k], slots);
 }
 
 // Writes the tape's constants into their slots (once per slot array).

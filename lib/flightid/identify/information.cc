@@ -11,6 +11,7 @@ namespace flightid {
 
 InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& F) {
   const Eigen::Index p = F.rows();
+  if (p == 0) return InformationAnalysis{};
   const Eigen::VectorXd scale =
       F.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
@@ -64,34 +65,67 @@ Eigen::Index PaddedLength(Eigen::Index n,
   return N;
 }
 
+// One real-input FFT per thread: Eigen's kissfft keeps the plan (factors and
+// twiddles) of every length it has run, so a fit's transforms compute their
+// twiddles once instead of once per call.
+Eigen::FFT<double>& ThreadFft() {
+  thread_local Eigen::FFT<double> fft = [] {
+    Eigen::FFT<double> f;
+    // Real sequences: the half spectrum, bins 0..N/2, holds everything.
+    f.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+    return f;
+  }();
+  return fft;
+}
+
+// The half spectrum of the first n values of `values` padded with zeros to N
+// (padded is scratch of length N).
+void PaddedTransform(const double* values,
+                     Eigen::Index n,
+                     std::vector<double>* padded,
+                     std::vector<std::complex<double>>* spectrum) {
+  std::copy(values, values + n, padded->begin());
+  std::fill(padded->begin() + n, padded->end(), 0.0);
+  ThreadFft().fwd(*spectrum, *padded);
+}
+
 }  // namespace
+
+LagCorrelator::LagCorrelator(Eigen::Index n, Eigen::Index max_lag)
+    : n_(n),
+      max_lag_(max_lag),
+      lags_(0),
+      N_(PaddedLength(n, max_lag, &lags_)) {}
+
+LagCorrelator::Spectrum LagCorrelator::Transform(
+    const Eigen::VectorXd& a) const {
+  std::vector<double> padded(static_cast<size_t>(N_));
+  Spectrum out;
+  PaddedTransform(a.data(), std::min(n_, a.size()), &padded, &out);
+  return out;
+}
+
+std::vector<double> LagCorrelator::Products(const Spectrum& a,
+                                            const Spectrum& b) const {
+  // sum_k a_k b_(k+tau) is the circular cross-correlation: conj(A) B; with
+  // N >= n + lags the lags -lags..lags do not wrap.
+  Spectrum ab(a.size());
+  for (size_t f = 0; f < a.size(); ++f) ab[f] = std::conj(a[f]) * b[f];
+  std::vector<double> back;
+  ThreadFft().inv(back, ab, N_);
+  std::vector<double> out(static_cast<size_t>(2 * max_lag_ + 1), 0.0);
+  for (Eigen::Index t = -lags_; t <= lags_; ++t) {
+    out[static_cast<size_t>(max_lag_ + t)] =
+        back[static_cast<size_t>(t >= 0 ? t : N_ + t)];
+  }
+  return out;
+}
 
 std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
                                    const Eigen::VectorXd& b,
                                    Eigen::Index max_lag) {
-  using Complex = std::complex<double>;
-  const Eigen::Index n = a.size();
-  Eigen::Index lags = 0;
-  const Eigen::Index N = PaddedLength(n, max_lag, &lags);
-  Eigen::FFT<double> fft;
-  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  std::vector<double> padded(static_cast<size_t>(N), 0.0), back;
-  std::vector<Complex> A, B;
-  std::copy(a.data(), a.data() + n, padded.begin());
-  fft.fwd(A, padded);
-  std::fill(padded.begin(), padded.end(), 0.0);
-  std::copy(b.data(), b.data() + n, padded.begin());
-  fft.fwd(B, padded);
-  // sum_k a_k b_(k+tau) is the circular cross-correlation: conj(A) B; with
-  // N >= n + lags the lags -lags..lags do not wrap.
-  for (size_t f = 0; f < A.size(); ++f) A[f] = std::conj(A[f]) * B[f];
-  fft.inv(back, A, N);
-  std::vector<double> out(static_cast<size_t>(2 * max_lag + 1), 0.0);
-  for (Eigen::Index t = -lags; t <= lags; ++t) {
-    out[static_cast<size_t>(max_lag + t)] =
-        back[static_cast<size_t>(t >= 0 ? t : N + t)];
-  }
-  return out;
+  const LagCorrelator correlator(a.size(), max_lag);
+  return correlator.Products(correlator.Transform(a), correlator.Transform(b));
 }
 
 Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
@@ -101,15 +135,12 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   const Eigen::Index p = static_cast<Eigen::Index>(J.size()), n = e.size();
   Eigen::Index lags = 0;
   const Eigen::Index N = PaddedLength(n, max_lag, &lags);
-  Eigen::FFT<double> fft;
-  // Real sequences: the half spectrum, bins 0..N/2, holds everything.
-  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  Eigen::FFT<double>& fft = ThreadFft();
   // Autocovariance by the periodogram of the zero-padded residuals: with
   // N >= n + lags the circular lags 0..lags equal the linear ones.
-  std::vector<double> padded(static_cast<size_t>(N), 0.0), back;
-  for (Eigen::Index k = 0; k < n; ++k) padded[static_cast<size_t>(k)] = e[k];
+  std::vector<double> padded(static_cast<size_t>(N)), back;
   std::vector<Complex> spectrum;
-  fft.fwd(spectrum, padded);
+  PaddedTransform(e.data(), n, &padded, &spectrum);
   for (auto& s : spectrum) s = std::norm(s);
   fft.inv(back, spectrum, N);
   // The symmetric kernel rho(|tau|), tau = -lags..lags, placed circularly.
@@ -121,37 +152,44 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   }
   std::vector<Complex> kernel;
   fft.fwd(kernel, padded);
-  // The periodogram and the autocovariance are done with: their memory goes
-  // before the p column transforms are made.
-  std::vector<Complex>().swap(spectrum);
   std::vector<double>().swap(back);
-  std::vector<std::vector<Complex>> columns(static_cast<size_t>(p));
-  for (Eigen::Index a = 0; a < p; ++a) {
-    std::vector<double>& column = J[static_cast<size_t>(a)];
-    std::fill(padded.begin(), padded.end(), 0.0);
-    std::copy(column.begin(), column.end(), padded.begin());
-    std::vector<double>().swap(column);  // released: its transform replaces it
-    fft.fwd(columns[static_cast<size_t>(a)], padded);
-  }
   // Parseval: a^T (kernel * b) = (1/N) sum_f conj(A_f) K_f B_f over all N
   // bins; K is real and the bins f and N - f are conjugate, so the inner bins
-  // of the half spectrum count twice.
-  const size_t half = static_cast<size_t>(N / 2);
-  Eigen::MatrixXd product(p, p);
-  for (Eigen::Index a = 0; a < p; ++a) {
-    for (Eigen::Index b = a; b < p; ++b) {
-      const auto& A = columns[static_cast<size_t>(a)];
-      const auto& B = columns[static_cast<size_t>(b)];
-      double sum = 0.0;
-      for (size_t f = 0; f <= half; ++f) {
-        const double term = kernel[f].real() * (A[f].real() * B[f].real() +
-                                                A[f].imag() * B[f].imag());
-        sum += (f == 0 || f == half) ? term : 2.0 * term;
-      }
-      product(a, b) = product(b, a) = sum / static_cast<double>(N);
-    }
+  // of the half spectrum count twice. With X the real and imaginary parts of
+  // the column transforms stacked (N + 2 rows) and w those weights, the
+  // product is X^T diag(w) X: one matrix product.
+  const Eigen::Index half = N / 2, rows = 2 * (half + 1);
+  Eigen::VectorXd w(rows);
+  for (Eigen::Index f = 0; f <= half; ++f) {
+    const double weight = kernel[static_cast<size_t>(f)].real() *
+                          ((f == 0 || f == half) ? 1.0 : 2.0) /
+                          static_cast<double>(N);
+    w[2 * f] = w[2 * f + 1] = weight;
   }
-  return product;
+  std::vector<Complex>().swap(kernel);
+  // The columns' transforms take the place of the columns: each column is
+  // released once transformed.
+  std::vector<Eigen::VectorXd> X(static_cast<size_t>(p));
+  for (Eigen::Index a = 0; a < p; ++a) {
+    std::vector<double>& column = J[static_cast<size_t>(a)];
+    PaddedTransform(column.data(), static_cast<Eigen::Index>(column.size()),
+                    &padded, &spectrum);
+    std::vector<double>().swap(column);
+    X[static_cast<size_t>(a)] = Eigen::Map<const Eigen::VectorXd>(
+        reinterpret_cast<const double*>(spectrum.data()), rows);
+  }
+  // In blocks of rows gathered from the transforms (kept small).
+  Eigen::MatrixXd product = Eigen::MatrixXd::Zero(p, p);
+  constexpr Eigen::Index kBlock = 256;
+  Eigen::MatrixXd block(kBlock, p), weighted(kBlock, p);
+  for (Eigen::Index r = 0; r < rows; r += kBlock) {
+    const Eigen::Index b = std::min(kBlock, rows - r);
+    for (Eigen::Index a = 0; a < p; ++a)
+      block.col(a).head(b) = X[static_cast<size_t>(a)].segment(r, b);
+    weighted.topRows(b) = w.segment(r, b).asDiagonal() * block.topRows(b);
+    product.noalias() += block.topRows(b).transpose() * weighted.topRows(b);
+  }
+  return 0.5 * (product + product.transpose());
 }
 
 }  // namespace flightid

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <complex>
 #include <vector>
 
 namespace flightid {
@@ -21,6 +22,32 @@ InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& fisher);
 // rho_ab = C_ab / sqrt(C_aa C_bb) (NaN where a variance is 0).
 Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 
+// Lagged products s(tau) = sum_k a_k b_(k+tau), tau = -max_lag .. max_lag
+// (element max_lag + tau), of many pairs of sequences of one length n, by
+// zero-padded FFT: each sequence is transformed once (Transform) and each pair
+// costs one inverse transform (Products). Exact to rounding, O(N log N)
+// instead of O(n max_lag), with N >= n + max_lag a power of two so that the
+// circular lags equal the linear ones. The transforms of one length share one
+// plan per thread (kissfft's twiddle factors are computed once).
+class LagCorrelator {
+ public:
+  using Spectrum = std::vector<std::complex<double>>;
+  LagCorrelator(Eigen::Index n, Eigen::Index max_lag);
+  // The half spectrum (bins 0 .. N/2) of a (n samples) padded with zeros.
+  Spectrum Transform(const Eigen::VectorXd& a) const;
+  std::vector<double> Products(const Spectrum& a, const Spectrum& b) const;
+  Eigen::Index transform_length() const { return N_; }
+
+ private:
+  Eigen::Index n_, max_lag_, lags_, N_;
+};
+
+// The lagged products of one pair (LagCorrelator); a and b have the same
+// length.
+std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
+                                   const Eigen::VectorXd& b,
+                                   Eigen::Index max_lag);
+
 // The middle term of the Morelli & Klein (1997) covariance for colored
 // residuals, J^T P J with P_kl = rho(|k - l|) for |k - l| <= max_lag (and 0
 // beyond), rho the biased autocovariance of the residual sequence e:
@@ -28,15 +55,9 @@ Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 // J holds the p columns (n samples each) of the sensitivities of one output;
 // each column is released once transformed, so the transforms (p x (N/2 + 1)
 // complex) take the place of the columns instead of adding to them. Computed
-// exactly (to rounding) with zero-padded FFTs, N >= n + max_lag: p transforms
-// and p^2 N products instead of the 2 n max_lag p of the direct sum. Lagged
-// products s(tau) = sum_k a_k b_(k+tau) for tau = -max_lag .. max_lag (element
-// max_lag + tau), by zero-padded FFT: exact to rounding, O(N log N) instead of
-// O(n max_lag). a and b have the same length.
-std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
-                                   const Eigen::VectorXd& b,
-                                   Eigen::Index max_lag);
-
+// exactly (to rounding) with zero-padded FFTs, N >= n + max_lag: p + 3
+// transforms and one (N + 2) x p matrix product (Parseval) instead of the
+// 2 n max_lag p^2 of the direct sum.
 Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
                                        const Eigen::VectorXd& e,
                                        Eigen::Index max_lag);

@@ -17,10 +17,13 @@ namespace {
 
 // Multiple shooting: every segment cut into pieces of about
 // `shooting_interval_s` that share their boundary sample; each piece starts
-// from its measured states (0 where unmeasured), all estimated; output biases
-// are not carried over to the pieces.
+// from its measured states (0 where unmeasured), or from the estimates of an
+// earlier multiple-shooting fit `from`, all estimated; output biases are not
+// carried over to the pieces. `uncertainty` as in EstimateOutputErrorCore.
 OutputErrorSummary MultipleShootingFit(const Experiment& e,
-                                       const OutputErrorOptions& options) {
+                                       const OutputErrorOptions& options,
+                                       bool uncertainty,
+                                       const OutputErrorSummary* from) {
   Experiment pieces = e;
   pieces.segments.clear();
   internal::Continuity continuity;
@@ -49,6 +52,15 @@ OutputErrorSummary MultipleShootingFit(const Experiment& e,
         if (std::isfinite(p.measured_states(0, i)))
           p.initial_state[i] = p.measured_states(0, i);
       }
+      for (int i = 0; i < n && from; ++i) {
+        const std::string name =
+            e.model->definition().states[static_cast<size_t>(i)].name + "0";
+        for (const auto& est : from->estimates) {
+          if (est.kind == "initial_state" && est.segment == p.name &&
+              est.name == name)
+            p.initial_state[i] = est.value;
+        }
+      }
       p.initial_state_free.assign(static_cast<size_t>(n), true);
       const int index = static_cast<int>(pieces.segments.size());
       if (first_piece >= 0) continuity.pairs.push_back({index - 1, index});
@@ -70,8 +82,8 @@ OutputErrorSummary MultipleShootingFit(const Experiment& e,
     const double rms = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : 1.0;
     continuity.weights[i] = options.continuity_weight / std::max(rms, 1e-9);
   }
-  OutputErrorSummary s =
-      internal::EstimateOutputErrorCore(pieces, options, continuity);
+  OutputErrorSummary s = internal::EstimateOutputErrorCore(
+      pieces, options, continuity, uncertainty);
   s.warnings.insert(
       s.warnings.begin(),
       "multiple shooting: " + std::to_string(pieces.segments.size()) +
@@ -98,13 +110,21 @@ Experiment StartingFrom(const Experiment& e, const OutputErrorSummary& fit) {
   return retry;
 }
 
+// The multiple-shooting fit as the result: again from its own estimates,
+// now with the information matrix, which the first fit left out.
+OutputErrorSummary WithUncertainty(const Experiment& e,
+                                   const OutputErrorOptions& options,
+                                   const OutputErrorSummary& ms) {
+  return MultipleShootingFit(StartingFrom(e, ms), options, true, &ms);
+}
+
 }  // namespace
 
 OutputErrorSummary EstimateOutputError(const Experiment& e,
                                        const OutputErrorOptions& options) {
   using MS = OutputErrorOptions::MultipleShooting;
   if (options.multiple_shooting == MS::kAlways)
-    return MultipleShootingFit(e, options);
+    return MultipleShootingFit(e, options, true, nullptr);
   std::string why;
   try {
     OutputErrorSummary plain =
@@ -113,11 +133,12 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       return plain;
     // An unusable solution (not converged, or not identifiable): the classic
     // failure of plain output error on an unstable aircraft. Try multiple
-    // shooting; keep what is usable.
+    // shooting, then plain output error from its estimates; keep what is
+    // usable.
     why = "plain output error gave no usable solution (" + plain.termination +
           ")";
-    OutputErrorSummary ms = MultipleShootingFit(e, options);
-    if (!ms.IsSolutionUsable()) return plain;
+    OutputErrorSummary ms = MultipleShootingFit(e, options, false, nullptr);
+    if (!ms.converged) return plain;
     const Experiment retry = StartingFrom(e, ms);
     try {
       OutputErrorSummary again =
@@ -131,6 +152,8 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       }
     } catch (const internal::DivergedStart&) {
     }
+    ms = WithUncertainty(e, options, ms);
+    if (!ms.IsSolutionUsable()) return plain;
     ms.warnings.insert(
         ms.warnings.begin(),
         "switched to multiple shooting (" + why +
@@ -140,7 +163,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
     if (options.multiple_shooting == MS::kOff) throw;
     OutputErrorSummary ms;
     try {
-      ms = MultipleShootingFit(e, options);
+      ms = MultipleShootingFit(e, options, false, nullptr);
     } catch (const internal::DivergedStart&) {
       throw internal::DivergedStart(
           std::string(diverged.what()) +
@@ -159,6 +182,9 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
       s.solver_iterations += ms.solver_iterations;
       return s;
     } catch (const internal::DivergedStart&) {
+      const int iterations = ms.solver_iterations;
+      ms = WithUncertainty(e, options, ms);
+      ms.solver_iterations += iterations;
       ms.warnings.insert(ms.warnings.begin(),
                          "switched to multiple shooting, and plain output "
                          "error still diverges from its estimates "

@@ -34,47 +34,6 @@ std::vector<Eigen::MatrixXd> RawResiduals(
   return out;
 }
 
-// Morelli & Klein (1997) correction for colored residuals:
-//   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
-// with J_j the weighted sensitivities of output j and rho_j the autocovariance
-// of its weighted residuals within each segment, for lags up to `max_lag`
-// (ColoredResidualProduct, by FFT). The weighted Jacobian of one segment on the
-// columns it touches.
-struct SegmentJacobian {
-  std::vector<int> cols;  // global column of each block column
-  // [output][block column][sample]: released by ColoredResidualMiddle
-  SegmentCost::Columns columns;
-};
-
-// Consumes the columns of `jacobians` (each is released once transformed).
-Eigen::MatrixXd ColoredResidualMiddle(
-    std::vector<SegmentJacobian>* jacobians,
-    const std::vector<Eigen::MatrixXd>& residuals,  // samples x ny, unweighted
-    const std::vector<double>& weights,             // per output
-    Eigen::Index p,
-    Eigen::Index max_lag) {
-  Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
-  for (size_t s = 0; s < jacobians->size(); ++s) {
-    SegmentJacobian& segment = (*jacobians)[s];
-    const Eigen::MatrixXd& e = residuals[s];
-    const Eigen::Index n = e.rows(), ny = e.cols(),
-                       c = static_cast<Eigen::Index>(segment.cols.size());
-    const Eigen::Index lags = std::min<Eigen::Index>(n - 1, max_lag);
-    Eigen::MatrixXd local = Eigen::MatrixXd::Zero(c, c);
-    for (Eigen::Index j = 0; j < ny; ++j) {
-      local += ColoredResidualProduct(
-          std::move(segment.columns[static_cast<size_t>(j)]),
-          weights[static_cast<size_t>(j)] * e.col(j), lags);
-    }
-    for (Eigen::Index a = 0; a < c; ++a) {
-      for (Eigen::Index b = 0; b < c; ++b)
-        middle(segment.cols[static_cast<size_t>(a)],
-               segment.cols[static_cast<size_t>(b)]) += local(a, b);
-    }
-  }
-  return middle;
-}
-
 }  // namespace
 
 OutputErrorOptions::OutputErrorOptions() {
@@ -155,7 +114,8 @@ namespace internal {
 
 OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
                                            const OutputErrorOptions& options,
-                                           const Continuity& continuity) {
+                                           const Continuity& continuity,
+                                           bool uncertainty) {
   const auto started = std::chrono::steady_clock::now();
   std::string why;
   if (!options.Check(&why)) throw InputError("output-error options: " + why);
@@ -473,11 +433,11 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
   // J is kept by output and column on those (memory ~ rows x (k + local)) and F
   // assembled from the blocks; continuity and prior rows are added from a
   // sparse evaluation of those residual blocks alone.
-  const Eigen::Index p = k + local_total;
+  const Eigen::Index p = uncertainty ? k + local_total : 0;
   std::vector<SegmentJacobian> blocks;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
   int column = k;
-  for (size_t seg = 0; seg < costs.size(); ++seg) {
+  for (size_t seg = 0; seg < costs.size() && uncertainty; ++seg) {
     const int rows = costs[seg]->num_residuals();
     const int nl = costs[seg]->layout().size();
     SegmentJacobian b;
@@ -490,28 +450,10 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
                            e.segments[seg].name +
                            "' failed at the solution (sensitivities)");
     }
-    // The segment's J^T J, output by output, column by column.
-    const Eigen::Index q = k + nl;
-    Eigen::MatrixXd block = Eigen::MatrixXd::Zero(q, q);
-    for (const auto& output : b.columns) {
-      for (Eigen::Index a = 0; a < q; ++a) {
-        const Eigen::Map<const Eigen::VectorXd> ca(
-            output[static_cast<size_t>(a)].data(), rows / ny);
-        for (Eigen::Index c = 0; c <= a; ++c) {
-          block(a, c) += ca.dot(Eigen::Map<const Eigen::VectorXd>(
-              output[static_cast<size_t>(c)].data(), rows / ny));
-        }
-      }
-    }
-    block = block.selfadjointView<Eigen::Lower>();
-    for (size_t a = 0; a < b.cols.size(); ++a) {
-      for (size_t c = 0; c < b.cols.size(); ++c)
-        F(b.cols[a], b.cols[c]) +=
-            block(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c));
-    }
+    AddSegmentInformation(b, rows / ny, &F);
     blocks.push_back(std::move(b));
   }
-  if (!other_blocks.empty()) {
+  if (!other_blocks.empty() && uncertainty) {
     ceres::Problem::EvaluateOptions eval;
     if (k > 0) eval.parameter_blocks.push_back(theta.data());
     for (auto& l : local) {
@@ -533,39 +475,36 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       }
     }
   }
+  // The model outputs, and the residuals for the colored-residual correction,
+  // which uses the segment blocks of J (rows in segment order).
+  const std::vector<Eigen::MatrixXd> raw = RawResiduals(costs, theta, local);
+  for (size_t s = 0; s < costs.size(); ++s)
+    summary.model_outputs.push_back(e.segments[s].measured - raw[s]);
   const InformationAnalysis information = AnalyzeInformation(F);
   const std::vector<bool>& unidentifiable = information.unidentifiable;
   summary.covariance = information.covariance;
-  // Colored-residual correction uses the segment blocks of J (rows in segment
-  // order).
-  {
-    const auto raw = RawResiduals(costs, theta, local);
-    for (size_t s = 0; s < costs.size(); ++s)
-      summary.model_outputs.push_back(e.segments[s].measured - raw[s]);
-    const bool correct = options.colored_residual_lags > 0;
-    const Eigen::MatrixXd corrected =
-        correct ? Eigen::MatrixXd(
-                      summary.covariance *
-                      ColoredResidualMiddle(&blocks, raw, *weights, p,
-                                            options.colored_residual_lags) *
-                      summary.covariance)
-                : Eigen::MatrixXd::Constant(p, p, kNaN);
-    summary.correlation = CorrelationFromCovariance(summary.covariance);
-    for (Eigen::Index a = 0; a < p; ++a) {
-      EstimatedParameter& est = summary.estimates[static_cast<size_t>(
-          summary.free_indices[static_cast<size_t>(a)])];
-      est.identifiable = !unidentifiable[static_cast<size_t>(a)];
-      est.standard_error =
-          est.identifiable ? std::sqrt(summary.covariance(a, a)) : kNaN;
-      est.corrected_standard_error =
-          est.identifiable && correct
-              ? std::sqrt(std::max(0.0, corrected(a, a)))
-              : kNaN;
-    }
-    // Fit quality per output and segment.
-    summary.fits = ComputeFitMetrics(
-        e, summary.model_outputs, summary.output_names, summary.output_units);
+  const bool correct = options.colored_residual_lags > 0 && uncertainty;
+  const Eigen::MatrixXd corrected =
+      correct ? Eigen::MatrixXd(
+                    summary.covariance *
+                    ColoredResidualMiddle(&blocks, raw, *weights, p,
+                                          options.colored_residual_lags) *
+                    summary.covariance)
+              : Eigen::MatrixXd::Constant(p, p, kNaN);
+  summary.correlation = CorrelationFromCovariance(summary.covariance);
+  for (Eigen::Index a = 0; a < p; ++a) {
+    EstimatedParameter& est = summary.estimates[static_cast<size_t>(
+        summary.free_indices[static_cast<size_t>(a)])];
+    est.identifiable = !unidentifiable[static_cast<size_t>(a)];
+    est.standard_error =
+        est.identifiable ? std::sqrt(summary.covariance(a, a)) : kNaN;
+    est.corrected_standard_error =
+        est.identifiable && correct ? std::sqrt(std::max(0.0, corrected(a, a)))
+                                    : kNaN;
   }
+  // Fit quality per output and segment.
+  summary.fits = ComputeFitMetrics(e, summary.model_outputs,
+                                   summary.output_names, summary.output_units);
   // Warnings: identifiability, correlations, bounds.
   for (Eigen::Index a = 0; a < p; ++a) {
     const auto& est = summary.estimates[static_cast<size_t>(

@@ -20,6 +20,7 @@
 
 #include "flightid/core/expression.h"
 #include "flightid/core/model_definition.h"
+#include "flightid/models/jet_tape.h"
 #include "flightid/models/native_model.h"
 
 namespace flightid {

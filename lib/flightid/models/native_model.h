@@ -37,7 +37,8 @@
 
 namespace flightid {
 
-#define FLIGHTID_NATIVE_JET_SIZES(X) X(4) X(8) X(12) X(16) X(24) X(32)
+#define FLIGHTID_NATIVE_JET_SIZES(X) \
+  X(4) X(6) X(8) X(10) X(12) X(16) X(24) X(32)
 template <int N>
 using NativeJet = ceres::Jet<double, N>;
 

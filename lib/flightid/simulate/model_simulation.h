@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "flightid/models/compiled_model.h"
@@ -24,6 +25,55 @@ namespace flightid {
 enum class InputInterpolation { kLinear, kZeroOrderHold };
 
 namespace internal {
+
+// out = x + h k, for doubles and (without Jet temporaries, in SIMD packets)
+// for Jets; the same rounding as the operator form.
+inline void Axpy(double x, double h, double k, double* out) {
+  *out = x + h * k;
+}
+template <int N>
+inline void Axpy(const ceres::Jet<double, N>& x,
+                 double h,
+                 const ceres::Jet<double, N>& k,
+                 ceres::Jet<double, N>* out) {
+  out->a = x.a + h * k.a;
+  internal::JetCombine<N>(1.0, x.v.data(), h, k.v.data(), nullptr,
+                          out->v.data());
+}
+// x += h (k1 + 2 (k2 + k3) + k4): the Runge-Kutta update.
+inline void RungeKuttaUpdate(
+    double h, double k1, double k2, double k3, double k4, double* x) {
+  *x += h * (k1 + 2.0 * (k2 + k3) + k4);
+}
+template <int N>
+inline void RungeKuttaUpdate(double h,
+                             const ceres::Jet<double, N>& k1,
+                             const ceres::Jet<double, N>& k2,
+                             const ceres::Jet<double, N>& k3,
+                             const ceres::Jet<double, N>& k4,
+                             ceres::Jet<double, N>* x) {
+  using Eigen::internal::padd;
+  using Eigen::internal::ploadu;
+  using Eigen::internal::pmul;
+  using Eigen::internal::pset1;
+  using Packet = Eigen::internal::packet_traits<double>::type;
+  constexpr int kSize = Eigen::internal::packet_traits<double>::size;
+  x->a += h * (k1.a + 2.0 * (k2.a + k3.a) + k4.a);
+  const Packet ph = pset1<Packet>(h), two = pset1<Packet>(2.0);
+  int j = 0;
+  for (; j + kSize <= N; j += kSize) {
+    const Packet inner =
+        padd(padd(ploadu<Packet>(k1.v.data() + j),
+                  pmul(two, padd(ploadu<Packet>(k2.v.data() + j),
+                                 ploadu<Packet>(k3.v.data() + j)))),
+             ploadu<Packet>(k4.v.data() + j));
+    Eigen::internal::pstoreu(
+        x->v.data() + j,
+        padd(ploadu<Packet>(x->v.data() + j), pmul(ph, inner)));
+  }
+  for (; j < N; ++j)
+    x->v[j] += h * (k1.v[j] + 2.0 * (k2.v[j] + k3.v[j]) + k4.v[j]);
+}
 
 // Runge-Kutta over the tape: four model evaluations per step.
 template <typename T, typename Sink>
@@ -61,17 +111,17 @@ int SimulateRungeKutta(const CompiledModel& model,
     model.ReadDerivatives(w, k1.data());
     for (int i = 0; i < m; ++i)
       u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k1[i];
+    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k1[i], &tmp[i]);
     model.BoundDerivatives(tmp.data(), u.data(), w, k2.data());
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + half_dt * k2[i];
+    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k2[i], &tmp[i]);
     model.BoundDerivatives(tmp.data(), u.data(), w, k3.data());
     if (linear) {
       for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
     }
-    for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
+    for (int i = 0; i < n; ++i) Axpy(x[i], dt, k3[i], &tmp[i]);
     model.BoundDerivatives(tmp.data(), u.data(), w, k4.data());
     for (int i = 0; i < n; ++i) {
-      x[i] += sixth_dt * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+      RungeKuttaUpdate(sixth_dt, k1[i], k2[i], k3[i], k4[i], &x[i]);
       if (!isfinite(x[i])) {
         if (final_state) std::copy(x.begin(), x.end(), final_state);
         return static_cast<int>(k + 1);
@@ -82,32 +132,33 @@ int SimulateRungeKutta(const CompiledModel& model,
   return -1;
 }
 
-// *acc += a * b; for Jets without the temporaries of the operator form, and
-// with half the work when a factor has no derivative part (a double).
+// *acc += a * b; for Jets without the temporaries of the operator form (in
+// SIMD packets, internal::JetCombine), and with half the work when a factor
+// has no derivative part (a double).
 inline void MultiplyAdd(double a, double b, double* acc) { *acc += a * b; }
-template <typename S, int N>
-inline void MultiplyAdd(const ceres::Jet<S, N>& a,
-                        const ceres::Jet<S, N>& b,
-                        ceres::Jet<S, N>* acc) {
+template <int N>
+inline void MultiplyAdd(const ceres::Jet<double, N>& a,
+                        const ceres::Jet<double, N>& b,
+                        ceres::Jet<double, N>* acc) {
   acc->a += a.a * b.a;
-  acc->v.noalias() += a.a * b.v + b.a * a.v;
+  JetCombine<N>(a.a, b.v.data(), b.a, a.v.data(), acc->v.data(), acc->v.data());
 }
-template <typename S, int N>
-inline void MultiplyAdd(const ceres::Jet<S, N>& a,
+template <int N>
+inline void MultiplyAdd(const ceres::Jet<double, N>& a,
                         double b,
-                        ceres::Jet<S, N>* acc) {
+                        ceres::Jet<double, N>* acc) {
   acc->a += a.a * b;
-  acc->v.noalias() += b * a.v;
+  JetAddScaled<N>(b, a.v.data(), acc->v.data());
 }
-template <typename S, int N>
+template <int N>
 inline void MultiplyAdd(double a,
-                        const ceres::Jet<S, N>& b,
-                        ceres::Jet<S, N>* acc) {
+                        const ceres::Jet<double, N>& b,
+                        ceres::Jet<double, N>* acc) {
   acc->a += a * b.a;
-  acc->v.noalias() += a * b.v;
+  JetAddScaled<N>(a, b.v.data(), acc->v.data());
 }
-template <typename S, int N>
-inline void MultiplyAdd(double a, double b, ceres::Jet<S, N>* acc) {
+template <int N>
+inline void MultiplyAdd(double a, double b, ceres::Jet<double, N>* acc) {
   acc->a += a * b;
 }
 
@@ -144,6 +195,33 @@ void SplitTerms(const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& M,
         constant->push_back({row, col, ValueOf(v)});
       }
     }
+  }
+}
+
+// next = g + Phi x + P u + Q un (Q left out under zero-order hold) with dense
+// row-major matrices, for doubles; NN > 0 fixes n at compile time so the
+// loops unroll. Row by row the terms are added in the order of the term
+// lists of the Jet path: g, Phi, P, Q.
+template <int NN>
+inline void DenseAffineStep(int n_runtime,
+                            int m,
+                            const double* __restrict phi,
+                            const double* __restrict p,
+                            const double* __restrict q,
+                            const double* __restrict g,
+                            const double* __restrict x,
+                            const double* __restrict u,
+                            const double* __restrict un,
+                            double* __restrict next) {
+  const int n = NN > 0 ? NN : n_runtime;
+  for (int r = 0; r < n; ++r) {
+    double acc = g[r];
+    for (int c = 0; c < n; ++c) acc += phi[r * n + c] * x[c];
+    for (int i = 0; i < m; ++i) acc += p[r * m + i] * u[i];
+    if (q) {
+      for (int i = 0; i < m; ++i) acc += q[r * m + i] * un[i];
+    }
+    next[r] = acc;
   }
 }
 
@@ -235,6 +313,17 @@ int SimulateAffine(const CompiledModel& model,
       MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
                   &(*out)[static_cast<size_t>(t.row)]);
   };
+  const bool zoh = interpolation != InputInterpolation::kLinear;
+  std::vector<double> dense_phi, dense_p, dense_q;
+  if constexpr (std::is_same_v<T, double>) {
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) dense_phi.push_back(Phi(r, c));
+      for (int i = 0; i < m; ++i) {
+        dense_p.push_back(P(r, i));
+        dense_q.push_back(Q(r, i));
+      }
+    }
+  }
   std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
       yk(static_cast<size_t>(ny));
   std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
@@ -252,10 +341,37 @@ int SimulateAffine(const CompiledModel& model,
     sink(k, yk.data());
     if (k + 1 == samples) break;
     for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
-    for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
-    apply(phi_var, phi_con, xk, &next);
-    apply(p_var, p_con, uk, &next);
-    apply(q_var, q_con, un, &next);
+    if constexpr (std::is_same_v<T, double>) {
+      // The term lists' bookkeeping costs more than the zeros they skip at
+      // these sizes: dense products, unrolled for n <= 4.
+      const double* q = zoh ? nullptr : dense_q.data();
+      switch (n) {
+        case 2:
+          DenseAffineStep<2>(n, m, dense_phi.data(), dense_p.data(), q,
+                             g.data(), xk.data(), uk.data(), un.data(),
+                             next.data());
+          break;
+        case 3:
+          DenseAffineStep<3>(n, m, dense_phi.data(), dense_p.data(), q,
+                             g.data(), xk.data(), uk.data(), un.data(),
+                             next.data());
+          break;
+        case 4:
+          DenseAffineStep<4>(n, m, dense_phi.data(), dense_p.data(), q,
+                             g.data(), xk.data(), uk.data(), un.data(),
+                             next.data());
+          break;
+        default:
+          DenseAffineStep<-1>(n, m, dense_phi.data(), dense_p.data(), q,
+                              g.data(), xk.data(), uk.data(), un.data(),
+                              next.data());
+      }
+    } else {
+      for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
+      apply(phi_var, phi_con, xk, &next);
+      apply(p_var, p_con, uk, &next);
+      apply(q_var, q_con, un, &next);
+    }
     for (int r = 0; r < n; ++r) {
       if (!isfinite(next[static_cast<size_t>(r)])) {
         if (final_state) std::copy(next.begin(), next.end(), final_state);

@@ -189,9 +189,14 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
                                SampleRows* rows) const {
+  // Jet widths in steps of two up to 12 (the SSE2 vector of the portable
+  // build holds two doubles: a wider Jet than needed is wasted work in every
+  // operation), then coarser.
   const int total = num_unknowns();
   if (total <= 4) return EvaluateWithJets<4>(theta, local, rows);
+  if (total <= 6) return EvaluateWithJets<6>(theta, local, rows);
   if (total <= 8) return EvaluateWithJets<8>(theta, local, rows);
+  if (total <= 10) return EvaluateWithJets<10>(theta, local, rows);
   if (total <= 12) return EvaluateWithJets<12>(theta, local, rows);
   if (total <= 16) return EvaluateWithJets<16>(theta, local, rows);
   if (total <= 24) return EvaluateWithJets<24>(theta, local, rows);

@@ -1,0 +1,63 @@
+// The Jet tape (flightid/models/jet_tape.h) writes its arithmetic into the
+// destination slot instead of through Ceres' operators. Every operation it
+// rewrites must give the operators' result to the last bit, also when the
+// destination is one of the operands, and for Jet widths that are and are not
+// a multiple of the SIMD packet (the tail loop).
+#include "flightid/models/jet_tape.h"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+namespace flightid {
+namespace {
+
+template <int N>
+ceres::Jet<double, N> Seed(double value, double step) {
+  ceres::Jet<double, N> j(value);
+  for (int i = 0; i < N; ++i) j.v[i] = step * (i + 1) - 0.37 * i * i;
+  return j;
+}
+
+template <int N>
+bool SameBits(const ceres::Jet<double, N>& x, const ceres::Jet<double, N>& y) {
+  return std::memcmp(&x.a, &y.a, sizeof(double)) == 0 &&
+         std::memcmp(x.v.data(), y.v.data(), N * sizeof(double)) == 0;
+}
+
+template <int N>
+void CheckEveryOperation() {
+  const OpCode ops[] = {OpCode::kNeg, OpCode::kAdd,    OpCode::kSub,
+                        OpCode::kMul, OpCode::kMulAdd, OpCode::kSquare,
+                        OpCode::kSin, OpCode::kCos,    OpCode::kDiv};
+  // dst: a new slot (3), or the first or second operand (aliasing).
+  for (OpCode op : ops) {
+    for (int dst : {3, 0, 1}) {
+      Tape tape;
+      tape.code.push_back({op, dst, 0, 1, 2});
+      tape.num_slots = 4;
+      std::vector<ceres::Jet<double, N>> fast = {
+          Seed<N>(0.7, 0.3), Seed<N>(-1.3, 1.1), Seed<N>(2.5, -0.6),
+          ceres::Jet<double, N>(0.0)};
+      std::vector<ceres::Jet<double, N>> generic = fast;
+      EvaluateRange(tape, 0, 1, fast.data());  // the Jet overload
+      ExecuteInstruction(tape, tape.code[0], generic.data());  // operators
+      EXPECT_TRUE(SameBits(fast[static_cast<size_t>(dst)],
+                           generic[static_cast<size_t>(dst)]))
+          << "op " << static_cast<int>(op) << ", destination slot " << dst
+          << ", N = " << N;
+    }
+  }
+}
+
+TEST(JetTape, EqualsTheOperatorsBitForBit) {
+  CheckEveryOperation<1>();
+  CheckEveryOperation<6>();
+  CheckEveryOperation<10>();
+  CheckEveryOperation<12>();
+}
+
+}  // namespace
+}  // namespace flightid
