@@ -94,11 +94,13 @@ TEST(SegmentCost, ChunkedJacobianMatches) {
 // and Jacobian of SegmentCost (which GradientChecker verifies above) and
 // (c, R) the compressed ones, |c|^2 = |r|^2, R^T R = J^T J and R^T c = J^T r.
 // Checked with output and robust sample weights, and past 32 unknowns (the
-// chunked path), where repeated biases make J^T J singular.
+// chunked path), where repeated biases make J^T J singular, and with the
+// output-combined sums of short segments (combine_outputs).
 void ExpectSameModel(const SegmentCost& full,
                      int unknowns,
-                     std::vector<double*> blocks) {
-  const CompressedSegmentCost compressed(&full);
+                     std::vector<double*> blocks,
+                     bool combine_outputs = false) {
+  const CompressedSegmentCost compressed(&full, combine_outputs);
   const int m = full.num_residuals(), k = full.num_shared(), nl = unknowns - k;
   using RowMajor =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -142,6 +144,11 @@ TEST(CompressedSegmentCost, SameCostGradientAndGaussNewtonModel) {
   std::vector<double> theta = sp.options.truth, local = {0.01, -0.02, 0.001};
   for (double& v : theta) v *= 1.1;  // away from the truth: r not small
   ExpectSameModel(cost, 11, {theta.data(), local.data()});
+  ExpectSameModel(cost, 11, {theta.data(), local.data()}, true);
+  // Other output weights (as after a noise relaxation): the combined sums
+  // carry them.
+  (*weights)[0] *= 3.0;
+  ExpectSameModel(cost, 11, {theta.data(), local.data()}, true);
 }
 
 TEST(CompressedSegmentCost, ChunkedAndSingular) {

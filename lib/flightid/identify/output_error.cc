@@ -210,13 +210,11 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       ordering->AddElementToGroup(local[s].data(), 0);
     }
     // A segment with no more samples than unknowns (the pieces of multiple
-    // shooting) is smaller as its rows than as its per-output sums.
-    if (e.segments[s].samples() <= costs[s]->num_unknowns()) {
-      problem.AddResidualBlock(costs[s].get(), nullptr, blocks);
-      continue;
-    }
-    compressed.push_back(
-        std::make_unique<CompressedSegmentCost>(costs[s].get()));
+    // shooting) keeps its sums for the current output weights only: its
+    // per-output sums, or its rows (which Ceres' sparse LM copies once more),
+    // would be the largest part of the fit's memory.
+    compressed.push_back(std::make_unique<CompressedSegmentCost>(
+        costs[s].get(), e.segments[s].samples() <= costs[s]->num_unknowns()));
     problem.AddResidualBlock(compressed.back().get(), nullptr, blocks);
   }
   std::vector<std::unique_ptr<ceres::CostFunction>> continuity_costs;

@@ -25,8 +25,10 @@ class NormalSums : public SampleRows {
     A_.assign(static_cast<size_t>(ny), Eigen::MatrixXd::Zero(p_, p_));
     b_.assign(static_cast<size_t>(ny), Eigen::VectorXd::Zero(p_));
     c_.assign(static_cast<size_t>(ny), 0.0);
-    G_.assign(static_cast<size_t>(ny), Eigen::MatrixXd(p_, kBlock));
-    r_.assign(static_cast<size_t>(ny), Eigen::VectorXd(kBlock));
+    // Blocks no longer than the segment (short pieces of multiple shooting).
+    block_ = std::max(1, std::min(kBlock, cost.segment_samples()));
+    G_.assign(static_cast<size_t>(ny), Eigen::MatrixXd(p_, block_));
+    r_.assign(static_cast<size_t>(ny), Eigen::VectorXd(block_));
   }
 
   void Sample(int k,
@@ -44,7 +46,7 @@ class NormalSums : public SampleRows {
         G(c0 + c, filled_) = s * derivatives[j * width + c];
       r_[static_cast<size_t>(j)][filled_] = s * residuals[j];
     }
-    if (++filled_ == kBlock) Flush();
+    if (++filled_ == block_) Flush();
   }
 
   void Flush() {
@@ -66,13 +68,14 @@ class NormalSums : public SampleRows {
   std::vector<double>& c_;
   std::vector<Eigen::MatrixXd> G_;  // p x kBlock per output
   std::vector<Eigen::VectorXd> r_;
-  int filled_ = 0;
+  int filled_ = 0, block_ = kBlock;
 };
 
 }  // namespace
 
-CompressedSegmentCost::CompressedSegmentCost(const SegmentCost* cost)
-    : cost_(cost) {
+CompressedSegmentCost::CompressedSegmentCost(const SegmentCost* cost,
+                                             bool combine_outputs)
+    : cost_(cost), combine_outputs_(combine_outputs) {
   set_num_residuals(cost->num_unknowns() + 1);
   *mutable_parameter_block_sizes() = cost->parameter_block_sizes();
 }
@@ -114,6 +117,21 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
     }
   }
   sums.Flush();
+  if (combine_outputs_) {
+    // One set of sums for the current output weights.
+    for (int j = 0; j < ny; ++j) {
+      const double w2 = std::pow(cost_->OutputWeight(j), 2);
+      if (j == 0) {
+        s.A[0] *= w2, s.b[0] *= w2, s.c[0] *= w2;
+      } else {
+        s.A[0] += w2 * s.A[static_cast<size_t>(j)];
+        s.b[0] += w2 * s.b[static_cast<size_t>(j)];
+        s.c[0] += w2 * s.c[static_cast<size_t>(j)];
+      }
+    }
+    s.A.resize(1), s.b.resize(1), s.c.resize(1);
+    s.A.shrink_to_fit(), s.b.shrink_to_fit(), s.c.shrink_to_fit();
+  }
   s.valid = true;
   return true;
 }
@@ -121,8 +139,7 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
 bool CompressedSegmentCost::Evaluate(double const* const* parameters,
                                      double* residuals,
                                      double** jacobians) const {
-  const int k = cost_->num_shared(), p = cost_->num_unknowns(), nl = p - k,
-            ny = cost_->num_outputs();
+  const int k = cost_->num_shared(), p = cost_->num_unknowns(), nl = p - k;
   const double* theta = k > 0 ? parameters[0] : nullptr;
   const double* local = cost_->Local(parameters);
   const bool cached =
@@ -140,11 +157,21 @@ bool CompressedSegmentCost::Evaluate(double const* const* parameters,
     return std::isfinite(c);
   }
   if (!cached && !Accumulate(theta, local)) return false;
+  // Combined sums are formed again at each evaluation (a short segment's
+  // simulation is cheap) rather than kept: they hold the output weights of
+  // this evaluation, and p^2 numbers per piece would stay in memory.
+  struct Release {
+    const CompressedSegmentCost* self;
+    ~Release() {
+      if (self->combine_outputs_) self->sums_ = Sums();
+    }
+  } release{this};
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(p, p);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(p);
   double c = 0;
-  for (int j = 0; j < ny; ++j) {
-    const double w2 = std::pow(cost_->OutputWeight(j), 2);
+  for (int j = 0; j < static_cast<int>(sums_.A.size()); ++j) {
+    const double w2 =
+        combine_outputs_ ? 1.0 : std::pow(cost_->OutputWeight(j), 2);
     A += w2 * sums_.A[static_cast<size_t>(j)];  // lower triangles
     b += w2 * sums_.b[static_cast<size_t>(j)];
     c += w2 * sums_.c[static_cast<size_t>(j)];

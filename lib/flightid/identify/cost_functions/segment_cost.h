@@ -84,6 +84,7 @@ class SegmentCost : public ceres::CostFunction {
   int num_unknowns() const { return num_free_ + layout_.size(); }
   int num_shared() const { return num_free_; }
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
+  int segment_samples() const { return num_residuals() / num_outputs(); }
   // Per-row factors on top of the output weights (robust reweighting, the
   // square roots of the IRLS weights); null: none.
   void set_sample_weights(std::shared_ptr<const std::vector<double>> weights) {
@@ -149,8 +150,13 @@ class SegmentCost : public ceres::CostFunction {
 
 class CompressedSegmentCost : public ceres::CostFunction {
  public:
-  // `cost` must outlive this.
-  explicit CompressedSegmentCost(const SegmentCost* cost);
+  // `cost` must outlive this. With `combine_outputs` the sums are formed for
+  // the output weights of each evaluation and not kept: the form for many
+  // short segments (the pieces of multiple shooting), where kept per-output
+  // sums (outputs x p^2 numbers each) would be the largest part of the fit's
+  // memory, and a simulation is cheap.
+  explicit CompressedSegmentCost(const SegmentCost* cost,
+                                 bool combine_outputs = false);
 
   bool Evaluate(double const* const* parameters,
                 double* residuals,
@@ -176,6 +182,7 @@ class CompressedSegmentCost : public ceres::CostFunction {
   bool Accumulate(const double* theta, const double* local) const;
 
   const SegmentCost* cost_;
+  const bool combine_outputs_;
   mutable Sums sums_;
 };
 // Multiple shooting: w_i (x_end,i(theta, x0 of this piece) - x0_i(next piece)),
