@@ -15,6 +15,7 @@ std::vector<OutputFit> ComputeFitMetrics(
     int max_lag) {
   std::vector<OutputFit> fits;
   const ModelDefinition& def = e.model->definition();
+  const FftPlanScope plans;  // one plan per transform length for all outputs
   for (size_t s = 0; s < e.segments.size(); ++s) {
     const Segment& seg = e.segments[s];
     const int samples = static_cast<int>(seg.measured.rows());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <memory>
 #include <unsupported/Eigen/FFT>
 
 namespace flightid {
@@ -65,17 +66,20 @@ Eigen::Index PaddedLength(Eigen::Index n,
   return N;
 }
 
-// One real-input FFT per thread: Eigen's kissfft keeps the plan (factors and
-// twiddles) of every length it has run, so a fit's transforms compute their
-// twiddles once instead of once per call.
+// The FFT of this thread while an FftPlanScope lives: Eigen's kissfft keeps
+// the plan (factors and twiddles) of every length it has run, so the
+// transforms of a fit compute their twiddles once instead of once per call;
+// the outermost scope's end frees them (a 10^6-sample record's plan is 16 MB).
+thread_local int fft_scopes = 0;
+thread_local std::unique_ptr<Eigen::FFT<double>> thread_fft;
+
 Eigen::FFT<double>& ThreadFft() {
-  thread_local Eigen::FFT<double> fft = [] {
-    Eigen::FFT<double> f;
+  if (!thread_fft) {
+    thread_fft = std::make_unique<Eigen::FFT<double>>();
     // Real sequences: the half spectrum, bins 0..N/2, holds everything.
-    f.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-    return f;
-  }();
-  return fft;
+    thread_fft->SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  }
+  return *thread_fft;
 }
 
 // The half spectrum of the first n values of `values` padded with zeros to N
@@ -91,6 +95,12 @@ void PaddedTransform(const double* values,
 
 }  // namespace
 
+FftPlanScope::FftPlanScope() { ++fft_scopes; }
+
+FftPlanScope::~FftPlanScope() {
+  if (--fft_scopes == 0) thread_fft.reset();
+}
+
 LagCorrelator::LagCorrelator(Eigen::Index n, Eigen::Index max_lag)
     : n_(n),
       max_lag_(max_lag),
@@ -99,6 +109,7 @@ LagCorrelator::LagCorrelator(Eigen::Index n, Eigen::Index max_lag)
 
 LagCorrelator::Spectrum LagCorrelator::Transform(
     const Eigen::VectorXd& a) const {
+  const FftPlanScope plans;
   std::vector<double> padded(static_cast<size_t>(N_));
   Spectrum out;
   PaddedTransform(a.data(), std::min(n_, a.size()), &padded, &out);
@@ -107,6 +118,7 @@ LagCorrelator::Spectrum LagCorrelator::Transform(
 
 std::vector<double> LagCorrelator::Products(const Spectrum& a,
                                             const Spectrum& b) const {
+  const FftPlanScope plans;
   // sum_k a_k b_(k+tau) is the circular cross-correlation: conj(A) B; with
   // N >= n + lags the lags -lags..lags do not wrap.
   Spectrum ab(a.size());
@@ -124,6 +136,7 @@ std::vector<double> LagCorrelator::Products(const Spectrum& a,
 std::vector<double> LaggedProducts(const Eigen::VectorXd& a,
                                    const Eigen::VectorXd& b,
                                    Eigen::Index max_lag) {
+  const FftPlanScope plans;
   const LagCorrelator correlator(a.size(), max_lag);
   return correlator.Products(correlator.Transform(a), correlator.Transform(b));
 }
@@ -135,6 +148,7 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   const Eigen::Index p = static_cast<Eigen::Index>(J.size()), n = e.size();
   Eigen::Index lags = 0;
   const Eigen::Index N = PaddedLength(n, max_lag, &lags);
+  const FftPlanScope plans;
   Eigen::FFT<double>& fft = ThreadFft();
   // Autocovariance by the periodogram of the zero-padded residuals: with
   // N >= n + lags the circular lags 0..lags equal the linear ones.
@@ -166,21 +180,26 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
                           static_cast<double>(N);
     w[2 * f] = w[2 * f + 1] = weight;
   }
+  // The kernel and the periodogram are done with: their memory goes before
+  // the p column transforms are made.
   std::vector<Complex>().swap(kernel);
+  std::vector<Complex>().swap(spectrum);
   // The columns' transforms take the place of the columns: each column is
-  // released once transformed.
+  // released once transformed, straight into its real/imaginary column.
   std::vector<Eigen::VectorXd> X(static_cast<size_t>(p));
   for (Eigen::Index a = 0; a < p; ++a) {
     std::vector<double>& column = J[static_cast<size_t>(a)];
-    PaddedTransform(column.data(), static_cast<Eigen::Index>(column.size()),
-                    &padded, &spectrum);
+    std::copy(column.begin(), column.end(), padded.begin());
+    std::fill(padded.begin() + static_cast<Eigen::Index>(column.size()),
+              padded.end(), 0.0);
     std::vector<double>().swap(column);
-    X[static_cast<size_t>(a)] = Eigen::Map<const Eigen::VectorXd>(
-        reinterpret_cast<const double*>(spectrum.data()), rows);
+    Eigen::VectorXd& x = X[static_cast<size_t>(a)];
+    x.resize(rows);
+    fft.fwd(reinterpret_cast<Complex*>(x.data()), padded.data(), N);
   }
   // In blocks of rows gathered from the transforms (kept small).
   Eigen::MatrixXd product = Eigen::MatrixXd::Zero(p, p);
-  constexpr Eigen::Index kBlock = 256;
+  constexpr Eigen::Index kBlock = 32;
   Eigen::MatrixXd block(kBlock, p), weighted(kBlock, p);
   for (Eigen::Index r = 0; r < rows; r += kBlock) {
     const Eigen::Index b = std::min(kBlock, rows - r);

@@ -22,13 +22,25 @@ InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& fisher);
 // rho_ab = C_ab / sqrt(C_aa C_bb) (NaN where a variance is 0).
 Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
 
+// While one lives on a thread, the FFTs below keep their plans (kissfft's
+// factors and twiddles, per length) on that thread; the last one's end frees
+// them. A fit holds one across its transforms; each function below holds its
+// own, so without an outer one nothing outlives the call.
+class FftPlanScope {
+ public:
+  FftPlanScope();
+  ~FftPlanScope();
+  FftPlanScope(const FftPlanScope&) = delete;
+  FftPlanScope& operator=(const FftPlanScope&) = delete;
+};
+
 // Lagged products s(tau) = sum_k a_k b_(k+tau), tau = -max_lag .. max_lag
 // (element max_lag + tau), of many pairs of sequences of one length n, by
 // zero-padded FFT: each sequence is transformed once (Transform) and each pair
 // costs one inverse transform (Products). Exact to rounding, O(N log N)
 // instead of O(n max_lag), with N >= n + max_lag a power of two so that the
-// circular lags equal the linear ones. The transforms of one length share one
-// plan per thread (kissfft's twiddle factors are computed once).
+// circular lags equal the linear ones. Hold an FftPlanScope across many calls
+// so they share their plan.
 class LagCorrelator {
  public:
   using Spectrum = std::vector<std::complex<double>>;

@@ -473,6 +473,9 @@ OutputErrorSummary EstimateOutputErrorCore(const Experiment& e,
       }
     }
   }
+  // The FFTs of the colored-residual correction and the fit metrics share
+  // their plans.
+  const FftPlanScope fft_plans;
   // The model outputs, and the residuals for the colored-residual correction,
   // which uses the segment blocks of J (rows in segment order).
   const std::vector<Eigen::MatrixXd> raw = RawResiduals(costs, theta, local);
