@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "flightid/core/error.h"
 #include "flightid/identify/output_error.h"
@@ -110,6 +111,17 @@ Experiment StartingFrom(const Experiment& e, const OutputErrorSummary& fit) {
   return retry;
 }
 
+// A multiple-shooting fit without uncertainty is a start for plain output
+// error: only its estimates are used (StartingFrom, WithUncertainty). Its time
+// histories and fit metrics over every piece go before the plain fit runs.
+void KeepEstimatesOnly(OutputErrorSummary* s) {
+  OutputErrorSummary slim;
+  slim.estimates = std::move(s->estimates);
+  slim.converged = s->converged;
+  slim.solver_iterations = s->solver_iterations;
+  *s = std::move(slim);
+}
+
 // The multiple-shooting fit as the result: again from its own estimates,
 // now with the information matrix, which the first fit left out.
 OutputErrorSummary WithUncertainty(const Experiment& e,
@@ -139,6 +151,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
           ")";
     OutputErrorSummary ms = MultipleShootingFit(e, options, false, nullptr);
     if (!ms.converged) return plain;
+    KeepEstimatesOnly(&ms);
     const Experiment retry = StartingFrom(e, ms);
     try {
       OutputErrorSummary again =
@@ -170,6 +183,7 @@ OutputErrorSummary EstimateOutputError(const Experiment& e,
           "; multiple shooting from these start values diverges too");
     }
     // Plain output error again, from the multiple-shooting estimates.
+    KeepEstimatesOnly(&ms);
     const Experiment retry = StartingFrom(e, ms);
     why = std::string(diverged.what());
     try {
