@@ -64,25 +64,6 @@ template <int N>
   for (; j < N; ++j) d[j] = alpha * x[j];
 }
 
-// d[j] += alpha x[j], j < N.
-template <int N>
-[[gnu::always_inline]] inline void JetAddScaled(double alpha,
-                                                const double* x,
-                                                double* d) {
-  using Packet = Eigen::internal::packet_traits<double>::type;
-  constexpr int kSize = Eigen::internal::packet_traits<double>::size;
-  const Packet pa = Eigen::internal::pset1<Packet>(alpha);
-  int j = 0;
-  for (; j + kSize <= N; j += kSize) {
-    Eigen::internal::pstoreu(
-        d + j,
-        Eigen::internal::padd(
-            Eigen::internal::ploadu<Packet>(d + j),
-            Eigen::internal::pmul(pa, Eigen::internal::ploadu<Packet>(x + j))));
-  }
-  for (; j < N; ++j) d[j] += alpha * x[j];
-}
-
 }  // namespace internal
 
 template <int N>

@@ -148,14 +148,14 @@ inline void MultiplyAdd(const ceres::Jet<double, N>& a,
                         double b,
                         ceres::Jet<double, N>* acc) {
   acc->a += a.a * b;
-  JetAddScaled<N>(b, a.v.data(), acc->v.data());
+  JetCombine<N>(1.0, acc->v.data(), b, a.v.data(), nullptr, acc->v.data());
 }
 template <int N>
 inline void MultiplyAdd(double a,
                         const ceres::Jet<double, N>& b,
                         ceres::Jet<double, N>* acc) {
   acc->a += a * b.a;
-  JetAddScaled<N>(a, b.v.data(), acc->v.data());
+  JetCombine<N>(1.0, acc->v.data(), a, b.v.data(), nullptr, acc->v.data());
 }
 template <int N>
 inline void MultiplyAdd(double a, double b, ceres::Jet<double, N>* acc) {
