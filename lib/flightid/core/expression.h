@@ -191,7 +191,8 @@ inline void Evaluate(const Tape& tape, T* slots) {
 }
 
 // One instruction of the tape (inlined into the loops that run tapes: as a
-// call per instruction it made the double tape 40 % slower).
+// call per instruction it cost the double tape of a nonlinear fit 37 % more
+// instructions, callgrind).
 template <typename T>
 [[gnu::always_inline]] inline void ExecuteInstruction(const Tape& tape,
                                                       const Instruction& i,

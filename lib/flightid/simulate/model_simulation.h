@@ -302,8 +302,10 @@ int SimulateAffine(const CompiledModel& model,
   std::vector<Term<T>> c_var, d_var, phi_var, p_var, q_var;
   std::vector<Term<double>> c_con, d_con, phi_con, p_con, q_con;
   SplitTerms(C, &c_var, &c_con), SplitTerms(D, &d_var, &d_con);
-  SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
-  SplitTerms(Q, &q_var, &q_con);
+  if constexpr (!std::is_same_v<T, double>) {  // doubles step densely below
+    SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
+    SplitTerms(Q, &q_var, &q_con);
+  }
   auto apply = [](const auto& var, const auto& con, const auto& source,
                   std::vector<T>* out) {
     for (const auto& t : var)
