@@ -27,6 +27,8 @@ struct Command {
   std::string
       flag_file;  // __FILE__ of the command's source, to select its flags
   int (*run)(const std::vector<std::string>& positional);
+  // Flags of shared_flags.cc this command takes as well.
+  std::vector<std::string> shared_flags = {};
 };
 
 std::vector<Command>& Commands();

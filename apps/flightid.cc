@@ -20,6 +20,17 @@ std::string BaseName(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+// The flags a command takes: those defined in its own file, and the shared
+// ones it names.
+bool TakesFlag(const Command& command, const gflags::CommandLineFlagInfo& f) {
+  if (BaseName(f.filename) == BaseName(command.flag_file)) return true;
+  if (BaseName(f.filename) != "shared_flags.cc") return false;
+  for (const auto& name : command.shared_flags) {
+    if (name == f.name) return true;
+  }
+  return false;
+}
+
 const Command* FindCommand(const std::string& name) {
   for (const auto& c : Commands()) {
     if (c.name == name) return &c;
@@ -48,7 +59,7 @@ void PrintCommandHelp(const Command& command) {
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
   for (const auto& f : flags) {
-    if (BaseName(f.filename) != BaseName(command.flag_file)) continue;
+    if (!TakesFlag(command, f)) continue;
     std::cout << "  --" << f.name << " (" << f.type << ", default: "
               << (f.default_value.empty() ? "\"\"" : f.default_value)
               << ")\n      " << f.description << "\n";
@@ -61,10 +72,9 @@ bool CheckForeignFlags(const Command& command) {
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
   for (const auto& f : flags) {
-    if (f.is_default) continue;
+    if (f.is_default || TakesFlag(command, f)) continue;
     for (const auto& other : Commands()) {
-      if (other.name != command.name &&
-          BaseName(f.filename) == BaseName(other.flag_file)) {
+      if (other.name != command.name && TakesFlag(other, f)) {
         std::cerr << "flightid " << command.name << ": --" << f.name
                   << " is a flag of 'flightid " << other.name << "', not of '"
                   << command.name << "' (see 'flightid help " << command.name
@@ -112,8 +122,7 @@ int Main(int argc, char** argv) {
     std::vector<gflags::CommandLineFlagInfo> flags;
     gflags::GetAllFlags(&flags);
     for (const auto& f : flags) {
-      if (BaseName(f.filename) == BaseName(command->flag_file))
-        own_flags.push_back(f.name);
+      if (TakesFlag(*command, f)) own_flags.push_back(f.name);
     }
   }
   for (int i = 2; i < argc; ++i) {

@@ -3,13 +3,14 @@
 // differentiation), its longitudinal and lateral-directional blocks in
 // stability axes with the dimensional derivatives and modes
 // (flightid/models/aircraft_linearization.h). The operating point is usually
-// the one `flightid trim --operating_point=<csv>` wrote.
+// the one `flightid trim --operating_point=<csv>` wrote; with --parameters the
+// identified model at the fit's operating point.
 #include <gflags/gflags.h>
 
-#include <cstdio>
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
@@ -18,148 +19,126 @@
 #include "flightid/io/state_space_file.h"
 #include "flightid/models/aircraft_linearization.h"
 #include "flightid/models/linearize.h"
-#include "flightid/modes/aircraft_modes.h"
-#include "flightid/report/mode_report.h"
+#include "flightid/pipeline/fitted_model.h"
+#include "flightid/report/linear_report.h"
 
 DEFINE_string(at,
               "",
               "The operating point: a table (name,value,unit: flightid trim "
               "--operating_point) or name=value pairs in SI; states and "
-              "inputs not given are 0.");
+              "inputs not given are 0. With --parameters and no --at: the "
+              "fit's operating point.");
 DEFINE_string(state_space,
               "",
               "Also write A and B as a state-space file (flightid modes reads "
               "it).");
+DECLARE_string(parameters);  // shared_flags.cc
 
 namespace flightid::apps {
+
 namespace {
 
-// M with its row and column names; rows of A and B are state derivatives.
-std::string Matrix(const Eigen::MatrixXd& M,
-                   const std::vector<Signal>& rows,
-                   const std::vector<Signal>& columns,
-                   const char* row_suffix = "_dot") {
-  std::string text = "  " + std::string(14, ' ');
-  char cell[64];
-  for (const Signal& c : columns) {
-    std::snprintf(cell, sizeof(cell), " %13s", c.name.c_str());
-    text += cell;
+// The operating point of --at: a table file or name=value pairs, states and
+// inputs by name (others 0).
+void ReadPoint(const std::string& at,
+               const CompiledModel& model,
+               std::vector<double>* x,
+               std::vector<double>* u) {
+  std::map<std::string, double> point;
+  if (at.find('=') != std::string::npos) {
+    point = NameValues("at", at);
+  } else {
+    const io::ParameterTable table = io::ReadParameterTable(at);
+    for (const auto& e : table.entries()) point[e.name] = e.value;
   }
-  text += "\n";
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    std::snprintf(cell, sizeof(cell), "  %-14s",
-                  (rows[static_cast<size_t>(i)].name + row_suffix).c_str());
-    text += cell;
-    for (Eigen::Index j = 0; j < M.cols(); ++j) {
-      std::snprintf(cell, sizeof(cell), " %13.6g", M(i, j));
-      text += cell;
+  const ModelDefinition& d = model.definition();
+  x->assign(d.states.size(), 0.0);
+  u->assign(d.inputs.size(), 0.0);
+  for (const auto& [name, value] : point) {
+    const int i = model.FindState(name), j = model.FindInput(name);
+    if (i >= 0) {
+      (*x)[static_cast<size_t>(i)] = value;
+    } else if (j >= 0) {
+      (*u)[static_cast<size_t>(j)] = value;
+    } else {
+      std::vector<std::string> names;
+      for (const auto& q : d.states) names.push_back(q.name);
+      for (const auto& q : d.inputs) names.push_back(q.name);
+      throw InputError("--at: '" + name + "' is neither a state nor an " +
+                       "input of " + d.file + DidYouMean(name, names));
     }
-    text += "\n";
   }
-  return text;
 }
 
-int RunLinearize(const std::vector<std::string>& positional) {
-  if (positional.size() != 1 || FLAGS_at.empty()) {
-    std::cerr << "flightid linearize: usage: flightid linearize <model.yaml> "
-                 "--at=<point.csv>|name=value,... [--state_space=<out.csv>]\n";
+}  // namespace
+
+int RunLinearize(const LinearizeCommand& c,
+                 std::ostream& out,
+                 std::ostream& err) {
+  if ((c.model.empty() && c.parameters.empty()) ||
+      (c.at.empty() && c.parameters.empty())) {
+    err << "flightid linearize: usage: flightid linearize <model.yaml> "
+           "--at=<point.csv>|name=value,... [--state_space=<out.csv>] "
+           "[--parameters=DIR]\n";
     return kExitBadInput;
   }
-  return Guarded("linearize", std::cerr, [&]() -> int {
-    std::map<std::string, double> point;
-    if (FLAGS_at.find('=') != std::string::npos) {
-      point = NameValues("at", FLAGS_at);
+  return Guarded("linearize", err, [&]() -> int {
+    std::shared_ptr<const CompiledModel> model;
+    std::vector<double> values, x, u;
+    std::string source = c.model, at = c.at;
+    if (!c.parameters.empty()) {
+      const FittedModel fitted = LoadFittedModel(c.parameters);
+      model = c.model.empty() ? fitted.model
+                              : std::make_shared<const CompiledModel>(
+                                    io::ReadModelFile(c.model));
+      values = ParameterValuesFor(*model, fitted.fit);
+      if (source.empty()) source = fitted.fit.experiment.model_file;
+      source += " with the estimates of " + c.parameters;
+      if (at.empty()) {
+        const OperatingPoint point = OperatingPointOf(fitted);
+        x = point.x, u = point.u;
+        at = "the fit's operating point (" + point.description + ")";
+      }
     } else {
-      const io::ParameterTable table = io::ReadParameterTable(FLAGS_at);
-      for (const auto& e : table.entries()) point[e.name] = e.value;
+      model = std::make_shared<const CompiledModel>(io::ReadModelFile(c.model));
+      for (const auto& p : model->definition().parameters)
+        values.push_back(p.value);
     }
-    const CompiledModel model(io::ReadModelFile(positional[0]));
-    const ModelDefinition& d = model.definition();
-    std::vector<double> x(d.states.size(), 0.0), u(d.inputs.size(), 0.0);
-    for (const auto& [name, value] : point) {
-      const int i = model.FindState(name), j = model.FindInput(name);
-      if (i >= 0) {
-        x[static_cast<size_t>(i)] = value;
-      } else if (j >= 0) {
-        u[static_cast<size_t>(j)] = value;
-      } else {
-        std::vector<std::string> names;
-        for (const auto& q : d.states) names.push_back(q.name);
-        for (const auto& q : d.inputs) names.push_back(q.name);
-        throw InputError("--at: '" + name + "' is neither a state nor an " +
-                         "input of " + positional[0] + DidYouMean(name, names));
-      }
-    }
-    std::vector<double> parameters;
-    for (const auto& p : d.parameters) parameters.push_back(p.value);
-    const StateSpaceModel ss = LinearizeModel(model, parameters, x, u);
-    std::ostringstream out;
-    out << "linearization of " << positional[0] << " at " << FLAGS_at
-        << " (automatic differentiation: exact to rounding; SI units)\n";
-    out << "\nstates:";
-    for (const Signal& s : ss.states)
-      out << " " << s.name << " [" << s.unit << "]";
-    out << "\ninputs:";
-    for (const Signal& s : ss.inputs)
-      out << " " << s.name << " [" << s.unit << "]";
-    out << "\n\nA:\n" << Matrix(ss.A, ss.states, ss.states);
-    out << "\nB:\n" << Matrix(ss.B, ss.states, ss.inputs);
-    out << "\nC (outputs:";
-    for (const Signal& s : ss.outputs)
-      out << " " << s.name << " [" << s.unit << "]";
-    out << "):\n" << Matrix(ss.C, ss.outputs, ss.states, "");
-    out << "\nD:\n" << Matrix(ss.D, ss.outputs, ss.inputs, "");
-    AircraftBlocks blocks;
-    bool aircraft = true;
+    if (!c.at.empty()) ReadPoint(c.at, *model, &x, &u);
+    const StateSpaceModel ss = LinearizeModel(*model, values, x, u);
+    std::string text = FormatStateSpace(
+        ss, "linearization of " + source + " at " + at +
+                " (automatic differentiation: exact to rounding; SI units)");
     try {
-      blocks = ExtractAircraftBlocks(ss, x);
+      text += FormatAircraftBlocks(ExtractAircraftBlocks(ss, x), source);
     } catch (const InputError& e) {
-      aircraft = false;
-      out << "\n(no aircraft blocks: " << e.what() << ")\n";
+      text += std::string("\n(no aircraft blocks: ") + e.what() + ")\n";
     }
-    if (aircraft) {
-      const FlightCondition& fc = blocks.condition;
-      out << "\nflight condition: V = " << FormatNumber("%.6g", fc.airspeed)
-          << " m/s, alpha0 = "
-          << FormatNumber("%.6g", fc.alpha0 * 57.29577951308232)
-          << " deg, gamma0 = "
-          << FormatNumber("%.6g", fc.gamma0 * 57.29577951308232) << " deg\n";
-      for (const auto* b : {&blocks.longitudinal, &blocks.lateral}) {
-        if (b->states.empty()) continue;
-        out << "\n"
-            << b->description << ":\n"
-            << Matrix(b->A, b->states, b->states);
-        out << "\n"
-            << FormatModesText(AnalyzeStateSpaceModes(*b, positional[0]),
-                               ModeReportOptions());
-      }
-      out << "\ndimensional derivatives (stability axes; primed: Ixz "
-             "eliminated):\n";
-      char line[160];
-      for (const NamedDerivative& n : blocks.derivatives) {
-        std::snprintf(line, sizeof(line), "  %-8s %14.7g  %s\n", n.name.c_str(),
-                      n.value, n.unit.c_str());
-        out << line;
-      }
-      out << "\ncoupling of the blocks to the other states: "
-          << FormatNumber("%.3g", blocks.coupling)
-          << (blocks.coupling < 1e-9
-                  ? " (they are the whole linear model)\n"
-                  : " (not a symmetric trim: the blocks leave this out)\n");
-    }
-    if (!FLAGS_state_space.empty()) {
+    if (!c.state_space.empty()) {
       WriteFilesAtomically(
-          {{FLAGS_state_space,
-            io::FormatStateSpaceFile(ss, "linearization of " + positional[0] +
-                                             " at " + FLAGS_at +
-                                             " (flightid linearize)")}});
-      out << "\nwrote " << FLAGS_state_space << "\n";
+          {{c.state_space,
+            io::FormatStateSpaceFile(ss, "linearization of " + source + " at " +
+                                             at + " (flightid linearize)")}});
+      text += "\nwrote " + c.state_space + "\n";
     }
-    std::cout << out.str();
+    out << text;
     return kExitOk;
   });
 }
 
+namespace {
+int LinearizeFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() > 1) {
+    std::cerr << "flightid linearize: expected one model file\n";
+    return kExitBadInput;
+  }
+  LinearizeCommand c;
+  c.model = positional.empty() ? "" : positional[0];
+  c.at = FLAGS_at;
+  c.state_space = FLAGS_state_space;
+  c.parameters = FLAGS_parameters;
+  return RunLinearize(c, std::cout, std::cerr);
+}
 }  // namespace
 
 FLIGHTID_REGISTER_COMMAND(
@@ -168,8 +147,9 @@ FLIGHTID_REGISTER_COMMAND(
     "the linear model (A, B, C, D) of a model file at an operating point, its "
     "stability-axis blocks, dimensional derivatives and modes",
     "flightid linearize <model.yaml> --at=<point.csv>|name=value,... "
-    "[--state_space=<out.csv>]",
+    "[--state_space=<out.csv>] | flightid linearize --parameters=DIR",
     __FILE__,
-    &RunLinearize);
+    &LinearizeFromFlags,
+    {"parameters"});
 
 }  // namespace flightid::apps

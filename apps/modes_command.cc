@@ -1,13 +1,15 @@
-#include "modes_command.h"
-
+// `flightid modes`: the modal analysis of a derivative table or state-space
+// file, or of the model a fit identified.
 #include <gflags/gflags.h>
 
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/error.h"
 #include "flightid/io/state_space_file.h"
 #include "flightid/modes/aircraft_modes.h"
+#include "flightid/pipeline/fitted_model.h"
 #include "flightid/report/mode_report.h"
 
 DEFINE_string(
@@ -15,6 +17,7 @@ DEFINE_string(
     "",
     "Derivative table (CSV name,value,unit[,note]) or state-space file "
     "(states,...; A,...; B,...) to analyse.");
+DECLARE_string(parameters);  // shared_flags.cc
 DEFINE_string(
     axes,
     "native",
@@ -29,61 +32,76 @@ DEFINE_string(normalize_on,
 
 namespace flightid::apps {
 
-int RunModes(const ModesOptions& options,
-             std::ostream& out,
-             std::ostream& err) {
-  if (options.model.empty()) {
-    err << "flightid modes: --model=<table.csv> is required (see 'flightid "
-           "help modes')\n";
+int RunModes(const ModesCommand& c, std::ostream& out, std::ostream& err) {
+  if (c.model.empty() == c.parameters.empty()) {
+    err << "flightid modes: give --model=<table.csv> or --parameters=DIR (see "
+           "'flightid help modes')\n";
     return kExitBadInput;
   }
   return Guarded("modes", err, [&]() -> int {
+    const ModeReportOptions report{c.phasors, c.normalize_on};
+    if (!c.parameters.empty()) {
+      const FittedModel fitted = LoadFittedModel(c.parameters);
+      const OperatingPoint point = OperatingPointOf(fitted);
+      const FittedModes modes = ModesOf(fitted, point);
+      const AircraftModes analysis =
+          AnalyzeStateSpaceModes(modes.linear, c.parameters);
+      out << (c.json ? FormatModesJson(analysis, report)
+                     : FormatModesText(analysis, report));
+      if (!c.json) {
+        out << "\nmodes of the identified model (1-sigma, first-order from "
+               "the covariance; "
+            << point.description << ")\n"
+            << FormatModesWithUncertainty(modes.modes);
+        for (const auto& n : fitted.notes) out << "note: " << n << "\n";
+      }
+      return kExitOk;
+    }
     AircraftModes modes;
-    if (io::LooksLikeStateSpaceFile(options.model)) {
-      if (options.axes != "native") {
+    if (io::LooksLikeStateSpaceFile(c.model)) {
+      if (c.axes != "native") {
         err << "flightid modes: --axes applies to derivative tables, not to "
                "the state-space file "
-            << options.model << "\n";
+            << c.model << "\n";
         return kExitBadInput;
       }
-      modes = AnalyzeStateSpaceModes(io::ReadStateSpaceFile(options.model),
-                                     options.model);
+      modes = AnalyzeStateSpaceModes(io::ReadStateSpaceFile(c.model), c.model);
     } else {
-      modes =
-          AnalyzeAircraftModes(ReadAircraftTable(options.model), options.axes);
+      modes = AnalyzeAircraftModes(ReadAircraftTable(c.model), c.axes);
     }
-    const ModeReportOptions report{options.phasors, options.normalize_on};
-    out << (options.json ? FormatModesJson(modes, report)
-                         : FormatModesText(modes, report));
+    out << (c.json ? FormatModesJson(modes, report)
+                   : FormatModesText(modes, report));
     return kExitOk;
   });
 }
 
 namespace {
-int RunFromFlags(const std::vector<std::string>& positional) {
+int ModesFromFlags(const std::vector<std::string>& positional) {
   if (!positional.empty()) {
     std::cerr << "flightid modes: unexpected argument '" << positional[0]
               << "' (the table is given with --model=)\n";
     return kExitBadInput;
   }
-  ModesOptions options;
-  options.model = FLAGS_model;
-  options.axes = FLAGS_axes;
-  options.json = FLAGS_json;
-  options.phasors = FLAGS_phasors;
-  options.normalize_on = FLAGS_normalize_on;
-  return RunModes(options, std::cout, std::cerr);
+  ModesCommand c;
+  c.model = FLAGS_model;
+  c.parameters = FLAGS_parameters;
+  c.axes = FLAGS_axes;
+  c.json = FLAGS_json;
+  c.phasors = FLAGS_phasors;
+  c.normalize_on = FLAGS_normalize_on;
+  return RunModes(c, std::cout, std::cerr);
 }
 }  // namespace
 
 FLIGHTID_REGISTER_COMMAND(
     modes,
     "modes",
-    "modal analysis of a derivative table or state-space model, with "
-    "reduced-order approximations and published values",
+    "modal analysis of a derivative table, a state-space model or a fitted "
+    "model, with reduced-order approximations and published values",
     "flightid modes --model=<table.csv|statespace.csv> [--axes=body|stability] "
-    "[--json] [--phasors]",
+    "[--json] [--phasors] | flightid modes --parameters=DIR",
     __FILE__,
-    &RunFromFlags);
+    &ModesFromFlags,
+    {"parameters"});
 
 }  // namespace flightid::apps

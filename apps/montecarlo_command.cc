@@ -5,10 +5,10 @@
 //  - flightid montecarlo experiment.yaml --plan=m.yaml: each run flies m.yaml.
 #include <gflags/gflags.h>
 
-#include <cstdio>
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/error.h"
 #include "flightid/identify/monte_carlo.h"
 #include "flightid/io/experiment_file.h"
@@ -23,71 +23,66 @@ DEFINE_string(plan,
 DEFINE_int32(threads, 0, "Refits run at once (0: one per core).");
 
 namespace flightid::apps {
-namespace {
 
-int RunMonteCarloCommand(const std::vector<std::string>& positional) {
-  if (positional.size() != 1) {
-    std::cerr << "flightid montecarlo: usage: flightid montecarlo "
-                 "<experiment.yaml> [--plan=maneuver.yaml] [--runs=N] "
-                 "[--noise_seed=S] "
-                 "[--threads=T]\n";
+int RunMonteCarlo(const MonteCarloCommand& c,
+                  std::ostream& out,
+                  std::ostream& err) {
+  if (c.experiment.empty()) {
+    err << "flightid montecarlo: usage: flightid montecarlo "
+           "<experiment.yaml> [--plan=maneuver.yaml] [--runs=N] "
+           "[--noise_seed=S] [--threads=T]\n";
     return kExitBadInput;
   }
-  return Guarded("montecarlo", std::cerr, [&]() -> int {
-    const MonteCarloOptions mc_options{FLAGS_runs, FLAGS_noise_seed,
-                                       FLAGS_threads};
+  return Guarded("montecarlo", err, [&]() -> int {
+    const MonteCarloOptions mc_options{c.runs, c.seed, c.threads};
     MonteCarloSummary mc;
     std::string truth = "this fit; noise: its R";
-    if (!FLAGS_plan.empty()) {
-      const io::ExperimentSpec spec = io::ReadExperimentFile(positional[0]);
-      if (spec.fit.method != "output_error") {
-        throw InputError(spec.path, spec.fit.line, 0,
-                         "montecarlo fits by output error (fit: method: "
-                         "output_error)");
-      }
-      mc = RunPlannedMonteCarlo(spec, ReadManeuverFile(FLAGS_plan), mc_options);
-      truth = FLAGS_plan + "; noise: its sensors";
-    } else {
-      const Experiment e = LoadExperiment(positional[0]);
-      if (e.spec.fit.method != "output_error") {
-        throw InputError(e.spec.path, e.spec.fit.line, 0,
+    auto require_output_error = [](const ExperimentSpec& spec) {
+      if (spec.fit.method != FitMethod::kOutputError) {
+        throw InputError(spec.path, spec.fit.source_line, 0,
                          "montecarlo checks output-error fits (fit: method: "
                          "output_error)");
       }
-      const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
-      const OutputErrorSummary fit = EstimateOutputError(e, options);
-      if (!fit.converged) {
-        std::cerr << "flightid montecarlo: the fit of the data did not "
-                     "converge: "
-                  << fit.termination << "\n";
+    };
+    if (!c.plan.empty()) {
+      const ExperimentSpec spec = io::ReadExperimentFile(c.experiment);
+      require_output_error(spec);
+      mc = RunPlannedMonteCarlo(spec, ReadManeuverFile(c.plan), mc_options);
+      truth = c.plan + "; noise: its sensors";
+    } else {
+      const Experiment e = LoadExperiment(c.experiment);
+      require_output_error(e.spec);
+      const OutputErrorOptions options =
+          OutputErrorOptions::From(e.spec.fit, e);
+      const FitSummary fit = EstimateOutputError(e, options);
+      if (!fit.converged()) {
+        err << "flightid montecarlo: the fit of the data did not converge: "
+            << fit.message << "\n";
         return kExitFailure;
       }
       mc = RunMonteCarlo(e, options, fit, mc_options);
     }
-    std::cout << "Monte Carlo of " << positional[0] << ": " << mc.converged_runs
-              << " of " << mc.runs << " refits converged (truth: " << truth
-              << ")\n";
-    char b[200];
-    std::snprintf(b, sizeof(b), "  %-10s %14s %14s %12s %12s %8s %9s  %s\n",
-                  "parameter", "truth", "mean", "scatter", "mean sigma",
-                  "ratio", "95% cov.", "unit");
-    std::cout << b;
-    for (const auto& p : mc.parameters) {
-      std::snprintf(b, sizeof(b),
-                    "  %-10s %14.6g %14.6g %12.3g %12.3g %8.3f %9.3f  %s\n",
-                    p.name.c_str(), p.truth, p.mean, p.scatter, p.mean_sigma,
-                    p.scatter / p.mean_sigma, p.coverage, p.unit.c_str());
-      std::cout << b;
-    }
-    std::snprintf(b, sizeof(b),
-                  "  95 %% intervals cover the truth in %.1f %% of %d cases\n",
-                  100 * mc.coverage,
-                  mc.converged_runs * static_cast<int>(mc.parameters.size()));
-    std::cout << b;
+    out << FormatMonteCarlo(mc, c.experiment, truth);
     return kExitOk;
   });
 }
 
+namespace {
+int MonteCarloFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    std::cerr << "flightid montecarlo: usage: flightid montecarlo "
+                 "<experiment.yaml> [--plan=maneuver.yaml] [--runs=N] "
+                 "[--noise_seed=S] [--threads=T]\n";
+    return kExitBadInput;
+  }
+  MonteCarloCommand c;
+  c.experiment = positional[0];
+  c.plan = FLAGS_plan;
+  c.runs = FLAGS_runs;
+  c.seed = FLAGS_noise_seed;
+  c.threads = FLAGS_threads;
+  return RunMonteCarlo(c, std::cout, std::cerr);
+}
 }  // namespace
 
 FLIGHTID_REGISTER_COMMAND(
@@ -98,6 +93,6 @@ FLIGHTID_REGISTER_COMMAND(
     "flightid montecarlo <experiment.yaml> [--plan=maneuver.yaml] [--runs=N] "
     "[--noise_seed=S] [--threads=T]",
     __FILE__,
-    &RunMonteCarloCommand);
+    &MonteCarloFromFlags);
 
 }  // namespace flightid::apps

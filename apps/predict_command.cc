@@ -2,66 +2,36 @@
 // fit.
 #include <gflags/gflags.h>
 
-#include <cstdio>
 #include <iostream>
 
 #include "command.h"
-#include "fit_command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
-#include "flightid/core/error.h"
-#include "flightid/identify/prediction.h"
-#include "flightid/report/fit_report.h"
-#include "flightid/validate/validation.h"
+#include "flightid/io/fit_files.h"
+#include "flightid/pipeline/predict_pipeline.h"
 
-DEFINE_string(parameters,
-              "",
-              "Output folder of the fit whose estimates are flown (DIR of "
-              "'flightid fit --out=DIR').");
+DECLARE_string(parameters);  // shared_flags.cc
 
 namespace flightid::apps {
 
-int RunPredict(const std::string& experiment_file,
-               const std::string& fit_dir,
-               std::ostream& out,
-               std::ostream& err) {
-  if (experiment_file.empty() || fit_dir.empty()) {
+int RunPredict(const PredictCommand& c, std::ostream& out, std::ostream& err) {
+  if (c.experiment.empty() || c.parameters.empty()) {
     err << "flightid predict: usage: flightid predict <experiment.yaml> "
            "--parameters=DIR\n";
     return kExitBadInput;
   }
   return Guarded("predict", err, [&]() -> int {
-    const FitResult fit = ReadFitResult(fit_dir);
-    const Experiment e = LoadExperiment(experiment_file);
-    std::map<std::string, double> values;
-    for (const auto& p : fit.estimates) {
-      if (p.kind == "parameter") values[p.name] = p.value;
-    }
-    const PredictionSummary p = Predict(e, values);
+    const FittedModel fitted = LoadFittedModel(c.parameters);
+    const Experiment e = LoadExperiment(c.experiment);
+    const PredictionSummary p = PredictWithFit(fitted, e);
     WriteFilesAtomically(
-        {{fit_dir + "/prediction.json", PredictionJson(e, fit_dir, p)}});
-    out << "prediction of " << experiment_file << " with the estimates of "
-        << fit_dir << "\n";
-    char b[200];
-    std::snprintf(b, sizeof(b),
-                  "  %-12s %-8s %8s %12s %-7s %8s %8s %10s %14s\n", "segment",
-                  "output", "samples", "rms", "unit", "Theil", "R^2",
-                  "white (%)", "max |r(v,u)|");
-    out << b;
-    for (const auto& f : p.fits) {
-      std::snprintf(
-          b, sizeof(b),
-          "  %-12s %-8s %8d %12.4g %-7s %8.4f %8.4f %10.0f %8.3f %s\n",
-          f.segment.c_str(), f.output.c_str(), f.samples, f.rms, f.unit.c_str(),
-          f.theil, f.r_squared, 100 * f.whiteness_outside,
-          f.max_input_correlation, f.most_correlated_input.c_str());
-      out << b;
-    }
-    if (!p.parameters_not_given.empty()) {
-      out << "  kept at the model file's values (not in the fit):";
-      for (const auto& n : p.parameters_not_given) out << " " << n;
-      out << "\n";
-    }
-    out << "wrote " << fit_dir << "/prediction.json\n";
+        {{c.parameters + "/prediction.json",
+          io::PredictionJson(c.experiment, p.parameters_not_given, p.fits,
+                             c.parameters)}});
+    out << "prediction of " << c.experiment << " with the estimates of "
+        << c.parameters << "\n"
+        << FormatPrediction(p) << "wrote " << c.parameters
+        << "/prediction.json\n";
     return kExitOk;
   });
 }
@@ -73,7 +43,7 @@ int PredictFromFlags(const std::vector<std::string>& positional) {
                  "--parameters=DIR\n";
     return kExitBadInput;
   }
-  return RunPredict(positional[0], FLAGS_parameters, std::cout, std::cerr);
+  return RunPredict({positional[0], FLAGS_parameters}, std::cout, std::cerr);
 }
 }  // namespace
 
@@ -83,6 +53,7 @@ FLIGHTID_REGISTER_COMMAND(predict,
                           "in the fit and report the fit metrics",
                           "flightid predict <experiment.yaml> --parameters=DIR",
                           __FILE__,
-                          &PredictFromFlags);
+                          &PredictFromFlags,
+                          {"parameters"});
 
 }  // namespace flightid::apps

@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
-#include "flightid/core/error.h"
-#include "flightid/report/html_report.h"
+#include "flightid/pipeline/report_pipeline.h"
 
 DEFINE_string(html,
               "",
@@ -16,18 +16,20 @@ DEFINE_string(html,
 
 namespace flightid::apps {
 
-int WriteReport(const std::string& dir,
-                const std::string& html_path,
-                std::ostream& out,
-                std::ostream& err) {
+int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
+  if (c.folder.empty()) {
+    err << "flightid report: usage: flightid report <fit output folder> "
+           "[--html=report.html]\n";
+    return kExitBadInput;
+  }
   return Guarded("report", err, [&]() -> int {
     const std::string html =
-        html_path.empty() ? dir + "/report.html" : html_path;
+        c.html.empty() ? c.folder + "/report.html" : c.html;
     std::string md = html;
     if (md.size() > 5 && md.compare(md.size() - 5, 5, ".html") == 0)
       md.resize(md.size() - 5);
     md += ".md";
-    const IdentificationReport r = BuildIdentificationReport(dir);
+    const IdentificationReport r = ReportFit(LoadFittedModel(c.folder));
     WriteFilesAtomically({{html, r.html}, {md, r.markdown}});
     out << "wrote " << html << " and " << md << "\n";
     return kExitOk;
@@ -41,7 +43,7 @@ int ReportFromFlags(const std::vector<std::string>& positional) {
                  "[--html=report.html]\n";
     return kExitBadInput;
   }
-  return WriteReport(positional[0], FLAGS_html, std::cout, std::cerr);
+  return RunReport({positional[0], FLAGS_html}, std::cout, std::cerr);
 }
 }  // namespace
 

@@ -5,8 +5,9 @@
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
-#include "flightid/core/error.h"
+#include "flightid/pipeline/fitted_model.h"
 #include "flightid/simulate/synthetic_log.h"
 
 DEFINE_string(maneuver,
@@ -25,36 +26,58 @@ DEFINE_uint64(
     seed,
     1,
     "Seed of the sensor noise; the same seed gives a byte-identical log.");
+DECLARE_string(parameters);  // shared_flags.cc
 
 namespace flightid::apps {
-namespace {
 
-int RunSimulate(const std::vector<std::string>& positional) {
-  if (!positional.empty() || FLAGS_maneuver.empty() || FLAGS_log.empty()) {
-    std::cerr << "flightid simulate: usage: flightid simulate "
-                 "--maneuver=<maneuver.yaml> --log=<log.csv> "
-                 "[--aircraft=<model.yaml>] "
-                 "[--seed=N]\n";
+int RunSimulate(const SimulateCommand& c,
+                std::ostream& out,
+                std::ostream& err) {
+  if (c.maneuver.empty() || c.log.empty()) {
+    err << "flightid simulate: usage: flightid simulate "
+           "--maneuver=<maneuver.yaml> --log=<log.csv> "
+           "[--aircraft=<model.yaml>] [--seed=N] [--parameters=DIR]\n";
     return kExitBadInput;
   }
-  return Guarded("simulate", std::cerr, [&]() -> int {
-    ManeuverSpec maneuver = ReadManeuverFile(FLAGS_maneuver);
-    if (!FLAGS_aircraft.empty()) {
-      maneuver.model_file = FLAGS_aircraft;
-      maneuver.aircraft_override = FLAGS_aircraft;
+  return Guarded("simulate", err, [&]() -> int {
+    ManeuverSpec maneuver = ReadManeuverFile(c.maneuver);
+    if (!c.aircraft.empty()) {
+      maneuver.model_file = c.aircraft;
+      maneuver.aircraft_override = c.aircraft;
     }
-    const SyntheticLog log = GenerateSyntheticLog(maneuver, FLAGS_seed);
-    std::string truth = FLAGS_log;
+    ParameterSet fitted;
+    if (!c.parameters.empty())
+      fitted = LoadFittedModel(c.parameters).fit.FittedParameters();
+    const SyntheticLog log = GenerateSyntheticLog(
+        maneuver, c.seed, c.parameters.empty() ? nullptr : &fitted,
+        c.parameters);
+    std::string truth = c.log;
     if (truth.size() > 4 && truth.compare(truth.size() - 4, 4, ".csv") == 0)
       truth.resize(truth.size() - 4);
     truth += ".truth.csv";
-    WriteFilesAtomically({{FLAGS_log, log.csv}, {truth, log.truth}});
-    std::cout << "wrote " << FLAGS_log << " (" << log.samples
-              << " samples) and " << truth << "\n";
+    WriteFilesAtomically(
+        {{c.log, SyntheticLogCsv(log)}, {truth, log.truth_table}});
+    out << "wrote " << c.log << " (" << log.samples() << " samples) and "
+        << truth << "\n";
     return kExitOk;
   });
 }
 
+namespace {
+int SimulateFromFlags(const std::vector<std::string>& positional) {
+  if (!positional.empty()) {
+    std::cerr << "flightid simulate: unexpected argument '" << positional[0]
+              << "' (the maneuver is given with --maneuver=)\n";
+    return kExitBadInput;
+  }
+  SimulateCommand c;
+  c.maneuver = FLAGS_maneuver;
+  c.aircraft = FLAGS_aircraft;
+  c.log = FLAGS_log;
+  c.seed = FLAGS_seed;
+  c.parameters = FLAGS_parameters;
+  return RunSimulate(c, std::cout, std::cerr);
+}
 }  // namespace
 
 FLIGHTID_REGISTER_COMMAND(
@@ -63,8 +86,9 @@ FLIGHTID_REGISTER_COMMAND(
     "fly a model file through a maneuver and write a flight-test-like CSV log "
     "with its truth",
     "flightid simulate --maneuver=<maneuver.yaml> --log=<log.csv> "
-    "[--aircraft=<model.yaml>] [--seed=N]",
+    "[--aircraft=<model.yaml>] [--seed=N] [--parameters=DIR]",
     __FILE__,
-    &RunSimulate);
+    &SimulateFromFlags,
+    {"parameters"});
 
 }  // namespace flightid::apps

@@ -3,16 +3,16 @@
 // and its modes there.
 #include <gflags/gflags.h>
 
-#include <cstdio>
 #include <iostream>
-#include <sstream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
 #include "flightid/io/model_file.h"
 #include "flightid/models/linearize.h"
 #include "flightid/modes/aircraft_modes.h"
+#include "flightid/pipeline/fitted_model.h"
 #include "flightid/report/mode_report.h"
 #include "flightid/trim/model_trim.h"
 
@@ -36,79 +36,81 @@ DEFINE_string(operating_point,
 DEFINE_bool(linearize,
             false,
             "Also linearize the model at the trim point and print its modes.");
+DECLARE_string(parameters);  // shared_flags.cc
 
 namespace flightid::apps {
-namespace {
 
-int RunTrim(const std::vector<std::string>& positional) {
-  if (positional.size() != 1) {
-    std::cerr
-        << "flightid trim: usage: flightid trim <model.yaml> "
+int RunTrim(const TrimCommand& c, std::ostream& out, std::ostream& err) {
+  if (c.model.empty() && c.parameters.empty()) {
+    err << "flightid trim: usage: flightid trim <model.yaml> "
            "--free=a,b --zero=x_dot,... [--given=n=v,...] "
-           "[--hold=output=v,...] [--operating_point=<csv>] [--linearize]\n";
+           "[--hold=output=v,...] [--operating_point=<csv>] [--linearize] "
+           "[--parameters=DIR]\n";
     return kExitBadInput;
   }
-  return Guarded("trim", std::cerr, [&]() -> int {
-    TrimSpec spec;  // the flags first: a bad flag is reported before the file
-    spec.given = NameValues("given", FLAGS_given);
-    spec.hold = NameValues("hold", FLAGS_hold);
-    spec.free = SplitList(FLAGS_free);
-    spec.zero = SplitList(FLAGS_zero);
-    const CompiledModel model(io::ReadModelFile(positional[0]));
-    std::vector<double> parameters;
-    for (const auto& p : model.definition().parameters)
-      parameters.push_back(p.value);
-    const TrimResult t = TrimModel(model, parameters, spec);
-    const ModelDefinition& d = model.definition();
-    std::cout << "trim of " << positional[0] << " (" << t.iterations
-              << " iterations): residual " << t.residual_norm << " (SI)\n";
-    char b[160];
-    auto row = [&](const DeclaredQuantity& q, double v, const char* kind) {
-      bool solved = false;
-      for (const auto& f : spec.free) solved = solved || f == q.name;
-      std::snprintf(b, sizeof(b), "  %-8s %-10s %16.9g  %-8s %s\n", kind,
-                    q.name.c_str(), v, q.DisplayUnit().c_str(),
-                    solved ? "(solved)" : "");
-      std::cout << b;
-    };
-    for (size_t i = 0; i < d.states.size(); ++i)
-      row(d.states[i], t.x[i], "state");
-    for (size_t i = 0; i < d.inputs.size(); ++i)
-      row(d.inputs[i], t.u[i], "input");
-    for (size_t i = 0; i < d.outputs.size(); ++i)
-      row(d.outputs[i], t.y[i], "output");
-    if (!t.converged || t.residual_norm > 1e-6) {
-      std::cerr << "flightid trim: no trim found (residual " << t.residual_norm
-                << "): change the start values (--given) or the free "
-                   "variables\n";
+  return Guarded("trim", err, [&]() -> int {
+    TrimOptions options;  // the flags first: a bad flag is reported before
+                          // the file
+    options.given = NameValues("given", c.given);
+    options.hold = NameValues("hold", c.hold);
+    options.free = SplitList(c.free);
+    options.zero = SplitList(c.zero);
+    std::shared_ptr<const CompiledModel> model;
+    std::vector<double> values;
+    std::string source = c.model;
+    if (!c.parameters.empty()) {
+      const FittedModel fitted = LoadFittedModel(c.parameters);
+      model = c.model.empty() ? fitted.model
+                              : std::make_shared<const CompiledModel>(
+                                    io::ReadModelFile(c.model));
+      values = ParameterValuesFor(*model, fitted.fit);
+      if (source.empty()) source = fitted.fit.experiment.model_file;
+      source += " with the estimates of " + c.parameters;
+    } else {
+      model = std::make_shared<const CompiledModel>(io::ReadModelFile(c.model));
+      for (const auto& p : model->definition().parameters)
+        values.push_back(p.value);
+    }
+    const TrimSummary t = TrimModel(*model, values, options);
+    out << "trim of " << source << " (" << t.iterations
+        << " iterations): residual " << t.residual_norm << " (SI)\n"
+        << FormatTrim(*model, t);
+    if (!t.IsSolutionUsable()) {
+      err << "flightid trim: " << t.message << "\n";
       return kExitFailure;
     }
-    if (!FLAGS_operating_point.empty()) {
-      std::string table = "name,value,unit,note\n# trim of " + positional[0] +
-                          " (flightid trim), residual " +
-                          FormatNumber("%.3g", t.residual_norm) + " SI\n";
-      auto add = [&](const DeclaredQuantity& q, double v, const char* kind) {
-        table += q.name + "," + FormatNumber("%.17g", v) + "," +
-                 q.DisplayUnit() + "," + kind + "\n";
-      };
-      for (size_t i = 0; i < d.states.size(); ++i)
-        add(d.states[i], t.x[i], "state");
-      for (size_t i = 0; i < d.inputs.size(); ++i)
-        add(d.inputs[i], t.u[i], "input");
-      WriteFilesAtomically({{FLAGS_operating_point, table}});
-      std::cout << "wrote " << FLAGS_operating_point << "\n";
+    if (!c.operating_point.empty()) {
+      WriteFilesAtomically(
+          {{c.operating_point, OperatingPointTable(*model, t, source)}});
+      out << "wrote " << c.operating_point << "\n";
     }
-    if (FLAGS_linearize) {
-      const StateSpaceModel ss = LinearizeModel(model, parameters, t.x, t.u);
-      std::cout << "\n"
-                << FormatModesText(
-                       AnalyzeStateSpaceModes(ss, positional[0] + " at trim"),
-                       ModeReportOptions());
+    if (c.linearize) {
+      const StateSpaceModel ss = LinearizeModel(*model, values, t.x, t.u);
+      out << "\n"
+          << FormatModesText(AnalyzeStateSpaceModes(ss, source + " at trim"),
+                             ModeReportOptions());
     }
     return kExitOk;
   });
 }
 
+namespace {
+int TrimFromFlags(const std::vector<std::string>& positional) {
+  if (positional.size() > 1) {
+    std::cerr << "flightid trim: expected one model file\n";
+    return kExitBadInput;
+  }
+  TrimCommand c;
+  c.model = positional.empty() ? "" : positional[0];
+  c.given = FLAGS_given;
+  c.free = FLAGS_free;
+  c.zero = FLAGS_zero;
+  c.hold = FLAGS_hold;
+  c.operating_point = FLAGS_operating_point;
+  c.linearize = FLAGS_linearize;
+  c.parameters = FLAGS_parameters;
+  return RunTrim(c, std::cout, std::cerr);
+}
 }  // namespace
 
 FLIGHTID_REGISTER_COMMAND(
@@ -116,8 +118,9 @@ FLIGHTID_REGISTER_COMMAND(
     "trim",
     "the operating point of a model file, and its modes there (--linearize)",
     "flightid trim <model.yaml> --free=... --zero=... [--given=...] "
-    "[--hold=...] [--operating_point=<csv>] [--linearize]",
+    "[--hold=...] [--operating_point=<csv>] [--linearize] [--parameters=DIR]",
     __FILE__,
-    &RunTrim);
+    &TrimFromFlags,
+    {"parameters"});
 
 }  // namespace flightid::apps

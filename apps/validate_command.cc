@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "command.h"
+#include "commands.h"
 #include "flightid/core/atomic_file.h"
-#include "flightid/core/error.h"
-#include "flightid/validate/validation.h"
+#include "flightid/pipeline/validate_pipeline.h"
 
 DEFINE_string(
     estimates,
@@ -25,27 +25,28 @@ DEFINE_double(
 
 namespace flightid::apps {
 
-int RunValidate(const std::string& estimates,
-                const std::string& reference,
-                double sigma_limit,
+int RunValidate(const ValidateCommand& c,
                 std::ostream& out,
                 std::ostream& err) {
-  if (estimates.empty() || reference.empty()) {
+  if (c.estimates.empty() || c.reference.empty()) {
     err << "flightid validate: usage: flightid validate --estimates=DIR "
            "--reference=table.csv\n";
     return kExitBadInput;
   }
-  if (!(sigma_limit > 0)) {
-    err << "flightid validate: --sigma_limit must be positive\n";
+  const ValidationOptions options{c.sigma_limit};
+  std::string why;
+  if (!options.IsValid(&why)) {
+    err << "flightid validate: --sigma_limit: " << why << "\n";
     return kExitBadInput;
   }
   return Guarded("validate", err, [&]() -> int {
-    const ValidationReport report =
-        Validate(ReadFitResult(estimates), reference, sigma_limit);
-    WriteFilesAtomically({{estimates + "/validation.json", report.ToJson()}});
-    out << report.FormatText();
-    out << "wrote " << estimates << "/validation.json\n";
-    return report.failed() == 0 ? kExitOk : kExitFailure;
+    const FitValidation v =
+        ValidateFit(LoadFittedModel(c.estimates), c.reference, options);
+    WriteFilesAtomically(
+        {{c.estimates + "/validation.json", v.report.ToJson(c.estimates)}});
+    out << v.report.FormatText();
+    out << "wrote " << c.estimates << "/validation.json\n";
+    return v.report.failed() == 0 ? kExitOk : kExitFailure;
   });
 }
 
@@ -56,7 +57,7 @@ int ValidateFromFlags(const std::vector<std::string>& positional) {
               << "'\n";
     return kExitBadInput;
   }
-  return RunValidate(FLAGS_estimates, FLAGS_reference, FLAGS_sigma_limit,
+  return RunValidate({FLAGS_estimates, FLAGS_reference, FLAGS_sigma_limit},
                      std::cout, std::cerr);
 }
 }  // namespace

@@ -66,7 +66,7 @@ void CountMemory(benchmark::State& state,
                  const flightid::Experiment& e,
                  const flightid::OutputErrorOptions& options) {
   int64_t peak = 0;
-  flightid::OutputErrorSummary s;
+  flightid::FitSummary s;
   {
     flightid::bench::HeapTracker tracker;
     s = flightid::EstimateOutputError(e, options);
@@ -74,7 +74,7 @@ void CountMemory(benchmark::State& state,
   }
   int shared = 0;
   for (const auto& est : s.estimates)
-    shared += est.free && est.kind == "parameter";
+    shared += est.free && est.kind == flightid::ParameterKind::kModel;
   double jacobian = 0;
   for (const auto& seg : e.segments) {
     int local = static_cast<int>(seg.bias_outputs.size());
@@ -95,7 +95,7 @@ void Fit(benchmark::State& state,
   bool converged = true;
   for (auto _ : state) {
     const auto s = flightid::EstimateOutputError(e, options);
-    converged = converged && s.converged;
+    converged = converged && s.converged();
     benchmark::DoNotOptimize(s.estimates.size());
   }
   if (!converged) state.SkipWithError("a fit did not converge");
@@ -128,8 +128,8 @@ void BM_FitNonlinear600(benchmark::State& state) {
   const flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
   const auto s =
       flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
-  state.SetLabel(s.method + ", " + std::to_string(s.solver_iterations) +
-                 " iterations");
+  state.SetLabel(flightid::ToString(s.method) + ", " +
+                 std::to_string(s.solver_iterations) + " iterations");
   Fit(state, e);
 }
 BENCHMARK(BM_FitNonlinear600)
@@ -147,7 +147,7 @@ void BM_FitAttas(benchmark::State& state) {
     return;
   }
   const flightid::Experiment e = flightid::LoadExperiment(exp);
-  const auto options = flightid::OutputErrorOptionsFromExperiment(e);
+  const auto options = flightid::OutputErrorOptions::From(e.spec.fit, e);
   for (auto _ : state)
     benchmark::DoNotOptimize(
         flightid::EstimateOutputError(e, options).estimates.size());

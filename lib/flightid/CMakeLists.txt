@@ -13,11 +13,12 @@ add_subdirectory(modes)
 add_subdirectory(identify)
 add_subdirectory(validate)
 add_subdirectory(report)
+add_subdirectory(pipeline)
 
 # The umbrella target other projects link: flightid::flightid.
 add_library(flightid INTERFACE)
 set_target_properties(flightid PROPERTIES EXPORT_NAME flightid)
 target_link_libraries(flightid INTERFACE
   flightid_core flightid_io flightid_atmosphere flightid_frames flightid_models
-  flightid_inputs flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report flightid_validate)
+  flightid_inputs flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report flightid_validate flightid_pipeline)
 install(TARGETS flightid EXPORT flightidTargets)

@@ -1,5 +1,3 @@
-#include "fit_command.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +5,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "commands.h"
 #include "test_util.h"
 
 namespace flightid::apps {
@@ -16,11 +15,13 @@ TEST(FitCommand, WritesTheThreeOutputsAndTheReport) {
   const std::string out = ::testing::TempDir() + "fit_cmd_ok";
   std::filesystem::remove_all(out);
   std::ostringstream o, e;
-  const int code =
-      RunFit({testing::SourcePath(
-                  "datasets/experiments/nt33a-lateral/experiment.yaml"),
-              out, true, true},
-             o, e);
+  FitCommand fit;
+  fit.experiment =
+      testing::SourcePath("datasets/experiments/nt33a-lateral/experiment.yaml");
+  fit.out = out;
+  fit.quiet = true;
+  fit.report = true;
+  const int code = RunFit(fit, o, e);
   EXPECT_EQ(code, kExitOk) << e.str();
   for (const char* f : {"estimates.csv", "fit.json", "timehistories.csv",
                         "report.html", "report.md"}) {
@@ -46,7 +47,10 @@ TEST(FitCommand, BadExperimentLosesNothing) {
       << "time,alpha,q,de\n0,0,0,0\n0.1,0,0,0\n0.2,0,0,0\n";
   const std::string out = dir + "out";
   std::ostringstream o, e;
-  EXPECT_EQ(RunFit({exp, out, false, false}, o, e), kExitBadInput);
+  FitCommand fit;
+  fit.experiment = exp;
+  fit.out = out;
+  EXPECT_EQ(RunFit(fit, o, e), kExitBadInput);
   EXPECT_EQ(e.str(), "flightid fit: " + exp +
                          ":3: fit output 'qq' is not an output of the model "
                          "(did you mean 'q'?)\n");

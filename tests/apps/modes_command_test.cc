@@ -1,11 +1,10 @@
-#include "modes_command.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "command.h"
+#include "commands.h"
 #include "test_util.h"
 
 namespace flightid::apps {
@@ -16,7 +15,7 @@ struct Result {
   std::string out, err;
 };
 
-Result RunCommand(const ModesOptions& o) {
+Result RunCommand(const ModesCommand& o) {
   std::ostringstream out, err;
   const int code = RunModes(o, out, err);
   return {code, out.str(), err.str()};
@@ -29,7 +28,7 @@ std::string Temp(const std::string& name, const std::string& text) {
 }
 
 TEST(ModesCommand, PrintsTheBundledAircraft) {
-  ModesOptions o;
+  ModesCommand o;
   o.model = testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv");
   const Result r = RunCommand(o);
   EXPECT_EQ(r.code, kExitOk) << r.err;
@@ -46,7 +45,7 @@ TEST(ModesCommand, PrintsTheBundledAircraft) {
 TEST(ModesCommand, StateSpaceFile) {
   // The NT-33A lateral model as another tool would export it (per-second units,
   // SI).
-  ModesOptions o;
+  ModesCommand o;
   o.model = Temp("lat.csv",
                  "states,beta,p,r,phi\nA,-0.125,0.0384,-0.999,0.1411\nA,-5.49,-"
                  "2.03,0.641,0\n"
@@ -59,7 +58,7 @@ TEST(ModesCommand, StateSpaceFile) {
 }
 
 TEST(ModesCommand, BadInputIsOneMessageAndExitCode2) {
-  ModesOptions o;
+  ModesCommand o;
   EXPECT_EQ(RunCommand(o).code, kExitBadInput);
   o.model = Temp("typo.csv", "name,value,unit\nV,100,m/s\nMalpa,-3,1/s^2\n");
   const Result r = RunCommand(o);

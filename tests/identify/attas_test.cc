@@ -43,9 +43,9 @@ TEST(Attas, PublishedOutputErrorEstimates) {
   }
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/attas-short-period/experiment.yaml"));
-  const OutputErrorSummary s =
-      EstimateOutputError(e, OutputErrorOptionsFromExperiment(e));
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  const FitSummary s =
+      EstimateOutputError(e, OutputErrorOptions::From(e.spec.fit, e));
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   for (const auto& p : kPublished) {
     const auto it =
         std::find_if(s.estimates.begin(), s.estimates.end(),
@@ -68,7 +68,7 @@ TEST(Attas, PublishedOutputErrorEstimates) {
       << s.noise_variance[1];
   // The only strongly correlated pair is (Zde, Z0), |rho| ~ 0.93 (printed to 2
   // digits).
-  EXPECT_NEAR(std::abs(s.correlation(3, 0)), 0.93, 0.005);
+  EXPECT_NEAR(std::abs(s.Correlation()(3, 0)), 0.93, 0.005);
   // Implied short-period mode: eigenvalues of [[Za, 1 + Zq], [Ma, Mq]] =
   // -1.24455 +- 2.20464 i.
   Eigen::Matrix2d A;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "flightid/core/error.h"
+#include "flightid/identify/output_error.h"
 #include "flightid/io/model_file.h"
 #include "synthetic.h"
 #include "test_util.h"
@@ -36,9 +37,9 @@ TEST(EquationError, RecoversNoiseFreeParameters) {
   testing::SyntheticOptions o = ShortPeriod(0.0);
   o.input = "multisine";
   o.duration_s = 40;
-  const OutputErrorSummary s =
+  const FitSummary s =
       EstimateEquationError(testing::MakeSyntheticExperiment(o));
-  ASSERT_EQ(s.method, "equation_error");
+  ASSERT_EQ(s.method, FitMethod::kEquationError);
   for (size_t i = 0; i < kTruth.size(); ++i) {
     // Zq enters as the coefficient (1 + Zq) of q: the derivative error is
     // relative to that.
@@ -56,17 +57,15 @@ TEST(EquationError, StartValuesLeadOutputErrorToTheSameOptimum) {
   o.start.clear();
   for (double v : kTruth) o.start.push_back(1.3 * v);
   const Experiment e = testing::MakeSyntheticExperiment(o);
-  const OutputErrorSummary direct =
-      EstimateOutputError(e, OutputErrorOptions());
-  const OutputErrorSummary ee = EstimateEquationError(e);
-  ModelDefinition def = e.model->definition();
-  for (size_t i = 0; i < def.parameters.size(); ++i)
-    def.parameters[i].value = ee.estimates[i].value;
-  Experiment seeded = e;
-  seeded.model = std::make_shared<const CompiledModel>(def);
-  const OutputErrorSummary via_ee =
-      EstimateOutputError(seeded, OutputErrorOptions());
-  ASSERT_TRUE(direct.converged && via_ee.converged);
+  const FitSummary direct = EstimateOutputError(e, OutputErrorOptions());
+  const FitSummary ee = EstimateEquationError(e);
+  // The equation-error estimates as start values: the same compiled model at
+  // other values.
+  ParameterSet start = e.parameters;
+  for (int i = 0; i < start.size(); ++i)
+    start[i].value = ee.estimates[static_cast<size_t>(i)].value;
+  const FitSummary via_ee = EstimateOutputError(e, start, OutputErrorOptions());
+  ASSERT_TRUE(direct.converged() && via_ee.converged());
   for (size_t i = 0; i < kTruth.size(); ++i) {
     EXPECT_NEAR(via_ee.estimates[i].value, direct.estimates[i].value,
                 1e-3 * direct.estimates[i].standard_error)

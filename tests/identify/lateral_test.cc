@@ -30,8 +30,8 @@ TEST(LateralOutputError, RecoversThePrimedDerivativesWithin3Sigma) {
   o.seed = 17;
   o.segments = 2;
   const Experiment e = testing::MakeSyntheticExperiment(o);
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   for (size_t i = 0; i + 1 < kTruth.size(); ++i) {  // the last one is fixed
     const auto& est = s.estimates[i];
     EXPECT_LT(std::abs(est.value - kTruth[i]), 3.0 * est.standard_error)

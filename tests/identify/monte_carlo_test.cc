@@ -36,9 +36,9 @@ TEST(MonteCarlo, StandardErrorsMatchTheScatterAndIntervalsCover) {
     o.noise_sigma = {0.0015, 0.003};
     o.seed = testing::Seed() + static_cast<unsigned>(run);
     o.duration_s = 12.0;
-    const OutputErrorSummary s = EstimateOutputError(
+    const FitSummary s = EstimateOutputError(
         testing::MakeSyntheticExperiment(o), OutputErrorOptions());
-    ASSERT_TRUE(s.converged) << "run " << run << ": " << s.termination;
+    ASSERT_TRUE(s.converged()) << "run " << run << ": " << s.message;
     for (size_t i = 0; i < p; ++i) {
       const double d = s.estimates[i].value - truth[i];
       sum[i] += d;
@@ -81,9 +81,9 @@ namespace {
 TEST(MonteCarlo, RunMonteCarloOnTheBundledExperiment) {
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
-  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
-  const OutputErrorSummary fit = EstimateOutputError(e, options);
-  ASSERT_TRUE(fit.converged);
+  const OutputErrorOptions options = OutputErrorOptions::From(e.spec.fit, e);
+  const FitSummary fit = EstimateOutputError(e, options);
+  ASSERT_TRUE(fit.converged());
   const MonteCarloSummary mc = RunMonteCarlo(e, options, fit, {100, 7, 2});
   EXPECT_EQ(mc.converged_runs, 100);
   ASSERT_EQ(mc.parameters.size(), 10u);
@@ -99,8 +99,8 @@ TEST(MonteCarlo, RunMonteCarloOnTheBundledExperiment) {
 TEST(MonteCarlo, TheThreadCountDoesNotChangeTheResult) {
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
-  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(e);
-  const OutputErrorSummary fit = EstimateOutputError(e, options);
+  const OutputErrorOptions options = OutputErrorOptions::From(e.spec.fit, e);
+  const FitSummary fit = EstimateOutputError(e, options);
   const MonteCarloSummary one = RunMonteCarlo(e, options, fit, {7, 3, 1});
   const MonteCarloSummary three = RunMonteCarlo(e, options, fit, {7, 3, 3});
   ASSERT_EQ(one.parameters.size(), three.parameters.size());
@@ -124,7 +124,7 @@ TEST(MonteCarlo, TheThreadCountDoesNotChangeTheResult) {
 // (200 runs, seeds 21 and 31): errors in the input variable, which output
 // error does not model -- what this Monte Carlo is for.
 TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
-  const io::ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+  const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
   ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
       "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml"));
@@ -147,7 +147,7 @@ TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
 // A maneuver whose model lacks a free parameter of the fitted model has no
 // truth for it: refused, naming the parameter.
 TEST(MonteCarlo, APlannedManeuverNeedsATruthForEveryFreeParameter) {
-  const io::ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+  const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
   ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
       "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml"));

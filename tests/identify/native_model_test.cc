@@ -72,11 +72,10 @@ TEST(NativeModel, FitsLikeTheModelFile) {
   o.noise_sigma = {0.0015, 0.003};
   o.seed = 3;
   Experiment e = testing::MakeSyntheticExperiment(o);
-  const OutputErrorSummary file = EstimateOutputError(e, OutputErrorOptions());
+  const FitSummary file = EstimateOutputError(e, OutputErrorOptions());
   e.model = Native();
-  const OutputErrorSummary native =
-      EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(file.converged && native.converged) << native.FullReport();
+  const FitSummary native = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(file.converged() && native.converged()) << native.FullReport();
   for (size_t i = 0; i < o.truth.size(); ++i) {
     const auto& f = file.estimates[i];
     const auto& n = native.estimates[i];

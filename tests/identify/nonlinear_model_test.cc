@@ -63,8 +63,8 @@ TEST(LongitudinalPointMass, OutputErrorRecoversTheCoefficients) {
   const testing::SyntheticOptions o = Flight(1, 1.2);
   const Experiment e = testing::MakeSyntheticExperiment(o);
   ASSERT_EQ(e.segments[0].samples(), 600);
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   for (size_t i = 0; i < o.truth.size(); ++i) {
     const auto& est = s.estimates[i];
     EXPECT_LT(std::abs(est.value - o.truth[i]), 3.0 * est.standard_error)

@@ -32,8 +32,8 @@ testing::SyntheticOptions ShortPeriod(unsigned seed, double start_factor) {
 // truth, and the estimated noise variances near the simulated ones.
 TEST(OutputError, RecoversTheTruthWithin3SigmaFrom30PercentOff) {
   const Experiment e = testing::MakeSyntheticExperiment(ShortPeriod(11, 1.3));
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   EXPECT_TRUE(s.IsSolutionUsable());
   for (size_t i = 0; i < kTruth.size(); ++i) {
     const auto& est = s.estimates[i];
@@ -67,21 +67,19 @@ TEST(OutputError, EstimatedInitialStatesAndBiases) {
   for (auto& seg : e.segments) seg.bias_outputs = {0};
   // Z0 and a bias on alpha are not separable if both are free everywhere; fix
   // Z0 at the truth.
-  ModelDefinition def = e.model->definition();
-  def.parameters[0].free = false;
-  def.parameters[0].value = kTruth[0];
-  e.model = std::make_shared<const CompiledModel>(def);
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  e.parameters[0].free = false;
+  e.parameters[0].value = kTruth[0];
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   int biases = 0;
   for (const auto& est : s.estimates) {
-    if (est.kind == "bias") {
+    if (est.kind == ParameterKind::kBias) {
       const double truth = est.segment == "m1" ? 0.01 : 0.0;
       EXPECT_LT(std::abs(est.value - truth), 3 * est.standard_error)
           << est.name << " " << est.segment;
       ++biases;
     }
-    if (est.kind == "initial_state") {
+    if (est.kind == ParameterKind::kInitialState) {
       EXPECT_LT(std::abs(est.value), 3 * est.standard_error) << est.name;
     }
   }
@@ -97,7 +95,7 @@ TEST(OutputError, UnexcitedParametersAreReportedAsNotIdentifiable) {
     seg.initial_state << 0.02,
         0.01;  // a free response still shows the short period
   }
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
   EXPECT_FALSE(s.estimates[3].identifiable);  // Zde
   EXPECT_FALSE(s.estimates[7].identifiable);  // Mde
   EXPECT_TRUE(std::isnan(s.estimates[7].standard_error));
@@ -110,14 +108,12 @@ TEST(OutputError, UnexcitedParametersAreReportedAsNotIdentifiable) {
 
 TEST(OutputError, BoundsAndPriors) {
   Experiment e = testing::MakeSyntheticExperiment(ShortPeriod(8, 1.0));
-  ModelDefinition def = e.model->definition();
-  def.parameters[6].upper =
+  e.parameters[6].upper =
       -2.2;  // Mq: truth -2.006 lies outside, so the bound is active
-  def.parameters[6].value = -2.5;
-  def.parameters[5].prior_value = kTruth[5];  // a tight prior on Ma
-  def.parameters[5].prior_sigma = 1e-4;
-  e.model = std::make_shared<const CompiledModel>(def);
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
+  e.parameters[6].value = -2.5;
+  e.parameters[5].prior_mean = kTruth[5];  // a tight prior on Ma
+  e.parameters[5].prior_sigma = 1e-4;
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
   EXPECT_TRUE(s.estimates[6].at_bound);
   EXPECT_NEAR(s.estimates[6].value, -2.2, 1e-9);
   EXPECT_LT(s.estimates[5].standard_error,
@@ -133,7 +129,7 @@ TEST(OutputError, DivergingStartIsANumericalErrorNamingTheTime) {
   o.duration_s = 60;
   const Experiment e = testing::MakeSyntheticExperiment(o);
   OutputErrorOptions plain;
-  plain.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
+  plain.multiple_shooting = MultipleShootingMode::kNever;
   try {
     EstimateOutputError(e, plain);
     FAIL() << "expected a NumericalError";
@@ -160,9 +156,9 @@ TEST(OutputError, UnstableAircraftByMultipleShooting) {
   o.duration_s = 6.0;
   const Experiment e = testing::MakeSyntheticExperiment(o);
   OutputErrorOptions options;
-  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kAlways;
-  const OutputErrorSummary s = EstimateOutputError(e, options);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  options.multiple_shooting = MultipleShootingMode::kAlways;
+  const FitSummary s = EstimateOutputError(e, options);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   EXPECT_NE(s.warnings.at(0).find("multiple shooting: 12 pieces"),
             std::string::npos)
       << s.warnings[0];
@@ -188,10 +184,10 @@ TEST(OutputError, RunawayStartSwitchesToMultipleShooting) {
   o.start = start;
   const Experiment e = testing::MakeSyntheticExperiment(o);
   OutputErrorOptions plain;
-  plain.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
+  plain.multiple_shooting = MultipleShootingMode::kNever;
   EXPECT_THROW(EstimateOutputError(e, plain), NumericalError);
-  const OutputErrorSummary s = EstimateOutputError(e, OutputErrorOptions());
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   EXPECT_NE(s.warnings.at(0).find("switched to multiple shooting"),
             std::string::npos)
       << s.warnings[0];
@@ -205,9 +201,9 @@ TEST(OutputError, RunawayStartSwitchesToMultipleShooting) {
 TEST(OutputError, OptionsCheck) {
   OutputErrorOptions o;
   std::string why;
-  EXPECT_TRUE(o.Check(&why));
+  EXPECT_TRUE(o.IsValid(&why));
   o.estimate_noise = false;
-  EXPECT_FALSE(o.Check(&why));
+  EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("noise"), std::string::npos);
 }
 
@@ -235,10 +231,10 @@ TEST(OutputError, RobustLossResistsOutliers) {
     z(k, 1) += 25 * 0.003;
   }
   OutputErrorOptions robust;
-  robust.robust_loss = OutputErrorOptions::RobustLoss::kHuber;
-  const OutputErrorSummary plain = EstimateOutputError(e, OutputErrorOptions());
-  const OutputErrorSummary huber = EstimateOutputError(e, robust);
-  ASSERT_TRUE(plain.converged && huber.converged) << huber.FullReport();
+  robust.robust_loss = RobustLoss::kHuber;
+  const FitSummary plain = EstimateOutputError(e, OutputErrorOptions());
+  const FitSummary huber = EstimateOutputError(e, robust);
+  ASSERT_TRUE(plain.converged() && huber.converged()) << huber.FullReport();
   double plain_error = 0, huber_error = 0;
   for (size_t i = 0; i < o.truth.size(); ++i) {
     const auto& h = huber.estimates[i];
@@ -302,9 +298,9 @@ outputs: {alpha: rad, q: rad/s}
   EXPECT_FALSE(cost.Evaluate(blocks.data(), r.data(), nullptr));
 
   OutputErrorOptions options;
-  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
-  const OutputErrorSummary s = EstimateOutputError(e, options);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  options.multiple_shooting = MultipleShootingMode::kNever;
+  const FitSummary s = EstimateOutputError(e, options);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   EXPECT_GE(s.history.front().rejected_steps, 1);
   for (size_t i = 0; i < o.truth.size(); ++i) {
     const auto& est = s.estimates[i];

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "flightid/identify/output_error.h"
 #include "flightid/io/parameter_table.h"
@@ -16,11 +17,9 @@ namespace {
 TEST(Prediction, OfTheFittedManeuverEqualsTheFit) {
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/nt33a-lateral/experiment.yaml"));
-  const OutputErrorSummary s =
-      EstimateOutputError(e, OutputErrorOptionsFromExperiment(e));
-  std::map<std::string, double> values;
-  for (const auto& p : s.estimates) values[p.name] = p.value;
-  const PredictionSummary p = Predict(e, values);
+  const FitSummary s =
+      EstimateOutputError(e, OutputErrorOptions::From(e.spec.fit, e));
+  const PredictionSummary p = Predict(e, s.FittedParameters());
   ASSERT_EQ(p.fits.size(), s.fits.size());
   for (size_t i = 0; i < p.fits.size(); ++i) {
     EXPECT_NEAR(p.fits[i].rms, s.fits[i].rms, 1e-12 * s.fits[i].rms)
@@ -38,8 +37,13 @@ TEST(Prediction, WithTheTruthTheResidualIsTheSensorNoise) {
       "datasets/experiments/nt33a-longitudinal-multisine/experiment.yaml"));
   const io::ParameterTable truth = io::ReadParameterTable(
       testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv"));
-  std::map<std::string, double> values;
-  for (const auto& entry : truth.entries()) values[entry.name] = entry.value;
+  ParameterSet values;
+  for (const auto& entry : truth.entries()) {
+    Parameter p;
+    p.name = entry.name;
+    p.value = entry.value;
+    values.Add(p);
+  }
   const PredictionSummary p = Predict(e, values);
   const double deg = 3.14159265358979323846 / 180;
   const std::map<std::string, double> sigma = {{"u", 0.1},

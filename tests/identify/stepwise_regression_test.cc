@@ -81,8 +81,8 @@ TEST(Stepwise, KeepsTheTrueTermsAndDropsTheOthers) {
     }
   }
   // The chosen model by equation error: the dropped terms fixed at zero.
-  const OutputErrorSummary fit =
-      EstimateEquationError(WithoutDroppedTerms(e, r));
+  const FitSummary fit =
+      EstimateEquationError(e, WithoutDroppedTerms(e.parameters, r));
   for (const auto& est : fit.estimates) {
     const bool kept =
         std::find(dropped.begin(), dropped.end(), est.name) == dropped.end();

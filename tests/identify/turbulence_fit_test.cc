@@ -21,15 +21,15 @@ namespace {
 TEST(TurbulenceFit, CorrectedStandardErrorsCoverTheTruth) {
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/six-dof-turbulence/experiment.yaml"));
-  const OutputErrorSummary fit =
-      EstimateOutputError(e, OutputErrorOptionsFromExperiment(e));
-  ASSERT_TRUE(fit.converged);
+  const FitSummary fit =
+      EstimateOutputError(e, OutputErrorOptions::From(e.spec.fit, e));
+  ASSERT_TRUE(fit.converged());
   const ModelDefinition truth =
       io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml"));
   double worst_plain = 0, worst_corrected = 0;
   int compared = 0;
   for (const auto& est : fit.estimates) {
-    if (est.kind != "parameter" || !est.free) continue;
+    if (est.kind != ParameterKind::kModel || !est.free) continue;
     double value = 0;
     for (const auto& p : truth.parameters) {
       if (p.name == est.name) value = p.value;

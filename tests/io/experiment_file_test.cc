@@ -33,7 +33,7 @@ TEST(ExperimentFile, ResolvesPathsAndReadsOptions) {
   EXPECT_DOUBLE_EQ(e.channels[0].shift, -0.02);
   EXPECT_EQ(e.channels[1].expression, "(r - l)/2");
   EXPECT_FALSE(e.fit.estimate_noise);
-  EXPECT_EQ(e.fit.interpolation, "zoh");
+  EXPECT_EQ(e.fit.interpolation, InputInterpolation::kZeroOrderHold);
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -53,7 +53,7 @@ TEST(ExperimentFile, Errors) {
           "method, outputs, "
           "initial_state, noise, biases, interpolation, max_iterations, "
           "convergence, resample_hz, start_values, robust_loss, robust_scale, "
-          "f_in, f_out)");
+          "f_in, f_out, multiple_shooting, shooting_interval)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
       p + ":3:15: method must be output_error, equation_error or "

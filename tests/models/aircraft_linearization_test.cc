@@ -59,12 +59,12 @@ TEST(AircraftLinearization, TrimmedSixDofGivesBackTheTableDerivativesAndModes) {
   for (const char* n : {"CL0", "Cm0"})
     p[static_cast<size_t>(model.FindParameter(n))] = table[n];
 
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {{"u", kV}, {"FE", 5000.0}};
   spec.free = {"w", "de", "FE"};
   spec.zero = {"u_dot", "w_dot", "q_dot"};
-  const TrimResult t = TrimModel(model, p, spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(model, p, spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   ASSERT_LT(t.residual_norm, 1e-9);
   EXPECT_LT(std::abs(t.x[2]), 1e-9 * kV);  // w: alpha = 0
   EXPECT_NEAR(t.u[3], thrust, 1e-6 * thrust);
@@ -173,12 +173,12 @@ TEST(AircraftLinearization, PropellerThrustEntersTheSpeedDerivatives) {
   set("CL0", (kMass * kG - thrust * std::sin(kSigmaT)) / qS);
   set("Cm0", 0.0);
   auto blocks = [&](const char* throttle, double start) {
-    TrimSpec spec;
+    TrimOptions spec;
     spec.given = {{"u", kV}, {throttle, start}};
     spec.free = {"w", "de", throttle};
     spec.zero = {"u_dot", "w_dot", "q_dot"};
-    const TrimResult t = TrimModel(model, p, spec);
-    EXPECT_TRUE(t.converged);
+    const TrimSummary t = TrimModel(model, p, spec);
+    EXPECT_TRUE(t.IsSolutionUsable());
     EXPECT_LT(t.residual_norm, 1e-9);
     return std::pair{
         ExtractAircraftBlocks(LinearizeModel(model, p, t.x, t.u), t.x),

@@ -4,11 +4,9 @@
 
 #include <regex>
 
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
-#include "flightid/identify/output_error.h"
-#include "flightid/report/fit_report.h"
-#include "flightid/validate/validation.h"
+#include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/report_pipeline.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -18,25 +16,23 @@ namespace {
 // segment (time history, residual, autocorrelation) plus the inputs, units on
 // the axes, and nothing that needs the network.
 TEST(HtmlReport, SelfContainedWithEverySection) {
-  const std::string dir = ::testing::TempDir() + "report_fit";
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
-  const OutputErrorSummary s =
-      EstimateOutputError(e, OutputErrorOptionsFromExperiment(e));
-  WriteFilesAtomically({{dir + "/fit.json", FitJson(e, s)},
-                        {dir + "/timehistories.csv", TimeHistoriesCsv(e, s)}});
-  const ValidationReport v =
-      Validate(ReadFitResult(dir),
-               testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv"));
-  WriteFilesAtomically({{dir + "/validation.json", v.ToJson()}});
-  const IdentificationReport r = BuildIdentificationReport(dir);
+  FitPipelineOptions options;
+  options.fit = e.spec.fit;
+  const FittedModel fitted =
+      FittedModelOf(FitExperiment(e, options), e.model, "in memory");
+  ReportOptions report;
+  report.reference =
+      testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv");
+  const IdentificationReport r = ReportFit(fitted, report);
   const std::string& h = r.html;
   EXPECT_EQ(h.rfind("<!DOCTYPE html>", 0), 0u);
   for (const char* section :
        {"<h2>Data</h2>", "<h2>Model</h2>", "<h2>Estimates</h2>",
         "<h2>Correlation matrix</h2>", "<h2>Measured and model outputs</h2>",
         "<h2>Modes of the identified model</h2>", "<h2>Convergence</h2>",
-        "<h2>Warnings</h2>"}) {
+        "<h2>Warnings</h2>", "<h2>Provenance</h2>"}) {
     EXPECT_NE(h.find(section), std::string::npos) << section;
   }
   size_t svgs = 0;
@@ -61,8 +57,27 @@ TEST(HtmlReport, SelfContainedWithEverySection) {
 }
 
 TEST(HtmlReport, MissingFitIsAnInputError) {
-  EXPECT_THROW(BuildIdentificationReport(::testing::TempDir() + "nothing_here"),
+  EXPECT_THROW(LoadFittedModel(::testing::TempDir() + "nothing_here"),
                InputError);
+}
+
+// Text from the user's files goes into the Markdown summary escaped: a model
+// name with markup or a table cell break does not become markup there.
+TEST(HtmlReport, MarkdownEscapesWhatTheUserWrote) {
+  const Experiment e = LoadExperiment(testing::SourcePath(
+      "datasets/experiments/nt33a-lateral/experiment.yaml"));
+  FitPipelineOptions options;
+  options.fit = e.spec.fit;
+  FitSummary fit = FitExperiment(e, options);
+  fit.model_name = "</svg><img src=x onerror=alert(1)>|";
+  ReportInputs in;
+  in.fit = &fit;
+  const IdentificationReport r = BuildIdentificationReport(in);
+  EXPECT_EQ(r.markdown.find("<img"), std::string::npos);
+  EXPECT_EQ(r.html.find("<img"), std::string::npos);
+  EXPECT_NE(r.markdown.find("&lt;img src=x onerror=alert(1)&gt;\\|"),
+            std::string::npos)
+      << r.markdown.substr(0, 200);
 }
 
 }  // namespace

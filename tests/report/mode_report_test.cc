@@ -4,16 +4,17 @@
 
 #include <cmath>
 
+#include "flightid/core/format.h"
 #include "test_util.h"
 
 namespace flightid {
 namespace {
 
 TEST(ModeReport, NumbersAndDigits) {
-  EXPECT_EQ(FormatNumber(1.23456), "1.235");
-  EXPECT_EQ(FormatNumber(-0.0), "0");
-  EXPECT_EQ(FormatNumber(NAN), "-");
-  EXPECT_EQ(FormatNumber(INFINITY), "inf");
+  EXPECT_EQ(FormatSignificant(1.23456), "1.235");
+  EXPECT_EQ(FormatSignificant(-0.0), "0");
+  EXPECT_EQ(FormatSignificant(NAN), "-");
+  EXPECT_EQ(FormatSignificant(INFINITY), "inf");
   EXPECT_NEAR(AgreeingDigits(1.001, 1.0), 3.0, 1e-9);
   EXPECT_EQ(AgreeingDigits(2.0, 2.0), 16.0);
   EXPECT_EQ(FormatEigenvalue(Characterize({-1.0, 2.0})), "-1 ± 2j");

@@ -24,10 +24,10 @@ TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README
     const SyntheticLog log = GenerateSyntheticLog(m, 2026);
-    EXPECT_TRUE(log.csv ==
+    EXPECT_TRUE(SyntheticLogCsv(log) ==
                 testing::ReadFile(testing::SourcePath(dir + "log.csv")))
-        << flight << ": log.csv differs";
-    EXPECT_TRUE(log.truth ==
+        << flight << ": SyntheticLogCsv(log) differs";
+    EXPECT_TRUE(log.truth_table ==
                 testing::ReadFile(testing::SourcePath(dir + "log.truth.csv")))
         << flight << ": truth differs";
   }
@@ -38,10 +38,11 @@ TEST(SyntheticLog, SeedChangesTheNoiseOnly) {
       ReadManeuverFile("datasets/flights/nt33a-lateral-doublets/maneuver.yaml");
   const SyntheticLog a = GenerateSyntheticLog(m, 1),
                      b = GenerateSyntheticLog(m, 2);
-  EXPECT_NE(a.csv, b.csv);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.csv.substr(0, a.csv.find('\n')),
-            b.csv.substr(0, b.csv.find('\n')));  // same header
+  EXPECT_NE(SyntheticLogCsv(a), SyntheticLogCsv(b));
+  EXPECT_EQ(a.samples(), b.samples());
+  EXPECT_EQ(SyntheticLogCsv(a).substr(0, SyntheticLogCsv(a).find('\n')),
+            SyntheticLogCsv(b).substr(
+                0, SyntheticLogCsv(b).find('\n')));  // same header
 }
 
 TEST(SyntheticLog, UnknownChannelIsAnInputError) {
@@ -75,13 +76,14 @@ TEST(SyntheticLog, SensorErrors) {
   ManeuverSpec m =
       ReadManeuverFile("datasets/flights/nt33a-lateral-doublets/maneuver.yaml");
   for (auto& c : m.channels) c.noise = 0, c.bias = 0;
-  const std::vector<double> clean = Column(GenerateSyntheticLog(m, 1).csv, 1);
+  const std::vector<double> clean =
+      Column(SyntheticLogCsv(GenerateSyntheticLog(m, 1)), 1);
   const size_t n = clean.size();
   const double dt = 1.0 / m.sample_rate;
   auto with = [&](auto set) {
     ManeuverSpec e = m;
     set(e.channels[0]);
-    return Column(GenerateSyntheticLog(e, 1).csv, 1);
+    return Column(SyntheticLogCsv(GenerateSyntheticLog(e, 1)), 1);
   };
   const auto scaled = with([](SensorSpec& s) { s.scale = 0.1; });
   const auto lagged = with([&](SensorSpec& s) { s.delay = 2 * dt; });
@@ -110,9 +112,9 @@ TEST(SyntheticLog, SensorErrors) {
 TEST(SyntheticLog, EnvelopeGuard) {
   ManeuverSpec m = ReadManeuverFile(
       "datasets/flights/nt33a-longitudinal-3211/maneuver.yaml");
-  const std::string free_flight = GenerateSyntheticLog(m, 3).csv;
+  const std::string free_flight = SyntheticLogCsv(GenerateSyntheticLog(m, 3));
   m.envelope = {{"alpha", -1.0, 1.0, 7}};
-  EXPECT_EQ(GenerateSyntheticLog(m, 3).csv, free_flight);
+  EXPECT_EQ(SyntheticLogCsv(GenerateSyntheticLog(m, 3)), free_flight);
   m.envelope = {{"alpha", -0.001, 0.001, 7}};
   const std::string what =
       testing::MessageOf<NumericalError>([&] { GenerateSyntheticLog(m, 3); });
@@ -161,8 +163,9 @@ channels:
   const SyntheticLog log =
       GenerateSyntheticLog(ReadManeuverFile(dir + "/spin_maneuver.yaml"), 1);
   const Eigen::Vector3d r(1.5, -0.5, 0.25), wdot(0.3, -0.2, 0.1);
-  const std::vector<double> ax = Column(log.csv, 1), ay = Column(log.csv, 2),
-                            az = Column(log.csv, 3);
+  const std::vector<double> ax = Column(SyntheticLogCsv(log), 1),
+                            ay = Column(SyntheticLogCsv(log), 2),
+                            az = Column(SyntheticLogCsv(log), 3);
   ASSERT_EQ(ax.size(), 41u);
   for (size_t k = 0; k < ax.size(); ++k) {
     const Eigen::Vector3d w = wdot * (0.1 * static_cast<double>(k));
@@ -172,7 +175,7 @@ channels:
     EXPECT_NEAR(ay[k], a.y(), 1e-8 * (1 + std::abs(a.y()))) << k;
     EXPECT_NEAR(az[k], a.z(), 1e-8 * (1 + std::abs(a.z()))) << k;
   }
-  EXPECT_NE(log.truth.find("accelerometer axis x at [1.5, -0.5, 0.25] m"),
+  EXPECT_NE(log.truth_table.find("accelerometer axis x at [1.5, -0.5, 0.25] m"),
             std::string::npos);
 }
 
@@ -182,10 +185,10 @@ TEST(SyntheticLog, TurbulenceHasItsOwnStream) {
   ManeuverSpec m =
       ReadManeuverFile("datasets/flights/six-dof-turbulence/maneuver.yaml");
   m.duration = 8;
-  const std::string rough = GenerateSyntheticLog(m, 5).csv;
-  EXPECT_EQ(GenerateSyntheticLog(m, 5).csv, rough);
+  const std::string rough = SyntheticLogCsv(GenerateSyntheticLog(m, 5));
+  EXPECT_EQ(SyntheticLogCsv(GenerateSyntheticLog(m, 5)), rough);
   m.turbulent = false;
-  const std::string calm = GenerateSyntheticLog(m, 5).csv;
+  const std::string calm = SyntheticLogCsv(GenerateSyntheticLog(m, 5));
   EXPECT_EQ(Column(rough, 1), Column(calm, 1));  // elevator_deg
   EXPECT_NE(Column(rough, 5), Column(calm, 5));  // alpha_deg
 }
@@ -244,8 +247,10 @@ TEST(SyntheticLog, InputInterpolationIsTheStatedOne) {
         << how
         << "\ninputs:\n  f: {signal: step, start: 0.05, amplitude: 1}\n"
            "channels: {x: {column: x_m}}\n";
-    const std::vector<double> x = Column(
-        GenerateSyntheticLog(ReadManeuverFile(dir + "/step.yaml"), 1).csv, 1);
+    const std::vector<double> x =
+        Column(SyntheticLogCsv(GenerateSyntheticLog(
+                   ReadManeuverFile(dir + "/step.yaml"), 1)),
+               1);
     ASSERT_EQ(x.size(), 21u);
     const double dt = 0.1, first = std::string(how) == "linear" ? dt / 2 : 0.0;
     EXPECT_EQ(x[0], 0.0);

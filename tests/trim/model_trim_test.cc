@@ -26,13 +26,13 @@ std::vector<double> Values(const CompiledModel& m) {
 TEST(ModelTrim, PointMassLevelFlight) {
   const CompiledModel model(io::ReadModelFile(
       testing::SourcePath("datasets/models/longitudinal_point_mass.yaml")));
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {{"V", 104.67},  {"theta", 0.05}, {"q", 0.0},
                 {"alpha", 0.0}, {"de", 0.0},     {"FE", 1000.0}};
   spec.free = {"alpha", "de", "FE"};
   spec.zero = {"V_dot", "alpha_dot", "q_dot"};
-  const TrimResult t = TrimModel(model, Values(model), spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(model, Values(model), spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   EXPECT_LT(t.residual_norm, 1e-9);
   EXPECT_NEAR(t.x[1], 0.05, 1e-7);
   EXPECT_NEAR(t.u[0], -0.02, 1e-7);
@@ -42,13 +42,13 @@ TEST(ModelTrim, PointMassLevelFlight) {
 TEST(ModelTrim, SixDofLevelFlightHoldingAirspeed) {
   const CompiledModel model(
       io::ReadModelFile(testing::SourcePath("datasets/models/six_dof.yaml")));
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {{"u", 100.0}, {"theta", 0.05}, {"FE", 1000.0}};
   spec.free = {"u", "w", "de", "FE"};
   spec.zero = {"u_dot", "w_dot", "q_dot"};
   spec.hold = {{"V", 104.67}};
-  const TrimResult t = TrimModel(model, Values(model), spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(model, Values(model), spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   EXPECT_LT(t.residual_norm, 1e-9);
   EXPECT_NEAR(t.x[0], 104.67 * std::cos(0.05), 1e-5);
   EXPECT_NEAR(t.x[2], 104.67 * std::sin(0.05), 1e-5);
@@ -64,7 +64,7 @@ TEST(ModelTrim, SixDofLevelFlightHoldingAirspeed) {
 TEST(ModelTrim, NamesAreChecked) {
   const CompiledModel model(io::ReadModelFile(
       testing::SourcePath("datasets/models/longitudinal_point_mass.yaml")));
-  TrimSpec spec;
+  TrimOptions spec;
   spec.free = {"alpah"};
   spec.zero = {"V_dot"};
   const std::string what = testing::MessageOf<InputError>(
@@ -78,7 +78,7 @@ const CompiledModel& SixDof() {
   return model;
 }
 
-double Output(const TrimResult& t, const char* name) {
+double Output(const TrimSummary& t, const char* name) {
   return t.y[static_cast<size_t>(SixDof().FindOutput(name))];
 }
 
@@ -90,13 +90,13 @@ const std::vector<std::string> kSteady = {"u_dot", "v_dot", "w_dot",
 // A steady climb at gamma = 3 deg: theta = alpha + gamma wings level, more
 // thrust than level flight.
 TEST(ModelTrim, SixDofSteadyClimb) {
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {{"u", 104.0}, {"w", 5.0}, {"theta", 0.1}, {"FE", 8000.0}};
   spec.free = {"u", "w", "theta", "de", "FE"};
   spec.zero = {"u_dot", "w_dot", "q_dot"};
   spec.hold = {{"V", 104.67}, {"gamma", 3.0 * M_PI / 180}};
-  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   EXPECT_LT(t.residual_norm, 1e-9);
   EXPECT_NEAR(Output(t, "theta") - Output(t, "alpha"), 3.0 * M_PI / 180, 1e-9);
   // Thrust balances drag plus the weight's component W sin(gamma), less the
@@ -113,7 +113,7 @@ TEST(ModelTrim, SixDofSteadyClimb) {
 // rudder's; with none it is the textbook tan(phi) = G / cos(alpha)).
 TEST(ModelTrim, SixDofCoordinatedTurn) {
   const double rate = 3.0 * M_PI / 180, V = 104.67, g = 9.80665;
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {
       {"u", 104.0}, {"w", 5.0}, {"theta", 0.05}, {"phi", 0.5}, {"FE", 8000.0}};
   spec.free = {"u",   "v",     "w",  "p",  "q",  "r",
@@ -122,8 +122,8 @@ TEST(ModelTrim, SixDofCoordinatedTurn) {
   spec.zero.push_back("phi_dot");
   spec.zero.push_back("theta_dot");
   spec.hold = {{"V", V}, {"beta", 0.0}, {"turn_rate", rate}, {"gamma", 0.0}};
-  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   EXPECT_LT(t.residual_norm, 1e-9);
   const double u = t.x[0], w = t.x[2], phi = t.x[6], theta = t.x[7];
   EXPECT_NEAR(t.x[3], -rate * std::sin(theta), 1e-10);
@@ -142,13 +142,13 @@ TEST(ModelTrim, SixDofCoordinatedTurn) {
 // q u = nz g - g cos(theta), and the elevator is further up than in level
 // flight (-0.02 rad).
 TEST(ModelTrim, SixDofPullUp) {
-  TrimSpec spec;
+  TrimOptions spec;
   spec.given = {{"u", 104.0}, {"w", 5.0}, {"theta", 0.1}, {"FE", 8000.0}};
   spec.free = {"u", "w", "theta", "q", "de", "FE"};
   spec.zero = {"u_dot", "w_dot", "q_dot"};
   spec.hold = {{"V", 104.67}, {"nz", 2.0}, {"gamma", 0.0}};
-  const TrimResult t = TrimModel(SixDof(), Values(SixDof()), spec);
-  ASSERT_TRUE(t.converged);
+  const TrimSummary t = TrimModel(SixDof(), Values(SixDof()), spec);
+  ASSERT_TRUE(t.IsSolutionUsable());
   EXPECT_LT(t.residual_norm, 1e-9);
   const double g = 9.80665;
   EXPECT_NEAR(t.x[4] * t.x[0], 2.0 * g - g * std::cos(t.x[7]), 1e-8);
@@ -177,12 +177,12 @@ TEST(ModelTrim, PointMassMatchesTheLinearTrimFormulaAgainstSpeed) {
   const double m = 7472, g = 9.80665, rho = 0.81935, S = 30.48;
   const double sigmaT = 3.0 * M_PI / 180;
   for (double V : {90.0, 104.67, 130.0, 160.0}) {
-    TrimSpec spec;
+    TrimOptions spec;
     spec.given = {{"V", V}, {"alpha", 0.05}, {"theta", 0.05}, {"FE", 8000}};
     spec.free = {"alpha", "de", "FE"};
     spec.zero = {"V_dot", "alpha_dot", "q_dot"};
-    const TrimResult t = TrimModel(model, p, spec);
-    ASSERT_TRUE(t.converged) << V;
+    const TrimSummary t = TrimModel(model, p, spec);
+    ASSERT_TRUE(t.IsSolutionUsable()) << V;
     for (double a : t.xdot) EXPECT_LT(std::abs(a), 1e-8) << V;  // residuals
     const double alpha = t.x[1], FE = t.u[1], gamma = 0.05 - alpha;
     const LinearTrimPoint want =

@@ -5,54 +5,39 @@
 #include <filesystem>
 #include <fstream>
 
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
-#include "flightid/identify/output_error.h"
-#include "flightid/report/fit_report.h"
+#include "flightid/pipeline/fit_folder.h"
+#include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/validate_pipeline.h"
 #include "test_util.h"
 
 namespace flightid {
 namespace {
 
 // One real fit of the bundled lateral maneuver, written as `flightid fit --out`
-// would.
+// would, and read back as `flightid validate` reads it.
 class ValidationTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = ::testing::TempDir() + "validation_fit";
     const Experiment e = LoadExperiment(testing::SourcePath(
         "datasets/experiments/nt33a-lateral/experiment.yaml"));
-    const OutputErrorSummary s =
-        EstimateOutputError(e, OutputErrorOptionsFromExperiment(e));
-    WriteFilesAtomically(
-        {{dir_ + "/fit.json", FitJson(e, s)},
-         {dir_ + "/estimates.csv", EstimatesCsv(s)},
-         {dir_ + "/timehistories.csv", TimeHistoriesCsv(e, s)}});
+    FitPipelineOptions options;
+    options.fit = e.spec.fit;
+    WriteFitFolder(FittedModelOf(FitExperiment(e, options), e.model, dir_),
+                   false);
+  }
+  static ValidationReport Against(const std::string& table) {
+    return ValidateFit(LoadFittedModel(dir_), table).report;
   }
   static std::string dir_;
 };
 std::string ValidationTest::dir_;
 
-TEST_F(ValidationTest, RoundTripOfTheFitResult) {
-  const FitResult r = ReadFitResult(dir_);
-  EXPECT_EQ(r.covariance_names.size(), 12u);
-  EXPECT_EQ(r.covariance.rows(), 12);
-  // The covariance diagonal is sigma^2 of the estimates.
-  for (size_t i = 0; i < r.covariance_names.size(); ++i) {
-    for (const auto& e : r.estimates) {
-      if (e.name == r.covariance_names[i]) {
-        EXPECT_NEAR(std::sqrt(r.covariance(i, i)), e.standard_error,
-                    1e-6 * e.standard_error);
-      }
-    }
-  }
-}
-
 TEST_F(ValidationTest,
        AgainstTheTruthEveryDerivativePassesAndModesAreCompared) {
   const ValidationReport v =
-      Validate(ReadFitResult(dir_),
-               testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv"));
+      Against(testing::SourcePath("datasets/aircraft/nt33a/derivatives.csv"));
   EXPECT_EQ(v.derivatives.size(), 12u);
   EXPECT_EQ(v.failed(), 0) << v.FormatText();
   EXPECT_EQ(v.mode_checks.size(),
@@ -75,7 +60,7 @@ TEST_F(ValidationTest, ToleranceAndSigmaColumnsAndUnitConversion) {
                        << "Nr_prime,-0.19,1/s,handbook,0.01,\n"
                        << "Lda_prime,0.10504,1/s^2/deg,,,\n"
                        << "Qq,1,-,not in the model,,\n";
-  const ValidationReport v = Validate(ReadFitResult(dir_), table);
+  const ValidationReport v = Against(table);
   ASSERT_EQ(v.derivatives.size(), 3u);
   for (const auto& d : v.derivatives) {
     if (d.name == "Lp_prime") {
@@ -98,7 +83,7 @@ TEST_F(ValidationTest, DimensionMismatchAndMissingFitAreErrors) {
   const std::string table = ::testing::TempDir() + "bad_ref.csv";
   std::ofstream(table) << "name,value,unit\nLp_prime,-2,1/s^2\n";
   try {
-    Validate(ReadFitResult(dir_), table);
+    Against(table);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(
@@ -106,7 +91,8 @@ TEST_F(ValidationTest, DimensionMismatchAndMissingFitAreErrors) {
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(ReadFitResult(::testing::TempDir() + "no_such_fit"), InputError);
+  EXPECT_THROW(LoadFittedModel(::testing::TempDir() + "no_such_fit"),
+               InputError);
 }
 
 }  // namespace

@@ -1,14 +1,9 @@
 #include "flightid/core/error.h"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace flightid {
-
-std::string FormatNumber(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
 
 std::string FormatLocation(const std::string& file, int line, int column) {
   std::string where = file;
@@ -27,5 +22,13 @@ InputError::InputError(const std::string& file,
       column_(column) {}
 
 InputError::InputError(const std::string& what) : std::runtime_error(what) {}
+
+namespace internal {
+void ContractViolated(const char* condition, const char* file, int line) {
+  std::fprintf(stderr, "%s:%d: internal contract violated: %s\n", file, line,
+               condition);
+  std::abort();
+}
+}  // namespace internal
 
 }  // namespace flightid

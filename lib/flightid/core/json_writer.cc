@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flightid/core/format.h"
+
 namespace flightid {
 
 std::string JsonWriter::Escape(const std::string& s) {
@@ -91,9 +93,7 @@ JsonWriter& JsonWriter::Number(double v) {
   if (!std::isfinite(v)) {
     out_ << "null";
   } else {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.10g", v);
-    out_ << buf;
+    out_ << FormatRoundTrip(v);
   }
   return *this;
 }

@@ -1,5 +1,8 @@
 // A small streaming JSON writer (RFC 8259) for machine-readable outputs.
-// Non-finite numbers are written as null, since JSON has no NaN or infinity.
+// Numbers are written as the shortest text that reads back to the same double
+// (FormatRoundTrip), so a file read again gives the values it was written
+// from; non-finite numbers are written as null, since JSON has no NaN or
+// infinity.
 #pragma once
 
 #include <sstream>

@@ -57,6 +57,8 @@ struct ModelDefinition {
   std::vector<EquationText> equations;  // "<state>_dot = ..."
   std::vector<OutputDeclaration> outputs;
   std::vector<LookupTable> tables;  // called in expressions by name
+  // The files taken in by include:, resolved, in the order read.
+  std::vector<std::string> includes;
 };
 
 }  // namespace flightid

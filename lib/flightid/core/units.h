@@ -42,6 +42,9 @@ struct Unit {
 // unknown symbol and its column).
 std::optional<Unit> ParseUnit(std::string_view text, std::string* why);
 
+// Degrees per radian, for the few places that print an angle in degrees.
+inline constexpr double kDegreesPerRadian = 57.295779513082320876798;
+
 // Well-known dimensions, for checking tables.
 namespace dim {
 inline constexpr Dimension kNone{};

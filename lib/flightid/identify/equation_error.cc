@@ -11,6 +11,7 @@
 
 #include "flightid/core/error.h"
 #include "flightid/identify/information.h"
+#include "flightid/identify/output_error.h"
 
 namespace flightid {
 
@@ -55,15 +56,16 @@ void Regressors(const CompiledModel& model,
 
 }  // namespace
 
-EquationRegression BuildEquationRegression(const Experiment& e) {
+EquationRegression BuildEquationRegression(const Experiment& e,
+                                           const ParameterSet& parameters) {
   const CompiledModel& model = *e.model;
   const ModelDefinition& def = model.definition();
   const int n = model.num_states();
+  FLIGHTID_CHECK(parameters.num_model() == model.num_parameters());
+  const std::vector<double> values = parameters.ModelValues();
   std::vector<int> free;
-  std::vector<double> values;
   for (int i = 0; i < model.num_parameters(); ++i) {
-    values.push_back(def.parameters[static_cast<size_t>(i)].value);
-    if (def.parameters[static_cast<size_t>(i)].free) free.push_back(i);
+    if (parameters[i].free) free.push_back(i);
   }
   const int k = static_cast<int>(free.size());
   if (k == 0)
@@ -149,12 +151,17 @@ EquationRegression BuildEquationRegression(const Experiment& e) {
   return out;
 }
 
-OutputErrorSummary EstimateEquationError(const Experiment& e) {
+FitSummary EstimateEquationError(const Experiment& e) {
+  return EstimateEquationError(e, e.parameters);
+}
+
+FitSummary EstimateEquationError(const Experiment& e,
+                                 const ParameterSet& parameters) {
   const auto started = std::chrono::steady_clock::now();
   const CompiledModel& model = *e.model;
   const ModelDefinition& def = model.definition();
   const int n = model.num_states();
-  const EquationRegression regression = BuildEquationRegression(e);
+  const EquationRegression regression = BuildEquationRegression(e, parameters);
   const Eigen::MatrixXd& Phi = regression.Phi;
   const Eigen::VectorXd& Y = regression.Y;
   const Eigen::Index rows = regression.rows;
@@ -181,19 +188,17 @@ OutputErrorSummary EstimateEquationError(const Experiment& e) {
   Eigen::MatrixXd A = Phi;
   for (Eigen::Index r = 0; r < rows * n; ++r) A.row(r) *= weight[r % n];
   const Eigen::MatrixXd F = A.transpose() * A;
-  OutputErrorSummary s;
-  s.method = "equation_error";
-  s.converged = true;
-  s.termination =
+  FitSummary s;
+  s.method = FitMethod::kEquationError;
+  s.termination = FitTermination::kConverged;
+  s.message =
       "linear least squares (weighted by each state equation's residual "
       "variance)";
   const InformationAnalysis information = AnalyzeInformation(F);
   const std::vector<bool>& unidentifiable = information.unidentifiable;
   s.covariance = information.covariance;
-  s.correlation = CorrelationFromCovariance(s.covariance);
   for (int i = 0; i < model.num_parameters(); ++i) {
-    EstimatedParameter est =
-        DeclaredEstimate(def.parameters[static_cast<size_t>(i)]);
+    EstimatedParameter est = EstimatedParameter::Declared(parameters[i]);
     est.standard_error = 0.0;  // the free ones are set below
     est.corrected_standard_error =
         std::nan("");  // no colored-residual correction here

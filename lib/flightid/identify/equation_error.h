@@ -13,15 +13,22 @@
 // when the experiment asks for it (fit: start_values: equation_error).
 #pragma once
 
-#include "flightid/identify/output_error.h"
+#include "flightid/core/fit_summary.h"
+#include "flightid/core/parameter_set.h"
+#include "flightid/identify/experiment.h"
 
 namespace flightid {
 
-// Fills the estimates, covariance, correlation, warnings and fits (per state
-// equation) of a summary; `summary.method` is "equation_error". Throws
+// Fills the estimates, covariance, warnings and the per-state-equation
+// residual variances (noise_variance, with output_names "<state>_dot") of a
+// summary; `summary.method` is kEquationError. The free parameters and the
+// values of the fixed ones come from `parameters` (model order). Throws
 // InputError when a state is not measured or the model is not linear in its
 // free parameters.
-OutputErrorSummary EstimateEquationError(const Experiment& experiment);
+FitSummary EstimateEquationError(const Experiment& experiment,
+                                 const ParameterSet& parameters);
+// With the experiment's own parameters.
+FitSummary EstimateEquationError(const Experiment& experiment);
 
 // The stacked regression: rows t * states + i hold state equation i at
 // interior sample t (all segments), x'_i - c_i = phi_i theta over the free
@@ -34,6 +41,7 @@ struct EquationRegression {
   int states = 0;
   std::vector<int> free;
 };
-EquationRegression BuildEquationRegression(const Experiment& experiment);
+EquationRegression BuildEquationRegression(const Experiment& experiment,
+                                           const ParameterSet& parameters);
 
 }  // namespace flightid

@@ -9,6 +9,7 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
+#include "flightid/io/experiment_file.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/io/model_file.h"
 
@@ -44,20 +45,17 @@ std::string Rows(const std::vector<int>& lines) {
 // The channels of one log, mapped to model names, in SI.
 class ChannelResolver {
  public:
-  ChannelResolver(const io::ExperimentSpec& spec, const io::FlightLog& log)
+  ChannelResolver(const ExperimentSpec& spec, const io::FlightLog& log)
       : spec_(spec), log_(log) {}
 
-  const io::ChannelSpec* Spec(const std::string& model_name) const {
-    for (const auto& c : spec_.channels) {
-      if (c.model_name == model_name) return &c;
-    }
-    return nullptr;
+  const ChannelSpec* Spec(const std::string& model_name) const {
+    return spec_.Channel(model_name);
   }
 
   // The raw (unshifted, SI) samples of a model name; nullopt when not mapped
   // and no column has that name.
   std::vector<double> Raw(const std::string& model_name) const {
-    const io::ChannelSpec* c = Spec(model_name);
+    const ChannelSpec* c = Spec(model_name);
     if (!c) {
       const int col = log_.Find(model_name);
       if (col < 0) {
@@ -102,28 +100,29 @@ class ChannelResolver {
   }
 
   double Shift(const std::string& model_name) const {
-    const io::ChannelSpec* c = Spec(model_name);
+    const ChannelSpec* c = Spec(model_name);
     return c ? c->shift : 0.0;
   }
 
  private:
-  const io::ExperimentSpec& spec_;
+  const ExperimentSpec& spec_;
   const io::FlightLog& log_;
 };
 
 }  // namespace
 
-Experiment LoadExperiment(const io::ExperimentSpec& spec) {
+Experiment LoadExperiment(const ExperimentSpec& spec) {
   return LoadExperiment(spec, {});
 }
 
-Experiment LoadExperiment(const io::ExperimentSpec& spec,
+Experiment LoadExperiment(const ExperimentSpec& spec,
                           const std::map<std::string, io::FlightLog>& given) {
   Experiment e;
   e.spec = spec;
   e.model =
       std::make_shared<const CompiledModel>(io::ReadModelFile(spec.model_file));
   const CompiledModel& model = *e.model;
+  e.parameters = ParameterSet::FromDeclarations(model.definition().parameters);
   std::vector<std::string> output_names;
   for (const auto& o : model.definition().outputs)
     output_names.push_back(o.name);
@@ -132,7 +131,7 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec,
   for (const auto& name : fitted) {
     const int k = model.FindOutput(name);
     if (k < 0) {
-      throw InputError(spec.path, spec.fit.line, 0,
+      throw InputError(spec.path, spec.fit.source_line, 0,
                        "fit output '" + name +
                            "' is not an output of the model" +
                            DidYouMean(name, output_names));
@@ -143,7 +142,7 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec,
   for (const auto& name : spec.fit.biases) {
     const auto it = std::find(fitted.begin(), fitted.end(), name);
     if (it == fitted.end()) {
-      throw InputError(spec.path, spec.fit.line, 0,
+      throw InputError(spec.path, spec.fit.source_line, 0,
                        "bias for '" + name + "', which is not a fitted output");
     }
     bias_outputs.push_back(static_cast<int>(it - fitted.begin()));
@@ -307,8 +306,9 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec,
     s.initial_state = Eigen::VectorXd::Zero(model.num_states());
     s.measured_states = Eigen::MatrixXd::Constant(
         n, model.num_states(), std::numeric_limits<double>::quiet_NaN());
-    s.initial_state_free.assign(static_cast<size_t>(model.num_states()),
-                                spec.fit.initial_state == "estimate");
+    s.initial_state_free.assign(
+        static_cast<size_t>(model.num_states()),
+        spec.fit.initial_state == InitialStateMode::kEstimate);
     for (int i = 0; i < model.num_states(); ++i) {
       const std::string& name =
           model.definition().states[static_cast<size_t>(i)].name;
@@ -323,7 +323,8 @@ Experiment LoadExperiment(const io::ExperimentSpec& spec,
           it != d.initial_state.end()) {
         s.initial_state[i] = it->second;
         s.initial_state_free[static_cast<size_t>(i)] = false;
-      } else if (!mapped && spec.fit.initial_state == "first_sample") {
+      } else if (!mapped &&
+                 spec.fit.initial_state == InitialStateMode::kFirstSample) {
         throw InputError(spec.path, d.line, 0,
                          "state '" + name + "' of segment " + d.name +
                              " has no channel to take its initial value from: "
@@ -367,18 +368,18 @@ std::string DescribeExperiment(const Experiment& e) {
     o << " " << m.outputs[static_cast<size_t>(k)].name << " ("
       << m.outputs[static_cast<size_t>(k)].DisplayUnit() << ")";
   }
-  o << "\n  parameters (" << m.parameters.size() << "):\n";
-  for (const auto& p : m.parameters) {
+  o << "\n  parameters (" << e.parameters.size() << "):\n";
+  for (const Parameter& p : e.parameters) {
     std::snprintf(buf, sizeof(buf), "    %-10s %-6s start %-12.6g %s",
                   p.name.c_str(), p.free ? "free" : "fixed", p.value,
-                  p.DisplayUnit().c_str());
+                  p.unit.c_str());
     o << buf;
     if (p.lower || p.upper) {
       o << "  bounds [" << (p.lower ? std::to_string(*p.lower) : "-inf") << ", "
         << (p.upper ? std::to_string(*p.upper) : "inf") << "]";
     }
-    if (p.prior_value)
-      o << "  prior " << *p.prior_value << " +- " << *p.prior_sigma;
+    if (p.prior_mean)
+      o << "  prior " << *p.prior_mean << " +- " << *p.prior_sigma;
     o << "\n";
   }
   o << "channels:\n";
@@ -387,10 +388,7 @@ std::string DescribeExperiment(const Experiment& e) {
   for (int k : e.fit_outputs)
     names.push_back(m.outputs[static_cast<size_t>(k)].name);
   for (const auto& n : names) {
-    const io::ChannelSpec* c = nullptr;
-    for (const auto& x : e.spec.channels) {
-      if (x.model_name == n) c = &x;
-    }
+    const ChannelSpec* c = e.spec.Channel(n);
     o << "  " << n << " <- ";
     if (!c) {
       o << "column '" << n << "' (same name, SI)";

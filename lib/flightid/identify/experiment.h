@@ -16,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "flightid/io/experiment_file.h"
+#include "flightid/core/experiment_spec.h"
+#include "flightid/core/parameter_set.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/models/compiled_model.h"
 
@@ -40,18 +41,22 @@ struct Segment {
 };
 
 struct Experiment {
-  io::ExperimentSpec spec;
+  ExperimentSpec spec;
   std::shared_ptr<const CompiledModel> model;
+  // The model parameters as the experiment states them (the model file's start
+  // values, free/fixed, bounds and priors): where an estimator starts unless it
+  // is given other values. A fit changes values here, never the model.
+  ParameterSet parameters;
   std::vector<int> fit_outputs;  // model output index of each fitted output
   std::vector<Segment> segments;
   std::vector<std::string>
       notes;  // what was done to the data (resampling, shifts)
 };
 
-Experiment LoadExperiment(const io::ExperimentSpec& spec);
+Experiment LoadExperiment(const ExperimentSpec& spec);
 // The same with some data files already read: `logs` maps a data file path,
 // as the spec holds it (resolved), to its log; the others are read.
-Experiment LoadExperiment(const io::ExperimentSpec& spec,
+Experiment LoadExperiment(const ExperimentSpec& spec,
                           const std::map<std::string, io::FlightLog>& logs);
 Experiment LoadExperiment(const std::string& experiment_file);
 

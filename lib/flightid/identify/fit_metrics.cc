@@ -87,4 +87,22 @@ std::vector<OutputFit> ComputeFitMetrics(
   return fits;
 }
 
+std::vector<double> ResidualAutocorrelation(const Eigen::VectorXd& v,
+                                            int lags) {
+  const Eigen::Index n = v.size();
+  lags = static_cast<int>(
+      std::min<Eigen::Index>(lags, std::max<Eigen::Index>(n - 1, 0)));
+  std::vector<double> r(static_cast<size_t>(lags) + 1, 0.0);
+  if (n == 0) return r;
+  const Eigen::VectorXd dv = v.array() - v.mean();
+  const double vv = dv.squaredNorm();
+  if (!(vv > 0)) return r;
+  const LagCorrelator correlator(n, lags);
+  const LagCorrelator::Spectrum spectrum = correlator.Transform(dv);
+  const std::vector<double> sums = correlator.Products(spectrum, spectrum);
+  for (int tau = 0; tau <= lags; ++tau)
+    r[static_cast<size_t>(tau)] = sums[static_cast<size_t>(lags + tau)] / vv;
+  return r;
+}
+
 }  // namespace flightid

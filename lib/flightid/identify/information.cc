@@ -40,17 +40,6 @@ InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& F) {
   return out;
 }
 
-Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& c) {
-  Eigen::MatrixXd r = c;
-  for (Eigen::Index a = 0; a < c.rows(); ++a) {
-    for (Eigen::Index b = 0; b < c.cols(); ++b) {
-      const double d = std::sqrt(c(a, a) * c(b, b));
-      r(a, b) = d > 0 ? c(a, b) / d : std::numeric_limits<double>::quiet_NaN();
-    }
-  }
-  return r;
-}
-
 namespace {
 
 // The lags that exist (at most n - 1) and the transform length for them: a

@@ -19,9 +19,6 @@ struct InformationAnalysis {
 
 InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& fisher);
 
-// rho_ab = C_ab / sqrt(C_aa C_bb) (NaN where a variance is 0).
-Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance);
-
 // While one lives on a thread, the FFTs below keep their plans (kissfft's
 // factors and twiddles, per length) on that thread; the last one's end frees
 // them. A fit holds one across its transforms; each function below holds its

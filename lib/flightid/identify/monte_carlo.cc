@@ -8,7 +8,6 @@
 
 #include "flightid/core/error.h"
 #include "flightid/io/flight_log.h"
-#include "flightid/io/parameter_table.h"
 #include "flightid/simulate/model_simulation.h"
 #include "flightid/simulate/synthetic_log.h"
 
@@ -23,11 +22,10 @@ struct RunResult {
 // Runs fit(r) for r = 0 .. runs-1 on `threads` threads and reduces the
 // results in run order. mc.parameters[q] holds name, unit and truth of the
 // model parameter index[q]; fit(r) returns run r's estimates.
-MonteCarloSummary Reduce(
-    MonteCarloSummary mc,
-    const std::vector<int>& index,
-    const MonteCarloOptions& options,
-    const std::function<OutputErrorSummary(int run)>& fit) {
+MonteCarloSummary Reduce(MonteCarloSummary mc,
+                         const std::vector<int>& index,
+                         const MonteCarloOptions& options,
+                         const std::function<FitSummary(int run)>& fit) {
   if (options.runs < 2)
     throw InputError("montecarlo: at least 2 runs are needed");
   mc.runs = options.runs;
@@ -38,9 +36,9 @@ MonteCarloSummary Reduce(
   auto worker = [&] {
     for (int r = next++; r < options.runs && !failed; r = next++) {
       try {
-        const OutputErrorSummary s = fit(r);
+        const FitSummary s = fit(r);
         RunResult& out = results[static_cast<size_t>(r)];
-        out.converged = s.converged;
+        out.converged = s.converged();
         for (int i : index) {
           out.value.push_back(s.estimates[static_cast<size_t>(i)].value);
           out.sigma.push_back(
@@ -95,7 +93,7 @@ MonteCarloSummary Reduce(
 
 MonteCarloSummary RunMonteCarlo(const Experiment& e,
                                 const OutputErrorOptions& options,
-                                const OutputErrorSummary& fit,
+                                const FitSummary& fit,
                                 const MonteCarloOptions& mc_options) {
   if (mc_options.runs < 2)
     throw InputError("montecarlo: at least 2 runs are needed");
@@ -111,15 +109,8 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
     Eigen::VectorXd bias = Eigen::VectorXd::Zero(seg.measured.cols());
     for (const auto& est : fit.estimates) {
       if (est.segment != seg.name) continue;
-      if (est.kind == "initial_state") {
-        const int i = model.FindState(est.name.substr(0, est.name.size() - 1));
-        if (i >= 0) x0[i] = est.value;
-      } else if (est.kind == "bias") {
-        for (size_t j = 0; j < fit.output_names.size(); ++j) {
-          if ("bias_" + fit.output_names[j] == est.name)
-            bias[static_cast<Eigen::Index>(j)] = est.value;
-        }
-      }
+      if (est.kind == ParameterKind::kInitialState) x0[est.index] = est.value;
+      if (est.kind == ParameterKind::kBias) bias[est.index] = est.value;
     }
     const Eigen::Index ny = static_cast<Eigen::Index>(e.fit_outputs.size());
     std::vector<double> y(static_cast<size_t>(seg.samples() * ny)), w;
@@ -163,55 +154,78 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
               clean[s](k, j) + std::sqrt(fit.noise_variance[j]) * normal(rng);
       }
     }
-    return EstimateOutputError(copy, options);
+    return EstimateOutputError(copy, e.parameters, options);
   });
 }
 
-MonteCarloSummary RunPlannedMonteCarlo(const io::ExperimentSpec& spec,
+MonteCarloSummary RunPlannedMonteCarlo(const ExperimentSpec& spec,
                                        const ManeuverSpec& maneuver,
                                        const MonteCarloOptions& mc_options) {
   // Run 0 first: it checks the maneuver against the experiment before any
   // thread starts, and gives the model, the options and the truth.
   auto fly = [&](int run) {
-    const SyntheticLog flight = GenerateSyntheticLog(
+    SyntheticLog flight = GenerateSyntheticLog(
         maneuver, mc_options.seed + static_cast<unsigned long long>(run));
-    const io::FlightLog log = io::ParseFlightLog(
-        flight.csv, maneuver.path + " (simulated flight, seed " +
-                        std::to_string(mc_options.seed + run) + ")");
     std::map<std::string, io::FlightLog> logs;
-    for (const auto& d : spec.data) logs.emplace(d.file, log);
-    return std::make_pair(LoadExperiment(spec, logs), flight.truth);
+    for (const auto& d : spec.data) logs.emplace(d.file, flight.log);
+    return std::make_pair(LoadExperiment(spec, logs), std::move(flight.truth));
   };
   if (mc_options.runs < 2)
     throw InputError("montecarlo: at least 2 runs are needed");
   const auto flown = fly(0);
   const Experiment& first = flown.first;
-  const io::ParameterTable truth =
-      io::ParseParameterTable(flown.second, maneuver.path + " (truth)");
-  const OutputErrorOptions options = OutputErrorOptionsFromExperiment(first);
+  const ParameterSet& truth = flown.second;
+  const OutputErrorOptions options =
+      OutputErrorOptions::From(first.spec.fit, first);
   MonteCarloSummary mc;
   std::vector<int> index;
-  const auto& parameters = first.model->definition().parameters;
-  for (size_t i = 0; i < parameters.size(); ++i) {
+  const ParameterSet& parameters = first.parameters;
+  for (int i = 0; i < parameters.size(); ++i) {
     if (!parameters[i].free) continue;
-    const io::TableEntry* t = truth.Find(parameters[i].name);
-    if (t == nullptr) {
+    const int t = truth.Find(parameters[i].name);
+    if (t < 0) {
       throw InputError(maneuver.path, 0, 0,
                        "the maneuver's model has no parameter '" +
                            parameters[i].name +
                            "', a free parameter of the experiment's model: "
                            "there is no truth to compare its estimates with");
     }
-    index.push_back(static_cast<int>(i));
+    index.push_back(i);
     MonteCarloParameter p;
     p.name = parameters[i].name;
-    p.unit = parameters[i].DisplayUnit();
-    p.truth = t->value;
+    p.unit = parameters[i].unit;
+    p.truth = truth[t].value;
     mc.parameters.push_back(p);
   }
   return Reduce(mc, index, mc_options, [&](int run) {
     return EstimateOutputError(run == 0 ? first : fly(run).first, options);
   });
+}
+
+std::string FormatMonteCarlo(const MonteCarloSummary& mc,
+                             const std::string& experiment,
+                             const std::string& truth) {
+  std::string text = "Monte Carlo of " + experiment + ": " +
+                     std::to_string(mc.converged_runs) + " of " +
+                     std::to_string(mc.runs) +
+                     " refits converged (truth: " + truth + ")\n";
+  char b[200];
+  std::snprintf(b, sizeof(b), "  %-10s %14s %14s %12s %12s %8s %9s  %s\n",
+                "parameter", "truth", "mean", "scatter", "mean sigma", "ratio",
+                "95% cov.", "unit");
+  text += b;
+  for (const auto& p : mc.parameters) {
+    std::snprintf(b, sizeof(b),
+                  "  %-10s %14.6g %14.6g %12.3g %12.3g %8.3f %9.3f  %s\n",
+                  p.name.c_str(), p.truth, p.mean, p.scatter, p.mean_sigma,
+                  p.scatter / p.mean_sigma, p.coverage, p.unit.c_str());
+    text += b;
+  }
+  std::snprintf(b, sizeof(b),
+                "  95 %% intervals cover the truth in %.1f %% of %d cases\n",
+                100 * mc.coverage,
+                mc.converged_runs * static_cast<int>(mc.parameters.size()));
+  return text + b;
 }
 
 }  // namespace flightid

@@ -9,8 +9,8 @@
 //  - RunPlannedMonteCarlo: the tool for an input design before a flight. Each
 //    run flies a maneuver file (flightid/simulate/synthetic_log.h: its inputs,
 //    its sensors' noise, biases, delays ...) with its own seed, puts that
-//    flight in place of every data file of the experiment, and fits. The
-//    truth is the maneuver's parameter values.
+//    flight (as data, not text) in place of every data file of the
+//    experiment, and fits. The truth is the maneuver's parameter values.
 //
 // The runs are independent and go on `threads` threads; the noise of run r
 // depends on (seed, r) only, so the result does not depend on the thread count.
@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "flightid/core/fit_summary.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/simulate/maneuver_file.h"
 
@@ -49,15 +50,23 @@ struct MonteCarloSummary {
 // InputError when runs < 2.
 MonteCarloSummary RunMonteCarlo(const Experiment& experiment,
                                 const OutputErrorOptions& options,
-                                const OutputErrorSummary& fit,
+                                const FitSummary& fit,
                                 const MonteCarloOptions& mc);
 
 // Run r flies `maneuver` with seed mc.seed + r. The maneuver's model may differ
 // from the experiment's (a study of model-structure error); every free
 // parameter of the experiment's model needs a value of that name in the
 // maneuver's truth. Throws InputError otherwise, or when runs < 2.
-MonteCarloSummary RunPlannedMonteCarlo(const io::ExperimentSpec& experiment,
+MonteCarloSummary RunPlannedMonteCarlo(const ExperimentSpec& experiment,
                                        const ManeuverSpec& maneuver,
                                        const MonteCarloOptions& mc);
+
+// The table `flightid montecarlo` prints: per parameter the truth, the mean
+// estimate, the scatter, the mean reported sigma, their ratio and the 95 %
+// coverage; then the coverage over every parameter and run. `truth` says
+// what the truth was.
+std::string FormatMonteCarlo(const MonteCarloSummary& mc,
+                             const std::string& experiment,
+                             const std::string& truth);
 
 }  // namespace flightid

@@ -1,15 +1,16 @@
 // Prediction: the identified model flown through maneuvers that were not used
 // in the fit, with the same fit metrics (flightid/identify/fit_metrics.h). The
-// parameters come from a fit (by name); each segment starts from its
-// experiment's initial state (first sample or given; an "estimate" initial
-// state is taken from the first samples where mapped, else zero).
+// parameter values come from a fit (FitSummary::FittedParameters), matched to
+// the experiment's model by name; each segment starts from its experiment's
+// initial state (first sample or given; an "estimate" initial state is taken
+// from the first samples where mapped, else zero).
 #pragma once
 
 #include <Eigen/Core>
-#include <map>
 #include <string>
 #include <vector>
 
+#include "flightid/core/parameter_set.h"
 #include "flightid/identify/fit_metrics.h"
 #include "flightid/simulate/model_simulation.h"
 
@@ -27,7 +28,11 @@ struct PredictionSummary {
 // time).
 PredictionSummary Predict(
     const Experiment& experiment,
-    const std::map<std::string, double>& parameters,
+    const ParameterSet& parameters,
     InputInterpolation interpolation = InputInterpolation::kLinear);
+
+// The table `flightid predict` prints: per segment and output the rms, Theil,
+// R^2, whiteness and the largest residual-input correlation.
+std::string FormatPrediction(const PredictionSummary& prediction);
 
 }  // namespace flightid

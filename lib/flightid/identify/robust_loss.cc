@@ -1,4 +1,4 @@
-#include "flightid/identify/robust_loss.h"
+#include "flightid/identify/internal/robust_loss.h"
 
 #include <cmath>
 
@@ -38,7 +38,7 @@ double UpdateRobustWeights(
     const std::vector<Eigen::MatrixXd>& residuals,
     const Eigen::VectorXd& R,
     std::vector<std::shared_ptr<std::vector<double>>>* root_weights) {
-  const bool huber = o.robust_loss == OutputErrorOptions::RobustLoss::kHuber;
+  const bool huber = o.robust_loss == RobustLoss::kHuber;
   const double c = o.robust_scale > 0 ? o.robust_scale : huber ? 1.345 : 2.385;
   size_t low = 0, count = 0;
   for (size_t s = 0; s < residuals.size(); ++s) {

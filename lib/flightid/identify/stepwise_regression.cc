@@ -38,7 +38,13 @@ double Sse(const Normal& eq, const std::vector<int>& set) {
 
 StepwiseResult SelectTermsStepwise(const Experiment& e,
                                    const StepwiseOptions& options) {
-  const EquationRegression reg = BuildEquationRegression(e);
+  return SelectTermsStepwise(e, e.parameters, options);
+}
+
+StepwiseResult SelectTermsStepwise(const Experiment& e,
+                                   const ParameterSet& parameters,
+                                   const StepwiseOptions& options) {
+  const EquationRegression reg = BuildEquationRegression(e, parameters);
   const ModelDefinition& def = e.model->definition();
   const int n = reg.states, k = static_cast<int>(reg.free.size());
   // Which equations each free parameter enters.
@@ -170,17 +176,15 @@ StepwiseResult SelectTermsStepwise(const Experiment& e,
   return result;
 }
 
-Experiment WithoutDroppedTerms(const Experiment& e, const StepwiseResult& r) {
-  ModelDefinition def = e.model->definition();
-  for (auto& p : def.parameters) {
-    if (std::find(r.dropped.begin(), r.dropped.end(), p.name) !=
-        r.dropped.end()) {
-      p.free = false;
-      p.value = 0.0;
-    }
+ParameterSet WithoutDroppedTerms(const ParameterSet& parameters,
+                                 const StepwiseResult& r) {
+  ParameterSet out = parameters;
+  for (const auto& name : r.dropped) {
+    const int i = out.Find(name);
+    if (i < 0) continue;
+    out[i].free = false;
+    out[i].value = 0.0;
   }
-  Experiment out = e;
-  out.model = std::make_shared<const CompiledModel>(def);
   return out;
 }
 

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "flightid/core/parameter_set.h"
 #include "flightid/identify/experiment.h"
 
 namespace flightid {
@@ -51,13 +52,18 @@ struct StepwiseResult {
   std::vector<std::string> dropped;  // over all equations
 };
 
-// Throws InputError as EstimateEquationError does.
+// The candidates are the free parameters of `parameters`. Throws InputError
+// as EstimateEquationError does.
+StepwiseResult SelectTermsStepwise(const Experiment& experiment,
+                                   const ParameterSet& parameters,
+                                   const StepwiseOptions& options = {});
+// With the experiment's own parameters.
 StepwiseResult SelectTermsStepwise(const Experiment& experiment,
                                    const StepwiseOptions& options = {});
 
-// The experiment with the dropped terms fixed at 0 (its model recompiled).
-Experiment WithoutDroppedTerms(const Experiment& experiment,
-                               const StepwiseResult& result);
+// The parameters with the dropped terms fixed at 0.
+ParameterSet WithoutDroppedTerms(const ParameterSet& parameters,
+                                 const StepwiseResult& result);
 
 // The steps and the chosen model per equation, as `flightid fit` prints them.
 std::string FormatStepwise(const StepwiseResult& result);

@@ -1,6 +1,7 @@
 #include "flightid/identify/synthetic_experiment.h"
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "flightid/core/error.h"
@@ -17,7 +18,8 @@ double Synthetic3211(double t, double t0, double T, double a) {
 }
 
 Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
-  const CompiledModel truth_model(o.model);
+  const auto compiled = std::make_shared<const CompiledModel>(o.model);
+  const CompiledModel& truth_model = *compiled;
   const size_t m = static_cast<size_t>(truth_model.num_inputs());
   if (o.truth.size() != static_cast<size_t>(truth_model.num_parameters()) ||
       o.noise_sigma.size() != static_cast<size_t>(truth_model.num_outputs()) ||
@@ -93,11 +95,12 @@ Experiment MakeSyntheticExperiment(const SyntheticExperimentOptions& o) {
     }
     e.segments.push_back(std::move(seg));
   }
-  ModelDefinition start_model = o.model;
+  // One model flies the truth and is fitted from the start values.
+  e.model = compiled;
+  e.parameters = ParameterSet::FromDeclarations(o.model.parameters);
   const std::vector<double>& start = o.start.empty() ? o.truth : o.start;
-  for (size_t i = 0; i < start_model.parameters.size(); ++i)
-    start_model.parameters[i].value = start[i];
-  e.model = std::make_shared<const CompiledModel>(start_model);
+  for (int i = 0; i < e.parameters.size(); ++i)
+    e.parameters[i].value = start[static_cast<size_t>(i)];
   e.spec.path = "synthetic";
   e.spec.model_file = o.model.file;
   return e;

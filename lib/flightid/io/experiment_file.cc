@@ -119,24 +119,26 @@ class ExperimentReader : public YamlReader {
     return c;
   }
 
-  FitSpec Fit(const YAML::Node& fit) const {
-    FitSpec f;
-    f.line = fit.Mark().line + 1;
+  // An enumerated option: its name must be one of the enum's.
+  template <typename E>
+  void Enum(const YAML::Node& fit, const char* key, E* value) const {
+    if (!fit[key]) return;
+    const std::string text = Scalar(fit[key], key);
+    if (!FromString(text, value))
+      Fail(fit[key], std::string(key) + " must be " + ValidNames(E{}));
+  }
+
+  FitOptions Fit(const YAML::Node& fit) const {
+    FitOptions f;
+    f.source_line = fit.Mark().line + 1;
     if (!fit.IsMap()) Fail(fit, "fit must be a mapping of options");
     CheckKeys(fit,
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
-               "start_values", "robust_loss", "robust_scale", "f_in", "f_out"},
+               "start_values", "robust_loss", "robust_scale", "f_in", "f_out",
+               "multiple_shooting", "shooting_interval"},
               "fit");
-    if (fit["method"]) {
-      f.method = Scalar(fit["method"], "method");
-      if (f.method != "output_error" && f.method != "equation_error" &&
-          f.method != "stepwise_regression") {
-        Fail(fit["method"],
-             "method must be output_error, equation_error or "
-             "stepwise_regression");
-      }
-    }
+    Enum(fit, "method", &f.method);
     for (const char* key : {"f_in", "f_out"}) {
       if (!fit[key]) continue;
       const double v = Number(fit[key], key);
@@ -149,20 +151,13 @@ class ExperimentReader : public YamlReader {
            "f_out must not exceed f_in, or a term could enter and leave "
            "forever");
     f.outputs = StringList(fit["outputs"], "outputs");
-    if (fit["start_values"]) {
-      f.start_values = Scalar(fit["start_values"], "start_values");
-      if (f.start_values != "model" && f.start_values != "equation_error") {
-        Fail(fit["start_values"],
-             "start_values must be model or equation_error");
-      }
-    }
-    if (fit["initial_state"]) {
-      f.initial_state = Scalar(fit["initial_state"], "initial_state");
-      if (f.initial_state != "first_sample" && f.initial_state != "estimate") {
-        Fail(fit["initial_state"],
-             "initial_state must be first_sample or estimate (or give values "
-             "per data item)");
-      }
+    Enum(fit, "start_values", &f.start_values);
+    if (fit["initial_state"] &&
+        !FromString(Scalar(fit["initial_state"], "initial_state"),
+                    &f.initial_state)) {
+      Fail(fit["initial_state"], "initial_state must be " +
+                                     ValidNames(InitialStateMode{}) +
+                                     " (or give values per data item)");
     }
     if (const YAML::Node n = fit["noise"]) {
       if (n.IsScalar()) {
@@ -180,15 +175,10 @@ class ExperimentReader : public YamlReader {
       }
     }
     f.biases = StringList(fit["biases"], "biases");
-    if (fit["interpolation"]) {
-      f.interpolation = Scalar(fit["interpolation"], "interpolation");
-      if (f.interpolation != "linear" && f.interpolation != "zoh") {
-        Fail(fit["interpolation"], "interpolation must be linear or zoh");
-      }
-    }
+    Enum(fit, "interpolation", &f.interpolation);
     if (fit["max_iterations"]) {
       const double v = Number(fit["max_iterations"], "max_iterations");
-      if (!(v >= 1 && v == static_cast<int>(v)))
+      if (!(v >= 1 && v <= 1e6 && v == static_cast<int>(v)))
         Fail(fit["max_iterations"],
              "max_iterations must be a positive integer");
       f.max_iterations = static_cast<int>(v);
@@ -198,13 +188,7 @@ class ExperimentReader : public YamlReader {
       if (!(f.convergence > 0 && f.convergence < 1))
         Fail(fit["convergence"], "convergence must be in (0, 1)");
     }
-    if (fit["robust_loss"]) {
-      f.robust_loss = Scalar(fit["robust_loss"], "robust_loss");
-      if (f.robust_loss != "none" && f.robust_loss != "huber" &&
-          f.robust_loss != "cauchy") {
-        Fail(fit["robust_loss"], "robust_loss must be none, huber or cauchy");
-      }
-    }
+    Enum(fit, "robust_loss", &f.robust_loss);
     if (fit["robust_scale"]) {
       f.robust_scale = Number(fit["robust_scale"], "robust_scale");
       if (!(f.robust_scale > 0))
@@ -216,6 +200,16 @@ class ExperimentReader : public YamlReader {
       if (f.resample_hz < 0)
         Fail(fit["resample_hz"], "resample_hz must be positive (0 = off)");
     }
+    Enum(fit, "multiple_shooting", &f.multiple_shooting);
+    if (fit["shooting_interval"]) {
+      f.shooting_interval_s =
+          Number(fit["shooting_interval"], "shooting_interval");
+      if (!(f.shooting_interval_s > 0))
+        Fail(fit["shooting_interval"],
+             "shooting_interval must be positive (s)");
+    }
+    std::string why;
+    if (!f.IsValid(&why)) Fail(fit, why);
     return f;
   }
 };

@@ -36,63 +36,16 @@
 // from columns.
 #pragma once
 
-#include <map>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "flightid/core/expression.h"
+#include "flightid/core/experiment_spec.h"
 
 namespace flightid::io {
 
-struct ChannelSpec {
-  std::string model_name;
-  std::string column;  // or empty when `expression` is given
-  std::string expression;
-  SourceLocation expression_where;
-  std::string unit_text = "";  // empty: the column is already SI
-  double to_si = 1.0;
-  double shift = 0.0;  // s
-  int line = 0;
-};
-
-struct DataSpec {
-  std::string name;
-  std::string file;                                // resolved path
-  std::optional<double> window_begin, window_end;  // s
-  std::map<std::string, double> initial_state;     // SI, given values
-  int line = 0;
-};
-
-struct FitSpec {
-  std::string method = "output_error";
-  std::string start_values = "model";  // model | equation_error
-  std::vector<std::string> outputs;
-  std::string initial_state = "first_sample";
-  bool estimate_noise = true;
-  std::map<std::string, double> noise_variance;  // SI^2
-  std::vector<std::string> biases;
-  std::string interpolation = "linear";
-  int max_iterations = 100;
-  double convergence = 1e-6;
-  double resample_hz = 0.0;
-  std::string robust_loss = "none";  // none | huber | cauchy
-  double robust_scale = 0.0;         // in noise standard deviations; 0: default
-  // Stepwise regression (method: stepwise_regression): partial F to enter
-  // and to stay.
-  double f_in = 4.0, f_out = 4.0;
-  int line = 0;
-};
-
-struct ExperimentSpec {
-  std::string path;
-  std::string model_file;  // resolved path
-  std::string time_column = "time";
-  std::vector<DataSpec> data;
-  std::vector<ChannelSpec> channels;
-  FitSpec fit;
-};
-
+// Reads and checks an experiment file: unknown keys (with the closest known
+// one), values out of range and unknown option names are InputErrors naming
+// the file, line and column. The `fit:` options come out typed
+// (flightid/core/fit_options.h) and valid (FitOptions::IsValid).
 ExperimentSpec ReadExperimentFile(const std::string& path);
 
 // `relative` resolved against the folder of `base_file` (absolute paths

@@ -29,6 +29,7 @@ void Merge(ModelDefinition from, ModelDefinition* to) {
   append(from.equations, to->equations);
   append(from.outputs, to->outputs);
   append(from.tables, to->tables);
+  append(from.includes, to->includes);
 }
 
 class Reader : public YamlReader {
@@ -107,6 +108,7 @@ class Reader : public YamlReader {
         } catch (const InputError&) {
           Fail(inc, "cannot read the included model file " + resolved);
         }
+        m.includes.push_back(resolved);
         Merge(ParseModelFileAt(text, resolved, depth_ + 1), &m);
       }
     }

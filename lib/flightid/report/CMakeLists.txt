@@ -1,3 +1,3 @@
 flightid_add_library(report
-  SOURCES mode_report.cc fit_report.cc svg_plot.cc html_report.cc
+  SOURCES html_report.cc linear_report.cc mode_report.cc svg_plot.cc
   DEPS flightid::modes flightid::identify flightid::validate)

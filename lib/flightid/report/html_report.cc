@@ -1,16 +1,13 @@
 #include "flightid/report/html_report.h"
 
-#include <yaml-cpp/yaml.h>
-
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <map>
 #include <sstream>
 
 #include "flightid/core/error.h"
-#include "flightid/io/flight_log.h"
-#include "flightid/io/model_file.h"
+#include "flightid/core/format.h"
+#include "flightid/identify/fit_metrics.h"
 #include "flightid/report/svg_plot.h"
 
 namespace flightid {
@@ -20,52 +17,9 @@ namespace {
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c",
                          "#9467bd", "#ff7f0e", "#8c564b"};
 
+// A number in a table cell: "&ndash;" where there is none.
 std::string Num(double v, const char* f = "%.4g") {
-  if (!std::isfinite(v)) return "&ndash;";
-  char b[48];
-  std::snprintf(b, sizeof(b), f, v);
-  return b;
-}
-
-double D(const YAML::Node& n) {
-  if (!n || n.IsNull() || n.Scalar() == "null") return std::nan("");
-  return n.as<double>();
-}
-std::string S(const YAML::Node& n) {
-  return n && !n.IsNull() ? n.as<std::string>() : "";
-}
-
-YAML::Node LoadJson(const std::string& path, bool required) {
-  if (!std::filesystem::exists(path)) {
-    if (required)
-      throw InputError(
-          path, 0, 0,
-          "missing: run 'flightid fit <experiment> --out=DIR' first");
-    return YAML::Node();
-  }
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, e.mark.column + 1,
-                     "malformed: " + e.msg);
-  }
-}
-
-// Normalized autocorrelation r(tau) / r(0), tau = 0..lags.
-std::vector<double> Autocorrelation(const std::vector<double>& v, int lags) {
-  const size_t n = v.size();
-  double mean = 0;
-  for (double x : v) mean += x / static_cast<double>(n);
-  std::vector<double> r;
-  double r0 = 0;
-  for (double x : v) r0 += (x - mean) * (x - mean);
-  for (int tau = 0; tau <= lags && static_cast<size_t>(tau) < n; ++tau) {
-    double s = 0;
-    for (size_t k = 0; k + static_cast<size_t>(tau) < n; ++k)
-      s += (v[k] - mean) * (v[k + static_cast<size_t>(tau)] - mean);
-    r.push_back(r0 > 0 ? s / r0 : 0);
-  }
-  return r;
+  return std::isfinite(v) ? FormatNumber(f, v) : "&ndash;";
 }
 
 std::string CorrelationColor(double r) {
@@ -81,6 +35,35 @@ std::string CorrelationColor(double r) {
   return b;
 }
 
+// Markdown cells: a pipe or a line break would end the cell or the row, and
+// HTML in a cell would be rendered by most viewers.
+std::string MdEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '|':
+        out += "\\|";
+        break;
+      case '\n':
+      case '\r':
+        out += ' ';
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 const char* kStyle =
     R"(body{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;margin:2em auto;max-width:1100px;color:#222}
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
@@ -91,431 +74,459 @@ svg.plot{display:block;margin:.4em 0}svg .title{font-size:12px;font-weight:600}s
 svg .label{font-size:11px}svg .legend{font-size:10px}code,pre{background:#f6f6f6;padding:.1em .3em}pre{padding:.6em}
 td.corr{width:2.6em;text-align:center;font-size:.75em}.small{color:#666;font-size:.85em})";
 
-}  // namespace
+class ReportWriter {
+ public:
+  explicit ReportWriter(const ReportInputs& in) : in_(in), fit_(*in.fit) {}
 
-namespace {
-IdentificationReport Build(const std::string& dir) {
-  const YAML::Node fit = LoadJson(dir + "/fit.json", true);
-  const YAML::Node validation_file = LoadJson(dir + "/validation.json", false);
-  // A default YAML::Node converts to true: test for the mapping itself.
-  const bool validation = validation_file.IsMap();
-  const io::FlightLog th = io::ReadFlightLog(dir + "/timehistories.csv");
-  std::ostringstream h, md;
-  const std::string model_file = S(fit["model_file"]);
-  h << "<!DOCTYPE html><html lang=\"en\"><head><meta "
-       "charset=\"utf-8\"><title>flightid report: "
-    << HtmlEscape(S(fit["model"])) << "</title><style>" << kStyle
-    << "</style></head><body>";
-  h << "<h1>Identification report: " << HtmlEscape(S(fit["model"])) << "</h1>";
-  h << "<p class=\"small\">experiment <code>"
-    << HtmlEscape(S(fit["experiment"])) << "</code>, model <code>"
-    << HtmlEscape(model_file)
-    << "</code>; method output error (maximum likelihood, exact autodiff "
-    << "sensitivities, noise covariance relaxed); produced by flightid from "
-       "<code>"
-    << HtmlEscape(dir) << "</code></p>";
-  const bool converged = fit["converged"].as<bool>();
-  h << "<p><b class=\"" << (converged ? "pass" : "fail") << "\">"
-    << (converged ? "Converged" : "NOT converged") << "</b> after "
-    << S(fit["relaxations"]) << " noise relaxations and "
-    << S(fit["solver_iterations"]) << " solver iterations ("
-    << Num(D(fit["wall_time_s"]) * 1000, "%.3g")
-    << " ms): " << HtmlEscape(S(fit["termination"])) << "</p>";
-  md << "# Identification report: " << S(fit["model"]) << "\n\n"
-     << "- experiment: `" << S(fit["experiment"]) << "`\n"
-     << "- " << (converged ? "converged" : "NOT converged") << ": "
-     << S(fit["termination"]) << "\n";
+  IdentificationReport Write() {
+    Header();
+    Warnings();
+    Data();
+    Model();
+    Estimates();
+    Correlation();
+    TimeHistories();
+    Modes();
+    Prediction();
+    Convergence();
+    Provenance();
+    h_ << "</body></html>\n";
+    return {h_.str(), md_.str()};
+  }
+
+ private:
+  void Header() {
+    const std::string& name = fit_.model_name;
+    h_ << "<!DOCTYPE html><html lang=\"en\"><head><meta "
+          "charset=\"utf-8\"><title>flightid report: "
+       << HtmlEscape(name) << "</title><style>" << kStyle
+       << "</style></head><body>";
+    h_ << "<h1>Identification report: " << HtmlEscape(name) << "</h1>";
+    h_ << "<p class=\"small\">experiment <code>"
+       << HtmlEscape(fit_.experiment.path) << "</code>, model <code>"
+       << HtmlEscape(fit_.experiment.model_file) << "</code>; method "
+       << HtmlEscape(MethodText()) << "; produced by flightid "
+       << HtmlEscape(fit_.version) << " from <code>" << HtmlEscape(in_.folder)
+       << "</code></p>";
+    const bool converged = fit_.converged();
+    h_ << "<p><b class=\"" << (converged ? "pass" : "fail") << "\">"
+       << (converged ? "Converged" : "NOT converged") << "</b> after "
+       << fit_.relaxations << " noise relaxations and "
+       << fit_.solver_iterations << " solver iterations ("
+       << Num(fit_.wall_time_s * 1000, "%.3g")
+       << " ms): " << HtmlEscape(fit_.message) << "</p>";
+    md_ << "# Identification report: " << MdEscape(name) << "\n\n"
+        << "- experiment: `" << MdEscape(fit_.experiment.path) << "`\n"
+        << "- " << (converged ? "converged" : "NOT converged") << ": "
+        << MdEscape(fit_.message) << "\n";
+  }
+
+  std::string MethodText() const {
+    switch (fit_.method) {
+      case FitMethod::kOutputError:
+        return "output error (maximum likelihood, exact autodiff "
+               "sensitivities, noise covariance relaxed)";
+      case FitMethod::kEquationError:
+        return "equation error (linear regression on the measured states)";
+      case FitMethod::kStepwiseRegression:
+        return "stepwise regression, then equation error";
+    }
+    return ToString(fit_.method);
+  }
 
   // Warnings first: a reviewer must not miss them.
-  std::vector<std::string> warnings;
-  for (const auto& w : fit["warnings"]) warnings.push_back(w.as<std::string>());
-  for (const auto& n : fit["notes"])
-    warnings.push_back("data: " + n.as<std::string>());
-  if (!warnings.empty()) {
-    h << "<h2>Warnings</h2>";
-    md << "\n## Warnings\n\n";
+  void Warnings() {
+    std::vector<std::string> warnings = fit_.warnings;
+    for (const auto& n : fit_.notes) warnings.push_back("data: " + n);
+    if (warnings.empty()) return;
+    h_ << "<h2>Warnings</h2>";
+    md_ << "\n## Warnings\n\n";
     for (const auto& w : warnings) {
-      h << "<div class=\"warn\">" << HtmlEscape(w) << "</div>";
-      md << "- " << w << "\n";
+      h_ << "<div class=\"warn\">" << HtmlEscape(w) << "</div>";
+      md_ << "- " << MdEscape(w) << "\n";
     }
   }
 
-  // Data.
-  h << "<h2>Data</h2><table><tr><th class=\"l\">segment</th><th "
-       "class=\"l\">file</th><th>samples</th><th>t begin (s)</th>"
-    << "<th>t end (s)</th><th>dt (s)</th><th>rate (Hz)</th></tr>";
-  for (const auto& s : fit["segments"]) {
-    h << "<tr><td class=\"l\">" << HtmlEscape(S(s["name"]))
-      << "</td><td class=\"l\"><code>" << HtmlEscape(S(s["file"]))
-      << "</code></td><td>" << S(s["samples"]) << "</td><td>"
-      << Num(D(s["t_begin_s"])) << "</td><td>" << Num(D(s["t_end_s"]))
-      << "</td><td>" << Num(D(s["dt_s"])) << "</td><td>"
-      << Num(1 / D(s["dt_s"])) << "</td></tr>";
-  }
-  h << "</table>";
-  if (fit["channels"] && fit["channels"].size() > 0) {
-    h << "<table><tr><th class=\"l\">model name</th><th "
-         "class=\"l\">from</th><th class=\"l\">unit in the log</th>"
-      << "<th>time shift (s)</th></tr>";
-    for (const auto& c : fit["channels"]) {
-      const std::string from =
-          S(c["column"]).empty()
-              ? "expression <code>" + HtmlEscape(S(c["expression"])) + "</code>"
-              : "column <code>" + HtmlEscape(S(c["column"])) + "</code>";
-      h << "<tr><td class=\"l\"><code>" << HtmlEscape(S(c["model_name"]))
-        << "</code></td><td class=\"l\">" << from << "</td><td class=\"l\">"
-        << HtmlEscape(S(c["unit"])) << "</td><td>" << Num(D(c["shift_s"]))
-        << "</td></tr>";
+  void Data() {
+    h_ << "<h2>Data</h2><table><tr><th class=\"l\">segment</th><th "
+          "class=\"l\">file</th><th>samples</th><th>t begin (s)</th>"
+       << "<th>t end (s)</th><th>dt (s)</th><th>rate (Hz)</th></tr>";
+    for (const auto& s : fit_.segments) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(s.name)
+         << "</td><td class=\"l\"><code>" << HtmlEscape(s.file)
+         << "</code></td><td>" << s.samples() << "</td><td>"
+         << Num(s.time.empty() ? NAN : s.time.front()) << "</td><td>"
+         << Num(s.time.empty() ? NAN : s.time.back()) << "</td><td>"
+         << Num(s.dt) << "</td><td>" << Num(1 / s.dt) << "</td></tr>";
     }
-    h << "</table>";
-  }
-  // Columns of the time histories by segment.
-  const int seg_col = th.Find("segment");
-  (void)seg_col;
-  std::vector<std::string> segment_names;
-  for (const auto& s : fit["segments"]) segment_names.push_back(S(s["name"]));
-  // timehistories.csv: segment is a text column; rows are in segment order with
-  // the sample counts of fit.json.
-  std::vector<std::pair<size_t, size_t>> ranges;
-  size_t row = 0;
-  for (const auto& s : fit["segments"]) {
-    const size_t n = s["samples"].as<size_t>();
-    ranges.push_back({row, row + n});
-    row += n;
-  }
-  auto column = [&](const std::string& name, size_t b, size_t e) {
-    const int c = th.Find(name);
-    std::vector<double> v;
-    if (c < 0) return v;
-    v.assign(th.data[static_cast<size_t>(c)].begin() + static_cast<long>(b),
-             th.data[static_cast<size_t>(c)].begin() + static_cast<long>(e));
-    return v;
-  };
-  std::vector<std::string> input_columns, outputs, output_units;
-  for (const auto& c : th.columns) {
-    if (c == "segment" || c == "time_s") continue;
-    if (c.rfind("measured_", 0) == 0) {
-      const size_t br = c.find(" [");
-      outputs.push_back(c.substr(9, br - 9));
-      output_units.push_back(c.substr(br + 2, c.size() - br - 3));
-    } else if (c.rfind("model_", 0) != 0 && c.rfind("residual_", 0) != 0) {
-      input_columns.push_back(c);
-    }
-  }
-  for (size_t s = 0; s < ranges.size(); ++s) {
-    LinePlot p;
-    p.title = "inputs, segment " + segment_names[s];
-    p.x_label = "time (s)";
-    p.y_label = "input (SI)";
-    const auto t = column("time_s", ranges[s].first, ranges[s].second);
-    for (size_t i = 0; i < input_columns.size(); ++i) {
-      p.series.push_back(
-          {input_columns[i], kColors[i % 6], t,
-           column(input_columns[i], ranges[s].first, ranges[s].second)});
-    }
-    h << RenderSvg(p);
-  }
-
-  // Model.
-  h << "<h2>Model</h2>";
-  try {
-    const ModelDefinition m = io::ReadModelFile(model_file);
-    h << "<p>" << HtmlEscape(m.description) << "</p><p>states:";
-    for (const auto& s : m.states)
-      h << " <code>" << HtmlEscape(s.name) << "</code> ("
-        << HtmlEscape(s.DisplayUnit()) << ")";
-    h << "; inputs:";
-    for (const auto& s : m.inputs)
-      h << " <code>" << HtmlEscape(s.name) << "</code> ("
-        << HtmlEscape(s.DisplayUnit()) << ")";
-    h << "</p><pre>";
-    for (const auto& d : m.definitions)
-      h << HtmlEscape(d.target + " = " + d.expression) << "\n";
-    for (const auto& e : m.equations)
-      h << HtmlEscape(e.target + " = " + e.expression) << "\n";
-    for (const auto& o : m.outputs)
-      h << HtmlEscape(o.name + " = " + o.equation.expression) << "   ["
-        << HtmlEscape(o.DisplayUnit()) << "]\n";
-    h << "</pre>";
-  } catch (const InputError& e) {
-    h << "<div class=\"warn\">model file not readable: " << HtmlEscape(e.what())
-      << "</div>";
-  }
-
-  // Estimates with the reference comparison.
-  std::map<std::string, YAML::Node> checks;
-  if (validation) {
-    for (const auto& c : validation_file["derivatives"])
-      checks[S(c["name"])] = static_cast<const YAML::Node&>(c);
-  }
-  h << "<h2>Estimates</h2><table><tr><th class=\"l\">parameter</th><th "
-       "class=\"l\">segment</th><th>estimate</th>"
-    << "<th>&sigma; (Cram&eacute;r-Rao)</th><th>&sigma; corrected</th><th>% "
-       "&sigma;</th><th>start</th>"
-    << "<th class=\"l\">unit</th><th>reference</th><th>difference "
-       "(&sigma;)</th><th>result</th></tr>";
-  md << "\n## Estimates\n\n| parameter | estimate | sigma | corrected sigma | "
-        "unit | reference | in sigma | result |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
-  for (const auto& e : fit["estimates"]) {
-    const bool free = e["free"].as<bool>();
-    const double v = D(e["value"]), sd = D(e["standard_error"]);
-    h << "<tr><td class=\"l\">" << HtmlEscape(S(e["name"]))
-      << "</td><td class=\"l\">" << HtmlEscape(S(e["segment"])) << "</td><td>"
-      << Num(v, "%.6g") << "</td>";
-    if (!free) {
-      h << "<td colspan=\"3\">fixed</td>";
-    } else if (!e["identifiable"].as<bool>()) {
-      h << "<td colspan=\"3\" class=\"fail\">not identifiable</td>";
-    } else {
-      h << "<td>" << Num(sd, "%.3g") << "</td><td>"
-        << Num(D(e["corrected_standard_error"]), "%.3g") << "</td><td>"
-        << Num(100 * sd / std::abs(v), "%.2f") << "</td>";
-    }
-    h << "<td>" << Num(D(e["start"]), "%.6g") << "</td><td class=\"l\">"
-      << HtmlEscape(S(e["unit"])) << "</td>";
-    const auto it = checks.find(S(e["name"]));
-    if (it != checks.end() && S(e["kind"]) == "parameter") {
-      const bool pass = it->second["pass"].as<bool>();
-      h << "<td>" << Num(D(it->second["reference"]), "%.6g") << "</td><td>"
-        << Num(D(it->second["sigmas"]), "%.2f") << "</td><td class=\""
-        << (pass ? "pass\">pass" : "fail\">FAIL") << "</td>";
-      md << "| " << S(e["name"]) << " | " << Num(v, "%.6g") << " | "
-         << Num(sd, "%.3g") << " | "
-         << Num(D(e["corrected_standard_error"]), "%.3g") << " | "
-         << S(e["unit"]) << " | " << Num(D(it->second["reference"]), "%.6g")
-         << " | " << Num(D(it->second["sigmas"]), "%.2f") << " | "
-         << (pass ? "pass" : "FAIL") << " |\n";
-    } else {
-      h << "<td></td><td></td><td></td>";
-      if (free) {
-        md << "| " << S(e["name"]) << " | " << Num(v, "%.6g") << " | "
-           << Num(sd, "%.3g") << " | "
-           << Num(D(e["corrected_standard_error"]), "%.3g") << " | "
-           << S(e["unit"]) << " | | | |\n";
+    h_ << "</table>";
+    if (!fit_.experiment.channels.empty()) {
+      h_ << "<table><tr><th class=\"l\">model name</th><th "
+            "class=\"l\">from</th><th class=\"l\">unit in the log</th>"
+         << "<th>time shift (s)</th></tr>";
+      for (const auto& c : fit_.experiment.channels) {
+        const std::string from =
+            c.column.empty()
+                ? "expression <code>" + HtmlEscape(c.expression) + "</code>"
+                : "column <code>" + HtmlEscape(c.column) + "</code>";
+        h_ << "<tr><td class=\"l\"><code>" << HtmlEscape(c.model_name)
+           << "</code></td><td class=\"l\">" << from << "</td><td class=\"l\">"
+           << HtmlEscape(c.unit_text.empty() ? "SI" : c.unit_text)
+           << "</td><td>" << Num(c.shift) << "</td></tr>";
       }
+      h_ << "</table>";
     }
-    h << "</tr>";
-  }
-  h << "</table>";
-  if (validation) {
-    h << "<p>Reference: <code>" << HtmlEscape(S(validation_file["reference"]))
-      << "</code>; rule |estimate &minus; reference| &lt; "
-      << Num(D(validation_file["sigma_limit"]))
-      << " combined &sigma; or the table's tolerance: "
-      << S(validation_file["passed"]) << " pass, "
-      << S(validation_file["failed"]) << " fail.</p>";
-  }
-  h << "<h3>Noise covariance R</h3><table><tr><th "
-       "class=\"l\">output</th><th>variance</th><th>&sigma;</th><th "
-       "class=\"l\">unit</th></tr>";
-  for (const auto& r : fit["noise_covariance"]) {
-    h << "<tr><td class=\"l\">" << HtmlEscape(S(r["output"])) << "</td><td>"
-      << Num(D(r["variance"])) << "</td><td>"
-      << Num(std::sqrt(D(r["variance"]))) << "</td><td class=\"l\">"
-      << HtmlEscape(S(r["unit"])) << "</td></tr>";
-  }
-  h << "</table>";
-
-  // Correlation grid.
-  h << "<h2>Correlation matrix</h2><table class=\"corr\"><tr><th></th>";
-  std::vector<std::string> names;
-  for (const auto& n : fit["correlation"]["names"])
-    names.push_back(n.as<std::string>());
-  for (const auto& n : names) h << "<th>" << HtmlEscape(n) << "</th>";
-  h << "</tr>";
-  size_t i = 0;
-  for (const auto& r : fit["correlation"]["matrix"]) {
-    h << "<tr><th class=\"l\">" << HtmlEscape(i < names.size() ? names[i] : "")
-      << "</th>";
-    for (const auto& v : r) {
-      const double x = D(v);
-      h << "<td class=\"corr\" style=\"background:" << CorrelationColor(x)
-        << "\">" << Num(x, "%.2f") << "</td>";
-    }
-    h << "</tr>";
-    ++i;
-  }
-  h << "</table><p class=\"small\">red: positive, blue: negative correlation; "
-       "|&rho;| &gt; 0.95 is listed under warnings.</p>";
-
-  // Time histories and residuals.
-  h << "<h2>Measured and model outputs</h2><table><tr><th "
-       "class=\"l\">segment</th><th class=\"l\">output</th><th>rms</th>"
-    << "<th class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th><th>whiteness: "
-       "lags outside &plusmn;2/&radic;N</th><th>max |r(residual, "
-       "input)|</th></tr>";
-  std::ostringstream plots;
-  for (size_t s = 0; s < ranges.size(); ++s) {
-    const auto t = column("time_s", ranges[s].first, ranges[s].second);
-    for (size_t j = 0; j < outputs.size(); ++j) {
-      const std::string suffix =
-          "_" + outputs[j] + " [" + output_units[j] + "]";
-      const auto z =
-          column("measured" + suffix, ranges[s].first, ranges[s].second);
-      const auto y =
-          column("model" + suffix, ranges[s].first, ranges[s].second);
-      const auto v =
-          column("residual" + suffix, ranges[s].first, ranges[s].second);
+    for (const auto& s : fit_.segments) {
       LinePlot p;
-      p.title = outputs[j] + ", segment " + segment_names[s];
+      p.title = "inputs, segment " + s.name;
       p.x_label = "time (s)";
-      p.y_label = outputs[j] + " (" + output_units[j] + ")";
-      p.series = {{"measured", "#777", t, z}, {"model", "#d62728", t, y}};
-      plots << RenderSvg(p);
-      LinePlot r;
-      r.title = "residual " + outputs[j] + ", segment " + segment_names[s];
-      r.x_label = "time (s)";
-      r.y_label = "residual (" + output_units[j] + ")";
-      r.series = {{"measured - model", "#1f77b4", t, v}};
-      r.height = 160;
-      plots << RenderSvg(r);
-      const int lags = std::min<int>(100, static_cast<int>(v.size()) / 4);
-      const auto ac = Autocorrelation(v, lags);
-      std::vector<double> lag;
-      for (int k = 0; k < static_cast<int>(ac.size()); ++k) lag.push_back(k);
-      const double band = 2.0 / std::sqrt(static_cast<double>(v.size()));
-      int outside = 0;
-      for (size_t k = 1; k < ac.size(); ++k) outside += std::abs(ac[k]) > band;
-      LinePlot a;
-      a.title = "residual autocorrelation " + outputs[j] + ", segment " +
-                segment_names[s];
-      a.x_label = "lag (samples)";
-      a.y_label = "autocorrelation (-)";
-      PlotSeries stems{"r(k)/r(0)", "#2ca02c", lag, ac};
-      stems.stems = true;
-      a.series = {stems};
-      a.horizontal_lines = {band, -band};
-      a.height = 160;
-      plots << RenderSvg(a);
-      // Fit metrics from fit.json.
-      for (const auto& f : fit["fits"]) {
-        if (S(f["segment"]) == segment_names[s] &&
-            S(f["output"]) == outputs[j]) {
-          h << "<tr><td class=\"l\">" << HtmlEscape(segment_names[s])
-            << "</td><td class=\"l\">" << HtmlEscape(outputs[j]) << "</td><td>"
-            << Num(D(f["rms"])) << "</td><td class=\"l\">"
-            << HtmlEscape(output_units[j]) << "</td><td>"
-            << Num(D(f["theil"]), "%.4f") << "</td><td>"
-            << Num(D(f["r_squared"]), "%.4f") << "</td><td>" << outside
-            << " of " << (ac.size() - 1) << " ("
-            << Num(100.0 * outside / std::max<size_t>(1, ac.size() - 1), "%.0f")
-            << " %)</td><td>" << Num(D(f["max_input_correlation"]), "%.3f")
-            << " (" << HtmlEscape(S(f["most_correlated_input"])) << "; bound "
-            << Num(D(f["correlation_bound"]), "%.3f") << ")</td></tr>";
+      p.y_label = "input (SI)";
+      for (size_t i = 0; i < fit_.input_names.size(); ++i) {
+        const Eigen::Index c = static_cast<Eigen::Index>(i);
+        if (c >= s.inputs.cols()) break;
+        p.series.push_back(
+            {fit_.input_names[i] + " [" + fit_.input_units[i] + "]",
+             kColors[i % 6], s.time,
+             std::vector<double>(s.inputs.col(c).data(),
+                                 s.inputs.col(c).data() + s.inputs.rows())});
+      }
+      h_ << RenderSvg(p);
+    }
+  }
+
+  void Model() {
+    h_ << "<h2>Model</h2>";
+    if (!in_.model) {
+      h_ << "<p class=\"small\">the model file was not given</p>";
+      return;
+    }
+    const ModelDefinition& m = *in_.model;
+    h_ << "<p>" << HtmlEscape(m.description) << "</p><p>states:";
+    for (const auto& s : m.states)
+      h_ << " <code>" << HtmlEscape(s.name) << "</code> ("
+         << HtmlEscape(s.DisplayUnit()) << ")";
+    h_ << "; inputs:";
+    for (const auto& s : m.inputs)
+      h_ << " <code>" << HtmlEscape(s.name) << "</code> ("
+         << HtmlEscape(s.DisplayUnit()) << ")";
+    h_ << "</p><pre>";
+    for (const auto& d : m.definitions)
+      h_ << HtmlEscape(d.target + " = " + d.expression) << "\n";
+    for (const auto& e : m.equations)
+      h_ << HtmlEscape(e.target + " = " + e.expression) << "\n";
+    for (const auto& o : m.outputs)
+      h_ << HtmlEscape(o.name + " = " + o.equation.expression) << "   ["
+         << HtmlEscape(o.DisplayUnit()) << "]\n";
+    h_ << "</pre>";
+  }
+
+  // Estimates with the reference comparison, then R.
+  void Estimates() {
+    std::map<std::string, const DerivativeCheck*> checks;
+    if (in_.validation) {
+      for (const auto& c : in_.validation->derivatives) checks[c.name] = &c;
+    }
+    h_ << "<h2>Estimates</h2><table><tr><th class=\"l\">parameter</th><th "
+          "class=\"l\">segment</th><th>estimate</th>"
+       << "<th>&sigma; (Cram&eacute;r-Rao)</th><th>&sigma; corrected</th><th>% "
+          "&sigma;</th><th>start</th>"
+       << "<th class=\"l\">unit</th><th>reference</th><th>difference "
+          "(&sigma;)</th><th>result</th></tr>";
+    md_ << "\n## Estimates\n\n| parameter | estimate | sigma | corrected "
+           "sigma | unit | reference | in sigma | result |\n"
+        << "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& e : fit_.estimates) {
+      const double v = e.value, sd = e.standard_error;
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(e.name)
+         << "</td><td class=\"l\">" << HtmlEscape(e.segment) << "</td><td>"
+         << Num(v, "%.6g") << "</td>";
+      if (!e.free) {
+        h_ << "<td colspan=\"3\">fixed</td>";
+      } else if (!e.identifiable) {
+        h_ << "<td colspan=\"3\" class=\"fail\">not identifiable</td>";
+      } else {
+        h_ << "<td>" << Num(sd, "%.3g") << "</td><td>"
+           << Num(e.corrected_standard_error, "%.3g") << "</td><td>"
+           << Num(100 * sd / std::abs(v), "%.2f") << "</td>";
+      }
+      h_ << "<td>" << Num(e.start, "%.6g") << "</td><td class=\"l\">"
+         << HtmlEscape(e.unit) << "</td>";
+      const std::string row = "| " + MdEscape(e.name) + " | " + Num(v, "%.6g") +
+                              " | " + Num(sd, "%.3g") + " | " +
+                              Num(e.corrected_standard_error, "%.3g") + " | " +
+                              MdEscape(e.unit) + " | ";
+      const auto it = checks.find(e.name);
+      if (it != checks.end() && e.kind == ParameterKind::kModel) {
+        const DerivativeCheck& c = *it->second;
+        h_ << "<td>" << Num(c.reference, "%.6g") << "</td><td>"
+           << Num(c.sigmas, "%.2f") << "</td><td class=\""
+           << (c.pass ? "pass\">pass" : "fail\">FAIL") << "</td>";
+        md_ << row << Num(c.reference, "%.6g") << " | " << Num(c.sigmas, "%.2f")
+            << " | " << (c.pass ? "pass" : "FAIL") << " |\n";
+      } else {
+        h_ << "<td></td><td></td><td></td>";
+        if (e.free) md_ << row << "| | |\n";
+      }
+      h_ << "</tr>";
+    }
+    h_ << "</table>";
+    if (in_.validation) {
+      const ValidationReport& v = *in_.validation;
+      h_ << "<p>Reference: <code>" << HtmlEscape(v.reference_path)
+         << "</code>; rule |estimate &minus; reference| &lt; "
+         << Num(v.sigma_limit)
+         << " combined &sigma; or the table's tolerance: " << v.passed()
+         << " pass, " << v.failed() << " fail.</p>";
+    }
+    h_ << "<h3>Noise covariance R</h3><table><tr><th "
+          "class=\"l\">output</th><th>variance</th><th>&sigma;</th><th "
+          "class=\"l\">unit</th></tr>";
+    for (Eigen::Index j = 0; j < fit_.noise_variance.size(); ++j) {
+      const size_t k = static_cast<size_t>(j);
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(fit_.output_names[k])
+         << "</td><td>" << Num(fit_.noise_variance[j]) << "</td><td>"
+         << Num(std::sqrt(fit_.noise_variance[j])) << "</td><td class=\"l\">("
+         << HtmlEscape(fit_.output_units[k]) << ")^2</td></tr>";
+    }
+    h_ << "</table>";
+  }
+
+  void Correlation() {
+    h_ << "<h2>Correlation matrix</h2><table class=\"corr\"><tr><th></th>";
+    std::vector<std::string> names;
+    for (int i : fit_.free_indices)
+      names.push_back(fit_.estimates[static_cast<size_t>(i)].Label());
+    for (const auto& n : names) h_ << "<th>" << HtmlEscape(n) << "</th>";
+    h_ << "</tr>";
+    const Eigen::MatrixXd r = fit_.Correlation();
+    for (Eigen::Index i = 0; i < r.rows(); ++i) {
+      h_ << "<th class=\"l\">"
+         << HtmlEscape(static_cast<size_t>(i) < names.size()
+                           ? names[static_cast<size_t>(i)]
+                           : "")
+         << "</th>";
+      for (Eigen::Index j = 0; j < r.cols(); ++j) {
+        h_ << "<td class=\"corr\" style=\"background:"
+           << CorrelationColor(r(i, j)) << "\">" << Num(r(i, j), "%.2f")
+           << "</td>";
+      }
+      h_ << "</tr>";
+    }
+    h_ << "</table><p class=\"small\">red: positive, blue: negative "
+          "correlation; |&rho;| &gt; 0.95 is listed under warnings.</p>";
+  }
+
+  // Time histories and residuals, with the fit metrics of each.
+  void TimeHistories() {
+    h_ << "<h2>Measured and model outputs</h2><table><tr><th "
+          "class=\"l\">segment</th><th class=\"l\">output</th><th>rms</th>"
+       << "<th class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th><th>"
+          "whiteness: lags outside &plusmn;2/&radic;N</th><th>max "
+          "|r(residual, input)|</th></tr>";
+    std::ostringstream plots;
+    for (const auto& s : fit_.segments) {
+      for (size_t j = 0; j < fit_.output_names.size(); ++j) {
+        const Eigen::Index c = static_cast<Eigen::Index>(j);
+        if (c >= s.measured.cols()) break;
+        const std::string& output = fit_.output_names[j];
+        const std::string& unit = fit_.output_units[j];
+        const Eigen::VectorXd z = s.measured.col(c), y = s.model.col(c),
+                              v = z - y;
+        auto vec = [](const Eigen::VectorXd& x) {
+          return std::vector<double>(x.data(), x.data() + x.size());
+        };
+        LinePlot p;
+        p.title = output + ", segment " + s.name;
+        p.x_label = "time (s)";
+        p.y_label = output + " (" + unit + ")";
+        p.series = {{"measured", "#777", s.time, vec(z)},
+                    {"model", "#d62728", s.time, vec(y)}};
+        plots << RenderSvg(p);
+        LinePlot r;
+        r.title = "residual " + output + ", segment " + s.name;
+        r.x_label = "time (s)";
+        r.y_label = "residual (" + unit + ")";
+        r.series = {{"measured - model", "#1f77b4", s.time, vec(v)}};
+        r.height = 160;
+        plots << RenderSvg(r);
+        const int lags = std::min<int>(100, static_cast<int>(v.size()) / 4);
+        const std::vector<double> ac = ResidualAutocorrelation(v, lags);
+        std::vector<double> lag;
+        for (size_t k = 0; k < ac.size(); ++k)
+          lag.push_back(static_cast<double>(k));
+        const double band = 2.0 / std::sqrt(static_cast<double>(v.size()));
+        int outside = 0;
+        for (size_t k = 1; k < ac.size(); ++k)
+          outside += std::abs(ac[k]) > band;
+        LinePlot a;
+        a.title = "residual autocorrelation " + output + ", segment " + s.name;
+        a.x_label = "lag (samples)";
+        a.y_label = "autocorrelation (-)";
+        PlotSeries stems{"r(k)/r(0)", "#2ca02c", lag, ac};
+        stems.stems = true;
+        a.series = {stems};
+        a.horizontal_lines = {band, -band};
+        a.height = 160;
+        plots << RenderSvg(a);
+        for (const auto& f : fit_.fits) {
+          if (f.segment != s.name || f.output != output) continue;
+          const size_t total = ac.empty() ? 0 : ac.size() - 1;
+          h_ << "<tr><td class=\"l\">" << HtmlEscape(s.name)
+             << "</td><td class=\"l\">" << HtmlEscape(output) << "</td><td>"
+             << Num(f.rms) << "</td><td class=\"l\">" << HtmlEscape(unit)
+             << "</td><td>" << Num(f.theil, "%.4f") << "</td><td>"
+             << Num(f.r_squared, "%.4f") << "</td><td>" << outside << " of "
+             << total << " ("
+             << Num(100.0 * outside / std::max<size_t>(1, total), "%.0f")
+             << " %)</td><td>" << Num(f.max_input_correlation, "%.3f") << " ("
+             << HtmlEscape(f.most_correlated_input) << "; bound "
+             << Num(f.correlation_bound, "%.3f") << ")</td></tr>";
         }
       }
     }
-  }
-  h << "</table><p class=\"small\">White residuals leave about 5 % of the lags "
-       "outside the band; many more mean "
-       "colored residuals (unmodeled dynamics or turbulence), for which the "
-       "corrected &sigma; applies.</p>"
-    << plots.str();
-
-  // Modes.
-  if (validation && validation_file["modes"].size() > 0) {
-    h << "<h2>Modes of the identified model</h2><table><tr><th "
-         "class=\"l\">mode</th><th>eigenvalue (1/s)</th>"
-      << "<th>&omega;<sub>n</sub> (rad/s)</th><th>&zeta; (-)</th><th>1/&tau; "
-         "(1/s)</th></tr>";
-    md << "\n## Modes (1 sigma)\n\n| mode | wn (rad/s) | zeta | 1/tau (1/s) "
-          "|\n|---|---|---|---|\n";
-    for (const auto& m : validation_file["modes"]) {
-      const bool osc = D(m["eigenvalue_imag_per_s"]) != 0;
-      h << "<tr><td class=\"l\">" << HtmlEscape(S(m["kind"])) << "</td><td>"
-        << Num(D(m["eigenvalue_real_per_s"]))
-        << (osc ? " &plusmn; " + Num(D(m["eigenvalue_imag_per_s"])) + "j" : "")
-        << "</td><td>"
-        << (osc ? Num(D(m["natural_frequency_rad_per_s"])) + " &plusmn; " +
-                      Num(D(m["natural_frequency_sigma"]), "%.2g")
-                : "&ndash;")
-        << "</td><td>"
-        << (osc ? Num(D(m["damping_ratio"])) + " &plusmn; " +
-                      Num(D(m["damping_ratio_sigma"]), "%.2g")
-                : "&ndash;")
-        << "</td><td>" << Num(D(m["inverse_time_constant_per_s"]))
-        << " &plusmn; " << Num(D(m["inverse_time_constant_sigma"]), "%.2g")
-        << "</td></tr>";
-      md << "| " << S(m["kind"]) << " | "
-         << (osc ? Num(D(m["natural_frequency_rad_per_s"])) : "-") << " | "
-         << (osc ? Num(D(m["damping_ratio"])) : "-") << " | "
-         << Num(D(m["inverse_time_constant_per_s"])) << " |\n";
-    }
-    h << "</table><p class=\"small\">Confidence intervals: first order from "
-         "the parameter covariance (eigenvalue "
-         "sensitivities).</p>";
-    if (validation_file["mode_checks"].size() > 0) {
-      h << "<table><tr><th class=\"l\">published "
-           "value</th><th>identified</th><th>&sigma;</th><th>published</th>"
-        << "<th>relative</th><th>in &sigma;</th><th "
-           "class=\"l\">source</th></tr>";
-      for (const auto& c : validation_file["mode_checks"]) {
-        h << "<tr><td class=\"l\">"
-          << HtmlEscape(S(c["mode"]) + " " + S(c["quantity"]) + " (" +
-                        S(c["unit"]) + ")")
-          << "</td><td>" << Num(D(c["identified"])) << "</td><td>"
-          << Num(D(c["sigma"]), "%.2g") << "</td><td>" << Num(D(c["published"]))
-          << "</td><td>" << Num(100 * D(c["relative"]), "%+.2f")
-          << " %</td><td>" << Num(D(c["sigmas"]), "%.2f")
-          << "</td><td class=\"l\">" << HtmlEscape(S(c["source"]))
-          << "</td></tr>";
-      }
-      h << "</table>";
-    }
+    h_ << "</table><p class=\"small\">White residuals leave about 5 % of the "
+          "lags outside the band; many more mean colored residuals "
+          "(unmodeled dynamics or turbulence), for which the corrected "
+          "&sigma; applies.</p>"
+       << plots.str();
   }
 
-  // Convergence.
-  const YAML::Node prediction = LoadJson(dir + "/prediction.json", false);
-  if (prediction.IsMap()) {
-    h << "<h2>Prediction</h2><p>The identified model flown through <code>"
-      << HtmlEscape(S(prediction["experiment"]))
-      << "</code>, which the fit did not use.</p><table><tr><th "
-         "class=\"l\">segment</th><th class=\"l\">output</th>"
-      << "<th>rms</th><th "
-         "class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th><th>whiteness</th>"
-      << "<th>max |r(residual, input)|</th></tr>";
-    md << "\n## Prediction (" << S(prediction["experiment"])
-       << ")\n\n| segment | output | rms | unit | Theil | R^2 "
-          "|\n|---|---|---|---|---|---|\n";
-    for (const auto& f : prediction["fits"]) {
-      h << "<tr><td class=\"l\">" << HtmlEscape(S(f["segment"]))
-        << "</td><td class=\"l\">" << HtmlEscape(S(f["output"])) << "</td><td>"
-        << Num(D(f["rms"])) << "</td><td class=\"l\">"
-        << HtmlEscape(S(f["unit"])) << "</td><td>" << Num(D(f["theil"]), "%.4f")
-        << "</td><td>" << Num(D(f["r_squared"]), "%.4f") << "</td><td>"
-        << Num(100 * D(f["whiteness_lags_outside"]), "%.0f") << " %</td><td>"
-        << Num(D(f["max_input_correlation"]), "%.3f") << "</td></tr>";
-      md << "| " << S(f["segment"]) << " | " << S(f["output"]) << " | "
-         << Num(D(f["rms"])) << " | " << S(f["unit"]) << " | "
-         << Num(D(f["theil"]), "%.4f") << " | "
-         << Num(D(f["r_squared"]), "%.4f") << " |\n";
+  // The identified model's modes (always, when they could be computed), then
+  // the published values of the reference table.
+  void Modes() {
+    if (!in_.modes || in_.modes->modes.empty()) return;
+    h_ << "<h2>Modes of the identified model</h2><table><tr><th "
+          "class=\"l\">mode</th><th>eigenvalue (1/s)</th>"
+       << "<th>&omega;<sub>n</sub> (rad/s)</th><th>&zeta; (-)</th><th>1/&tau; "
+          "(1/s)</th></tr>";
+    md_ << "\n## Modes (1 sigma)\n\n| mode | wn (rad/s) | zeta | 1/tau (1/s) "
+           "|\n|---|---|---|---|\n";
+    for (const auto& m : in_.modes->modes) {
+      const ModeCharacteristics& c = m.mode.characteristics;
+      const bool osc = c.oscillatory;
+      const std::string kind = DisplayName(m.mode.kind);
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(kind) << "</td><td>"
+         << Num(c.eigenvalue.real())
+         << (osc ? " &plusmn; " + Num(c.eigenvalue.imag()) + "j" : "")
+         << "</td><td>"
+         << (osc ? Num(c.natural_frequency) + " &plusmn; " +
+                       Num(m.natural_frequency_sigma, "%.2g")
+                 : "&ndash;")
+         << "</td><td>"
+         << (osc ? Num(c.damping_ratio) + " &plusmn; " +
+                       Num(m.damping_ratio_sigma, "%.2g")
+                 : "&ndash;")
+         << "</td><td>" << Num(c.inverse_time_constant) << " &plusmn; "
+         << Num(m.inverse_time_constant_sigma, "%.2g") << "</td></tr>";
+      md_ << "| " << MdEscape(kind) << " | "
+          << (osc ? Num(c.natural_frequency) + " ± " +
+                        Num(m.natural_frequency_sigma, "%.2g")
+                  : "-")
+          << " | "
+          << (osc ? Num(c.damping_ratio) + " ± " +
+                        Num(m.damping_ratio_sigma, "%.2g")
+                  : "-")
+          << " | " << Num(c.inverse_time_constant) << " ± "
+          << Num(m.inverse_time_constant_sigma, "%.2g") << " |\n";
     }
-    h << "</table>";
+    h_ << "</table><p class=\"small\">Linearized at "
+       << HtmlEscape(in_.modes->linear.description)
+       << "; confidence intervals: first order from the parameter covariance "
+          "(eigenvalue sensitivities).</p>";
+    if (!in_.validation || in_.validation->mode_checks.empty()) return;
+    h_ << "<table><tr><th class=\"l\">published "
+          "value</th><th>identified</th><th>&sigma;</th><th>published</th>"
+       << "<th>relative</th><th>in &sigma;</th><th "
+          "class=\"l\">source</th></tr>";
+    for (const auto& c : in_.validation->mode_checks) {
+      h_ << "<tr><td class=\"l\">"
+         << HtmlEscape(c.mode + " " + c.quantity + " (" + c.unit + ")")
+         << "</td><td>" << Num(c.estimate) << "</td><td>"
+         << Num(c.sigma, "%.2g") << "</td><td>" << Num(c.reference)
+         << "</td><td>" << Num(100 * c.relative, "%+.2f") << " %</td><td>"
+         << Num(c.sigmas, "%.2f") << "</td><td class=\"l\">"
+         << HtmlEscape(c.source) << "</td></tr>";
+    }
+    h_ << "</table>";
   }
 
-  h << "<h2>Convergence</h2><table><tr><th>relaxation</th><th>solver "
-       "iterations</th><th>cost</th><th>det R</th></tr>";
-  int k = 0;
-  for (const auto& s : fit["history"]) {
-    h << "<tr><td>" << ++k << "</td><td>" << S(s["solver_iterations"])
-      << "</td><td>" << Num(D(s["cost"]), "%.6g") << "</td><td>"
-      << Num(D(s["det_R"]), "%.6g") << "</td></tr>";
+  void Prediction() {
+    if (!in_.prediction) return;
+    const ReportPrediction& p = *in_.prediction;
+    h_ << "<h2>Prediction</h2><p>The identified model flown through <code>"
+       << HtmlEscape(p.experiment)
+       << "</code>, which the fit did not use.</p><table><tr><th "
+          "class=\"l\">segment</th><th class=\"l\">output</th>"
+       << "<th>rms</th><th class=\"l\">unit</th><th>Theil</th><th>R&sup2;</th>"
+          "<th>whiteness</th><th>max |r(residual, input)|</th></tr>";
+    md_ << "\n## Prediction (" << MdEscape(p.experiment)
+        << ")\n\n| segment | output | rms | unit | Theil | R^2 "
+           "|\n|---|---|---|---|---|---|\n";
+    for (const auto& f : p.fits) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(f.segment)
+         << "</td><td class=\"l\">" << HtmlEscape(f.output) << "</td><td>"
+         << Num(f.rms) << "</td><td class=\"l\">" << HtmlEscape(f.unit)
+         << "</td><td>" << Num(f.theil, "%.4f") << "</td><td>"
+         << Num(f.r_squared, "%.4f") << "</td><td>"
+         << Num(100 * f.whiteness_outside, "%.0f") << " %</td><td>"
+         << Num(f.max_input_correlation, "%.3f") << "</td></tr>";
+      md_ << "| " << MdEscape(f.segment) << " | " << MdEscape(f.output) << " | "
+          << Num(f.rms) << " | " << MdEscape(f.unit) << " | "
+          << Num(f.theil, "%.4f") << " | " << Num(f.r_squared, "%.4f")
+          << " |\n";
+    }
+    h_ << "</table>";
   }
-  h << "</table></body></html>\n";
-  return {h.str(), md.str()};
-}
+
+  void Convergence() {
+    h_ << "<h2>Convergence</h2><table><tr><th>relaxation</th><th>solver "
+          "iterations</th><th>cost</th><th>det R</th></tr>";
+    int k = 0;
+    for (const auto& s : fit_.history) {
+      h_ << "<tr><td>" << ++k << "</td><td>" << s.solver_iterations
+         << "</td><td>" << Num(s.cost, "%.6g") << "</td><td>"
+         << Num(s.det_r, "%.6g") << "</td></tr>";
+    }
+    h_ << "</table>";
+  }
+
+  // What produced these numbers, so a reviewer can reproduce them.
+  void Provenance() {
+    const FitOptions& o = fit_.experiment.fit;
+    h_ << "<h2>Provenance</h2><p>flightid " << HtmlEscape(fit_.version)
+       << "; options: method <code>" << ToString(o.method)
+       << "</code>, start values <code>" << ToString(o.start_values)
+       << "</code>, initial state <code>" << ToString(o.initial_state)
+       << "</code>, noise <code>" << (o.estimate_noise ? "estimated" : "fixed")
+       << "</code>, interpolation <code>" << ToString(o.interpolation)
+       << "</code>, multiple shooting <code>" << ToString(o.multiple_shooting)
+       << "</code>, robust loss <code>" << ToString(o.robust_loss)
+       << "</code>.</p>";
+    if (fit_.files.empty()) return;
+    h_ << "<table><tr><th class=\"l\">input</th><th class=\"l\">file</th><th "
+          "class=\"l\">SHA-256</th></tr>";
+    md_ << "\n## Provenance\n\n| input | file | SHA-256 |\n|---|---|---|\n";
+    for (const auto& f : fit_.files) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(f.role)
+         << "</td><td class=\"l\"><code>" << HtmlEscape(f.path)
+         << "</code></td><td class=\"l\"><code>" << HtmlEscape(f.sha256)
+         << "</code></td></tr>";
+      md_ << "| " << MdEscape(f.role) << " | `" << MdEscape(f.path) << "` | `"
+          << f.sha256 << "` |\n";
+    }
+    h_ << "</table>";
+  }
+
+  const ReportInputs& in_;
+  const FitSummary& fit_;
+  std::ostringstream h_, md_;
+};
+
 }  // namespace
 
-IdentificationReport BuildIdentificationReport(const std::string& dir) {
-  try {
-    return Build(dir);
-  } catch (const YAML::Exception& e) {
-    throw InputError(
-        dir, 0, 0,
-        "the fit results are incomplete or from another version (" + e.msg +
-            "): run 'flightid fit ... --out=" + dir + "' again");
-  }
+IdentificationReport BuildIdentificationReport(const ReportInputs& inputs) {
+  FLIGHTID_CHECK(inputs.fit != nullptr);
+  return ReportWriter(inputs).Write();
 }
 
 }  // namespace flightid

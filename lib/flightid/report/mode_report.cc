@@ -5,23 +5,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "flightid/core/format.h"
 #include "flightid/core/json_writer.h"
 
 namespace flightid {
 
-std::string FormatNumber(double v, int digits) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (v == 0.0) v = 0.0;  // no "-0"
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
-  return std::string(buf) == "-0" ? "0" : buf;
-}
-
 std::string FormatEigenvalue(const ModeCharacteristics& c) {
-  if (!c.oscillatory) return FormatNumber(c.eigenvalue.real());
-  return FormatNumber(c.eigenvalue.real()) + " ± " +
-         FormatNumber(c.eigenvalue.imag()) + "j";
+  if (!c.oscillatory) return FormatSignificant(c.eigenvalue.real());
+  return FormatSignificant(c.eigenvalue.real()) + " ± " +
+         FormatSignificant(c.eigenvalue.imag()) + "j";
 }
 
 double AgreeingDigits(double computed, double reference) {
@@ -59,11 +51,12 @@ void ModeRow(std::ostringstream& o,
              const ModeCharacteristics& c,
              const std::string& note) {
   o << "  " << Pad(name, 34) << Pad(FormatEigenvalue(c), 22)
-    << Pad(FormatNumber(c.natural_frequency), 11)
-    << Pad(FormatNumber(c.damping_ratio), 9) << Pad(FormatNumber(c.period), 11)
-    << Pad(FormatNumber(c.time_constant), 10)
-    << Pad(FormatNumber(c.eigenvalue.real() > 0.0 ? c.time_to_double
-                                                  : c.time_to_half),
+    << Pad(FormatSignificant(c.natural_frequency), 11)
+    << Pad(FormatSignificant(c.damping_ratio), 9)
+    << Pad(FormatSignificant(c.period), 11)
+    << Pad(FormatSignificant(c.time_constant), 10)
+    << Pad(FormatSignificant(c.eigenvalue.real() > 0.0 ? c.time_to_double
+                                                       : c.time_to_half),
            12);
   if (c.eigenvalue.real() > 0.0) o << "(doubles) ";
   o << note << "\n";
@@ -109,8 +102,8 @@ std::string FormatModesText(const AircraftModes& modes,
         o << "  " << Pad(DisplayName(m.kind), 16);
         for (const auto& p : EigenvectorPhasors(
                  m, mm.model, NormalizeIndex(mm.model, options.normalize_on))) {
-          o << p.state << " " << FormatNumber(p.magnitude) << "∠"
-            << FormatNumber(p.phase_deg, 4) << "°   ";
+          o << p.state << " " << FormatSignificant(p.magnitude) << "∠"
+            << FormatSignificant(p.phase_deg, 4) << "°   ";
         }
         o << "\n";
       }
@@ -126,14 +119,16 @@ std::string FormatModesText(const AircraftModes& modes,
                                   }()) +
                                   " " + QuantityLabel(c.quantity) + " (" +
                                   c.unit + ")";
-        o << "  " << Pad(label, 36) << Pad(FormatNumber(c.published), 12)
-          << Pad(FormatNumber(c.computed), 12);
+        o << "  " << Pad(label, 36) << Pad(FormatSignificant(c.published), 12)
+          << Pad(FormatSignificant(c.computed), 12);
         if (c.Available()) {
           char pct[32];
           std::snprintf(pct, sizeof(pct), "%+.2f %%",
                         100.0 * c.RelativeError());
           o << Pad(pct, 12)
-            << Pad(FormatNumber(AgreeingDigits(c.computed, c.published), 2), 8);
+            << Pad(FormatSignificant(AgreeingDigits(c.computed, c.published),
+                                     2),
+                   8);
         } else {
           o << Pad("no such mode", 20);
         }

@@ -20,8 +20,6 @@ std::string FormatModesText(const AircraftModes& modes,
 std::string FormatModesJson(const AircraftModes& modes,
                             const ModeReportOptions& options);
 
-// "%.4g" with a NaN shown as "-" and infinity as "inf".
-std::string FormatNumber(double value, int significant_digits = 4);
 // "-0.9891 ± 1.243j" or "-2.2".
 std::string FormatEigenvalue(const ModeCharacteristics& c);
 // Number of agreeing significant digits, -log10(|a - b| / |b|), capped at 16

@@ -18,11 +18,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "flightid/core/fit_options.h"  // InputInterpolation
 #include "flightid/models/compiled_model.h"
 
 namespace flightid {
-
-enum class InputInterpolation { kLinear, kZeroOrderHold };
 
 namespace internal {
 

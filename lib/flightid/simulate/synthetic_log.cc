@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <sstream>
 
+#include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
 #include "flightid/io/model_file.h"
@@ -90,13 +92,25 @@ std::vector<std::string> AddAccelerometers(const ManeuverSpec& m,
 }  // namespace
 
 SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
-                                  unsigned long long seed) {
+                                  unsigned long long seed,
+                                  const ParameterSet* given,
+                                  const std::string& given_source) {
   ModelDefinition def = io::ReadModelFile(m.model_file);
+  // The values flown: the model file's, then the truth table's, then the
+  // given ones.
+  ParameterSet values = ParameterSet::FromDeclarations(def.parameters);
   std::string truth_note = "the model file's parameter values";
-  if (!m.truth_table.empty()) {
+  if (given) {
+    int taken = 0;
+    for (const Parameter& p : *given) {
+      if (p.kind == ParameterKind::kModel && values.SetValue(p.name, p.value))
+        ++taken;
+    }
+    truth_note = std::to_string(taken) + " values from " + given_source;
+  } else if (!m.truth_table.empty()) {
     const io::ParameterTable table = io::ReadParameterTable(m.truth_table);
     int taken = 0;
-    for (auto& p : def.parameters) {
+    for (const auto& p : def.parameters) {
       if (const io::TableEntry* e = table.Find(p.name)) {
         if (e->unit.dimension != p.unit.dimension) {
           throw InputError(m.truth_table, e->line, 3,
@@ -104,7 +118,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
                                "' but the model declares '" + p.unit_text +
                                "'");
         }
-        p.value = e->value;
+        values.SetValue(p.name, e->value);
         ++taken;
       }
     }
@@ -149,8 +163,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
                            "' is not a state of the model " + def.name);
     x0[static_cast<size_t>(i)] = value;
   }
-  std::vector<double> p;
-  for (const auto& q : def.parameters) p.push_back(q.value);
+  const std::vector<double> p = values.ModelValues();
   std::vector<int> outputs;
   for (int i = 0; i < model.num_outputs(); ++i) outputs.push_back(i);
   std::vector<double> y(static_cast<size_t>(n * model.num_outputs())),
@@ -250,13 +263,19 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     const double f = t / dt - k;
     return (1 - f) * sample(c, k) + f * sample(c, k + 1);
   };
-  std::ostringstream csv;
-  csv << "time_s";
-  for (const auto& c : columns) csv << "," << c.sensor->column;
-  csv << "\n";
+  SyntheticLog out;
+  out.log.path = m.path + " (simulated, seed " + std::to_string(seed) + ")";
+  out.log.columns.push_back("time_s");
+  for (const auto& c : columns) out.log.columns.push_back(c.sensor->column);
+  out.log.data.assign(out.log.columns.size(),
+                      std::vector<double>(static_cast<size_t>(n)));
+  out.log.line_of_row.resize(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
-    csv << Num(k * dt);
-    for (const auto& c : columns) {
+    const size_t row = static_cast<size_t>(k);
+    out.log.line_of_row[row] = k + 2;  // the header is line 1
+    out.log.data[0][row] = k * dt;
+    for (size_t col = 0; col < columns.size(); ++col) {
+      const Column& c = columns[col];
       const SensorSpec& s = *c.sensor;
       const double si =
           s.delay > 0 ? delayed(c, k * dt - s.delay) : sample(c, k);
@@ -265,10 +284,9 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
       const bool dropped =
           s.dropout > 0 &&
           static_cast<double>(dropouts() >> 11) * 0x1.0p-53 < s.dropout;
-      csv << ",";
-      if (!dropped) csv << Num(v);
+      out.log.data[col + 1][row] =
+          dropped ? std::numeric_limits<double>::quiet_NaN() : v;
     }
-    csv << "\n";
   }
   std::ostringstream truth;
   truth << "name,value,unit,note\n";
@@ -280,6 +298,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
   truth << "# regenerate: flightid simulate --maneuver=" << m.path
         << (m.aircraft_override.empty() ? ""
                                         : " --aircraft=" + m.aircraft_override)
+        << (given ? " --parameters=" + given_source : std::string())
         << " --seed=" << seed << " --log=<log.csv>\n";
   for (const auto& s : m.channels) {
     truth << "# channel " << s.model_name << " -> " << s.column << " ["
@@ -296,10 +315,31 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
     truth << "\n";
   }
   for (const auto& q : def.parameters) {
-    truth << q.name << "," << Num(q.value) << "," << q.unit.dimension.SiUnit()
-          << ",simulated truth\n";
+    truth << q.name << "," << Num(values[values.Find(q.name)].value) << ","
+          << q.unit.dimension.SiUnit() << ",simulated truth\n";
   }
-  return {csv.str(), truth.str(), n};
+  out.truth = values;
+  out.truth_table = truth.str();
+  return out;
+}
+
+std::string SyntheticLogCsv(const SyntheticLog& s) {
+  CsvWriter csv;
+  for (const auto& c : s.log.columns) csv.Text(c);
+  csv.EndRow();
+  for (size_t row = 0; row < s.log.rows(); ++row) {
+    csv.Number(s.log.data[0][row], "%.9g");
+    for (size_t col = 1; col < s.log.columns.size(); ++col) {
+      const double v = s.log.data[col][row];
+      if (std::isnan(v)) {
+        csv.Empty();
+      } else {
+        csv.Number(v, "%.9g");
+      }
+    }
+    csv.EndRow();
+  }
+  return csv.Release();
 }
 
 }  // namespace flightid

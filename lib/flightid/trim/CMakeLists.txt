@@ -1,3 +1,3 @@
 flightid_add_library(trim
-  SOURCES linear_trim.cc model_trim.cc
+  SOURCES linear_trim.cc model_trim.cc operating_point.cc
   DEPS flightid::models Ceres::ceres)

@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/core/names.h"
 
 namespace flightid {
@@ -45,9 +47,27 @@ struct Conditions {
 
 }  // namespace
 
-TrimResult TrimModel(const CompiledModel& model,
-                     const std::vector<double>& parameters,
-                     const TrimSpec& spec) {
+TrimOptions::TrimOptions() {
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.function_tolerance = 1e-16;
+  solver.gradient_tolerance = 1e-16;
+  solver.parameter_tolerance = 1e-14;
+  solver.max_num_iterations = 200;
+}
+
+bool TrimOptions::IsValid(std::string* why) const {
+  if (!(residual_tolerance > 0)) {
+    if (why) *why = "residual_tolerance must be positive";
+    return false;
+  }
+  return solver.IsValid(why);
+}
+
+TrimSummary TrimModel(const CompiledModel& model,
+                      const std::vector<double>& parameters,
+                      const TrimOptions& spec) {
+  std::string why;
+  if (!spec.IsValid(&why)) throw InputError("trim options: " + why);
   const ModelDefinition& d = model.definition();
   std::vector<std::string> names;
   for (const auto& s : d.states) names.push_back(s.name);
@@ -107,16 +127,15 @@ TrimResult TrimModel(const CompiledModel& model,
   cost->AddParameterBlock(static_cast<int>(z.size()));
   cost->SetNumResiduals(conditions);
   problem.AddResidualBlock(cost, nullptr, z.data());
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.function_tolerance = 1e-16;
-  options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-14;
-  options.max_num_iterations = 200;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(spec.solver, &problem, &summary);
 
-  TrimResult result;
+  TrimSummary result;
+  result.state_solved.assign(static_cast<size_t>(model.num_states()), false);
+  result.input_solved.assign(static_cast<size_t>(model.num_inputs()), false);
+  for (const auto& [is_state, i] : c.free)
+    (is_state ? result.state_solved
+              : result.input_solved)[static_cast<size_t>(i)] = true;
   result.x = c.x, result.u = c.u;
   for (size_t i = 0; i < c.free.size(); ++i) {
     (c.free[i].first ? result.x
@@ -135,8 +154,65 @@ TrimResult TrimModel(const CompiledModel& model,
     sum += std::pow(result.y[static_cast<size_t>(j)] - target, 2);
   result.residual_norm = std::sqrt(sum);
   result.iterations = static_cast<int>(summary.iterations.size());
-  result.converged = summary.IsSolutionUsable() && std::isfinite(sum);
+  if (!summary.IsSolutionUsable() || !std::isfinite(sum)) {
+    result.termination = TrimTermination::kFailure;
+    result.message = "the solver failed: " + summary.message;
+  } else if (result.residual_norm > spec.residual_tolerance) {
+    result.termination = TrimTermination::kNotTrimmed;
+    result.message = "no trim found (residual " +
+                     FormatNumber("%.3g", result.residual_norm) + " > " +
+                     FormatNumber("%.1g", spec.residual_tolerance) +
+                     "): change the start values (given) or the free "
+                     "variables";
+  } else {
+    result.termination = TrimTermination::kTrimmed;
+    result.message = "trimmed (residual " +
+                     FormatNumber("%.3g", result.residual_norm) + " SI)";
+  }
   return result;
+}
+
+std::string FormatTrim(const CompiledModel& model, const TrimSummary& t) {
+  const ModelDefinition& d = model.definition();
+  std::string text;
+  char b[160];
+  auto row = [&](const DeclaredQuantity& q, double v, const char* kind,
+                 bool solved) {
+    std::snprintf(b, sizeof(b), "  %-8s %-10s %16.9g  %-8s %s\n", kind,
+                  q.name.c_str(), v, q.DisplayUnit().c_str(),
+                  solved ? "(solved)" : "");
+    text += b;
+  };
+  for (size_t i = 0; i < d.states.size(); ++i)
+    row(d.states[i], t.x[i], "state", t.state_solved[i]);
+  for (size_t i = 0; i < d.inputs.size(); ++i)
+    row(d.inputs[i], t.u[i], "input", t.input_solved[i]);
+  for (size_t i = 0; i < d.outputs.size(); ++i)
+    row(d.outputs[i], t.y[i], "output", false);
+  return text;
+}
+
+std::string OperatingPointTable(const CompiledModel& model,
+                                const TrimSummary& t,
+                                const std::string& source) {
+  const ModelDefinition& d = model.definition();
+  CsvWriter csv;
+  csv.Text("name").Text("value").Text("unit").Text("note").EndRow();
+  csv.Comment("trim of " + source + " (flightid trim), residual " +
+              FormatNumber("%.3g", t.residual_norm) + " SI");
+  for (size_t i = 0; i < d.states.size(); ++i)
+    csv.Text(d.states[i].name)
+        .Number(t.x[i], "%.17g")
+        .Text(d.states[i].DisplayUnit())
+        .Text("state")
+        .EndRow();
+  for (size_t i = 0; i < d.inputs.size(); ++i)
+    csv.Text(d.inputs[i].name)
+        .Number(t.u[i], "%.17g")
+        .Text(d.inputs[i].DisplayUnit())
+        .Text("input")
+        .EndRow();
+  return csv.Release();
 }
 
 }  // namespace flightid

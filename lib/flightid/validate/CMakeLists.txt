@@ -1,3 +1,3 @@
 flightid_add_library(validate
   SOURCES validation.cc
-  DEPS flightid::identify flightid::modes)
+  DEPS flightid::modes flightid::io)

@@ -1,35 +1,23 @@
 #include "flightid/validate/validation.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <cstdio>
 #include <set>
 #include <sstream>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/core/json_writer.h"
-#include "flightid/io/model_file.h"
+#include "flightid/io/fit_files.h"
 #include "flightid/io/parameter_table.h"
-#include "flightid/models/compiled_model.h"
 #include "flightid/models/derivative_table.h"
-#include "flightid/models/linearize.h"
 #include "flightid/modes/aircraft_modes.h"
 
 namespace flightid {
 
 namespace {
 
-double NumberOrNaN(const YAML::Node& n) {
-  if (!n || n.IsNull() || n.Scalar() == "null") return std::nan("");
-  return n.as<double>();
-}
-
-std::string Fmt(const char* f, double v) {
-  char b[48];
-  std::snprintf(b, sizeof(b), f, v);
-  return b;
-}
+std::string Fmt(const char* f, double v) { return FormatNumber(f, v); }
 
 // Names of a derivative table that describe the flight condition, not a
 // derivative.
@@ -42,72 +30,6 @@ const std::set<std::string>& ConditionNames() {
 
 }  // namespace
 
-FitResult ReadFitResult(const std::string& dir) {
-  const std::string path = dir + "/fit.json";
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);  // JSON is read as YAML flow style
-  } catch (const YAML::BadFile&) {
-    throw InputError(
-        path, 0, 0,
-        "cannot read the fit result (run 'flightid fit ... --out=" + dir +
-            "' first)");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, e.mark.column + 1,
-                     "malformed fit result: " + e.msg);
-  }
-  FitResult r;
-  r.dir = dir;
-  try {
-    r.model_file = root["model_file"].as<std::string>();
-    r.experiment = root["experiment"].as<std::string>();
-    r.converged = root["converged"].as<bool>();
-    for (const auto& e : root["estimates"]) {
-      EstimatedParameter p;
-      p.name = e["name"].as<std::string>();
-      p.kind = e["kind"].as<std::string>();
-      p.segment = e["segment"].as<std::string>();
-      p.value = e["value"].as<double>();
-      p.unit = e["unit"].as<std::string>();
-      p.standard_error = NumberOrNaN(e["standard_error"]);
-      p.corrected_standard_error = NumberOrNaN(e["corrected_standard_error"]);
-      p.start = e["start"].as<double>();
-      p.free = e["free"].as<bool>();
-      p.identifiable = e["identifiable"].as<bool>();
-      p.at_bound = e["at_bound"].as<bool>();
-      r.estimates.push_back(p);
-    }
-    for (const auto& n : root["correlation"]["names"])
-      r.covariance_names.push_back(n.as<std::string>());
-    const Eigen::Index k = static_cast<Eigen::Index>(r.covariance_names.size());
-    r.covariance = Eigen::MatrixXd::Zero(k, k);
-    std::vector<double> sigma;
-    for (const auto& name : r.covariance_names) {
-      double s = std::nan("");
-      for (const auto& e : r.estimates) {
-        if ((e.segment.empty() ? e.name : e.name + "@" + e.segment) == name)
-          s = e.standard_error;
-      }
-      sigma.push_back(s);
-    }
-    Eigen::Index i = 0;
-    for (const auto& row : root["correlation"]["matrix"]) {
-      Eigen::Index j = 0;
-      for (const auto& v : row) {
-        if (i < k && j < k)
-          r.covariance(i, j) = NumberOrNaN(v) * sigma[static_cast<size_t>(i)] *
-                               sigma[static_cast<size_t>(j)];
-        ++j;
-      }
-      ++i;
-    }
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, e.mark.column + 1,
-                     "malformed fit result: " + e.msg);
-  }
-  return r;
-}
-
 int ValidationReport::passed() const {
   int n = 0;
   for (const auto& d : derivatives) n += d.pass;
@@ -117,17 +39,28 @@ int ValidationReport::failed() const {
   return static_cast<int>(derivatives.size()) - passed();
 }
 
-ValidationReport Validate(const FitResult& fit,
-                          const std::string& reference_path,
-                          double sigma_limit) {
-  const io::ParameterTable table = io::ReadParameterTable(reference_path);
+bool ValidationOptions::IsValid(std::string* why) const {
+  if (sigma_limit > 0 && std::isfinite(sigma_limit)) return true;
+  if (why) *why = "the sigma limit must be positive";
+  return false;
+}
+
+ValidationReport Validate(const FitSummary& fit,
+                          const std::string& fit_label,
+                          const FittedModes& modes,
+                          const io::ParameterTable& table,
+                          const ValidationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("validate: " + why);
+  const std::string& reference_path = table.path();
+  const double sigma_limit = options.sigma_limit;
   ValidationReport report;
   report.reference_path = reference_path;
-  report.fit_dir = fit.dir;
+  report.fit_dir = fit_label;
   report.sigma_limit = sigma_limit;
   std::set<std::string> matched;
   for (const auto& e : fit.estimates) {
-    if (e.kind != "parameter") continue;
+    if (e.kind != ParameterKind::kModel) continue;
     const io::TableEntry* ref = table.Find(e.name);
     if (!ref) {
       if (e.free) report.unmatched_estimates.push_back(e.name);
@@ -137,7 +70,7 @@ ValidationReport Validate(const FitResult& fit,
     std::string why;
     const auto unit = ParseUnit(e.unit, &why);
     if (!unit)
-      throw InputError(fit.dir + "/fit.json", 0, 0,
+      throw InputError(fit_label + "/fit.json", 0, 0,
                        "estimate " + e.name + ": " + why);
     if (unit->dimension != ref->unit.dimension) {
       throw InputError(reference_path, ref->line, 3,
@@ -181,39 +114,10 @@ ValidationReport Validate(const FitResult& fit,
   }
 
   // Modes of the identified model with confidence intervals.
-  ModelDefinition def = io::ReadModelFile(fit.model_file);
-  std::vector<int>
-      free_index;  // model parameter index of each covariance entry (or -1)
-  for (auto& p : def.parameters) {
-    for (const auto& e : fit.estimates) {
-      if (e.kind == "parameter" && e.name == p.name) p.value = e.value;
-    }
-  }
-  const CompiledModel model(def);
-  std::vector<double> values;
-  for (const auto& p : def.parameters) values.push_back(p.value);
-  for (const auto& name : fit.covariance_names)
-    free_index.push_back(model.FindParameter(name));
-  Eigen::VectorXd theta(static_cast<Eigen::Index>(free_index.size()));
-  for (size_t i = 0; i < free_index.size(); ++i) {
-    theta[static_cast<Eigen::Index>(i)] =
-        free_index[i] >= 0 ? values[static_cast<size_t>(free_index[i])] : 0.0;
-  }
-  auto a_of_theta = [&](const Eigen::VectorXd& t) {
-    std::vector<double> v = values;
-    for (size_t i = 0; i < free_index.size(); ++i) {
-      if (free_index[i] >= 0)
-        v[static_cast<size_t>(free_index[i])] = t[static_cast<Eigen::Index>(i)];
-    }
-    return LinearizeModel(model, v).A;
-  };
-  const StateSpaceModel linear = LinearizeModel(model, values);
-  for (const auto& m :
-       ModesWithUncertainty(a_of_theta, theta, fit.covariance, linear)) {
-    report.modes.push_back({m, def.name});
-  }
-  if (AnalyzeModes(linear).family == ModeFamily::kUnknown) {
-    report.notes.push_back("the states of " + def.name +
+  for (const auto& m : modes.modes)
+    report.modes.push_back({m, modes.model_name});
+  if (modes.family == ModeFamily::kUnknown) {
+    report.notes.push_back("the states of " + modes.model_name +
                            " are not a recognized longitudinal or lateral set: "
                            "modes unclassified");
   }
@@ -283,33 +187,9 @@ std::string ValidationReport::FormatText() const {
   }
   o << "\nmodes of the identified model (1-sigma, first-order from the "
        "covariance)\n";
-  std::snprintf(b, sizeof(b), "  %-14s %-24s %-22s %-22s %s\n", "mode",
-                "eigenvalue (1/s)", "wn (rad/s)", "zeta (-)", "1/tau (1/s)");
-  o << b;
-  for (const auto& m : modes) {
-    const auto& c = m.mode.mode.characteristics;
-    char ev[64];
-    if (c.oscillatory) {
-      std::snprintf(ev, sizeof(ev), "%.4g ± %.4gj", c.eigenvalue.real(),
-                    c.eigenvalue.imag());
-    } else {
-      std::snprintf(ev, sizeof(ev), "%.4g", c.eigenvalue.real());
-    }
-    const std::string wn = c.oscillatory
-                               ? Fmt("%.4g", c.natural_frequency) + " ± " +
-                                     Fmt("%.2g", m.mode.natural_frequency_sigma)
-                               : "-";
-    const std::string zeta = c.oscillatory
-                                 ? Fmt("%.4g", c.damping_ratio) + " ± " +
-                                       Fmt("%.2g", m.mode.damping_ratio_sigma)
-                                 : "-";
-    const std::string inv = Fmt("%.4g", c.inverse_time_constant) + " ± " +
-                            Fmt("%.2g", m.mode.inverse_time_constant_sigma);
-    std::snprintf(b, sizeof(b), "  %-14s %-24s %-22s %-22s %s\n",
-                  DisplayName(m.mode.mode.kind).c_str(), ev, wn.c_str(),
-                  zeta.c_str(), inv.c_str());
-    o << b;
-  }
+  std::vector<ModeWithUncertainty> identified;
+  for (const auto& m : modes) identified.push_back(m.mode);
+  o << FormatModesWithUncertainty(identified);
   if (!mode_checks.empty()) {
     o << "\n  "
       << "mode agreement with the published values\n";
@@ -335,10 +215,10 @@ std::string ValidationReport::FormatText() const {
   return o.str();
 }
 
-std::string ValidationReport::ToJson() const {
+std::string ValidationReport::ToJson(const std::string& folder) const {
   JsonWriter j;
   j.BeginObject()
-      .Field("reference", reference_path)
+      .Field("reference", io::PathRelativeTo(reference_path, folder))
       .Field("fit", fit_dir)
       .Field("sigma_limit", sigma_limit)
       .Field("passed", passed())

@@ -7,32 +7,25 @@
 // sigma_ref^2) (sigma_ref from the table's `sigma` column, 0 when absent), d/s
 // and d/reference. Rule: |d| <= the table's `tolerance` when given, else |d| <
 // 3 s. Units are converted through SI; a dimension mismatch is an error. Names
-// in only one of the two are listed, not ignored. Modes: the model file is
-// linearized at the estimates (flightid/models/linearize.h) and its modes get
-// first-order confidence intervals from the covariance
-// (flightid/modes/mode_uncertainty.h); each published `mode.*` value of the
-// table is compared, in % and in sigma.
+// in only one of the two are listed, not ignored. Modes: those of the
+// identified model at its operating point, with first-order confidence
+// intervals from the covariance (flightid/modes/fitted_modes.h); each
+// published `mode.*` value of the table is compared, in % and in sigma.
+//
+// Validation takes the typed fit (flightid/core/fit_summary.h), its modes and
+// the reference table, and reads no file (the pipeline,
+// flightid/pipeline/validate_pipeline.h, loads them).
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "flightid/identify/output_error.h"
-#include "flightid/modes/mode_uncertainty.h"
+#include "flightid/core/fit_summary.h"
+#include "flightid/io/parameter_table.h"
+#include "flightid/modes/fitted_modes.h"
 
 namespace flightid {
-
-// What `flightid fit --out=DIR` wrote, read back from DIR/fit.json.
-struct FitResult {
-  std::string dir, model_file, experiment;
-  bool converged = false;
-  std::vector<EstimatedParameter> estimates;
-  std::vector<std::string>
-      covariance_names;  // free values, "name" or "name@segment"
-  Eigen::MatrixXd covariance;
-};
-FitResult ReadFitResult(const std::string& dir);
 
 struct DerivativeCheck {
   std::string name, unit;
@@ -66,11 +59,25 @@ struct ValidationReport {
   int passed() const;
   int failed() const;
   std::string FormatText() const;
-  std::string ToJson() const;
+  // validation.json; `folder` is where it will be written (the reference's
+  // path is made relative to it).
+  std::string ToJson(const std::string& folder) const;
 };
 
-ValidationReport Validate(const FitResult& fit,
-                          const std::string& reference_table,
-                          double sigma_limit = 3.0);
+struct ValidationOptions {
+  // Pass when |estimate - reference| is below this many combined sigma (a
+  // table's tolerance column overrides it for its rows).
+  double sigma_limit = 3.0;
+  bool IsValid(std::string* why) const;
+};
+
+// `fit_label` names the fit in the report (its folder); `modes` are the
+// identified model's (ModesOfFit). Throws InputError when a name has
+// different dimensions in the fit and the table.
+ValidationReport Validate(const FitSummary& fit,
+                          const std::string& fit_label,
+                          const FittedModes& modes,
+                          const io::ParameterTable& reference,
+                          const ValidationOptions& options = {});
 
 }  // namespace flightid

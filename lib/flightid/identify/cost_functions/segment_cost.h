@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "flightid/identify/experiment.h"
+#include "flightid/identify/parameter_layout.h"
 #include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
@@ -46,14 +47,6 @@ struct SharedProblem {
   std::vector<double>
       parameter_values;  // all model parameters (fixed ones are used as is)
   InputInterpolation interpolation = InputInterpolation::kLinear;
-};
-
-struct SegmentLayout {
-  std::vector<int> free_states;   // state indices estimated for this segment
-  std::vector<int> bias_outputs;  // fitted-output indices with a bias
-  int size() const {
-    return static_cast<int>(free_states.size() + bias_outputs.size());
-  }
 };
 
 // Receives the simulated rows of one sample k: the ny unweighted residuals

@@ -1,5 +1,5 @@
 // The noise covariance of output error between relaxations
-// (flightid/identify/output_error.cc): pooled over segments, or weighted by
+// (flightid/identify/noise_relaxation.cc): pooled over segments, or weighted by
 // the IRLS weights of a robust loss (OutputErrorOptions::robust_loss), and
 // those weights.
 #pragma once

@@ -1,0 +1,106 @@
+#include "flightid/core/fit_options.h"
+
+#include <cmath>
+
+#include "flightid/core/enum_names.h"
+
+namespace flightid {
+
+namespace {
+constexpr EnumName<FitMethod> kMethods[] = {
+    {FitMethod::kOutputError, "output_error"},
+    {FitMethod::kEquationError, "equation_error"},
+    {FitMethod::kStepwiseRegression, "stepwise_regression"},
+};
+constexpr EnumName<StartValues> kStarts[] = {
+    {StartValues::kModel, "model"},
+    {StartValues::kEquationError, "equation_error"},
+};
+constexpr EnumName<InitialStateMode> kInitialStates[] = {
+    {InitialStateMode::kFirstSample, "first_sample"},
+    {InitialStateMode::kEstimate, "estimate"},
+};
+constexpr EnumName<InputInterpolation> kInterpolations[] = {
+    {InputInterpolation::kLinear, "linear"},
+    {InputInterpolation::kZeroOrderHold, "zoh"},
+};
+constexpr EnumName<RobustLoss> kLosses[] = {
+    {RobustLoss::kNone, "none"},
+    {RobustLoss::kHuber, "huber"},
+    {RobustLoss::kCauchy, "cauchy"},
+};
+constexpr EnumName<MultipleShootingMode> kShooting[] = {
+    {MultipleShootingMode::kNever, "never"},
+    {MultipleShootingMode::kAuto, "auto"},
+    {MultipleShootingMode::kAlways, "always"},
+};
+}  // namespace
+
+std::string ToString(FitMethod v) { return NameOf(kMethods, v); }
+bool FromString(std::string_view s, FitMethod* v) {
+  return ValueOf(kMethods, s, v);
+}
+std::string ValidNames(FitMethod) { return NamesOf(kMethods); }
+
+std::string ToString(StartValues v) { return NameOf(kStarts, v); }
+bool FromString(std::string_view s, StartValues* v) {
+  return ValueOf(kStarts, s, v);
+}
+std::string ValidNames(StartValues) { return NamesOf(kStarts); }
+
+std::string ToString(InitialStateMode v) { return NameOf(kInitialStates, v); }
+bool FromString(std::string_view s, InitialStateMode* v) {
+  return ValueOf(kInitialStates, s, v);
+}
+std::string ValidNames(InitialStateMode) { return NamesOf(kInitialStates); }
+
+std::string ToString(InputInterpolation v) {
+  return NameOf(kInterpolations, v);
+}
+bool FromString(std::string_view s, InputInterpolation* v) {
+  return ValueOf(kInterpolations, s, v);
+}
+std::string ValidNames(InputInterpolation) { return NamesOf(kInterpolations); }
+
+std::string ToString(RobustLoss v) { return NameOf(kLosses, v); }
+bool FromString(std::string_view s, RobustLoss* v) {
+  return ValueOf(kLosses, s, v);
+}
+std::string ValidNames(RobustLoss) { return NamesOf(kLosses); }
+
+std::string ToString(MultipleShootingMode v) { return NameOf(kShooting, v); }
+bool FromString(std::string_view s, MultipleShootingMode* v) {
+  return ValueOf(kShooting, s, v);
+}
+std::string ValidNames(MultipleShootingMode) { return NamesOf(kShooting); }
+
+bool FitOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (max_iterations < 1) return fail("max_iterations must be at least 1");
+  if (!(convergence > 0 && convergence < 1))
+    return fail("convergence must be in (0, 1)");
+  if (!(resample_hz >= 0) || !std::isfinite(resample_hz))
+    return fail("resample_hz must be positive (0 = off)");
+  if (!(robust_scale >= 0)) return fail("robust_scale must be positive");
+  if (robust_loss != RobustLoss::kNone && !estimate_noise)
+    return fail(
+        "a robust loss reweights between noise relaxations: it needs the "
+        "noise covariance estimated (fit: noise: estimate)");
+  if (!(f_in > 0) || !(f_out > 0))
+    return fail("f_in and f_out are partial F thresholds: > 0");
+  if (f_out > f_in)
+    return fail(
+        "f_out must not exceed f_in, or a term could enter and leave forever");
+  if (!(shooting_interval_s > 0) || !std::isfinite(shooting_interval_s))
+    return fail("shooting_interval must be positive (s)");
+  for (const auto& [name, variance] : noise_variance) {
+    if (!(variance > 0))
+      return fail("the noise variance of " + name + " must be positive");
+  }
+  return true;
+}
+
+}  // namespace flightid

@@ -1,0 +1,110 @@
+// The options of an identification, as the `fit:` block of an experiment file
+// states them (flightid/io/experiment_file.h parses them, once, into these
+// types; README "The methods" explains each method). Every field has its
+// default here; enums are written in files by the names of their
+// ToString/FromString tables.
+//
+// The estimators take their own options (OutputErrorOptions with the nested
+// ceres::Solver::Options, StepwiseOptions, ...), made from these by the
+// identification pipeline (flightid/pipeline/fit_pipeline.h).
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace flightid {
+
+enum class FitMethod {
+  kOutputError,         // "output_error": maximum likelihood, simulated outputs
+  kEquationError,       // "equation_error": regression on measured states
+  kStepwiseRegression,  // "stepwise_regression": term selection, then
+                        // equation error
+};
+std::string ToString(FitMethod method);
+bool FromString(std::string_view name, FitMethod* method);
+std::string ValidNames(FitMethod);
+
+// Where output error starts.
+enum class StartValues {
+  kModel,          // "model": the model file's values
+  kEquationError,  // "equation_error": an equation-error fit's estimates
+};
+std::string ToString(StartValues start);
+bool FromString(std::string_view name, StartValues* start);
+std::string ValidNames(StartValues);
+
+// The initial state of each segment.
+enum class InitialStateMode {
+  kFirstSample,  // "first_sample": the first sample of the state's channel
+  kEstimate,     // "estimate": estimated, one per segment
+};
+std::string ToString(InitialStateMode mode);
+bool FromString(std::string_view name, InitialStateMode* mode);
+std::string ValidNames(InitialStateMode);
+
+// Inputs between samples in the simulation.
+enum class InputInterpolation {
+  kLinear,         // "linear"
+  kZeroOrderHold,  // "zoh": each sample held to the next
+};
+std::string ToString(InputInterpolation interpolation);
+bool FromString(std::string_view name, InputInterpolation* interpolation);
+std::string ValidNames(InputInterpolation);
+
+// M-estimation against outlying samples (OutputErrorOptions::robust_loss).
+enum class RobustLoss { kNone, kHuber, kCauchy };
+std::string ToString(RobustLoss loss);
+bool FromString(std::string_view name, RobustLoss* loss);
+std::string ValidNames(RobustLoss);
+
+// Multiple shooting for output error (README "The methods": unstable
+// aircraft and poor start values).
+enum class MultipleShootingMode {
+  kNever,   // "never": plain output error only
+  kAuto,    // "auto": when the start diverges or plain output error fails
+  kAlways,  // "always": from the start
+};
+std::string ToString(MultipleShootingMode mode);
+bool FromString(std::string_view name, MultipleShootingMode* mode);
+std::string ValidNames(MultipleShootingMode);
+
+struct FitOptions {
+  FitMethod method = FitMethod::kOutputError;
+  StartValues start_values = StartValues::kModel;
+  // The model outputs fitted (empty: all of them).
+  std::vector<std::string> outputs;
+  InitialStateMode initial_state = InitialStateMode::kFirstSample;
+  // The measurement-noise covariance R: estimated (relaxed), or fixed at the
+  // given variances (output name -> SI^2).
+  bool estimate_noise = true;
+  std::map<std::string, double> noise_variance;
+  // Fitted outputs with an estimated bias per segment.
+  std::vector<std::string> biases;
+  InputInterpolation interpolation = InputInterpolation::kLinear;
+  // Solver iterations per noise relaxation.
+  int max_iterations = 100;
+  // Relative change of det(R) between relaxations that ends them.
+  double convergence = 1e-6;
+  // Resample every log to this rate (Hz, linear interpolation); 0: only
+  // uniformly sampled logs are accepted.
+  double resample_hz = 0.0;
+  RobustLoss robust_loss = RobustLoss::kNone;
+  // In noise standard deviations; 0: the loss's default (Huber 1.345,
+  // Cauchy 2.385).
+  double robust_scale = 0.0;
+  // Stepwise regression: partial F to enter and to stay.
+  double f_in = 4.0, f_out = 4.0;
+  MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
+  // The length of a multiple-shooting piece, s.
+  double shooting_interval_s = 1.0;
+
+  // The line of the `fit:` block in the experiment file (0: none), for
+  // messages.
+  int source_line = 0;
+
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace flightid

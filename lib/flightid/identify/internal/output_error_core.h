@@ -1,0 +1,184 @@
+// Internal to the identify layer: the stages of the output-error estimator
+// (flightid/identify/output_error.h), which plain output error, multiple
+// shooting (multiple_shooting.cc) and the automatic choice between them
+// (output_error.cc) share:
+//
+//   OutputErrorProblem   set-up: the unknowns (ParameterLayout), one residual
+//                        block per segment in square-root information form,
+//                        bounds, priors, continuity between pieces
+//   RelaxNoise           the relaxation loop: Gauss-Newton for fixed R, then
+//                        R = diag((1/N) sum v v^T), until det R settles
+//   EstimateUncertainty  Fisher information, Cramer-Rao and colored-residual
+//                        covariances, identifiability
+//   SummarizeOutputError estimates, fit metrics and warnings
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flightid/core/fit_summary.h"
+#include "flightid/identify/cost_functions/segment_cost.h"
+#include "flightid/identify/output_error.h"
+#include "flightid/identify/parameter_layout.h"
+
+namespace flightid::internal {
+
+// Consecutive pieces (a, b) tied by continuity residuals, with one weight per
+// state.
+struct Continuity {
+  std::vector<std::pair<int, int>> pairs;
+  Eigen::VectorXd weights;
+};
+
+// Where the simulation from `start` first fails: non-finite, or (with
+// `envelope`) an output more than 10 x its measured range away from the data.
+// nullopt when every segment simulates; else the message names the segment,
+// its file and the time.
+std::optional<std::string> StartDivergence(const Experiment& experiment,
+                                           const ParameterSet& start,
+                                           InputInterpolation interpolation,
+                                           bool envelope = true);
+
+class OutputErrorProblem {
+ public:
+  // Throws InputError when there is nothing to estimate.
+  OutputErrorProblem(const Experiment& experiment,
+                     const ParameterSet& start,
+                     const OutputErrorOptions& options,
+                     const Continuity& continuity);
+
+  const Experiment& experiment() const { return experiment_; }
+  const ParameterLayout& layout() const { return layout_; }
+  int num_outputs() const { return static_cast<int>(weights_->size()); }
+  bool robust() const { return robust_; }
+
+  // The unweighted residuals of every segment at the current values, samples x
+  // outputs each.
+  std::vector<Eigen::MatrixXd> Residuals() const;
+  // w_j = 1/sqrt(R_j).
+  void SetNoiseVariance(const Eigen::VectorXd& R);
+  // One Ceres solve from the current values.
+  void Solve(const ceres::Solver::Options& options,
+             ceres::Solver::Summary* summary);
+  // Robust reweighting (IRLS) at the current residuals; returns the fraction
+  // of samples weighted below 0.5.
+  double Reweight(const std::vector<Eigen::MatrixXd>& residuals,
+                  const Eigen::VectorXd& R);
+  // The robust weighted variance of the residuals, or the pooled one.
+  Eigen::VectorXd NoiseVariance(
+      const std::vector<Eigen::MatrixXd>& residuals) const;
+
+  // The solver options of this problem's structure (the linear solver that
+  // eliminates the per-segment blocks).
+  const ceres::Solver::Options& solver_options() const { return solver_; }
+
+  // The current values.
+  const std::vector<double>& shared() const { return theta_; }
+  const std::vector<std::vector<double>>& local() const { return local_; }
+  const std::vector<std::unique_ptr<SegmentCost>>& costs() const {
+    return costs_;
+  }
+  const std::vector<double>& output_weights() const { return *weights_; }
+  // The residual blocks other than the segments' (continuity, priors), and
+  // the problem, for their rows of the information matrix.
+  const std::vector<ceres::ResidualBlockId>& other_blocks() const {
+    return other_blocks_;
+  }
+  ceres::Problem& problem() { return problem_; }
+  std::vector<double*> ParameterBlocks();
+
+ private:
+  const Experiment& experiment_;
+  ParameterLayout layout_;
+  SharedProblem shared_problem_;
+  std::vector<double> theta_;
+  std::vector<std::vector<double>> local_;
+  std::shared_ptr<std::vector<double>> weights_;
+  std::vector<std::unique_ptr<SegmentCost>> costs_;
+  std::vector<std::unique_ptr<CompressedSegmentCost>> compressed_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned_;
+  std::vector<std::shared_ptr<std::vector<double>>> root_weights_;
+  std::vector<ceres::ResidualBlockId> other_blocks_;
+  ceres::Problem problem_;
+  ceres::Solver::Options solver_;
+  OutputErrorOptions options_;
+  bool robust_ = false;
+};
+
+struct RelaxationResult {
+  FitTermination termination = FitTermination::kNoConvergence;
+  std::string message;
+  int relaxations = 0;
+  int solver_iterations = 0;
+  std::vector<RelaxationStep> history;
+  Eigen::VectorXd noise_variance;
+  double downweighted_fraction = 0.0;
+};
+RelaxationResult RelaxNoise(OutputErrorProblem* problem,
+                            const OutputErrorOptions& options);
+
+struct Uncertainty {
+  Eigen::MatrixXd covariance;        // Cramer-Rao, of the free unknowns
+  Eigen::MatrixXd corrected;         // colored residuals (NaN: not done)
+  std::vector<bool> unidentifiable;  // per free unknown
+};
+// At the current values and output weights. The residuals are those of
+// OutputErrorProblem::Residuals() there (samples x outputs per segment).
+Uncertainty EstimateUncertainty(OutputErrorProblem* problem,
+                                const std::vector<Eigen::MatrixXd>& residuals,
+                                const OutputErrorOptions& options);
+
+// The summary of a solution: estimates (with the sigmas when `uncertainty`
+// is given), R, model outputs, fit metrics, warnings.
+FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
+                                const RelaxationResult& relaxation,
+                                const std::vector<Eigen::MatrixXd>& residuals,
+                                const Uncertainty* uncertainty,
+                                const OutputErrorOptions& options);
+
+// The stages in order. With `uncertainty` false the information matrix and
+// everything from it (standard errors, correlations, identifiability) are
+// left out: multiple shooting's estimates are usually only the start of a
+// plain fit, and its information matrix over every piece's initial state is
+// the largest thing such a fit would hold. The start must simulate
+// (StartDivergence); a NumericalError otherwise.
+FitSummary EstimateOutputErrorCore(const Experiment& experiment,
+                                   const ParameterSet& start,
+                                   const OutputErrorOptions& options,
+                                   const Continuity& continuity,
+                                   bool uncertainty = true);
+
+// The weighted Jacobian of one segment on the columns it touches.
+struct SegmentJacobian {
+  std::vector<int> cols;  // global column of each block column
+  // [output][block column][sample] (SegmentCost::Columns): released by
+  // ColoredResidualMiddle
+  std::vector<std::vector<std::vector<double>>> columns;
+};
+
+// F += J^T J of the segment's columns (`samples` rows per output), on its
+// global columns.
+void AddSegmentInformation(const SegmentJacobian& segment,
+                           Eigen::Index samples,
+                           Eigen::MatrixXd* F);
+
+// Morelli & Klein (1997) correction for colored residuals:
+//   Cov = F^-1 [ sum_j J_j^T P_j J_j ] F^-1,   (P_j)_kl = rho_j(k - l)
+// with J_j the weighted sensitivities of output j and rho_j the autocovariance
+// of its weighted residuals within each segment, for lags up to `max_lag`
+// (ColoredResidualProduct, by FFT): the middle term, p x p. Consumes the
+// columns of `jacobians` (each is released once transformed).
+Eigen::MatrixXd ColoredResidualMiddle(
+    std::vector<SegmentJacobian>* jacobians,
+    const std::vector<Eigen::MatrixXd>& residuals,  // samples x ny, unweighted
+    const std::vector<double>& weights,             // per output
+    Eigen::Index p,
+    Eigen::Index max_lag);
+
+}  // namespace flightid::internal

@@ -1,0 +1,118 @@
+// The summary of an output-error solution
+// (flightid/identify/internal/output_error_core.h): estimates with their
+// standard errors, R, the model outputs and fit metrics of every segment, and
+// the warnings a reviewer must see (unidentifiable parameters, estimates at a
+// bound, high correlations, no convergence).
+#include <cmath>
+#include <limits>
+
+#include "flightid/core/format.h"
+#include "flightid/identify/fit_metrics.h"
+#include "flightid/identify/internal/output_error_core.h"
+
+namespace flightid::internal {
+
+FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
+                                const RelaxationResult& relaxation,
+                                const std::vector<Eigen::MatrixXd>& residuals,
+                                const Uncertainty* uncertainty,
+                                const OutputErrorOptions& options) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const Experiment& e = problem.experiment();
+  const ModelDefinition& def = e.model->definition();
+  const ParameterLayout& layout = problem.layout();
+  FitSummary summary;
+  summary.method = FitMethod::kOutputError;
+  summary.termination = relaxation.termination;
+  summary.message = relaxation.message;
+  summary.relaxations = relaxation.relaxations;
+  summary.solver_iterations = relaxation.solver_iterations;
+  summary.history = relaxation.history;
+  summary.noise_variance = relaxation.noise_variance;
+  summary.robust_loss = options.robust_loss;
+  summary.downweighted_fraction = relaxation.downweighted_fraction;
+  for (int j : e.fit_outputs) {
+    summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
+    summary.output_units.push_back(
+        def.outputs[static_cast<size_t>(j)].DisplayUnit());
+  }
+  for (const auto& u : def.inputs) {
+    summary.input_names.push_back(u.name);
+    summary.input_units.push_back(u.DisplayUnit());
+  }
+
+  // Estimates: every model parameter, then the per-segment unknowns.
+  summary.estimates = layout.Estimates(problem.shared().data(), problem.local(),
+                                       &summary.free_indices);
+  for (int i : layout.shared()) {
+    EstimatedParameter& est = summary.estimates[static_cast<size_t>(i)];
+    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
+    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
+                   (est.upper && *est.upper - est.value < tol);
+  }
+  if (uncertainty) {
+    summary.covariance = uncertainty->covariance;
+    const bool corrected = options.colored_residual_lags > 0;
+    for (size_t a = 0; a < summary.free_indices.size(); ++a) {
+      EstimatedParameter& est =
+          summary.estimates[static_cast<size_t>(summary.free_indices[a])];
+      const Eigen::Index i = static_cast<Eigen::Index>(a);
+      est.identifiable = !uncertainty->unidentifiable[a];
+      est.standard_error =
+          est.identifiable ? std::sqrt(summary.covariance(i, i)) : kNaN;
+      est.corrected_standard_error =
+          est.identifiable && corrected
+              ? std::sqrt(std::max(0.0, uncertainty->corrected(i, i)))
+              : kNaN;
+    }
+  }
+  // The model outputs and the fit quality per output and segment.
+  std::vector<Eigen::MatrixXd> model_outputs;
+  for (size_t s = 0; s < e.segments.size(); ++s)
+    model_outputs.push_back(e.segments[s].measured - residuals[s]);
+  summary.fits = ComputeFitMetrics(e, model_outputs, summary.output_names,
+                                   summary.output_units);
+  for (size_t s = 0; s < e.segments.size(); ++s) {
+    SegmentTimeHistory history;
+    history.name = e.segments[s].name;
+    history.model = std::move(model_outputs[s]);
+    summary.segments.push_back(std::move(history));
+  }
+  // Warnings: identifiability, correlations, bounds.
+  if (uncertainty) {
+    const Eigen::MatrixXd correlation = summary.Correlation();
+    const Eigen::Index p = correlation.rows();
+    for (Eigen::Index a = 0; a < p; ++a) {
+      const auto& est = summary.estimates[static_cast<size_t>(
+          summary.free_indices[static_cast<size_t>(a)])];
+      const std::string label =
+          est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
+      if (!est.identifiable) {
+        summary.warnings.push_back(
+            label +
+            " is not identifiable from these data (the information "
+            "matrix is singular in its direction): fix it or add excitation");
+      }
+      if (est.at_bound)
+        summary.warnings.push_back(
+            label + " is at its bound; its standard error is not meaningful");
+      for (Eigen::Index b = a + 1; b < p; ++b) {
+        const auto& other = summary.estimates[static_cast<size_t>(
+            summary.free_indices[static_cast<size_t>(b)])];
+        if (std::abs(correlation(a, b)) > options.correlation_warning) {
+          summary.warnings.push_back(
+              "|correlation(" + label + ", " + other.name +
+              (other.segment.empty() ? "" : " (" + other.segment + ")") +
+              ")| = " + FormatNumber("%.3f", std::abs(correlation(a, b))) +
+              " > " + FormatNumber("%.2f", options.correlation_warning));
+        }
+      }
+    }
+  }
+  if (!summary.converged())
+    summary.warnings.push_back("the fit did not converge: " + summary.message +
+                               "; the values are the best so far");
+  return summary;
+}
+
+}  // namespace flightid::internal

@@ -1,0 +1,219 @@
+#include "flightid/pipeline/batch_pipeline.h"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "flightid/core/csv_writer.h"
+#include "flightid/core/error.h"
+#include "flightid/core/format.h"
+#include "flightid/identify/experiment.h"
+#include "flightid/io/fit_files.h"
+#include "flightid/pipeline/fit_folder.h"
+#include "flightid/pipeline/fit_pipeline.h"
+
+namespace flightid {
+
+std::vector<BatchRow> ReadManifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, 0, "cannot read the manifest");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  std::string line;
+  std::vector<BatchRow> rows;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const size_t comma = line.find(',');
+    if (comma == std::string::npos) {
+      throw InputError(path, number, 1,
+                       "expected 'experiment,out' (two fields)");
+    }
+    const std::string a = line.substr(0, comma), b = line.substr(comma + 1);
+    if (a == "experiment" && b == "out") continue;  // header
+    rows.push_back({(base / a).string(), (base / b).string(), number});
+  }
+  if (rows.empty()) throw InputError(path, 0, 0, "the manifest has no rows");
+  return rows;
+}
+
+bool BatchOptions::IsValid(std::string* why) const {
+  if (jobs < 0) {
+    if (why) *why = "jobs must be 0 (one per core) or positive";
+    return false;
+  }
+  if (shards < 1 || shard < 0 || shard >= shards) {
+    if (why) *why = "the shard must be i/n with 0 <= i < n";
+    return false;
+  }
+  return true;
+}
+
+int BatchSummary::failed() const {
+  int n = 0;
+  for (const auto& r : rows) n += r.exit_code != 0;
+  return n;
+}
+
+namespace {
+
+// One row: the fit of its experiment into its folder, as `flightid fit
+// --quiet` would make it.
+BatchRowResult FitRow(const BatchRow& row) {
+  BatchRowResult result;
+  result.row = row;
+  if (std::filesystem::exists(row.out + "/fit.json")) {
+    result.skipped = true;
+    result.text = "skipped (" + row.out + "/fit.json exists)";
+    return result;
+  }
+  try {
+    const Experiment e = LoadExperiment(row.experiment);
+    FitPipelineOptions options;
+    options.fit = e.spec.fit;
+    options.threads = 1;
+    FittedModel fitted =
+        FittedModelOf(FitExperiment(e, options), e.model, row.out);
+    WriteFitFolder(fitted, false);
+    result.text = fitted.fit.BriefReport();
+    result.exit_code = fitted.fit.converged() ? 0 : 1;
+  } catch (const InputError& e) {
+    result.text = std::string("flightid fit: ") + e.what();
+    result.exit_code = 2;
+  } catch (const NumericalError& e) {
+    result.text = std::string("flightid fit: ") + e.what();
+    result.exit_code = 1;
+  }
+  return result;
+}
+
+// The table and the long form of the fits that left a fit.json.
+void Summarize(BatchSummary* summary) {
+  std::vector<std::string> names, units;  // free model parameters, in order
+  std::vector<FitSummary> fits(summary->rows.size());
+  std::vector<bool> read(summary->rows.size(), false);
+  CsvWriter csv;
+  for (const char* h :
+       {"experiment", "out", "converged", "name", "kind", "segment", "value",
+        "unit", "standard_error", "corrected_standard_error"})
+    csv.Text(h);
+  csv.EndRow();
+  for (size_t i = 0; i < summary->rows.size(); ++i) {
+    const BatchRow& row = summary->rows[i].row;
+    if (!std::filesystem::exists(row.out + "/fit.json")) continue;
+    try {
+      fits[i] = io::ReadFitJson(row.out);
+      read[i] = true;
+    } catch (const InputError&) {
+      continue;  // reported with the row; the table has no line for it
+    }
+    for (const auto& e : fits[i].estimates) {
+      csv.Text(row.experiment)
+          .Text(row.out)
+          .Text(fits[i].converged() ? "yes" : "no")
+          .Text(e.name)
+          .Text(ToString(e.kind))
+          .Text(e.segment)
+          .Number(e.value, "%.12g")
+          .Text(e.unit)
+          .Number(e.free ? e.standard_error : 0.0, "%.6g")
+          .Number(e.free ? e.corrected_standard_error : 0.0, "%.6g")
+          .EndRow();
+      if (e.kind != ParameterKind::kModel || !e.free ||
+          std::find(names.begin(), names.end(), e.name) != names.end())
+        continue;
+      names.push_back(e.name);
+      units.push_back(e.unit);
+    }
+  }
+  summary->csv = csv.Release();
+  // Columns: fit, converged, then one per parameter, as wide as its widest
+  // cell.
+  std::vector<std::vector<std::string>> table = {{"fit", "converged"}};
+  for (size_t j = 0; j < names.size(); ++j)
+    table[0].push_back(names[j] + " (" + units[j] + ")");
+  for (size_t i = 0; i < summary->rows.size(); ++i) {
+    if (!read[i]) continue;
+    std::vector<std::string> line = {
+        std::filesystem::path(summary->rows[i].row.out).filename().string(),
+        fits[i].converged() ? "yes" : "NO"};
+    for (const auto& name : names) {
+      std::string cell = "-";
+      const EstimatedParameter* e = fits[i].Find(name);
+      if (e && e->free)
+        cell = FormatNumber("%.5g", e->value) + " (" +
+               FormatNumber("%.2g", e->standard_error) + ")";
+      line.push_back(cell);
+    }
+    table.push_back(line);
+  }
+  std::vector<size_t> width(table[0].size(), 0);
+  for (const auto& line : table) {
+    for (size_t c = 0; c < line.size(); ++c)
+      width[c] = std::max(width[c], line[c].size());
+  }
+  std::string text =
+      "\nestimates (standard error) of the free model parameters:\n";
+  for (const auto& line : table) {
+    for (size_t c = 0; c < line.size(); ++c) {
+      const std::string pad(width[c] - line[c].size(), ' ');
+      text += c == 0 ? line[c] + pad : "  " + pad + line[c];
+    }
+    text += "\n";
+  }
+  summary->table = text;
+}
+
+}  // namespace
+
+BatchSummary RunBatch(
+    const std::vector<BatchRow>& manifest,
+    const BatchOptions& options,
+    const std::function<void(size_t, size_t, const BatchRow&)>& progress) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("batch: " + why);
+  std::vector<BatchRow> rows;
+  for (size_t i = 0; i < manifest.size(); ++i) {
+    if (static_cast<int>(i % static_cast<size_t>(options.shards)) ==
+        options.shard)
+      rows.push_back(manifest[i]);
+  }
+  const int jobs = options.jobs > 0
+                       ? options.jobs
+                       : std::max(1u, std::thread::hardware_concurrency());
+  BatchSummary summary;
+  summary.rows.resize(rows.size());
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex lock;
+  auto worker = [&] {
+    for (size_t i = next++; i < rows.size(); i = next++) {
+      summary.rows[i] = FitRow(rows[i]);
+      const std::lock_guard<std::mutex> guard(lock);
+      ++done;
+      if (progress) progress(done, rows.size(), rows[i]);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(rows.size())); ++t)
+    threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  Summarize(&summary);
+  return summary;
+}
+
+std::string BatchSummaryPath(const std::string& manifest,
+                             const BatchOptions& options) {
+  std::string stem = manifest;
+  if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".csv") == 0)
+    stem.resize(stem.size() - 4);
+  return options.shards == 1
+             ? stem + ".summary.csv"
+             : stem + ".shard-" + std::to_string(options.shard) + "-of-" +
+                   std::to_string(options.shards) + ".summary.csv";
+}
+
+}  // namespace flightid

@@ -1,0 +1,66 @@
+// `flightid batch`: many fits from one manifest, on all cores, resumable and
+// shardable for a cluster job array.
+//
+// manifest.csv: a header `experiment,out` and one row per fit (paths relative
+// to the manifest). A row whose output folder already holds fit.json is
+// skipped (resumption). Shard i of n takes rows i, i+n, i+2n, ... (0-based),
+// so a Slurm array runs `flightid batch m.csv --shard=$SLURM_ARRAY_TASK_ID/N`
+// and GNU parallel `parallel flightid batch m.csv --shard={}/8 ::: {0..7}`.
+//
+// The summary covers every row of the shard, finished now or before: a table
+// (one line per fit: converged or not, each free model parameter's estimate
+// and standard error) and the same in long form, one CSV line per estimate.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace flightid {
+
+struct BatchRow {
+  std::string experiment, out;  // resolved against the manifest's folder
+  int line = 0;
+};
+
+// Throws InputError naming the manifest and line.
+std::vector<BatchRow> ReadManifest(const std::string& path);
+
+struct BatchOptions {
+  // Fits run at once (0: one per core); each fit runs on one thread.
+  int jobs = 0;
+  // This shard of `shards` (0 <= shard < shards).
+  int shard = 0, shards = 1;
+  bool IsValid(std::string* why) const;
+};
+
+struct BatchRowResult {
+  BatchRow row;
+  bool skipped = false;
+  int exit_code = 0;  // 0 converged, 1 not converged or failed, 2 bad input
+  std::string text;   // the fit's one-line summary, or its error
+};
+
+struct BatchSummary {
+  std::vector<BatchRowResult> rows;
+  int failed() const;
+  // The table of every row whose folder holds a readable fit.json.
+  std::string table;
+  // The long form: experiment,out,converged,name,kind,segment,value,unit,
+  // standard_error,corrected_standard_error.
+  std::string csv;
+};
+
+// `progress(done, total, row)` is called after each row (from the worker
+// threads, serialized).
+BatchSummary RunBatch(
+    const std::vector<BatchRow>& manifest,
+    const BatchOptions& options,
+    const std::function<void(size_t, size_t, const BatchRow&)>& progress = {});
+
+// The summary's path: <manifest>.summary.csv, or
+// <manifest>.shard-i-of-n.summary.csv for a shard.
+std::string BatchSummaryPath(const std::string& manifest,
+                             const BatchOptions& options);
+
+}  // namespace flightid

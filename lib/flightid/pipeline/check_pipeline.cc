@@ -1,0 +1,101 @@
+#include "flightid/pipeline/check_pipeline.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "flightid/core/error.h"
+#include "flightid/identify/experiment.h"
+#include "flightid/io/model_file.h"
+#include "flightid/io/parameter_table.h"
+#include "flightid/io/yaml_reader.h"
+#include "flightid/models/compiled_model.h"
+#include "flightid/simulate/maneuver_file.h"
+#include "flightid/simulate/synthetic_log.h"
+
+namespace flightid {
+
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string DescribeModel(const CompiledModel& model) {
+  const ModelDefinition& m = model.definition();
+  std::ostringstream o;
+  o << "model: " << m.name << " (" << m.file << ")\n";
+  auto list = [&](const char* what, const auto& q) {
+    o << "  " << what << " (" << q.size() << "):";
+    for (const auto& x : q)
+      o << " " << x.name << " (" << x.DisplayUnit() << ")";
+    o << "\n";
+  };
+  list("states", m.states);
+  list("inputs", m.inputs);
+  list("outputs", m.outputs);
+  o << "  parameters (" << m.parameters.size() << "):";
+  for (const auto& p : m.parameters)
+    o << " " << p.name << (p.free ? "" : " (fixed)");
+  o << "\n  "
+    << (model.is_affine() ? "linear (affine in states and inputs)"
+                          : "nonlinear")
+    << ", " << model.num_instructions() << " tape instructions\n";
+  return o.str();
+}
+
+}  // namespace
+
+FileKind DetectFileKind(const std::string& path) {
+  if (EndsWith(path, ".csv")) return FileKind::kTable;
+  const YAML::Node root =
+      io::YamlReader::Load(io::YamlReader::Slurp(path, "file"), path);
+  if (!root.IsMap()) {
+    throw InputError(path, 1, 1,
+                     "not an experiment, model or maneuver file (a YAML "
+                     "mapping)");
+  }
+  if (root["data"] || root["fit"]) return FileKind::kExperiment;
+  if (root["duration"] || root["sample_rate"] || root["turbulence"])
+    return FileKind::kManeuver;
+  for (const char* key : {"states", "equations", "parameters", "include",
+                          "outputs", "definitions"}) {
+    if (root[key]) return FileKind::kModel;
+  }
+  throw InputError(path, 1, 1,
+                   "neither an experiment (data:), a maneuver (duration:, "
+                   "sample_rate:) nor a model file (states:, equations:)");
+}
+
+std::string CheckFile(const std::string& path) {
+  switch (DetectFileKind(path)) {
+    case FileKind::kExperiment:
+      return DescribeExperiment(LoadExperiment(path)) +
+             "ok: model, data and channel map are consistent\n";
+    case FileKind::kModel: {
+      const CompiledModel model(io::ReadModelFile(path));
+      return DescribeModel(model) + "ok: the model file compiles\n";
+    }
+    case FileKind::kManeuver: {
+      const ManeuverSpec m = ReadManeuverFile(path);
+      const SyntheticLog log = GenerateSyntheticLog(m, 1);
+      std::ostringstream o;
+      o << "maneuver: " << path << "\n  " << m.inputs.size() << " input"
+        << (m.inputs.size() == 1 ? "" : "s") << ", " << m.channels.size()
+        << " recorded channels, " << log.samples() << " samples at "
+        << m.sample_rate << " Hz; " << m.Describe() << "\n";
+      return o.str() + "ok: the maneuver flies its model (" + m.model_file +
+             ")\n";
+    }
+    case FileKind::kTable: {
+      const io::ParameterTable t = io::ReadParameterTable(path);
+      return "table: " + path + ", " + std::to_string(t.entries().size()) +
+             " entries\nok: every value has a known unit\n";
+    }
+  }
+  return "";
+}
+
+}  // namespace flightid

@@ -1,0 +1,25 @@
+// `flightid check`: a file read and checked as what it is, and a description
+// of what was found, without fitting or flying anything long.
+//  - experiment file (has data:): the model, data and channel map assembled
+//    (flightid/identify/experiment.h, DescribeExperiment);
+//  - model file (states:, equations:, include: ...): compiled; its states,
+//    inputs, outputs and parameters with units;
+//  - maneuver file (duration:, sample_rate:): read, and its model flown once;
+//  - derivative or reference table (.csv): read, units to SI.
+#pragma once
+
+#include <string>
+
+namespace flightid {
+
+enum class FileKind { kExperiment, kModel, kManeuver, kTable };
+
+// From the extension and the top-level keys; InputError when it is none of
+// them.
+FileKind DetectFileKind(const std::string& path);
+
+// What `flightid check` prints, ending with an "ok: ..." line. Throws the
+// file's InputError (file, line, column) when it is not right.
+std::string CheckFile(const std::string& path);
+
+}  // namespace flightid

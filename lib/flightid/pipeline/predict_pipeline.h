@@ -1,0 +1,18 @@
+// `flightid predict`: the identified model flown through maneuvers the fit did
+// not use (flightid/identify/prediction.h), with the estimates of a fit.
+#pragma once
+
+#include <string>
+
+#include "flightid/identify/experiment.h"
+#include "flightid/identify/prediction.h"
+#include "flightid/pipeline/fitted_model.h"
+
+namespace flightid {
+
+// `experiment` is loaded from its file; its model must name the fit's
+// parameters (the others keep the model file's values and are listed).
+PredictionSummary PredictWithFit(const FittedModel& fitted,
+                                 const Experiment& experiment);
+
+}  // namespace flightid

@@ -1,0 +1,31 @@
+// `flightid report DIR`: the HTML report of a fit's folder. The fit is read
+// back (flightid/io/fit_files.h); the modes of the identified model are
+// computed at its operating point; what `flightid validate` and `flightid
+// predict` recorded in DIR (validation.json, prediction.json) is done again
+// from the same inputs, so the report and those files cannot disagree.
+#pragma once
+
+#include <string>
+
+#include "flightid/pipeline/fitted_model.h"
+#include "flightid/report/html_report.h"
+
+namespace flightid {
+
+struct ReportOptions {
+  // A reference table to validate against (empty: the one validation.json
+  // names, if any).
+  std::string reference;
+  double sigma_limit = 0;  // 0: validation.json's, else 3
+  // The experiment of a prediction (empty: the one prediction.json names).
+  std::string prediction_experiment;
+  // Take the requests recorded in the folder (validation.json,
+  // prediction.json); false for a fit that has just been made, whose folder
+  // still holds those of the fit it replaces.
+  bool use_folder_requests = true;
+};
+
+IdentificationReport ReportFit(const FittedModel& fitted,
+                               const ReportOptions& options = {});
+
+}  // namespace flightid
