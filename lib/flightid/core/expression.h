@@ -169,7 +169,7 @@ class TapeBuilder {
   int num_slots() const { return next_slot_; }
 
  private:
-  friend class ExpressionParser;
+  friend class TapeBackend;
   int Constant(double value);
   int Emit(OpCode op, int a, int b = -1, int c = -1);
   Tape tape_;
