@@ -62,6 +62,22 @@ TEST(Units, UnknownUnitNamesTheSymbolAndColumn) {
             ParseUnit("m^2", &why)->dimension);
 }
 
+// Angles are dimensionless; the unit keeps the exponent of rad as written, for
+// messages.
+TEST(Units, AnglesAreDimensionlessAndCounted) {
+  EXPECT_EQ(Parse("rad").dimension, dim::kNone);
+  EXPECT_EQ(Parse("rad").dimension, Parse("-").dimension);
+  EXPECT_EQ(Parse("rad/s").dimension, Parse("1/s").dimension);
+  EXPECT_EQ(Parse("rad").angle, 1);
+  EXPECT_EQ(Parse("deg/s").angle, 1);
+  EXPECT_EQ(Parse("1/rad").angle, -1);
+  EXPECT_EQ(Parse("ft/s^2/rad").angle, -1);
+  EXPECT_EQ(Parse("(rad/s)^2").angle, 2);
+  EXPECT_EQ(Parse("rpm").angle, 1);
+  EXPECT_EQ(Parse("1/s").angle, 0);
+  EXPECT_EQ(Parse("-").angle, 0);
+}
+
 TEST(Units, SiUnitStrings) {
   EXPECT_EQ(dim::kAcceleration.SiUnit(), "m/s^2");
   EXPECT_EQ(dim::kFrequency.SiUnit(), "1/s");

@@ -77,6 +77,9 @@ struct LookupTable {
                                // empty for a 1-D table
   std::vector<double> values;  // SI; 2-D: row-major, x.size() rows
   SourceLocation where;
+  // The units as declared ("-" where none is written), for the dimensional
+  // analysis of model files (flightid/models/unit_check.h).
+  std::string x_unit = "-", y_unit = "-", value_unit = "-";
   int arity() const { return y.empty() ? 1 : 2; }
 
   template <typename T>

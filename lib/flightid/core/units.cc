@@ -82,13 +82,13 @@ const std::map<std::string, Unit>& UnitTable() {
       {"kPa", {1000.0, dim::kPressure}},
       {"psf", {kPoundForce / (kFoot * kFoot), dim::kPressure}},
       {"psi", {kPoundForce / (0.0254 * 0.0254), dim::kPressure}},
-      {"rad", {1.0, dim::kNone}},
-      {"deg", {kPi / 180.0, dim::kNone}},
-      {"crad", {0.01, dim::kNone}},
-      {"rev", {2.0 * kPi, dim::kNone}},
-      {"rpm", {2.0 * kPi / 60.0, dim::kFrequency}},
-      {"Hz",
-       {2.0 * kPi, dim::kFrequency}},  // as an angular rate: 1 Hz = 2*pi rad/s
+      {"rad", {1.0, dim::kNone, 1}},
+      {"deg", {kPi / 180.0, dim::kNone, 1}},
+      {"crad", {0.01, dim::kNone, 1}},
+      {"rev", {2.0 * kPi, dim::kNone, 1}},
+      {"rpm", {2.0 * kPi / 60.0, dim::kFrequency, 1}},
+      // Hz as an angular rate: 1 Hz = 2*pi rad/s.
+      {"Hz", {2.0 * kPi, dim::kFrequency, 1}},
       {"kt", {1852.0 / 3600.0, dim::kVelocity}},
       {"kts", {1852.0 / 3600.0, dim::kVelocity}},
       {"mph", {1609.344 / 3600.0, dim::kVelocity}},
@@ -134,9 +134,11 @@ class UnitParser {
       if (op == '*') {
         left->to_si *= right->to_si;
         left->dimension = left->dimension * right->dimension;
+        left->angle += right->angle;
       } else {
         left->to_si /= right->to_si;
         left->dimension = left->dimension / right->dimension;
+        left->angle -= right->angle;
       }
     }
   }
@@ -174,6 +176,7 @@ class UnitParser {
       }
       base->to_si = std::pow(base->to_si, exponent);
       base->dimension = base->dimension.Power(exponent);
+      base->angle *= exponent;
     }
     return base;
   }

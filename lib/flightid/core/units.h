@@ -34,6 +34,10 @@ struct Dimension {
 struct Unit {
   double to_si = 1.0;  // value_si = value * to_si
   Dimension dimension;
+  // The exponent of the plane angle as written (rad, deg, crad, rev; rpm and
+  // Hz count as rev/min and rev/s). Angles are dimensionless, so the dimension
+  // does not hold it; messages use it to print rad/s^2 rather than 1/s^2.
+  int angle = 0;
 };
 
 // Parses a unit expression: products '*', quotients '/', integer powers '^n'

@@ -218,7 +218,11 @@ class Reader : public YamlReader {
     auto unit_of = [&](const YAML::Node& u) {
       return u && !u.IsNull() ? ParseUnitAt(u, Scalar(u, "unit")).to_si : 1.0;
     };
+    auto text_of = [&](const YAML::Node& u) {
+      return u && !u.IsNull() ? Scalar(u, "unit") : std::string("-");
+    };
     const double value_si = unit_of(value["unit"]);
+    t.value_unit = text_of(value["unit"]);
     auto breakpoints = [&](const YAML::Node& list, double to_si) {
       if (!list.IsSequence() || list.size() < 2)
         Fail(list, what + ": a breakpoint list has at least two values");
@@ -239,10 +243,15 @@ class Reader : public YamlReader {
     };
     if (!two) {
       t.x = breakpoints(bp, unit_of(bu));
+      t.x_unit = text_of(bu);
       row(v, t.x.size());
     } else {
       t.x = breakpoints(bp[0], bu ? unit_of(bu[0]) : 1.0);
       t.y = breakpoints(bp[1], bu ? unit_of(bu[1]) : 1.0);
+      if (bu) {
+        t.x_unit = text_of(bu[0]);
+        t.y_unit = text_of(bu[1]);
+      }
       if (v.size() != t.x.size())
         Fail(v, what + ": expected " + std::to_string(t.x.size()) +
                     " rows, one per first breakpoint");
