@@ -4,7 +4,8 @@
 # ch. 4). Not a model by itself: the including file gives the attitude, as the body components
 # of gravity gx gy gz, and its kinematics. States: body velocities u v w, body rates p q r.
 # Inputs: elevator, aileron, rudder; the thrust, as a measured force FE and/or from the throttle
-# dT by T = kT rho V^lamT dT (lamT = 0 for a jet, about -1 for a propeller), along a line inclined
+# dT by T = kT rho (V/VT)^lamT dT (lamT = 0 for a jet, about -1 for a propeller; VT = 1 m/s
+# makes the power dimensionless, so kT is in N m^3/kg whatever lamT is), along a line inclined
 # by sigmaT to the body x axis and zT below the c.g. (pitching moment zT T cos(sigmaT)); and the
 # gust velocities ug vg wg and rates pg qg rg (body axes; zero in still air, Dryden turbulence
 # from `turbulence:` in a maneuver file): the aerodynamics see the air-relative velocity
@@ -74,6 +75,7 @@ constants:
   g:      {value: 9.80665, unit: m/s^2}
   sigmaT: {value: 3.0, unit: deg}
   zT:     {value: 0.0, unit: m}
+  VT:     {value: 1.0, unit: m/s}
 definitions:
   - ua = u - ug
   - va = v - vg
@@ -91,7 +93,7 @@ definitions:
   - CY = CYb*beta + CYdr*dr
   - Cl = Clb*beta + Clp*phat + Clr*rhat + Clda*da + Cldr*dr
   - Cn = Cnb*beta + Cnp*phat + Cnr*rhat + Cnda*da + Cndr*dr
-  - T = FE + kT*rho*V^lamT*dT
+  - T = FE + kT*rho*(V/VT)^lamT*dT
   - X = qbar*S*(-CD*cos(alpha) + CL*sin(alpha)) + T*cos(sigmaT)
   - Y = qbar*S*CY
   - Z = qbar*S*(-CD*sin(alpha) - CL*cos(alpha)) - T*sin(sigmaT)
