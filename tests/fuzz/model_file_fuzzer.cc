@@ -1,6 +1,6 @@
-// libFuzzer target: model files (YAML and every expression), compiled;
-// experiment files and derivative tables from the same bytes. Each must be
-// accepted or refused with an InputError.
+// libFuzzer target: model files (YAML and every expression), checked for units
+// and compiled; experiment files and derivative tables from the same bytes.
+// Each must be accepted or refused with an InputError.
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -12,12 +12,18 @@
 #include "flightid/io/parameter_table.h"
 #include "flightid/models/compiled_model.h"
 #include "flightid/models/derivative_table.h"
+#include "flightid/models/unit_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    flightid::CompiledModel model(
-        flightid::io::ParseModelFile(text, "fuzz.yaml"));
+    const flightid::ModelDefinition definition =
+        flightid::io::ParseModelFile(text, "fuzz.yaml");
+    try {
+      flightid::CheckModelUnits(definition);
+    } catch (const flightid::InputError&) {
+    }
+    flightid::CompiledModel model(definition);
   } catch (const flightid::InputError&) {
   }
   try {
