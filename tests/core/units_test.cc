@@ -57,6 +57,11 @@ TEST(Units, UnknownUnitNamesTheSymbolAndColumn) {
   EXPECT_NE(why.find("exponent 99999999999 out of range"), std::string::npos)
       << why;
   EXPECT_FALSE(ParseUnit("m^-65", &why).has_value());
+  // Nested powers that would overflow the exponents are refused too.
+  EXPECT_FALSE(ParseUnit("((((((m^64)^64)^64)^64)^64)^64)", &why).has_value());
+  EXPECT_NE(why.find("beyond 64"), std::string::npos) << why;
+  EXPECT_FALSE(ParseUnit("((rad^8)^8)^8", &why).has_value());
+  ASSERT_TRUE(ParseUnit("(m^8)^8", &why).has_value()) << why;
   ASSERT_TRUE(ParseUnit("m^+2", &why).has_value()) << why;
   EXPECT_EQ(ParseUnit("m^+2", &why)->dimension,
             ParseUnit("m^2", &why)->dimension);

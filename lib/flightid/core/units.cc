@@ -3,6 +3,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 namespace flightid {
@@ -173,6 +174,14 @@ class UnitParser {
         return Fail("exponent " +
                     std::string(text_.substr(start, pos_ - start)) +
                     " out of range (at most 64 in magnitude)");
+      }
+      // Nested powers, ((m^64)^64)^64..., would overflow the exponents (a
+      // libFuzzer find): refused past 64 as well.
+      const Dimension& d = base->dimension;
+      for (const int e :
+           {d.length, d.mass, d.time, d.temperature, base->angle}) {
+        if (std::abs(static_cast<long long>(e) * exponent) > 64)
+          return Fail("the exponents grow beyond 64 in magnitude");
       }
       base->to_si = std::pow(base->to_si, exponent);
       base->dimension = base->dimension.Power(exponent);

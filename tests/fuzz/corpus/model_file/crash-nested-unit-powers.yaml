@@ -1,0 +1,3 @@
+states: {x: "((((((rad^64)^64)^64)^64)^64)^64)"}
+equations: [x_dot = x]
+outputs: {x: m}
