@@ -57,9 +57,30 @@ TEST(Units, UnknownUnitNamesTheSymbolAndColumn) {
   EXPECT_NE(why.find("exponent 99999999999 out of range"), std::string::npos)
       << why;
   EXPECT_FALSE(ParseUnit("m^-65", &why).has_value());
+  // Nested powers that would overflow the exponents are refused too.
+  EXPECT_FALSE(ParseUnit("((((((m^64)^64)^64)^64)^64)^64)", &why).has_value());
+  EXPECT_NE(why.find("beyond 64"), std::string::npos) << why;
+  EXPECT_FALSE(ParseUnit("((rad^8)^8)^8", &why).has_value());
+  ASSERT_TRUE(ParseUnit("(m^8)^8", &why).has_value()) << why;
   ASSERT_TRUE(ParseUnit("m^+2", &why).has_value()) << why;
   EXPECT_EQ(ParseUnit("m^+2", &why)->dimension,
             ParseUnit("m^2", &why)->dimension);
+}
+
+// Angles are dimensionless; the unit keeps the exponent of rad as written, for
+// messages.
+TEST(Units, AnglesAreDimensionlessAndCounted) {
+  EXPECT_EQ(Parse("rad").dimension, dim::kNone);
+  EXPECT_EQ(Parse("rad").dimension, Parse("-").dimension);
+  EXPECT_EQ(Parse("rad/s").dimension, Parse("1/s").dimension);
+  EXPECT_EQ(Parse("rad").angle, 1);
+  EXPECT_EQ(Parse("deg/s").angle, 1);
+  EXPECT_EQ(Parse("1/rad").angle, -1);
+  EXPECT_EQ(Parse("ft/s^2/rad").angle, -1);
+  EXPECT_EQ(Parse("(rad/s)^2").angle, 2);
+  EXPECT_EQ(Parse("rpm").angle, 1);
+  EXPECT_EQ(Parse("1/s").angle, 0);
+  EXPECT_EQ(Parse("-").angle, 0);
 }
 
 TEST(Units, SiUnitStrings) {

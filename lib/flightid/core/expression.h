@@ -77,6 +77,9 @@ struct LookupTable {
                                // empty for a 1-D table
   std::vector<double> values;  // SI; 2-D: row-major, x.size() rows
   SourceLocation where;
+  // The units as declared ("-" where none is written), for the dimensional
+  // analysis of model files (flightid/models/unit_check.h).
+  std::string x_unit = "-", y_unit = "-", value_unit = "-";
   int arity() const { return y.empty() ? 1 : 2; }
 
   template <typename T>
@@ -169,7 +172,7 @@ class TapeBuilder {
   int num_slots() const { return next_slot_; }
 
  private:
-  friend class ExpressionParser;
+  friend class TapeBackend;
   int Constant(double value);
   int Emit(OpCode op, int a, int b = -1, int c = -1);
   Tape tape_;
