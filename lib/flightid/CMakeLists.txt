@@ -1,10 +1,11 @@
 # Layers, bottom to top (a PUBLIC link means "may include"; see README.md in this folder):
 #   core -> atmosphere, frames -> models -> simulate, trim -> modes -> identify -> validate -> report
-#   io depends on core only; apps may use everything.
+#   io depends on core and the header-only frames (the Euler angles of ULog quaternions);
+#   apps may use everything.
 add_subdirectory(core)
+add_subdirectory(frames)
 add_subdirectory(io)
 add_subdirectory(atmosphere)
-add_subdirectory(frames)
 add_subdirectory(models)
 add_subdirectory(inputs)
 add_subdirectory(simulate)
