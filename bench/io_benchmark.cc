@@ -1,5 +1,8 @@
 // Flight-log loading (issue #4): a CSV of 40 columns, 10^3 .. 10^6 rows, parsed
 // from memory and from disk. Memory: the numbers alone are rows x 40 x 8 bytes.
+// PX4 ULog: the 4 MB ../shared/real-logs/px4-ulog/sample.ulg (64542 data
+// messages of 15 topics), parsed from memory and read from disk; skipped when
+// ../shared is absent.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -8,6 +11,8 @@
 #include <string>
 
 #include "flightid/io/flight_log.h"
+#include "flightid/io/ulog.h"
+#include "heap_tracker.h"
 
 namespace {
 
@@ -58,6 +63,54 @@ BENCHMARK(BM_ReadCsvFile)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+const std::string kSampleULog =
+    FLIGHTID_SOURCE_DIR "/../shared/real-logs/px4-ulog/sample.ulg";
+
+// decoded_MB: the fields as doubles (ULogTopic::values); heap_MB: the peak
+// heap of one parse beyond its input (bench/heap_tracker.h).
+void BM_ParseULogSample(benchmark::State& state) {
+  std::ifstream in(kSampleULog, std::ios::binary);
+  if (!in) {
+    state.SkipWithError(("absent: " + kSampleULog).c_str());
+    return;
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)),
+                          std::istreambuf_iterator<char>());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        flightid::io::ParseULog(bytes, kSampleULog).topics.size());
+  }
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(bytes.size()));
+  int64_t peak = 0;
+  double decoded = 0;
+  {
+    flightid::bench::HeapTracker tracker;
+    const flightid::io::ULogFile f =
+        flightid::io::ParseULog(bytes, kSampleULog);
+    peak = tracker.PeakBytes();
+    for (const auto& t : f.topics) {
+      for (const auto& column : t.values)
+        decoded += 8.0 * static_cast<double>(column.size());
+    }
+  }
+  state.counters["file_MB"] = static_cast<double>(bytes.size()) / 1e6;
+  state.counters["decoded_MB"] = decoded / 1e6;
+  state.counters["heap_MB"] = static_cast<double>(peak) / 1e6;
+}
+BENCHMARK(BM_ParseULogSample)->Unit(benchmark::kMillisecond);
+
+void BM_ReadULogSample(benchmark::State& state) {
+  if (!std::ifstream(kSampleULog)) {
+    state.SkipWithError(("absent: " + kSampleULog).c_str());
+    return;
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(flightid::io::ReadULog(kSampleULog).topics.size());
+  }
+}
+BENCHMARK(BM_ReadULogSample)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
