@@ -477,6 +477,12 @@ TEST(ULog, AppendedData) {
                                " is not within the file (" +
                                std::to_string(bytes.size()) +
                                " bytes) and after the previous offset");
+  // The flag bits message itself ends at 16 + 3 + 40 = 59.
+  Builder inside;
+  inside.Flags(1, 30).Format("att:uint64_t timestamp;");
+  EXPECT_EQ(ErrorOf(inside.bytes()),
+            "log.ulg: byte 16: appended-data offset 30 lies inside the flag "
+            "bits message");
   std::string backwards = bytes;
   backwards.replace(16 + 3 + 16, 16, U64(second) + U64(first));
   EXPECT_NE(ErrorOf(backwards).find("appended-data offset " +
@@ -635,6 +641,34 @@ TEST(ULogMalformed, Formats) {
             "log.ulg: byte 16: format message 'F' has no \"name:\" before its "
             "fields");
   EXPECT_EQ(error({"a:;;"}, ""), "log.ulg: byte 16: format 'a' has no fields");
+}
+
+// A few bytes must not make millions of fields: subscriptions expand to at
+// most max(file size, 2^20) fields. Here the format costs 60001 once to
+// flatten and 60001 per topic: 60001 (k + 1) > 2^20 = 1048576 at the 17th.
+TEST(ULogMalformed, FieldBudget) {
+  Builder b;
+  b.Format("big:uint64_t timestamp;uint8_t[60000] x;");
+  size_t seventeenth = 0;
+  for (unsigned k = 1; k <= 20; ++k) {
+    if (k == 17) seventeenth = b.size();
+    b.Subscribe(k, k, "big");
+  }
+  EXPECT_EQ(ErrorOf(b.bytes()),
+            "log.ulg: byte " + std::to_string(seventeenth) +
+                ": the subscriptions so far expand to more fields than a file "
+                "of " +
+                std::to_string(b.size()) +
+                " bytes can carry data for (the limit is the larger of its "
+                "size and 2^20)");
+  // Padding costs nothing: 256 instances of a 60000-byte padded message.
+  Builder padded;
+  padded.Format("pad:uint64_t timestamp;uint8_t[60000] _padding0;");
+  for (unsigned k = 0; k < 256; ++k) padded.Subscribe(k, k, "pad");
+  const ULogFile f = ParseULog(padded.bytes(), "log.ulg");
+  ASSERT_EQ(f.topics.size(), 256u);
+  EXPECT_EQ(f.topics[255].fields.size(), 1u);
+  EXPECT_EQ(f.topics[255].message_size, 8);
 }
 
 TEST(ULogMalformed, Subscriptions) {
@@ -836,6 +870,28 @@ TEST(ULogChannels, ResamplingChecksTime) {
             }),
             "log.ulg: the topics do not overlap in time: att (10000.0 Hz, 2 "
             "samples), imu (10000.0 Hz, 2 samples)");
+  Builder single = b;
+  single.Format("gps:uint64_t timestamp;double lat;")
+      .Subscribe(0, 3, "gps")
+      .Data(3, U64(50) + F64(48.1));
+  options.channels.push_back("gps.lat");
+  EXPECT_EQ(MessageOf<InputError>([&] {
+              FlightLogFromULog(ParseULog(single.bytes(), "log.ulg"), options);
+            }),
+            "log.ulg: topic gps has one sample; interpolation needs two");
+  options.channels.pop_back();
+  Builder far = b;
+  far.Data(1, U64(200000000000) + std::string(20, '\0'))
+      .Data(2, U64(200000000000) + F32(0));
+  // Common span 200 us .. 2e11 us (199999.9998 s); at 100 Hz, steps of 1e4
+  // us: floor(19999999.98) + 1 = 2e7 samples.
+  options.resample_hz = 100;
+  EXPECT_EQ(MessageOf<InputError>([&] {
+              FlightLogFromULog(ParseULog(far.bytes(), "log.ulg"), options);
+            }),
+            "log.ulg: resampling at 100 Hz over 200000.0 s gives 20000000 "
+            "samples, over the limit of 10^7; choose a lower rate");
+  options.resample_hz = 1000;
   b.Data(2, U64(300) + F32(0));
   EXPECT_EQ(MessageOf<InputError>([&] {
               FlightLogFromULog(ParseULog(b.bytes(), "log.ulg"), options);

@@ -13,6 +13,7 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "flightid/core/error.h"
@@ -322,13 +323,15 @@ class Parser {
   Parser(std::string_view bytes,
          const std::string& path,
          const ULogReadOptions& options)
-      : bytes_(bytes), options_(options) {
+      : bytes_(bytes),
+        options_(options),
+        budget_(std::max<int64_t>(static_cast<int64_t>(bytes.size()),
+                                  int64_t{1} << 20)) {
     file_.path = path;
   }
 
   ULogFile Parse() {
     Header();
-    topic_of_msg_id_.assign(65536, kNoTopic);
     size_t pos = kHeaderSize;
     // Sections: the log up to the first appended offset, then each appended
     // part up to the next offset, the last one up to the end of the file.
@@ -368,8 +371,9 @@ class Parser {
       pos += kMessageHeaderSize + size;
       if (type == 'B' && !appended_.empty()) {
         if (pos > appended_.front()) {
-          Fail(pos, "appended offset " + std::to_string(appended_.front()) +
-                        " lies inside the flag bits message");
+          Fail(kHeaderSize, "appended-data offset " +
+                                std::to_string(appended_.front()) +
+                                " lies inside the flag bits message");
         }
         section_end = static_cast<size_t>(appended_.front());
       }
@@ -485,14 +489,14 @@ class Parser {
                         std::to_string(payload.size()) + " bytes, not 2");
         }
         const uint16_t msg_id = LoadUnsigned<uint16_t>(payload.data());
-        const size_t t = topic_of_msg_id_[msg_id];
+        const size_t t = TopicOf(msg_id);
         if (t == kNoTopic) {
           file_.notes.push_back(
               "byte " + std::to_string(pos) + ": removal of msg id " +
               std::to_string(msg_id) + ", which is not subscribed; ignored");
         } else {
           state_[t].msg_id = -1;
-          topic_of_msg_id_[msg_id] = kNoTopic;
+          SetTopic(msg_id, kNoTopic);
         }
         break;
       }
@@ -596,6 +600,7 @@ class Parser {
                std::to_string(format_pos_[format_index_[format.name]]) + ")");
     }
     std::string_view rest = payload.substr(colon + 1);
+    std::unordered_set<std::string> names;
     while (!rest.empty()) {
       size_t end = rest.find(';');
       if (end == std::string_view::npos) end = rest.size();
@@ -621,10 +626,9 @@ class Parser {
                       ": an array size goes on the type (\"float[4] q\"), "
                       "not on the name");
       }
-      for (const auto& other : format.fields) {
-        if (other.name == f.name)
-          Fail(pos,
-               "format '" + format.name + "' has two fields '" + f.name + "'");
+      if (!names.insert(f.name).second) {
+        Fail(pos,
+             "format '" + format.name + "' has two fields '" + f.name + "'");
       }
       format.fields.push_back(std::move(f));
     }
@@ -745,9 +749,26 @@ class Parser {
     return size;
   }
 
+  // Flattening costs one unit per field made or nested element visited; the
+  // budget is the larger of the file's size and 2^20. A data message holds
+  // each of its fields in at least one byte, so a log whose topics carry data
+  // stays well within it; a small file subscribing to huge formats does not.
+  void Charge(size_t pos, int64_t units) {
+    budget_ -= units;
+    if (budget_ < 0) {
+      Fail(pos,
+           "the subscriptions so far expand to more fields than a file "
+           "of " +
+               std::to_string(bytes_.size()) +
+               " bytes can carry data for (the limit is the larger of "
+               "its size and 2^20)");
+    }
+  }
+
   // Appends the scalars of `format` at `offset`, names prefixed, padding
   // skipped (pyulog's _parse_nested_type).
-  void Flatten(size_t format,
+  void Flatten(size_t pos,
+               size_t format,
                const std::string& prefix,
                int64_t offset,
                std::vector<ULogField>* fields) {
@@ -757,20 +778,66 @@ class Parser {
       const size_t nested = is_basic ? 0 : format_index_.at(field.type);
       const int64_t element = is_basic ? SizeOf(basic) : sizes_[nested];
       const int count = std::max(field.array_size, 1);
+      if (is_basic && IsPadding(field.name)) {
+        offset += element * count;
+        continue;
+      }
+      Charge(pos, count);
       for (int i = 0; i < count; ++i) {
         const std::string name =
             prefix + field.name +
             (field.array_size > 1 ? "[" + std::to_string(i) + "]" : "");
         if (is_basic) {
-          if (!IsPadding(field.name)) {
-            fields->push_back({name, basic, static_cast<int>(offset)});
-          }
+          fields->push_back({name, basic, static_cast<int>(offset)});
         } else {
-          Flatten(nested, name + ".", offset, fields);
+          Flatten(pos, nested, name + ".", offset, fields);
         }
         offset += element;
       }
     }
+  }
+
+  // The fields, message size and timestamp offset of a subscribed format,
+  // made once per format.
+  struct Layout {
+    std::vector<ULogField> fields;
+    int message_size = 0;
+    int timestamp_offset = 0;
+  };
+
+  const Layout& LayoutOf(size_t pos, size_t format) {
+    auto cached = layouts_.find(format);
+    if (cached != layouts_.end()) return cached->second;
+    const ULogFormat& f = file_.formats[format];
+    bool has_timestamp = false;
+    for (const auto& field : f.fields) {
+      has_timestamp |= field.name == "timestamp" && field.type == "uint64_t" &&
+                       field.array_size == 0;
+    }
+    if (!has_timestamp) {
+      Fail(pos, "format '" + f.name +
+                    "' has no top-level field 'uint64_t timestamp', which "
+                    "every logged topic has");
+    }
+    sizes_.resize(file_.formats.size(), -1);
+    std::vector<std::string> chain;
+    int64_t size = FormatSize(pos, format, 0, &chain);
+    Layout layout;
+    Flatten(pos, format, "", 0, &layout.fields);
+    // pyulog drops the trailing top-level padding; PX4 does not write it.
+    for (auto field = f.fields.rbegin();
+         field != f.fields.rend() && IsPadding(field->name); ++field) {
+      ULogBasicType basic;
+      const int64_t element = FromString(field->type, &basic)
+                                  ? SizeOf(basic)
+                                  : sizes_[format_index_.at(field->type)];
+      size -= element * std::max(field->array_size, 1);
+    }
+    layout.message_size = static_cast<int>(size);
+    for (const auto& field : layout.fields) {
+      if (field.name == "timestamp") layout.timestamp_offset = field.offset;
+    }
+    return layouts_.emplace(format, std::move(layout)).first->second;
   }
 
   void Subscribe(size_t pos, std::string_view payload) {
@@ -785,8 +852,8 @@ class Parser {
     auto format = format_index_.find(name);
     if (format == format_index_.end())
       Fail(pos, "subscription to the unknown format '" + name + "'");
-    if (topic_of_msg_id_[msg_id] != kNoTopic) {
-      const ULogTopic& other = file_.topics[topic_of_msg_id_[msg_id]];
+    if (TopicOf(msg_id) != kNoTopic) {
+      const ULogTopic& other = file_.topics[TopicOf(msg_id)];
       Fail(pos, "subscription of '" + name + "' with msg id " +
                     std::to_string(msg_id) + ", which '" + other.Label() +
                     "' holds (no 'R' message removed it)");
@@ -803,55 +870,43 @@ class Parser {
                       std::to_string(msg_id) + ")");
       }
       state.msg_id = msg_id;
-      topic_of_msg_id_[msg_id] = existing->second;
+      SetTopic(msg_id, existing->second);
       return;
     }
-    sizes_.resize(file_.formats.size(), -1);
-    std::vector<std::string> chain;
-    const int64_t full_size = FormatSize(pos, format->second, 0, &chain);
+    const Layout& layout = LayoutOf(pos, format->second);
+    Charge(pos, static_cast<int64_t>(layout.fields.size()));
     ULogTopic topic;
     topic.name = name;
     topic.multi_id = multi_id;
-    Flatten(format->second, "", 0, &topic.fields);
-    // pyulog drops the trailing top-level padding; PX4 does not write it.
-    int64_t size = full_size;
-    const auto& top = file_.formats[format->second].fields;
-    for (auto f = top.rbegin(); f != top.rend() && IsPadding(f->name); ++f) {
-      ULogBasicType basic;
-      const int64_t element = FromString(f->type, &basic)
-                                  ? SizeOf(basic)
-                                  : sizes_[format_index_.at(f->type)];
-      size -= element * std::max(f->array_size, 1);
-    }
-    topic.message_size = static_cast<int>(size);
+    topic.fields = layout.fields;
+    topic.message_size = layout.message_size;
     TopicState state;
-    const int t = topic.Find("timestamp");
-    bool has_timestamp = false;
-    for (const auto& f : top) {
-      if (f.name == "timestamp" && f.type == "uint64_t" && f.array_size == 0)
-        has_timestamp = true;
-    }
-    if (!has_timestamp) {
-      Fail(pos, "format '" + name +
-                    "' has no top-level field 'uint64_t timestamp', which "
-                    "every logged topic has");
-    }
-    state.timestamp_offset = topic.fields[static_cast<size_t>(t)].offset;
+    state.timestamp_offset = layout.timestamp_offset;
     state.decode = options_.topics.empty() ||
                    std::find(options_.topics.begin(), options_.topics.end(),
                              name) != options_.topics.end();
     state.msg_id = msg_id;
     topic_index_.emplace(key, file_.topics.size());
-    topic_of_msg_id_[msg_id] = file_.topics.size();
+    SetTopic(msg_id, file_.topics.size());
     file_.topics.push_back(std::move(topic));
     state_.push_back(std::move(state));
+  }
+
+  size_t TopicOf(uint16_t msg_id) const {
+    return msg_id < topic_of_msg_id_.size() ? topic_of_msg_id_[msg_id]
+                                            : kNoTopic;
+  }
+  void SetTopic(uint16_t msg_id, size_t topic) {
+    if (msg_id >= topic_of_msg_id_.size())
+      topic_of_msg_id_.resize(size_t{msg_id} + 1, kNoTopic);
+    topic_of_msg_id_[msg_id] = topic;
   }
 
   void Data(size_t pos, std::string_view payload) {
     if (payload.size() < 2)
       Fail(pos, "data message 'D' is shorter than its 2-byte msg id");
     const uint16_t msg_id = LoadUnsigned<uint16_t>(payload.data());
-    const size_t t = topic_of_msg_id_[msg_id];
+    const size_t t = TopicOf(msg_id);
     if (t == kNoTopic) {
       Fail(pos, "data message for msg id " + std::to_string(msg_id) +
                     ", which no 'A' message subscribed");
@@ -920,10 +975,14 @@ class Parser {
   std::unordered_map<std::string, size_t> format_index_;
   std::vector<size_t> format_pos_;
   std::vector<int64_t> sizes_;
+  std::unordered_map<size_t, Layout> layouts_;
+  int64_t budget_ = 0;
   std::unordered_map<std::string, size_t> info_index_, parameter_index_,
       multi_index_;
   std::map<std::pair<std::string, int>, size_t> topic_index_;
   std::vector<TopicState> state_;
+  // The topic of each msg id, as long as the largest msg id subscribed (PX4
+  // numbers them from 0).
   std::vector<size_t> topic_of_msg_id_;
   std::map<uint8_t, std::pair<size_t, size_t>> unknown_types_;
 };
@@ -1009,19 +1068,25 @@ int ULogTopic::Find(const std::string& field) const {
 std::string ULogTopic::Text(const std::string& array, size_t point) const {
   std::string text;
   if (point >= points() || values.empty()) return text;
-  int single = Find(array);
-  if (single >= 0) {
-    if (fields[static_cast<size_t>(single)].type != ULogBasicType::kChar)
-      return text;
+  auto is_char = [this](int f) {
+    return f >= 0 &&
+           fields[static_cast<size_t>(f)].type == ULogBasicType::kChar;
+  };
+  const int single = Find(array);
+  if (is_char(single)) {
     const double c = values[static_cast<size_t>(single)][point];
     if (c != 0) text += static_cast<char>(static_cast<int>(c));
     return text;
   }
-  for (int i = 0;; ++i) {
-    const int f = Find(array + "[" + std::to_string(i) + "]");
-    if (f < 0 || fields[static_cast<size_t>(f)].type != ULogBasicType::kChar)
+  // The elements array[0], array[1], ... follow one another in `fields`.
+  const int first = Find(array + "[0]");
+  if (!is_char(first)) return text;
+  for (size_t f = static_cast<size_t>(first), i = 0; f < fields.size();
+       ++f, ++i) {
+    if (fields[f].type != ULogBasicType::kChar ||
+        fields[f].name != array + "[" + std::to_string(i) + "]")
       break;
-    const double c = values[static_cast<size_t>(f)][point];
+    const double c = values[f][point];
     if (c == 0) break;
     text += static_cast<char>(static_cast<int>(c));
   }
@@ -1442,6 +1507,11 @@ ULogChannels FlightLogFromULog(const ULogFile& file,
     double end = std::numeric_limits<double>::infinity();
     for (const ULogTopic* t : clocks) {
       const auto& ts = t->timestamps_us;
+      if (ts.size() < 2) {
+        throw InputError(
+            file.path, 0, 0,
+            "topic " + t->Label() + " has one sample; interpolation needs two");
+      }
       for (size_t k = 1; k < ts.size(); ++k) {
         if (ts[k] <= ts[k - 1]) {
           throw InputError(file.path, 0, 0,
@@ -1465,11 +1535,14 @@ ULogChannels FlightLogFromULog(const ULogFile& file,
     }
     const double step_us = 1e6 / options.resample_hz;
     const double steps = std::floor((end - begin) / step_us + 1e-9);
-    if (steps + 1 > 1e8) {
-      throw InputError(file.path, 0, 0,
-                       "resampling at " +
-                           FormatNumber("%g", options.resample_hz) +
-                           " Hz gives over 10^8 samples");
+    // 10^7 samples: 80 MB per channel, 2.7 h at 1 kHz.
+    if (steps + 1 > 1e7) {
+      throw InputError(
+          file.path, 0, 0,
+          "resampling at " + FormatNumber("%g", options.resample_hz) +
+              " Hz over " + FormatNumber("%.1f", (end - begin) * 1e-6) +
+              " s gives " + FormatNumber("%.0f", steps + 1) +
+              " samples, over the limit of 10^7; choose a lower rate");
     }
     const size_t n = static_cast<size_t>(steps) + 1;
     out.start_timestamp_us = static_cast<uint64_t>(begin);
