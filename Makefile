@@ -63,8 +63,8 @@ fuzz:
 	    -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
 	    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null; \
 	fi
-	@cmake --build build-fuzz -j $(JOBS) --target flight_log_fuzzer expression_fuzzer model_file_fuzzer
-	@for f in flight_log expression model_file; do mkdir -p build-fuzz/corpus/$$f; \
+	@cmake --build build-fuzz -j $(JOBS) --target flight_log_fuzzer expression_fuzzer model_file_fuzzer ulog_fuzzer
+	@for f in flight_log expression model_file ulog; do mkdir -p build-fuzz/corpus/$$f; \
 	  build-fuzz/tests/fuzz/$${f}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
 	    build-fuzz/corpus/$$f tests/fuzz/corpus/$$f > build-fuzz/$$f.log 2>&1; status=$$?; \
 	  echo "$$f: $$(grep -E '^Done|DONE' build-fuzz/$$f.log | tail -1)"; \
