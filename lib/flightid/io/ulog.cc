@@ -85,17 +85,15 @@ inline double LoadAsDouble(ULogBasicType type, const char* p) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-// The field at `offset` of `count` data messages starting at `starts`,
-// appended to `out` (reserved), so the columns are written once, not zeroed
-// first.
+// The field at `offset` of `count` data messages starting at `starts`.
 template <ULogBasicType kType>
 void DecodeRows(const char* base,
                 const size_t* starts,
                 size_t count,
                 size_t offset,
-                std::vector<double>* out) {
+                double* out) {
   for (size_t r = 0; r < count; ++r)
-    out->push_back(LoadAsDouble(kType, base + starts[r] + offset));
+    out[r] = LoadAsDouble(kType, base + starts[r] + offset);
 }
 
 void DecodeRows(ULogBasicType type,
@@ -103,7 +101,7 @@ void DecodeRows(ULogBasicType type,
                 const size_t* starts,
                 size_t count,
                 size_t offset,
-                std::vector<double>* out) {
+                double* out) {
   switch (type) {
 #define FLIGHTID_ULOG_DECODE(T)                                     \
   case ULogBasicType::T:                                            \
@@ -955,13 +953,13 @@ class Parser {
       if (!state.decode) continue;
       const size_t n = state.starts.size();
       topic.values.resize(topic.fields.size());
-      for (auto& column : topic.values) column.reserve(n);
+      for (auto& column : topic.values) column.resize(n);
       for (size_t b = 0; b < n; b += kBlock) {
         const size_t count = std::min(kBlock, n - b);
         for (size_t f = 0; f < topic.fields.size(); ++f) {
           DecodeRows(topic.fields[f].type, base, state.starts.data() + b, count,
                      static_cast<size_t>(topic.fields[f].offset),
-                     &topic.values[f]);
+                     topic.values[f].data() + b);
         }
       }
     }
