@@ -128,8 +128,8 @@ struct ULogTopic {
 
 // The value of an 'I', 'M', 'P' or 'Q' message.
 struct ULogValue {
-  std::string
-      type;  // as written: "char[40]", "int32_t", "float", "uint8_t[16]"
+  // As written: "char[40]", "int32_t", "float", "uint8_t[16]".
+  std::string type;
   std::string bytes;  // the value as logged; for char[N] the text
 
   bool IsText() const;  // type char[N]
@@ -198,11 +198,12 @@ struct ULogFile {
   std::vector<uint64_t> appended_offsets;  // the non-zero ones, increasing
   std::vector<ULogFormat> formats;         // in file order
   std::vector<ULogTopic> topics;  // in the order of their first 'A' message
-  std::vector<ULogInfo>
-      info;  // one per key: a repeated key keeps the last value
-  std::vector<ULogMultiInfo> multi_info;  // in the order of their first message
-  std::vector<ULogParameter>
-      parameters;  // in the definitions: the initial values
+  // One per key (a repeated key keeps its last value), in order of first
+  // appearance; likewise the multi-info keys.
+  std::vector<ULogInfo> info;
+  std::vector<ULogMultiInfo> multi_info;
+  // The 'P' messages of the definitions: the initial values, one per name.
+  std::vector<ULogParameter> parameters;
   std::vector<ULogParameterChange> parameter_changes;
   std::vector<ULogParameterDefault> parameter_defaults;
   std::vector<ULogMessage> messages;  // 'L' and 'C' in file order
@@ -257,8 +258,9 @@ struct ULogChannelOptions {
   std::vector<std::string> channels;
   // 0: the channels must share one clock (one topic, or topics with identical
   // timestamps). > 0: every channel is linearly interpolated onto a uniform
-  // grid at this rate over the span common to its topics (quaternions are
-  // interpolated before the Euler angles are taken).
+  // grid at this rate over the span common to its topics, at most 10^7
+  // samples (quaternions are interpolated, with the sign of each sample
+  // matched to the one before, and then turned into Euler angles).
   double resample_hz = 0.0;
 
   bool Check(std::string* why) const;
@@ -283,8 +285,8 @@ struct ULogChannels {
 // quaternion gives NaN.
 // Throws InputError naming the file for an unknown topic or field, topics
 // with different clocks without resample_hz (naming the topics and their
-// rates), no common time span, or timestamps that do not increase when
-// resampling.
+// rates), and when resampling for a topic with one sample, timestamps that
+// do not increase, no common time span or a grid over 10^7 samples.
 ULogChannels FlightLogFromULog(const ULogFile& file,
                                const ULogChannelOptions& options);
 
