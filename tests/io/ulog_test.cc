@@ -199,6 +199,49 @@ TEST(ULogReference, SampleChannels) {
   EXPECT_LT(r.log.rows(), 6900u);
 }
 
+// PX4's own Euler angles: the attitude setpoint carries roll_body, pitch_body,
+// yaw_body and the quaternion q_d that PX4 made from them (Quatf(Eulerf(roll,
+// pitch, yaw)), 3-2-1). With q_d read as q, the derived angles must agree.
+TEST(ULogReference, SampleSetpointEulerAnglesAgreeWithPx4) {
+  SKIP_WITHOUT_SHARED("sample.ulg");
+  ULogFile f = ReadULog(SharedLog("sample.ulg"));
+  ULogTopic* setpoint = nullptr;
+  for (auto& t : f.topics) {
+    if (t.name == "vehicle_attitude_setpoint") setpoint = &t;
+  }
+  ASSERT_NE(setpoint, nullptr);
+  for (auto& field : setpoint->fields) {
+    if (field.name.rfind("q_d[", 0) == 0) field.name.replace(0, 3, "q");
+  }
+  ULogChannelOptions options;
+  options.channels = {"vehicle_attitude_setpoint.phi",
+                      "vehicle_attitude_setpoint.theta",
+                      "vehicle_attitude_setpoint.psi",
+                      "vehicle_attitude_setpoint.roll_body",
+                      "vehicle_attitude_setpoint.pitch_body",
+                      "vehicle_attitude_setpoint.yaw_body",
+                      "vehicle_attitude_setpoint.q_d_valid"};
+  const ULogChannels c = FlightLogFromULog(f, options);
+  size_t compared = 0;
+  double worst = 0;
+  for (size_t k = 0; k < c.log.rows(); ++k) {
+    if (c.log.data[7][k] == 0) continue;
+    ++compared;
+    for (int a = 0; a < 3; ++a) {
+      // Angles as the shortest difference on the circle (yaw wraps at pi).
+      const double d =
+          std::remainder(c.log.data[static_cast<size_t>(1 + a)][k] -
+                             c.log.data[static_cast<size_t>(4 + a)][k],
+                         2 * M_PI);
+      worst = std::max(worst, std::abs(d));
+    }
+  }
+  ASSERT_GT(compared, 1000u);
+  // q_d and the angles are logged as floats (2^-24 relative): 1e-6 rad; the
+  // 3272 setpoints of the sample agree to 3.9e-8.
+  EXPECT_LT(worst, 1e-6) << compared << " samples compared";
+}
+
 // ---------------------------------------------------------------------------
 // Hand-built logs: what each message type gives.
 
