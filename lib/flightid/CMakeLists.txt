@@ -1,5 +1,7 @@
 # Layers, bottom to top (a PUBLIC link means "may include"; see README.md in this folder):
-#   core -> atmosphere, frames -> models -> simulate, trim -> modes -> identify -> validate -> report
+#   core -> atmosphere, frames -> models -> simulate, trim -> modes -> frequency -> identify
+#   -> validate -> report (frequency needs only core: it sits below identify so that identify can
+#   wrap its estimators)
 #   io depends on core only; apps may use everything.
 add_subdirectory(core)
 add_subdirectory(io)
@@ -10,6 +12,7 @@ add_subdirectory(inputs)
 add_subdirectory(simulate)
 add_subdirectory(trim)
 add_subdirectory(modes)
+add_subdirectory(frequency)
 add_subdirectory(identify)
 add_subdirectory(validate)
 add_subdirectory(report)
@@ -19,5 +22,5 @@ add_library(flightid INTERFACE)
 set_target_properties(flightid PROPERTIES EXPORT_NAME flightid)
 target_link_libraries(flightid INTERFACE
   flightid_core flightid_io flightid_atmosphere flightid_frames flightid_models
-  flightid_inputs flightid_simulate flightid_trim flightid_modes flightid_identify flightid_report flightid_validate)
+  flightid_inputs flightid_simulate flightid_trim flightid_modes flightid_frequency flightid_identify flightid_report flightid_validate)
 install(TARGETS flightid EXPORT flightidTargets)

@@ -1,0 +1,1 @@
+flightid_add_test(frequency fourier_transform_test)
