@@ -1,3 +1,4 @@
 flightid_add_test(frequency fourier_transform_test)
 flightid_add_test(frequency frequency_regression_test)
 flightid_add_test(frequency frequency_output_error_test DEPS Ceres::ceres)
+flightid_add_test(frequency spectral_estimates_test)
