@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <random>
-#include <unsupported/Eigen/FFT>
 
 #include "flightid/core/error.h"
 #include "flightid/frequency/transfer_function.h"
@@ -13,47 +12,6 @@
 
 namespace flightid {
 namespace {
-
-// A random-phase multisine: a sinusoid at every frequency 2 pi k / T_table in
-// [0.05, 16] rad/s, random phases, equal amplitudes (a dense, flat input
-// spectrum: every analysis bin of 2 pi / 20 rad/s holds about 16 of them, so
-// the windowed estimates see a smooth spectrum rather than a few lines),
-// scaled to standard deviation `sigma`. Tabulated by one inverse FFT on the
-// grid `step` that RK4 reads (t on the grid).
-class RandomMultisine {
- public:
-  RandomMultisine(unsigned seed, double sigma, double step, double duration) {
-    Eigen::Index N = 1;
-    while (static_cast<double>(N) * step < duration) N *= 2;
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> phase(0, 2 * M_PI);
-    std::vector<std::complex<double>> X(static_cast<size_t>(N)), x;
-    const double dw = 2 * M_PI / (static_cast<double>(N) * step);
-    for (Eigen::Index k = 1; k < N / 2; ++k) {
-      const double w = static_cast<double>(k) * dw;
-      if (w >= 0.05 && w <= 16.0)
-        X[static_cast<size_t>(k)] = std::polar(1.0, phase(rng));
-    }
-    Eigen::FFT<double> fft;
-    fft.inv(x, X);
-    values_.resize(x.size());
-    double sum2 = 0;
-    for (size_t i = 0; i < x.size(); ++i)
-      values_[i] = x[i].real(), sum2 += values_[i] * values_[i];
-    const double scale =
-        sigma / std::sqrt(sum2 / static_cast<double>(x.size()));
-    for (double& v : values_) v *= scale;
-    step_ = step;
-  }
-  double operator()(double t) const {
-    const long i = std::lround(t / step_);
-    return i >= 0 && i < static_cast<long>(values_.size()) ? values_[i] : 0.0;
-  }
-
- private:
-  double step_ = 0;
-  std::vector<double> values_;
-};
 
 // Two inputs into one output: y = H1 x1 + H2 x2 + n with H1 = q/elevator of
 // the short period and H2 = 2 / (s + 2), x2 = 0.6 x1 + 0.8 e (correlated:
@@ -80,8 +38,10 @@ struct TwoInputFlight {
     model.outputs = {{"y", "rad/s"}};
     const int substeps = 4;
     const double h = kDt / substeps;
-    const RandomMultisine x1(testing::Seed(), 0.02, h / 2, kDuration + 1);
-    const RandomMultisine e(testing::Seed() + 7, 0.02, h / 2, kDuration + 1);
+    const testing::RandomMultisine x1(testing::Seed(), 0.02, h / 2,
+                                      kDuration + 1);
+    const testing::RandomMultisine e(testing::Seed() + 7, 0.02, h / 2,
+                                     kDuration + 1);
     const Eigen::Index n = static_cast<Eigen::Index>(kDuration / kDt) + 1;
     const testing::SimulatedRecord r = testing::SimulateRk4(
         model,
@@ -243,8 +203,8 @@ TEST(SpectralEstimates, CompositeOfThreeWindows) {
   const int substeps = 4;
   const StateSpaceModel model =
       testing::ShortPeriod(testing::ShortPeriodTruth());
-  const RandomMultisine x(testing::Seed() + 3, 0.02, dt / substeps / 2,
-                          duration + 1);
+  const testing::RandomMultisine x(testing::Seed() + 3, 0.02, dt / substeps / 2,
+                                   duration + 1);
   const Eigen::Index n = static_cast<Eigen::Index>(duration / dt) + 1;
   const testing::SimulatedRecord r = testing::SimulateRk4(
       model, [&](double t) { return Eigen::VectorXd::Constant(1, x(t)); }, dt,

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <unsupported/Eigen/FFT>
 #include <vector>
 
 #include "flightid/core/state_space.h"
@@ -40,6 +41,47 @@ struct Multisine {
   }
 };
 
+// A random-phase multisine: a sinusoid at every frequency 2 pi k / T_table in
+// [0.05, 16] rad/s, random phases, equal amplitudes (a dense, flat input
+// spectrum: every analysis bin of 2 pi / 20 rad/s holds about 16 of them, so
+// the windowed estimates see a smooth spectrum rather than a few lines),
+// scaled to standard deviation `sigma`. Tabulated by one inverse FFT on the
+// grid `step` that RK4 reads (t on the grid).
+class RandomMultisine {
+ public:
+  RandomMultisine(unsigned seed, double sigma, double step, double duration) {
+    Eigen::Index N = 1;
+    while (static_cast<double>(N) * step < duration) N *= 2;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> phase(0, 2 * M_PI);
+    std::vector<std::complex<double>> X(static_cast<size_t>(N)), x;
+    const double dw = 2 * M_PI / (static_cast<double>(N) * step);
+    for (Eigen::Index k = 1; k < N / 2; ++k) {
+      const double w = static_cast<double>(k) * dw;
+      if (w >= 0.05 && w <= 16.0)
+        X[static_cast<size_t>(k)] = std::polar(1.0, phase(rng));
+    }
+    Eigen::FFT<double> fft;
+    fft.inv(x, X);
+    values_.resize(x.size());
+    double sum2 = 0;
+    for (size_t i = 0; i < x.size(); ++i)
+      values_[i] = x[i].real(), sum2 += values_[i] * values_[i];
+    const double scale =
+        sigma / std::sqrt(sum2 / static_cast<double>(x.size()));
+    for (double& v : values_) v *= scale;
+    step_ = step;
+  }
+  double operator()(double t) const {
+    const long i = std::lround(t / step_);
+    return i >= 0 && i < static_cast<long>(values_.size()) ? values_[i] : 0.0;
+  }
+
+ private:
+  double step_ = 0;
+  std::vector<double> values_;
+};
+
 struct SimulatedRecord {
   Eigen::MatrixXd inputs;   // samples x inputs
   Eigen::MatrixXd states;   // samples x states
@@ -47,7 +89,7 @@ struct SimulatedRecord {
 };
 
 // x' = A x + B u(t - delay), y = C x + D u(t - delay), x(0) = 0, sampled at
-// t_k = k dt, k = 0 .. n-1. `inputs` holds u(t_k - delay).
+// t_k = k dt, k = 0 .. n-1. `inputs` holds the commanded u(t_k) (not delayed).
 inline SimulatedRecord SimulateRk4(
     const StateSpaceModel& model,
     const std::function<Eigen::VectorXd(double)>& u,
@@ -68,7 +110,7 @@ inline SimulatedRecord SimulateRk4(
   for (Eigen::Index k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * dt;
     const Eigen::VectorXd uk = u(t - delay_s);
-    r.inputs.row(k) = uk.transpose();
+    r.inputs.row(k) = u(t).transpose();
     r.states.row(k) = x.transpose();
     r.outputs.row(k) = (model.C * x + model.D * uk).transpose();
     for (int s = 0; s < substeps; ++s) {
