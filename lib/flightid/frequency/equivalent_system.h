@@ -1,8 +1,8 @@
 // Low-order equivalent systems (LOES): a transfer function with a time delay
-// fitted to a frequency response (MIL-STD-1797A, Appendix A, the equivalent-
-// system criteria; Hodgkinson, "Aircraft Handling Qualities", AIAA 1999,
-// ch. 3; Tischler & Remple, "Aircraft and Rotorcraft System Identification",
-// 2nd ed., AIAA 2012, ch. 12).
+// fitted to a frequency response (MIL-STD-1797A, the equivalent-system
+// criteria; Hodgkinson, "Aircraft Handling Qualities", AIAA 1999; Tischler &
+// Remple, "Aircraft and Rotorcraft System Identification", 2nd ed., AIAA 2012,
+// ch. 12).
 //
 // The model (s = jw; numerator and denominator orders as options):
 //   T(s) = K prod_i (s + z_i) e^{-tau s}
@@ -26,9 +26,8 @@
 // minimized by Ceres (Levenberg-Marquardt, autodiff) on the residuals
 // sqrt((20/n) W_gamma W_g) (|H|_dB - |T|_dB) and sqrt((20/n) W_gamma W_p)
 // (angle H - angle T), so J = sum of the squared residuals. Guidance
-// (Tischler & Remple ch. 12; MIL-STD-1797A): J <= 100 is a good match
-// (J <= 50 for single-input fits in CIFER practice); larger J means the
-// low-order form does not describe the response.
+// (Tischler & Remple ch. 12; MIL-STD-1797A): J <= 100 is a good match;
+// larger J means the low-order form does not describe the response.
 //
 // Standard errors: from the Gauss-Newton Hessian with the residual variance,
 //   Cov = s^2 (R^T R)^-1,  s^2 = J / (2n - p),  R the Jacobian of the

@@ -18,11 +18,12 @@
 // problem has 2M real equations of variance s^2 = sigma^2 / 2, estimated by
 //   s^2 = (Z - X theta)^H (Z - X theta) / (2M - p),
 //   Cov(theta) = s^2 [Re(X^H X)]^-1.
-// This is Klein & Morelli's estimate of the residual variance and covariance
-// written for the real-stacked residuals: their sigma^2 is the variance of the
-// complex residual, E|v|^2, and only half of it lies along each of Re and Im.
-// (The Monte Carlo test in tests/frequency/frequency_regression_test.cc checks
-// that the scatter of theta matches this covariance.) At frequencies closer
+// In terms of the complex residual's variance E|v|^2 = sigma^2 this is
+// Cov = (sigma^2 / 2) [Re(X^H X)]^-1: only half of sigma^2 lies along each of
+// Re and Im. A covariance written as |v|^2 / (M - p) [Re(X^H X)]^-1 states the
+// variances about twice too large. (The Monte Carlo test in
+// tests/frequency/frequency_regression_test.cc checks that the scatter of
+// theta matches the covariance used here.) At frequencies closer
 // than 2 pi / T the residuals are correlated and these bounds are optimistic.
 //
 // The dependent variable: the transform of x' follows from X by parts,

@@ -1,6 +1,6 @@
 // Real-time frequency-domain identification (Morelli, "Real-time parameter
 // estimation in the frequency domain", J. Guidance, Control, and Dynamics
-// 23(5), 2000, 812-818; Klein & Morelli, AIAA 2006, sec. 7 and 9): the finite
+// 23(5), 2000; Klein & Morelli, AIAA 2006, ch. 7): the finite
 // Fourier transforms at a fixed frequency set are updated sample by sample,
 //   X_k(w) = X_{k-1}(w) + x_k e^{-j w k dt} dt,
 //   e^{-j w k dt} = e^{-j w (k-1) dt} e^{-j w dt}    (the rotation

@@ -20,7 +20,7 @@
 //   H = G_xy / G_xx,    gamma^2 = |G_xy|^2 / (G_xx G_yy),
 //   eps(|H|) = sqrt(1 - gamma^2) / (|gamma| sqrt(2 n)),   sd(angle H) = eps
 //   rad,
-// (normalized random errors, Bendat & Piersol Table 9.6), n the effective
+// (normalized random errors, Bendat & Piersol ch. 9), n the effective
 // number of averages. With overlapped windows the segments are not
 // independent; n is Welch's (1967) equivalent count for white Gaussian data,
 //   1/n = (1/K) [1 + 2 sum_{j=1}^{K-1} (1 - j/K) rho(j)],
@@ -43,7 +43,7 @@
 // G_nn = (1 - gamma^2_{ay.r}) G_yy.r) and q - 1 degrees of freedom spent on
 // the conditioning.
 //
-// Composite of several window lengths (Tischler & Remple sec. 8.7, CIFER's
+// Composite of several window lengths (Tischler & Remple ch. 8, CIFER's
 // COMPOSITE, here in closed form): at each frequency the windows' spectra
 // G_xx, G_yy, G_xy are averaged with weights 1 / eps_k^2 (eps_k the random
 // error of |H| of window k); H and gamma^2 follow from the averaged spectra.
