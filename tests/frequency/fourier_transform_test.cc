@@ -16,9 +16,9 @@ namespace {
 using Complex = std::complex<double>;
 const Complex kJ(0.0, 1.0);
 
-// x(t) = e^{-sigma t} sin(w0 t) = (e^{l1 t} - e^{l2 t}) / 2j, l = -sigma +- j
-// w0, so f(t) = x(t) e^{-j w t} = (e^{m1 t} - e^{m2 t}) / 2j with m_i = l_i - j
-// w:
+// x(t) = e^{-sigma t} sin(w0 t) = (e^{l1 t} - e^{l2 t}) / 2j with
+// l = -sigma +- j w0, so f(t) = x(t) e^{-j w t} = (e^{m1 t} - e^{m2 t}) / 2j
+// with m_i = l_i - j w:
 //   f^(n)(t) = (m1^n e^{m1 t} - m2^n e^{m2 t}) / 2j,
 //   integral_0^T f dt = ((e^{m1 T} - 1)/m1 - (e^{m2 T} - 1)/m2) / 2j.
 struct DampedSine {
@@ -140,8 +140,8 @@ TEST(FiniteFourierTransform, CubicRuleIsFourthOrderUpToNyquist) {
 
 // Cubic interpolation reproduces a cubic, so the rule is exact to rounding for
 // x = 1 + 2 t - 0.3 t^2 + 0.05 t^3:
-//   I_n = integral_0^T t^n e^{-jwt} dt = (T^n e^{-jwT} - 0^n)/(-jw) + n
-//   I_{n-1}/(jw).
+//   I_n = integral_0^T t^n e^{-jwt} dt
+//       = (T^n e^{-jwT} - 0^n) / (-jw) + n I_{n-1} / (jw).
 TEST(FiniteFourierTransform, CubicRuleIsExactForCubics) {
   const double dt = 0.05, T = 5.0;
   const Eigen::Index n = 101;

@@ -1,3 +1,4 @@
+// clang-format off
 // Low-order equivalent systems (LOES): a transfer function with a time delay
 // fitted to a frequency response (MIL-STD-1797A, the equivalent-system
 // criteria; Hodgkinson, "Aircraft Handling Qualities", AIAA 1999; Tischler &
@@ -13,16 +14,13 @@
 //   |T|_dB = 20 log10|K| + sum_i 10 log10(w^2 + z_i^2)
 //            - sum_j 10 log10((wn_j^2 - w^2)^2 + (2 zeta_j wn_j w)^2)
 //            - sum_l 10 log10(w^2 + p_l^2) - 20 k log10 w,
-//   angle T = angle K + sum_i atan2(w, z_i) - sum_j atan2(2 zeta_j wn_j w,
-//   wn_j^2 - w^2)
-//            - sum_l atan2(w, p_l) - 90 k - (180/pi) w tau            (deg;
-//            angle K = 0 or 180).
+//   angle T = angle K + sum_i atan2(w, z_i) - sum_j atan2(2 zeta_j wn_j w, wn_j^2 - w^2)
+//             - sum_l atan2(w, p_l) - 90 k - (180/pi) w tau     (deg; angle K = 0 or 180).
 //
 // The mismatch cost over the n frequencies of the band (MIL-STD-1797A; CIFER's
 // NAVFIT), with the phase difference wrapped to (-180, 180]:
-//   J = (20/n) sum_w W_gamma [W_g (|H|_dB - |T|_dB)^2 + W_p (angle H - angle
-//   T)^2], W_g = 1 (per dB^2),  W_p = 0.01745 (per deg^2),  W_gamma = [1.58 (1
-//   - e^{-gamma^2})]^2,
+//   J = (20/n) sum_w W_gamma [W_g (|H|_dB - |T|_dB)^2 + W_p (angle H - angle T)^2],
+//   W_g = 1 (per dB^2),  W_p = 0.01745 (per deg^2),  W_gamma = [1.58 (1 - e^{-gamma^2})]^2,
 // minimized by Ceres (Levenberg-Marquardt, autodiff) on the residuals
 // sqrt((20/n) W_gamma W_g) (|H|_dB - |T|_dB) and sqrt((20/n) W_gamma W_p)
 // (angle H - angle T), so J = sum of the squared residuals. Guidance
@@ -30,12 +28,12 @@
 // larger J means the low-order form does not describe the response.
 //
 // Standard errors: from the Gauss-Newton Hessian with the residual variance,
-//   Cov = s^2 (R^T R)^-1,  s^2 = J / (2n - p),  R the Jacobian of the
-//   residuals,
+//   Cov = s^2 (R^T R)^-1,  s^2 = J / (2n - p),  R the Jacobian of the residuals,
 // i.e. the weights are taken as relative and their common scale is estimated
 // from the fit (an insensitivity-style bound; the weights are not the inverse
 // variances of the frequency-response errors, so this is an estimate of the
 // scatter, not a Cramer-Rao bound).
+// clang-format on
 #pragma once
 
 #include <ceres/ceres.h>

@@ -1,3 +1,4 @@
+// clang-format off
 // The finite Fourier transform of sampled signals at any chosen frequencies
 // (Klein & Morelli, "Aircraft System Identification", AIAA 2006, ch. 7;
 // the approach of Morelli's SIDPAC, which evaluates it by the chirp-z
@@ -6,32 +7,28 @@
 // Sign convention: e^{-j w t}, w in rad/s, time measured from the first
 // sample, t_k = k dt, k = 0 .. N-1, T = (N - 1) dt.
 //
-//   X(w) = integral_0^T x(t) e^{-j w t} dt              (finite Fourier
-//   integral)
+//   X(w) = integral_0^T x(t) e^{-j w t} dt              (finite Fourier integral)
 //
-// approximated by one of three rules (theta = w dt, S(w) = sum_k x_k e^{-j
-// theta k}):
+// approximated by one of three rules (theta = w dt, S(w) = sum_k x_k e^{-j theta k}):
 //
 //   kEuler        X = dt S(w)
-//                 the rectangle rule of Klein & Morelli's discrete
-//                 approximation; it is the sum the real-time recursion updates
+//                 the rectangle rule of Klein & Morelli's discrete approximation;
+//                 it is the sum the real-time recursion updates
 //                 (flightid/frequency/recursive_fourier.h).
 //   kTrapezoidal  X = dt [S(w) - x_0 / 2 - x_{N-1} e^{-j theta (N-1)} / 2]
 //                 the end points at half weight. By the Euler-Maclaurin formula
 //                 (f = x e^{-j w t}):
-//                   X_trap - X = dt^2/12 [f'(T) - f'(0)] - dt^4/720 [f'''(T) -
-//                   f'''(0)] + O(dt^6)
+//                   X_trap - X = dt^2/12 [f'(T) - f'(0)] - dt^4/720 [f'''(T) - f'''(0)] + O(dt^6)
 //                 and X_Euler - X = dt/2 [f(0) + f(T)] + (X_trap - X).
 //   kCubic        the end-corrected rule of Press, Teukolsky, Vetterling &
 //                 Flannery, "Numerical Recipes", 3rd ed., sec. 13.9 (cubic
 //                 interpolation of x, the exponential integrated exactly):
 //                   X = dt {W(theta) S(w) + sum_{i=0..3} conj(a_i(theta)) x_i
-//                          + e^{-j theta (N-1)} sum_{i=0..3} a_i(theta)
-//                          x_{N-1-i}}
-//                 with Numerical Recipes' W and a_i (written there for e^{+j w
-//                 t}, hence the conjugates here). The error is that of
-//                 piecewise cubic interpolation of x alone, independent of w up
-//                 to the Nyquist frequency:
+//                          + e^{-j theta (N-1)} sum_{i=0..3} a_i(theta) x_{N-1-i}}
+//                 with Numerical Recipes' W and a_i (written there for e^{+j w t},
+//                 hence the conjugates here). The error is that of piecewise
+//                 cubic interpolation of x alone, independent of w up to the
+//                 Nyquist frequency:
 //                   |X_cubic - X| <= (1/24) dt^4 T max|x''''|.
 //
 // Evaluation: S(w) for an arbitrary frequency vector by the direct recursion
@@ -41,6 +38,7 @@
 // Schafer & Rader, 1969; Bluestein's identity m k = (m^2 + k^2 - (m - k)^2)/2
 // turns the sum into one convolution of length >= N + M - 1, done with FFTs).
 // Both give the same S to rounding.
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// clang-format off
 // Output error in the frequency domain (Klein & Morelli, "Aircraft System
 // Identification", AIAA 2006, ch. 7, frequency-domain output error; the
 // relaxation of the noise covariance as in time-domain output error, Maine &
@@ -7,8 +8,7 @@
 // outputs (flightid/frequency/fourier_transform.h) and G(jw; theta) the
 // transfer-function matrix of a parameterized linear model
 // (flightid/frequency/transfer_function.h), the residual at frequency w_m is
-//   v(w_m) = Z(w_m) - G(j w_m; theta) U(w_m)            (one complex value per
-//   output).
+//   v(w_m) = Z(w_m) - G(j w_m; theta) U(w_m)            (one complex value per output).
 // For white measurement noise the v_i(w_m) are circular complex Gaussian,
 // independent over outputs and (at frequencies spaced by 2 pi / T or more)
 // over frequency, E|v_i|^2 = R_i (R_i = dt T r_i for noise variance r_i per
@@ -21,14 +21,14 @@
 // Ceres sees 2 real residuals per output and frequency, Re v_i and Im v_i
 // times sqrt(2 / R_i) (unit variance), so its cost 1/2 sum r^2 is the first
 // sum of J and its Gauss-Newton matrix the Fisher information:
-//   F = sum_m sum_i (2 / R_i) Re(dv_i/dtheta^H dv_i/dtheta),   Cov(theta) =
-//   F^-1
+//   F = sum_m sum_i (2 / R_i) Re(dv_i/dtheta^H dv_i/dtheta),   Cov(theta) = F^-1
 // (the Cramer-Rao bounds sqrt(diag F^-1)). The input transforms are taken as
 // exact (noise on the inputs biases output error, here as in the time domain).
 //
 // The model relation Y = G U holds for the finite transforms only up to the
 // initial- and final-condition terms C (jwI - A)^-1 (x(0) - x(T) e^{-jwT}): the
 // record should start and end at trim.
+// clang-format on
 #pragma once
 
 #include <ceres/ceres.h>

@@ -1,3 +1,4 @@
+// clang-format off
 // Equation error in the frequency domain: complex linear least squares on
 // finite Fourier transforms (Klein & Morelli, "Aircraft System
 // Identification", AIAA 2006, ch. 7, the frequency-domain equation-error
@@ -30,6 +31,7 @@
 //   integral_0^T x' e^{-jwt} dt = j w X(w) + x(T) e^{-jwT} - x(0),
 // so no numerical derivative is needed; the end terms vanish when the
 // maneuver starts and ends at trim, and Klein & Morelli use j w X alone.
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>

@@ -1,10 +1,10 @@
+// clang-format off
 // Real-time frequency-domain identification (Morelli, "Real-time parameter
 // estimation in the frequency domain", J. Guidance, Control, and Dynamics
 // 23(5), 2000; Klein & Morelli, AIAA 2006, ch. 7): the finite
 // Fourier transforms at a fixed frequency set are updated sample by sample,
 //   X_k(w) = X_{k-1}(w) + x_k e^{-j w k dt} dt,
-//   e^{-j w k dt} = e^{-j w (k-1) dt} e^{-j w dt}    (the rotation
-//   precomputed),
+//   e^{-j w k dt} = e^{-j w (k-1) dt} e^{-j w dt}    (the rotation precomputed),
 // so each sample costs one complex rotation per frequency and one real-times-
 // complex multiply-add per frequency and channel, independent of the record
 // length. The phasors are recomputed from cos/sin every 1024 samples so the
@@ -16,9 +16,11 @@
 //                                                     need not be at trim now),
 //   theta_i = [Re(X^H X)]^-1 Re(X^H Z_i),   Cov = s^2 [Re(X^H X)]^-1,
 // with X the transforms of the equation's regressors. With the trapezoidal
-// rule the sums are corrected at solve time (X - dt (x_0 + x_k e^{-j w
-// t_k})/2), so the rule costs nothing per sample; the estimates equal those of
-// the batch EstimateStateEquations with the same rule on the record so far.
+// rule the sums are corrected at solve time,
+//   X - dt (x_0 + x_k e^{-j w t_k}) / 2,
+// so the rule costs nothing per sample; the estimates equal those of the batch
+// EstimateStateEquations with the same rule on the record so far.
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// clang-format off
 // Non-parametric frequency responses from averaged, windowed, overlapped
 // segments (Welch's method; Bendat & Piersol, "Random Data", 4th ed., Wiley
 // 2010, ch. 7, 9 and 11; Tischler & Remple, "Aircraft and Rotorcraft System
@@ -18,8 +19,7 @@
 //
 // Single input (Bendat & Piersol sec. 9.1-9.2):
 //   H = G_xy / G_xx,    gamma^2 = |G_xy|^2 / (G_xx G_yy),
-//   eps(|H|) = sqrt(1 - gamma^2) / (|gamma| sqrt(2 n)),   sd(angle H) = eps
-//   rad,
+//   eps(|H|) = sqrt(1 - gamma^2) / (|gamma| sqrt(2 n)),   sd(angle H) = eps rad,
 // (normalized random errors, Bendat & Piersol ch. 9), n the effective
 // number of averages. With overlapped windows the segments are not
 // independent; n is Welch's (1967) equivalent count for white Gaussian data,
@@ -34,10 +34,8 @@
 //   multiple coherence   gamma^2_{y:x} = G_xy^H G_xx^-1 G_xy / G_yy,
 //   partial coherence of input a with the others r removed (Schur complements):
 //     G_aa.r = G_aa - G_ar G_rr^-1 G_ra,   G_ay.r = G_ay - G_ar G_rr^-1 G_ry,
-//     G_yy.r = G_yy - G_yr G_rr^-1 G_ry,   gamma^2_{ay.r} = |G_ay.r|^2 /
-//     (G_aa.r G_yy.r),
-//   eps(|H_a|) = sqrt(1 - gamma^2_{ay.r}) / (|gamma_{ay.r}| sqrt(2 (n - q +
-//   1))),
+//     G_yy.r = G_yy - G_yr G_rr^-1 G_ry,   gamma^2_{ay.r} = |G_ay.r|^2 / (G_aa.r G_yy.r),
+//   eps(|H_a|) = sqrt(1 - gamma^2_{ay.r}) / (|gamma_{ay.r}| sqrt(2 (n - q + 1))),
 // the single-input formula with the partial coherence (the residual noise
 // spectrum over the conditioned input spectrum: Var H_a = G_nn / (n G_aa.r),
 // G_nn = (1 - gamma^2_{ay.r}) G_yy.r) and q - 1 degrees of freedom spent on
@@ -52,6 +50,7 @@
 // composite's random error is the smallest eps_k of the windows: the windows
 // use the same data, so treating them as independent (1 / sum 1/eps_k^2)
 // would claim too much.
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>

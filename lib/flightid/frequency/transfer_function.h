@@ -1,3 +1,4 @@
+// clang-format off
 // Transfer-function matrices of linear state-space models whose entries are
 // affine in a parameter vector theta, evaluated once for every scalar type
 // (double, ceres::Jet), so output error in the frequency domain gets exact
@@ -6,8 +7,7 @@
 //
 //   x' = A x + B u,  y = C x + D u,
 //   G(jw) = C (jw I - A)^-1 B + D,           Y(w) = G(jw) U(w)  (e^{-jwt}),
-//   M(theta) = M_nominal + sum_e scale_e theta_{p_e} E_{r_e c_e},  M in {A, B,
-//   C, D}.
+//   M(theta) = M_nominal + sum_e scale_e theta_{p_e} E_{r_e c_e},  M in {A, B, C, D}.
 //
 // The complex solve (jw I - A) X = B is done in real arithmetic, so the Jet
 // type never enters std::complex: with X = X_r + j X_i,
@@ -15,6 +15,7 @@
 //   [ w I   -A  ] [X_i] = [0],     G = (C X_r + D) + j C X_i,
 // by Gaussian elimination with partial pivoting on the values (the pivot order
 // is that of the double part, so the derivatives follow the same arithmetic).
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>
