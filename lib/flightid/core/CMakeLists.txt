@@ -1,3 +1,3 @@
 flightid_add_library(core
-  SOURCES atomic_file.cc cleanup_on_signal.cc error.cc expression.cc json_writer.cc memory.cc model_definition.cc names.cc sha256.cc units.cc state_space.cc
+  SOURCES cleanup_on_signal.cc error.cc expression.cc json_writer.cc memory.cc model_definition.cc names.cc output_set.cc sha256.cc units.cc state_space.cc
   DEPS Eigen3::Eigen)
