@@ -6,3 +6,11 @@ flightid_add_test(core atomic_file_test)
 flightid_add_test(core json_writer_test)
 flightid_add_test(core sha256_test)
 flightid_add_test(core output_set_test)
+# The kill test starts output_set_writer and kills it 200 times (about 20 s).
+add_executable(output_set_writer output_set_writer.cc)
+target_compile_options(output_set_writer PRIVATE ${FLIGHTID_WARNINGS})
+target_link_libraries(output_set_writer PRIVATE flightid_core)
+flightid_add_test(core output_set_kill_test)
+add_dependencies(test_core_output_set_kill_test output_set_writer)
+target_compile_definitions(test_core_output_set_kill_test PRIVATE
+  FLIGHTID_OUTPUT_SET_WRITER="$<TARGET_FILE:output_set_writer>")
