@@ -1,7 +1,8 @@
 // The kill test of output sets: tests/core/output_set_writer.cc commits sets
-// of four files (one of several MB) into a folder in a loop, and is killed
-// with SIGINT or SIGKILL at seeded random moments, 200 times, half of them
-// with the two-rename scheme. After each kill the folder must hold a complete
+// of three or four files (one of 3 MB) into a folder in a loop, and is killed
+// with SIGINT or SIGKILL at seeded random moments, 200 times: 100 with
+// RENAME_EXCHANGE and, at the same time in another folder, 100 with the
+// two-rename scheme. After each kill the folder must hold a complete
 // set of the transaction before the kill or of the one in flight, every file
 // with that transaction's exact contents and no file of another set; after a
 // SIGINT no temporary of the killed writer is left, and when it had committed
@@ -146,20 +147,35 @@ long SetIn(const std::string& parent,
   }
 }
 
-TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
-  const auto start = Clock::now();
-  const std::string parent =
-      ::testing::TempDir() + "output_set_kill_" + std::to_string(::getpid());
+struct KillStudy {
+  std::string failure;  // empty: every kill left a complete set
+  int kills = 0;
+  double first_commit = 0, per_transaction = 0, window = 0;
+  int after_commits = 0, old_sets = 0, new_sets = 0, aside = 0;
+  int left_by_sigkill = 0;
+};
+
+// `kills` kills of writers of parent/fit, with one scheme of commit.
+KillStudy Kills(const std::string& parent,
+                bool fallback,
+                int kills,
+                unsigned seed) {
+  KillStudy study;
+  study.kills = kills;
   fs::remove_all(parent);
   fs::create_directories(parent);
   const std::string dir = parent + "/fit";
   const std::string log = parent + ".log";
+  auto fail = [&](const std::string& what) {
+    study.failure = what + "; the writer's messages: " + testing::ReadFile(log);
+    return study;
+  };
 
   // How long a writer takes to its first commit and per transaction after
   // it, here and now (it depends on the disk, the load and the build type):
   // the kills are spread uniformly from the writer's start to two
   // transactions after its first commit.
-  Writer calibrate = Start(dir, 1, false, log);
+  Writer calibrate = Start(dir, 1, fallback, log);
   const auto t0 = Clock::now();
   std::vector<double> at;  // seconds from the start to each commit
   char c;
@@ -170,22 +186,19 @@ TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
   ::kill(calibrate.pid, SIGINT);
   ::waitpid(calibrate.pid, nullptr, 0);
   Committed(calibrate.out);
-  ASSERT_EQ(at.size(), 6u) << testing::ReadFile(log);
-  const double first_commit = at[0];
-  const double per_transaction = (at[5] - at[0]) / 5;
+  if (at.size() != 6) return fail("the calibration writer did not commit");
+  study.first_commit = at[0];
+  study.per_transaction = (at[5] - at[0]) / 5;
+  study.window = study.first_commit + 2 * study.per_transaction;
   std::string why;
   long previous = SetIn(parent, dir, &why);
-  ASSERT_GT(previous, 0) << why;
-  const double window = first_commit + 2 * per_transaction;
+  if (previous <= 0) return fail("after the calibration: " + why);
 
-  std::mt19937 random(testing::Seed());
-  std::uniform_real_distribution<double> delay(0.0, window);
-  constexpr int kKills = 200;
-  int old_sets = 0, new_sets = 0, left_by_sigkill = 0, aside = 0,
-      after_commits = 0;
-  for (int i = 0; i < kKills; ++i) {
-    const bool fallback = i % 2 == 1;
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> delay(0.0, study.window);
+  for (int i = 0; i < kills; ++i) {
     const int signal = (random() % 2) ? SIGINT : SIGKILL;
+    const char* name = signal == SIGINT ? "SIGINT" : "SIGKILL";
     // Odd transactions write extra.txt, even ones do not.
     const long writer_first = 1000 * (i + 1) + static_cast<long>(random() % 2);
     const double wait = delay(random);
@@ -195,65 +208,96 @@ TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
     int status = 0;
     ::waitpid(w.pid, &status, 0);
     const std::vector<long> committed = Committed(w.out);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal)
-        << "kill " << i << ": the writer ended otherwise (status " << status
-        << "): " << testing::ReadFile(log);
+    const std::string kill = "kill " + std::to_string(i) + " (" + name +
+                             " after " + std::to_string(wait * 1e3) + " ms)";
+    if (!(WIFSIGNALED(status) && WTERMSIG(status) == signal)) {
+      return fail(kill + ": the writer ended otherwise (status " +
+                  std::to_string(status) + ")");
+    }
     // The folder holds the set before the kill, or the one in flight (it may
     // have been committed without being reported).
     const long before = committed.empty() ? previous : committed.back();
-    after_commits += !committed.empty();
     const long next = committed.empty() ? writer_first : committed.back() + 1;
-    if (!fs::exists(dir)) ++aside;
+    study.after_commits += !committed.empty();
+    if (!fs::exists(dir)) ++study.aside;
     const long now = SetIn(parent, dir, &why);
-    ASSERT_GE(now, 0) << "kill " << i << " after " << wait * 1e3
-                      << " ms: " << why;
-    const bool is_before = now == before;
-    ASSERT_TRUE(is_before || now == next)
-        << "kill " << i << ": the folder holds transaction " << now
-        << ", expected " << before << " or the next";
-    (is_before ? old_sets : new_sets)++;
+    if (now < 0) return fail(kill + ": " + why);
+    if (now != before && now != next) {
+      return fail(kill + ": the folder holds transaction " +
+                  std::to_string(now) + ", expected " + std::to_string(before) +
+                  " or " + std::to_string(next));
+    }
+    (now == before ? study.old_sets : study.new_sets)++;
     const std::string mine = "-" + std::to_string(w.pid) + "-";
     std::set<std::string> left = Entries(parent);
     left.erase("fit");
     if (signal == SIGINT) {
       for (const std::string& e : left) {
-        EXPECT_EQ(e.find(mine), std::string::npos)
-            << "kill " << i << " (SIGINT) left its temporary " << e;
+        if (e.find(mine) != std::string::npos) {
+          return fail(kill + " left its temporary " + e);
+        }
       }
-      if (!committed.empty()) {
-        EXPECT_TRUE(left.empty())
-            << "kill " << i << " (SIGINT, after a commit) left "
-            << *left.begin();
+      // After a commit the writer had swept the parent at its start.
+      if (!committed.empty() && !left.empty()) {
+        return fail(kill + ", after a commit, left " + *left.begin());
       }
     } else if (!left.empty()) {
-      ++left_by_sigkill;
+      ++study.left_by_sigkill;
     }
     previous = now;
   }
   // The last writer sweeps what the SIGKILLs left and leaves nothing itself.
-  Writer last = Start(dir, 1000 * (kKills + 1), false, log);
+  Writer last = Start(dir, 1000 * (kills + 1), fallback, log);
   for (int n = 0; n < 2 && ::read(last.out, &c, 1) == 1;) n += c == '\n';
   ::kill(last.pid, SIGINT);
   ::waitpid(last.pid, nullptr, 0);
   Committed(last.out);
-  EXPECT_EQ(Entries(parent), (std::set<std::string>{"fit"}));
-  EXPECT_GT(SetIn(parent, dir, &why), 0) << why;
+  const std::set<std::string> left = Entries(parent);
+  if (left != std::set<std::string>{"fit"}) {
+    return fail("the last writer left " + *left.rbegin());
+  }
+  if (SetIn(parent, dir, &why) <= 0) return fail("at the end: " + why);
   fs::remove_all(parent);
   fs::remove(log);
+  return study;
+}
+
+// Two studies of 100 kills side by side, one per scheme of commit (the two
+// cores each run one; the time of a study is mostly its writers' start and
+// the waits before each kill).
+TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
+  const auto start = Clock::now();
+  const std::string base =
+      ::testing::TempDir() + "output_set_kill_" + std::to_string(::getpid());
+  KillStudy exchange, fallback;
+  std::thread other([&] {
+    fallback = Kills(base + "_two_renames", true, 100, testing::Seed() + 1);
+  });
+  exchange = Kills(base + "_exchange", false, 100, testing::Seed());
+  other.join();
   const double seconds =
       std::chrono::duration<double>(Clock::now() - start).count();
-  std::cout << kKills << " kills in " << seconds << " s (first commit after "
-            << first_commit * 1e3 << " ms, then one every "
-            << per_transaction * 1e3 << " ms; kills within " << window * 1e3
-            << " ms of the start, " << after_commits
-            << " after the writer's first commit): " << old_sets
-            << " left the last committed set, " << new_sets
-            << " the set in flight (committed, not yet reported), " << aside
-            << " fell between the two renames; " << left_by_sigkill
-            << " SIGKILLs left temporaries, swept by the next writer\n";
-  // Both outcomes are seen, or the kills did not reach the commit.
-  EXPECT_GT(old_sets, 0);
-  EXPECT_GT(new_sets, 0);
+  EXPECT_EQ(exchange.failure, "");
+  EXPECT_EQ(fallback.failure, "");
+  std::cout << "200 kills in " << seconds << " s\n";
+  for (const auto& [scheme, s] :
+       {std::pair<const char*, const KillStudy&>{"exchange", exchange},
+        std::pair<const char*, const KillStudy&>{"two renames", fallback}}) {
+    std::cout << "  " << scheme << ": " << s.kills << " kills within "
+              << s.window * 1e3 << " ms of the writer's start (first commit "
+              << s.first_commit * 1e3 << " ms, then one every "
+              << s.per_transaction * 1e3 << " ms), " << s.after_commits
+              << " after a commit: " << s.old_sets
+              << " left the last committed set, " << s.new_sets
+              << " the set in flight (committed, not yet reported), " << s.aside
+              << " fell between the two renames; " << s.left_by_sigkill
+              << " SIGKILLs left temporaries, swept by the next writer\n";
+    // Both outcomes are seen, or the kills did not reach the commit.
+    if (s.failure.empty()) {
+      EXPECT_GT(s.old_sets, 0) << scheme;
+      EXPECT_GT(s.new_sets, 0) << scheme;
+    }
+  }
 }
 
 }  // namespace

@@ -472,10 +472,15 @@ bool IsEarlierTemporary(const std::string& entry, std::string* name) {
   return true;
 }
 
+// Up to three names for a one-line message (control characters as '?').
 std::string JoinSome(const std::vector<std::string>& names) {
   std::string text;
   for (size_t i = 0; i < names.size() && i < 3; ++i) {
-    text += (i ? ", " : "") + names[i];
+    std::string name = names[i];
+    for (char& c : name) {
+      if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    }
+    text += (i ? ", " : "") + name;
   }
   if (names.size() > 3)
     text += ", and " + std::to_string(names.size() - 3) + " more";
