@@ -505,6 +505,26 @@ TEST(OutputFiles, RemovesTheTemporariesOfTheFlightidBeforeLocks) {
                                    "summary.csv"}));
 }
 
+TEST(OutputFiles, ASigtermRemovesTheTemporariesAndEndsTheProcess) {
+  const std::string parent = Fresh("sigterm");
+  Put(parent + "/x.csv", "old\n");
+  Pipe ready;
+  const pid_t child = Child([&] {
+    OutputFiles out({{parent + "/x.csv", "--log"}, {parent + "/y.csv", ""}},
+                    OutputSetOptions());
+    out.Write(parent + "/x.csv", std::string(1 << 20, 'n'));
+    ready.Send();
+    for (;;) ::pause();
+    return 0;
+  });
+  ASSERT_TRUE(ready.Receive());
+  EXPECT_EQ(Entries(parent).size(), 4u);  // x.csv, its temporary, two locks
+  ::kill(child, SIGTERM);
+  EXPECT_EQ(Wait(child), 1000 + SIGTERM);  // ended by the same signal
+  EXPECT_EQ(Entries(parent), (std::set<std::string>{"x.csv"}));
+  EXPECT_EQ(ReadFile(parent + "/x.csv"), "old\n");
+}
+
 TEST(OutputFolder, ASecondWriterIsRefusedAtOnce) {
   const std::string parent = Fresh("lock");
   const std::string dir = parent + "/fit";
