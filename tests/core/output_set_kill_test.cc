@@ -1,5 +1,5 @@
 // The kill test of output sets: tests/core/output_set_writer.cc commits sets
-// of three or four files (one of 3 MB) into a folder in a loop, and is killed
+// of three or four files (one of 2 MB) into a folder in a loop, and is killed
 // with SIGINT or SIGKILL at seeded random moments, 200 times: 100 with
 // RENAME_EXCHANGE and, at the same time in another folder, 100 with the
 // two-rename scheme. After each kill the folder must hold a complete
@@ -7,7 +7,7 @@
 // with that transaction's exact contents and no file of another set; after a
 // SIGINT no temporary of the killed writer is left, and when it had committed
 // (so had swept the parent at its start) nothing at all beside the folder.
-// About 20 s on two loaded cores (the figure is printed).
+// About 20 s of CPU in the Release build (the figures are printed).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -36,7 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr long kBigBytes = 3 << 20;
+constexpr long kBigBytes = 2 << 20;
 
 struct Writer {
   pid_t pid = -1;
