@@ -9,16 +9,19 @@
 //      refuses what must not be replaced (below), takes the lock
 //      PARENT/.DIR.flightid-lock (flock(2); its text names the process and
 //      when it started, for the refusal of a second writer; a lock of a dead
-//      process does not block, flock ends with its holder), sweeps PARENT
-//      (below) and creates the private staging folder
-//      PARENT/.DIR.flightid-stage-PID-RANDOM in the same file system.
+//      process does not block, flock ends with its holder; the file exists
+//      while its holder writes and is unlinked before it lets go), sweeps
+//      PARENT (below) and creates the private staging folder
+//      PARENT/.DIR.flightid-stage-PID-RANDOM in the same file system (with
+//      DIR's permissions when DIR exists).
 //   2. Write() puts each file in the staging folder (written, fsync'ed).
 //   3. Commit() writes the set's record DIR/.flightid-set last (format
 //      below: every file with its size and SHA-256), fsyncs, and makes the set
 //      visible in one step: rename(2) when DIR does not exist, otherwise
 //      renameat2(RENAME_EXCHANGE) of the staging folder with DIR (Linux 3.15,
 //      glibc 2.28), after which the staging name holds the old set, which is
-//      removed. Where the file system refuses the exchange (EINVAL, ENOSYS),
+//      removed. Where the file system refuses the exchange (EINVAL, ENOSYS,
+//      EOPNOTSUPP: some network and FUSE file systems),
 //      DIR is renamed to PARENT/.DIR.flightid-old-PID-RANDOM and the staging
 //      folder to DIR: between the two renames DIR is absent (a reader is told
 //      it is being replaced), never mixed; a writer killed between them leaves
@@ -42,8 +45,10 @@
 // Single files (`--html=report.html`, `--log=x.csv`): OutputFiles writes each
 // to PARENT/.NAME.flightid-tmp-PID-RANDOM beside it and renames it into place
 // (rename(2) is atomic), under the same lock, refusals, sweep and signal
-// cleanup. Several files in different folders are renamed one after another
-// (a SIGINT waits for the last rename; only SIGKILL can fall between two).
+// cleanup. A symbolic link is written through (the link stays), and a file
+// that is replaced keeps its permissions. Several files in different folders
+// are renamed one after another (a SIGINT waits for the last rename; only
+// SIGKILL can fall between two).
 //
 // Refusals (InputError, one line naming the path and what to do; nothing is
 // written): an output that exists and is not what it should be (a device, a
@@ -51,8 +56,10 @@
 // is); an output that is one of OutputSetOptions::inputs (same device and
 // inode: through symbolic links, hard links, `./x` and `x`), an output folder
 // that is or holds an input, or lies inside an input folder; a single file
-// placed inside a flightid output folder (its set is written as a whole); a
-// second writer of the same output.
+// placed inside a flightid output folder (its set is written as a whole); an
+// output folder that is the current folder or holds it; a second writer of
+// the same output (refused at once when its holder is alive; a lock held for
+// a moment by another writer's sweep is waited for, up to a second).
 //
 // Sweep: every writer, before it starts, removes from its parent folder the
 // staging folders, old sets and temporaries of writers that are gone: those
@@ -73,6 +80,36 @@
 //
 // Thread safety: separate objects may be used from separate threads (`batch`
 // writes many folders at once); one object is not to be shared.
+//
+// A command, e.g. `flightid fit experiment.yaml --out=DIR --report`:
+//
+//   OutputSetOptions o;
+//   o.command = "fit";
+//   o.flag = "--out";
+//   o.inputs = {experiment_file, model_file, log_file};  // all it reads
+//   o.earlier_names = {"fit.json", "estimates.csv", "timehistories.csv",
+//                      "report.html", "report.md", "validation.json",
+//                      "prediction.json"};
+//   OutputFolder out(dir, o);  // before the fit: a refusal costs nothing
+//   ... fit ...
+//   out.Write("estimates.csv", EstimatesCsv(summary));
+//   out.Write("fit.json", FitJson(experiment, summary));
+//   out.Write("timehistories.csv", TimeHistoriesCsv(experiment, summary));
+//   // The report read from the staged files (it should then show DIR, not
+//   // the staging folder's name, as the folder it describes).
+//   const auto report = BuildIdentificationReport(out.staging_path());
+//   out.Write("report.html", report.html);
+//   out.Write("report.md", report.markdown);
+//   out.Commit();  // all five appear at once, an earlier validation.json goes
+//
+// `flightid validate --estimates=DIR` amends the set instead (as do
+// `predict`, adding prediction.json, and `report DIR`, rewriting the report):
+//   OutputFolder out(dir, o, OutputFolder::Mode::kAmend);
+//   out.Drop("report.html"); out.Drop("report.md");  // they predate it
+//   out.Write("validation.json", json); out.Commit();
+// and a reader checks the folder first:
+//   OutputFolderReader in(dir, {"fit.json"});  // InputError: not complete
+//   const std::string fit_json = in.ReadFile("fit.json");
 #pragma once
 
 #include <cstdint>
