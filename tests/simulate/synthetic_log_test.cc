@@ -19,7 +19,8 @@ namespace {
 TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
   for (const char* flight :
        {"nt33a-longitudinal-3211", "nt33a-lateral-doublets",
-        "nt33a-longitudinal-multisine", "six-dof-turbulence"}) {
+        "nt33a-longitudinal-multisine", "six-dof-turbulence",
+        "closed-loop-unstable"}) {
     const std::string dir = "datasets/flights/" + std::string(flight) + "/";
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README
