@@ -11,7 +11,7 @@
 // output error converges, with a usable solution and no warning, to a stable
 // airframe whose Zw, Mw, Mq, Zde, Mde are wrong by 8 % to 2400 %. The start
 // model never runs away from the data, so the automatic switch to multiple
-// shooting (OutputErrorOptions::MultipleShooting::kAuto) does not engage.
+// shooting (MultipleShootingMode::kAuto) does not engage.
 //
 // These tests pin down today's behaviour of each path on the same data:
 // plain output error (the trap), equation error, multiple shooting, output
@@ -73,10 +73,10 @@ const std::map<std::string, double>& Truth() {
 }
 
 // The model parameters of a summary (estimated or fixed), by name.
-std::map<std::string, double> Estimates(const OutputErrorSummary& summary) {
+std::map<std::string, double> Estimates(const FitSummary& summary) {
   std::map<std::string, double> values;
   for (const EstimatedParameter& p : summary.estimates)
-    if (p.kind == "parameter") values[p.name] = p.value;
+    if (p.kind == ParameterKind::kModel) values[p.name] = p.value;
   return values;
 }
 
@@ -113,23 +113,23 @@ double LargestRealPart(const std::map<std::string, double>& values) {
 // The experiment's own options with the automatic switch to multiple shooting
 // off: plain output error and no other remedy.
 OutputErrorOptions PlainOutputError(const Experiment& experiment) {
-  OutputErrorOptions options = OutputErrorOptionsFromExperiment(experiment);
-  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kOff;
+  OutputErrorOptions options =
+      OutputErrorOptions::From(experiment.spec.fit, experiment);
+  options.multiple_shooting = MultipleShootingMode::kNever;
   return options;
 }
 
-// The experiment with its model's start values replaced by `values`.
+// The experiment with its start values replaced by `values` (the same
+// compiled model).
 Experiment StartingFrom(const Experiment& experiment,
                         const std::map<std::string, double>& values) {
-  ModelDefinition definition = experiment.model->definition();
-  for (ParameterDeclaration& p : definition.parameters)
-    p.value = values.at(p.name);
   Experiment started = experiment;
-  started.model = std::make_shared<const CompiledModel>(definition);
+  for (int i = 0; i < started.parameters.size(); ++i)
+    started.parameters[i].value = values.at(started.parameters[i].name);
   return started;
 }
 
-void PrintAgainstTruth(const char* what, const OutputErrorSummary& summary) {
+void PrintAgainstTruth(const char* what, const FitSummary& summary) {
   const std::map<std::string, double> values = Estimates(summary);
   std::printf("  %s (%zu warnings)\n", what, summary.warnings.size());
   for (const char* name : kDerivatives) {
@@ -158,10 +158,10 @@ TEST(ClosedLoopUnstable, TruthIsAnUnstableAirframe) {
 // -2.80 1/s against +0.73 and -2.73.
 TEST(ClosedLoopUnstable, PlainOutputErrorConvergesToAStableWrongAirframe) {
   const Experiment experiment = LoadExperiment(testing::SourcePath(kTrap));
-  const OutputErrorSummary s =
+  const FitSummary s =
       EstimateOutputError(experiment, PlainOutputError(experiment));
   PrintAgainstTruth("plain output error from handbook start values", s);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   EXPECT_TRUE(s.IsSolutionUsable()) << s.FullReport();
   const std::map<std::string, double> values = Estimates(s);
   for (const std::complex<double>& lambda : OpenLoopEigenvalues(values))
@@ -184,7 +184,7 @@ TEST(ClosedLoopUnstable, PlainOutputErrorConvergesToAStableWrongAirframe) {
 // the root -3.2 %. 1 % holds the 200 Hz values with a margin of 2.
 TEST(ClosedLoopUnstable, EquationErrorRecoversTheTruthAndTheUnstableRoot) {
   const Experiment experiment = LoadExperiment(testing::SourcePath(kTrap));
-  const OutputErrorSummary s = EstimateEquationError(experiment);
+  const FitSummary s = EstimateEquationError(experiment);
   PrintAgainstTruth("equation error", s);
   const std::map<std::string, double> values = Estimates(s);
   for (const char* name : kDerivatives)
@@ -198,10 +198,10 @@ TEST(ClosedLoopUnstable, EquationErrorRecoversTheTruthAndTheUnstableRoot) {
 TEST(ClosedLoopUnstable, MultipleShootingRecoversTheTruth) {
   const Experiment experiment = LoadExperiment(testing::SourcePath(kTrap));
   OutputErrorOptions options = PlainOutputError(experiment);
-  options.multiple_shooting = OutputErrorOptions::MultipleShooting::kAlways;
-  const OutputErrorSummary s = EstimateOutputError(experiment, options);
+  options.multiple_shooting = MultipleShootingMode::kAlways;
+  const FitSummary s = EstimateOutputError(experiment, options);
   PrintAgainstTruth("multiple shooting from handbook start values", s);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   const std::map<std::string, double> values = Estimates(s);
   for (const char* name : kDerivatives)
     EXPECT_LT(std::abs(RelativeError(values, name)), 0.01) << name;
@@ -223,10 +223,10 @@ TEST(ClosedLoopUnstable, EquationErrorStartValuesNeedTheSwitch) {
   EXPECT_NE(message.find("the simulation with the start values diverges"),
             std::string::npos)
       << message;
-  const OutputErrorSummary s =
-      EstimateOutputError(seeded, OutputErrorOptionsFromExperiment(seeded));
+  const FitSummary s = EstimateOutputError(
+      seeded, OutputErrorOptions::From(seeded.spec.fit, seeded));
   PrintAgainstTruth("output error from equation-error start values", s);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   const std::map<std::string, double> values = Estimates(s);
   for (const char* name : kDerivatives)
     EXPECT_LT(std::abs(RelativeError(values, name)), 0.01) << name;
@@ -245,10 +245,10 @@ TEST(ClosedLoopUnstable, DivergingStartModel) {
   EXPECT_NE(message.find("the simulation with the start values diverges"),
             std::string::npos)
       << message;
-  const OutputErrorSummary s = EstimateOutputError(
-      experiment, OutputErrorOptionsFromExperiment(experiment));
+  const FitSummary s = EstimateOutputError(
+      experiment, OutputErrorOptions::From(experiment.spec.fit, experiment));
   PrintAgainstTruth("output error, automatic switch, unstable start", s);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   const std::map<std::string, double> values = Estimates(s);
   for (const char* name : kDerivatives)
     EXPECT_LT(std::abs(RelativeError(values, name)), 0.01) << name;
@@ -261,10 +261,10 @@ TEST(ClosedLoopUnstable, DivergingStartModel) {
 TEST(ClosedLoopUnstable, ControllerInTheModelAvoidsTheTrap) {
   const Experiment experiment =
       LoadExperiment(testing::SourcePath(kWithController));
-  const OutputErrorSummary s =
+  const FitSummary s =
       EstimateOutputError(experiment, PlainOutputError(experiment));
   PrintAgainstTruth("plain output error, control law in the model", s);
-  ASSERT_TRUE(s.converged) << s.FullReport();
+  ASSERT_TRUE(s.converged()) << s.FullReport();
   const std::map<std::string, double> values = Estimates(s);
   for (const char* name : kDerivatives)
     EXPECT_LT(std::abs(RelativeError(values, name)), 0.01) << name;
