@@ -88,9 +88,7 @@ int RunLinearize(const LinearizeCommand& c,
     std::string source = c.model, at = c.at;
     if (!c.parameters.empty()) {
       const FittedModel fitted = LoadFittedModel(c.parameters);
-      model = c.model.empty() ? fitted.model
-                              : std::make_shared<const CompiledModel>(
-                                    io::ReadModelFile(c.model));
+      model = c.model.empty() ? fitted.model : LoadModelFile(c.model);
       values = ParameterValuesFor(*model, fitted.fit);
       if (source.empty()) source = fitted.fit.experiment.model_file;
       source += " with the estimates of " + c.parameters;
@@ -100,7 +98,7 @@ int RunLinearize(const LinearizeCommand& c,
         at = "the fit's operating point (" + point.description + ")";
       }
     } else {
-      model = std::make_shared<const CompiledModel>(io::ReadModelFile(c.model));
+      model = LoadModelFile(c.model);
       for (const auto& p : model->definition().parameters)
         values.push_back(p.value);
     }

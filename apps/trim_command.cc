@@ -60,14 +60,12 @@ int RunTrim(const TrimCommand& c, std::ostream& out, std::ostream& err) {
     std::string source = c.model;
     if (!c.parameters.empty()) {
       const FittedModel fitted = LoadFittedModel(c.parameters);
-      model = c.model.empty() ? fitted.model
-                              : std::make_shared<const CompiledModel>(
-                                    io::ReadModelFile(c.model));
+      model = c.model.empty() ? fitted.model : LoadModelFile(c.model);
       values = ParameterValuesFor(*model, fitted.fit);
       if (source.empty()) source = fitted.fit.experiment.model_file;
       source += " with the estimates of " + c.parameters;
     } else {
-      model = std::make_shared<const CompiledModel>(io::ReadModelFile(c.model));
+      model = LoadModelFile(c.model);
       for (const auto& p : model->definition().parameters)
         values.push_back(p.value);
     }

@@ -1,10 +1,14 @@
-# flightid_add_library(<layer> SOURCES ... [DEPS ...])
+# flightid_add_library(<layer> SOURCES ... [DEPS ...] [INSTALL_INTERNAL])
 #   One static library per layer of lib/flightid/, target flightid_<layer>, alias flightid::<layer>.
 #   DEPS are PUBLIC: a PUBLIC link means "may include" (the layer order is in lib/flightid/README.md).
+#   The layer's headers are installed, but for its internal/ folder: those headers are the
+#   implementation's. INSTALL_INTERNAL installs them too, for a layer whose public templates
+#   include them (the SIMD kernels of models/ and simulate/): installed so the templates compile
+#   in another project, still not part of the API.
 set(FLIGHTID_WARNINGS -Wall -Wextra -Wpedantic)
 
 function(flightid_add_library layer)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL_INTERNAL" "" "SOURCES;DEPS" ${ARGN})
   set(target flightid_${layer})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(flightid::${layer} ALIAS ${target})
@@ -15,8 +19,13 @@ function(flightid_add_library layer)
   target_compile_options(${target} PRIVATE ${FLIGHTID_WARNINGS})
   target_link_libraries(${target} PUBLIC ${ARG_DEPS})
   install(TARGETS ${target} EXPORT flightidTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flightid/${layer}
-          FILES_MATCHING PATTERN "*.h")
+  if(ARG_INSTALL_INTERNAL)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flightid/${layer}
+            FILES_MATCHING PATTERN "*.h")
+  else()
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flightid/${layer}
+            FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
+  endif()
 endfunction()
 
 # flightid_add_test(<area> <file> [DEPS ...])

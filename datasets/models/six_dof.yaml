@@ -21,9 +21,12 @@ definitions:
   - gy = g*cos(theta)*sin(phi)
   - gz = g*cos(theta)*cos(phi)
 equations:
-  - phi_dot = p + (q*sin(phi) + r*cos(phi))*tan(theta)
-  - theta_dot = q*cos(phi) - r*sin(phi)
-  - psi_dot = (q*sin(phi) + r*cos(phi))/cos(theta)
+  # The Euler-angle kinematics are the built-in functions of model files (the same expressions:
+  # euler_phi_dot = p + (q sin(phi) + r cos(phi)) tan(theta), ...; flightid/models/
+  # builtin_functions.h).
+  - phi_dot = euler_phi_dot(phi, theta, p, q, r)
+  - theta_dot = euler_theta_dot(phi, q, r)
+  - psi_dot = euler_psi_dot(phi, theta, q, r)
   - north_dot = u*cos(theta)*cos(psi) + v*(sin(phi)*sin(theta)*cos(psi) - cos(phi)*sin(psi)) + w*(cos(phi)*sin(theta)*cos(psi) + sin(phi)*sin(psi))
   - east_dot = u*cos(theta)*sin(psi) + v*(sin(phi)*sin(theta)*sin(psi) + cos(phi)*cos(psi)) + w*(cos(phi)*sin(theta)*sin(psi) - sin(phi)*cos(psi))
   - h_dot = u*sin(theta) - v*sin(phi)*cos(theta) - w*cos(phi)*cos(theta)
@@ -36,3 +39,6 @@ outputs:
   gamma: {unit: rad, equation: "asin(h_dot/sqrt(north_dot^2 + east_dot^2 + h_dot^2))"}
   turn_rate: {unit: rad/s, equation: psi_dot}
   nz: {unit: "-", equation: -Z/(m*g)}
+  # Mach number in the 1976 standard atmosphere at the altitude flown (the dynamics use the
+  # constant density rho of six_dof_body.yaml, the standard's value at 4 km).
+  mach: {unit: "-", equation: V/speed_of_sound(h)}

@@ -40,4 +40,6 @@ outputs:
   gamma: {unit: rad, equation: "asin(h_dot/sqrt(north_dot^2 + east_dot^2 + h_dot^2))"}
   turn_rate: {unit: rad/s, equation: (q*sin(phi_q) + r*cos(phi_q))/cos(theta_q)}
   nz: {unit: "-", equation: -Z/(m*g)}
+  # Mach number in the 1976 standard atmosphere at the altitude flown, as in six_dof.yaml.
+  mach: {unit: "-", equation: V/speed_of_sound(h)}
   quaternion_norm: {unit: "-", equation: "sqrt(q0^2 + q1^2 + q2^2 + q3^2)"}

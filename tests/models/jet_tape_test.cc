@@ -1,9 +1,9 @@
-// The Jet tape (flightid/models/jet_tape.h) writes its arithmetic into the
-// destination slot instead of through Ceres' operators. Every operation it
+// The Jet tape (flightid/models/internal/jet_tape.h) writes its arithmetic into
+// the destination slot instead of through Ceres' operators. Every operation it
 // rewrites must give the operators' result to the last bit, also when the
 // destination is one of the operands, and for Jet widths that are and are not
 // a multiple of the SIMD packet (the tail loop).
-#include "flightid/models/jet_tape.h"
+#include "flightid/models/internal/jet_tape.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

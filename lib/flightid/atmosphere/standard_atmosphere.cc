@@ -87,6 +87,16 @@ const double* LayerBaseGeopotentialAltitudes(int* count) {
   return kBases.data();
 }
 
+std::vector<AtmosphereLayer> StandardAtmosphereLayers() {
+  std::vector<AtmosphereLayer> out;
+  const auto& layers = Layers();
+  for (size_t i = 0; i < layers.size(); ++i) {
+    out.push_back({layers[i].base, kBases[i + 1], layers[i].lapse,
+                   layers[i].temperature, layers[i].pressure});
+  }
+  return out;
+}
+
 AtmosphereState StandardAtmosphere(double h) {
   if (!(h >= kMinAltitude && h <= kMaxAltitude)) {
     throw InputError(

@@ -11,6 +11,8 @@
 // viscosity by Sutherland's law on T. Gravity g(h) = g0 / (1 + h/r0)^2.
 #pragma once
 
+#include <vector>
+
 namespace flightid {
 
 struct AtmosphereState {
@@ -45,5 +47,20 @@ AtmosphereState StandardAtmosphere(double geometric_altitude);
 // Geometric altitudes (m) of the bases of the seven layers and the top (for
 // tests and plots).
 const double* LayerBaseGeopotentialAltitudes(int* count);
+
+// One layer of the standard: linear molecular-scale temperature in
+// geopotential altitude from its base, with the base's temperature and
+// pressure chained from sea level.
+struct AtmosphereLayer {
+  double base;         // geopotential altitude, m
+  double top;          // geopotential altitude, m
+  double lapse;        // dT_M/dH, K/m
+  double temperature;  // T_M at the base, K
+  double pressure;     // at the base, Pa
+};
+// The seven layers, from sea level to 84.852 km geopotential (86 km
+// geometric): what the model files' built-in atmosphere functions are written
+// from (flightid/models/builtin_functions.h).
+std::vector<AtmosphereLayer> StandardAtmosphereLayers();
 
 }  // namespace flightid

@@ -154,6 +154,11 @@ class TapeBackend {
     return o;
   }
 
+  Operand Inline(int index, const std::vector<Operand>& args, TextSpan span) {
+    return ArgumentBinding<TapeBackend>::Expand(
+        this, (*builder_->functions_)[static_cast<size_t>(index)], args, span);
+  }
+
   Operand Unary(OpCode op, const Operand& x, TextSpan) {
     if (x.is_constant) {
       Operand o;
@@ -215,6 +220,7 @@ class NamesBackend {
   Value Binary(OpCode, const Value&, const Value&, TextSpan) { return {}; }
   Value Power(const Value&, const Value&, TextSpan) { return {}; }
   Value Table(int, const std::vector<Value>&, TextSpan) { return {}; }
+  Value Inline(int, const std::vector<Value>&, TextSpan) { return {}; }
   std::vector<std::string> names;
 };
 
@@ -269,9 +275,9 @@ int TapeBuilder::Compile(
     bool* folded,
     double* value) {
   TapeBackend backend(this, where, &resolve, &known_names, &constant);
-  const Operand result =
-      ExpressionParser<TapeBackend>(text, where, &backend, &tape_.tables)
-          .Parse();
+  const Operand result = ExpressionParser<TapeBackend>(
+                             text, where, &backend, &tape_.tables, functions_)
+                             .Parse();
   *folded = result.is_constant;
   *value = result.value;
   return result.is_constant ? Constant(result.value) : result.slot;

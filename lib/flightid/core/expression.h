@@ -124,6 +124,22 @@ T LookupTable::operator()(const T& a_in, const T& b_in) const {
          sx * sy * (f11 - f10 - f01 + f00);
 }
 
+// A function of the expression language defined by an expression of its
+// parameters: the built-in functions of model files (flightid/models/
+// builtin_functions.h: the 1976 standard atmosphere, the Euler-angle
+// kinematics). A call compiles as the body with the argument values bound to
+// the parameter names, so ceres::Jet differentiates it as any expression, and
+// the dimensional analysis (flightid/models/unit_check.h) checks each argument
+// against its declared unit and gives the call the result's unit.
+struct InlineFunction {
+  std::string name;
+  std::vector<std::string> parameters;
+  std::vector<std::string> parameter_units;  // unit expressions, one each
+  std::string result_unit;
+  std::string body;  // refers to the parameters and numbers only
+  std::string description;
+};
+
 // A compiled program over a caller-owned slot array. Slots [0, num_bound) are
 // bound by the caller (states, inputs, parameters, ...), then the program's
 // constants, then temporaries.
@@ -162,6 +178,11 @@ class TapeBuilder {
               double* value);
   // The tables expressions may call by name (kept in the tape).
   void SetTables(std::vector<LookupTable> tables);
+  // The inline functions expressions may call by name (expanded at compile
+  // time; tables of the same name take precedence).
+  void SetFunctions(const std::vector<InlineFunction>* functions) {
+    functions_ = functions;
+  }
   // Appends dst = src (to place a result in a fixed slot).
   void Copy(int dst, int src);
   // Reserves a new temporary slot.
@@ -176,6 +197,7 @@ class TapeBuilder {
   int Constant(double value);
   int Emit(OpCode op, int a, int b = -1, int c = -1);
   Tape tape_;
+  const std::vector<InlineFunction>* functions_ = nullptr;
   int next_slot_;
 };
 
@@ -186,7 +208,8 @@ std::vector<std::string> ReferencedNames(const std::string& text,
 
 template <typename T>
 inline void EvaluateRange(const Tape& tape, size_t begin, size_t end, T* slots);
-// With ceres::Jet slots, flightid/models/jet_tape.h has a faster overload.
+// With ceres::Jet slots, flightid/models/internal/jet_tape.h has a faster
+// overload.
 
 template <typename T>
 inline void Evaluate(const Tape& tape, T* slots) {

@@ -20,10 +20,12 @@
 //                                  // + - * /, and atan2 min max
 //   Value Power(const Value& base, const Value& exponent, TextSpan span);
 //   Value Table(int index, const std::vector<Value>& args, TextSpan span);
+//   Value Inline(int index, const std::vector<Value>& args, TextSpan span);
 // where `span` is the node's text (without surrounding spaces) and `index`
-// the called table's place in the list given to the parser. Without a table
-// list (names only), calls are neither checked nor given to the backend: their
-// value is Value{}.
+// the called table's (inline function's) place in the list given to the
+// parser. Without a table list (names only), calls are neither checked nor
+// given to the backend: their value is Value{}. A backend that expands an
+// inline function parses its body with ArgumentBinding (below).
 #pragma once
 
 #include <cctype>
@@ -32,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "flightid/core/error.h"
 #include "flightid/core/expression.h"
 #include "flightid/core/names.h"
 
@@ -69,8 +72,13 @@ class ExpressionParser {
   ExpressionParser(const std::string& text,
                    const SourceLocation& where,
                    Backend* backend,
-                   const std::vector<LookupTable>* tables)
-      : text_(text), where_(where), backend_(backend), tables_(tables) {}
+                   const std::vector<LookupTable>* tables,
+                   const std::vector<InlineFunction>* functions = nullptr)
+      : text_(text),
+        where_(where),
+        backend_(backend),
+        tables_(tables),
+        functions_(functions) {}
 
   Value Parse() {
     SkipSpace();
@@ -208,15 +216,23 @@ class ExpressionParser {
     SkipSpace();
     if (pos_ < text_.size() && text_[pos_] == '(') {
       const auto f = ExpressionFunctions().find(name);
-      int table = -1;
+      int table = -1, inline_function = -1;
       if (f == ExpressionFunctions().end() && tables_) {
         for (size_t t = 0; t < tables_->size(); ++t) {
           if ((*tables_)[t].name == name) table = static_cast<int>(t);
         }
-        if (table < 0) {
+        for (size_t i = 0; table < 0 && functions_ && i < functions_->size();
+             ++i) {
+          if ((*functions_)[i].name == name)
+            inline_function = static_cast<int>(i);
+        }
+        if (table < 0 && inline_function < 0) {
           std::vector<std::string> fn;
           for (const auto& [n, info] : ExpressionFunctions()) fn.push_back(n);
           for (const auto& t : *tables_) fn.push_back(t.name);
+          if (functions_) {
+            for (const auto& g : *functions_) fn.push_back(g.name);
+          }
           Fail(start, "unknown function '" + name + "'" + DidYouMean(name, fn));
         }
       }
@@ -252,6 +268,17 @@ class ExpressionParser {
                           std::to_string(args.size()));
         }
         return backend_->Table(table, args, span);
+      }
+      if (inline_function >= 0) {
+        const InlineFunction& g =
+            (*functions_)[static_cast<size_t>(inline_function)];
+        if (args.size() != g.parameters.size()) {
+          Fail(start, name + " takes " + std::to_string(g.parameters.size()) +
+                          " argument" + (g.parameters.size() == 1 ? "" : "s") +
+                          " (" + Join(g.parameters) + "), got " +
+                          std::to_string(args.size()));
+        }
+        return backend_->Inline(inline_function, args, span);
       }
       if (static_cast<int>(args.size()) != f->second.arity) {
         Fail(start, name + " takes " + std::to_string(f->second.arity) +
@@ -293,12 +320,85 @@ class ExpressionParser {
     FailAt(where_, at, message);
   }
 
+  static std::string Join(const std::vector<std::string>& names) {
+    std::string s;
+    for (size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+    return s;
+  }
+
   const std::string& text_;
   const SourceLocation& where_;
   Backend* backend_;
   const std::vector<LookupTable>* tables_;
+  const std::vector<InlineFunction>* functions_;
   size_t pos_ = 0;
   int depth_ = 0;
+};
+
+// The body of an inline function parsed for `Backend` with the call's
+// argument values in place of the parameter names; every node takes the
+// call's span, so what the backend reports points at the call. A body refers
+// to its parameters and numbers only (and to the math functions).
+template <typename Backend>
+class ArgumentBinding {
+ public:
+  using Value = typename Backend::Value;
+
+  ArgumentBinding(Backend* inner,
+                  const InlineFunction& function,
+                  const std::vector<Value>& args,
+                  TextSpan call)
+      : inner_(inner), function_(function), args_(args), call_(call) {}
+
+  // The value of the call: its body parsed with the arguments bound.
+  static Value Expand(Backend* inner,
+                      const InlineFunction& function,
+                      const std::vector<Value>& args,
+                      TextSpan call) {
+    static const std::vector<LookupTable> kNoTables;
+    ArgumentBinding binding(inner, function, args, call);
+    const SourceLocation where{"built-in function " + function.name, 0, 0};
+    return ExpressionParser<ArgumentBinding>(function.body, where, &binding,
+                                             &kNoTables)
+        .Parse();
+  }
+
+  Value Number(double value, TextSpan) { return inner_->Number(value, call_); }
+  Value Name(const std::string& name, TextSpan) {
+    for (size_t i = 0; i < function_.parameters.size(); ++i) {
+      if (function_.parameters[i] == name) return args_[i];
+    }
+    FLIGHTID_CHECK(false &&
+                   "an inline function's body names only its "
+                   "parameters");
+    return Value{};
+  }
+  Value Group(const Value& inner, TextSpan) {
+    return inner_->Group(inner, call_);
+  }
+  Value Unary(OpCode op, const Value& x, TextSpan) {
+    return inner_->Unary(op, x, call_);
+  }
+  Value Binary(OpCode op, const Value& a, const Value& b, TextSpan) {
+    return inner_->Binary(op, a, b, call_);
+  }
+  Value Power(const Value& base, const Value& exponent, TextSpan) {
+    return inner_->Power(base, exponent, call_);
+  }
+  Value Table(int, const std::vector<Value>&, TextSpan) {
+    FLIGHTID_CHECK(false && "an inline function's body calls no table");
+    return Value{};
+  }
+  Value Inline(int, const std::vector<Value>&, TextSpan) {
+    FLIGHTID_CHECK(false && "an inline function's body calls no function");
+    return Value{};
+  }
+
+ private:
+  Backend* inner_;
+  const InlineFunction& function_;
+  const std::vector<Value>& args_;
+  TextSpan call_;
 };
 
 }  // namespace flightid

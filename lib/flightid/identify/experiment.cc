@@ -119,8 +119,7 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
                           const std::map<std::string, io::FlightLog>& given) {
   Experiment e;
   e.spec = spec;
-  e.model =
-      std::make_shared<const CompiledModel>(io::ReadModelFile(spec.model_file));
+  e.model = LoadModelFile(spec.model_file);
   const CompiledModel& model = *e.model;
   e.parameters = ParameterSet::FromDeclarations(model.definition().parameters);
   std::vector<std::string> output_names;

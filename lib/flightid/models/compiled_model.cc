@@ -7,6 +7,9 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
+#include "flightid/io/model_file.h"
+#include "flightid/models/builtin_functions.h"
+#include "flightid/models/unit_check.h"
 
 namespace flightid {
 
@@ -125,6 +128,7 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
   for (const auto& c : m.constants) constant_values[c.name] = c.value;
   TapeBuilder builder(next);
   builder.SetTables(m.tables);
+  builder.SetFunctions(&BuiltinFunctions());
   // Definitions are compiled on first use, depth first; `visiting` finds
   // cycles.
   std::vector<std::string> visiting;
@@ -307,6 +311,19 @@ int CompiledModel::FindOutput(const std::string& name) const {
     if (definition_.outputs[static_cast<size_t>(i)].name == name) return i;
   }
   return -1;
+}
+
+std::shared_ptr<const CompiledModel> CompileCheckedModel(
+    ModelDefinition definition) {
+  // Compiled first: its structural errors (a duplicate name, an unknown symbol) name the
+  // first cause, which a unit check of a malformed model would only echo.
+  auto model = std::make_shared<const CompiledModel>(std::move(definition));
+  RequireConsistentUnits(model->definition());
+  return model;
+}
+
+std::shared_ptr<const CompiledModel> LoadModelFile(const std::string& path) {
+  return CompileCheckedModel(io::ReadModelFile(path));
 }
 
 }  // namespace flightid

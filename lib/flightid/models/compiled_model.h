@@ -20,7 +20,7 @@
 
 #include "flightid/core/expression.h"
 #include "flightid/core/model_definition.h"
-#include "flightid/models/jet_tape.h"
+#include "flightid/models/internal/jet_tape.h"
 #include "flightid/models/native_model.h"
 
 namespace flightid {
@@ -260,5 +260,13 @@ class CompiledModel {
   int input_base_ = 0, parameter_base_ = 0, constant_base_ = 0;
   std::vector<int> derivative_slots_, output_slots_;
 };
+
+// A model file read (flightid/io/model_file.h), its units checked
+// (flightid/models/unit_check.h: the first inconsistency is an InputError
+// naming the term) and compiled: how every command loads a model.
+std::shared_ptr<const CompiledModel> LoadModelFile(const std::string& path);
+// The same for a definition already read (its units checked).
+std::shared_ptr<const CompiledModel> CompileCheckedModel(
+    ModelDefinition definition);
 
 }  // namespace flightid

@@ -10,6 +10,7 @@
 #include "flightid/core/error.h"
 #include "flightid/core/expression_parser.h"
 #include "flightid/core/names.h"
+#include "flightid/models/builtin_functions.h"
 
 namespace flightid {
 
@@ -117,6 +118,9 @@ class UnitBackend {
                   const UnitValue& exponent,
                   TextSpan span);
   UnitValue Table(int index, const std::vector<UnitValue>& args, TextSpan span);
+  UnitValue Inline(int index,
+                   const std::vector<UnitValue>& args,
+                   TextSpan span);
 
   // `v` as one unit: the terms of an unlike sum that do not give what `need`
   // asks (or, without a need, what most terms give) are reported; a value of
@@ -233,11 +237,11 @@ class Checker {
 
   Symbol Check(const EquationText& e, const std::optional<Need>& need) {
     UnitBackend backend(this, e);
-    const UnitValue v =
-        backend.Judge(ExpressionParser<UnitBackend>(e.expression, e.where,
-                                                    &backend, &m_.tables)
-                          .Parse(),
-                      need);
+    const UnitValue v = backend.Judge(
+        ExpressionParser<UnitBackend>(e.expression, e.where, &backend,
+                                      &m_.tables, &BuiltinFunctions())
+            .Parse(),
+        need);
     return Symbol{v.unit, v.constant, v.any};
   }
 
@@ -567,6 +571,29 @@ UnitValue UnitBackend::Table(int index,
   const UnitValue& a = args[0];
   const UnitValue& b = args.size() > 1 ? args[1] : args[0];
   if (a.constant && b.constant) v.constant = t(*a.constant, *b.constant);
+  return v;
+}
+
+// A built-in function by its signature: each argument in its parameter's
+// unit, the call in the result's.
+UnitValue UnitBackend::Inline(int index,
+                              const std::vector<UnitValue>& args,
+                              TextSpan span) {
+  const InlineFunction& f = BuiltinFunctions()[static_cast<size_t>(index)];
+  auto unit_of = [&](const std::string& text) {
+    std::string why;
+    const std::optional<Unit> u = ParseUnit(text, &why);
+    FLIGHTID_CHECK(u.has_value());
+    return Of(*u);
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    Judge(args[i], Need{unit_of(f.parameter_units[i]),
+                        "the argument " + f.parameters[i] + " of " + f.name +
+                            " (in " + f.parameter_units[i] + ")"});
+  }
+  UnitValue v;
+  v.span = span;
+  v.unit = unit_of(f.result_unit);
   return v;
 }
 

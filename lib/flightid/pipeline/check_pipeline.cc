@@ -11,6 +11,7 @@
 #include "flightid/io/parameter_table.h"
 #include "flightid/io/yaml_reader.h"
 #include "flightid/models/compiled_model.h"
+#include "flightid/models/unit_check.h"
 #include "flightid/simulate/maneuver_file.h"
 #include "flightid/simulate/synthetic_log.h"
 
@@ -75,8 +76,20 @@ std::string CheckFile(const std::string& path) {
       return DescribeExperiment(LoadExperiment(path)) +
              "ok: model, data and channel map are consistent\n";
     case FileKind::kModel: {
-      const CompiledModel model(io::ReadModelFile(path));
-      return DescribeModel(model) + "ok: the model file compiles\n";
+      ModelDefinition definition = io::ReadModelFile(path);
+      // Every unit problem, not only the first (the model still compiles).
+      const std::vector<UnitProblem> problems = CheckModelUnits(definition);
+      if (!problems.empty()) {
+        std::string all;
+        for (size_t i = 1; i < problems.size(); ++i)
+          all += "\n" + problems[i].ToString();
+        const UnitProblem& p = problems.front();
+        throw InputError(p.where.file, p.where.line, p.where.column,
+                         p.message + all);
+      }
+      const CompiledModel model(std::move(definition));
+      return DescribeModel(model) +
+             "ok: the model file compiles and its units agree\n";
     }
     case FileKind::kManeuver: {
       const ManeuverSpec m = ReadManeuverFile(path);

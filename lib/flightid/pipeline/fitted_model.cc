@@ -44,8 +44,7 @@ FittedModel FittedModelOf(FitSummary fit,
 FittedModel LoadFittedModel(const std::string& folder) {
   FitSummary fit = io::ReadFitFolder(folder);
   const std::string model_file = fit.experiment.model_file;
-  auto model =
-      std::make_shared<const CompiledModel>(io::ReadModelFile(model_file));
+  auto model = LoadModelFile(model_file);
   std::vector<std::string> notes;
   for (const auto& f : fit.files) {
     if (f.role != "model" && f.role != "model include") continue;

@@ -13,6 +13,7 @@
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/models/compiled_model.h"
+#include "flightid/models/unit_check.h"
 #include "flightid/simulate/adaptive_simulation.h"
 #include "flightid/simulate/gaussian_noise.h"
 #include "flightid/simulate/model_simulation.h"
@@ -96,6 +97,7 @@ SyntheticLog GenerateSyntheticLog(const ManeuverSpec& m,
                                   const ParameterSet* given,
                                   const std::string& given_source) {
   ModelDefinition def = io::ReadModelFile(m.model_file);
+  RequireConsistentUnits(def);
   // The values flown: the model file's, then the truth table's, then the
   // given ones.
   ParameterSet values = ParameterSet::FromDeclarations(def.parameters);

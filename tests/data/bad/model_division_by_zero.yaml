@@ -2,6 +2,7 @@
 # sec. 9.x, the ATTAS example; ../../shared/flight-data/attas-short-period/README.md).
 # Z-derivatives are those of alpha-dot (divided by airspeed); Z0 and M0 absorb trim and
 # sensor offsets. Start values are the book's.
+# Hostile case: q*q/(q - q) is dimensionally rad/s (so the unit check passes) but 0/0 when flown.
 name: short_period_bias
 description: Linear short-period model with bias terms (alpha-dot and q-dot equations)
 states:
@@ -20,7 +21,7 @@ parameters:
   Mde: {value: -3.18940, unit: 1/s^2}
 equations:
   - alpha_dot = Z0 + Za*alpha + (1 + Zq)*q + Zde*de
-  - q_dot     = M0 + Ma*alpha + Mq*q/(q - q) + Mde*de
+  - q_dot     = M0 + Ma*alpha + Mq*q*q/(q - q) + Mde*de
 outputs:
   alpha: rad
   q: rad/s

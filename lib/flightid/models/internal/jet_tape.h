@@ -7,7 +7,8 @@
 // destination is stored, so d may be a or b (the values are read first). The
 // sums and products are formed in the order of Ceres' operators, so the
 // results are the same to the last bit. The other operations run as in the
-// generic EvaluateRange.
+// generic EvaluateRange. Internal (not the API), but installed: the public
+// evaluation templates of compiled_model.h instantiate it.
 #pragma once
 
 #include <ceres/jet.h>
