@@ -1,5 +1,10 @@
-// Flight-log loading (issue #4): a CSV of 40 columns, 10^3 .. 10^6 rows, parsed
-// from memory and from disk. Memory: the numbers alone are rows x 40 x 8 bytes.
+// Flight-log loading (issue #4 and "performance to the limit"):
+//   - a CSV of 40 columns, 10^3 .. 10^6 rows, parsed from memory and from
+//     disk; memory: the numbers alone are rows x 40 x 8 bytes;
+//   - a file the size of the ATTAS short-period logs (626 rows x 26 columns,
+//     about 220 kB), the case of every real fit: its time is start-up cost;
+//   - one header and one row of 10^5 and 10^6 columns: the header checks must
+//     be linear in the number of columns.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -7,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "flightid/core/error.h"
 #include "flightid/io/flight_log.h"
 
 namespace {
@@ -30,6 +36,44 @@ std::string MakeCsv(int rows) {
   return s;
 }
 
+// Like attas_elv1.csv: 25 Hz for 25 s, a time column and 25 channels, a third
+// of them printed with all 17 digits, the others with 7.
+std::string MakeAttasSizedCsv() {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::string s = "time_s";
+  for (int c = 1; c < 26; ++c) s += ",channel_" + std::to_string(c);
+  s += "\n";
+  char buf[40];
+  for (int r = 0; r < 626; ++r) {
+    std::snprintf(buf, sizeof(buf), "%.4g", r * 0.04);
+    s += buf;
+    for (int c = 1; c < 26; ++c) {
+      std::snprintf(buf, sizeof(buf), c % 3 ? ",%.7g" : ",%.17g",
+                    u(rng) * (c % 5 ? 0.1 : 1e4));
+      s += buf;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+// One header of `columns` names and one row of numbers.
+std::string MakeWideCsv(int columns) {
+  std::string header, row;
+  for (int c = 0; c < columns; ++c) {
+    header += (c ? ",c" : "c") + std::to_string(c);
+    row += (c ? "," : "") + std::to_string(c % 1000);
+  }
+  return header + "\n" + row + "\n";
+}
+
+std::string WriteTemporary(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/flightid_bench_" + name + ".csv";
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
 void BM_ParseCsv(benchmark::State& state) {
   const std::string text = MakeCsv(static_cast<int>(state.range(0)));
   for (auto _ : state)
@@ -48,8 +92,8 @@ BENCHMARK(BM_ParseCsv)
 
 void BM_ReadCsvFile(benchmark::State& state) {
   const std::string path =
-      "/tmp/flightid_bench_" + std::to_string(state.range(0)) + ".csv";
-  std::ofstream(path) << MakeCsv(static_cast<int>(state.range(0)));
+      WriteTemporary(std::to_string(state.range(0)),
+                     MakeCsv(static_cast<int>(state.range(0))));
   for (auto _ : state)
     benchmark::DoNotOptimize(flightid::io::ReadFlightLog(path).rows());
   std::remove(path.c_str());
@@ -58,6 +102,52 @@ BENCHMARK(BM_ReadCsvFile)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+void BM_ReadAttasSizedFile(benchmark::State& state) {
+  const std::string text = MakeAttasSizedCsv();
+  const std::string path = WriteTemporary("attas_sized", text);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(flightid::io::ReadFlightLog(path).rows());
+  std::remove(path.c_str());
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(text.size()));
+  state.counters["file_kB"] = static_cast<double>(text.size()) / 1e3;
+}
+BENCHMARK(BM_ReadAttasSizedFile)->Unit(benchmark::kMicrosecond);
+
+void BM_ParseAttasSized(benchmark::State& state) {
+  const std::string text = MakeAttasSizedCsv();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        flightid::io::ParseFlightLog(text, "bench.csv").rows());
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(text.size()));
+}
+BENCHMARK(BM_ParseAttasSized)->Unit(benchmark::kMicrosecond);
+
+// Read with the default limits: 10^6 columns may be refused, and the time
+// to refuse counts as much as the time to read.
+void BM_ReadWideFile(benchmark::State& state) {
+  const std::string path =
+      WriteTemporary("wide_" + std::to_string(state.range(0)),
+                     MakeWideCsv(static_cast<int>(state.range(0))));
+  bool refused = false;
+  for (auto _ : state) {
+    try {
+      benchmark::DoNotOptimize(flightid::io::ReadFlightLog(path).rows());
+    } catch (const flightid::InputError&) {
+      refused = true;
+    }
+  }
+  std::remove(path.c_str());
+  state.counters["columns"] = static_cast<double>(state.range(0));
+  state.counters["refused"] = refused;
+}
+BENCHMARK(BM_ReadWideFile)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 
