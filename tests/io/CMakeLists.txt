@@ -1,4 +1,5 @@
 flightid_add_test(io csv_test)
+flightid_add_test(io input_file_test)
 flightid_add_test(io parameter_table_test)
 flightid_add_test(io state_space_file_test)
 flightid_add_test(io model_file_test)
