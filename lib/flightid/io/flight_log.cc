@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <limits>
-#include <sstream>
+#include <memory>
+#include <new>
+#include <string_view>
+#include <unordered_set>
 
 #include "flightid/core/error.h"
 #include "flightid/io/csv.h"
@@ -21,7 +24,15 @@ int FlightLog::Find(const std::string& name) const {
 
 namespace {
 
-char DetectDelimiter(std::string_view header) {
+// Files up to this size are read whole; larger ones in blocks of this size.
+constexpr size_t kBlock = size_t{16} << 20;
+
+struct Delimiter {
+  char delimiter = ',';
+  size_t count = 0;  // occurrences outside quotes
+};
+
+Delimiter DetectDelimiter(std::string_view header) {
   size_t commas = 0, semicolons = 0, tabs = 0;
   bool quoted = false;
   for (char c : header) {
@@ -31,9 +42,9 @@ char DetectDelimiter(std::string_view header) {
     semicolons += c == ';';
     tabs += c == '\t';
   }
-  if (tabs > commas && tabs > semicolons) return '\t';
-  if (semicolons > commas) return ';';
-  return ',';
+  if (tabs > commas && tabs > semicolons) return {'\t', tabs};
+  if (semicolons > commas) return {';', semicolons};
+  return {',', commas};
 }
 
 bool IsBlank(std::string_view s) {
@@ -44,17 +55,31 @@ bool IsBlank(std::string_view s) {
 // numbers stay in memory.
 class LogParser {
  public:
-  explicit LogParser(const std::string& path) { log_.path = path; }
+  LogParser(const std::string& path, const ReadLimits& limits)
+      : limits_(limits) {
+    log_.path = path;
+  }
 
-  // `remaining_bytes` (after this line) sizes the columns once the header is
-  // read.
-  void Line(std::string_view line, size_t expected_rows) {
+  // The number of lines of the whole file (exact when it is all in memory,
+  // else an estimate) and its size in bytes: the columns are reserved from
+  // them when the header has been read.
+  void SetSizeEstimate(uint64_t lines, uint64_t bytes) {
+    estimated_lines_ = lines;
+    estimated_bytes_ = bytes;
+  }
+
+  void Line(std::string_view line) {
+    if (line_number_ == std::numeric_limits<int>::max())
+      throw InputError(log_.path, 0, 0,
+                       "more than " + std::to_string(line_number_) +
+                           " lines: split the file");
     ++line_number_;
+    bytes_done_ += line.size() + 1;
     line = CleanLine(line, line_number_ == 1);
     if (IsBlank(line)) return;
     if (line[line.find_first_not_of(" \t")] == '#') return;
     if (!header_done_) {
-      Header(line, expected_rows);
+      Header(line);
       return;
     }
     Row(line);
@@ -70,37 +95,71 @@ class LogParser {
     return std::move(log_);
   }
 
-  bool header_done() const { return header_done_; }
-  void Reserve(size_t rows) {
-    for (auto& c : log_.data) c.reserve(rows);
-    log_.line_of_row.reserve(rows);
-  }
-
  private:
-  void Header(std::string_view line, size_t expected_rows) {
+  void Header(std::string_view line) {
     const std::string& path = log_.path;
-    log_.delimiter = DetectDelimiter(line);
+    const Delimiter detected = DetectDelimiter(line);
+    log_.delimiter = detected.delimiter;
+    // Counted before the fields are split (and counted again after).
+    CheckColumns(detected.count + 1);
     if (!SplitCsvLine(line, log_.delimiter, &fields_, &why_))
       throw InputError(path, line_number_, 0, why_);
+    CheckColumns(fields_.size());
+    std::unordered_set<std::string_view> seen;
+    seen.reserve(fields_.size());
     for (const auto& f : fields_) {
       if (f.text.empty())
         throw InputError(path, line_number_, f.column,
                          "empty column name in the header");
-      for (const auto& c : log_.columns) {
-        if (c == f.text) {
-          throw InputError(path, line_number_, f.column,
-                           "duplicate column '" + f.text + "' in the header");
-        }
+      if (!seen.insert(f.text).second) {
+        throw InputError(path, line_number_, f.column,
+                         "duplicate column '" + f.text + "' in the header");
       }
-      log_.columns.push_back(f.text);
     }
+    seen = {};
+    log_.columns.reserve(fields_.size());
+    for (auto& f : fields_) log_.columns.push_back(std::move(f.text));
+    fields_.clear();
     log_.data.resize(log_.columns.size());
-    Reserve(expected_rows);
+    Reserve();
     header_done_ = true;
+  }
+
+  void CheckColumns(uint64_t count) const {
+    if (count <= limits_.max_columns) return;
+    throw InputError(log_.path, line_number_, 0,
+                     "the header has " + std::to_string(count) +
+                         " columns, over the limit of " +
+                         std::to_string(limits_.max_columns) + "; " +
+                         HowToRaise("FLIGHTID_MAX_COLUMNS", "max_columns",
+                                    std::to_string(count)));
+  }
+
+  // Room for the rows still to come: no more than the lines left, no more
+  // than the bytes left can hold (a row of n fields has at least n bytes with
+  // its delimiters and line end), no more than the row limit.
+  void Reserve() {
+    const uint64_t ncol = log_.columns.size();
+    const uint64_t lines_left = estimated_lines_ > uint64_t(line_number_)
+                                    ? estimated_lines_ - line_number_
+                                    : 0;
+    const uint64_t bytes_left =
+        estimated_bytes_ > bytes_done_ ? estimated_bytes_ - bytes_done_ : 0;
+    const uint64_t rows =
+        std::min({lines_left, bytes_left / ncol + 1, limits_.max_rows});
+    for (auto& c : log_.data) c.reserve(rows);
+    log_.line_of_row.reserve(rows);
   }
 
   void Row(std::string_view line) {
     const std::string& path = log_.path;
+    if (log_.line_of_row.size() >= limits_.max_rows) {
+      throw InputError(path, line_number_, 0,
+                       "more than " + std::to_string(limits_.max_rows) +
+                           " data rows, the limit; " +
+                           HowToRaise("FLIGHTID_MAX_ROWS", "max_rows",
+                                      std::to_string(limits_.max_rows * 10)));
+    }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     // Fast path: split on the delimiter without quotes; fall back to the CSV
     // splitter.
@@ -156,67 +215,113 @@ class LogParser {
     log_.line_of_row.push_back(line_number_);
   }
 
+  const ReadLimits limits_;
   FlightLog log_;
   int line_number_ = 0;
+  uint64_t bytes_done_ = 0;  // of the lines so far, with their line ends
+  uint64_t estimated_lines_ = 0;
+  uint64_t estimated_bytes_ = 0;
   bool header_done_ = false;
   std::vector<CsvField> fields_;
   std::string why_;
 };
 
-}  // namespace
-
-FlightLog ParseFlightLog(const std::string& text, const std::string& path) {
-  LogParser parser(path);
+// Hands the complete lines of text[0, size) to the parser and returns the
+// offset after the last line end; with `last` also the rest.
+size_t ParseLines(const char* text, size_t size, bool last, LogParser* parser) {
   size_t pos = 0;
-  const size_t lines =
-      static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    parser.Line(std::string_view(text.data() + pos, end - pos), lines);
-    pos = end + 1;
+  while (pos < size) {
+    const void* end = std::memchr(text + pos, '\n', size - pos);
+    if (!end) break;
+    const size_t stop =
+        static_cast<size_t>(static_cast<const char*>(end) - text);
+    parser->Line(std::string_view(text + pos, stop - pos));
+    pos = stop + 1;
   }
-  return parser.Finish();
+  if (last && pos < size) {
+    parser->Line(std::string_view(text + pos, size - pos));
+    pos = size;
+  }
+  return pos;
 }
 
-FlightLog ReadFlightLog(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, 0, 0, "cannot open flight log for reading");
-  const size_t size = static_cast<size_t>(in.tellg());
-  in.seekg(0);
-  // Blocks of 16 MiB; the columns are sized from the mean length of the first
-  // block's lines.
-  constexpr size_t kBlock = 16u << 20;
-  std::string buffer;
-  LogParser parser(path);
-  bool reserved = false;
-  size_t consumed = 0;
-  std::vector<char> block(kBlock);
-  while (in) {
-    in.read(block.data(), static_cast<std::streamsize>(kBlock));
-    const size_t got = static_cast<size_t>(in.gcount());
-    if (got == 0) break;
-    buffer.append(block.data(), got);
-    size_t pos = 0, lines = 0;
-    for (;;) {
-      const size_t end = buffer.find('\n', pos);
-      if (end == std::string::npos) break;
-      parser.Line(std::string_view(buffer.data() + pos, end - pos), 0);
-      pos = end + 1;
-      ++lines;
-    }
-    consumed += pos;
-    if (!reserved && parser.header_done() && lines > 0) {
-      parser.Reserve(
-          static_cast<size_t>(static_cast<double>(size) /
-                              (static_cast<double>(consumed) / lines) * 1.02) +
-          16);
-      reserved = true;
-    }
-    buffer.erase(0, pos);
+[[noreturn]] void OutOfMemory(const std::string& path, uint64_t bytes) {
+  throw InputError(
+      path, 0, 0,
+      "not enough memory to read the flight log (" + FormatBytes(bytes) + ")");
+}
+
+}  // namespace
+
+FlightLog ParseFlightLog(const std::string& text,
+                         const std::string& path,
+                         const ReadLimits& limits) {
+  try {
+    LogParser parser(path, limits);
+    parser.SetSizeEstimate(
+        static_cast<uint64_t>(std::count(text.begin(), text.end(), '\n')) + 1,
+        text.size());
+    ParseLines(text.data(), text.size(), true, &parser);
+    return parser.Finish();
+  } catch (const std::bad_alloc&) {
+    OutOfMemory(path, text.size());
   }
-  if (!buffer.empty()) parser.Line(buffer, 0);
-  return parser.Finish();
+}
+
+FlightLog ReadFlightLog(const std::string& path, const ReadLimits& limits) {
+  InputFile file(path, "flight log", limits.max_log_bytes,
+                 "FLIGHTID_MAX_LOG_BYTES", "max_log_bytes");
+  try {
+    LogParser parser(path, limits);
+    // The whole file if it fits in a block (one byte more, so the read that
+    // finds its end needs no second buffer), else a block. The buffer grows
+    // only for a line longer than itself. It is not zero-filled.
+    size_t capacity =
+        file.size() < kBlock ? std::max<size_t>(file.size() + 1, 4096) : kBlock;
+    std::unique_ptr<char[]> buffer(new char[capacity]);
+    size_t filled = 0;
+    bool estimated = false;
+    for (;;) {
+      bool end = false;
+      while (filled < capacity) {
+        const size_t got = file.Read(buffer.get() + filled, capacity - filled);
+        if (got == 0) {
+          end = true;
+          break;
+        }
+        filled += got;
+      }
+      if (!estimated) {
+        // Lines of the whole file: counted if it is all here, else from the
+        // mean line length of this block.
+        const double lines = static_cast<double>(
+            std::count(buffer.get(), buffer.get() + filled, '\n'));
+        const uint64_t size = std::max<uint64_t>(file.size(), filled);
+        parser.SetSizeEstimate(
+            end ? static_cast<uint64_t>(lines) + 1
+                : static_cast<uint64_t>(lines * static_cast<double>(size) /
+                                        static_cast<double>(filled) * 1.02) +
+                      16,
+            size);
+        estimated = true;
+      }
+      const size_t used = ParseLines(buffer.get(), filled, end, &parser);
+      if (end) break;
+      if (used == 0) {
+        // One line fills the buffer: twice the room.
+        std::unique_ptr<char[]> larger(new char[2 * capacity]);
+        std::memcpy(larger.get(), buffer.get(), filled);
+        buffer = std::move(larger);
+        capacity *= 2;
+        continue;
+      }
+      std::memmove(buffer.get(), buffer.get() + used, filled - used);
+      filled -= used;
+    }
+    return parser.Finish();
+  } catch (const std::bad_alloc&) {
+    OutOfMemory(path, file.size());
+  }
 }
 
 }  // namespace flightid::io

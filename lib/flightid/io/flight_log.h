@@ -10,10 +10,20 @@
 // Numbers are parsed with std::from_chars over the whole file in memory, so a
 // 10^6-row, 40-column log loads in a few seconds with memory close to the size
 // of the numbers (bench/io_benchmark.cc).
+//
+// Time and memory are linear in the size of the file: a file up to 16 MiB is
+// read whole into a buffer of its size, a larger one in 16 MiB blocks; the
+// columns are reserved for the rows the file can hold (counted, or estimated
+// from the first block, and never more than its bytes / columns); duplicate
+// column names are found with a hash set. The limits of io/input_file.h
+// (file size, columns, rows) are checked before the memory they bound is
+// allocated, and a file that is not a regular file is refused.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
@@ -31,8 +41,17 @@ struct FlightLog {
 
 // Throws InputError naming the file, line and column (or row and channel):
 // empty file, header only, duplicate column names, a row with the wrong number
-// of fields, a non-numeric cell.
-FlightLog ReadFlightLog(const std::string& path);
-FlightLog ParseFlightLog(const std::string& text, const std::string& path);
+// of fields, a non-numeric cell; a file that is not a regular file, or over
+// one of `limits` (the message says how to raise it); a file too large for
+// the memory of the machine.
+FlightLog ReadFlightLog(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
+// The same for a log already in memory (`path` names it in messages); the
+// column and row limits apply, the file size limit does not.
+FlightLog ParseFlightLog(
+    const std::string& text,
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
 }  // namespace flightid::io
