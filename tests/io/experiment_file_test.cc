@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "flightid/core/error.h"
+#include "test_util.h"
 
 namespace flightid::io {
 namespace {
@@ -64,6 +65,19 @@ TEST(ExperimentFile, Errors) {
                     "x, expression: y}\n"),
             p + ":4:3: channel de needs exactly one of column: or expression:");
   EXPECT_EQ(ErrorOf(""), p + ": empty experiment file");
+}
+
+TEST(ExperimentFile, RefusesWhatIsNotARegularFile) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_EQ(testing::MessageOf<InputError>([&] { ReadExperimentFile(dir); }),
+            dir +
+                ": not a regular file (a directory); flightid reads its "
+                "inputs only from regular files");
+  EXPECT_EQ(testing::MessageOf<InputError>(
+                [&] { ReadExperimentFile(dir + "no_such_experiment.yaml"); }),
+            dir +
+                "no_such_experiment.yaml: cannot open experiment file for "
+                "reading");
 }
 
 }  // namespace

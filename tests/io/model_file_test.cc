@@ -107,5 +107,40 @@ TEST(ModelFile, IncludeMergesAndReportsWhere) {
       << cycle;
 }
 
+// A model file, or a file it includes, that is a device or over the size
+// limit is refused before it is read, and the message says why; a missing
+// include keeps its short message.
+TEST(ModelFile, RefusesDevicesAndOversizedFiles) {
+  const std::string dir = ::testing::TempDir() + "/flightid_include_limits";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(testing::MessageOf<InputError>([] { ReadModelFile("/dev/zero"); }),
+            "/dev/zero: not a regular file (a character device); flightid "
+            "reads its inputs only from regular files");
+  std::ofstream(dir + "/device.yaml") << "include: /dev/zero\n";
+  EXPECT_EQ(testing::MessageOf<InputError>(
+                [&] { ReadModelFile(dir + "/device.yaml"); }),
+            dir +
+                "/device.yaml:1:10: cannot read the included model file "
+                "/dev/zero: not a regular file (a character device); "
+                "flightid reads its inputs only from regular files");
+  std::ofstream(dir + "/big.yaml") << "states: {alpha: rad}\n";  // 21 bytes
+  std::ofstream(dir + "/top.yaml") << "include: big.yaml\n";     // 18 bytes
+  ReadLimits limits;
+  limits.max_yaml_bytes = 20;
+  EXPECT_EQ(testing::MessageOf<InputError>(
+                [&] { ReadModelFile(dir + "/top.yaml", limits); }),
+            dir + "/top.yaml:1:10: cannot read the included model file " + dir +
+                "/big.yaml: the model file is 21 bytes, over the limit of 20 "
+                "bytes; raise it with FLIGHTID_MAX_YAML_BYTES=21 in the "
+                "environment (ReadLimits::max_yaml_bytes in the library)");
+  limits.max_yaml_bytes = 21;
+  EXPECT_EQ(ReadModelFile(dir + "/top.yaml", limits).states.size(), 1u);
+  std::ofstream(dir + "/missing.yaml") << "include: [nowhere.yaml]\n";
+  EXPECT_EQ(testing::MessageOf<InputError>(
+                [&] { ReadModelFile(dir + "/missing.yaml"); }),
+            dir + "/missing.yaml:1:10: cannot read the included model file " +
+                dir + "/nowhere.yaml");
+}
+
 }  // namespace
 }  // namespace flightid::io

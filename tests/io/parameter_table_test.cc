@@ -47,6 +47,13 @@ TEST(ParameterTable, ErrorsNameFileLineAndColumn) {
       std::string::npos);
 }
 
+TEST(ParameterTable, RefusesDevices) {
+  EXPECT_EQ(
+      testing::MessageOf<InputError>([] { ReadParameterTable("/dev/zero"); }),
+      "/dev/zero: not a regular file (a character device); flightid "
+      "reads its inputs only from regular files");
+}
+
 TEST(ParameterTable, ExtraNumericColumnsAreConvertedWithTheUnit) {
   const ParameterTable t = ParseParameterTable(
       "name,value,unit,sigma\nMa,-5,1/s^2,0.2\nV,100,kt,1\n", "t");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "flightid/core/error.h"
+#include "test_util.h"
 
 namespace flightid::io {
 namespace {
@@ -50,6 +51,16 @@ TEST(StateSpaceFile, ErrorsNameTheLine) {
                InputError);
   EXPECT_FALSE(
       LooksLikeStateSpaceFile(Write("table.csv", "name,value,unit\n")));
+}
+
+// /dev/zero has no line end: read line by line it would grow one line until
+// memory runs out.
+TEST(StateSpaceFile, RefusesDevices) {
+  EXPECT_FALSE(LooksLikeStateSpaceFile("/dev/zero"));
+  EXPECT_EQ(
+      testing::MessageOf<InputError>([] { ReadStateSpaceFile("/dev/zero"); }),
+      "/dev/zero: not a regular file (a character device); flightid "
+      "reads its inputs only from regular files");
 }
 
 }  // namespace

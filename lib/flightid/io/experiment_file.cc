@@ -222,9 +222,10 @@ class ExperimentReader : public YamlReader {
 
 }  // namespace
 
-ExperimentSpec ReadExperimentFile(const std::string& path) {
-  const YAML::Node root =
-      YamlReader::Load(YamlReader::Slurp(path, "experiment file"), path);
+ExperimentSpec ReadExperimentFile(const std::string& path,
+                                  const ReadLimits& limits) {
+  const YAML::Node root = YamlReader::Load(
+      YamlReader::Slurp(path, "experiment file", limits), path);
   try {
     return ExperimentReader(path).Read(root);
   } catch (const YAML::Exception& e) {

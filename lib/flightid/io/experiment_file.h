@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "flightid/core/expression.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
@@ -93,7 +94,12 @@ struct ExperimentSpec {
   FitSpec fit;
 };
 
-ExperimentSpec ReadExperimentFile(const std::string& path);
+// The file must be a regular file within limits.max_yaml_bytes
+// (io/input_file.h); the model and data files it names are read later, by
+// their own readers.
+ExperimentSpec ReadExperimentFile(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
 // `relative` resolved against the folder of `base_file` (absolute paths
 // unchanged).

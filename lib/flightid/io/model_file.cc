@@ -13,7 +13,8 @@ namespace {
 
 ModelDefinition ParseModelFileAt(const std::string& text,
                                  const std::string& path,
-                                 int depth);
+                                 int depth,
+                                 const ReadLimits& limits);
 
 // The declarations of `from` appended to `to` (an included file's come first).
 void Merge(ModelDefinition from, ModelDefinition* to) {
@@ -33,8 +34,8 @@ void Merge(ModelDefinition from, ModelDefinition* to) {
 
 class Reader : public YamlReader {
  public:
-  Reader(std::string path, int depth)
-      : YamlReader(std::move(path)), depth_(depth) {}
+  Reader(std::string path, int depth, const ReadLimits& limits)
+      : YamlReader(std::move(path)), depth_(depth), limits_(limits) {}
 
   // A name with a unit; `unit_node` is null when no unit is written ("-").
   DeclaredQuantity Declare(const YAML::Node& key,
@@ -103,11 +104,21 @@ class Reader : public YamlReader {
         const std::string resolved = ResolvePath(path(), f);
         std::string text;
         try {
-          text = Slurp(resolved, "model file");
-        } catch (const InputError&) {
-          Fail(inc, "cannot read the included model file " + resolved);
+          text = Slurp(resolved, "model file", limits_);
+        } catch (const InputError& e) {
+          // A file that is not there keeps the short message; a file refused
+          // (not a regular file, over the size limit) says why.
+          const std::string why = e.what();
+          const std::string prefix = FormatLocation(resolved, 0, 0);
+          const std::string reason = why.compare(0, prefix.size(), prefix) == 0
+                                         ? why.substr(prefix.size())
+                                         : why;
+          Fail(inc, "cannot read the included model file " + resolved +
+                        (reason == "cannot open model file for reading"
+                             ? ""
+                             : ": " + reason));
         }
-        Merge(ParseModelFileAt(text, resolved, depth_ + 1), &m);
+        Merge(ParseModelFileAt(text, resolved, depth_ + 1, limits_), &m);
       }
     }
     if (root["name"]) m.name = Scalar(root["name"], "name");
@@ -300,14 +311,16 @@ class Reader : public YamlReader {
 
  private:
   int depth_ = 0;
+  ReadLimits limits_;
 };
 
 ModelDefinition ParseModelFileAt(const std::string& text,
                                  const std::string& path,
-                                 int depth) {
+                                 int depth,
+                                 const ReadLimits& limits) {
   const YAML::Node root = YamlReader::Load(text, path);
   try {
-    return Reader(path, depth).Read(root);
+    return Reader(path, depth, limits).Read(root);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
   }
@@ -316,12 +329,15 @@ ModelDefinition ParseModelFileAt(const std::string& text,
 }  // namespace
 
 ModelDefinition ParseModelFile(const std::string& text,
-                               const std::string& path) {
-  return ParseModelFileAt(text, path, 0);
+                               const std::string& path,
+                               const ReadLimits& limits) {
+  return ParseModelFileAt(text, path, 0, limits);
 }
 
-ModelDefinition ReadModelFile(const std::string& path) {
-  return ParseModelFile(YamlReader::Slurp(path, "model file"), path);
+ModelDefinition ReadModelFile(const std::string& path,
+                              const ReadLimits& limits) {
+  return ParseModelFile(YamlReader::Slurp(path, "model file", limits), path,
+                        limits);
 }
 
 }  // namespace flightid::io

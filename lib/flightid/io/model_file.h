@@ -40,11 +40,18 @@
 #include <string>
 
 #include "flightid/core/model_definition.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
-ModelDefinition ReadModelFile(const std::string& path);
-ModelDefinition ParseModelFile(const std::string& text,
-                               const std::string& path);
+// The file and every file it includes must be regular files within
+// limits.max_yaml_bytes (io/input_file.h).
+ModelDefinition ReadModelFile(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
+ModelDefinition ParseModelFile(
+    const std::string& text,
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
 }  // namespace flightid::io

@@ -1,6 +1,5 @@
 #include "flightid/io/parameter_table.h"
 
-#include <fstream>
 #include <sstream>
 
 #include "flightid/core/error.h"
@@ -110,12 +109,9 @@ ParameterTable ParseParameterTable(const std::string& text,
   return table;
 }
 
-ParameterTable ReadParameterTable(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return ParseParameterTable(buffer.str(), path);
+ParameterTable ReadParameterTable(const std::string& path,
+                                  const ReadLimits& limits) {
+  return ParseParameterTable(ReadTextFile(path, "file", limits), path);
 }
 
 }  // namespace flightid::io

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "flightid/core/units.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
@@ -49,8 +50,11 @@ class ParameterTable {
 
 // Throws InputError naming file, line and column for: a missing or wrong
 // header, a wrong number of fields, a non-numeric value, an unknown unit, a
-// duplicate name.
-ParameterTable ReadParameterTable(const std::string& path);
+// duplicate name; a file that is not a regular file or is larger than
+// limits.max_yaml_bytes (io/input_file.h).
+ParameterTable ReadParameterTable(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 ParameterTable ParseParameterTable(const std::string& text,
                                    const std::string& path);
 

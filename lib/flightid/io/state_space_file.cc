@@ -1,7 +1,7 @@
 #include "flightid/io/state_space_file.h"
 
-#include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "flightid/core/error.h"
 #include "flightid/core/units.h"
@@ -9,11 +9,34 @@
 
 namespace flightid::io {
 
-bool LooksLikeStateSpaceFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string raw;
+namespace {
+
+// The lines of a text as std::getline splits them: at '\n', with a last line
+// without one, and no empty line after a final '\n'.
+std::vector<std::string_view> Lines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    lines.push_back(text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+  return lines;
+}
+
+}  // namespace
+
+bool LooksLikeStateSpaceFile(const std::string& path,
+                             const ReadLimits& limits) {
+  std::string text;
+  try {
+    text = ReadTextFile(path, "file", limits);
+  } catch (const InputError&) {
+    return false;
+  }
   bool first = true;
-  while (std::getline(in, raw)) {
+  for (const std::string_view raw : Lines(text)) {
     const std::string_view line = CleanLine(raw, first);
     first = false;
     const size_t b = line.find_first_not_of(" \t");
@@ -23,16 +46,16 @@ bool LooksLikeStateSpaceFile(const std::string& path) {
   return false;
 }
 
-StateSpaceModel ReadStateSpaceFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file for reading");
+StateSpaceModel ReadStateSpaceFile(const std::string& path,
+                                   const ReadLimits& limits) {
+  const std::string text = ReadTextFile(path, "file", limits);
   std::vector<std::string> states, state_units, inputs, input_units;
   std::vector<std::vector<double>> a_rows, b_rows;
   std::vector<int> a_lines;
-  std::string raw, why;
+  std::string why;
   std::vector<CsvField> fields;
   int line_number = 0;
-  while (std::getline(in, raw)) {
+  for (const std::string_view raw : Lines(text)) {
     ++line_number;
     const std::string_view line = CleanLine(raw, line_number == 1);
     const size_t b = line.find_first_not_of(" \t");

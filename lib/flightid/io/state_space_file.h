@@ -18,13 +18,23 @@
 #include <string>
 
 #include "flightid/core/state_space.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
-// True when the first non-comment line starts with "states,".
-bool LooksLikeStateSpaceFile(const std::string& path);
+// True when the first non-comment line starts with "states,"; false also for
+// a file ReadStateSpaceFile would refuse before reading it (not a regular
+// file, larger than limits.max_yaml_bytes), so the table reader that runs
+// next says why.
+bool LooksLikeStateSpaceFile(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
-StateSpaceModel ReadStateSpaceFile(const std::string& path);
+// Throws InputError naming the file, line and column; the file must be a
+// regular file of at most limits.max_yaml_bytes.
+StateSpaceModel ReadStateSpaceFile(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
 // The file text of A and B (SI, with their names and units), after `comment`
 // lines; ReadStateSpaceFile reads it back to 17 significant digits.

@@ -2,8 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
+#include <new>
 
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
@@ -79,16 +78,17 @@ YAML::Node YamlReader::Load(const std::string& text, const std::string& path) {
   } catch (const YAML::ParserException& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1,
                      "YAML syntax: " + e.msg);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0,
+                     "not enough memory to parse the YAML document (" +
+                         FormatBytes(text.size()) + ")");
   }
 }
 
 std::string YamlReader::Slurp(const std::string& path,
-                              const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open " + what + " for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+                              const std::string& what,
+                              const ReadLimits& limits) {
+  return ReadTextFile(path, what, limits);
 }
 
 }  // namespace flightid::io

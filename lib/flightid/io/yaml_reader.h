@@ -9,6 +9,7 @@
 
 #include "flightid/core/expression.h"
 #include "flightid/core/units.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
@@ -31,9 +32,15 @@ class YamlReader {
   std::vector<std::string> StringList(const YAML::Node& node,
                                       const std::string& what) const;
 
-  // Parses a whole document; YAML syntax errors become InputErrors.
+  // Parses a whole document; YAML syntax errors, and a document too large
+  // for the memory of the machine, become InputErrors.
   static YAML::Node Load(const std::string& text, const std::string& path);
-  static std::string Slurp(const std::string& path, const std::string& what);
+  // The text of a YAML file, a regular file of at most
+  // limits.max_yaml_bytes (io/input_file.h); `what` names it in messages.
+  static std::string Slurp(
+      const std::string& path,
+      const std::string& what,
+      const ReadLimits& limits = ReadLimits::FromEnvironment());
 
  private:
   std::string path_;
