@@ -149,6 +149,23 @@ BENCHMARK(BM_ReadWideFile)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+// The same with the column limit raised to 10^7: 10^6 columns are read.
+void BM_ReadWideFileRaisedLimit(benchmark::State& state) {
+  const std::string path =
+      WriteTemporary("wide_" + std::to_string(state.range(0)),
+                     MakeWideCsv(static_cast<int>(state.range(0))));
+  flightid::io::ReadLimits limits;
+  limits.max_columns = 10000000;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(flightid::io::ReadFlightLog(path, limits).rows());
+  std::remove(path.c_str());
+  state.counters["columns"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_ReadWideFileRaisedLimit)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
 }  // namespace
 
 // main(): bench/bench_main.cc.

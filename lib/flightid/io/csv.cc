@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 namespace flightid::io {
 
@@ -63,15 +64,15 @@ bool SplitCsvLine(std::string_view line,
         return false;
       }
       while (j < line.size() && line[j] != delimiter) ++j;
-      field.text = text;
-      fields->push_back(field);
+      field.text = std::move(text);
+      fields->push_back(std::move(field));
       if (j >= line.size()) return true;
       i = j + 1;
     } else {
       size_t j = i;
       while (j < line.size() && line[j] != delimiter) ++j;
       field.text = Trim(line.substr(i, j - i));
-      fields->push_back(field);
+      fields->push_back(std::move(field));
       if (j >= line.size()) return true;
       i = j + 1;
     }

@@ -4,11 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <new>
 #include <string_view>
-#include <unordered_set>
 
 #include "flightid/core/error.h"
 #include "flightid/io/csv.h"
@@ -102,21 +102,37 @@ class LogParser {
     log_.delimiter = detected.delimiter;
     // Counted before the fields are split (and counted again after).
     CheckColumns(detected.count + 1);
+    fields_.reserve(detected.count + 1);
     if (!SplitCsvLine(line, log_.delimiter, &fields_, &why_))
       throw InputError(path, line_number_, 0, why_);
     CheckColumns(fields_.size());
-    std::unordered_set<std::string_view> seen;
-    seen.reserve(fields_.size());
-    for (const auto& f : fields_) {
+    // Duplicates by open addressing: a table of at least twice the fields (a
+    // power of two) holding each name's index and the high half of its hash,
+    // so names are compared only when their hashes agree. One allocation, no
+    // node per name.
+    size_t slots = 2;
+    while (slots < 2 * fields_.size()) slots *= 2;
+    std::vector<uint64_t> table(slots, 0);  // 0: empty; else index + 1 | tag
+    const std::hash<std::string_view> hash;
+    for (size_t i = 0; i < fields_.size(); ++i) {
+      const CsvField& f = fields_[i];
       if (f.text.empty())
         throw InputError(path, line_number_, f.column,
                          "empty column name in the header");
-      if (!seen.insert(f.text).second) {
-        throw InputError(path, line_number_, f.column,
-                         "duplicate column '" + f.text + "' in the header");
+      const uint64_t h = hash(f.text);
+      const uint64_t tag = h & 0xFFFFFFFF00000000u;
+      size_t slot = static_cast<size_t>(h) & (slots - 1);
+      for (; table[slot] != 0; slot = (slot + 1) & (slots - 1)) {
+        const uint64_t entry = table[slot];
+        if ((entry & 0xFFFFFFFF00000000u) == tag &&
+            fields_[(entry & 0xFFFFFFFFu) - 1].text == f.text) {
+          throw InputError(path, line_number_, f.column,
+                           "duplicate column '" + f.text + "' in the header");
+        }
       }
+      table[slot] = tag | (i + 1);
     }
-    seen = {};
+    table = {};
     log_.columns.reserve(fields_.size());
     for (auto& f : fields_) log_.columns.push_back(std::move(f.text));
     fields_.clear();
@@ -126,11 +142,13 @@ class LogParser {
   }
 
   void CheckColumns(uint64_t count) const {
-    if (count <= limits_.max_columns) return;
+    // The duplicate check holds column indices in 32 bits.
+    const uint64_t limit = std::min(limits_.max_columns, kMaxColumns);
+    if (count <= limit) return;
     throw InputError(log_.path, line_number_, 0,
                      "the header has " + std::to_string(count) +
                          " columns, over the limit of " +
-                         std::to_string(limits_.max_columns) + "; " +
+                         std::to_string(limit) + "; " +
                          HowToRaise("FLIGHTID_MAX_COLUMNS", "max_columns",
                                     std::to_string(count)));
   }

@@ -15,7 +15,7 @@
 // read whole into a buffer of its size, a larger one in 16 MiB blocks; the
 // columns are reserved for the rows the file can hold (counted, or estimated
 // from the first block, and never more than its bytes / columns); duplicate
-// column names are found with a hash set. The limits of io/input_file.h
+// column names are found with a hash table. The limits of io/input_file.h
 // (file size, columns, rows) are checked before the memory they bound is
 // allocated, and a file that is not a regular file is refused.
 #pragma once

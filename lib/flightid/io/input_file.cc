@@ -87,9 +87,17 @@ bool ReadLimits::Check(std::string* why) const {
                      : max_columns == 0    ? "max_columns"
                      : max_rows == 0       ? "max_rows"
                                            : nullptr;
-  if (zero && why)
-    *why = std::string("ReadLimits::") + zero + " must be positive";
-  return zero == nullptr;
+  if (zero) {
+    if (why) *why = std::string("ReadLimits::") + zero + " must be positive";
+    return false;
+  }
+  if (max_columns > kMaxColumns) {
+    if (why)
+      *why = "ReadLimits::max_columns must be at most " +
+             std::to_string(kMaxColumns);
+    return false;
+  }
+  return true;
 }
 
 ReadLimits ReadLimits::FromEnvironment() {

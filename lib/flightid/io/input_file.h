@@ -31,6 +31,9 @@
 
 namespace flightid::io {
 
+// The most columns a flight log can have whatever the limit: 2^32 - 2.
+constexpr uint64_t kMaxColumns = 0xFFFFFFFEu;
+
 struct ReadLimits {
   // Largest flight log (a data file of an experiment, the time histories
   // `flightid report` reads back), in bytes.
@@ -39,12 +42,13 @@ struct ReadLimits {
   // includes) and derivative or state-space table, in bytes. These are
   // written by hand; the largest bundled one is 10 kB.
   uint64_t max_yaml_bytes = uint64_t{16} << 20;
-  // Most columns (channel names in the header) of a flight log.
+  // Most columns (channel names in the header) of a flight log; at most
+  // kMaxColumns.
   uint64_t max_columns = 100000;
   // Most data rows of a flight log (comment and blank lines not counted).
   uint64_t max_rows = 100000000;
 
-  // Every limit must be positive.
+  // Every limit must be positive, and max_columns at most kMaxColumns.
   bool Check(std::string* why) const;
 
   // The defaults above, each replaced by its environment variable where that
