@@ -50,6 +50,12 @@ TEST(ReadLimits, DefaultsAndCheck) {
   zero.max_rows = 0;
   EXPECT_FALSE(zero.Check(&why));
   EXPECT_EQ(why, "ReadLimits::max_rows must be positive");
+  ReadLimits wide;
+  wide.max_columns = kMaxColumns + 1;
+  EXPECT_FALSE(wide.Check(&why));
+  EXPECT_EQ(why, "ReadLimits::max_columns must be at most 4294967294");
+  wide.max_columns = kMaxColumns;
+  EXPECT_TRUE(wide.Check(&why));
 }
 
 TEST(ReadLimits, EnvironmentVariablesReplaceTheDefaults) {

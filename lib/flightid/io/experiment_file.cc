@@ -1,5 +1,7 @@
 #include "flightid/io/experiment_file.h"
 
+#include <new>
+
 #include "flightid/core/error.h"
 #include "flightid/io/yaml_reader.h"
 
@@ -230,6 +232,9 @@ ExperimentSpec ReadExperimentFile(const std::string& path,
     return ExperimentReader(path).Read(root);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0,
+                     "not enough memory to read the experiment file");
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <new>
+
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
 #include "flightid/io/experiment_file.h"
@@ -323,6 +325,8 @@ ModelDefinition ParseModelFileAt(const std::string& text,
     return Reader(path, depth, limits).Read(root);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1, e.msg);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0, "not enough memory to read the model file");
   }
 }
 

@@ -1,5 +1,6 @@
 #include "flightid/io/parameter_table.h"
 
+#include <new>
 #include <sstream>
 
 #include "flightid/core/error.h"
@@ -111,7 +112,12 @@ ParameterTable ParseParameterTable(const std::string& text,
 
 ParameterTable ReadParameterTable(const std::string& path,
                                   const ReadLimits& limits) {
-  return ParseParameterTable(ReadTextFile(path, "file", limits), path);
+  const std::string text = ReadTextFile(path, "file", limits);
+  try {
+    return ParseParameterTable(text, path);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0, "not enough memory to read the table");
+  }
 }
 
 }  // namespace flightid::io

@@ -1,5 +1,6 @@
 #include "flightid/io/state_space_file.h"
 
+#include <new>
 #include <sstream>
 #include <string_view>
 
@@ -46,9 +47,10 @@ bool LooksLikeStateSpaceFile(const std::string& path,
   return false;
 }
 
-StateSpaceModel ReadStateSpaceFile(const std::string& path,
-                                   const ReadLimits& limits) {
-  const std::string text = ReadTextFile(path, "file", limits);
+namespace {
+
+StateSpaceModel ParseStateSpaceFile(const std::string& text,
+                                    const std::string& path) {
   std::vector<std::string> states, state_units, inputs, input_units;
   std::vector<std::vector<double>> a_rows, b_rows;
   std::vector<int> a_lines;
@@ -160,6 +162,18 @@ StateSpaceModel ReadStateSpaceFile(const std::string& path,
   model.D = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), model.B.cols());
   model.outputs = model.states;
   return model;
+}
+
+}  // namespace
+
+StateSpaceModel ReadStateSpaceFile(const std::string& path,
+                                   const ReadLimits& limits) {
+  const std::string text = ReadTextFile(path, "file", limits);
+  try {
+    return ParseStateSpaceFile(text, path);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0, "not enough memory to read the table");
+  }
 }
 
 std::string FormatStateSpaceFile(const StateSpaceModel& m,
