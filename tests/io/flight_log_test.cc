@@ -94,6 +94,26 @@ TEST(FlightLog, ErrorsNameLineAndColumn) {
       "log.csv:2:1: row has 1 fields, the header has 2 (wrong delimiter?)");
 }
 
+// A row with the wrong number of fields is refused with that message even
+// when one of its cells is not a number either, before or after the missing
+// or extra field, with and without quotes.
+TEST(FlightLog, FieldCountComesBeforeCellErrors) {
+  EXPECT_EQ(ErrorOf("t,a,b\n0,x\n"),
+            "log.csv:2:1: row has 2 fields, the header has 3");
+  EXPECT_EQ(ErrorOf("t,a\n0,x,1\n"),
+            "log.csv:2:1: row has 3 fields, the header has 2");
+  EXPECT_EQ(ErrorOf("t,a\nx,1,2\n"),
+            "log.csv:2:1: row has 3 fields, the header has 2");
+  EXPECT_EQ(ErrorOf("t,a,b\n\"x\",1\n"),
+            "log.csv:2:1: row has 2 fields, the header has 3");
+  EXPECT_EQ(ErrorOf("t\n1,2\n"),
+            "log.csv:2:1: row has 2 fields, the header has 1");
+  EXPECT_EQ(ErrorOf("t,a,b\n0,1,2,\n"),
+            "log.csv:2:1: row has 4 fields, the header has 3");
+  EXPECT_EQ(ErrorOf("t,a,b\n0,1,x\n"),
+            "log.csv:2:5: cell 'x' of column 'b' is not a number");
+}
+
 // The file read from disk (whole, or in 16 MiB blocks with lines across the
 // block ends) gives what the same text parsed in memory gives.
 TEST(FlightLog, ReadFromDiskEqualsParseInMemory) {

@@ -172,33 +172,33 @@ class LogParser {
   void Row(std::string_view line) {
     const std::string& path = log_.path;
     if (log_.line_of_row.size() >= limits_.max_rows) {
+      const uint64_t raised = limits_.max_rows > UINT64_MAX / 10
+                                  ? UINT64_MAX
+                                  : limits_.max_rows * 10;
       throw InputError(path, line_number_, 0,
                        "more than " + std::to_string(limits_.max_rows) +
                            " data rows, the limit; " +
                            HowToRaise("FLIGHTID_MAX_ROWS", "max_rows",
-                                      std::to_string(limits_.max_rows * 10)));
+                                      std::to_string(raised)));
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    // Fast path: split on the delimiter without quotes; fall back to the CSV
-    // splitter.
     const size_t ncol = log_.columns.size();
-    size_t start = 0;
     const bool has_quote = line.find('"') != std::string_view::npos;
-    if (has_quote && !SplitCsvLine(line, log_.delimiter, &fields_, &why_)) {
-      throw InputError(path, line_number_, 0, why_);
+    if (has_quote) {
+      // A quote: the CSV splitter.
+      if (!SplitCsvLine(line, log_.delimiter, &fields_, &why_))
+        throw InputError(path, line_number_, 0, why_);
+      CheckFieldCount(fields_.size());
     }
-    const size_t count = has_quote
-                             ? fields_.size()
-                             : static_cast<size_t>(std::count(
-                                   line.begin(), line.end(), log_.delimiter)) +
-                                   1;
-    if (count != ncol) {
-      throw InputError(
-          path, line_number_, 1,
-          "row has " + std::to_string(count) + " fields, the header has " +
-              std::to_string(ncol) +
-              (count == 1 && ncol > 1 ? " (wrong delimiter?)" : ""));
-    }
+    // Else the fast path splits on the delimiter and counts the fields as it
+    // goes; a row with the wrong number of fields is refused with that
+    // message, before any message about its cells.
+    auto count_fields = [&] {
+      return static_cast<size_t>(
+                 std::count(line.begin(), line.end(), log_.delimiter)) +
+             1;
+    };
+    size_t start = 0;
     for (size_t column = 0; column < ncol; ++column) {
       std::string_view cell;
       int cell_column;
@@ -206,8 +206,11 @@ class LogParser {
         cell = fields_[column].text;
         cell_column = fields_[column].column;
       } else {
+        if (start > line.size()) CheckFieldCount(count_fields());  // fewer
         size_t stop = line.find(log_.delimiter, start);
         if (stop == std::string_view::npos) stop = line.size();
+        if (column + 1 == ncol && stop != line.size())
+          CheckFieldCount(count_fields());  // more
         cell = line.substr(start, stop - start);
         cell_column = static_cast<int>(start) + 1;
         start = stop + 1;
@@ -222,6 +225,7 @@ class LogParser {
         if (*b == '+') ++b;
         const auto r = std::from_chars(b, cell.data() + cell.size(), v);
         if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) {
+          if (!has_quote) CheckFieldCount(count_fields());
           throw InputError(path, line_number_, cell_column,
                            "cell '" + std::string(cell.substr(0, 40)) +
                                "' of column '" + log_.columns[column] +
@@ -231,6 +235,15 @@ class LogParser {
       log_.data[column].push_back(v);
     }
     log_.line_of_row.push_back(line_number_);
+  }
+
+  void CheckFieldCount(size_t count) const {
+    const size_t ncol = log_.columns.size();
+    if (count == ncol) return;
+    throw InputError(log_.path, line_number_, 1,
+                     "row has " + std::to_string(count) +
+                         " fields, the header has " + std::to_string(ncol) +
+                         (count == 1 && ncol > 1 ? " (wrong delimiter?)" : ""));
   }
 
   const ReadLimits limits_;
@@ -263,6 +276,19 @@ size_t ParseLines(const char* text, size_t size, bool last, LogParser* parser) {
   return pos;
 }
 
+// The number of '\n' in text[0, size), by memchr (vectorized; std::count
+// here is a byte loop).
+uint64_t CountLineEnds(const char* text, size_t size) {
+  uint64_t count = 0;
+  const char* end = text + size;
+  for (const char* p = text; (p = static_cast<const char*>(std::memchr(
+                                  p, '\n', static_cast<size_t>(end - p))));
+       ++p) {
+    ++count;
+  }
+  return count;
+}
+
 [[noreturn]] void OutOfMemory(const std::string& path, uint64_t bytes) {
   throw InputError(
       path, 0, 0,
@@ -276,9 +302,8 @@ FlightLog ParseFlightLog(const std::string& text,
                          const ReadLimits& limits) {
   try {
     LogParser parser(path, limits);
-    parser.SetSizeEstimate(
-        static_cast<uint64_t>(std::count(text.begin(), text.end(), '\n')) + 1,
-        text.size());
+    parser.SetSizeEstimate(CountLineEnds(text.data(), text.size()) + 1,
+                           text.size());
     ParseLines(text.data(), text.size(), true, &parser);
     return parser.Finish();
   } catch (const std::bad_alloc&) {
@@ -312,8 +337,8 @@ FlightLog ReadFlightLog(const std::string& path, const ReadLimits& limits) {
       if (!estimated) {
         // Lines of the whole file: counted if it is all here, else from the
         // mean line length of this block.
-        const double lines = static_cast<double>(
-            std::count(buffer.get(), buffer.get() + filled, '\n'));
+        const double lines =
+            static_cast<double>(CountLineEnds(buffer.get(), filled));
         const uint64_t size = std::max<uint64_t>(file.size(), filled);
         parser.SetSizeEstimate(
             end ? static_cast<uint64_t>(lines) + 1
