@@ -1,6 +1,6 @@
 #include "flightid/io/parameter_table.h"
 
-#include <fstream>
+#include <new>
 #include <sstream>
 
 #include "flightid/core/error.h"
@@ -110,12 +110,14 @@ ParameterTable ParseParameterTable(const std::string& text,
   return table;
 }
 
-ParameterTable ReadParameterTable(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return ParseParameterTable(buffer.str(), path);
+ParameterTable ReadParameterTable(const std::string& path,
+                                  const ReadLimits& limits) {
+  const std::string text = ReadTextFile(path, "file", limits);
+  try {
+    return ParseParameterTable(text, path);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, 0, 0, "not enough memory to read the table");
+  }
 }
 
 }  // namespace flightid::io
