@@ -72,3 +72,5 @@ add_test(NAME apps/cli_simulate_aircraft COMMAND bash -c "cd \"$1\" && \"$0\" si
 # regression's steps and the chosen terms per equation, then the equation-error estimates.
 add_test(NAME apps/cli_fit_stepwise COMMAND bash -c "rm -rf stepwise && mkdir stepwise && \"$0\" simulate --maneuver=\"$1/tests/data/stepwise/maneuver.yaml\" --log=stepwise/log.csv > /dev/null && sed \"s|../../../datasets|$1/datasets|\" \"$1/tests/data/stepwise/experiment.yaml\" > stepwise/experiment.yaml && \"$0\" fit stepwise/experiment.yaml --out=stepwise/out > stepwise/fit.txt && grep -q 'stepwise regression (partial F' stepwise/fit.txt && grep -q 'q_dot: R^2 = .*kept: .*Mde' stepwise/fit.txt && grep -q 'stepwise regression, then equation error' stepwise/fit.txt && test -f stepwise/out/estimates.csv" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The checks of `flightid fit` on the closed-loop trap (identify/cross_check.h).
+flightid_add_test(apps fit_checks_test DEPS flightid_commands)

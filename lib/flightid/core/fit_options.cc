@@ -11,6 +11,7 @@ constexpr EnumName<FitMethod> kMethods[] = {
     {FitMethod::kOutputError, "output_error"},
     {FitMethod::kEquationError, "equation_error"},
     {FitMethod::kStepwiseRegression, "stepwise_regression"},
+    {FitMethod::kStabilizedOutputError, "stabilized_output_error"},
 };
 constexpr EnumName<StartValues> kStarts[] = {
     {StartValues::kModel, "model"},

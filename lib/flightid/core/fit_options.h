@@ -21,6 +21,9 @@ enum class FitMethod {
   kEquationError,       // "equation_error": regression on measured states
   kStepwiseRegression,  // "stepwise_regression": term selection, then
                         // equation error
+  // "stabilized_output_error": output error with the measured states fed
+  // back, the gain then removed (flightid/identify/stabilized_output_error.h)
+  kStabilizedOutputError,
 };
 std::string ToString(FitMethod method);
 bool FromString(std::string_view name, FitMethod* method);
@@ -99,6 +102,12 @@ struct FitOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   // The length of a multiple-shooting piece, s.
   double shooting_interval_s = 1.0;
+  // Output error is checked against an independent equation-error estimate
+  // where the states are measured (flightid/identify/cross_check.h): the
+  // stability of both models and the estimates in sigma. With
+  // multiple_shooting auto or always, a disagreement also runs output error
+  // from the equation-error estimates and keeps the better path.
+  bool cross_check = true;
 
   // The line of the `fit:` block in the experiment file (0: none), for
   // messages.

@@ -16,6 +16,7 @@ constexpr EnumName<FitTermination> kTerminations[] = {
     {FitTermination::kConverged, "converged"},
     {FitTermination::kNoConvergence, "no_convergence"},
     {FitTermination::kFailure, "failure"},
+    {FitTermination::kFailedCheck, "failed_check"},
 };
 }  // namespace
 
@@ -74,15 +75,19 @@ const EstimatedParameter* FitSummary::Find(const std::string& name) const {
 
 std::string FitSummary::BriefReport() const {
   std::ostringstream o;
-  if (method != FitMethod::kOutputError) {  // equation error, after stepwise
-                                            // or not
+  if (method == FitMethod::kEquationError ||
+      method == FitMethod::kStepwiseRegression) {
     o << (method == FitMethod::kEquationError ? ""
                                               : "stepwise regression, then ")
       << "equation error: " << message << ", "
       << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
-  o << "output error: " << (converged() ? "converged" : "NOT converged")
+  o << "output error: "
+    << (converged() ? "converged"
+        : termination == FitTermination::kFailedCheck
+            ? "converged, but NOT TO BE TRUSTED"
+            : "NOT converged")
     << " after " << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
     << " ms; " << message;

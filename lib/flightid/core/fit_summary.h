@@ -76,6 +76,10 @@ enum class FitTermination {
   kConverged,      // "converged": the convergence test was met
   kNoConvergence,  // "no_convergence": an iteration or relaxation limit
   kFailure,        // "failure": the solver failed (a diverging simulation...)
+  // "failed_check": the solver converged, but a check of the result against
+  // the data failed (flightid/identify/cross_check.h): the message names it.
+  // The estimates are kept, and `flightid fit` exits 1.
+  kFailedCheck,
 };
 std::string ToString(FitTermination termination);
 bool FromString(std::string_view name, FitTermination* termination);

@@ -138,7 +138,7 @@ class ExperimentReader : public YamlReader {
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
                "start_values", "robust_loss", "robust_scale", "f_in", "f_out",
-               "multiple_shooting", "shooting_interval"},
+               "multiple_shooting", "shooting_interval", "cross_check"},
               "fit");
     Enum(fit, "method", &f.method);
     for (const char* key : {"f_in", "f_out"}) {
@@ -209,6 +209,10 @@ class ExperimentReader : public YamlReader {
       if (!(f.shooting_interval_s > 0))
         Fail(fit["shooting_interval"],
              "shooting_interval must be positive (s)");
+    }
+    if (const YAML::Node n = fit["cross_check"]) {
+      if (!n.IsScalar() || !YAML::convert<bool>::decode(n, f.cross_check))
+        Fail(n, "cross_check must be true or false");
     }
     std::string why;
     if (!f.IsValid(&why)) Fail(fit, why);

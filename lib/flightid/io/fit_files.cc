@@ -96,7 +96,8 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
       .Field("f_in", o.f_in)
       .Field("f_out", o.f_out)
       .Field("multiple_shooting", ToString(o.multiple_shooting))
-      .Field("shooting_interval_s", o.shooting_interval_s);
+      .Field("shooting_interval_s", o.shooting_interval_s)
+      .Field("cross_check", o.cross_check);
   j.EndObject();
 }
 
@@ -156,6 +157,7 @@ FitOptions ReadOptions(const YAML::Node& n) {
   o.f_out = D(n["f_out"]);
   o.multiple_shooting = Enum(n["multiple_shooting"], o.multiple_shooting);
   o.shooting_interval_s = D(n["shooting_interval_s"]);
+  if (n["cross_check"]) o.cross_check = n["cross_check"].as<bool>();
   return o;
 }
 

@@ -1,15 +1,20 @@
 #include "flightid/pipeline/fit_pipeline.h"
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <set>
 #include <thread>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/core/sha256.h"
 #include "flightid/core/version.h"
+#include "flightid/identify/cross_check.h"
 #include "flightid/identify/equation_error.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/prediction.h"
+#include "flightid/identify/stabilized_output_error.h"
 #include "flightid/identify/stepwise_regression.h"
 
 namespace flightid {
@@ -56,6 +61,141 @@ void FlyRegression(const Experiment& e,
   s->noise_variance /= static_cast<double>(samples);
 }
 
+// The start values moved to a fit's estimates of the model parameters.
+ParameterSet MovedTo(const ParameterSet& start, const FitSummary& fit) {
+  ParameterSet moved = start;
+  for (const auto& est : fit.estimates) {
+    if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
+  }
+  return moved;
+}
+
+// Output error from `start`, or the NumericalError's message when it cannot
+// run (a start that diverges with multiple shooting off, or with it too).
+std::optional<FitSummary> TryOutputError(const Experiment& e,
+                                         const ParameterSet& start,
+                                         const OutputErrorOptions& oe,
+                                         std::string* error) {
+  try {
+    return EstimateOutputError(e, start, oe);
+  } catch (const NumericalError& failure) {
+    *error = failure.what();
+    return std::nullopt;
+  }
+}
+
+std::string DescribeFit(const FitSummary& fit) {
+  std::string name;
+  const double ratio = LargestColoredRatio(fit, &name);
+  return "N/2 ln det R = " + FormatNumber("%.6g", OutputErrorCost(fit)) +
+         ", colored-residual sigma up to " + FormatNumber("%.3g", ratio) +
+         " x the Cramer-Rao bound" + (name.empty() ? "" : " (" + name + ")");
+}
+
+// Output error with the checks of flightid/identify/cross_check.h (README,
+// "The methods"): an unstable start model is named; where the states are
+// measured, equation error runs too and the two are compared (stability of
+// both linearizations, the estimates in sigma). On a disagreement, or when
+// output error cannot run from `start`, and unless multiple shooting is
+// `never`, output error runs again from the other start (`other`: the
+// equation-error estimates, or the model's values when `start` already came
+// from equation error) and the fit keeps the path of the lower output-error
+// cost N/2 ln det R, saying which and why. A stability disagreement that
+// remains makes the termination kFailedCheck. Residuals far from white and an
+// unstable identified model are warnings, and after a disagreement so are
+// inputs the measured states explain (a possible feedback).
+FitSummary CheckedOutputError(const Experiment& e,
+                              const ParameterSet& start,
+                              const OutputErrorOptions& oe,
+                              const FitOptions& fit,
+                              const FitSummary* regression,
+                              std::string* log) {
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::string> warnings;
+  if (auto w = UnstableModelWarning(e, start, "the start model"))
+    warnings.push_back(*w);
+  CrossCheck check;
+  if (fit.cross_check) {
+    check = RunIndependentEstimate(e, regression ? e.parameters : start);
+    if (!check.available) {
+      *log += "cross-check by equation error skipped: " + check.skipped + "\n";
+    }
+  }
+  const bool may_switch =
+      check.available && oe.multiple_shooting != MultipleShootingMode::kNever;
+  std::string error;
+  std::optional<FitSummary> result =
+      may_switch ? TryOutputError(e, start, oe, &error)
+                 : std::optional<FitSummary>(EstimateOutputError(e, start, oe));
+  if (result) CompareWithIndependentEstimate(e, *result, &check);
+  const bool contradicted = check.disagrees();
+  if (may_switch && (!result || check.disagrees())) {
+    const bool from_regression = regression == nullptr;
+    const ParameterSet other =
+        from_regression ? check.regression_parameters : e.parameters;
+    const std::string first = from_regression
+                                  ? "the model file's start values"
+                                  : "the equation-error start values";
+    const std::string second = from_regression ? "the equation-error estimates"
+                                               : "the model's start values";
+    const std::string reason =
+        result ? check.Warning()
+               : "output error from " + first + " cannot run: " + error;
+    std::string other_error;
+    std::optional<FitSummary> alternative =
+        TryOutputError(e, other, oe, &other_error);
+    if (!result && !alternative) {
+      throw NumericalError(error + "; from " + second + " too: " + other_error);
+    }
+    const bool take_other = alternative && alternative->IsSolutionUsable() &&
+                            (!result || OutputErrorCost(*alternative) <
+                                            OutputErrorCost(*result) - 0.5);
+    std::string path;
+    if (take_other) {
+      path = "path taken: output error from " + second + " (" +
+             DescribeFit(*alternative) + ")" +
+             (result ? ", not from " + first + " (" + DescribeFit(*result) +
+                           "): its output-error cost is lower"
+                     : "") +
+             "; why another path was tried: " + reason;
+      result = std::move(alternative);
+      CompareWithIndependentEstimate(e, *result, &check);
+    } else {
+      path = "path kept: output error from " + first + " (" +
+             DescribeFit(*result) + "); output error from " + second +
+             (alternative ? " (" + DescribeFit(*alternative) +
+                                ") does not lower the cost"
+                          : " cannot run: " + other_error) +
+             "; why another path was tried: " + reason;
+    }
+    warnings.push_back(path);
+  }
+  FitSummary& s = *result;
+  if (check.disagrees()) warnings.push_back(check.Warning());
+  if (check.stability_disagrees && s.converged()) {
+    s.termination = FitTermination::kFailedCheck;
+    s.message =
+        "the equation-error cross-check contradicts the model's stability "
+        "(warnings); the estimates should not be trusted: try fit: "
+        "start_values: equation_error, multiple_shooting: always or the "
+        "control law in the model (README, \"The methods\")";
+  }
+  if (auto w =
+          UnstableModelWarning(e, s.FittedParameters(), "the identified model"))
+    warnings.push_back(*w);
+  if (auto w = WhitenessWarning(s)) warnings.push_back(*w);
+  if (contradicted || check.disagrees()) {
+    for (std::string& w : ClosedLoopWarnings(e))
+      warnings.push_back(std::move(w));
+  }
+  s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
+  // The whole path, checks and other paths included.
+  s.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return std::move(s);
+}
+
 }  // namespace
 
 FitSummary FitExperiment(const Experiment& e,
@@ -77,6 +217,7 @@ FitSummary FitExperiment(const Experiment& e,
   }
   const bool regression = fit.method == FitMethod::kEquationError ||
                           fit.method == FitMethod::kStepwiseRegression;
+  FitSummary regression_start;
   if (regression || fit.start_values == StartValues::kEquationError) {
     summary = EstimateEquationError(e, start);
     if (regression) {
@@ -85,13 +226,12 @@ FitSummary FitExperiment(const Experiment& e,
     } else {
       log += "start values from equation error (" +
              std::to_string(summary.estimates.size()) + " parameters)\n";
-      for (const auto& est : summary.estimates) {
-        if (est.kind == ParameterKind::kModel)
-          start.SetValue(est.name, est.value);
-      }
+      start = MovedTo(start, summary);
+      regression_start = summary;
     }
   }
-  if (fit.method == FitMethod::kOutputError) {
+  if (fit.method == FitMethod::kOutputError ||
+      fit.method == FitMethod::kStabilizedOutputError) {
     OutputErrorOptions oe = OutputErrorOptions::From(fit, e);
     // Several maneuvers: Ceres evaluates their residual blocks on every core
     // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
@@ -103,7 +243,17 @@ FitSummary FitExperiment(const Experiment& e,
               : std::max(1,
                          static_cast<int>(std::thread::hardware_concurrency()));
     }
-    summary = EstimateOutputError(e, start, oe);
+    if (fit.method == FitMethod::kStabilizedOutputError) {
+      summary = EstimateStabilizedOutputError(e, start, oe);
+      for (std::string& w : ClosedLoopWarnings(e))
+        summary.warnings.push_back(std::move(w));
+    } else {
+      summary = CheckedOutputError(
+          e, start, oe, fit,
+          fit.start_values == StartValues::kEquationError ? &regression_start
+                                                          : nullptr,
+          &log);
+    }
   }
   summary.log = log;
   AttachProvenance(e, &summary);

@@ -130,6 +130,9 @@ class ReportWriter {
         return "equation error (linear regression on the measured states)";
       case FitMethod::kStepwiseRegression:
         return "stepwise regression, then equation error";
+      case FitMethod::kStabilizedOutputError:
+        return "stabilized output error (measured states fed back, the gain "
+               "removed by continuation), then output error";
     }
     return ToString(fit_.method);
   }
