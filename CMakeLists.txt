@@ -53,6 +53,27 @@ if(FLIGHTID_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# The Python package `import flightid` (python/, pybind11 from Debian: pybind11-dev with
+# python3-pybind11). Debian's pybind11, numpy and dask are packages of /usr/bin/python3, which is
+# preferred to another python3 earlier on PATH (a pyenv shim has none of them).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 QUIET CONFIG)
+endif()
+# Not in the Sanitize build: an extension built with -fsanitize=address loads only into an
+# interpreter started with the sanitizer runtime preloaded.
+if(pybind11_FOUND AND NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  option(FLIGHTID_BUILD_PYTHON "Build the Python package (python/)" ON)
+else()
+  option(FLIGHTID_BUILD_PYTHON "Build the Python package (python/; needs pybind11-dev)" OFF)
+endif()
+if(FLIGHTID_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(FLIGHTID_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

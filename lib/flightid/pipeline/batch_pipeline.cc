@@ -59,11 +59,9 @@ int BatchSummary::failed() const {
   return n;
 }
 
-namespace {
-
 // One row: the fit of its experiment into its folder, as `flightid fit
 // --quiet` would make it.
-BatchRowResult FitRow(const BatchRow& row) {
+BatchRowResult FitBatchRow(const BatchRow& row) {
   BatchRowResult result;
   result.row = row;
   if (std::filesystem::exists(row.out + "/fit.json")) {
@@ -90,6 +88,8 @@ BatchRowResult FitRow(const BatchRow& row) {
   }
   return result;
 }
+
+namespace {
 
 // The table and the long form of the fits that left a fit.json.
 void Summarize(BatchSummary* summary) {
@@ -191,7 +191,7 @@ BatchSummary RunBatch(
   std::mutex lock;
   auto worker = [&] {
     for (size_t i = next++; i < rows.size(); i = next++) {
-      summary.rows[i] = FitRow(rows[i]);
+      summary.rows[i] = FitBatchRow(rows[i]);
       const std::lock_guard<std::mutex> guard(lock);
       ++done;
       if (progress) progress(done, rows.size(), rows[i]);
@@ -201,6 +201,13 @@ BatchSummary RunBatch(
   for (int t = 0; t < std::min<int>(jobs, static_cast<int>(rows.size())); ++t)
     threads.emplace_back(worker);
   for (auto& t : threads) t.join();
+  Summarize(&summary);
+  return summary;
+}
+
+BatchSummary SummarizeBatch(std::vector<BatchRowResult> rows) {
+  BatchSummary summary;
+  summary.rows = std::move(rows);
   Summarize(&summary);
   return summary;
 }

@@ -58,6 +58,15 @@ BatchSummary RunBatch(
     const BatchOptions& options,
     const std::function<void(size_t, size_t, const BatchRow&)>& progress = {});
 
+// The two halves of RunBatch, for engines that run the rows elsewhere (the
+// Dask engine of the Python package, flightid.batch(manifest, client=...)):
+// one row fitted into its folder as RunBatch fits it (skipped when the folder
+// holds fit.json; the fit on one thread), and the summary of rows done, read
+// back from their folders. RunBatch is FitBatchRow on each row of the shard,
+// then SummarizeBatch, so an engine that does the same gets the same bits.
+BatchRowResult FitBatchRow(const BatchRow& row);
+BatchSummary SummarizeBatch(std::vector<BatchRowResult> rows);
+
 // The summary's path: <manifest>.summary.csv, or
 // <manifest>.shard-i-of-n.summary.csv for a shard.
 std::string BatchSummaryPath(const std::string& manifest,
