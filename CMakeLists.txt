@@ -63,15 +63,26 @@ find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
   find_package(pybind11 2.6 QUIET CONFIG)
 endif()
-# Not in the Sanitize build: an extension built with -fsanitize=address loads only into an
-# interpreter started with the sanitizer runtime preloaded.
+# ON by default where pybind11 is found, but not in the Sanitize build (an extension built with
+# -fsanitize=address loads only into an interpreter started with the sanitizer runtime
+# preloaded). A value that is still the default follows the default when it changes (pybind11
+# installed after the first configure, as `make test` does); a value a user set stays.
 if(pybind11_FOUND AND NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
-  option(FLIGHTID_BUILD_PYTHON "Build the Python package (python/)" ON)
+  set(python_default ON)
 else()
-  option(FLIGHTID_BUILD_PYTHON "Build the Python package (python/; needs pybind11-dev)" OFF)
+  set(python_default OFF)
 endif()
+if(NOT DEFINED CACHE{FLIGHTID_BUILD_PYTHON} OR
+   "${FLIGHTID_BUILD_PYTHON}" STREQUAL "${FLIGHTID_BUILD_PYTHON_DEFAULT}")
+  set(FLIGHTID_BUILD_PYTHON ${python_default} CACHE BOOL
+      "Build the Python package (python/; needs pybind11-dev and python3-pybind11)" FORCE)
+endif()
+set(FLIGHTID_BUILD_PYTHON_DEFAULT ${python_default} CACHE INTERNAL "")
 if(FLIGHTID_BUILD_PYTHON)
   add_subdirectory(python)
+elseif(FLIGHTID_BUILD_TESTS)
+  add_test(NAME python/package COMMAND bash -c "echo 'SKIPPED: the Python package is not built (FLIGHTID_BUILD_PYTHON=OFF: no pybind11-dev, or the Sanitize build)'; exit 77")
+  set_tests_properties(python/package PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(FLIGHTID_BUILD_BENCHMARKS)

@@ -15,9 +15,12 @@ all: build
 deps:
 	@bash cmake/install_dependencies.sh
 
+# A configured folder is configured again (a few seconds): packages installed since, such as
+# test-deps' pybind11 for the Python package, are then found.
 configure: deps
 	@if [ ! -f $(BUILD_DIR)/CMakeCache.txt ]; then \
 	  cmake -S . -B $(BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Release; \
+	else cmake -S . -B $(BUILD_DIR) > /dev/null; \
 	fi
 
 build: configure
@@ -35,7 +38,9 @@ test-deps:
 # The suite twice: the Release build, then the same tests built with AddressSanitizer,
 # LeakSanitizer and UndefinedBehaviorSanitizer (build type Sanitize, CMakeLists.txt), where any
 # finding fails the test.
-test: build test-deps
+# test-deps first, so that the build finds pybind11 (the Python package and its tests).
+test: test-deps
+	@$(MAKE) --no-print-directory build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300
 	@$(MAKE) --no-print-directory sanitize
 

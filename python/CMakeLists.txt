@@ -42,4 +42,8 @@ if(FLIGHTID_BUILD_TESTS)
            ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_dask_batch.py WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python/package python/dask_batch PROPERTIES ENVIRONMENT "${pytest_env}"
                        SKIP_RETURN_CODE 77)
+  # The installed package imports from the prefix and fits (Mq of the NT-33A fit, test_fit.py).
+  add_test(NAME python/install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_check.sh
+           ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE} ${FLIGHTID_PYTHON_INSTALL_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python/install PROPERTIES PASS_REGULAR_EXPRESSION "Mq = -0.684788")
 endif()

@@ -33,6 +33,7 @@ from ._flightid import (  # noqa: F401
     NumericalError,
     StateSpace,
     __version__,
+    aircraft_blocks,
     check,
     design,
     experiment,
@@ -78,7 +79,7 @@ _display.install(Fit, Experiment)
 
 __all__ = [
     "BatchSummary", "Experiment", "Fit", "FitOptions", "InputError", "Model", "NumericalError",
-    "StateSpace", "batch", "check", "design", "experiment", "fit", "init", "linearize",
+    "StateSpace", "aircraft_blocks", "batch", "check", "design", "experiment", "fit", "init", "linearize",
     "load_experiment", "load_fit", "load_model", "modes", "predict", "read_manifest", "simulate",
     "trim", "validate",
 ]

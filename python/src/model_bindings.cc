@@ -10,6 +10,7 @@
 #include "flightid/core/names.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/state_space_file.h"
+#include "flightid/models/aircraft_linearization.h"
 #include "flightid/models/derivative_table.h"
 #include "flightid/models/linearize.h"
 #include "flightid/modes/aircraft_modes.h"
@@ -252,6 +253,39 @@ void BindModel(py::module_& m) {
       "inputs, SI; others 0) by automatic differentiation "
       "(flightid/models/linearize.h). `parameters`: dict name -> value or a "
       "Fit (its estimates).");
+
+  m.def(
+      "aircraft_blocks",
+      [](const StateSpaceModel& linear, py::object at) {
+        const std::map<std::string, double> point = NameValues(at);
+        std::vector<double> x0;
+        for (const auto& s : linear.states) {
+          const auto it = point.find(s.name);
+          x0.push_back(it == point.end() ? 0.0 : it->second);
+        }
+        const AircraftBlocks blocks = ExtractAircraftBlocks(linear, x0);
+        py::dict derivatives;
+        for (const auto& d : blocks.derivatives)
+          derivatives[py::str(d.name)] = d.value;
+        py::dict result;
+        result["longitudinal"] =
+            blocks.has_longitudinal
+                ? py::cast(std::make_shared<StateSpaceModel>(blocks.longitudinal))
+                : py::none();
+        result["lateral"] =
+            blocks.has_lateral
+                ? py::cast(std::make_shared<StateSpaceModel>(blocks.lateral))
+                : py::none();
+        result["derivatives"] = derivatives;
+        result["coupling"] = blocks.coupling;
+        return result;
+      },
+      py::arg("linear"), py::arg("at") = py::none(),
+      "The longitudinal [u/V, alpha, q, theta] and lateral [beta, p, phi, r] "
+      "blocks in stability axes of an aircraft model's linearization at the "
+      "state `at` (flightid/models/aircraft_linearization.h), the "
+      "dimensional derivatives read from them and how much they leave out "
+      "('coupling', 0 at a wings-level trim).");
 
   m.def(
       "trim",
