@@ -126,6 +126,16 @@ struct BatchCommand {
 // Progress goes to `err`.
 int RunBatch(const BatchCommand& command, std::ostream& out, std::ostream& err);
 
+// `flightid init`: an experiment file for a user's log and model
+// (flightid/pipeline/init_pipeline.h), checked by loading it.
+struct InitCommand {
+  std::string logs;        // comma-separated CSV logs
+  std::string model;       // model file
+  std::string experiment;  // file to write (default <log>.experiment.yaml)
+  std::string time;        // the time column (default: guessed)
+};
+int RunInit(const InitCommand& command, std::ostream& out, std::ostream& err);
+
 struct DemoCommand {
   std::string datasets = "datasets";
   std::string out = "build/demo";

@@ -53,7 +53,13 @@ int RunCheck(const std::string& path, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   return Guarded("check", err, [&]() -> int {
-    out << CheckFile(path);
+    try {
+      out << CheckFile(path);
+    } catch (const InputError& e) {
+      // The one message line on err; what to do about it on out.
+      out << CheckNextStep(path, e);
+      throw;
+    }
     return kExitOk;
   });
 }

@@ -12,11 +12,7 @@
 #include "flightid/pipeline/fitted_model.h"
 #include "flightid/report/mode_report.h"
 
-DEFINE_string(
-    model,
-    "",
-    "Derivative table (CSV name,value,unit[,note]) or state-space file "
-    "(states,...; A,...; B,...) to analyse.");
+DECLARE_string(model);       // shared_flags.cc
 DECLARE_string(parameters);  // shared_flags.cc
 DEFINE_string(
     axes,
@@ -102,6 +98,6 @@ FLIGHTID_REGISTER_COMMAND(
     "[--json] [--phasors] | flightid modes --parameters=DIR",
     __FILE__,
     &ModesFromFlags,
-    {"parameters"});
+    {"parameters", "model"});
 
 }  // namespace flightid::apps

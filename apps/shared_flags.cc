@@ -8,3 +8,17 @@ DEFINE_string(parameters,
               "A fit's output folder (DIR of 'flightid fit --out=DIR'): its "
               "estimates are the parameter values (predict flies them; modes, "
               "linearize, trim and simulate use the identified model).");
+
+// modes and init.
+DEFINE_string(model,
+              "",
+              "modes: the derivative table (CSV name,value,unit[,note]) or "
+              "state-space file (states,...; A,...; B,...) to analyse. init: "
+              "the model file (YAML) the experiment fits.");
+// simulate and init.
+DEFINE_string(log,
+              "",
+              "simulate: the CSV log to write; the truth table is written "
+              "beside it as <log>.truth.csv and the experiment that fits it "
+              "as <log>.experiment.yaml. init: the CSV log(s) to fit, "
+              "comma-separated.");

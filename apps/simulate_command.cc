@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "flightid/core/atomic_file.h"
 #include "flightid/pipeline/fitted_model.h"
+#include "flightid/pipeline/init_pipeline.h"
 #include "flightid/simulate/synthetic_log.h"
 
 DEFINE_string(maneuver,
@@ -18,10 +19,7 @@ DEFINE_string(aircraft,
               "",
               "Model file to fly in place of the maneuver's model: one "
               "maneuver, several aircraft.");
-DEFINE_string(
-    log,
-    "",
-    "Output CSV log; the truth table is written beside it as <log>.truth.csv.");
+DECLARE_string(log);  // shared_flags.cc
 DEFINE_uint64(
     seed,
     1,
@@ -55,10 +53,15 @@ int RunSimulate(const SimulateCommand& c,
     if (truth.size() > 4 && truth.compare(truth.size() - 4, 4, ".csv") == 0)
       truth.resize(truth.size() - 4);
     truth += ".truth.csv";
+    // The experiment that fits the log: the maneuver's own channel map.
+    const std::string experiment = ExperimentPathForLog(c.log);
     WriteFilesAtomically(
-        {{c.log, SyntheticLogCsv(log)}, {truth, log.truth_table}});
-    out << "wrote " << c.log << " (" << log.samples() << " samples) and "
-        << truth << "\n";
+        {{c.log, SyntheticLogCsv(log)},
+         {truth, log.truth_table},
+         {experiment, ExperimentForManeuver(maneuver, c.log, experiment)}});
+    out << "wrote " << c.log << " (" << log.samples() << " samples), " << truth
+        << " and " << experiment << " (flightid fit " << experiment
+        << " --out=DIR fits it)\n";
     return kExitOk;
   });
 }
@@ -89,6 +92,6 @@ FLIGHTID_REGISTER_COMMAND(
     "[--aircraft=<model.yaml>] [--seed=N] [--parameters=DIR]",
     __FILE__,
     &SimulateFromFlags,
-    {"parameters"});
+    {"parameters", "log"});
 
 }  // namespace flightid::apps

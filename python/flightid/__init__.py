@@ -68,11 +68,17 @@ def modes(model):
 
 
 def init(log, model, out="", time=""):
-    """An experiment file for your own log (`flightid init`): the channel map guessed from the
-    column names and units, the segments from gaps in the time column, a YAML comment on every
-    guess. Returns {'text': the experiment's YAML, 'next': what to check or edit}; with `out`
-    it is also written there."""
-    return _flightid._init(str(log), str(model), str(out), str(time))
+    """An experiment file for your own log(s) (`flightid init`,
+    lib/flightid/pipeline/init_pipeline.h): the channel map guessed from the column names and
+    units, the segments from gaps in the time column, a YAML comment on every guess. Returns a
+    dict: 'text' (the experiment's YAML), 'channels' (each guess and why), 'next' (what to edit,
+    with the line), 'complete' (every input has a column); with `out` the file is also written
+    there (flightid.load_experiment(out) then reads it)."""
+    import os
+    logs = [str(log)] if isinstance(log, (str, os.PathLike)) else [str(p) for p in log]
+    if out and os.path.exists(out):
+        raise InputError(f"{out}: exists; flightid.init does not replace it")
+    return _flightid._init(logs, str(model), str(out), str(time))
 
 
 _display.install(Fit, Experiment)

@@ -270,7 +270,8 @@ void BindModel(py::module_& m) {
         py::dict result;
         result["longitudinal"] =
             blocks.has_longitudinal
-                ? py::cast(std::make_shared<StateSpaceModel>(blocks.longitudinal))
+                ? py::cast(
+                      std::make_shared<StateSpaceModel>(blocks.longitudinal))
                 : py::none();
         result["lateral"] =
             blocks.has_lateral

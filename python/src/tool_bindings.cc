@@ -8,6 +8,7 @@
 #include "flightid/core/output_set.h"
 #include "flightid/pipeline/design_pipeline.h"
 #include "flightid/pipeline/fitted_model.h"
+#include "flightid/pipeline/init_pipeline.h"
 #include "flightid/simulate/maneuver_file.h"
 #include "flightid/simulate/synthetic_log.h"
 
@@ -65,6 +66,41 @@ void BindTools(py::module_& m) {
       "recorder's unit, read-only views), the truth flown. aircraft: another "
       "model file; fit: fly a fit's estimates; log: also write the CSV and "
       "its truth table, as `flightid simulate --log` does.");
+
+  m.def(
+      "_init",
+      [](const std::vector<std::string>& logs, const std::string& model,
+         const std::string& out, const std::string& time) {
+        InitOptions options;
+        options.logs = logs;
+        options.model = model;
+        options.experiment = out.empty() && !logs.empty()
+                                 ? ExperimentPathForLog(logs.front())
+                                 : out;
+        options.time_column = time;
+        const InitSummary s = InitExperiment(options);
+        if (!out.empty()) WriteFilesAtomically({{out, s.yaml}});
+        py::list channels;
+        for (const auto& g : s.channels) {
+          py::dict d;
+          d["model_name"] = g.model_name;
+          d["column"] = g.column;
+          d["unit"] = g.unit;
+          d["why"] = g.why;
+          channels.append(d);
+        }
+        py::dict result;
+        result["text"] = s.yaml;
+        result["experiment"] = options.experiment;
+        result["channels"] = channels;
+        result["time_column"] = s.time_column;
+        result["segments"] = s.segments;
+        result["next"] = s.next;
+        result["complete"] = s.complete;
+        return result;
+      },
+      py::arg("logs"), py::arg("model"), py::arg("out") = "",
+      py::arg("time") = "");
 
   m.def(
       "_write_files_atomically",

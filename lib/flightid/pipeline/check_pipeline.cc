@@ -9,8 +9,10 @@
 #include "flightid/identify/experiment.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
+#include "flightid/io/state_space_file.h"
 #include "flightid/io/yaml_reader.h"
 #include "flightid/models/compiled_model.h"
+#include "flightid/modes/modal_analysis.h"
 #include "flightid/simulate/maneuver_file.h"
 #include "flightid/simulate/synthetic_log.h"
 
@@ -49,7 +51,9 @@ std::string DescribeModel(const CompiledModel& model) {
 }  // namespace
 
 FileKind DetectFileKind(const std::string& path) {
-  if (EndsWith(path, ".csv")) return FileKind::kTable;
+  if (EndsWith(path, ".csv"))
+    return io::LooksLikeStateSpaceFile(path) ? FileKind::kStateSpace
+                                             : FileKind::kTable;
   const YAML::Node root =
       io::YamlReader::Load(io::YamlReader::Slurp(path, "file"), path);
   if (!root.IsMap()) {
@@ -73,10 +77,16 @@ std::string CheckFile(const std::string& path) {
   switch (DetectFileKind(path)) {
     case FileKind::kExperiment:
       return DescribeExperiment(LoadExperiment(path)) +
-             "ok: model, data and channel map are consistent\n";
+             "ok: model, data and channel map are consistent\n"
+             "next: flightid fit " +
+             path + " --out=DIR\n";
     case FileKind::kModel: {
       const CompiledModel model(io::ReadModelFile(path));
-      return DescribeModel(model) + "ok: the model file compiles\n";
+      return DescribeModel(model) +
+             "ok: the model file compiles\n"
+             "next: an experiment for your log: flightid init "
+             "--log=flight.csv --model=" +
+             path + "\n";
     }
     case FileKind::kManeuver: {
       const ManeuverSpec m = ReadManeuverFile(path);
@@ -87,15 +97,57 @@ std::string CheckFile(const std::string& path) {
         << " recorded channels, " << log.samples() << " samples at "
         << m.sample_rate << " Hz; " << m.Describe() << "\n";
       return o.str() + "ok: the maneuver flies its model (" + m.model_file +
-             ")\n";
+             ")\nnext: flightid simulate --maneuver=" + path +
+             " --log=flight.csv\n";
+    }
+    case FileKind::kStateSpace: {
+      const StateSpaceModel ss = io::ReadStateSpaceFile(path);
+      std::ostringstream o;
+      o << "state-space model: " << path << "\n  " << ss.num_states()
+        << " states:";
+      for (const auto& x : ss.states)
+        o << " " << x.name << " (" << x.unit << ")";
+      o << "\n  " << ss.num_inputs() << " inputs:";
+      for (const auto& u : ss.inputs)
+        o << " " << u.name << " (" << u.unit << ")";
+      o << "\n  modes:";
+      for (const auto& m : AnalyzeModes(ss).modes)
+        o << " " << DisplayName(m.kind) << " ("
+          << FormatNumber("%.4g", m.characteristics.eigenvalue.real())
+          << (m.characteristics.oscillatory
+                  ? " +- " +
+                        FormatNumber("%.4g",
+                                     m.characteristics.eigenvalue.imag()) +
+                        "j"
+                  : "")
+          << ")";
+      return o.str() +
+             "\nok: the state-space file reads\nnext: flightid modes "
+             "--model=" +
+             path + "\n";
     }
     case FileKind::kTable: {
       const io::ParameterTable t = io::ReadParameterTable(path);
       return "table: " + path + ", " + std::to_string(t.entries().size()) +
-             " entries\nok: every value has a known unit\n";
+             " entries\nok: every value has a known unit\nnext: flightid "
+             "modes --model=" +
+             path +
+             ", or flightid validate --estimates=DIR --reference=" + path +
+             "\n";
     }
   }
   return "";
+}
+
+std::string CheckNextStep(const std::string& path, const InputError& error) {
+  std::string where = error.file().empty() ? path : error.file();
+  if (error.line() > 0) {
+    where += " line " + std::to_string(error.line());
+    if (error.column() > 0)
+      where += ", column " + std::to_string(error.column());
+  }
+  return "next: edit " + where + " as the message says, then flightid check " +
+         path + " again\n";
 }
 
 }  // namespace flightid

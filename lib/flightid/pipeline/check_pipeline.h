@@ -5,21 +5,31 @@
 //  - model file (states:, equations:, include: ...): compiled; its states,
 //    inputs, outputs and parameters with units;
 //  - maneuver file (duration:, sample_rate:): read, and its model flown once;
-//  - derivative or reference table (.csv): read, units to SI.
+//  - derivative or reference table (.csv): read, units to SI;
+//  - state-space file (.csv with states, A and B rows): read, its modes.
 #pragma once
 
 #include <string>
 
+#include "flightid/core/error.h"
+
 namespace flightid {
 
-enum class FileKind { kExperiment, kModel, kManeuver, kTable };
+enum class FileKind { kExperiment, kModel, kManeuver, kTable, kStateSpace };
 
 // From the extension and the top-level keys; InputError when it is none of
 // them.
 FileKind DetectFileKind(const std::string& path);
 
-// What `flightid check` prints, ending with an "ok: ..." line. Throws the
-// file's InputError (file, line, column) when it is not right.
+// What `flightid check` prints, ending with an "ok: ..." line and a "next:"
+// line (the command that uses the file: fit an experiment, init an
+// experiment for a model, simulate a maneuver, modes or validate with a
+// table). Throws the file's InputError (file, line, column) when it is not
+// right.
 std::string CheckFile(const std::string& path);
+
+// What to fix after `error` from CheckFile(path): "next: edit FILE line L
+// (column C): ..., then flightid check PATH again".
+std::string CheckNextStep(const std::string& path, const InputError& error);
 
 }  // namespace flightid

@@ -1,0 +1,1 @@
+flightid_add_test(pipeline init_pipeline_test)
