@@ -7,6 +7,26 @@
 
 namespace flightid::apps {
 
+namespace {
+std::string& CommandLineText() {
+  static std::string text;
+  return text;
+}
+}  // namespace
+
+void SetCommandLine(int argc, char** argv) {
+  std::string& text = CommandLineText();
+  text.clear();
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool plain =
+        !arg.empty() && arg.find_first_of(" \t\"'\\$`") == std::string::npos;
+    text += (i ? " " : "") + (plain ? arg : "'" + arg + "'");
+  }
+}
+
+const std::string& CommandLine() { return CommandLineText(); }
+
 std::vector<Command>& Commands() {
   static std::vector<Command> commands;
   return commands;

@@ -46,6 +46,11 @@ std::vector<std::string> SplitList(const std::string& text);
 std::map<std::string, double> NameValues(const std::string& flag,
                                          const std::string& text);
 
+// The command line of this process, as main() got it (for the provenance of
+// a fit: FitSummary::command_line).
+void SetCommandLine(int argc, char** argv);
+const std::string& CommandLine();
+
 struct CommandRegistration {
   explicit CommandRegistration(Command command);
 };

@@ -35,8 +35,11 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     FitPipelineOptions options;
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
-    const FittedModel fitted = FittedModelOf(FitExperiment(experiment, options),
-                                             experiment.model, c.out);
+    FitSummary summary = FitExperiment(experiment, options);
+    summary.command_line =
+        CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine();
+    const FittedModel fitted =
+        FittedModelOf(std::move(summary), experiment.model, c.out);
     if (!c.out.empty()) WriteFitFolder(fitted, c.report);
     const FitSummary& fit = fitted.fit;
     out << (c.quiet ? fit.BriefReport() + "\n" : fit.log + fit.FullReport());

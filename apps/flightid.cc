@@ -89,6 +89,7 @@ bool CheckForeignFlags(const Command& command) {
 }  // namespace
 
 int Main(int argc, char** argv) {
+  SetCommandLine(argc, argv);  // before gflags rearranges argv
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 1;
   google::InitGoogleLogging(argv[0]);

@@ -83,13 +83,24 @@ FitOptions OptionsOf(const py::module_& m,
   return options.cast<FitOptions>();
 }
 
+// "python3 script.py args: flightid.fit(<experiment>)", for the provenance.
+std::string PythonCall(const Experiment& experiment) {
+  std::string line = "python3";
+  for (const auto& a : py::module_::import("sys").attr("argv"))
+    line += " " + py::str(a).cast<std::string>();
+  return line + ": flightid.fit(" + experiment.spec.path + ")";
+}
+
 FitPtr Fit(const Experiment& experiment, const FitOptions& fit, int threads) {
   FitPipelineOptions options;
   options.fit = fit;
   options.threads = threads;
+  const std::string call = PythonCall(experiment);
   py::gil_scoped_release release;
+  FitSummary summary = FitExperiment(experiment, options);
+  summary.command_line = call;
   return std::make_shared<FittedModel>(
-      FittedModelOf(FitExperiment(experiment, options), experiment.model, ""));
+      FittedModelOf(std::move(summary), experiment.model, ""));
 }
 
 }  // namespace
@@ -249,6 +260,11 @@ void BindFit(py::module_& m) {
                              [](const FittedModel& f) { return f.fit.log; })
       .def_property_readonly("version",
                              [](const FittedModel& f) { return f.fit.version; })
+      .def_property_readonly("date",
+                             [](const FittedModel& f) { return f.fit.date; })
+      .def_property_readonly(
+          "command_line",
+          [](const FittedModel& f) { return f.fit.command_line; })
       .def_property_readonly(
           "files",
           [](const FittedModel& f) {

@@ -142,6 +142,11 @@ struct FitSummary {
   std::vector<FileRecord> files;
   std::vector<std::string> notes;
   std::string version;
+  // When the fit was made (UTC, ISO 8601: "2026-12-17T09:44:17Z") and what
+  // made it ("flightid fit exp.yaml --out=DIR", a Python call): the
+  // pipeline sets the date, the caller the command line.
+  std::string date;
+  std::string command_line;
 
   bool converged() const { return termination == FitTermination::kConverged; }
   // Converged, and every free estimate identifiable.

@@ -169,6 +169,8 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
                          "'): run the fit again");
   }
   s.version = S(root["version"]);
+  s.date = S(root["date"]);  // "" in the fit.json of earlier versions
+  s.command_line = S(root["command_line"]);
   s.model_name = S(root["model"]);
   s.method = Enum(root["method"], s.method);
   s.termination = Enum(root["termination"], s.termination);
@@ -342,6 +344,8 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
   j.BeginObject();
   j.Field("format", kFormat)
       .Field("version", s.version)
+      .Field("date", s.date)
+      .Field("command_line", s.command_line)
       .Field("experiment", rel(s.experiment.path))
       .Field("model_file", rel(s.experiment.model_file))
       .Field("model", s.model_name)

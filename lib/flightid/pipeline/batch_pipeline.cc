@@ -74,8 +74,10 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
     FitPipelineOptions options;
     options.fit = e.spec.fit;
     options.threads = 1;
-    FittedModel fitted =
-        FittedModelOf(FitExperiment(e, options), e.model, row.out);
+    FitSummary summary = FitExperiment(e, options);
+    summary.command_line = "batch row: " + row.experiment + " (manifest line " +
+                           std::to_string(row.line) + ")";
+    FittedModel fitted = FittedModelOf(std::move(summary), e.model, row.out);
     WriteFitFolder(fitted, false);
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;

@@ -1,6 +1,7 @@
 #include "flightid/pipeline/fit_pipeline.h"
 
 #include <algorithm>
+#include <ctime>
 #include <set>
 #include <thread>
 
@@ -139,6 +140,12 @@ void AttachProvenance(const Experiment& e, FitSummary* s) {
   s->model_name = def.name;
   s->notes = e.notes;
   s->version = VersionString();
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char date[32];
+  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  s->date = date;
   s->files.clear();
   auto record = [&](const std::string& role, const std::string& path) {
     if (path.empty()) return;

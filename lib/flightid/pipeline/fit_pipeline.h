@@ -38,8 +38,8 @@ struct FitPipelineOptions {
 FitSummary FitExperiment(const Experiment& experiment,
                          const FitPipelineOptions& options);
 
-// The data, experiment, model name, input files (with SHA-256) and version of
-// a summary, from the experiment it was fitted to.
+// The data, experiment, model name, input files (with SHA-256), version and
+// date (now, UTC) of a summary, from the experiment it was fitted to.
 void AttachProvenance(const Experiment& experiment, FitSummary* summary);
 
 }  // namespace flightid

@@ -72,14 +72,27 @@ th{background:#f3f3f3}td.l,th.l{text-align:left}.pass{color:#176c17;font-weight:
 .warn{background:#fff4e0;border-left:4px solid #e69500;padding:.4em .8em;margin:.3em 0}
 svg.plot{display:block;margin:.4em 0}svg .title{font-size:12px;font-weight:600}svg .tick{font-size:10px;fill:#555}
 svg .label{font-size:11px}svg .legend{font-size:10px}code,pre{background:#f6f6f6;padding:.1em .3em}pre{padding:.6em}
-td.corr{width:2.6em;text-align:center;font-size:.75em}.small{color:#666;font-size:.85em})";
+td.corr{width:2.6em;text-align:center;font-size:.75em}.small{color:#666;font-size:.85em}
+svg.plot.wide{width:100%;height:auto}svg.plot.wide .tick{font-size:12px}svg.plot.wide .label{font-size:13px}
+.summary{border:1px solid #bbb;padding:.2em 1em .6em;margin-bottom:1em}.summary h2{margin-top:.8em}
+.sign td{text-align:left;border:none;padding:.8em 2em .2em 0}.sign span{display:inline-block;width:16em;border-bottom:1px solid #444}
+code.sha{font-size:.75em;word-break:break-all}
+@page{size:A4;margin:12mm}
+@media print{body{margin:0;max-width:none;font-size:8.5pt}body>:not(.summary){display:none!important}
+.summary{border:none;padding:0;margin:0}.summary h1{font-size:1.3em;margin:0 0 .3em}.summary h2{font-size:1.05em;margin:.6em 0 .2em}
+.summary table{font-size:.95em;margin:.2em 0}.summary th,.summary td{padding:.1em .35em}.summary p{margin:.25em 0}})";
 
 class ReportWriter {
  public:
   explicit ReportWriter(const ReportInputs& in) : in_(in), fit_(*in.fit) {}
 
   IdentificationReport Write() {
+    // The one-page summary a reviewer signs; the print style sheet prints
+    // only this block.
+    h_ << "<div class=\"summary\">";
     Header();
+    Summary();
+    h_ << "</div>";
     Warnings();
     Data();
     Model();
@@ -119,6 +132,92 @@ class ReportWriter {
         << "- experiment: `" << MdEscape(fit_.experiment.path) << "`\n"
         << "- " << (converged ? "converged" : "NOT converged") << ": "
         << MdEscape(fit_.message) << "\n";
+  }
+
+  // The page a reviewer signs: the free model parameters with their
+  // standard errors (and the reference's verdict), the identified modes, the
+  // warnings counted, and where the numbers came from.
+  void Summary() {
+    std::map<std::string, const DerivativeCheck*> checks;
+    if (in_.validation) {
+      for (const auto& c : in_.validation->derivatives) checks[c.name] = &c;
+    }
+    h_ << "<h2>Summary for review</h2><table><tr><th class=\"l\">parameter"
+          "</th><th>estimate</th><th>&sigma;</th><th>&sigma; corrected</th>"
+          "<th class=\"l\">unit</th>"
+       << (in_.validation ? "<th>reference</th><th>result</th>" : "")
+       << "</tr>";
+    for (const auto& e : fit_.estimates) {
+      if (e.kind != ParameterKind::kModel || !e.free) continue;
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(e.name) << "</td><td>"
+         << Num(e.value, "%.6g") << "</td>"
+         << (e.identifiable
+                 ? "<td>" + Num(e.standard_error, "%.3g") + "</td><td>" +
+                       Num(e.corrected_standard_error, "%.3g") + "</td>"
+                 : "<td colspan=\"2\" class=\"fail\">not "
+                   "identifiable</td>")
+         << "<td class=\"l\">" << HtmlEscape(e.unit) << "</td>";
+      if (in_.validation) {
+        const auto it = checks.find(e.name);
+        if (it == checks.end()) {
+          h_ << "<td></td><td></td>";
+        } else {
+          h_ << "<td>" << Num(it->second->reference, "%.6g")
+             << "</td><td class=\""
+             << (it->second->pass ? "pass\">pass" : "fail\">FAIL") << "</td>";
+        }
+      }
+      h_ << "</tr>";
+    }
+    h_ << "</table>";
+    if (in_.modes && !in_.modes->modes.empty()) {
+      h_ << "<table><tr><th class=\"l\">mode of the identified model</th>"
+            "<th>&omega;<sub>n</sub> (rad/s)</th><th>&zeta; (-)</th><th>1/"
+            "&tau; (1/s)</th></tr>";
+      for (const auto& m : in_.modes->modes) {
+        const ModeCharacteristics& c = m.mode.characteristics;
+        const bool osc = c.oscillatory;
+        h_ << "<tr><td class=\"l\">" << HtmlEscape(DisplayName(m.mode.kind))
+           << "</td><td>"
+           << (osc ? Num(c.natural_frequency) + " &plusmn; " +
+                         Num(m.natural_frequency_sigma, "%.2g")
+                   : "&ndash;")
+           << "</td><td>"
+           << (osc ? Num(c.damping_ratio) + " &plusmn; " +
+                         Num(m.damping_ratio_sigma, "%.2g")
+                   : "&ndash;")
+           << "</td><td>" << Num(c.inverse_time_constant) << " &plusmn; "
+           << Num(m.inverse_time_constant_sigma, "%.2g") << "</td></tr>";
+      }
+      h_ << "</table>";
+    }
+    const size_t warnings = fit_.warnings.size() + fit_.notes.size();
+    h_ << "<p>" << warnings << " warning" << (warnings == 1 ? "" : "s")
+       << (warnings ? " (listed below the summary)" : "")
+       << "; fitted outputs:";
+    for (size_t j = 0; j < fit_.output_names.size(); ++j)
+      h_ << " " << HtmlEscape(fit_.output_names[j]);
+    h_ << "; " << fit_.segments.size() << " segment"
+       << (fit_.segments.size() == 1 ? "" : "s") << ".</p>";
+    h_ << "<p class=\"small\">flightid " << HtmlEscape(fit_.version)
+       << (fit_.date.empty() ? "" : ", fit made " + HtmlEscape(fit_.date))
+       << (fit_.command_line.empty()
+               ? ""
+               : " by <code>" + HtmlEscape(fit_.command_line) + "</code>")
+       << ".</p>";
+    if (!fit_.files.empty()) {
+      h_ << "<table><tr><th class=\"l\">input</th><th class=\"l\">file</th>"
+            "<th class=\"l\">SHA-256</th></tr>";
+      for (const auto& f : fit_.files) {
+        h_ << "<tr><td class=\"l\">" << HtmlEscape(f.role)
+           << "</td><td class=\"l\"><code>" << HtmlEscape(f.path)
+           << "</code></td><td class=\"l\"><code class=\"sha\">"
+           << HtmlEscape(f.sha256) << "</code></td></tr>";
+      }
+      h_ << "</table>";
+    }
+    h_ << "<table class=\"sign\"><tr><td>Reviewed by <span></span></td><td>"
+          "Date <span></span></td></tr></table>";
   }
 
   std::string MethodText() const {
@@ -341,6 +440,9 @@ class ReportWriter {
         p.y_label = output + " (" + unit + ")";
         p.series = {{"measured", "#777", s.time, vec(z)},
                     {"model", "#d62728", s.time, vec(y)}};
+        p.width = 1060;
+        p.height = 300;
+        p.wide = true;
         plots << RenderSvg(p);
         LinePlot r;
         r.title = "residual " + output + ", segment " + s.name;
@@ -490,22 +592,71 @@ class ReportWriter {
     h_ << "</table>";
   }
 
-  // What produced these numbers, so a reviewer can reproduce them.
+  // What produced these numbers, so a reviewer can reproduce them: the
+  // version (with its commit), when and by what command the fit was made,
+  // every option of the fit, the initial state of each segment, and the
+  // SHA-256 of every input file.
   void Provenance() {
     const FitOptions& o = fit_.experiment.fit;
     h_ << "<h2>Provenance</h2><p>flightid " << HtmlEscape(fit_.version)
-       << "; options: method <code>" << ToString(o.method)
-       << "</code>, start values <code>" << ToString(o.start_values)
-       << "</code>, initial state <code>" << ToString(o.initial_state)
-       << "</code>, noise <code>" << (o.estimate_noise ? "estimated" : "fixed")
-       << "</code>, interpolation <code>" << ToString(o.interpolation)
-       << "</code>, multiple shooting <code>" << ToString(o.multiple_shooting)
-       << "</code>, robust loss <code>" << ToString(o.robust_loss)
-       << "</code>.</p>";
+       << (fit_.date.empty() ? "" : "; fit made " + HtmlEscape(fit_.date))
+       << (fit_.command_line.empty()
+               ? ""
+               : " by <code>" + HtmlEscape(fit_.command_line) + "</code>")
+       << ".</p>";
+    auto list = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+      return s.empty() ? std::string("(all)") : s;
+    };
+    std::string noise = "estimated";
+    if (!o.estimate_noise) {
+      noise = "fixed:";
+      for (const auto& [name, variance] : o.noise_variance)
+        noise += " " + name + " " + FormatNumber("%.6g", variance);
+    }
+    const std::vector<std::pair<std::string, std::string>> options = {
+        {"method", ToString(o.method)},
+        {"start values", ToString(o.start_values)},
+        {"outputs", list(o.outputs)},
+        {"initial state", ToString(o.initial_state)},
+        {"noise", noise},
+        {"biases", o.biases.empty() ? "none" : list(o.biases)},
+        {"interpolation", ToString(o.interpolation)},
+        {"max iterations", std::to_string(o.max_iterations)},
+        {"convergence (relative change of det R)",
+         FormatNumber("%.3g", o.convergence)},
+        {"resample (Hz)",
+         o.resample_hz > 0 ? FormatNumber("%.6g", o.resample_hz) : "no"},
+        {"robust loss",
+         ToString(o.robust_loss) +
+             (o.robust_loss == RobustLoss::kNone
+                  ? ""
+                  : ", scale " + FormatNumber("%.4g", o.robust_scale))},
+        {"multiple shooting", ToString(o.multiple_shooting) + ", pieces of " +
+                                  FormatNumber("%.4g", o.shooting_interval_s) +
+                                  " s"},
+        {"stepwise F in / out",
+         FormatNumber("%.4g", o.f_in) + " / " + FormatNumber("%.4g", o.f_out)},
+    };
+    h_ << "<table><tr><th class=\"l\">option</th><th class=\"l\">value"
+          "</th></tr>";
+    for (const auto& [name, value] : options) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(name)
+         << "</td><td class=\"l\"><code>" << HtmlEscape(value)
+         << "</code></td></tr>";
+    }
+    h_ << "</table>";
+    InitialStates();
+    md_ << "\n## Provenance\n\n- flightid " << MdEscape(fit_.version)
+        << (fit_.date.empty() ? "" : ", fit made " + MdEscape(fit_.date))
+        << "\n";
+    if (!fit_.command_line.empty())
+      md_ << "- command: `" << MdEscape(fit_.command_line) << "`\n";
     if (fit_.files.empty()) return;
     h_ << "<table><tr><th class=\"l\">input</th><th class=\"l\">file</th><th "
           "class=\"l\">SHA-256</th></tr>";
-    md_ << "\n## Provenance\n\n| input | file | SHA-256 |\n|---|---|---|\n";
+    md_ << "\n| input | file | SHA-256 |\n|---|---|---|\n";
     for (const auto& f : fit_.files) {
       h_ << "<tr><td class=\"l\">" << HtmlEscape(f.role)
          << "</td><td class=\"l\"><code>" << HtmlEscape(f.path)
@@ -515,6 +666,33 @@ class ReportWriter {
           << f.sha256 << "` |\n";
     }
     h_ << "</table>";
+  }
+
+  // The state each segment started from (given, first sample or estimated),
+  // in the model's state order and SI units.
+  void InitialStates() {
+    if (fit_.segments.empty()) return;
+    h_ << "<table><tr><th class=\"l\">initial state</th>";
+    const Eigen::Index n = fit_.segments.front().initial_state.size();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      const bool named = in_.model && k < in_.model->states.size();
+      h_ << "<th>"
+         << (named ? HtmlEscape(in_.model->states[k].name) + " (" +
+                         HtmlEscape(in_.model->states[k].DisplayUnit()) + ")"
+                   : "x" + std::to_string(i + 1))
+         << "</th>";
+    }
+    h_ << "</tr>";
+    for (const auto& s : fit_.segments) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(s.name) << "</td>";
+      for (Eigen::Index i = 0; i < s.initial_state.size(); ++i)
+        h_ << "<td>" << Num(s.initial_state[i], "%.6g") << "</td>";
+      h_ << "</tr>";
+    }
+    h_ << "</table><p class=\"small\">initial states: "
+       << HtmlEscape(ToString(fit_.experiment.fit.initial_state))
+       << " (given values of the experiment file take precedence).</p>";
   }
 
   const ReportInputs& in_;

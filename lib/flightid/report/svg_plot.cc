@@ -80,16 +80,17 @@ std::string RenderSvg(const LinePlot& p) {
   for (double l : p.horizontal_lines)
     ymin = std::min(ymin, l), ymax = std::max(ymax, l);
   if (xmin > xmax) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
-  const std::vector<double> xt = NiceTicks(xmin, xmax, 8),
+  const std::vector<double> xt = NiceTicks(xmin, xmax, p.wide ? 12 : 8),
                             yt = NiceTicks(ymin, ymax, 5);
   xmin = std::min(xmin, xt.front()), xmax = std::max(xmax, xt.back());
   ymin = std::min(ymin, yt.front()), ymax = std::max(ymax, yt.back());
   auto X = [&](double x) { return left + (x - xmin) / (xmax - xmin) * w; };
   auto Y = [&](double y) { return top + (ymax - y) / (ymax - ymin) * h; };
   std::ostringstream o;
-  o << "<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" width=\""
-    << p.width << "\" height=\"" << p.height << "\" viewBox=\"0 0 " << p.width
-    << " " << p.height << "\">";
+  o << "<svg class=\"plot" << (p.wide ? " wide" : "")
+    << "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << p.width
+    << "\" height=\"" << p.height << "\" viewBox=\"0 0 " << p.width << " "
+    << p.height << "\">";
   o << "<text x=\"" << left << "\" y=\"16\" class=\"title\">"
     << HtmlEscape(p.title) << "</text>";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << w

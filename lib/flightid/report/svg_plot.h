@@ -24,6 +24,10 @@ struct LinePlot {
   std::vector<PlotSeries> series;
   std::vector<double> horizontal_lines;  // drawn dashed grey
   int width = 640, height = 240;
+  // Scaled to the width of the page (CSS class "plot wide": width 100 %, the
+  // aspect kept), with about 12 time ticks instead of 8: a time history that
+  // reads without zooming.
+  bool wide = false;
 };
 
 std::string RenderSvg(const LinePlot& plot);
