@@ -193,10 +193,9 @@ void BindModel(py::module_& m) {
   m.def(
       "load_model",
       [](const std::string& path) {
-        return std::make_shared<Model>(Model{
-            std::make_shared<const CompiledModel>(io::ReadModelFile(path))});
+        return std::make_shared<Model>(Model{LoadModelFile(path)});
       },
-      py::arg("path"), "Reads and compiles a model file.");
+      py::arg("path"), "Reads a model file, checks its units and compiles it.");
 
   py::class_<StateSpaceModel, std::shared_ptr<StateSpaceModel>>(
       m, "StateSpace",

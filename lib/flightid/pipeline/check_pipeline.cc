@@ -12,6 +12,7 @@
 #include "flightid/io/state_space_file.h"
 #include "flightid/io/yaml_reader.h"
 #include "flightid/models/compiled_model.h"
+#include "flightid/models/unit_check.h"
 #include "flightid/modes/modal_analysis.h"
 #include "flightid/simulate/maneuver_file.h"
 #include "flightid/simulate/synthetic_log.h"
@@ -81,9 +82,20 @@ std::string CheckFile(const std::string& path) {
              "next: flightid fit " +
              path + " --out=DIR\n";
     case FileKind::kModel: {
-      const CompiledModel model(io::ReadModelFile(path));
+      ModelDefinition definition = io::ReadModelFile(path);
+      // Every unit problem, not only the first (the model still compiles).
+      const std::vector<UnitProblem> problems = CheckModelUnits(definition);
+      if (!problems.empty()) {
+        std::string all;
+        for (size_t i = 1; i < problems.size(); ++i)
+          all += "\n" + problems[i].ToString();
+        const UnitProblem& p = problems.front();
+        throw InputError(p.where.file, p.where.line, p.where.column,
+                         p.message + all);
+      }
+      const CompiledModel model(std::move(definition));
       return DescribeModel(model) +
-             "ok: the model file compiles\n"
+             "ok: the model file compiles and its units agree\n"
              "next: an experiment for your log: flightid init "
              "--log=flight.csv --model=" +
              path + "\n";

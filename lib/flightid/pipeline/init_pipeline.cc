@@ -257,7 +257,8 @@ std::string WithComment(const std::string& text, const std::string& comment) {
 InitSummary InitExperiment(const InitOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("init: " + why);
-  const CompiledModel model(io::ReadModelFile(options.model));
+  const std::shared_ptr<const CompiledModel> loaded = LoadModelFile(options.model);
+  const CompiledModel& model = *loaded;
   const ModelDefinition& def = model.definition();
   std::vector<io::FlightLog> logs;
   for (const auto& path : options.logs) logs.push_back(io::ReadFlightLog(path));
@@ -570,7 +571,9 @@ InitSummary InitExperiment(const InitOptions& options) {
 std::string ExperimentForManeuver(const ManeuverSpec& maneuver,
                                   const std::string& log,
                                   const std::string& experiment) {
-  const CompiledModel model(io::ReadModelFile(maneuver.model_file));
+  const std::shared_ptr<const CompiledModel> loaded =
+      LoadModelFile(maneuver.model_file);
+  const CompiledModel& model = *loaded;
   const ModelDefinition& def = model.definition();
   YamlBuilder y;
   y.Add("# Experiment of the simulated flight " + log +
