@@ -257,7 +257,8 @@ std::string WithComment(const std::string& text, const std::string& comment) {
 InitSummary InitExperiment(const InitOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("init: " + why);
-  const std::shared_ptr<const CompiledModel> loaded = LoadModelFile(options.model);
+  const std::shared_ptr<const CompiledModel> loaded =
+      LoadModelFile(options.model);
   const CompiledModel& model = *loaded;
   const ModelDefinition& def = model.definition();
   std::vector<io::FlightLog> logs;
