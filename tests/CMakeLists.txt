@@ -6,3 +6,6 @@ target_link_libraries(flightid_test_main PUBLIC GTest::gtest glog::glog flightid
 foreach(area core io atmosphere frames inputs models simulate trim modes frequency identify validate report pipeline validation apps consumer)
   add_subdirectory(${area})
 endforeach()
+
+# The documented examples (docs/, README.md, the headers) checked by flightid check.
+add_subdirectory(docs)

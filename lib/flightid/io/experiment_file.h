@@ -1,25 +1,32 @@
 // Experiment files: what to fit, to what data, how. YAML, paths relative to the
 // file:
 //
-//   model: ../../models/short_period_bias.yaml
+// clang-format off
+// Example (datasets/experiments/nt33a-longitudinal/experiment.yaml):
+//
+//   model: ../../models/nt33a_longitudinal_body.yaml
 //   time: time_s                       # the time column of every data file
 //   data:
-//     - {name: elv1, file: attas_elv1.csv}
-//     - {name: elv2, file: attas_elv2.csv, window: [25.04, 50.0],
-//        initial_state: {alpha: 0.0389, q: -0.0027}}
+//     - {name: first, file: ../../flights/nt33a-longitudinal-3211/log.csv,
+//        window: [0, 30], initial_state: {u: 0, w: 0, q: 0, theta: 0}}
+//     - {name: second, file: ../../flights/nt33a-longitudinal-3211/log.csv,
+//        window: [30, 60]}
 //   channels:                          # model name -> data column
-//     alpha: alpha_rad
-//     de: {column: elevator_deg, unit: deg, shift: -0.02}
-//     da: {expression: "(ail_right - ail_left)/2", unit: deg}
+//     u: u_mps
+//     de: {column: elevator_deg, unit: deg, shift: 0}
+//     alpha: {expression: "alpha_deg", unit: deg}
+//     q: {column: q_dps, unit: deg/s}
+//     theta: {column: theta_deg, unit: deg}
+//     az: az_mps2
 //   fit:
 //     method: output_error      # or equation_error, stepwise_regression
 //     f_in: 4                   # stepwise: partial F to enter ...
 //     f_out: 4                  # ... and to stay
 //     start_values: model       # or equation_error (output error starts
 //                               # from its estimates)
-//     outputs: [alpha, q]
-//     initial_state: first_sample   # first_sample | estimate | given per
-//                                   # data item
+//     outputs: [u, alpha, q, theta, az]
+//     initial_state: estimate   # or first_sample; values given in a data
+//                               # item take precedence
 //     noise: estimate           # or {alpha: 1e-6, q: 4e-6} (variances, SI)
 //     biases: []                # outputs with a bias per segment
 //     interpolation: linear     # inputs between samples: linear | zoh
@@ -30,6 +37,7 @@
 //                               # on request
 //     robust_loss: none         # huber | cauchy (outlying samples)
 //     robust_scale: 1.345       # in noise sigmas (default per loss)
+// clang-format on
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel

@@ -1,15 +1,27 @@
 // State-space files, so a user can bring a linearization from another tool to
 // `flightid modes`:
 //
-//   # any comment
+// clang-format off
+// Example (datasets/aircraft/nt33a/longitudinal_state_space.csv):
+//
+//   # NT-33A-like longitudinal body axes; any comment line starts with #
 //   states,u,w,q,theta
-//   state_units,ft/s,ft/s,rad/s,rad        (optional; default SI as written)
-//   inputs,de                              (optional)
+//   state_units,ft/s,ft/s,rad/s,rad
+//   inputs,de
 //   input_units,rad
-//   A,-0.0391,0.0815,0,-32.17              (one line per state row)
-//   ...
-//   B,0.516                                (one line per state row, when there
-//   are inputs)
+//   A,-0.0391,0.0815,0,-32.17
+//   A,-0.3,-0.8,169.9,-1.0
+//   A,0.0001,-0.04,-1.2,0
+//   A,0,0,1,0
+//   B,0.5
+//   B,-14.9
+//   B,-9.8
+//   B,0
+// clang-format on
+//
+// state_units and input_units are optional (SI as written when absent), as
+// are inputs (and then B): one A line per state row, one B line per state row
+// when there are inputs.
 //
 // Values are converted to SI: with x_si = Dx x and u_si = Du u, A_si = Dx A
 // Dx^-1 and B_si = Dx B Du^-1. C = I, D = 0.

@@ -5,15 +5,19 @@
 //
 // Names the table may use (SI after conversion; every unit is checked against
 // its dimension):
+// clang-format off
 //   condition   V qbar alpha0 gamma0 W m g S b cbar mach altitude Ix Iy Iz Ixz
-//   de_trim stability   Xu Xa Zu Za Zadot Zq Mu Ma Madot Mq  X|Z|M + de|dt
-//   (alpha aliases: Xalpha ...) body        Xu Xw Zu Zw Zwdot Zq Mu Mw Mwdot Mq
-//   X|Z|M + de|dt lateral     Yb Yp Yr Lb Lp Lr Nb Np Nr Y|L|N + da|dr
-//   (unprimed, stability axes, with Ixz) primed      Yv Lb_prime ... Nr_prime,
-//   Yda_star Ydr_star, Lda_prime ... (body axes, CR-2144) modes
-//   mode.<short_period|phugoid|roll|spiral|dutch_roll|roll_spiral>.<quantity>,
-//               quantity = wn zeta inverse_time_constant time_constant period
-//               t_half
+//               de_trim
+//   stability   Xu Xa Zu Za Zadot Zq Mu Ma Madot Mq  X|Z|M + de|dt
+//               (alpha aliases: Xalpha ...)
+//   body        Xu Xw Zu Zw Zwdot Zq Mu Mw Mwdot Mq  X|Z|M + de|dt
+//   lateral     Yb Yp Yr Lb Lp Lr Nb Np Nr  Y|L|N + da|dr
+//               (unprimed, stability axes, with Ixz)
+//   primed      Yv Lb_prime ... Nr_prime, Yda_star Ydr_star, Lda_prime ...
+//               (body axes, CR-2144)
+//   modes       mode.<short_period|phugoid|roll|spiral|dutch_roll|roll_spiral>.<quantity>,
+//               quantity = wn zeta inverse_time_constant time_constant period t_half
+// clang-format on
 // An unknown name is an error naming the line and the closest known name.
 #pragma once
 

@@ -1,16 +1,20 @@
 // Maneuver files: what `flightid simulate` flies and records. YAML, paths
 // relative to the file:
 //
-//   model: ../models/nt33a_longitudinal_body.yaml
-//   truth: ../aircraft/nt33a/derivatives.csv   # parameter values by name (else
-//   the model's) duration: 30                                # s sample_rate:
-//   50                             # Hz initial_state: {u: 0, w: 0} # SI,
-//   others 0 inputs:
+// clang-format off
+// Example (datasets/flights/nt33a-longitudinal-3211/maneuver.yaml):
+//
+//   model: ../../models/nt33a_longitudinal_body.yaml
+//   truth: ../../aircraft/nt33a/derivatives.csv  # parameter values by name (else the model's)
+//   duration: 30                                 # s
+//   sample_rate: 50                              # Hz
+//   initial_state: {u: 0, w: 0}                  # SI, others 0
+//   inputs:
 //     de: {signal: 3211, start: 2, time_unit: 0.9, amplitude: 1.5, unit: deg}
-//   channels:                                   # recorded: model inputs and
-//   outputs
+//   channels:                                    # recorded: model inputs and outputs
 //     alpha: {column: alpha_deg, unit: deg, noise: 0.1, bias: 0.05}
 //     de: {column: elevator_deg, unit: deg, noise: 0.02}
+// clang-format on
 //
 // An optional envelope bounds model outputs (SI); a simulation that leaves it
 // is an error naming the output, the time and the bound:
