@@ -64,7 +64,9 @@ def test_input_errors_carry_file_line_and_column(cli):
 
 
 def test_check_describes_every_kind_of_file():
-    assert flightid.check(NT33A).endswith("ok: model, data and channel map are consistent\n")
+    # What it found, then the verdict and the next step.
+    assert flightid.check(NT33A).endswith("ok: model, data and channel map are consistent\n"
+                                          f"next: flightid fit {NT33A} --out=DIR\n")
     assert "ok: the model file compiles" in flightid.check(MODEL)
     assert "ok: every value has a known unit" in flightid.check(
         str(SOURCE / "datasets/aircraft/nt33a/derivatives.csv"))

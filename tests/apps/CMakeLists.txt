@@ -19,7 +19,7 @@ set_tests_properties(apps/demo_main_job PROPERTIES PASS_REGULAR_EXPRESSION "12 o
 add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/run.sh $<TARGET_FILE:flightid_cli>
          ${PROJECT_SOURCE_DIR}/tests/data/bad)
 # A misspelled flag is a usage error: exit 2 and the closest flag of the command.
-add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err.txt; code=$?; grep -q \"did you mean 'json'\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err_unknown_flag.txt; code=$?; grep -q \"did you mean 'json'\" err_unknown_flag.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # `flightid trim` of the point-mass model file at its design point (alpha 0.05 rad, de -0.02 rad,
 # FE 8000 N: datasets/models/longitudinal_point_mass.yaml), and a bad --given refused with exit 2.
@@ -29,7 +29,7 @@ add_test(NAME apps/cli_trim COMMAND $<TARGET_FILE:flightid_cli> trim
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_trim PROPERTIES PASS_REGULAR_EXPRESSION
   "input    FE +7999\\.99[0-9]* +N +\\(solved\\).*phugoid")
-add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err.txt; code=$?; grep -q \"is not name=value\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err_trim_bad_value.txt; code=$?; grep -q \"is not name=value\" err_trim_bad_value.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME apps/cli_montecarlo COMMAND $<TARGET_FILE:flightid_cli> montecarlo
          datasets/experiments/nt33a-longitudinal/experiment.yaml --runs=20
@@ -64,7 +64,7 @@ add_test(NAME apps/cli_design COMMAND bash -c "\"$0\" design --inputs=de,da,dr -
 # `flightid trim` writes the operating point of the 6-DOF model, `flightid linearize` reads it:
 # stability-axis blocks that decouple (wings level), the Dutch roll among their modes, and a
 # state-space file that `flightid modes` reads back.
-add_test(NAME apps/cli_trim_linearize COMMAND bash -c "\"$0\" trim \"$1/datasets/models/six_dof.yaml\" --given=u=100,theta=0.05,FE=1000 --free=u,w,de,FE --zero=u_dot,w_dot,q_dot --hold=V=104.67 --operating_point=op.csv > /dev/null && \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=op.csv --state_space=ss.csv > lin.txt && grep -q 'Dutch roll' lin.txt && grep -q 'short period' lin.txt && grep -q '^  Lp. .* 1/s$' lin.txt && grep -q 'they are the whole linear model' lin.txt && \"$0\" modes --model=ss.csv | grep -q '0.1525 .* 1.711j' && { \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=thteta=0.1 2> err.txt; test $? -eq 2 && grep -q \"did you mean 'theta'\" err.txt; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+add_test(NAME apps/cli_trim_linearize COMMAND bash -c "\"$0\" trim \"$1/datasets/models/six_dof.yaml\" --given=u=100,theta=0.05,FE=1000 --free=u,w,de,FE --zero=u_dot,w_dot,q_dot --hold=V=104.67 --operating_point=op.csv > /dev/null && \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=op.csv --state_space=ss.csv > lin.txt && grep -q 'Dutch roll' lin.txt && grep -q 'short period' lin.txt && grep -q '^  Lp. .* 1/s$' lin.txt && grep -q 'they are the whole linear model' lin.txt && \"$0\" modes --model=ss.csv | grep -q '0.1525 .* 1.711j' && { \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=thteta=0.1 2> err_trim_linearize.txt; test $? -eq 2 && grep -q \"did you mean 'theta'\" err_trim_linearize.txt; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # `flightid simulate --aircraft`: the bundled 3-2-1-1 maneuver flown by the model file it names,
 # given explicitly, gives the bundled log byte for byte and says so in the truth file.

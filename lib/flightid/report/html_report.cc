@@ -87,6 +87,10 @@ class ReportWriter {
   explicit ReportWriter(const ReportInputs& in) : in_(in), fit_(*in.fit) {}
 
   IdentificationReport Write() {
+    h_ << "<!DOCTYPE html><html lang=\"en\"><head><meta "
+          "charset=\"utf-8\"><title>flightid report: "
+       << HtmlEscape(fit_.model_name) << "</title><style>" << kStyle
+       << "</style></head><body>";
     // The one-page summary a reviewer signs; the print style sheet prints
     // only this block.
     h_ << "<div class=\"summary\">";
@@ -110,10 +114,6 @@ class ReportWriter {
  private:
   void Header() {
     const std::string& name = fit_.model_name;
-    h_ << "<!DOCTYPE html><html lang=\"en\"><head><meta "
-          "charset=\"utf-8\"><title>flightid report: "
-       << HtmlEscape(name) << "</title><style>" << kStyle
-       << "</style></head><body>";
     h_ << "<h1>Identification report: " << HtmlEscape(name) << "</h1>";
     h_ << "<p class=\"small\">experiment <code>"
        << HtmlEscape(fit_.experiment.path) << "</code>, model <code>"
