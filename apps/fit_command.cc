@@ -35,8 +35,11 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     FitPipelineOptions options;
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
-    const FittedModel fitted = FittedModelOf(FitExperiment(experiment, options),
-                                             experiment.model, c.out);
+    FitSummary summary = FitExperiment(experiment, options);
+    summary.command_line =
+        CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine();
+    const FittedModel fitted =
+        FittedModelOf(std::move(summary), experiment.model, c.out);
     if (!c.out.empty()) WriteFitFolder(fitted, c.report);
     const FitSummary& fit = fitted.fit;
     out << (c.quiet ? fit.BriefReport() + "\n" : fit.log + fit.FullReport());
@@ -53,7 +56,13 @@ int RunCheck(const std::string& path, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   return Guarded("check", err, [&]() -> int {
-    out << CheckFile(path);
+    try {
+      out << CheckFile(path);
+    } catch (const InputError& e) {
+      // The one message line on err; what to do about it on out.
+      out << CheckNextStep(path, e);
+      throw;
+    }
     return kExitOk;
   });
 }
