@@ -53,17 +53,46 @@ TEST(ExperimentFile, Errors) {
           "method, outputs, "
           "initial_state, noise, biases, interpolation, max_iterations, "
           "convergence, resample_hz, start_values, robust_loss, robust_scale, "
-          "f_in, f_out, multiple_shooting, shooting_interval)");
+          "f_in, f_out, multiple_shooting, shooting_interval, band, "
+          "frequency_spacing)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
-      p + ":3:15: method must be output_error, equation_error or "
-          "stepwise_regression");
+      p + ":3:15: method must be output_error, equation_error, "
+          "stepwise_regression, frequency_equation_error or "
+          "frequency_output_error");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),
             p + ":1:1: the experiment has no data (data: - {file: log.csv})");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "
                     "x, expression: y}\n"),
             p + ":4:3: channel de needs exactly one of column: or expression:");
   EXPECT_EQ(ErrorOf(""), p + ": empty experiment file");
+}
+
+// The frequency-domain keys: the band in Hz, the spacing, and the band the
+// frequency-domain methods need.
+TEST(ExperimentFile, FrequencyDomainOptions) {
+  const ExperimentSpec e =
+      ReadExperimentFile(Write("freq.yaml",
+                               "model: m.yaml\ndata: [a.csv]\nfit:\n  method: "
+                               "frequency_output_error\n  band: [0.1, 1.5]\n  "
+                               "frequency_spacing: 0.02\n"));
+  EXPECT_EQ(e.fit.method, FitMethod::kFrequencyOutputError);
+  EXPECT_DOUBLE_EQ(e.fit.band_min_hz, 0.1);
+  EXPECT_DOUBLE_EQ(e.fit.band_max_hz, 1.5);
+  EXPECT_DOUBLE_EQ(e.fit.frequency_spacing_hz, 0.02);
+  const std::string p = ::testing::TempDir() + "bad.yaml";
+  EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit:\n  method: "
+                    "frequency_equation_error\n"),
+            p + ":4:11: method frequency_equation_error needs the frequency "
+                "band: band: [f0, f1] (Hz)");
+  EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {band: [2, 1]}\n"),
+            p + ":3:16: band f1 must be above f0 (Hz)");
+  EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {band: 1}\n"),
+            p + ":3:13: band must be [f0, f1] in Hz");
+  EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {frequency_spacing: "
+                    "-1}\n"),
+            p + ":3:26: frequency_spacing must be positive (Hz; 0 = the "
+                "record resolution)");
 }
 
 }  // namespace

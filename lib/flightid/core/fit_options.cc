@@ -11,6 +11,8 @@ constexpr EnumName<FitMethod> kMethods[] = {
     {FitMethod::kOutputError, "output_error"},
     {FitMethod::kEquationError, "equation_error"},
     {FitMethod::kStepwiseRegression, "stepwise_regression"},
+    {FitMethod::kFrequencyEquationError, "frequency_equation_error"},
+    {FitMethod::kFrequencyOutputError, "frequency_output_error"},
 };
 constexpr EnumName<StartValues> kStarts[] = {
     {StartValues::kModel, "model"},
@@ -41,6 +43,10 @@ bool FromString(std::string_view s, FitMethod* v) {
   return ValueOf(kMethods, s, v);
 }
 std::string ValidNames(FitMethod) { return NamesOf(kMethods); }
+bool IsFrequencyDomain(FitMethod method) {
+  return method == FitMethod::kFrequencyEquationError ||
+         method == FitMethod::kFrequencyOutputError;
+}
 
 std::string ToString(StartValues v) { return NameOf(kStarts, v); }
 bool FromString(std::string_view s, StartValues* v) {
@@ -96,6 +102,16 @@ bool FitOptions::IsValid(std::string* why) const {
         "f_out must not exceed f_in, or a term could enter and leave forever");
   if (!(shooting_interval_s > 0) || !std::isfinite(shooting_interval_s))
     return fail("shooting_interval must be positive (s)");
+  const bool band_given = band_min_hz != 0.0 || band_max_hz != 0.0;
+  if (!(band_min_hz >= 0) || !std::isfinite(band_max_hz) ||
+      (band_given && !(band_min_hz < band_max_hz)))
+    return fail("band must be [f0, f1] in Hz with 0 <= f0 < f1");
+  if (!(frequency_spacing_hz >= 0) || !std::isfinite(frequency_spacing_hz))
+    return fail(
+        "frequency_spacing must be positive (Hz; 0 = the record resolution)");
+  if (IsFrequencyDomain(method) && !has_band())
+    return fail("method " + ToString(method) +
+                " needs the frequency band: band: [f0, f1] (Hz)");
   for (const auto& [name, variance] : noise_variance) {
     if (!(variance > 0))
       return fail("the noise variance of " + name + " must be positive");

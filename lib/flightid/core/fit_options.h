@@ -21,7 +21,16 @@ enum class FitMethod {
   kEquationError,       // "equation_error": regression on measured states
   kStepwiseRegression,  // "stepwise_regression": term selection, then
                         // equation error
+  // Frequency-domain methods (flightid/identify/frequency_estimators.h), on
+  // the finite Fourier transforms of the data in fit: band.
+  kFrequencyEquationError,  // "frequency_equation_error": complex
+                            // regression of the transformed state equations
+  kFrequencyOutputError,    // "frequency_output_error": transfer functions
+                            // of the linearized model against the
+                            // transformed outputs, R per output
 };
+// True for the two frequency-domain methods.
+bool IsFrequencyDomain(FitMethod method);
 std::string ToString(FitMethod method);
 bool FromString(std::string_view name, FitMethod* method);
 std::string ValidNames(FitMethod);
@@ -99,6 +108,16 @@ struct FitOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   // The length of a multiple-shooting piece, s.
   double shooting_interval_s = 1.0;
+
+  // Frequency-domain analysis (the frequency-domain methods, `flightid
+  // frequency-response`, the report's Bode plots): the band [band_min_hz,
+  // band_max_hz] (`band: [f0, f1]`, Hz; both 0: not given) and the spacing of
+  // the analysis frequencies (`frequency_spacing:`, Hz; 0: the resolution
+  // 1/T of each maneuver's record length T, the spacing at which the
+  // transforms of white noise are uncorrelated; Klein & Morelli 2006, ch. 7).
+  double band_min_hz = 0.0, band_max_hz = 0.0;
+  double frequency_spacing_hz = 0.0;
+  bool has_band() const { return band_max_hz > 0.0; }
 
   // The line of the `fit:` block in the experiment file (0: none), for
   // messages.

@@ -74,6 +74,14 @@ const EstimatedParameter* FitSummary::Find(const std::string& name) const {
 
 std::string FitSummary::BriefReport() const {
   std::ostringstream o;
+  if (IsFrequencyDomain(method)) {  // flightid/identify/frequency_estimators.h
+    o << (method == FitMethod::kFrequencyEquationError
+              ? "frequency-domain equation error: "
+              : "frequency-domain output error: ")
+      << (converged() ? "" : "NOT converged: ") << message << ", "
+      << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
+    return o.str();
+  }
   if (method != FitMethod::kOutputError) {  // equation error, after stepwise
                                             // or not
     o << (method == FitMethod::kEquationError ? ""

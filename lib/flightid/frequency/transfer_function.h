@@ -80,9 +80,9 @@ struct ParameterizedStateSpace {
 };
 
 namespace internal {
-inline double ValueOf(double x) { return x; }
+inline double PivotValue(double x) { return x; }
 template <typename Jet>
-double ValueOf(const Jet& x) {
+double PivotValue(const Jet& x) {
   return x.a;
 }
 }  // namespace internal
@@ -115,9 +115,9 @@ bool TransferFunctionAt(const Eigen::Matrix<T, -1, -1>& A,
   const Eigen::Index N = 2 * n;
   for (Eigen::Index k = 0; k < N; ++k) {
     Eigen::Index pivot = k;
-    double best = std::abs(internal::ValueOf(M(k, k)));
+    double best = std::abs(internal::PivotValue(M(k, k)));
     for (Eigen::Index r = k + 1; r < N; ++r) {
-      const double v = std::abs(internal::ValueOf(M(r, k)));
+      const double v = std::abs(internal::PivotValue(M(r, k)));
       if (v > best) best = v, pivot = r;
     }
     if (!(best > 0.0)) return false;
@@ -127,7 +127,7 @@ bool TransferFunctionAt(const Eigen::Matrix<T, -1, -1>& A,
     }
     for (Eigen::Index r = k + 1; r < N; ++r) {
       const T f = M(r, k) / M(k, k);
-      if (internal::ValueOf(f) == 0.0) continue;
+      if (internal::PivotValue(f) == 0.0) continue;
       for (Eigen::Index c = k; c < N; ++c) M(r, c) -= f * M(k, c);
       for (Eigen::Index c = 0; c < m; ++c) R(r, c) -= f * R(k, c);
     }

@@ -1,7 +1,5 @@
 #include "flightid/identify/equation_error.h"
 
-#include <ceres/jet.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -11,17 +9,15 @@
 
 #include "flightid/core/error.h"
 #include "flightid/identify/information.h"
+#include "flightid/identify/internal/state_regressors.h"
 #include "flightid/identify/output_error.h"
 
 namespace flightid {
 
 namespace {
 
-constexpr int kJet = 8;
-using Jet = ceres::Jet<double, kJet>;
-
 // Regressors of one sample: rows = states, columns = free parameters; and the
-// constant part.
+// constant part (flightid/identify/internal/state_regressors.h).
 void Regressors(const CompiledModel& model,
                 const std::vector<int>& free,
                 std::vector<double> values,
@@ -29,29 +25,8 @@ void Regressors(const CompiledModel& model,
                 const double* u,
                 Eigen::MatrixXd* phi,
                 Eigen::VectorXd* constant) {
-  const int n = model.num_states(), m = model.num_inputs(),
-            k = static_cast<int>(free.size());
-  for (int i : free)
-    values[static_cast<size_t>(i)] = 0.0;  // evaluate at theta = 0
-  std::vector<Jet> xj(static_cast<size_t>(n)), uj(static_cast<size_t>(m)),
-      pj(values.size()), xdot(static_cast<size_t>(n));
-  std::vector<Jet> w(static_cast<size_t>(model.workspace_size()));
-  model.InitializeWorkspace(w.data());
-  for (int i = 0; i < n; ++i) xj[static_cast<size_t>(i)] = Jet(x[i]);
-  for (int i = 0; i < m; ++i) uj[static_cast<size_t>(i)] = Jet(u[i]);
-  phi->resize(n, k);
-  for (int chunk = 0; chunk < std::max(k, 1); chunk += kJet) {
-    for (size_t i = 0; i < values.size(); ++i) pj[i] = Jet(values[i]);
-    for (int j = chunk; j < std::min(k, chunk + kJet); ++j)
-      pj[static_cast<size_t>(free[static_cast<size_t>(j)])].v[j - chunk] = 1.0;
-    model.Derivatives(xj.data(), uj.data(), pj.data(), w.data(), xdot.data());
-    for (int r = 0; r < n; ++r) {
-      for (int j = chunk; j < std::min(k, chunk + kJet); ++j)
-        (*phi)(r, j) = xdot[static_cast<size_t>(r)].v[j - chunk];
-    }
-  }
-  constant->resize(n);
-  for (int r = 0; r < n; ++r) (*constant)[r] = xdot[static_cast<size_t>(r)].a;
+  internal::StateRegressors(model, free, std::move(values))
+      .Evaluate(x, u, phi, constant);
 }
 
 }  // namespace

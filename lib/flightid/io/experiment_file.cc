@@ -136,7 +136,9 @@ class ExperimentReader : public YamlReader {
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
                "start_values", "robust_loss", "robust_scale", "f_in", "f_out",
-               "multiple_shooting", "shooting_interval"},
+               "multiple_shooting", "shooting_interval",
+               // frequency-domain analysis
+               "band", "frequency_spacing"},
               "fit");
     Enum(fit, "method", &f.method);
     for (const char* key : {"f_in", "f_out"}) {
@@ -208,6 +210,27 @@ class ExperimentReader : public YamlReader {
         Fail(fit["shooting_interval"],
              "shooting_interval must be positive (s)");
     }
+    // Frequency-domain analysis: the band in Hz and the spacing of the
+    // analysis frequencies (flightid/core/fit_options.h).
+    if (const YAML::Node b = fit["band"]) {
+      if (!b.IsSequence() || b.size() != 2)
+        Fail(b, "band must be [f0, f1] in Hz");
+      f.band_min_hz = Number(b[0], "band f0");
+      f.band_max_hz = Number(b[1], "band f1");
+      if (!(f.band_min_hz >= 0)) Fail(b[0], "band f0 must be >= 0 Hz");
+      if (!(f.band_max_hz > f.band_min_hz))
+        Fail(b[1], "band f1 must be above f0 (Hz)");
+    }
+    if (const YAML::Node d = fit["frequency_spacing"]) {
+      f.frequency_spacing_hz = Number(d, "frequency_spacing");
+      if (!(f.frequency_spacing_hz >= 0))
+        Fail(d,
+             "frequency_spacing must be positive (Hz; 0 = the record "
+             "resolution)");
+    }
+    if (IsFrequencyDomain(f.method) && !f.has_band())
+      Fail(fit["method"], "method " + ToString(f.method) +
+                              " needs the frequency band: band: [f0, f1] (Hz)");
     std::string why;
     if (!f.IsValid(&why)) Fail(fit, why);
     return f;

@@ -12,7 +12,9 @@
 //     de: {column: elevator_deg, unit: deg, shift: -0.02}
 //     da: {expression: "(ail_right - ail_left)/2", unit: deg}
 //   fit:
-//     method: output_error      # or equation_error, stepwise_regression
+//     method: output_error      # or equation_error, stepwise_regression,
+//                               # frequency_equation_error,
+//                               # frequency_output_error
 //     f_in: 4                   # stepwise: partial F to enter ...
 //     f_out: 4                  # ... and to stay
 //     start_values: model       # or equation_error (output error starts
@@ -30,6 +32,9 @@
 //                               # on request
 //     robust_loss: none         # huber | cauchy (outlying samples)
 //     robust_scale: 1.345       # in noise sigmas (default per loss)
+//     band: [0.1, 1.5]          # frequency-domain analysis band, Hz (needed
+//                               # by the frequency-domain methods)
+//     frequency_spacing: 0      # Hz; 0: each maneuver's resolution 1/T
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel

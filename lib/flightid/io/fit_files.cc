@@ -97,6 +97,10 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
       .Field("f_out", o.f_out)
       .Field("multiple_shooting", ToString(o.multiple_shooting))
       .Field("shooting_interval_s", o.shooting_interval_s);
+  // Frequency-domain analysis.
+  j.Field("band_min_hz", o.band_min_hz)
+      .Field("band_max_hz", o.band_max_hz)
+      .Field("frequency_spacing_hz", o.frequency_spacing_hz);
   j.EndObject();
 }
 
@@ -156,6 +160,13 @@ FitOptions ReadOptions(const YAML::Node& n) {
   o.f_out = D(n["f_out"]);
   o.multiple_shooting = Enum(n["multiple_shooting"], o.multiple_shooting);
   o.shooting_interval_s = D(n["shooting_interval_s"]);
+  // Frequency-domain analysis (absent in fits of earlier versions: none).
+  for (auto [key, value] :
+       {std::pair{"band_min_hz", &o.band_min_hz},
+        std::pair{"band_max_hz", &o.band_max_hz},
+        std::pair{"frequency_spacing_hz", &o.frequency_spacing_hz}}) {
+    if (n[key]) *value = D(n[key]);
+  }
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include "flightid/core/sha256.h"
 #include "flightid/core/version.h"
 #include "flightid/identify/equation_error.h"
+#include "flightid/identify/frequency_estimators.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/prediction.h"
 #include "flightid/identify/stepwise_regression.h"
@@ -105,7 +106,25 @@ FitSummary FitExperiment(const Experiment& e,
     }
     summary = EstimateOutputError(e, start, oe);
   }
-  summary.log = log;
+  if (IsFrequencyDomain(fit.method)) {
+    // Frequency-domain equation or output error; the estimates (with the
+    // estimated initial states) flown through the data for time histories,
+    // fit metrics and R, as for equation error.
+    const FrequencyEstimatorOptions frequency =
+        FrequencyEstimatorOptions::From(fit, e);
+    summary = fit.method == FitMethod::kFrequencyEquationError
+                  ? EstimateFrequencyDomainEquationError(e, start, frequency)
+                  : EstimateFrequencyDomainOutputError(e, start, frequency);
+    Experiment flown = e;
+    for (const auto& est : summary.estimates) {
+      if (est.kind != ParameterKind::kInitialState) continue;
+      for (Segment& seg : flown.segments) {
+        if (seg.name == est.segment) seg.initial_state[est.index] = est.value;
+      }
+    }
+    FlyRegression(flown, start, &summary);
+  }
+  summary.log = log + summary.log;
   AttachProvenance(e, &summary);
   return summary;
 }

@@ -1,13 +1,81 @@
 #include "flightid/pipeline/report_pipeline.h"
 
+#include <cmath>
 #include <optional>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
+#include "flightid/frequency/transfer_function.h"
 #include "flightid/io/fit_files.h"
 #include "flightid/pipeline/predict_pipeline.h"
 #include "flightid/pipeline/validate_pipeline.h"
 
 namespace flightid {
+
+namespace {
+
+std::vector<double> Values(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// The typed section of the report from the frequency responses.
+ReportFrequencyResponses ForReport(const FrequencyResponseSummary& s,
+                                   const FrequencyResponseOptions& options) {
+  ReportFrequencyResponses r;
+  const Eigen::VectorXd& w = s.frequencies_rad_per_s;
+  for (Eigen::Index m = 0; m < w.size(); ++m)
+    r.frequency_hz.push_back(w[m] / (2 * M_PI));
+  r.coherence_threshold = options.coherence_threshold;
+  r.description = "Non-parametric frequency responses of the fit's data: Hann "
+                  "windows of";
+  for (size_t i = 0; i < s.window_lengths_s.size(); ++i)
+    r.description += (i ? ", " : " ") +
+                     FormatNumber("%.4g", s.window_lengths_s[i]);
+  r.description += " s combined (composite), " +
+                   FormatNumber("%.4g", r.frequency_hz.front()) + " to " +
+                   FormatNumber("%.4g", r.frequency_hz.back()) + " Hz.";
+  for (const auto& n : s.notes) r.description += " " + n + ".";
+  if (!s.model_description.empty())
+    r.description += " Identified model: " + s.model_description + ".";
+  for (const PairFrequencyResponse& p : s.pairs) {
+    ReportBodePair b;
+    b.output = p.output;
+    b.input = p.input;
+    b.output_unit = p.output_unit;
+    b.input_unit = p.input_unit;
+    b.conditioned = p.conditioned;
+    const Eigen::VectorXd phase = p.PhaseDeg();
+    b.magnitude_db = Values(p.MagnitudeDb());
+    b.phase_deg = Values(phase);
+    b.coherence = Values(p.coherence);
+    if (p.model_response.size()) {
+      const auto bode = BodeMagnitudeDbAndPhaseDeg(p.model_response);
+      b.model_magnitude_db = Values(bode.first);
+      Eigen::VectorXd model_phase = bode.second;
+      for (Eigen::Index m = 0; m < model_phase.size(); ++m) {
+        if (std::isfinite(phase[m])) {
+          model_phase.array() -=
+              360.0 * std::round((model_phase[m] - phase[m]) / 360.0);
+          break;
+        }
+      }
+      b.model_phase_deg = Values(model_phase);
+      b.model_within_band = p.model_within_band;
+      b.coherent_frequencies = p.coherent_frequencies;
+    }
+    if (s.equivalent && s.equivalent->request.output == p.output &&
+        s.equivalent->request.input == p.input) {
+      b.equivalent_magnitude_db = Values(s.equivalent->magnitude_db);
+      b.equivalent_phase_deg = Values(s.equivalent->phase_deg);
+    }
+    r.pairs.push_back(std::move(b));
+  }
+  if (s.equivalent) r.equivalent_text = s.equivalent->FormatText();
+  r.warnings = s.warnings;
+  return r;
+}
+
+}  // namespace
 
 IdentificationReport ReportFit(const FittedModel& fitted,
                                const ReportOptions& options) {
@@ -49,6 +117,21 @@ IdentificationReport ReportFit(const FittedModel& fitted,
         PredictWithFit(fitted, LoadExperiment(experiment));
     prediction = ReportPrediction{experiment, p.fits};
     in.prediction = &*prediction;
+  }
+  // Bode plots, when the experiment has a band or an equivalent system is
+  // asked for.
+  std::optional<ReportFrequencyResponses> bode;
+  if (fitted.fit.experiment.fit.has_band() || options.equivalent) {
+    FrequencyResponseOptions f;
+    f.equivalent = options.equivalent;
+    try {
+      bode = ForReport(EstimateFrequencyResponses(
+                           ResponseData::Of(fitted.fit), f, &fitted),
+                       f);
+      in.frequency_responses = &*bode;
+    } catch (const NumericalError& e) {
+      notes.push_back(std::string("no frequency responses: ") + e.what());
+    }
   }
   if (!notes.empty()) {
     fit_with_notes = fitted.fit;

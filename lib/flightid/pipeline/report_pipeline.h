@@ -2,12 +2,16 @@
 // back (flightid/io/fit_files.h); the modes of the identified model are
 // computed at its operating point; what `flightid validate` and `flightid
 // predict` recorded in DIR (validation.json, prediction.json) is done again
-// from the same inputs, so the report and those files cannot disagree.
+// from the same inputs, so the report and those files cannot disagree. With a
+// frequency band in the fit's experiment the report has the Bode plots of the
+// data, the identified model and (when asked) an equivalent system.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "flightid/pipeline/fitted_model.h"
+#include "flightid/pipeline/frequency_response_pipeline.h"
 #include "flightid/report/html_report.h"
 
 namespace flightid {
@@ -23,6 +27,11 @@ struct ReportOptions {
   // prediction.json); false for a fit that has just been made, whose folder
   // still holds those of the fit it replaces.
   bool use_folder_requests = true;
+  // Bode plots (flightid/pipeline/frequency_response_pipeline.h): drawn when
+  // the fit's experiment has a frequency band (fit: band:) or an equivalent
+  // system is asked for, from the fit's time histories, against the
+  // identified model.
+  std::optional<EquivalentSystemRequest> equivalent;
 };
 
 IdentificationReport ReportFit(const FittedModel& fitted,

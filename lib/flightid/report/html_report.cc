@@ -86,6 +86,7 @@ class ReportWriter {
     Estimates();
     Correlation();
     TimeHistories();
+    FrequencyResponses();
     Modes();
     Prediction();
     Convergence();
@@ -130,6 +131,12 @@ class ReportWriter {
         return "equation error (linear regression on the measured states)";
       case FitMethod::kStepwiseRegression:
         return "stepwise regression, then equation error";
+      case FitMethod::kFrequencyEquationError:
+        return "frequency-domain equation error (complex regression of the "
+               "transformed state equations)";
+      case FitMethod::kFrequencyOutputError:
+        return "frequency-domain output error (transfer functions of the "
+               "linearized model, noise covariance relaxed)";
     }
     return ToString(fit_.method);
   }
@@ -389,6 +396,92 @@ class ReportWriter {
           "(unmodeled dynamics or turbulence), for which the corrected "
           "&sigma; applies.</p>"
        << plots.str();
+  }
+
+  // Bode plots: magnitude, phase and coherence of each pair (log frequency),
+  // the data's response solid, the model's dashed, the equivalent system's
+  // dotted-color; the threshold of coherence as a dashed line.
+  void FrequencyResponses() {
+    if (!in_.frequency_responses) return;
+    const ReportFrequencyResponses& f = *in_.frequency_responses;
+    h_ << "<h2>Frequency responses</h2><p>" << HtmlEscape(f.description)
+       << "</p><table><tr><th class=\"l\">output / input</th><th "
+          "class=\"l\">estimate</th><th>mean &gamma;&sup2;</th><th>model "
+          "within the 95 % band</th></tr>";
+    md_ << "\n## Frequency responses\n\n| pair | estimate | mean coherence | "
+           "model within the 95 % band |\n|---|---|---|---|\n";
+    std::ostringstream plots;
+    for (const auto& p : f.pairs) {
+      double sum = 0;
+      int n = 0;
+      for (double g : p.coherence) {
+        if (std::isfinite(g)) sum += g, ++n;
+      }
+      const std::string pair = p.output + " / " + p.input;
+      const std::string within =
+          p.model_magnitude_db.empty()
+              ? "&ndash;"
+              : (std::isfinite(p.model_within_band)
+                     ? Num(100 * p.model_within_band, "%.0f") + " % of " +
+                           std::to_string(p.coherent_frequencies)
+                     : "no coherent frequency");
+      const char* kind = p.conditioned ? "conditioned (MISO)" : "ordinary";
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(pair)
+         << "</td><td class=\"l\">" << kind << "</td><td>"
+         << Num(n ? sum / n : NAN, "%.3f") << "</td><td>" << within
+         << "</td></tr>";
+      md_ << "| " << MdEscape(pair) << " | " << kind << " | "
+          << Num(n ? sum / n : NAN, "%.3f") << " | "
+          << (p.model_magnitude_db.empty() ? "-" : within) << " |\n";
+      auto plot = [&](const std::string& what, const std::string& unit,
+                      const std::vector<double>& data,
+                      const std::vector<double>& model,
+                      const std::vector<double>& equivalent) {
+        LinePlot b;
+        b.title = what + " " + pair;
+        b.x_label = "frequency (Hz)";
+        b.y_label = what + " (" + unit + ")";
+        b.log_x = true;
+        b.height = 200;
+        b.series.push_back({"data", "#1f77b4", f.frequency_hz, data});
+        if (!model.empty()) {
+          PlotSeries m{"identified model", "#d62728", f.frequency_hz, model};
+          m.dashed = true;
+          b.series.push_back(m);
+        }
+        if (!equivalent.empty())
+          b.series.push_back(
+              {"equivalent system", "#2ca02c", f.frequency_hz, equivalent});
+        plots << RenderSvg(b);
+      };
+      plot("magnitude", "dB, " + p.output_unit + " per " + p.input_unit,
+           p.magnitude_db, p.model_magnitude_db, p.equivalent_magnitude_db);
+      plot("phase", "deg", p.phase_deg, p.model_phase_deg,
+           p.equivalent_phase_deg);
+      LinePlot c;
+      c.title = (p.conditioned ? "partial coherence " : "coherence ") + pair;
+      c.x_label = "frequency (Hz)";
+      c.y_label = "coherence (-)";
+      c.log_x = true;
+      c.height = 140;
+      c.series = {{"gamma^2", "#2ca02c", f.frequency_hz, p.coherence}};
+      c.horizontal_lines = {f.coherence_threshold};
+      plots << RenderSvg(c);
+    }
+    h_ << "</table><p class=\"small\">The model lies within the 95 % band "
+          "where |ln(|H<sub>model</sub>|/|H|)| and |&ang;H<sub>model</sub> "
+          "&minus; &ang;H| are both at most 2&epsilon; (&epsilon; the "
+          "normalized random error of the estimate), counted over the "
+          "frequencies with &gamma;&sup2; &ge; "
+       << Num(f.coherence_threshold, "%.2g") << ".</p>";
+    for (const auto& w : f.warnings)
+      h_ << "<div class=\"warn\">" << HtmlEscape(w) << "</div>";
+    if (!f.equivalent_text.empty()) {
+      h_ << "<h3>Low-order equivalent system</h3><pre>"
+         << HtmlEscape(f.equivalent_text) << "</pre>";
+      md_ << "\n```\n" << f.equivalent_text << "```\n";
+    }
+    h_ << plots.str();
   }
 
   // The identified model's modes (always, when they could be computed), then

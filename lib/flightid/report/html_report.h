@@ -11,7 +11,8 @@
 // noise covariance; the correlation matrix as a colored grid; measured vs
 // model time histories per output and segment, residuals with their
 // autocorrelation and the +-2/sqrt(N) whiteness band; modes with confidence
-// intervals and the published values; the prediction; the convergence
+// intervals and the published values; the frequency responses (Bode plots
+// of data, model and equivalent system); the prediction; the convergence
 // history; the provenance (version, options, input files with SHA-256).
 #pragma once
 
@@ -30,6 +31,32 @@ struct ReportPrediction {
   std::vector<OutputFit> fits;
 };
 
+// The Bode plots of a fit's data (flightid/pipeline/frequency_response_
+// pipeline.h gathers them): per input-output pair the non-parametric
+// frequency response with its coherence, the identified model's transfer
+// function and, for one pair, a low-order equivalent system.
+struct ReportBodePair {
+  std::string output, input, output_unit, input_unit;
+  bool conditioned = false;  // MISO, on the other inputs
+  std::vector<double> magnitude_db, phase_deg, coherence;
+  // Empty when there is none; the phases aligned with the data's.
+  std::vector<double> model_magnitude_db, model_phase_deg;
+  std::vector<double> equivalent_magnitude_db, equivalent_phase_deg;
+  // Of the coherent frequencies, the fraction where the model lies within the
+  // 95 % band of the estimate (NaN: none coherent).
+  double model_within_band = 0.0;
+  int coherent_frequencies = 0;
+};
+
+struct ReportFrequencyResponses {
+  std::string description;  // band, windows, how the inputs were treated
+  std::vector<double> frequency_hz;
+  double coherence_threshold = 0.6;
+  std::vector<ReportBodePair> pairs;
+  std::string equivalent_text;  // the equivalent system's result, or ""
+  std::vector<std::string> warnings;
+};
+
 struct ReportInputs {
   // Required, with its time histories.
   const FitSummary* fit = nullptr;
@@ -39,6 +66,8 @@ struct ReportInputs {
   const FittedModes* modes = nullptr;
   const ValidationReport* validation = nullptr;
   const ReportPrediction* prediction = nullptr;
+  // Optional: the frequency responses (Bode plots).
+  const ReportFrequencyResponses* frequency_responses = nullptr;
   // Where the fit's files are, for the first line.
   std::string folder;
 };

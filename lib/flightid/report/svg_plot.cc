@@ -52,6 +52,22 @@ std::vector<double> NiceTicks(double lo, double hi, int count) {
   return ticks;
 }
 
+std::vector<double> LogTicks(double lo, double hi) {
+  std::vector<double> ticks;
+  if (!(lo > 0) || !(hi >= lo)) return ticks;
+  const bool fine = hi / lo <= 100.0;
+  for (int k = static_cast<int>(std::floor(std::log10(lo)));
+       k <= static_cast<int>(std::ceil(std::log10(hi))); ++k) {
+    const double decade = std::pow(10.0, k);
+    for (double m : {1.0, 2.0, 5.0}) {
+      if (m != 1.0 && !fine) continue;
+      const double t = m * decade;
+      if (t >= lo * (1 - 1e-9) && t <= hi * (1 + 1e-9)) ticks.push_back(t);
+    }
+  }
+  return ticks;
+}
+
 namespace {
 std::string Num(double v) {
   char b[32];
@@ -69,10 +85,14 @@ std::string RenderSvg(const LinePlot& p) {
   const double left = 64, right = 12, top = 24, bottom = 40;
   const double w = p.width - left - right, h = p.height - top - bottom;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  // Positions along x: the values, or their logarithms on a log axis.
+  auto tx = [&](double x) {
+    return p.log_x ? (x > 0 ? std::log10(x) : NAN) : x;
+  };
   for (const auto& s : p.series) {
     for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      xmin = std::min(xmin, s.x[i]), xmax = std::max(xmax, s.x[i]);
+      if (!std::isfinite(tx(s.x[i])) || !std::isfinite(s.y[i])) continue;
+      xmin = std::min(xmin, tx(s.x[i])), xmax = std::max(xmax, tx(s.x[i]));
       ymin = std::min(ymin, s.y[i]), ymax = std::max(ymax, s.y[i]);
     }
     if (s.stems) ymin = std::min(ymin, 0.0), ymax = std::max(ymax, 0.0);
@@ -80,9 +100,18 @@ std::string RenderSvg(const LinePlot& p) {
   for (double l : p.horizontal_lines)
     ymin = std::min(ymin, l), ymax = std::max(ymax, l);
   if (xmin > xmax) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
-  const std::vector<double> xt = NiceTicks(xmin, xmax, 8),
-                            yt = NiceTicks(ymin, ymax, 5);
-  xmin = std::min(xmin, xt.front()), xmax = std::max(xmax, xt.back());
+  // Tick labels, and their positions (the logarithms on a log axis).
+  std::vector<double> xt =
+      p.log_x ? LogTicks(std::pow(10.0, xmin), std::pow(10.0, xmax))
+              : NiceTicks(xmin, xmax, 8);
+  const std::vector<double> yt = NiceTicks(ymin, ymax, 5);
+  std::vector<double> xt_at = xt;
+  if (p.log_x) {
+    for (double& t : xt_at) t = std::log10(t);
+  } else {
+    xmin = std::min(xmin, xt.front()), xmax = std::max(xmax, xt.back());
+  }
+  if (!(xmax > xmin)) xmin -= 0.5, xmax += 0.5;
   ymin = std::min(ymin, yt.front()), ymax = std::max(ymax, yt.back());
   auto X = [&](double x) { return left + (x - xmin) / (xmax - xmin) * w; };
   auto Y = [&](double y) { return top + (ymax - y) / (ymax - ymin) * h; };
@@ -94,11 +123,13 @@ std::string RenderSvg(const LinePlot& p) {
     << HtmlEscape(p.title) << "</text>";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << w
     << "\" height=\"" << h << "\" fill=\"none\" stroke=\"#999\"/>";
-  for (double t : xt) {
+  for (size_t i = 0; i < xt.size(); ++i) {
+    const double t = xt_at[i];
     o << "<line x1=\"" << Coord(X(t)) << "\" y1=\"" << top + h << "\" x2=\""
       << Coord(X(t)) << "\" y2=\"" << top << "\" stroke=\"#eee\"/><text x=\""
       << Coord(X(t)) << "\" y=\"" << top + h + 14
-      << "\" text-anchor=\"middle\" class=\"tick\">" << Num(t) << "</text>";
+      << "\" text-anchor=\"middle\" class=\"tick\">" << Num(xt[i])
+      << "</text>";
   }
   for (double t : yt) {
     o << "<line x1=\"" << left << "\" y1=\"" << Coord(Y(t)) << "\" x2=\""
@@ -121,8 +152,8 @@ std::string RenderSvg(const LinePlot& p) {
   for (const auto& s : p.series) {
     if (s.stems) {
       for (size_t i = 0; i < s.x.size(); ++i) {
-        o << "<line x1=\"" << Coord(X(s.x[i])) << "\" y1=\"" << Coord(Y(0))
-          << "\" x2=\"" << Coord(X(s.x[i])) << "\" y2=\"" << Coord(Y(s.y[i]))
+        o << "<line x1=\"" << Coord(X(tx(s.x[i]))) << "\" y1=\"" << Coord(Y(0))
+          << "\" x2=\"" << Coord(X(tx(s.x[i]))) << "\" y2=\"" << Coord(Y(s.y[i]))
           << "\" stroke=\"" << s.color << "\"/>";
       }
       continue;
@@ -134,8 +165,8 @@ std::string RenderSvg(const LinePlot& p) {
       << "\" stroke-width=\"1.2\""
       << (s.dashed ? " stroke-dasharray=\"5 3\"" : "") << " points=\"";
     for (size_t i = 0; i < s.x.size(); i += stride) {
-      if (std::isfinite(s.y[i]))
-        o << Coord(X(s.x[i])) << "," << Coord(Y(s.y[i])) << " ";
+      if (std::isfinite(s.y[i]) && std::isfinite(tx(s.x[i])))
+        o << Coord(X(tx(s.x[i]))) << "," << Coord(Y(s.y[i])) << " ";
     }
     o << "\"/>";
   }

@@ -24,12 +24,18 @@ struct LinePlot {
   std::vector<PlotSeries> series;
   std::vector<double> horizontal_lines;  // drawn dashed grey
   int width = 640, height = 240;
+  // A logarithmic x axis (Bode plots): x > 0 only, ticks at 1, 2, 5 x 10^k
+  // (decades alone over more than two decades).
+  bool log_x = false;
 };
 
 std::string RenderSvg(const LinePlot& plot);
 
 // Tick values covering [lo, hi] with about `count` steps of 1, 2 or 5 x 10^k.
 std::vector<double> NiceTicks(double lo, double hi, int count);
+// Tick values of a logarithmic axis covering [lo, hi] (lo > 0): the decades,
+// and 2 and 5 times them when the range is at most two decades.
+std::vector<double> LogTicks(double lo, double hi);
 
 std::string HtmlEscape(const std::string& s);
 
