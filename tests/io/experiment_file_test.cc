@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "flightid/core/error.h"
+#include "test_util.h"
 
 namespace flightid::io {
 namespace {
@@ -93,6 +94,19 @@ TEST(ExperimentFile, FrequencyDomainOptions) {
                     "-1}\n"),
             p + ":3:26: frequency_spacing must be positive (Hz; 0 = the "
                 "record resolution)");
+}
+
+TEST(ExperimentFile, RefusesWhatIsNotARegularFile) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_EQ(testing::MessageOf<InputError>([&] { ReadExperimentFile(dir); }),
+            dir +
+                ": not a regular file (a directory); flightid reads its "
+                "inputs only from regular files");
+  EXPECT_EQ(testing::MessageOf<InputError>(
+                [&] { ReadExperimentFile(dir + "no_such_experiment.yaml"); }),
+            dir +
+                "no_such_experiment.yaml: cannot open experiment file for "
+                "reading");
 }
 
 }  // namespace
