@@ -37,8 +37,7 @@ Eigen::Index RecursiveFrequencyEquationError::samples() const {
 }
 
 void RecursiveFrequencyEquationError::StartManeuver(
-    double sample_period_s,
-    const Eigen::VectorXd& frequencies_rad_per_s) {
+    double sample_period_s, const Eigen::VectorXd& frequencies_rad_per_s) {
   for (auto& rows : CurrentRows()) done_.push_back(std::move(rows));
   ++maneuver_;
   dt_ = sample_period_s;
@@ -47,21 +46,18 @@ void RecursiveFrequencyEquationError::StartManeuver(
                        // structure of the regressors)
 }
 
-void RecursiveFrequencyEquationError::Update(const double* x,
-                                             const double* u) {
+void RecursiveFrequencyEquationError::Update(const double* x, const double* u) {
   FLIGHTID_CHECK(maneuver_ >= 0);
   regressors_->Evaluate(x, u, &phi_, &constant_);
   if (!layout_) {
     const int n = model_->num_states(), m = model_->num_inputs();
     Eigen::VectorXd free_start(static_cast<Eigen::Index>(free_.size()));
     for (size_t j = 0; j < free_.size(); ++j)
-      free_start[static_cast<Eigen::Index>(j)] =
-          start_[free_[j]].value;
-    layout_ = std::make_unique<internal::RegressorLayout>(
-        internal::AnalyzeRegressors(*regressors_,
-                                    Eigen::Map<const Eigen::VectorXd>(x, n),
-                                    Eigen::Map<const Eigen::VectorXd>(u, m),
-                                    free_start));
+      free_start[static_cast<Eigen::Index>(j)] = start_[free_[j]].value;
+    layout_ =
+        std::make_unique<internal::RegressorLayout>(internal::AnalyzeRegressors(
+            *regressors_, Eigen::Map<const Eigen::VectorXd>(x, n),
+            Eigen::Map<const Eigen::VectorXd>(u, m), free_start));
     for (int j : layout_->estimated)
       estimated_.push_back(free_[static_cast<size_t>(j)]);
   }
@@ -97,15 +93,14 @@ RecursiveFrequencyEquationError::CurrentRows() const {
   if (rule_ == FourierRule::kTrapezoidal) {
     const Eigen::VectorXcd& phasor = transform_->last_phasors();
     for (Eigen::Index c = 0; c < T.cols(); ++c)
-      T.col(c) -= 0.5 * dt_ *
-                  (Eigen::VectorXcd::Constant(w.size(), first_[c]) +
-                   last_[c] * phasor);
+      T.col(c) -=
+          0.5 * dt_ *
+          (Eigen::VectorXcd::Constant(w.size(), first_[c]) + last_[c] * phasor);
   }
-  const double duration =
-      static_cast<double>(transform_->samples() - 1) * dt_;
-  return internal::TransformedEquations(
-      *layout_, T, w, first_.head(n), last_.head(n), duration,
-      1.0 / std::sqrt(dt_ * duration));
+  const double duration = static_cast<double>(transform_->samples() - 1) * dt_;
+  return internal::TransformedEquations(*layout_, T, w, first_.head(n),
+                                        last_.head(n), duration,
+                                        1.0 / std::sqrt(dt_ * duration));
 }
 
 RecursiveFrequencyEstimate RecursiveFrequencyEquationError::Solve() const {
@@ -145,7 +140,8 @@ RecursiveFrequencyHistory ReplayRecursiveFrequencyEquationError(
     const FrequencyEstimatorOptions& options,
     double interval_s) {
   std::string why;
-  if (!options.IsValid(&why)) throw InputError(e.spec.path, 0, 0, "fit: " + why);
+  if (!options.IsValid(&why))
+    throw InputError(e.spec.path, 0, 0, "fit: " + why);
   if (!(interval_s > 0))
     throw InputError("the interval between printed estimates must be > 0 s");
   const CompiledModel& model = *e.model;
@@ -156,8 +152,8 @@ RecursiveFrequencyHistory ReplayRecursiveFrequencyEquationError(
     if (start[i].free) free.push_back(i);
   }
   std::string log;
-  const std::vector<Eigen::MatrixXd> states = internal::StatesForEquationError(
-      e, start.ModelValues(), free, &log);
+  const std::vector<Eigen::MatrixXd> states =
+      internal::StatesForEquationError(e, start.ModelValues(), free, &log);
   if (!log.empty()) h.notes.push_back(log.substr(0, log.size() - 1));
   RecursiveFrequencyEquationError estimator(e.model, start, options.rule);
   double seconds = 0;
@@ -181,9 +177,9 @@ RecursiveFrequencyHistory ReplayRecursiveFrequencyEquationError(
       uk = u.row(k).transpose();
       const auto t0 = std::chrono::steady_clock::now();
       estimator.Update(xk.data(), uk.data());
-      seconds += std::chrono::duration<double>(
-                     std::chrono::steady_clock::now() - t0)
-                     .count();
+      seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+              .count();
       ++updates;
       const double t = static_cast<double>(k) * seg.dt;
       const bool last = k + 1 == seg.samples();

@@ -54,8 +54,9 @@ std::vector<EquivalentSystemParameters> Starts(const EquivalentSystemRequest& r,
   const int count = r.denominator + r.numerator > 0 ? 8 : 1;
   for (int c = 0; c < count; ++c) {
     const double wc =
-        count == 1 ? std::sqrt(lo * hi)
-                   : lo * std::pow(hi / lo, (c + 0.5) / static_cast<double>(count));
+        count == 1
+            ? std::sqrt(lo * hi)
+            : lo * std::pow(hi / lo, (c + 0.5) / static_cast<double>(count));
     EquivalentSystemParameters p;
     for (int i = 0; i < r.numerator; ++i)
       p.zeros_rad_per_s.push_back(wc * std::pow(0.5, i + 1));
@@ -96,8 +97,9 @@ std::string WithSigma(double v, double s, const char* unit) {
 EquivalentSystemRequest ParseEquivalentSystem(const std::string& flag,
                                               const std::string& text) {
   auto fail = [&](const std::string& why) -> EquivalentSystemRequest {
-    throw InputError("--" + flag + "=" + text + ": " + why +
-                     " (e.g. --" + flag + "=q/de:1/2 for K (s + z) e^{-tau s} "
+    throw InputError("--" + flag + "=" + text + ": " + why + " (e.g. --" +
+                     flag +
+                     "=q/de:1/2 for K (s + z) e^{-tau s} "
                      "/ (s^2 + 2 zeta wn s + wn^2), optionally ,band=0.1-10 "
                      "in rad/s)");
   };
@@ -109,8 +111,7 @@ EquivalentSystemRequest ParseEquivalentSystem(const std::string& flag,
     band = text.substr(comma + 1);
   }
   const size_t slash = spec.find('/'), colon = spec.find(':');
-  if (slash == std::string::npos || colon == std::string::npos ||
-      colon < slash)
+  if (slash == std::string::npos || colon == std::string::npos || colon < slash)
     return fail("expected output/input:numerator/denominator");
   r.output = spec.substr(0, slash);
   r.input = spec.substr(slash + 1, colon - slash - 1);
@@ -209,8 +210,7 @@ ResponseData ResponseData::Of(const FitSummary& fit) {
 }
 
 const PairFrequencyResponse* FrequencyResponseSummary::Find(
-    const std::string& output,
-    const std::string& input) const {
+    const std::string& output, const std::string& input) const {
   for (const auto& p : pairs) {
     if (p.output == output && p.input == input) return &p;
   }
@@ -232,7 +232,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
   double shortest = INFINITY, slowest_rate = INFINITY, largest_dt = 0;
   for (size_t g = 0; g < S; ++g) {
     const double dt = d.sample_periods_s[g];
-    shortest = std::min(shortest, static_cast<double>(d.inputs[g].rows() - 1) * dt);
+    shortest =
+        std::min(shortest, static_cast<double>(d.inputs[g].rows() - 1) * dt);
     slowest_rate = std::min(slowest_rate, 1.0 / dt);
     largest_dt = std::max(largest_dt, dt);
   }
@@ -258,8 +259,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
                      " Hz is not below the Nyquist frequency " +
                      FormatNumber("%.4g", 0.5 / largest_dt) + " Hz");
   if (!(f1 > f0))
-    throw InputError("frequency response: the band " + FormatNumber("%.4g", f0) +
-                     " to " + FormatNumber("%.4g", f1) + " Hz is empty");
+    throw InputError("frequency response: the band " +
+                     FormatNumber("%.4g", f0) + " to " +
+                     FormatNumber("%.4g", f1) + " Hz is empty");
   const int M = options.frequencies;
   Eigen::VectorXd w(M);
   for (int m = 0; m < M; ++m)
@@ -268,8 +270,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
   SpectralOptions spectral;
   spectral.overlap_fraction = options.overlap_fraction;
   auto fits = [&](size_t g, double L) {
-    return L <= static_cast<double>(d.inputs[g].rows() - 1) *
-                    d.sample_periods_s[g] + 1e-9;
+    return L <=
+           static_cast<double>(d.inputs[g].rows() - 1) * d.sample_periods_s[g] +
+               1e-9;
   };
   for (double L : windows) {
     bool any = false;
@@ -292,9 +295,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         for (Eigen::Index b = a + 1; b < q; ++b) {
           if (!Varies(d.inputs[g].col(a)) || !Varies(d.inputs[g].col(b)))
             continue;
-          const SpectralEstimate e = EstimateFrequencyResponse(
-              d.inputs[g].col(a), d.inputs[g].col(b), d.sample_periods_s[g], w,
-              spectral);
+          const SpectralEstimate e =
+              EstimateFrequencyResponse(d.inputs[g].col(a), d.inputs[g].col(b),
+                                        d.sample_periods_s[g], w, spectral);
           for (Eigen::Index m = 0; m < M; ++m) {
             if (e.coherence[m] > worst) {
               worst = e.coherence[m];
@@ -310,7 +313,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     out.notes.push_back(
         std::string(correlated ? "inputs correlated" : "inputs uncorrelated") +
         ": the largest coherence between two inputs is " +
-        FormatNumber("%.2f", worst) + (between.empty() ? "" : " (" + between + ")") +
+        FormatNumber("%.2f", worst) +
+        (between.empty() ? "" : " (" + between + ")") +
         (correlated ? ", above " : ", not above ") +
         FormatNumber("%.2f", options.input_coherence_threshold) +
         (correlated ? ": conditioned (MISO) responses"
@@ -363,7 +367,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     }
     for (size_t g = 0; g < S; ++g) {
       bool all = true;
-      for (Eigen::Index i = 0; i < q; ++i) all = all && Varies(d.inputs[g].col(i));
+      for (Eigen::Index i = 0; i < q; ++i)
+        all = all && Varies(d.inputs[g].col(i));
       if (!all) continue;  // a maneuver without one of the inputs
       for (double L : windows) {
         if (!fits(g, L)) continue;
@@ -390,7 +395,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       }
     }
     for (auto& p : pairs) {
-      if (p.coherence.array().isFinite().any()) out.pairs.push_back(std::move(p));
+      if (p.coherence.array().isFinite().any())
+        out.pairs.push_back(std::move(p));
     }
   }
   if (out.pairs.empty())
@@ -426,7 +432,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     out.model_description = model->model->definition().name + " at " +
                             point.description + " (" + model->folder + ")";
     std::vector<Eigen::MatrixXcd> G;
-    for (Eigen::Index m = 0; m < M; ++m) G.push_back(FrequencyResponse(ss, w[m]));
+    for (Eigen::Index m = 0; m < M; ++m)
+      G.push_back(FrequencyResponse(ss, w[m]));
     for (auto& p : out.pairs) {
       const int yo = model->model->FindOutput(p.output),
                 ui = model->model->FindInput(p.input);
@@ -456,9 +463,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       std::string known;
       for (const auto& p : out.pairs)
         known += (known.empty() ? "" : ", ") + p.output + "/" + p.input;
-      throw InputError("--equivalent: no frequency response " + r.output +
-                       "/" + r.input + " in the data (there are " + known +
-                       ")");
+      throw InputError("--equivalent: no frequency response " + r.output + "/" +
+                       r.input + " in the data (there are " + known + ")");
     }
     EquivalentSystemOptions eo;
     eo.min_frequency_rad_per_s = r.min_frequency_rad_per_s;
@@ -470,18 +476,17 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     for (const auto& start : Starts(r, w, pair->response)) {
       EquivalentSystemSummary s =
           FitEquivalentSystem(w, pair->response, coherence, start, eo);
-      const bool better =
-          !best || (s.IsSolutionUsable() && !best->IsSolutionUsable()) ||
-          (s.IsSolutionUsable() == best->IsSolutionUsable() &&
-           s.cost < best->cost);
+      const bool better = !best ||
+                          (s.IsSolutionUsable() && !best->IsSolutionUsable()) ||
+                          (s.IsSolutionUsable() == best->IsSolutionUsable() &&
+                           s.cost < best->cost);
       if (better) best = std::move(s);
     }
     if (!best)
-      throw InputError("--equivalent: no frequency of " + r.output + "/" +
-                       r.input + " in " +
-                       FormatNumber("%.4g", r.min_frequency_rad_per_s) + " to " +
-                       FormatNumber("%.4g", r.max_frequency_rad_per_s) +
-                       " rad/s");
+      throw InputError(
+          "--equivalent: no frequency of " + r.output + "/" + r.input + " in " +
+          FormatNumber("%.4g", r.min_frequency_rad_per_s) + " to " +
+          FormatNumber("%.4g", r.max_frequency_rad_per_s) + " rad/s");
     EquivalentSystemFit fit;
     fit.request = r;
     fit.summary = std::move(*best);
@@ -493,8 +498,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     fit.phase_deg = AlignPhase(pair->PhaseDeg(), fit.phase_deg);
     if (!fit.summary.IsSolutionUsable())
       out.warnings.push_back("the equivalent system fit of " + r.output + "/" +
-                             r.input + " is not usable: " +
-                             fit.summary.message);
+                             r.input +
+                             " is not usable: " + fit.summary.message);
     out.equivalent = std::move(fit);
   }
   return out;
@@ -506,7 +511,9 @@ std::string EquivalentSystemFit::Formula() const {
   o << FormatSignificant(p.gain, 5);
   for (double z : p.zeros_rad_per_s)
     o << " (s + " << FormatSignificant(z, 4) << ")";
-  o << " e^(-" << FormatSignificant(p.delay_s, 3) << " s) / [";
+  // e^{-tau s}; a negative estimated tau (a lead, not physical) as e^(+...).
+  o << (p.delay_s < 0 ? " e^(+" : " e^(-")
+    << FormatSignificant(std::abs(p.delay_s), 3) << " s) / [";
   bool first = true;
   for (size_t j = 0; j < p.natural_frequencies_rad_per_s.size(); ++j) {
     const double wn = p.natural_frequencies_rad_per_s[j],
@@ -531,8 +538,9 @@ std::string EquivalentSystemFit::FormatText() const {
   o << "low-order equivalent system " << request.output << "/" << request.input
     << " (numerator " << request.numerator << ", denominator "
     << request.denominator << ") over " << summary.frequencies_used
-    << " frequencies in " << FormatNumber("%.4g", request.min_frequency_rad_per_s)
-    << " to " << FormatNumber("%.4g", request.max_frequency_rad_per_s)
+    << " frequencies in "
+    << FormatNumber("%.4g", request.min_frequency_rad_per_s) << " to "
+    << FormatNumber("%.4g", request.max_frequency_rad_per_s)
     << " rad/s, coherence-weighted:\n  " << Formula() << "\n";
   o << "  K       = " << WithSigma(p.gain, s.gain, "") << "\n";
   for (size_t i = 0; i < p.zeros_rad_per_s.size(); ++i)
@@ -573,8 +581,7 @@ std::string FrequencyResponseSummary::FormatText() const {
     o << (i ? ", " : " ") << FormatNumber("%.4g", window_lengths_s[i]);
   o << " s combined (composite)\n";
   for (const auto& n : notes) o << "note: " << n << "\n";
-  if (!model_description.empty())
-    o << "model: " << model_description << "\n";
+  if (!model_description.empty()) o << "model: " << model_description << "\n";
   char b[256];
   std::snprintf(b, sizeof(b), "  %-16s %-11s %8s %8s %-22s %s\n", "pair",
                 "method", "mean g2", "min g2", "coherent everywhere",
@@ -597,8 +604,8 @@ std::string FrequencyResponseSummary::FormatText() const {
                    : "no coherent frequency");
     std::snprintf(b, sizeof(b), "  %-16s %-11s %8.3f %8.3f %-22s %s\n",
                   (p.output + "/" + p.input).c_str(),
-                  p.conditioned ? "conditioned" : "ordinary",
-                  n ? sum / n : 0.0, n ? lo : 0.0,
+                  p.conditioned ? "conditioned" : "ordinary", n ? sum / n : 0.0,
+                  n ? lo : 0.0,
                   p.low_coherence.empty() ? "yes" : "no (see warnings)",
                   model.c_str());
     o << b;
@@ -615,9 +622,12 @@ std::string FrequencyResponseSummary::Csv() const {
       "e^{-jwt}; coherence ordinary or, when conditioned, partial; "
       "magnitude_random_error eps is a fraction of |H|");
   bool with_model = false;
-  for (const auto& p : pairs) with_model = with_model || p.model_response.size();
-  c.Text("output").Text("input").Text("frequency_hz").Text(
-      "frequency_rad_per_s");
+  for (const auto& p : pairs)
+    with_model = with_model || p.model_response.size();
+  c.Text("output")
+      .Text("input")
+      .Text("frequency_hz")
+      .Text("frequency_rad_per_s");
   c.Text("magnitude_db").Text("phase_deg").Text("coherence");
   c.Text("magnitude_random_error").Text("phase_random_error_deg");
   c.Text("conditioned");

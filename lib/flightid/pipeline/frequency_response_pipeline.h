@@ -41,7 +41,8 @@
 namespace flightid {
 
 // A low-order equivalent system of one pair, output/input:
-//   K prod_i (s + z_i) e^{-tau s} / [prod_j (s^2 + 2 zeta_j wn_j s + wn_j^2) prod_l (s + p_l)]
+//   K prod_i (s + z_i) e^{-tau s} / [prod_j (s^2 + 2 zeta_j wn_j s + wn_j^2)
+//   prod_l (s + p_l)]
 // with `numerator` first-order zeros and a denominator of order `denominator`
 // (denominator / 2 second-order pairs, one first-order pole if odd), fitted
 // over [min, max] rad/s (default 0.1-10 rad/s, the MIL-STD-1797A band).
@@ -79,7 +80,7 @@ struct FrequencyResponseOptions {
 
 struct PairFrequencyResponse {
   std::string output, input, output_unit, input_unit;
-  bool conditioned = false;  // MISO, on the other inputs
+  bool conditioned = false;   // MISO, on the other inputs
   Eigen::VectorXcd response;  // H (output unit / input unit)
   // gamma^2: ordinary (single input) or partial (conditioned).
   Eigen::VectorXd coherence;

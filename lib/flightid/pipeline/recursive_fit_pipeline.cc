@@ -33,9 +33,9 @@ double RecursiveFitReport::MaxRelativeDifference() const {
   for (size_t a = 0; a < history.parameters.size(); ++a) {
     const double b =
         batch.estimates[static_cast<size_t>(history.parameters[a])].value;
-    worst = std::max(
-        worst,
-        std::abs(end.values[static_cast<Eigen::Index>(a)] - b) / std::abs(b));
+    worst =
+        std::max(worst, std::abs(end.values[static_cast<Eigen::Index>(a)] - b) /
+                            std::abs(b));
   }
   return worst;
 }
@@ -55,10 +55,10 @@ std::string RecursiveFitReport::FormatText() const {
   }
   o << "\n";
   auto cell = [&](double v, double s) {
-    const std::string text = std::isfinite(v)
-                                 ? FormatSignificant(v, 5) + " (" +
-                                       FormatSignificant(s, 2) + ")"
-                                 : "-";
+    const std::string text =
+        std::isfinite(v)
+            ? FormatSignificant(v, 5) + " (" + FormatSignificant(s, 2) + ")"
+            : "-";
     std::snprintf(b, sizeof(b), " %20s", text.c_str());
     return std::string(b);
   };
@@ -79,7 +79,8 @@ std::string RecursiveFitReport::FormatText() const {
   o << "\n  the end of the recursion against the batch estimate on the same "
        "frequencies: largest relative difference "
     << FormatNumber("%.2g", MaxRelativeDifference()) << "\n";
-  o << "  update cost: " << FormatNumber("%.3g", 1e6 * h.update_seconds_per_sample)
+  o << "  update cost: "
+    << FormatNumber("%.3g", 1e6 * h.update_seconds_per_sample)
     << " us per sample (wall clock, regressors by autodiff and the transforms "
        "of "
     << h.names.size() << " parameters' regressors)\n";

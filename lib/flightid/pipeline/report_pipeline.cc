@@ -26,11 +26,12 @@ ReportFrequencyResponses ForReport(const FrequencyResponseSummary& s,
   for (Eigen::Index m = 0; m < w.size(); ++m)
     r.frequency_hz.push_back(w[m] / (2 * M_PI));
   r.coherence_threshold = options.coherence_threshold;
-  r.description = "Non-parametric frequency responses of the fit's data: Hann "
-                  "windows of";
+  r.description =
+      "Non-parametric frequency responses of the fit's data: Hann "
+      "windows of";
   for (size_t i = 0; i < s.window_lengths_s.size(); ++i)
-    r.description += (i ? ", " : " ") +
-                     FormatNumber("%.4g", s.window_lengths_s[i]);
+    r.description +=
+        (i ? ", " : " ") + FormatNumber("%.4g", s.window_lengths_s[i]);
   r.description += " s combined (composite), " +
                    FormatNumber("%.4g", r.frequency_hz.front()) + " to " +
                    FormatNumber("%.4g", r.frequency_hz.back()) + " Hz.";
@@ -125,9 +126,9 @@ IdentificationReport ReportFit(const FittedModel& fitted,
     FrequencyResponseOptions f;
     f.equivalent = options.equivalent;
     try {
-      bode = ForReport(EstimateFrequencyResponses(
-                           ResponseData::Of(fitted.fit), f, &fitted),
-                       f);
+      bode = ForReport(
+          EstimateFrequencyResponses(ResponseData::Of(fitted.fit), f, &fitted),
+          f);
       in.frequency_responses = &*bode;
     } catch (const NumericalError& e) {
       notes.push_back(std::string("no frequency responses: ") + e.what());

@@ -128,8 +128,7 @@ std::string RenderSvg(const LinePlot& p) {
     o << "<line x1=\"" << Coord(X(t)) << "\" y1=\"" << top + h << "\" x2=\""
       << Coord(X(t)) << "\" y2=\"" << top << "\" stroke=\"#eee\"/><text x=\""
       << Coord(X(t)) << "\" y=\"" << top + h + 14
-      << "\" text-anchor=\"middle\" class=\"tick\">" << Num(xt[i])
-      << "</text>";
+      << "\" text-anchor=\"middle\" class=\"tick\">" << Num(xt[i]) << "</text>";
   }
   for (double t : yt) {
     o << "<line x1=\"" << left << "\" y1=\"" << Coord(Y(t)) << "\" x2=\""
@@ -153,8 +152,8 @@ std::string RenderSvg(const LinePlot& p) {
     if (s.stems) {
       for (size_t i = 0; i < s.x.size(); ++i) {
         o << "<line x1=\"" << Coord(X(tx(s.x[i]))) << "\" y1=\"" << Coord(Y(0))
-          << "\" x2=\"" << Coord(X(tx(s.x[i]))) << "\" y2=\"" << Coord(Y(s.y[i]))
-          << "\" stroke=\"" << s.color << "\"/>";
+          << "\" x2=\"" << Coord(X(tx(s.x[i]))) << "\" y2=\""
+          << Coord(Y(s.y[i])) << "\" stroke=\"" << s.color << "\"/>";
       }
       continue;
     }

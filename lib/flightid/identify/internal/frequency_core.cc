@@ -7,9 +7,9 @@
 #include <complex>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/frequency/frequency_regression.h"
 #include "flightid/identify/information.h"
-#include "flightid/core/format.h"
 #include "flightid/models/linearize.h"
 
 namespace flightid::internal {
@@ -352,9 +352,10 @@ bool ZeroFrequencyRows::Solve(const FrequencyEquationSolution& solution,
   return theta->allFinite() && covariance->allFinite();
 }
 
-// (frequency_core.h) The states of each segment, samples x states: measured, or reconstructed
-// from fitted outputs whose equations are affine in the states, do not depend
-// on the free parameters and determine the unmeasured states (least squares).
+// (frequency_core.h) The states of each segment, samples x states: measured, or
+// reconstructed from fitted outputs whose equations are affine in the states,
+// do not depend on the free parameters and determine the unmeasured states
+// (least squares).
 std::vector<Eigen::MatrixXd> StatesForEquationError(
     const Experiment& e,
     const std::vector<double>& values,
