@@ -64,9 +64,12 @@ TEST(RecursiveFrequencyEstimator, EndsOnTheBatchEstimateOfTheLateralFlight) {
   const FrequencyEstimatorOptions o =
       FrequencyEstimatorOptions::From(e.spec.fit, e);
   ExpectEndsOnTheBatchEstimate(e, o);
-  // The standard errors shrink as information accumulates: at 10, 20 and 40
-  // s (the doublets are at 2-4 s and 12-17 s, so each interval adds
-  // excitation or at least more of the same response).
+  // The rudder doublet comes at 12-17 s: at 10 s the rudder derivatives are
+  // hardly determined, at the end they are. (The sigmas of the aileron
+  // derivatives need not shrink after the aileron doublet at 2-4 s: the
+  // aileron regressor's transform is fixed once da is back at zero, while the
+  // transformed noise, and with it the residual variance s^2, keeps growing
+  // with the record; Klein & Morelli 2006, sec. 7.3.)
   const RecursiveFrequencyHistory h =
       ReplayRecursiveFrequencyEquationError(e, e.parameters, o, 10.0);
   ASSERT_GE(h.estimates.size(), 4u);
@@ -76,14 +79,21 @@ TEST(RecursiveFrequencyEstimator, EndsOnTheBatchEstimateOfTheLateralFlight) {
   EXPECT_NEAR(at10.time_s, 10.0, 1e-9);
   EXPECT_NEAR(end.time_s, 40.0, 1e-9);
   ASSERT_TRUE(at10.usable && at20.usable && end.usable);
+  int rudder = 0;
   for (Eigen::Index i = 0; i < end.values.size(); ++i) {
+    const std::string& name = h.names[static_cast<size_t>(i)];
     std::printf("  %-10s sigma at 10 s %-10.3g 20 s %-10.3g 40 s %-10.3g\n",
-                h.names[static_cast<size_t>(i)].c_str(),
-                at10.standard_errors[i], at20.standard_errors[i],
+                name.c_str(), at10.standard_errors[i], at20.standard_errors[i],
                 end.standard_errors[i]);
-    EXPECT_LT(end.standard_errors[i], at10.standard_errors[i])
-        << h.names[static_cast<size_t>(i)];
+    if (name.find("dr") == std::string::npos) continue;
+    ++rudder;
+    // At 10 s a rudder derivative rests on the rudder's noise-free zero
+    // signal and the responses' noise alone (sigma of the order of the
+    // derivative or more); the doublet must make it at least ten times
+    // smaller.
+    EXPECT_LT(10 * end.standard_errors[i], at10.standard_errors[i]) << name;
   }
+  EXPECT_EQ(rudder, 3);  // Ldr', Ndr', Ydr*
 }
 
 // Two maneuvers stacked (synthetic short period with biases, 3-2-1-1s): the
@@ -124,8 +134,9 @@ TEST(RecursiveFrequencyEstimator, RefusesWhatItCannotDo) {
   RecursiveFrequencyEquationError r(model, p);
   r.StartManeuver(0.02, Eigen::VectorXd::LinSpaced(10, 1.0, 10.0));
   const double x = 0.1, u = 0.05;
-  EXPECT_NE(testing::MessageOf<InputError>([&] { r.Update(&x, &u); })
-                .find("linear in the free parameters"),
+  EXPECT_NE(testing::MessageOf<InputError>([&] {
+              r.Update(&x, &u);
+            }).find("linear in the free parameters"),
             std::string::npos);
 }
 

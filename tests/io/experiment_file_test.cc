@@ -87,7 +87,7 @@ TEST(ExperimentFile, FrequencyDomainOptions) {
             p + ":4:11: method frequency_equation_error needs the frequency "
                 "band: band: [f0, f1] (Hz)");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {band: [2, 1]}\n"),
-            p + ":3:16: band f1 must be above f0 (Hz)");
+            p + ":3:17: band f1 must be above f0 (Hz)");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {band: 1}\n"),
             p + ":3:13: band must be [f0, f1] in Hz");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {frequency_spacing: "
