@@ -21,6 +21,31 @@ struct FitCommand {
 };
 int RunFit(const FitCommand& command, std::ostream& out, std::ostream& err);
 
+// `flightid fit --recursive`: the real-time frequency-domain estimator
+// replayed over the maneuvers, its estimates and sigmas every interval_s.
+struct RecursiveFitCommand {
+  std::string experiment;
+  double interval_s = 1.0;
+};
+int RunRecursiveFit(const RecursiveFitCommand& command,
+                    std::ostream& out,
+                    std::ostream& err);
+
+// `flightid frequency-response`: non-parametric frequency responses and an
+// optional low-order equivalent system.
+struct FrequencyResponseCommand {
+  std::string experiment;
+  std::string out;         // folder for the CSV files; empty: print only
+  std::string band;        // "f0,f1" Hz; empty: the experiment's or default
+  int frequencies = 100;   // log-spaced
+  std::string windows;     // "20,10,5" s; empty: T/2, T/4, T/8
+  double coherence = 0.6;  // gamma^2 warning threshold
+  std::string equivalent;  // "q/de:1/2[,band=w0-w1]"; empty: none
+};
+int RunFrequencyResponse(const FrequencyResponseCommand& command,
+                         std::ostream& out,
+                         std::ostream& err);
+
 // An experiment, model, maneuver or reference table file checked without
 // fitting.
 int RunCheck(const std::string& path, std::ostream& out, std::ostream& err);

@@ -1,6 +1,7 @@
 // `flightid fit` and `flightid check`.
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "command.h"
@@ -9,6 +10,7 @@
 #include "flightid/pipeline/check_pipeline.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/recursive_fit_pipeline.h"
 
 DEFINE_string(
     out,
@@ -17,6 +19,15 @@ DEFINE_string(
     "atomically: complete or not at all). Empty: print the summary only.");
 DEFINE_bool(quiet, false, "Print only the one-line summary.");
 DEFINE_bool(report, false, "Also write DIR/report.html (needs --out).");
+DEFINE_bool(recursive,
+            false,
+            "Replay the maneuvers through the real-time frequency-domain "
+            "estimator (needs fit: band:) and print how the estimates and "
+            "their sigmas converge, the end against the batch "
+            "frequency_equation_error estimate; writes nothing.");
+DEFINE_double(interval,
+              1.0,
+              "With --recursive: the time between printed estimates, s.");
 
 namespace flightid::apps {
 
@@ -46,6 +57,26 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
   });
 }
 
+int RunRecursiveFit(const RecursiveFitCommand& c,
+                    std::ostream& out,
+                    std::ostream& err) {
+  if (c.experiment.empty()) {
+    err << "flightid fit: give the experiment file: flightid fit "
+           "experiment.yaml --recursive\n";
+    return kExitBadInput;
+  }
+  if (!(c.interval_s > 0) || !std::isfinite(c.interval_s)) {
+    err << "flightid fit: --interval must be a positive time in s\n";
+    return kExitBadInput;
+  }
+  return Guarded("fit", err, [&]() -> int {
+    const RecursiveFitReport r =
+        RunRecursiveFit(LoadExperiment(c.experiment), c.interval_s);
+    out << r.FormatText();
+    return std::isfinite(r.MaxRelativeDifference()) ? kExitOk : kExitFailure;
+  });
+}
+
 int RunCheck(const std::string& path, std::ostream& out, std::ostream& err) {
   if (path.empty()) {
     err << "flightid check: give the file: flightid check experiment.yaml "
@@ -65,6 +96,15 @@ int FitFromFlags(const std::vector<std::string>& positional) {
     std::cerr << "flightid fit: expected one experiment file (flightid fit "
                  "experiment.yaml --out=DIR)\n";
     return kExitBadInput;
+  }
+  if (FLAGS_recursive) {
+    if (!FLAGS_out.empty() || FLAGS_report) {
+      std::cerr << "flightid fit: --recursive writes nothing; drop --out and "
+                   "--report\n";
+      return kExitBadInput;
+    }
+    return RunRecursiveFit({positional[0], FLAGS_interval}, std::cout,
+                           std::cerr);
   }
   FitCommand c;
   c.experiment = positional[0];
@@ -89,8 +129,10 @@ FLIGHTID_REGISTER_COMMAND(
     fit,
     "fit",
     "estimate the free parameters of a model from flight data (output error, "
-    "equation error, stepwise regression)",
-    "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
+    "equation error, stepwise regression, frequency-domain equation and output "
+    "error)",
+    "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet] | "
+    "--recursive [--interval=1]",
     __FILE__,
     &FitFromFlags);
 // `check` takes no flags of its own; its help lists none.

@@ -10,6 +10,8 @@ add_test(NAME apps/cli_demo_model COMMAND $<TARGET_FILE:flightid_cli> modes
          --model=datasets/aircraft/nt33a/derivatives.csv WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_demo_model PROPERTIES PASS_REGULAR_EXPRESSION "short period wn \\(rad/s\\)")
 flightid_add_test(apps fit_command_test DEPS flightid_commands)
+# frequency-response and fit --recursive
+flightid_add_test(apps frequency_response_command_test DEPS flightid_commands)
 # The main job end to end, as `make demo` runs it.
 add_test(NAME apps/demo_main_job COMMAND $<TARGET_FILE:flightid_cli> demo --datasets=datasets
          --demo_out=${CMAKE_BINARY_DIR}/test-demo WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
