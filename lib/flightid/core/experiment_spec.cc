@@ -9,4 +9,10 @@ const ChannelSpec* ExperimentSpec::Channel(const std::string& name) const {
   return nullptr;
 }
 
+std::vector<std::string> DataSpec::Files() const {
+  std::vector<std::string> files = {file};
+  files.insert(files.end(), more_files.begin(), more_files.end());
+  return files;
+}
+
 }  // namespace flightid

@@ -11,6 +11,7 @@ constexpr EnumName<FitMethod> kMethods[] = {
     {FitMethod::kOutputError, "output_error"},
     {FitMethod::kEquationError, "equation_error"},
     {FitMethod::kStepwiseRegression, "stepwise_regression"},
+    {FitMethod::kFlightPathReconstruction, "flight_path_reconstruction"},
 };
 constexpr EnumName<StartValues> kStarts[] = {
     {StartValues::kModel, "model"},

@@ -21,6 +21,10 @@ enum class FitMethod {
   kEquationError,       // "equation_error": regression on measured states
   kStepwiseRegression,  // "stepwise_regression": term selection, then
                         // equation error
+  // "flight_path_reconstruction": output error on a kinematic model (the IMU
+  // as inputs), then the recorded channels corrected for the estimated sensor
+  // errors (flightid/pipeline/reconstruct_pipeline.h)
+  kFlightPathReconstruction,
 };
 std::string ToString(FitMethod method);
 bool FromString(std::string_view name, FitMethod* method);

@@ -74,15 +74,18 @@ const EstimatedParameter* FitSummary::Find(const std::string& name) const {
 
 std::string FitSummary::BriefReport() const {
   std::ostringstream o;
-  if (method != FitMethod::kOutputError) {  // equation error, after stepwise
-                                            // or not
+  if (method == FitMethod::kEquationError ||
+      method == FitMethod::kStepwiseRegression) {
     o << (method == FitMethod::kEquationError ? ""
                                               : "stepwise regression, then ")
       << "equation error: " << message << ", "
       << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
-  o << "output error: " << (converged() ? "converged" : "NOT converged")
+  o << (method == FitMethod::kFlightPathReconstruction
+            ? "flight-path reconstruction (output error): "
+            : "output error: ")
+    << (converged() ? "converged" : "NOT converged")
     << " after " << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
     << " ms; " << message;

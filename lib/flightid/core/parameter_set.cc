@@ -10,6 +10,7 @@ constexpr EnumName<ParameterKind> kKindNames[] = {
     {ParameterKind::kInitialState, "initial_state"},
     {ParameterKind::kBias, "bias"},
     {ParameterKind::kNoise, "noise"},
+    {ParameterKind::kShift, "shift"},
 };
 }  // namespace
 

@@ -8,7 +8,9 @@
 // A set starts with the model parameters in model order (kind kModel, entry i
 // is the model's parameter i); an identification problem appends the
 // per-segment unknowns after them: initial states (kInitialState, "alpha0"),
-// output biases (kBias, "bias_alpha") and noise terms (kNoise).
+// output biases (kBias, "bias_alpha") and noise terms (kNoise). The time
+// shifts of channels (kShift, "shift_alpha"), estimated with `shift:
+// estimate`, are unknowns of the problem common to every segment.
 #pragma once
 
 #include <optional>
@@ -25,6 +27,8 @@ enum class ParameterKind {
   kInitialState,  // a segment's initial state ("initial_state")
   kBias,          // a segment's output bias ("bias")
   kNoise,         // a noise intensity, e.g. process noise ("noise")
+  kShift,         // a channel's time shift, s ("shift"): the samples moved
+                  // later by the value (flightid/identify/channel_shift.h)
 };
 std::string ToString(ParameterKind kind);
 bool FromString(std::string_view name, ParameterKind* kind);
@@ -35,7 +39,8 @@ struct Parameter {
   ParameterKind kind = ParameterKind::kModel;
   std::string segment;  // the segment of a per-segment unknown, else ""
   // What the parameter stands for: the model parameter index (kModel), the
-  // state index (kInitialState), the fitted-output index (kBias, kNoise).
+  // state index (kInitialState), the fitted-output index (kBias, kNoise), the
+  // index into Experiment::shifts (kShift).
   int index = -1;
   double value = 0.0;  // SI
   bool free = true;

@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/core/names.h"
 #include "flightid/io/experiment_file.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/io/model_file.h"
+#include "flightid/io/ulog.h"
 
 namespace flightid {
 
@@ -99,11 +102,6 @@ class ChannelResolver {
     return v;
   }
 
-  double Shift(const std::string& model_name) const {
-    const ChannelSpec* c = Spec(model_name);
-    return c ? c->shift : 0.0;
-  }
-
  private:
   const ExperimentSpec& spec_;
   const io::FlightLog& log_;
@@ -115,6 +113,220 @@ Experiment LoadExperiment(const ExperimentSpec& spec) {
   return LoadExperiment(spec, {});
 }
 
+namespace {
+
+bool IsULogFile(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".ulg") == 0;
+}
+
+// The channels of a ULog data item: its topics' fields ("q" standing for
+// q[0], q[1], ...), or without topics: the columns the channel map names.
+std::vector<std::string> ULogChannelNames(const ExperimentSpec& spec,
+                                          const DataSpec& d,
+                                          const io::ULogFile& file) {
+  std::vector<std::string> channels;
+  auto add = [&](const std::string& c) {
+    if (std::find(channels.begin(), channels.end(), c) == channels.end())
+      channels.push_back(c);
+  };
+  for (const auto& [label, fields] : d.topics) {
+    std::string name = label;
+    int multi_id = 0;
+    if (const size_t at = label.find('@'); at != std::string::npos) {
+      name = label.substr(0, at);
+      multi_id = std::atoi(label.c_str() + at + 1);
+    }
+    const io::ULogTopic* topic = file.FindTopic(name, multi_id);
+    if (!topic) {
+      // FlightLogFromULog names the topics the log has.
+      add(label + "." + (fields.empty() ? "timestamp" : fields.front()));
+      continue;
+    }
+    if (fields.empty()) {
+      for (const auto& f : topic->fields) {
+        if (f.name != "timestamp") add(label + "." + f.name);
+      }
+      continue;
+    }
+    for (const auto& f : fields) {
+      if (topic->Find(f) < 0 && topic->Find(f + "[0]") >= 0) {
+        for (int i = 0; topic->Find(f + "[" + std::to_string(i) + "]") >= 0;
+             ++i)
+          add(label + "." + f + "[" + std::to_string(i) + "]");
+      } else {
+        add(label + "." + f);
+      }
+    }
+  }
+  if (d.topics.empty()) {
+    for (const auto& c : spec.channels) {
+      if (c.column.find('.') != std::string::npos) add(c.column);
+    }
+    if (channels.empty()) {
+      throw InputError(spec.path, d.line, 0,
+                       "data item " + d.name + ": name the topics to read "
+                       "from the ULog file " + d.file +
+                       " (topics: {vehicle_attitude: [phi, theta, psi], "
+                       "sensor_combined: [gyro_rad]}), or map channels to "
+                       "its fields (p: sensor_combined.gyro_rad[0])");
+    }
+  }
+  return channels;
+}
+
+// One data item's record: its files read (CSV, or ULog with its topics) and
+// concatenated in order.
+struct Record {
+  // The log: `owned` (a ULog's channels, concatenated recordings) or a
+  // single CSV log held by the caller's map.
+  const io::FlightLog& log() const { return view ? *view : owned; }
+  const io::FlightLog* view = nullptr;
+  io::FlightLog owned;
+  std::vector<std::string> files;
+  std::vector<bool> ulog;        // per file
+  std::vector<int> file_of_row;  // per row, into files
+  std::string time_column;
+};
+
+Record ReadRecord(const ExperimentSpec& spec,
+                  const DataSpec& d,
+                  std::map<std::string, io::FlightLog>* logs,
+                  std::vector<std::string>* notes) {
+  Record record;
+  uint64_t first_ulog_start = 0;
+  bool have_ulog_start = false;
+  const std::vector<std::string> files = d.Files();
+  if (files.size() == 1 && !IsULogFile(d.file)) {
+    // One CSV log: used where it is, not copied.
+    if (!logs->count(d.file))
+      logs->emplace(d.file, io::ReadFlightLog(d.file));
+    record.view = &logs->at(d.file);
+    record.files = {d.file};
+    record.ulog = {false};
+    record.time_column = spec.time_column;
+    if (record.view->Find(spec.time_column) < 0) {
+      throw InputError(spec.path, 0, 0,
+                       "no time column '" + spec.time_column + "' in " +
+                           d.file +
+                           DidYouMean(spec.time_column, record.view->columns) +
+                           " (set time: in the experiment)");
+    }
+    record.file_of_row.assign(record.view->rows(), 0);
+    return record;
+  }
+  for (const std::string& path : files) {
+    io::FlightLog log;
+    std::string time_column = spec.time_column;
+    const bool ulog = IsULogFile(path);
+    if (ulog) {
+      io::ULogReadOptions read;
+      for (const auto& [label, fields] : d.topics)
+        read.topics.push_back(label.substr(0, label.find('@')));
+      if (d.topics.empty()) {
+        for (const auto& c : spec.channels) {
+          if (c.column.find('.') != std::string::npos)
+            read.topics.push_back(c.column.substr(
+                0, std::min(c.column.find('.'), c.column.find('@'))));
+        }
+      }
+      const io::ULogFile file = io::ReadULog(path, read);
+      io::ULogChannelOptions options;
+      options.channels = ULogChannelNames(spec, d, file);
+      options.resample_hz =
+          d.resample_hz > 0 ? d.resample_hz : spec.fit.resample_hz;
+      io::ULogChannels channels = io::FlightLogFromULog(file, options);
+      log = std::move(channels.log);
+      time_column = "time_s";
+      // Recordings after the first continue its clock.
+      if (!have_ulog_start) {
+        first_ulog_start = channels.start_timestamp_us;
+        have_ulog_start = true;
+      }
+      const double offset = (static_cast<double>(channels.start_timestamp_us) -
+                             static_cast<double>(first_ulog_start)) *
+                            1e-6;
+      for (double& t : log.data[0]) t += offset;
+      for (const auto& n : channels.notes)
+        notes->push_back(d.name + " (" + path + "): " + n);
+    } else {
+      if (!logs->count(path)) logs->emplace(path, io::ReadFlightLog(path));
+      log = logs->at(path);
+    }
+    const int tcol = log.Find(time_column);
+    if (tcol < 0) {
+      throw InputError(spec.path, 0, 0,
+                       "no time column '" + time_column + "' in " + path +
+                           DidYouMean(time_column, log.columns) +
+                           " (set time: in the experiment)");
+    }
+    const int index = static_cast<int>(record.files.size());
+    record.files.push_back(path);
+    record.ulog.push_back(ulog);
+    if (index == 0) {
+      record.owned = std::move(log);
+      record.time_column = time_column;
+      record.file_of_row.assign(record.owned.rows(), 0);
+      continue;
+    }
+    // A later recording: the same channels, appended.
+    io::FlightLog& all = record.owned;
+    for (size_t c = 0; c < all.columns.size(); ++c) {
+      const std::string& name =
+          c == static_cast<size_t>(all.Find(record.time_column))
+              ? time_column
+              : all.columns[c];
+      const int from = log.Find(name);
+      if (from < 0) {
+        throw InputError(path, 0, 0,
+                         "recording " + std::to_string(index + 1) +
+                             " of data item " + d.name + " has no column '" +
+                             name + "' (the first, " + record.files.front() +
+                             ", has)" + DidYouMean(name, log.columns));
+      }
+      const auto& v = log.data[static_cast<size_t>(from)];
+      all.data[c].insert(all.data[c].end(), v.begin(), v.end());
+    }
+    all.line_of_row.insert(all.line_of_row.end(), log.line_of_row.begin(),
+                           log.line_of_row.end());
+    record.file_of_row.resize(all.line_of_row.size(), index);
+  }
+  if (record.files.size() > 1) {
+    std::string list;
+    for (const auto& f : record.files) list += (list.empty() ? "" : ", ") + f;
+    notes->push_back(d.name + ": " + std::to_string(record.files.size()) +
+                     " recordings concatenated (" + list + ")");
+  }
+  return record;
+}
+
+// Where rows of a record are, for messages: the file of the first, and the
+// lines (CSV) or sample numbers (ULog) of those in that file.
+struct RowPlace {
+  std::string file;
+  int line = 0;  // 0 for a ULog
+  std::string text;  // "lines 4, 5" or "samples 4, 5"
+};
+
+RowPlace PlaceOf(const Record& record, const std::vector<size_t>& rows) {
+  RowPlace place;
+  if (rows.empty()) return place;
+  const int f = record.file_of_row[rows.front()];
+  place.file = record.files[static_cast<size_t>(f)];
+  const bool ulog = record.ulog[static_cast<size_t>(f)];
+  std::vector<int> lines;
+  for (size_t r : rows) {
+    if (record.file_of_row[r] == f)
+      lines.push_back(record.log().line_of_row[r]);
+  }
+  place.line = ulog ? 0 : lines.front();
+  place.text = std::string(ulog ? "samples " : "lines ") + Rows(lines);
+  return place;
+}
+
+std::string Seconds(double t) { return FormatNumber("%.6g", t) + " s"; }
+
+}  // namespace
+
 Experiment LoadExperiment(const ExperimentSpec& spec,
                           const std::map<std::string, io::FlightLog>& given) {
   Experiment e;
@@ -123,6 +335,27 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
       std::make_shared<const CompiledModel>(io::ReadModelFile(spec.model_file));
   const CompiledModel& model = *e.model;
   e.parameters = ParameterSet::FromDeclarations(model.definition().parameters);
+  for (const ParameterOverride& o : spec.parameters) {
+    const int i = e.parameters.Find(o.name);
+    if (i < 0) {
+      std::vector<std::string> names;
+      for (const auto& p : e.parameters) names.push_back(p.name);
+      throw InputError(spec.path, o.line, 0,
+                       "parameters: '" + o.name +
+                           "' is not a parameter of the model" +
+                           DidYouMean(o.name, names));
+    }
+    Parameter& p = e.parameters[i];
+    if (o.value) p.value = *o.value;
+    if (o.free) p.free = *o.free;
+    if (o.lower) p.lower = o.lower, p.upper = o.upper;
+    if ((p.lower && p.value < *p.lower) || (p.upper && p.value > *p.upper)) {
+      throw InputError(spec.path, o.line, 0,
+                       "parameters: " + o.name + " = " +
+                           FormatNumber("%g", p.value) +
+                           " lies outside its bounds");
+    }
+  }
   std::vector<std::string> output_names;
   for (const auto& o : model.definition().outputs)
     output_names.push_back(o.name);
@@ -160,19 +393,37 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
                            "' is not a state, input or output of the model" +
                            DidYouMean(c.model_name, names));
     }
+    if (!c.estimate_shift) continue;
+    ChannelShift shift;
+    shift.channel = c.model_name;
+    shift.start = c.shift;
+    shift.lower = c.shift_lower;
+    shift.upper = c.shift_upper;
+    shift.line = c.line;
+    const auto out = std::find(fitted.begin(), fitted.end(), c.model_name);
+    if (model.FindInput(c.model_name) >= 0) {
+      shift.input = true;
+      shift.index = model.FindInput(c.model_name);
+    } else if (out != fitted.end()) {
+      shift.input = false;
+      shift.index = static_cast<int>(out - fitted.begin());
+    } else {
+      throw InputError(spec.path, c.line, 0,
+                       "channel " + c.model_name +
+                           ": shift: estimate needs an input or a fitted "
+                           "output (the shift moves its samples in the "
+                           "simulation or in the residual)");
+    }
+    e.shifts.push_back(shift);
   }
 
   std::map<std::string, io::FlightLog> logs = given;
-  for (const auto& d : spec.data) {
-    if (!logs.count(d.file)) logs.emplace(d.file, io::ReadFlightLog(d.file));
-    const io::FlightLog& log = logs.at(d.file);
-    const int tcol = log.Find(spec.time_column);
-    if (tcol < 0) {
-      throw InputError(spec.path, 0, 0,
-                       "no time column '" + spec.time_column + "' in " +
-                           d.file + DidYouMean(spec.time_column, log.columns) +
-                           " (set time: in the experiment)");
-    }
+  const bool resample = spec.fit.resample_hz > 0.0;
+  for (size_t item = 0; item < spec.data.size(); ++item) {
+    const DataSpec& d = spec.data[item];
+    const Record record = ReadRecord(spec, d, &logs, &e.notes);
+    const io::FlightLog& log = record.log();
+    const int tcol = log.Find(record.time_column);
     const std::vector<double>& t_all = log.data[static_cast<size_t>(tcol)];
     // Rows inside the window.
     std::vector<size_t> rows;
@@ -188,161 +439,252 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
                            std::to_string(rows.size()) +
                            " samples in its window; the fit needs at least 3");
     }
-    std::vector<double> t;
-    std::vector<int> lines;
+    std::vector<size_t> bad;
     for (size_t r : rows) {
-      t.push_back(t_all[r]);
-      lines.push_back(log.line_of_row[r]);
-    }
-    std::vector<int> bad;
-    for (size_t k = 0; k < t.size(); ++k) {
-      if (!std::isfinite(t[k])) bad.push_back(lines[k]);
-    }
-    if (!bad.empty())
-      throw InputError(d.file, bad[0], 0,
-                       "time is missing (NaN) on lines " + Rows(bad));
-    for (size_t k = 1; k < t.size(); ++k) {
-      if (!(t[k] > t[k - 1])) bad.push_back(lines[k]);
+      if (!std::isfinite(t_all[r])) bad.push_back(r);
     }
     if (!bad.empty()) {
+      const RowPlace at = PlaceOf(record, bad);
+      throw InputError(at.file, at.line, 0,
+                       "time is missing (NaN) on " + at.text);
+    }
+    for (size_t k = 1; k < rows.size(); ++k) {
+      if (!(t_all[rows[k]] > t_all[rows[k - 1]])) bad.push_back(rows[k]);
+    }
+    if (!bad.empty()) {
+      const RowPlace at = PlaceOf(record, bad);
       throw InputError(
-          d.file, bad[0], 0,
-          "time does not increase (duplicate or decreasing stamps) on lines " +
-              Rows(bad));
+          at.file, at.line, 0,
+          "time does not increase (duplicate or decreasing stamps) on " +
+              at.text);
     }
     std::vector<double> steps;
-    for (size_t k = 1; k < t.size(); ++k) steps.push_back(t[k] - t[k - 1]);
+    for (size_t k = 1; k < rows.size(); ++k)
+      steps.push_back(t_all[rows[k]] - t_all[rows[k - 1]]);
     std::vector<double> sorted = steps;
     std::nth_element(sorted.begin(),
                      sorted.begin() + static_cast<long>(sorted.size() / 2),
                      sorted.end());
     const double dt_median = sorted[sorted.size() / 2];
-    std::vector<int> irregular, gaps;
+    // Gaps end the runs of rows that become segments; irregular steps
+    // inside a run need resampling.
+    std::vector<size_t> irregular;
+    std::vector<std::vector<size_t>> runs(1, {rows.front()});
+    std::vector<std::string> gap_texts;
     for (size_t k = 0; k < steps.size(); ++k) {
-      if (steps[k] > 1.5 * dt_median) {
-        gaps.push_back(lines[k + 1]);
-      } else if (std::abs(steps[k] - dt_median) > 0.01 * dt_median) {
-        irregular.push_back(lines[k + 1]);
+      if (steps[k] > 1.5 * dt_median && !resample) {
+        gap_texts.push_back(Seconds(steps[k]) + " after t = " +
+                            Seconds(t_all[rows[k]]));
+        runs.emplace_back();
+      } else if (steps[k] <= 1.5 * dt_median &&
+                 std::abs(steps[k] - dt_median) > 0.01 * dt_median) {
+        irregular.push_back(rows[k + 1]);
       }
-    }
-    const bool resample = spec.fit.resample_hz > 0.0;
-    if (!resample && !gaps.empty()) {
-      throw InputError(d.file, gaps[0], 0,
-                       "gap in the sampling (step over 1.5 x the median " +
-                           std::to_string(dt_median) + " s) before lines " +
-                           Rows(gaps) +
-                           "; split the data into segments (window:) or set "
-                           "fit: resample_hz:");
+      runs.back().push_back(rows[k + 1]);
     }
     if (!resample && !irregular.empty()) {
-      throw InputError(d.file, irregular[0], 0,
+      const RowPlace at = PlaceOf(record, irregular);
+      throw InputError(at.file, at.line, 0,
                        "irregular sampling (step differs from the median " +
-                           std::to_string(dt_median) +
-                           " s by over 1 %) before lines " + Rows(irregular) +
-                           "; set fit: resample_hz: to resample");
+                           std::to_string(dt_median) + " s by over 1 %) before " +
+                           at.text + "; set fit: resample_hz: to resample");
     }
-    std::vector<double> grid = t;
-    double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-    if (resample) {
-      dt = 1.0 / spec.fit.resample_hz;
-      grid.clear();
-      for (double x = t.front(); x <= t.back() + 1e-9 * dt; x += dt)
-        grid.push_back(x);
-      e.notes.push_back(
-          d.name + ": resampled to " + std::to_string(spec.fit.resample_hz) +
-          " Hz by linear interpolation (" + std::to_string(t.size()) + " -> " +
-          std::to_string(grid.size()) + " samples)");
+    std::vector<std::vector<size_t>> kept;
+    for (auto& run : runs) {
+      if (run.size() >= 3) {
+        kept.push_back(std::move(run));
+      } else {
+        e.notes.push_back(d.name + ": the " + std::to_string(run.size()) +
+                          " sample" + (run.size() == 1 ? "" : "s") +
+                          " from t = " + Seconds(t_all[run.front()]) +
+                          " between gaps left out (a segment needs 3)");
+      }
+    }
+    if (kept.empty()) {
+      throw InputError(spec.path, d.line, 0,
+                       "segment " + d.name +
+                           ": no stretch of 3 samples between the gaps of its "
+                           "record (" +
+                           std::to_string(gap_texts.size()) + " gaps)");
     }
     const ChannelResolver channels(spec, log);
-    auto signal = [&](const std::string& name) {
-      const std::vector<double> raw = channels.Raw(name);
-      std::vector<double> windowed;
-      std::vector<int> nan_lines, absurd_lines;
-      for (size_t k = 0; k < rows.size(); ++k) {
-        windowed.push_back(raw[rows[k]]);
-        if (!std::isfinite(raw[rows[k]])) nan_lines.push_back(lines[k]);
-        if (std::abs(raw[rows[k]]) > kAbsurdMagnitude)
-          absurd_lines.push_back(lines[k]);
-      }
-      if (!nan_lines.empty()) {
-        throw InputError(d.file, nan_lines[0], 0,
-                         "channel " + name +
-                             " has missing or non-finite samples on lines " +
-                             Rows(nan_lines));
-      }
-      if (!absurd_lines.empty()) {
-        throw InputError(
-            d.file, absurd_lines[0], 0,
-            "channel " + name +
-                " has absurd magnitudes (over 1e100 in SI) on lines " +
-                Rows(absurd_lines) + ": check the column and its unit");
-      }
-      const double shift = channels.Shift(name);
-      if (!resample && shift == 0.0) return windowed;
-      std::vector<double> out;
-      for (double x : grid) out.push_back(Interpolate(t, windowed, x - shift));
-      return out;
+    // The raw (SI, unshifted) samples of each model name, over the record.
+    std::map<std::string, std::vector<double>> raw_cache;
+    auto raw = [&](const std::string& name) -> const std::vector<double>& {
+      auto it = raw_cache.find(name);
+      if (it == raw_cache.end())
+        it = raw_cache.emplace(name, channels.Raw(name)).first;
+      return it->second;
     };
-    Segment s;
-    s.name = d.name;
-    s.file = d.file;
-    s.dt = dt;
-    s.time = grid;
-    s.first_row_line = lines.front();
-    const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
-    s.inputs.resize(n, model.num_inputs());
-    for (int i = 0; i < model.num_inputs(); ++i) {
-      const auto v =
-          signal(model.definition().inputs[static_cast<size_t>(i)].name);
-      for (Eigen::Index k = 0; k < n; ++k)
-        s.inputs(k, i) = v[static_cast<size_t>(k)];
-    }
-    s.measured.resize(n, static_cast<Eigen::Index>(fitted.size()));
-    for (size_t j = 0; j < fitted.size(); ++j) {
-      const auto v = signal(fitted[j]);
-      for (Eigen::Index k = 0; k < n; ++k)
-        s.measured(k, static_cast<Eigen::Index>(j)) = v[static_cast<size_t>(k)];
-    }
-    s.initial_state = Eigen::VectorXd::Zero(model.num_states());
-    s.measured_states = Eigen::MatrixXd::Constant(
-        n, model.num_states(), std::numeric_limits<double>::quiet_NaN());
-    s.initial_state_free.assign(
-        static_cast<size_t>(model.num_states()),
-        spec.fit.initial_state == InitialStateMode::kEstimate);
-    for (int i = 0; i < model.num_states(); ++i) {
-      const std::string& name =
-          model.definition().states[static_cast<size_t>(i)].name;
-      const bool mapped = channels.Spec(name) != nullptr || log.Find(name) >= 0;
-      if (mapped) {
-        const std::vector<double> v = signal(name);
+    for (size_t piece = 0; piece < kept.size(); ++piece) {
+      const std::vector<size_t>& run = kept[piece];
+      std::vector<double> t;
+      for (size_t r : run) t.push_back(t_all[r]);
+      std::vector<double> grid = t;
+      double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+      if (resample) {
+        dt = 1.0 / spec.fit.resample_hz;
+        grid.clear();
+        for (double x = t.front(); x <= t.back() + 1e-9 * dt; x += dt)
+          grid.push_back(x);
+        e.notes.push_back(d.name + ": resampled to " +
+                          std::to_string(spec.fit.resample_hz) +
+                          " Hz by linear interpolation (" +
+                          std::to_string(t.size()) + " -> " +
+                          std::to_string(grid.size()) + " samples)");
+      }
+      auto signal = [&](const std::string& name) {
+        const std::vector<double>& all = raw(name);
+        std::vector<double> windowed;
+        std::vector<size_t> nan_rows, absurd_rows;
+        for (size_t r : run) {
+          windowed.push_back(all[r]);
+          if (!std::isfinite(all[r])) nan_rows.push_back(r);
+          if (std::abs(all[r]) > kAbsurdMagnitude) absurd_rows.push_back(r);
+        }
+        if (!nan_rows.empty()) {
+          const RowPlace at = PlaceOf(record, nan_rows);
+          throw InputError(at.file, at.line, 0,
+                           "channel " + name +
+                               " has missing or non-finite samples on " +
+                               at.text);
+        }
+        if (!absurd_rows.empty()) {
+          const RowPlace at = PlaceOf(record, absurd_rows);
+          throw InputError(
+              at.file, at.line, 0,
+              "channel " + name + " has absurd magnitudes (over 1e100 in SI) on " +
+                  at.text + ": check the column and its unit");
+        }
+        const ChannelSpec* c = channels.Spec(name);
+        const double shift = c && !c->estimate_shift ? c->shift : 0.0;
+        if (!resample && shift == 0.0) return windowed;
+        std::vector<double> out;
+        for (double x : grid)
+          out.push_back(Interpolate(t, windowed, x - shift));
+        return out;
+      };
+      Segment s;
+      s.name = kept.size() == 1 ? d.name
+                                : d.name + "." + std::to_string(piece + 1);
+      s.file = record.files[static_cast<size_t>(
+          record.file_of_row[run.front()])];
+      s.dt = dt;
+      s.time = grid;
+      s.first_row_line = log.line_of_row[run.front()];
+      s.data_item = static_cast<int>(item);
+      const Eigen::Index n = static_cast<Eigen::Index>(grid.size());
+      s.inputs.resize(n, model.num_inputs());
+      for (int i = 0; i < model.num_inputs(); ++i) {
+        const auto v =
+            signal(model.definition().inputs[static_cast<size_t>(i)].name);
         for (Eigen::Index k = 0; k < n; ++k)
-          s.measured_states(k, i) = v[static_cast<size_t>(k)];
-        s.initial_state[i] = v.front();
+          s.inputs(k, i) = v[static_cast<size_t>(k)];
       }
-      if (const auto it = d.initial_state.find(name);
-          it != d.initial_state.end()) {
-        s.initial_state[i] = it->second;
-        s.initial_state_free[static_cast<size_t>(i)] = false;
-      } else if (!mapped &&
-                 spec.fit.initial_state == InitialStateMode::kFirstSample) {
-        throw InputError(spec.path, d.line, 0,
-                         "state '" + name + "' of segment " + d.name +
-                             " has no channel to take its initial value from: "
-                             "map it under channels:, give "
-                             "initial_state: in the data item, or set fit: "
-                             "initial_state: estimate");
+      s.measured.resize(n, static_cast<Eigen::Index>(fitted.size()));
+      for (size_t j = 0; j < fitted.size(); ++j) {
+        const auto v = signal(fitted[j]);
+        for (Eigen::Index k = 0; k < n; ++k)
+          s.measured(k, static_cast<Eigen::Index>(j)) =
+              v[static_cast<size_t>(k)];
       }
+      s.initial_state = Eigen::VectorXd::Zero(model.num_states());
+      s.measured_states = Eigen::MatrixXd::Constant(
+          n, model.num_states(), std::numeric_limits<double>::quiet_NaN());
+      s.initial_state_free.assign(
+          static_cast<size_t>(model.num_states()),
+          spec.fit.initial_state == InitialStateMode::kEstimate);
+      std::vector<std::string> estimated_here;
+      for (int i = 0; i < model.num_states(); ++i) {
+        const std::string& name =
+            model.definition().states[static_cast<size_t>(i)].name;
+        const bool mapped =
+            channels.Spec(name) != nullptr || log.Find(name) >= 0;
+        if (mapped) {
+          const std::vector<double> v = signal(name);
+          for (Eigen::Index k = 0; k < n; ++k)
+            s.measured_states(k, i) = v[static_cast<size_t>(k)];
+          s.initial_state[i] = v.front();
+        }
+        const auto given_x0 = d.initial_state.find(name);
+        if (given_x0 != d.initial_state.end() && piece == 0) {
+          s.initial_state[i] = given_x0->second;
+          s.initial_state_free[static_cast<size_t>(i)] = false;
+        } else if (!mapped && given_x0 != d.initial_state.end()) {
+          // A later segment of the item: the given value is where the
+          // estimate starts.
+          s.initial_state[i] = given_x0->second;
+          s.initial_state_free[static_cast<size_t>(i)] = true;
+          estimated_here.push_back(name);
+        } else if (!mapped &&
+                   spec.fit.initial_state == InitialStateMode::kFirstSample) {
+          throw InputError(
+              spec.path, d.line, 0,
+              "state '" + name + "' of segment " + d.name +
+                  " has no channel to take its initial value from: "
+                  "map it under channels:, give "
+                  "initial_state: in the data item, or set fit: "
+                  "initial_state: estimate");
+        }
+      }
+      if (!estimated_here.empty()) {
+        std::string list;
+        for (const auto& x : estimated_here)
+          list += (list.empty() ? "" : ", ") + x;
+        e.notes.push_back(s.name + ": initial " + list +
+                          " estimated (no channel; the given value is "
+                          "that of the first segment of " + d.name + ")");
+      }
+      s.bias_outputs = bias_outputs;
+      for (const ChannelShift& shift : e.shifts) {
+        ShiftSource source;
+        source.samples = std::make_shared<const Eigen::VectorXd>(
+            shift.input ? Eigen::VectorXd(s.inputs.col(shift.index))
+                        : Eigen::VectorXd(s.measured.col(shift.index)));
+        s.shift_sources.push_back(std::move(source));
+      }
+      e.segments.push_back(std::move(s));
     }
-    s.bias_outputs = bias_outputs;
-    e.segments.push_back(std::move(s));
+    if (kept.size() > 1 || !gap_texts.empty()) {
+      std::string list, gaps;
+      for (size_t q = e.segments.size() - kept.size(); q < e.segments.size();
+           ++q) {
+        const Segment& s = e.segments[q];
+        list += (list.empty() ? "" : ", ") + s.name + " (" +
+                FormatNumber("%.6g", s.time.front()) + " .. " +
+                FormatNumber("%.6g", s.time.back()) + " s)";
+      }
+      for (const auto& g : gap_texts) gaps += (gaps.empty() ? "" : "; ") + g;
+      e.notes.push_back(d.name + ": " + std::to_string(gap_texts.size()) +
+                        (gap_texts.size() == 1 ? " gap" : " gaps") +
+                        " in the sampling (" + gaps + "), split into " +
+                        std::to_string(kept.size()) + " segments, each with "
+                        "its own initial state: " + list);
+    }
   }
   for (const auto& c : spec.channels) {
-    if (c.shift != 0.0) {
+    if (c.estimate_shift) {
+      e.notes.push_back(
+          "channel " + c.model_name + ": time shift estimated (start " +
+          Seconds(c.shift) + ", bounds [" + FormatNumber("%g", c.shift_lower) +
+          ", " + FormatNumber("%g", c.shift_upper) +
+          "] s; cubic interpolation of its samples)");
+    } else if (c.shift != 0.0) {
       e.notes.push_back("channel " + c.model_name + " shifted by " +
                         std::to_string(c.shift) + " s");
     }
   }
   return e;
+}
+
+DataRecord ReadDataRecord(const ExperimentSpec& spec, const DataSpec& item) {
+  std::map<std::string, io::FlightLog> logs;
+  std::vector<std::string> notes;
+  Record record = ReadRecord(spec, item, &logs, &notes);
+  DataRecord out;
+  out.log = record.view ? *record.view : std::move(record.owned);
+  out.time_column = record.time_column;
+  return out;
 }
 
 Experiment LoadExperiment(const std::string& experiment_file) {
@@ -396,7 +738,11 @@ std::string DescribeExperiment(const Experiment& e) {
       o << (c->column.empty() ? "expression '" + c->expression + "'"
                               : "column '" + c->column + "'");
       o << (c->unit_text.empty() ? " (SI)" : " (" + c->unit_text + " -> SI)");
-      if (c->shift != 0.0) o << ", shifted " << c->shift << " s";
+      if (c->estimate_shift) {
+        o << ", shift estimated (start " << c->shift << " s)";
+      } else if (c->shift != 0.0) {
+        o << ", shifted " << c->shift << " s";
+      }
     }
     o << "\n";
   }
@@ -419,6 +765,35 @@ std::string DescribeExperiment(const Experiment& e) {
   }
   for (const auto& n : e.notes) o << "note: " << n << "\n";
   return o.str();
+}
+
+Experiment WithShiftsApplied(const Experiment& e,
+                             const std::vector<double>& values) {
+  FLIGHTID_CHECK(values.size() == e.shifts.size());
+  Experiment out = e;
+  for (Segment& s : out.segments) {
+    for (size_t i = 0; i < e.shifts.size(); ++i) {
+      const ChannelShift& shift = e.shifts[i];
+      Eigen::MatrixXd& m = shift.input ? s.inputs : s.measured;
+      for (int k = 0; k < s.samples(); ++k) {
+        m(k, shift.index) =
+            ShiftedSample(s.shift_sources[i], k, s.dt, values[i]);
+      }
+    }
+    s.shift_sources.clear();
+  }
+  out.shifts.clear();
+  return out;
+}
+
+std::vector<double> ShiftValues(const Experiment& e,
+                                const ParameterSet& parameters) {
+  std::vector<double> values;
+  for (const ChannelShift& shift : e.shifts) {
+    const int i = parameters.Find(shift.Name(), ParameterKind::kShift);
+    values.push_back(i >= 0 ? parameters[i].value : shift.start);
+  }
+  return values;
 }
 
 }  // namespace flightid

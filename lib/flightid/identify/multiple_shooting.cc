@@ -24,6 +24,7 @@ FitSummary MultipleShootingFit(const Experiment& e,
   pieces.parameters = e.parameters;
   pieces.fit_outputs = e.fit_outputs;
   pieces.notes = e.notes;
+  pieces.shifts = e.shifts;
   Continuity continuity;
   const int n = e.model->num_states();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
@@ -44,6 +45,9 @@ FitSummary MultipleShootingFit(const Experiment& e,
       if (seg.measured_states.rows() > 0)
         p.measured_states =
             seg.measured_states.middleRows(begin, end - begin + 1);
+      // A shifted channel is interpolated in the whole segment's record.
+      p.shift_sources = seg.shift_sources;
+      for (ShiftSource& source : p.shift_sources) source.offset += begin;
       p.initial_state =
           begin == 0 ? seg.initial_state : Eigen::VectorXd::Zero(n);
       for (int i = 0; i < n && p.measured_states.rows() > 0; ++i) {

@@ -121,13 +121,21 @@ namespace {
 using internal::EstimateOutputErrorCore;
 using internal::MultipleShootingFit;
 
-// The start values moved to a fit's estimates of the model parameters (free,
-// bounds and priors as they were): plain output error again, from where
+// The start values moved to a fit's estimates of the model parameters and
+// shifts (free, bounds and priors as they were): plain output error again, from where
 // multiple shooting ended. Only values change; the model stays as compiled.
 ParameterSet StartingFrom(const ParameterSet& start, const FitSummary& fit) {
   ParameterSet moved = start;
   for (const auto& est : fit.estimates) {
     if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
+    if (est.kind == ParameterKind::kShift) {
+      const int i = moved.Find(est.name, ParameterKind::kShift);
+      if (i >= 0) {
+        moved[i].value = est.value;
+      } else {
+        moved.Add(est);
+      }
+    }
   }
   return moved;
 }

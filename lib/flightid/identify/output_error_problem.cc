@@ -22,6 +22,7 @@ std::optional<std::string> StartDivergence(const Experiment& e,
   shared.interpolation = interpolation;
   shared.parameter_values = layout.parameters().ModelValues();
   shared.free_parameters = layout.shared();
+  shared.shifts = e.shifts;
   const std::vector<double> theta = layout.SharedStart();
   const std::vector<std::vector<double>> local = layout.LocalStart();
   for (int s = 0; s < layout.num_segments(); ++s) {
@@ -71,6 +72,7 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
   shared_problem_.interpolation = options.interpolation;
   shared_problem_.parameter_values = layout_.parameters().ModelValues();
   shared_problem_.free_parameters = layout_.shared();
+  shared_problem_.shifts = e.shifts;
   theta_ = layout_.SharedStart();
   local_ = layout_.LocalStart();
   const int k = layout_.num_shared();
@@ -133,9 +135,13 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
   }
   if (k > 0) {
     ordering->AddElementToGroup(theta_.data(), 1);
+    const int model_shared = static_cast<int>(layout_.shared().size());
     for (int i = 0; i < k; ++i) {
+      // The model parameters, then the shifts (bounds, no priors).
       const Parameter& p =
-          layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]];
+          i < model_shared
+              ? layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]]
+              : layout_.shifts()[static_cast<size_t>(i - model_shared)];
       if (p.lower) problem_.SetParameterLowerBound(theta_.data(), i, *p.lower);
       if (p.upper) problem_.SetParameterUpperBound(theta_.data(), i, *p.upper);
       if (p.prior_mean) {

@@ -12,6 +12,17 @@
 
 namespace flightid::internal {
 
+namespace {
+// The shift estimates of a summary as a parameter set (ShiftValues).
+ParameterSet ShiftSet(const FitSummary& s) {
+  ParameterSet set;
+  for (const auto& est : s.estimates) {
+    if (est.kind == ParameterKind::kShift) set.Add(est);
+  }
+  return set;
+}
+}  // namespace
+
 FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const RelaxationResult& relaxation,
                                 const std::vector<Eigen::MatrixXd>& residuals,
@@ -50,6 +61,12 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
     est.at_bound = (est.lower && est.value - *est.lower < tol) ||
                    (est.upper && *est.upper - est.value < tol);
   }
+  for (auto& est : summary.estimates) {
+    if (est.kind != ParameterKind::kShift) continue;
+    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
+    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
+                   (est.upper && *est.upper - est.value < tol);
+  }
   if (uncertainty) {
     summary.covariance = uncertainty->covariance;
     const bool corrected = options.colored_residual_lags > 0;
@@ -66,11 +83,16 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
               : kNaN;
     }
   }
-  // The model outputs and the fit quality per output and segment.
+  // The model outputs and the fit quality per output and segment, against
+  // the data as the fit used them (shifted where a shift is estimated).
+  const Experiment shifted =
+      e.shifts.empty() ? Experiment()
+                       : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)));
+  const Experiment& data = e.shifts.empty() ? e : shifted;
   std::vector<Eigen::MatrixXd> model_outputs;
   for (size_t s = 0; s < e.segments.size(); ++s)
-    model_outputs.push_back(e.segments[s].measured - residuals[s]);
-  summary.fits = ComputeFitMetrics(e, model_outputs, summary.output_names,
+    model_outputs.push_back(data.segments[s].measured - residuals[s]);
+  summary.fits = ComputeFitMetrics(data, model_outputs, summary.output_names,
                                    summary.output_units);
   for (size_t s = 0; s < e.segments.size(); ++s) {
     SegmentTimeHistory history;

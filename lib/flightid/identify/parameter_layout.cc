@@ -11,6 +11,19 @@ ParameterLayout::ParameterLayout(const Experiment& e,
   for (int i = 0; i < parameters_.size(); ++i) {
     if (parameters_[i].free) shared_.push_back(i);
   }
+  for (size_t i = 0; i < e.shifts.size(); ++i) {
+    const ChannelShift& shift = e.shifts[i];
+    Parameter p;
+    p.name = shift.Name();
+    p.unit = "s";
+    p.kind = ParameterKind::kShift;
+    p.index = static_cast<int>(i);
+    const int given = parameters.Find(p.name, ParameterKind::kShift);
+    p.value = given >= 0 ? parameters[given].value : shift.start;
+    p.lower = shift.lower;
+    p.upper = shift.upper;
+    shifts_.push_back(std::move(p));
+  }
   for (const Segment& seg : e.segments) {
     SegmentLayout layout;
     for (int i = 0; i < e.model->num_states(); ++i) {
@@ -31,6 +44,7 @@ int ParameterLayout::num_local_total() const {
 std::vector<double> ParameterLayout::SharedStart() const {
   std::vector<double> theta;
   for (int i : shared_) theta.push_back(parameters_[i].value);
+  for (const Parameter& p : shifts_) theta.push_back(p.value);
   return theta;
 }
 
@@ -65,6 +79,12 @@ std::vector<EstimatedParameter> ParameterLayout::Estimates(
   for (size_t i = 0; i < shared_.size(); ++i) {
     estimates[static_cast<size_t>(shared_[i])].value = shared[i];
     free_indices->push_back(shared_[i]);
+  }
+  for (size_t i = 0; i < shifts_.size(); ++i) {
+    EstimatedParameter est = EstimatedParameter::Declared(shifts_[i]);
+    est.value = shared[shared_.size() + i];
+    free_indices->push_back(static_cast<int>(estimates.size()));
+    estimates.push_back(std::move(est));
   }
   const std::vector<std::vector<double>> start = LocalStart();
   for (size_t s = 0; s < segments_.size(); ++s) {

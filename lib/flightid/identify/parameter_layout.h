@@ -1,7 +1,9 @@
 // The unknowns of an identification problem and their place in the vectors
 // the solver sees (Maine & Iliff, NASA RP-1168, 1986: parameters common to
 // every maneuver, initial conditions and biases per maneuver):
-//   shared     the free model parameters, one block for every segment;
+//   shared     the free model parameters, then the estimated channel shifts
+//              (ParameterKind::kShift, flightid/identify/channel_shift.h),
+//              one block for every segment;
 //   local[s]   segment s's free initial states, then its output biases.
 // The covariance of a fit is ordered [shared | local[0] | local[1] | ...].
 //
@@ -32,16 +34,26 @@ struct SegmentLayout {
 class ParameterLayout {
  public:
   // `parameters` holds the model parameters, model order (per-segment
-  // entries, if any, are ignored: the segments give their own).
+  // entries, if any, are ignored: the segments give their own), and may hold
+  // start values of the shifts (kShift entries, by name; else the
+  // experiment's starts).
   ParameterLayout(const Experiment& experiment, const ParameterSet& parameters);
 
-  int num_shared() const { return static_cast<int>(shared_.size()); }
+  // The shared unknowns: the free model parameters, then the shifts.
+  int num_shared() const {
+    return static_cast<int>(shared_.size() + shifts_.size());
+  }
+  int num_shifts() const { return static_cast<int>(shifts_.size()); }
+  // The shifts as unknowns (kShift, start value, bounds), in
+  // Experiment::shifts order; unknown num_shared() - num_shifts() + i.
+  const std::vector<Parameter>& shifts() const { return shifts_; }
   int num_segments() const { return static_cast<int>(segments_.size()); }
   int num_local(int segment) const {
     return segments_[static_cast<size_t>(segment)].size();
   }
   int num_local_total() const;
-  // The model parameter index of each shared unknown.
+  // The model parameter index of each shared unknown that is a model
+  // parameter (the first shared().size() of them).
   const std::vector<int>& shared() const { return shared_; }
   const SegmentLayout& segment(int s) const {
     return segments_[static_cast<size_t>(s)];
@@ -55,13 +67,13 @@ class ParameterLayout {
   std::vector<std::vector<double>> LocalStart() const;
 
   // Every model parameter's value with the shared unknowns taken from
-  // `shared` (num_shared() values).
+  // `shared` (num_shared() values; the shifts at the end are not used).
   std::vector<double> ModelValues(const double* shared) const;
 
-  // The estimates of a solution: every model parameter, then per segment its
-  // free initial states and biases, with start, value and free; sigmas NaN
-  // (the caller sets them). *free_indices gets the estimate index of each
-  // unknown in covariance order.
+  // The estimates of a solution: every model parameter, the shifts, then per
+  // segment its free initial states and biases, with start, value and free;
+  // sigmas NaN (the caller sets them). *free_indices gets the estimate index
+  // of each unknown in covariance order.
   std::vector<EstimatedParameter> Estimates(
       const double* shared,
       const std::vector<std::vector<double>>& local,
@@ -71,6 +83,7 @@ class ParameterLayout {
   const Experiment* experiment_;
   ParameterSet parameters_;
   std::vector<int> shared_;
+  std::vector<Parameter> shifts_;
   std::vector<SegmentLayout> segments_;
 };
 

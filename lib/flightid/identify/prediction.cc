@@ -6,9 +6,15 @@
 
 namespace flightid {
 
-PredictionSummary Predict(const Experiment& e,
+PredictionSummary Predict(const Experiment& experiment,
                           const ParameterSet& parameters,
                           InputInterpolation interpolation) {
+  // Estimated shifts (shift: estimate) at the values given, else their starts.
+  const Experiment shifted =
+      experiment.shifts.empty()
+          ? Experiment()
+          : WithShiftsApplied(experiment, ShiftValues(experiment, parameters));
+  const Experiment& e = experiment.shifts.empty() ? experiment : shifted;
   const CompiledModel& model = *e.model;
   const ModelDefinition& def = model.definition();
   PredictionSummary p;

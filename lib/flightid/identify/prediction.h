@@ -3,7 +3,9 @@
 // parameter values come from a fit (FitSummary::FittedParameters), matched to
 // the experiment's model by name; each segment starts from its experiment's
 // initial state (first sample or given; an "estimate" initial state is taken
-// from the first samples where mapped, else zero).
+// from the first samples where mapped, else zero). Channels with an estimated
+// shift are shifted by the kShift entries of the parameters ("shift_de"), or
+// by their start values.
 #pragma once
 
 #include <Eigen/Core>

@@ -25,7 +25,7 @@ class ExperimentReader : public YamlReader {
       Fail(root,
            "an experiment file is a YAML mapping (model:, data:, channels:, "
            "fit:)");
-    CheckKeys(root, {"model", "time", "data", "channels", "fit"},
+    CheckKeys(root, {"model", "time", "data", "channels", "fit", "parameters"},
               "the experiment file");
     ExperimentSpec e;
     e.path = path();
@@ -49,6 +49,7 @@ class ExperimentReader : public YamlReader {
         e.channels.push_back(Channel(kv.first, kv.second));
     }
     if (const YAML::Node fit = root["fit"]) e.fit = Fit(fit);
+    if (const YAML::Node p = root["parameters"]) e.parameters = Parameters(p);
     return e;
   }
 
@@ -65,9 +66,34 @@ class ExperimentReader : public YamlReader {
       Fail(item,
            "a data item is a file name or {name:, file:, window:, "
            "initial_state:}");
-    CheckKeys(item, {"name", "file", "window", "initial_state"}, "a data item");
-    if (!item["file"]) Fail(item, "a data item needs a file");
-    d.file = ResolvePath(path(), Scalar(item["file"], "file"));
+    CheckKeys(item,
+              {"name", "file", "files", "window", "initial_state", "topics",
+               "resample_hz"},
+              "a data item");
+    if (!item["file"] == !item["files"])
+      Fail(item,
+           "a data item needs a file (file: log.csv) or recordings to "
+           "concatenate (files: [a.csv, b.csv]), not both");
+    if (item["file"]) {
+      d.file = ResolvePath(path(), Scalar(item["file"], "file"));
+    } else {
+      const std::vector<std::string> files =
+          StringList(item["files"], "files");
+      if (files.empty()) Fail(item["files"], "files: lists no file");
+      d.file = ResolvePath(path(), files.front());
+      for (size_t i = 1; i < files.size(); ++i)
+        d.more_files.push_back(ResolvePath(path(), files[i]));
+    }
+    if (const YAML::Node topics = item["topics"]) Topics(topics, &d);
+    if (const YAML::Node r = item["resample_hz"]) {
+      d.resample_hz = Number(r, "resample_hz");
+      if (!(d.resample_hz > 0))
+        Fail(r, "resample_hz must be positive (Hz)");
+      if (d.topics.empty())
+        Fail(r,
+             "resample_hz: in a data item puts the topics of a ULog on one "
+             "clock (topics:); for a CSV log use fit: resample_hz:");
+    }
     d.name = item["name"] ? Scalar(item["name"], "name")
                           : "segment" + std::to_string(index + 1);
     if (const YAML::Node w = item["window"]) {
@@ -115,8 +141,95 @@ class ExperimentReader : public YamlReader {
       c.unit_text = Scalar(value["unit"], "unit");
       c.to_si = ParseUnitAt(value["unit"], c.unit_text).to_si;
     }
-    if (value["shift"]) c.shift = Number(value["shift"], "shift");
+    if (const YAML::Node shift = value["shift"]) Shift(shift, &c);
     return c;
+  }
+
+  // shift: seconds, or `estimate`, or {start: s, bounds: [lo, hi]} (an
+  // estimated shift).
+  void Shift(const YAML::Node& shift, ChannelSpec* c) const {
+    if (shift.IsScalar() && shift.Scalar() == "estimate") {
+      c->estimate_shift = true;
+    } else if (shift.IsMap()) {
+      CheckKeys(shift, {"start", "bounds"}, "shift of " + c->model_name);
+      c->estimate_shift = true;
+      if (shift["start"]) c->shift = Number(shift["start"], "shift start");
+      if (const YAML::Node b = shift["bounds"]) {
+        if (!b.IsSequence() || b.size() != 2)
+          Fail(b, "shift bounds are [lower, upper] in seconds");
+        c->shift_lower = Number(b[0], "lower shift bound");
+        c->shift_upper = Number(b[1], "upper shift bound");
+        if (!(c->shift_lower < c->shift_upper))
+          Fail(b, "the lower shift bound must be below the upper one");
+      }
+      if (!(c->shift >= c->shift_lower && c->shift <= c->shift_upper))
+        Fail(shift, "the shift start is outside its bounds");
+    } else {
+      c->shift = Number(shift, "shift (s, or 'estimate')");
+    }
+  }
+
+  // topics: {topic: [field, ...] | all, "topic@1": [...]}
+  void Topics(const YAML::Node& topics, DataSpec* d) const {
+    if (!topics.IsMap() || topics.size() == 0)
+      Fail(topics,
+           "topics must map ULog topics to their fields, e.g. topics: "
+           "{vehicle_attitude: [phi, theta, psi], sensor_combined: "
+           "[gyro_rad[0]]} (or a topic to 'all')");
+    for (const auto& kv : topics) {
+      const std::string topic = Scalar(kv.first, "topic");
+      std::vector<std::string> fields;
+      if (kv.second.IsScalar() && kv.second.Scalar() == "all") {
+        // every field of the topic
+      } else {
+        if (!kv.second.IsSequence() || kv.second.size() == 0)
+          Fail(kv.second, "topic " + topic +
+                              ": list its fields ([q[0], q[1]]) or write all");
+        fields = StringList(kv.second, "fields of " + topic);
+      }
+      d->topics.emplace_back(topic, std::move(fields));
+    }
+  }
+
+  // parameters: {name: value | {value:, free:, bounds:}}: changes to the
+  // model's parameters for this experiment.
+  std::vector<ParameterOverride> Parameters(const YAML::Node& node) const {
+    if (!node.IsMap())
+      Fail(node,
+           "parameters must map model parameters to a value or {value:, "
+           "free:, bounds:}");
+    std::vector<ParameterOverride> out;
+    for (const auto& kv : node) {
+      ParameterOverride o;
+      o.name = Scalar(kv.first, "parameter name");
+      o.line = kv.first.Mark().line + 1;
+      const YAML::Node v = kv.second;
+      if (v.IsScalar()) {
+        o.value = Number(v, "value of " + o.name);
+      } else if (v.IsMap()) {
+        CheckKeys(v, {"value", "free", "bounds"}, "parameter " + o.name);
+        if (v["value"]) o.value = Number(v["value"], "value of " + o.name);
+        if (const YAML::Node f = v["free"]) {
+          const std::string text = Scalar(f, "free");
+          if (text != "true" && text != "false")
+            Fail(f, "free must be true or false");
+          o.free = text == "true";
+        }
+        if (const YAML::Node b = v["bounds"]) {
+          if (!b.IsSequence() || b.size() != 2)
+            Fail(b, "bounds are [lower, upper] (SI)");
+          o.lower = Number(b[0], "lower bound");
+          o.upper = Number(b[1], "upper bound");
+          if (!(*o.lower < *o.upper))
+            Fail(b, "the lower bound must be below the upper one");
+        }
+      } else {
+        Fail(v, "parameter " + o.name +
+                    ": a value or {value:, free:, bounds:}");
+      }
+      out.push_back(std::move(o));
+    }
+    return out;
   }
 
   // An enumerated option: its name must be one of the enum's.

@@ -288,6 +288,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
     ch.unit_text = S(c["unit"]) == "SI" ? "" : S(c["unit"]);
     ch.to_si = c["to_si"] ? D(c["to_si"]) : 1.0;
     ch.shift = D(c["shift_s"]);
+    ch.estimate_shift = c["shift_estimated"] && c["shift_estimated"].as<bool>();
     x.channels.push_back(ch);
   }
   for (const auto& d : root["data"]) {
@@ -427,8 +428,11 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
         .Field("expression", c.expression)
         .Field("unit", c.unit_text.empty() ? std::string("SI") : c.unit_text)
         .Field("to_si", c.to_si)
-        .Field("shift_s", c.shift)
-        .EndObject();
+        .Field("shift_s", c.shift);
+    // An estimated shift: shift_s is its start, the estimate is with the
+    // other estimates (kind "shift").
+    if (c.estimate_shift) j.Field("shift_estimated", true);
+    j.EndObject();
   }
   j.EndArray();
   j.Key("data").BeginArray();

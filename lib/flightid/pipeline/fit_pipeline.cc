@@ -64,6 +64,14 @@ FitSummary FitExperiment(const Experiment& e,
   if (!options.IsValid(&why))
     throw InputError(e.spec.path, options.fit.source_line, 0, "fit: " + why);
   const FitOptions& fit = options.fit;
+  if (!e.shifts.empty() && fit.method != FitMethod::kOutputError &&
+      fit.method != FitMethod::kFlightPathReconstruction) {
+    throw InputError(e.spec.path, e.shifts.front().line, 0,
+                     "channel " + e.shifts.front().channel +
+                         ": shift: estimate needs output error (fit: method: "
+                         "output_error); " +
+                         ToString(fit.method) + " uses the samples as they are");
+  }
   ParameterSet start = e.parameters;
   FitSummary summary;
   std::string log;
@@ -91,7 +99,8 @@ FitSummary FitExperiment(const Experiment& e,
       }
     }
   }
-  if (fit.method == FitMethod::kOutputError) {
+  if (fit.method == FitMethod::kOutputError ||
+      fit.method == FitMethod::kFlightPathReconstruction) {
     OutputErrorOptions oe = OutputErrorOptions::From(fit, e);
     // Several maneuvers: Ceres evaluates their residual blocks on every core
     // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
@@ -105,13 +114,26 @@ FitSummary FitExperiment(const Experiment& e,
     }
     summary = EstimateOutputError(e, start, oe);
   }
+  if (fit.method == FitMethod::kFlightPathReconstruction)
+    summary.method = FitMethod::kFlightPathReconstruction;
   summary.log = log;
   AttachProvenance(e, &summary);
   return summary;
 }
 
-void AttachProvenance(const Experiment& e, FitSummary* s) {
-  FLIGHTID_CHECK(s->segments.size() == e.segments.size());
+void AttachProvenance(const Experiment& experiment, FitSummary* s) {
+  FLIGHTID_CHECK(s->segments.size() == experiment.segments.size());
+  // The data as the fit saw them: channels with an estimated shift shifted
+  // by its estimate.
+  ParameterSet shifts;
+  for (const auto& est : s->estimates) {
+    if (est.kind == ParameterKind::kShift) shifts.Add(est);
+  }
+  const Experiment shifted =
+      experiment.shifts.empty()
+          ? Experiment()
+          : WithShiftsApplied(experiment, ShiftValues(experiment, shifts));
+  const Experiment& e = experiment.shifts.empty() ? experiment : shifted;
   const ModelDefinition& def = e.model->definition();
   s->input_names.clear();
   s->input_units.clear();
@@ -151,7 +173,9 @@ void AttachProvenance(const Experiment& e, FitSummary* s) {
   record("experiment", e.spec.path);
   record("model", e.spec.model_file);
   for (const auto& include : def.includes) record("model include", include);
-  for (const auto& d : e.spec.data) record("data", d.file);
+  for (const auto& d : e.spec.data) {
+    for (const auto& file : d.Files()) record("data", file);
+  }
 }
 
 }  // namespace flightid

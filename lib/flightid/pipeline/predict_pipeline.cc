@@ -4,8 +4,12 @@ namespace flightid {
 
 PredictionSummary PredictWithFit(const FittedModel& fitted,
                                  const Experiment& experiment) {
-  return Predict(experiment, fitted.fit.FittedParameters(),
-                 experiment.spec.fit.interpolation);
+  // The model parameters and the estimated channel shifts of the fit.
+  ParameterSet values = fitted.fit.FittedParameters();
+  for (const auto& est : fitted.fit.estimates) {
+    if (est.kind == ParameterKind::kShift) values.Add(est);
+  }
+  return Predict(experiment, values, experiment.spec.fit.interpolation);
 }
 
 }  // namespace flightid

@@ -130,6 +130,10 @@ class ReportWriter {
         return "equation error (linear regression on the measured states)";
       case FitMethod::kStepwiseRegression:
         return "stepwise regression, then equation error";
+      case FitMethod::kFlightPathReconstruction:
+        return "flight-path reconstruction: output error on the kinematic "
+               "model, the IMU as inputs; sensor biases, scale factors and "
+               "time shifts estimated";
     }
     return ToString(fit_.method);
   }

@@ -8,6 +8,11 @@
 // the start of a step, (u_k+u_k+1)/2 at the two midpoints and u_k+1 at the end;
 // with zero-order hold u_k throughout. Outputs at sample k are computed from
 // the state at sample k.
+//
+// The input history is anything with rows() and inputs(k, i) of a type
+// `Scalar` (an Eigen matrix of doubles; or a view whose samples are Jets, as
+// for inputs with an estimated time shift, flightid/identify/channel_shift.h,
+// whose sensitivity then flows through the simulation).
 #pragma once
 
 #include <ceres/jet.h>
@@ -75,9 +80,9 @@ inline void RungeKuttaUpdate(double h,
 }
 
 // Runge-Kutta over the tape: four model evaluations per step.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateRungeKutta(const CompiledModel& model,
-                       const Eigen::MatrixXd& inputs,
+                       const Inputs& inputs,
                        double dt,
                        InputInterpolation interpolation,
                        const std::vector<int>& outputs,
@@ -91,7 +96,7 @@ int SimulateRungeKutta(const CompiledModel& model,
   const Eigen::Index samples = inputs.rows();
   std::vector<T> x(x0, x0 + n), k1(n), k2(n), k3(n), k4(n), tmp(n),
       all_outputs(static_cast<size_t>(model.num_outputs())), yk(ny);
-  std::vector<double> u(static_cast<size_t>(m));
+  std::vector<typename Inputs::Scalar> u(static_cast<size_t>(m));
   const bool linear = interpolation == InputInterpolation::kLinear;
   const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
@@ -232,9 +237,9 @@ inline void DenseAffineStep(int n_runtime,
 // with Phi = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and G0, Gm, G1 its input
 // weights. The matrices are formed once (exactly, from the tape's affine
 // decomposition) and each step costs two small matrix-vector products.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateAffine(const CompiledModel& model,
-                   const Eigen::MatrixXd& inputs,
+                   const Inputs& inputs,
                    double dt,
                    InputInterpolation interpolation,
                    const std::vector<int>& outputs,
@@ -327,7 +332,10 @@ int SimulateAffine(const CompiledModel& model,
   }
   std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
       yk(static_cast<size_t>(ny));
-  std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+  using U = typename Inputs::Scalar;
+  static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
+                "inputs are doubles, or of the simulation's scalar");
+  std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
   for (Eigen::Index k = 0; k < samples; ++k) {
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
     for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
@@ -410,9 +418,9 @@ T* BindWorkspace(const CompiledModel& model,
 // not). Models affine in (x, u) take the transition-matrix
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
 // the stage-by-stage evaluation.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateModel(const CompiledModel& model,
-                  const Eigen::MatrixXd& inputs,
+                  const Inputs& inputs,
                   double dt,
                   InputInterpolation interpolation,
                   const T* parameters,
@@ -434,9 +442,9 @@ int SimulateModel(const CompiledModel& model,
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model
 // outputs `outputs`. Returns the first sample index at which the state or an
 // output is not finite, or -1.
-template <typename T>
+template <typename T, typename Inputs>
 int SimulateOutputs(const CompiledModel& model,
-                    const Eigen::MatrixXd& inputs,
+                    const Inputs& inputs,
                     double dt,
                     InputInterpolation interpolation,
                     const T* parameters,

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "flightid/core/error.h"
+
 namespace flightid {
 
 SegmentCost::SegmentCost(const SharedProblem* shared,
@@ -13,7 +15,19 @@ SegmentCost::SegmentCost(const SharedProblem* shared,
       segment_(segment),
       layout_(std::move(layout)),
       weights_(std::move(weights)),
-      num_free_(static_cast<int>(shared->free_parameters.size())) {
+      num_free_(
+          static_cast<int>(shared->free_parameters.size() + shared->shifts.size())),
+      num_model_(static_cast<int>(shared->free_parameters.size())) {
+  output_shift_.assign(shared->outputs.size(), -1);
+  for (size_t i = 0; i < shared->shifts.size(); ++i) {
+    const ChannelShift& shift = shared->shifts[i];
+    FLIGHTID_CHECK(segment->shift_sources.size() == shared->shifts.size());
+    if (shift.input) {
+      input_shifts_ = true;
+    } else {
+      output_shift_[static_cast<size_t>(shift.index)] = static_cast<int>(i);
+    }
+  }
   set_num_residuals(segment->samples() *
                     static_cast<int>(shared->outputs.size()));
   if (num_free_ > 0) mutable_parameter_block_sizes()->push_back(num_free_);
@@ -42,6 +56,37 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   return r;
 }
 
+template <typename Sink>
+int SegmentCost::SimulateDoubles(const double* theta,
+                                 const std::vector<double>& p,
+                                 const std::vector<double>& x0,
+                                 Sink&& sink) const {
+  const SharedProblem& s = *shared_;
+  std::vector<double> workspace;
+  if (input_shifts_) {
+    return SimulateModel(*s.model,
+                         InputsWithShifts(*segment_, s.shifts, theta + num_model_),
+                         segment_->dt, s.interpolation, p.data(), x0.data(),
+                         s.outputs, workspace, sink);
+  }
+  return SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                       s.interpolation, p.data(), x0.data(), s.outputs,
+                       workspace, sink);
+}
+
+Eigen::MatrixXd SegmentCost::Measured(const double* theta) const {
+  Eigen::MatrixXd z = segment_->measured;
+  for (int j = 0; j < z.cols(); ++j) {
+    const int q = output_shift_[static_cast<size_t>(j)];
+    if (q < 0) continue;
+    for (int k = 0; k < segment_->samples(); ++k) {
+      z(k, j) = ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                              k, segment_->dt, theta[num_model_ + q]);
+    }
+  }
+  return z;
+}
+
 bool SegmentCost::WeightedResiduals(const double* theta,
                                     const double* local,
                                     double* residuals,
@@ -50,17 +95,23 @@ bool SegmentCost::WeightedResiduals(const double* theta,
   const int ny = static_cast<int>(s.outputs.size());
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
-  std::vector<double> workspace;
-  if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace,
-                      residuals) >= 0) {
+  const size_t width = s.outputs.size();
+  if (SimulateDoubles(theta, p, x0, [residuals, width](Eigen::Index k,
+                                                       const double* yk) {
+        std::copy(yk, yk + width, residuals + static_cast<size_t>(k) * width);
+      }) >= 0) {
     return false;
   }
   for (int k = 0; k < segment_->samples(); ++k) {
     for (int j = 0; j < ny; ++j) {
       double& r = residuals[k * ny + j];
+      const int q = output_shift_[static_cast<size_t>(j)];
+      const double z =
+          q < 0 ? segment_->measured(k, j)
+                : ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                                k, segment_->dt, theta[num_model_ + q]);
       r = RowWeight(k * ny + j, weighted) *
-          (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
+          (z - (r + bias[static_cast<size_t>(j)]));
     }
   }
   return true;
@@ -73,7 +124,7 @@ void SegmentCost::Unknowns(const double* theta,
                            std::vector<double>* bias) const {
   const SharedProblem& s = *shared_;
   *p = s.parameter_values;
-  for (int i = 0; i < num_free_; ++i)
+  for (int i = 0; i < num_model_; ++i)
     (*p)[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
         theta[i];
   x0->assign(segment_->initial_state.data(),
@@ -93,10 +144,12 @@ int SegmentCost::FirstNonFiniteSample(const double* theta,
   const SharedProblem& s = *shared_;
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
-  std::vector<double> y(static_cast<size_t>(num_residuals())), workspace;
-  const int bad =
-      SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace, y.data());
+  std::vector<double> y(static_cast<size_t>(num_residuals()));
+  const size_t width = s.outputs.size();
+  const int bad = SimulateDoubles(
+      theta, p, x0, [&y, width](Eigen::Index k, const double* yk) {
+        std::copy(yk, yk + width, y.data() + static_cast<size_t>(k) * width);
+      });
   if (bad >= 0 || !envelope) return bad;
   // The envelope: an output more than 10 x its measured range away from the
   // data has run away.
@@ -142,8 +195,15 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       d(static_cast<size_t>(ny * N));
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(s.parameter_values[i]);
-    for (int i = 0; i < num_free_; ++i) {
+    for (int i = 0; i < num_model_; ++i) {
       J& v = p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])];
+      v = J(theta[i]);
+      if (i >= chunk && i < chunk + N) v.v[i - chunk] = 1.0;
+    }
+    // The shifts, unknowns num_model_ .. num_free_ - 1.
+    std::vector<J> shifts(s.shifts.size());
+    for (int i = num_model_; i < num_free_; ++i) {
+      J& v = shifts[static_cast<size_t>(i - num_model_)];
       v = J(theta[i]);
       if (i >= chunk && i < chunk + N) v.v[i - chunk] = 1.0;
     }
@@ -171,17 +231,34 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       for (int j = 0; j < ny; ++j) {
         const J& y = yk[j];
         const J& b = bias[static_cast<size_t>(j)];
-        r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
         double* out = d.data() + j * width;
-        for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
+        const int q = output_shift_[static_cast<size_t>(j)];
+        if (q < 0) {
+          r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
+          for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
+        } else {
+          // A shifted output: z(t_k - s) carries d/ds.
+          const J z = ShiftedSample(
+              segment_->shift_sources[static_cast<size_t>(q)],
+              static_cast<int>(k), segment_->dt,
+              shifts[static_cast<size_t>(q)]);
+          r[static_cast<size_t>(j)] = z.a - (y.a + b.a);
+          for (int c = 0; c < width; ++c) out[c] = z.v[c] - (y.v[c] + b.v[c]);
+        }
       }
       rows->Sample(static_cast<int>(k), chunk, c1,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
-    if (SimulateModel(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace, sink) >= 0) {
-      return false;
-    }
+    const int bad =
+        input_shifts_
+            ? SimulateModel(*s.model,
+                            InputsWithShifts(*segment_, s.shifts, shifts.data()),
+                            segment_->dt, s.interpolation, p.data(), x0.data(),
+                            s.outputs, workspace, sink)
+            : SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                            s.interpolation, p.data(), x0.data(), s.outputs,
+                            workspace, sink);
+    if (bad >= 0) return false;
   }
   return true;
 }

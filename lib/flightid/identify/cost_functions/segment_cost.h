@@ -2,8 +2,11 @@
 // (flightid/identify/output_error.h).
 //
 // SegmentCost: the residuals v_k = z_k - (y_k(theta, x0) + b) of one maneuver,
-// on the parameter blocks [free model parameters] and [this segment's free
-// initial states and biases]. The Jacobian is exact: the simulation runs with
+// on the parameter blocks [free model parameters, estimated channel shifts]
+// and [this segment's free initial states and biases]. A shifted input is
+// interpolated in the simulation, a shifted output in z_k
+// (flightid/identify/channel_shift.h), both in the scalar of the evaluation,
+// so d v / d shift is exact too. The Jacobian is exact: the simulation runs with
 // ceres::Jet<double, N>, N the smallest compiled size that holds the unknowns
 // (more unknowns are taken in chunks of 32, one simulation each). With
 // `weights` the residual of output j is multiplied by w_j = 1/sqrt(R_jj), the
@@ -34,6 +37,7 @@
 #include <memory>
 #include <vector>
 
+#include "flightid/identify/channel_shift.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/identify/parameter_layout.h"
 #include "flightid/simulate/model_simulation.h"
@@ -47,7 +51,28 @@ struct SharedProblem {
   std::vector<double>
       parameter_values;  // all model parameters (fixed ones are used as is)
   InputInterpolation interpolation = InputInterpolation::kLinear;
+  // The estimated shifts (Experiment::shifts): shared unknowns after the
+  // free model parameters.
+  std::vector<ChannelShift> shifts;
 };
+
+// A segment's inputs with the input shifts among `shifts` at `values` (one per
+// shift, seconds).
+template <typename T>
+ShiftedInputs<T> InputsWithShifts(const Segment& segment,
+                                  const std::vector<ChannelShift>& shifts,
+                                  const T* values) {
+  const size_t m = static_cast<size_t>(segment.inputs.cols());
+  std::vector<const ShiftSource*> sources(m, nullptr);
+  std::vector<T> at(m, T(0.0));
+  for (size_t i = 0; i < shifts.size(); ++i) {
+    if (!shifts[i].input) continue;
+    sources[static_cast<size_t>(shifts[i].index)] = &segment.shift_sources[i];
+    at[static_cast<size_t>(shifts[i].index)] = values[i];
+  }
+  return ShiftedInputs<T>(segment.inputs, segment.dt, std::move(sources),
+                          std::move(at));
+}
 
 // Receives the simulated rows of one sample k: the ny unweighted residuals
 // (first chunk only, else null) and d(residual)/d(unknown) for the unknown
@@ -76,6 +101,9 @@ class SegmentCost : public ceres::CostFunction {
   const SegmentLayout& layout() const { return layout_; }
   int num_unknowns() const { return num_free_ + layout_.size(); }
   int num_shared() const { return num_free_; }
+  // The measured outputs (samples x outputs) at the shifts in `theta`: the
+  // segment's own where no output is shifted.
+  Eigen::MatrixXd Measured(const double* theta) const;
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
   int segment_samples() const { return num_residuals() / num_outputs(); }
   // Per-row factors on top of the output weights (robust reweighting, the
@@ -134,11 +162,23 @@ class SegmentCost : public ceres::CostFunction {
                 std::vector<double>* x0,
                 std::vector<double>* bias) const;
 
+  // Simulates with doubles at the unknowns, the inputs shifted as theta says.
+  template <typename Sink>
+  int SimulateDoubles(const double* theta,
+                      const std::vector<double>& p,
+                      const std::vector<double>& x0,
+                      Sink&& sink) const;
+
   const SharedProblem* shared_;
   const Segment* segment_;
   SegmentLayout layout_;
   std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
-  int num_free_;  // shared unknowns
+  int num_free_;   // shared unknowns: the free model parameters and shifts
+  int num_model_;  // the free model parameters among them
+  bool input_shifts_ = false;
+  // Per fitted output, the index of its shift in SharedProblem::shifts, or
+  // -1.
+  std::vector<int> output_shift_;
 };
 
 class CompressedSegmentCost : public ceres::CostFunction {
@@ -195,9 +235,10 @@ class ContinuityFunctor {
   bool operator()(T const* const* parameters, T* residuals) const {
     const SharedProblem& s = *shared_;
     const int k = static_cast<int>(s.free_parameters.size());
-    const T* theta = k > 0 ? parameters[0] : nullptr;
-    const T* mine = parameters[k > 0 ? 1 : 0];
-    const T* theirs = parameters[k > 0 ? 2 : 1];
+    const bool shared_block = k + s.shifts.size() > 0;
+    const T* theta = shared_block ? parameters[0] : nullptr;
+    const T* mine = parameters[shared_block ? 1 : 0];
+    const T* theirs = parameters[shared_block ? 2 : 1];
     std::vector<T> p(s.parameter_values.size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = T(s.parameter_values[i]);
     for (int i = 0; i < k; ++i)
@@ -216,11 +257,16 @@ class ContinuityFunctor {
       next0[static_cast<size_t>(next_layout_.free_states[q])] = theirs[q];
     std::vector<T> y(static_cast<size_t>(piece_->samples()) * s.outputs.size()),
         workspace;
-    if (SimulateOutputs(*s.model, piece_->inputs, piece_->dt, s.interpolation,
-                        p.data(), x0.data(), s.outputs, workspace, y.data(),
-                        xf.data()) >= 0) {
-      return false;
-    }
+    const int bad =
+        s.shifts.empty()
+            ? SimulateOutputs(*s.model, piece_->inputs, piece_->dt,
+                              s.interpolation, p.data(), x0.data(), s.outputs,
+                              workspace, y.data(), xf.data())
+            : SimulateOutputs(*s.model,
+                              InputsWithShifts(*piece_, s.shifts, theta + k),
+                              piece_->dt, s.interpolation, p.data(), x0.data(),
+                              s.outputs, workspace, y.data(), xf.data());
+    if (bad >= 0) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       residuals[i] = T(weights_[i]) * (xf[static_cast<size_t>(i)] -
                                        next0[static_cast<size_t>(i)]);
