@@ -1,6 +1,6 @@
 # The subcommands are an OBJECT library so that every command's static registration is linked
 # into the executable (and into the app tests, which call RunXxx directly).
-add_library(flightid_commands OBJECT command.cc shared_flags.cc batch_command.cc demo_command.cc design_command.cc fit_command.cc linearize_command.cc modes_command.cc montecarlo_command.cc predict_command.cc report_command.cc simulate_command.cc trim_command.cc validate_command.cc)
+add_library(flightid_commands OBJECT command.cc shared_flags.cc batch_command.cc demo_command.cc design_command.cc fit_command.cc linearize_command.cc modes_command.cc montecarlo_command.cc predict_command.cc reconstruct_command.cc report_command.cc simulate_command.cc trim_command.cc validate_command.cc)
 target_include_directories(flightid_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(flightid_commands PRIVATE ${FLIGHTID_WARNINGS})
 target_link_libraries(flightid_commands PUBLIC flightid gflags glog::glog)

@@ -21,6 +21,17 @@ struct FitCommand {
 };
 int RunFit(const FitCommand& command, std::ostream& out, std::ostream& err);
 
+// Flight-path reconstruction (flightid/pipeline/reconstruct_pipeline.h).
+struct ReconstructCommand {
+  std::string experiment;
+  std::string out;     // folder for the corrected log; empty: print only
+  bool quiet = false;  // the one-line summary only
+  int threads = 0;     // for a multi-maneuver fit; 0: every core
+};
+int RunReconstruct(const ReconstructCommand& command,
+                   std::ostream& out,
+                   std::ostream& err);
+
 // An experiment, model, maneuver or reference table file checked without
 // fitting.
 int RunCheck(const std::string& path, std::ostream& out, std::ostream& err);

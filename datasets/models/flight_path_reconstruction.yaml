@@ -112,14 +112,14 @@ equations:
   - h_dot = u*sin(theta) - v*sin(phi)*cos(theta) - w*cos(phi)*cos(theta)
 outputs:
   V: {unit: m/s, equation: (1 + V_scale)*Vt + V_bias}
-  alpha: {unit: rad, equation: (1 + alpha_scale)*atan2(wal, ual) + alpha_bias}
+  alpha: {unit: rad, equation: "(1 + alpha_scale)*atan2(wal, ual) + alpha_bias"}
   beta: {unit: rad, equation: "(1 + beta_scale)*asin(vbl/sqrt(ubl^2 + vbl^2 + wbl^2)) + beta_bias"}
   phi: {unit: rad, equation: phi + phi_bias}
   theta: {unit: rad, equation: theta + theta_bias}
   psi: {unit: rad, equation: psi + psi_bias}
   h: {unit: m, equation: h + h_bias}
   V_true: {unit: m/s, equation: Vt}
-  alpha_true: {unit: rad, equation: atan2(wa, ua)}
+  alpha_true: {unit: rad, equation: "atan2(wa, ua)"}
   beta_true: {unit: rad, equation: asin(va/Vt)}
   phi_true: {unit: rad, equation: phi}
   theta_true: {unit: rad, equation: theta}

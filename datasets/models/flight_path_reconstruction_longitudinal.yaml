@@ -55,11 +55,11 @@ equations:
   - h_dot = u*sin(theta) - w*cos(theta)
 outputs:
   V: {unit: m/s, equation: (1 + V_scale)*Vt + V_bias}
-  alpha: {unit: rad, equation: (1 + alpha_scale)*atan2(wa - qt*x_alpha, ua + qt*z_alpha) + alpha_bias}
+  alpha: {unit: rad, equation: "(1 + alpha_scale)*atan2(wa - qt*x_alpha, ua + qt*z_alpha) + alpha_bias"}
   theta: {unit: rad, equation: theta + theta_bias}
   h: {unit: m, equation: h + h_bias}
   V_true: {unit: m/s, equation: Vt}
-  alpha_true: {unit: rad, equation: atan2(wa, ua)}
+  alpha_true: {unit: rad, equation: "atan2(wa, ua)"}
   theta_true: {unit: rad, equation: theta}
   h_true: {unit: m, equation: h}
   ax_true: {unit: m/s^2, equation: axt}

@@ -19,5 +19,5 @@ definitions:
   - vb = va + r*x_boom - p*z_boom
   - wb = wa + p*y_boom - q*x_boom
 outputs:
-  alpha_boom: {unit: rad, equation: atan2(wb, ub)}
+  alpha_boom: {unit: rad, equation: "atan2(wb, ub)"}
   beta_boom: {unit: rad, equation: "asin(vb/sqrt(ub^2 + vb^2 + wb^2))"}

@@ -1,3 +1,3 @@
 flightid_add_library(pipeline
-  SOURCES batch_pipeline.cc check_pipeline.cc design_pipeline.cc fit_folder.cc fit_pipeline.cc fitted_model.cc predict_pipeline.cc report_pipeline.cc validate_pipeline.cc
+  SOURCES batch_pipeline.cc check_pipeline.cc design_pipeline.cc fit_folder.cc fit_pipeline.cc fitted_model.cc predict_pipeline.cc reconstruct_pipeline.cc report_pipeline.cc validate_pipeline.cc
   DEPS flightid::identify flightid::validate flightid::report flightid::trim flightid::io)

@@ -9,6 +9,7 @@
 #include "flightid/identify/experiment.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
+#include "flightid/io/ulog.h"
 #include "flightid/io/yaml_reader.h"
 #include "flightid/models/compiled_model.h"
 #include "flightid/simulate/maneuver_file.h"
@@ -50,6 +51,7 @@ std::string DescribeModel(const CompiledModel& model) {
 
 FileKind DetectFileKind(const std::string& path) {
   if (EndsWith(path, ".csv")) return FileKind::kTable;
+  if (EndsWith(path, ".ulg")) return FileKind::kULog;
   const YAML::Node root =
       io::YamlReader::Load(io::YamlReader::Slurp(path, "file"), path);
   if (!root.IsMap()) {
@@ -93,6 +95,14 @@ std::string CheckFile(const std::string& path) {
       const io::ParameterTable t = io::ReadParameterTable(path);
       return "table: " + path + ", " + std::to_string(t.entries().size()) +
              " entries\nok: every value has a known unit\n";
+    }
+    case FileKind::kULog: {
+      // The topics, multi ids, message sizes and data points; the fields
+      // are read as channels "topic.field" (io::FlightLogFromULog).
+      const io::ULogFile file = io::ReadULog(path);
+      return "ulog: " + path + "\n" + io::FormatULogInfo(file) +
+             "ok: the log reads (data: - {file: " + path +
+             ", topics: {...}} in an experiment)\n";
     }
   }
   return "";

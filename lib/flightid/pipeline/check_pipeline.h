@@ -12,7 +12,15 @@
 
 namespace flightid {
 
-enum class FileKind { kExperiment, kModel, kManeuver, kTable };
+enum class FileKind {
+  kExperiment,
+  kModel,
+  kManeuver,
+  kTable,
+  // A PX4 ULog (.ulg): its info, topics with multi ids, message sizes and
+  // data points as pyulog's ulog_info prints them (io::FormatULogInfo).
+  kULog,
+};
 
 // From the extension and the top-level keys; InputError when it is none of
 // them.
