@@ -21,3 +21,5 @@ flightid_add_test(identify lateral_test DEPS flightid_test_synthetic)
 flightid_add_test(identify stepwise_regression_test)
 flightid_add_test(identify turbulence_fit_test LABELS long)
 flightid_add_test(identify closed_loop_test DEPS flightid_identify)
+# Time shifts as unknowns: the interpolation and a planted 60 ms elevator delay (issue 19).
+flightid_add_test(identify channel_shift_test)

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "flightid/core/error.h"
+#include "flightid/io/ulog.h"
+#include "flightid/pipeline/fit_pipeline.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -81,11 +83,6 @@ TEST(Experiment, SamplingAndChannelErrorsNameTheRows) {
           .substr(0, 60),
       (Dir() + "log.csv:5: irregular sampling (step differs from the median")
           .substr(0, 60));
-  EXPECT_NE(ErrorOf("t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,1,1,1,1\n0.2,1,1,1,1\n0."
-                    "9,1,1,1,1\n",
-                    exp)
-                .find("gap in the sampling"),
-            std::string::npos);
   EXPECT_EQ(
       ErrorOf("t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,nan,1,1,1\n0.2,1,1,1,1\n",
               exp),
@@ -125,6 +122,151 @@ TEST(Experiment, ResamplingOnlyOnRequestAndStated) {
               1e-12);  // linear between 0.1 and 0.25
   ASSERT_FALSE(e.notes.empty());
   EXPECT_NE(e.notes[0].find("linear interpolation"), std::string::npos);
+}
+
+// A gap (a step over 1.5 x the median) splits the log into segments, each
+// with its own initial state, stated in the notes; a stretch shorter than 3
+// samples between gaps is left out with a note.
+TEST(Experiment, GapsSplitTheLogIntoSegments) {
+  Write("log.csv",
+        "t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,2,1,1,1\n0.2,3,1,1,1\n0.9,4,1,1,"
+        "1\n1.5,5,1,1,1\n1.6,6,1,1,1\n1.7,7,1,1,1\n1.8,8,1,1,1\n");
+  Write("exp.yaml", Experiment(kChannels));
+  const flightid::Experiment e = LoadExperiment(Dir() + "exp.yaml");
+  ASSERT_EQ(e.segments.size(), 2u);
+  EXPECT_EQ(e.segments[0].name, "a.1");
+  EXPECT_EQ(e.segments[1].name, "a.2");
+  EXPECT_EQ(e.segments[0].samples(), 3);
+  EXPECT_EQ(e.segments[1].samples(), 4);
+  const double deg = 3.14159265358979323846 / 180;
+  // Each segment starts from its own first sample of alpha.
+  EXPECT_NEAR(e.segments[1].initial_state[0], 5 * deg, 1e-15);
+  EXPECT_EQ(e.segments[1].first_row_line, 6);
+  std::string notes;
+  for (const auto& n : e.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("the 1 sample from t = 0.9 s between gaps left out"),
+            std::string::npos)
+      << notes;
+  EXPECT_NE(notes.find("2 gaps in the sampling"), std::string::npos) << notes;
+}
+
+// A log with a gap fits as it is, with the estimates of the same data split
+// by hand into two windows: the same residuals in the same order, so the
+// same numbers up to the rounding of the solver (1e-9 of a sigma). The NT-33A
+// elevator multisine (25 Hz) with 16.04 .. 17.96 s cut out.
+TEST(Experiment, LogWithAGapFitsAsTheHandSplitOne) {
+  const std::string source = testing::ReadFile(testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-multisine/log.csv"));
+  ASSERT_FALSE(source.empty());
+  std::string gappy;
+  size_t start = 0;
+  int cut = 0;
+  while (start < source.size()) {
+    size_t end = source.find('\n', start);
+    if (end == std::string::npos) end = source.size() - 1;
+    const std::string line = source.substr(start, end - start + 1);
+    start = end + 1;
+    if (line[0] != '#' && line[0] != 't') {
+      const double t = std::stod(line);
+      if (t > 16.02 && t < 17.98) {
+        ++cut;
+        continue;
+      }
+    }
+    gappy += line;
+  }
+  ASSERT_EQ(cut, 49);
+  Write("gappy.csv", gappy);
+  const std::string model =
+      testing::SourcePath("datasets/models/nt33a_longitudinal_body.yaml");
+  const std::string tail =
+      "channels:\n  de: {column: elevator_deg, unit: deg}\n  u: u_mps\n"
+      "  alpha: {column: alpha_deg, unit: deg}\n  q: {column: q_dps, unit: "
+      "deg/s}\n  theta: {column: theta_deg, unit: deg}\n  az: az_mps2\n"
+      "fit:\n  outputs: [u, alpha, q, theta, az]\n  initial_state: "
+      "estimate\n";
+  Write("gappy.yaml", "model: " + model +
+                          "\ntime: time_s\ndata:\n  - {name: m, file: "
+                          "gappy.csv}\n" +
+                          tail);
+  const std::string log = testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-multisine/log.csv");
+  Write("split.yaml",
+        "model: " + model +
+            "\ntime: time_s\ndata:\n  - {name: "
+            "m.1, file: " +
+            log + ", window: [0, 16.01]}\n  - {name: m.2, file: " + log +
+            ", window: [17.99, 40]}\n" + tail);
+  const flightid::Experiment gaps = LoadExperiment(Dir() + "gappy.yaml");
+  const flightid::Experiment split = LoadExperiment(Dir() + "split.yaml");
+  ASSERT_EQ(gaps.segments.size(), 2u);
+  ASSERT_EQ(split.segments.size(), 2u);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(gaps.segments[s].samples(), split.segments[s].samples());
+    EXPECT_EQ(gaps.segments[s].name, split.segments[s].name);
+  }
+  FitPipelineOptions options;
+  options.fit = gaps.spec.fit;
+  options.threads = 1;
+  const FitSummary a = FitExperiment(gaps, options);
+  options.fit = split.spec.fit;
+  const FitSummary b = FitExperiment(split, options);
+  ASSERT_TRUE(a.converged() && b.converged());
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    const auto& x = a.estimates[i];
+    const auto& y = b.estimates[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.segment, y.segment);
+    if (!y.free) continue;
+    EXPECT_NEAR(x.value, y.value, 1e-9 * y.standard_error + 1e-14) << x.name;
+    EXPECT_NEAR(x.standard_error, y.standard_error, 1e-6 * y.standard_error)
+        << x.name;
+  }
+}
+
+// A PX4 ULog as a data item: the topics' fields become channels, resampled
+// onto one grid (the log's clock jitters), the logger's dropouts are notes;
+// a truncated file is one InputError naming the byte. ../shared/real-logs.
+TEST(Experiment, ULogDataItems) {
+  const std::string ulog = testing::SharedPath("real-logs/px4-ulog/sample.ulg");
+  if (testing::ReadFile(ulog).empty()) {
+    GTEST_SKIP() << "../shared/real-logs/px4-ulog/sample.ulg is absent (not "
+                    "part of users' clones)";
+  }
+  Write("roll.yaml",
+        "name: roll\nstates:\n  phi: rad\ninputs:\n  p: rad/s\nparameters:\n"
+        "  p_bias: {value: 0, unit: rad/s}\nequations:\n  - phi_dot = p - "
+        "p_bias\noutputs:\n  phi: rad\n");
+  auto experiment = [&](const std::string& file) {
+    return "model: roll.yaml\ndata:\n  - {name: flight, file: " + file +
+           ", topics: {vehicle_attitude: [phi, rollspeed]}, resample_hz: "
+           "50}\nchannels:\n  phi: vehicle_attitude.phi\n  p: "
+           "vehicle_attitude.rollspeed\nfit:\n  outputs: [phi]\n";
+  };
+  Write("ulog.yaml", experiment(ulog));
+  const flightid::Experiment e = LoadExperiment(Dir() + "ulog.yaml");
+  ASSERT_EQ(e.segments.size(), 1u);
+  EXPECT_NEAR(e.segments[0].dt, 0.02, 1e-12);
+  // The reader's grid: the attitude's span at 50 Hz.
+  io::ULogChannelOptions channels;
+  channels.channels = {"vehicle_attitude.phi", "vehicle_attitude.rollspeed"};
+  channels.resample_hz = 50;
+  const io::ULogChannels read =
+      io::FlightLogFromULog(io::ReadULog(ulog), channels);
+  EXPECT_EQ(e.segments[0].samples(), static_cast<int>(read.log.rows()));
+  EXPECT_GT(e.segments[0].samples(), 3000);  // over 60 s of the 68 s log
+  std::string notes;
+  for (const auto& n : e.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("the logger lost"), std::string::npos) << notes;
+  // Truncated: the first 100000 bytes.
+  const std::string bytes = testing::ReadFile(ulog);
+  Write("cut.ulg", bytes.substr(0, 100000));
+  Write("cut.yaml", experiment(Dir() + "cut.ulg"));
+  const std::string why = testing::MessageOf<InputError>(
+      [&] { LoadExperiment(Dir() + "cut.yaml"); });
+  EXPECT_NE(why.find("cut.ulg"), std::string::npos) << why;
+  EXPECT_NE(why.find("byte "), std::string::npos) << why;
 }
 
 }  // namespace

@@ -85,10 +85,9 @@ std::string FitSummary::BriefReport() const {
   o << (method == FitMethod::kFlightPathReconstruction
             ? "flight-path reconstruction (output error): "
             : "output error: ")
-    << (converged() ? "converged" : "NOT converged")
-    << " after " << relaxations << " noise relaxations, " << solver_iterations
-    << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
-    << " ms; " << message;
+    << (converged() ? "converged" : "NOT converged") << " after " << relaxations
+    << " noise relaxations, " << solver_iterations << " solver iterations, "
+    << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms; " << message;
   if (robust_loss != RobustLoss::kNone) {
     o << "; robust " << ToString(robust_loss)
       << " loss: " << FormatNumber("%.2f", 100.0 * downweighted_fraction)

@@ -45,7 +45,7 @@ struct ChannelShift {
   int index = 0;        // model input index, or fitted-output index
   double start = 0.0;   // s
   double lower = -1.0, upper = 1.0;  // s
-  int line = 0;  // of the channel in the experiment file
+  int line = 0;                      // of the channel in the experiment file
   // "shift_<channel>", the parameter's name.
   std::string Name() const { return "shift_" + channel; }
 };

@@ -164,11 +164,13 @@ std::vector<std::string> ULogChannelNames(const ExperimentSpec& spec,
     }
     if (channels.empty()) {
       throw InputError(spec.path, d.line, 0,
-                       "data item " + d.name + ": name the topics to read "
-                       "from the ULog file " + d.file +
-                       " (topics: {vehicle_attitude: [phi, theta, psi], "
-                       "sensor_combined: [gyro_rad]}), or map channels to "
-                       "its fields (p: sensor_combined.gyro_rad[0])");
+                       "data item " + d.name +
+                           ": name the topics to read "
+                           "from the ULog file " +
+                           d.file +
+                           " (topics: {vehicle_attitude: [phi, theta, psi], "
+                           "sensor_combined: [gyro_rad]}), or map channels to "
+                           "its fields (p: sensor_combined.gyro_rad[0])");
     }
   }
   return channels;
@@ -198,8 +200,7 @@ Record ReadRecord(const ExperimentSpec& spec,
   const std::vector<std::string> files = d.Files();
   if (files.size() == 1 && !IsULogFile(d.file)) {
     // One CSV log: used where it is, not copied.
-    if (!logs->count(d.file))
-      logs->emplace(d.file, io::ReadFlightLog(d.file));
+    if (!logs->count(d.file)) logs->emplace(d.file, io::ReadFlightLog(d.file));
     record.view = &logs->at(d.file);
     record.files = {d.file};
     record.ulog = {false};
@@ -303,7 +304,7 @@ Record ReadRecord(const ExperimentSpec& spec,
 // lines (CSV) or sample numbers (ULog) of those in that file.
 struct RowPlace {
   std::string file;
-  int line = 0;  // 0 for a ULog
+  int line = 0;      // 0 for a ULog
   std::string text;  // "lines 4, 5" or "samples 4, 5"
 };
 
@@ -472,8 +473,8 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
     std::vector<std::string> gap_texts;
     for (size_t k = 0; k < steps.size(); ++k) {
       if (steps[k] > 1.5 * dt_median && !resample) {
-        gap_texts.push_back(Seconds(steps[k]) + " after t = " +
-                            Seconds(t_all[rows[k]]));
+        gap_texts.push_back(Seconds(steps[k]) +
+                            " after t = " + Seconds(t_all[rows[k]]));
         runs.emplace_back();
       } else if (steps[k] <= 1.5 * dt_median &&
                  std::abs(steps[k] - dt_median) > 0.01 * dt_median) {
@@ -485,8 +486,9 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
       const RowPlace at = PlaceOf(record, irregular);
       throw InputError(at.file, at.line, 0,
                        "irregular sampling (step differs from the median " +
-                           std::to_string(dt_median) + " s by over 1 %) before " +
-                           at.text + "; set fit: resample_hz: to resample");
+                           std::to_string(dt_median) +
+                           " s by over 1 %) before " + at.text +
+                           "; set fit: resample_hz: to resample");
     }
     std::vector<std::vector<size_t>> kept;
     for (auto& run : runs) {
@@ -526,11 +528,10 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
         grid.clear();
         for (double x = t.front(); x <= t.back() + 1e-9 * dt; x += dt)
           grid.push_back(x);
-        e.notes.push_back(d.name + ": resampled to " +
-                          std::to_string(spec.fit.resample_hz) +
-                          " Hz by linear interpolation (" +
-                          std::to_string(t.size()) + " -> " +
-                          std::to_string(grid.size()) + " samples)");
+        e.notes.push_back(
+            d.name + ": resampled to " + std::to_string(spec.fit.resample_hz) +
+            " Hz by linear interpolation (" + std::to_string(t.size()) +
+            " -> " + std::to_string(grid.size()) + " samples)");
       }
       auto signal = [&](const std::string& name) {
         const std::vector<double>& all = raw(name);
@@ -550,10 +551,10 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
         }
         if (!absurd_rows.empty()) {
           const RowPlace at = PlaceOf(record, absurd_rows);
-          throw InputError(
-              at.file, at.line, 0,
-              "channel " + name + " has absurd magnitudes (over 1e100 in SI) on " +
-                  at.text + ": check the column and its unit");
+          throw InputError(at.file, at.line, 0,
+                           "channel " + name +
+                               " has absurd magnitudes (over 1e100 in SI) on " +
+                               at.text + ": check the column and its unit");
         }
         const ChannelSpec* c = channels.Spec(name);
         const double shift = c && !c->estimate_shift ? c->shift : 0.0;
@@ -564,10 +565,10 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
         return out;
       };
       Segment s;
-      s.name = kept.size() == 1 ? d.name
-                                : d.name + "." + std::to_string(piece + 1);
-      s.file = record.files[static_cast<size_t>(
-          record.file_of_row[run.front()])];
+      s.name =
+          kept.size() == 1 ? d.name : d.name + "." + std::to_string(piece + 1);
+      s.file =
+          record.files[static_cast<size_t>(record.file_of_row[run.front()])];
       s.dt = dt;
       s.time = grid;
       s.first_row_line = log.line_of_row[run.front()];
@@ -632,7 +633,8 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
           list += (list.empty() ? "" : ", ") + x;
         e.notes.push_back(s.name + ": initial " + list +
                           " estimated (no channel; the given value is "
-                          "that of the first segment of " + d.name + ")");
+                          "that of the first segment of " +
+                          d.name + ")");
       }
       s.bias_outputs = bias_outputs;
       for (const ChannelShift& shift : e.shifts) {
@@ -657,17 +659,19 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
       e.notes.push_back(d.name + ": " + std::to_string(gap_texts.size()) +
                         (gap_texts.size() == 1 ? " gap" : " gaps") +
                         " in the sampling (" + gaps + "), split into " +
-                        std::to_string(kept.size()) + " segments, each with "
-                        "its own initial state: " + list);
+                        std::to_string(kept.size()) +
+                        " segments, each with "
+                        "its own initial state: " +
+                        list);
     }
   }
   for (const auto& c : spec.channels) {
     if (c.estimate_shift) {
-      e.notes.push_back(
-          "channel " + c.model_name + ": time shift estimated (start " +
-          Seconds(c.shift) + ", bounds [" + FormatNumber("%g", c.shift_lower) +
-          ", " + FormatNumber("%g", c.shift_upper) +
-          "] s; cubic interpolation of its samples)");
+      e.notes.push_back("channel " + c.model_name +
+                        ": time shift estimated (start " + Seconds(c.shift) +
+                        ", bounds [" + FormatNumber("%g", c.shift_lower) +
+                        ", " + FormatNumber("%g", c.shift_upper) +
+                        "] s; cubic interpolation of its samples)");
     } else if (c.shift != 0.0) {
       e.notes.push_back("channel " + c.model_name + " shifted by " +
                         std::to_string(c.shift) + " s");

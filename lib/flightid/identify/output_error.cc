@@ -122,8 +122,9 @@ using internal::EstimateOutputErrorCore;
 using internal::MultipleShootingFit;
 
 // The start values moved to a fit's estimates of the model parameters and
-// shifts (free, bounds and priors as they were): plain output error again, from where
-// multiple shooting ended. Only values change; the model stays as compiled.
+// shifts (free, bounds and priors as they were): plain output error again, from
+// where multiple shooting ended. Only values change; the model stays as
+// compiled.
 ParameterSet StartingFrom(const ParameterSet& start, const FitSummary& fit) {
   ParameterSet moved = start;
   for (const auto& est : fit.estimates) {

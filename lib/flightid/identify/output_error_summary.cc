@@ -86,8 +86,9 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
   // The model outputs and the fit quality per output and segment, against
   // the data as the fit used them (shifted where a shift is estimated).
   const Experiment shifted =
-      e.shifts.empty() ? Experiment()
-                       : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)));
+      e.shifts.empty()
+          ? Experiment()
+          : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)));
   const Experiment& data = e.shifts.empty() ? e : shifted;
   std::vector<Eigen::MatrixXd> model_outputs;
   for (size_t s = 0; s < e.segments.size(); ++s)

@@ -79,8 +79,7 @@ class ExperimentReader : public YamlReader {
     if (item["file"]) {
       d.file = ResolvePath(path(), Scalar(item["file"], "file"));
     } else {
-      const std::vector<std::string> files =
-          StringList(item["files"], "files");
+      const std::vector<std::string> files = StringList(item["files"], "files");
       if (files.empty()) Fail(item["files"], "files: lists no file");
       d.file = ResolvePath(path(), files.front());
       for (size_t i = 1; i < files.size(); ++i)
@@ -89,8 +88,7 @@ class ExperimentReader : public YamlReader {
     if (const YAML::Node topics = item["topics"]) Topics(topics, &d);
     if (const YAML::Node r = item["resample_hz"]) {
       d.resample_hz = Number(r, "resample_hz");
-      if (!(d.resample_hz > 0))
-        Fail(r, "resample_hz must be positive (Hz)");
+      if (!(d.resample_hz > 0)) Fail(r, "resample_hz must be positive (Hz)");
       if (d.topics.empty())
         Fail(r,
              "resample_hz: in a data item puts the topics of a ULog on one "
@@ -226,8 +224,8 @@ class ExperimentReader : public YamlReader {
             Fail(b, "the lower bound must be below the upper one");
         }
       } else {
-        Fail(v, "parameter " + o.name +
-                    ": a value or {value:, free:, bounds:}");
+        Fail(v,
+             "parameter " + o.name + ": a value or {value:, free:, bounds:}");
       }
       out.push_back(std::move(o));
     }

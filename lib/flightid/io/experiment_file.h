@@ -34,6 +34,22 @@
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel
 // from columns.
+//
+// Issue 19 (flightid/identify/experiment.h has the rules):
+//   data:
+//     - {name: flight, files: [part1.csv, part2.csv]}   # concatenated
+//     - {name: px4, file: flight.ulg, resample_hz: 100,  # a PX4 ULog
+//        topics: {vehicle_attitude: [phi, rollspeed],
+//                 "sensor_combined@1": all}}
+//   channels:
+//     de: {column: elevator_deg, unit: deg, shift: estimate}  # an unknown
+//     alpha: {column: aoa, shift: {start: 0, bounds: [-0.3, 0.3]}}
+//   parameters:                  # the model's values for this experiment
+//     x_alpha: 6.5
+//     q_bias: {value: 0, free: false, bounds: [-0.1, 0.1]}
+//   fit:
+//     method: flight_path_reconstruction   # flightid/pipeline/
+//                                          # reconstruct_pipeline.h
 #pragma once
 
 #include <string>

@@ -15,8 +15,8 @@ SegmentCost::SegmentCost(const SharedProblem* shared,
       segment_(segment),
       layout_(std::move(layout)),
       weights_(std::move(weights)),
-      num_free_(
-          static_cast<int>(shared->free_parameters.size() + shared->shifts.size())),
+      num_free_(static_cast<int>(shared->free_parameters.size() +
+                                 shared->shifts.size())),
       num_model_(static_cast<int>(shared->free_parameters.size())) {
   output_shift_.assign(shared->outputs.size(), -1);
   for (size_t i = 0; i < shared->shifts.size(); ++i) {
@@ -64,10 +64,10 @@ int SegmentCost::SimulateDoubles(const double* theta,
   const SharedProblem& s = *shared_;
   std::vector<double> workspace;
   if (input_shifts_) {
-    return SimulateModel(*s.model,
-                         InputsWithShifts(*segment_, s.shifts, theta + num_model_),
-                         segment_->dt, s.interpolation, p.data(), x0.data(),
-                         s.outputs, workspace, sink);
+    return SimulateModel(
+        *s.model, InputsWithShifts(*segment_, s.shifts, theta + num_model_),
+        segment_->dt, s.interpolation, p.data(), x0.data(), s.outputs,
+        workspace, sink);
   }
   return SimulateModel(*s.model, segment_->inputs, segment_->dt,
                        s.interpolation, p.data(), x0.data(), s.outputs,
@@ -96,10 +96,11 @@ bool SegmentCost::WeightedResiduals(const double* theta,
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
   const size_t width = s.outputs.size();
-  if (SimulateDoubles(theta, p, x0, [residuals, width](Eigen::Index k,
-                                                       const double* yk) {
-        std::copy(yk, yk + width, residuals + static_cast<size_t>(k) * width);
-      }) >= 0) {
+  if (SimulateDoubles(theta, p, x0,
+                      [residuals, width](Eigen::Index k, const double* yk) {
+                        std::copy(yk, yk + width,
+                                  residuals + static_cast<size_t>(k) * width);
+                      }) >= 0) {
     return false;
   }
   for (int k = 0; k < segment_->samples(); ++k) {
@@ -238,10 +239,10 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
           for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
         } else {
           // A shifted output: z(t_k - s) carries d/ds.
-          const J z = ShiftedSample(
-              segment_->shift_sources[static_cast<size_t>(q)],
-              static_cast<int>(k), segment_->dt,
-              shifts[static_cast<size_t>(q)]);
+          const J z =
+              ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                            static_cast<int>(k), segment_->dt,
+                            shifts[static_cast<size_t>(q)]);
           r[static_cast<size_t>(j)] = z.a - (y.a + b.a);
           for (int c = 0; c < width; ++c) out[c] = z.v[c] - (y.v[c] + b.v[c]);
         }
@@ -249,15 +250,15 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       rows->Sample(static_cast<int>(k), chunk, c1,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
-    const int bad =
-        input_shifts_
-            ? SimulateModel(*s.model,
-                            InputsWithShifts(*segment_, s.shifts, shifts.data()),
-                            segment_->dt, s.interpolation, p.data(), x0.data(),
-                            s.outputs, workspace, sink)
-            : SimulateModel(*s.model, segment_->inputs, segment_->dt,
-                            s.interpolation, p.data(), x0.data(), s.outputs,
-                            workspace, sink);
+    const int bad = input_shifts_
+                        ? SimulateModel(*s.model,
+                                        InputsWithShifts(*segment_, s.shifts,
+                                                         shifts.data()),
+                                        segment_->dt, s.interpolation, p.data(),
+                                        x0.data(), s.outputs, workspace, sink)
+                        : SimulateModel(*s.model, segment_->inputs,
+                                        segment_->dt, s.interpolation, p.data(),
+                                        x0.data(), s.outputs, workspace, sink);
     if (bad >= 0) return false;
   }
   return true;

@@ -6,9 +6,9 @@
 // and [this segment's free initial states and biases]. A shifted input is
 // interpolated in the simulation, a shifted output in z_k
 // (flightid/identify/channel_shift.h), both in the scalar of the evaluation,
-// so d v / d shift is exact too. The Jacobian is exact: the simulation runs with
-// ceres::Jet<double, N>, N the smallest compiled size that holds the unknowns
-// (more unknowns are taken in chunks of 32, one simulation each). With
+// so d v / d shift is exact too. The Jacobian is exact: the simulation runs
+// with ceres::Jet<double, N>, N the smallest compiled size that holds the
+// unknowns (more unknowns are taken in chunks of 32, one simulation each). With
 // `weights` the residual of output j is multiplied by w_j = 1/sqrt(R_jj), the
 // measurement-noise weighting (the weights are shared and updated between
 // noise relaxations).
