@@ -10,12 +10,8 @@
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
 
-DEFINE_string(
-    out,
-    "",
-    "Folder for estimates.csv, fit.json and timehistories.csv (written "
-    "atomically: complete or not at all). Empty: print the summary only.");
-DEFINE_bool(quiet, false, "Print only the one-line summary.");
+DECLARE_string(out);  // shared_flags.cc (fit, reconstruct)
+DECLARE_bool(quiet);  // shared_flags.cc (fit, reconstruct)
 DEFINE_bool(report, false, "Also write DIR/report.html (needs --out).");
 
 namespace flightid::apps {
@@ -92,7 +88,8 @@ FLIGHTID_REGISTER_COMMAND(
     "equation error, stepwise regression)",
     "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
     __FILE__,
-    &FitFromFlags);
+    &FitFromFlags,
+    {"out", "quiet"});
 // `check` takes no flags of its own; its help lists none.
 FLIGHTID_REGISTER_COMMAND(
     check,

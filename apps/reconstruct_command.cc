@@ -8,8 +8,8 @@
 #include "commands.h"
 #include "flightid/pipeline/reconstruct_pipeline.h"
 
-DECLARE_string(out);  // fit_command.cc: the output folder
-DECLARE_bool(quiet);  // fit_command.cc
+DECLARE_string(out);  // shared_flags.cc
+DECLARE_bool(quiet);  // shared_flags.cc
 
 namespace flightid::apps {
 
@@ -27,7 +27,8 @@ int RunReconstruct(const ReconstructCommand& c,
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
     const ReconstructionSummary r = ReconstructFlightPath(experiment, options);
-    std::vector<std::string> inputs = {c.experiment, experiment.spec.model_file};
+    std::vector<std::string> inputs = {c.experiment,
+                                       experiment.spec.model_file};
     for (const auto& d : experiment.spec.data) {
       for (const auto& f : d.Files()) inputs.push_back(f);
     }
@@ -68,6 +69,7 @@ FLIGHTID_REGISTER_COMMAND(
     "delays) and write the corrected log (--out=DIR, --quiet as for fit)",
     "flightid reconstruct <experiment.yaml> [--out=DIR] [--quiet]",
     __FILE__,
-    &ReconstructFromFlags);
+    &ReconstructFromFlags,
+    {"out", "quiet"});
 
 }  // namespace flightid::apps

@@ -8,3 +8,13 @@ DEFINE_string(parameters,
               "A fit's output folder (DIR of 'flightid fit --out=DIR'): its "
               "estimates are the parameter values (predict flies them; modes, "
               "linearize, trim and simulate use the identified model).");
+
+// The output folder and the one-line summary of `fit` and `reconstruct`.
+DEFINE_string(
+    out,
+    "",
+    "Folder for estimates.csv, fit.json and timehistories.csv (written "
+    "atomically: complete or not at all; reconstruct adds log.csv, the "
+    "corrected channels, and reconstruction.txt). Empty: print the summary "
+    "only.");
+DEFINE_bool(quiet, false, "Print only the one-line summary.");

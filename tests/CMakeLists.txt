@@ -6,3 +6,5 @@ target_link_libraries(flightid_test_main PUBLIC GTest::gtest glog::glog flightid
 foreach(area core io atmosphere frames inputs models simulate trim modes frequency identify validate report validation apps consumer)
   add_subdirectory(${area})
 endforeach()
+# The pipelines' own tests (flight-path reconstruction).
+add_subdirectory(pipeline)

@@ -72,3 +72,13 @@ add_test(NAME apps/cli_simulate_aircraft COMMAND bash -c "cd \"$1\" && \"$0\" si
 # regression's steps and the chosen terms per equation, then the equation-error estimates.
 add_test(NAME apps/cli_fit_stepwise COMMAND bash -c "rm -rf stepwise && mkdir stepwise && \"$0\" simulate --maneuver=\"$1/tests/data/stepwise/maneuver.yaml\" --log=stepwise/log.csv > /dev/null && sed \"s|../../../datasets|$1/datasets|\" \"$1/tests/data/stepwise/experiment.yaml\" > stepwise/experiment.yaml && \"$0\" fit stepwise/experiment.yaml --out=stepwise/out > stepwise/fit.txt && grep -q 'stepwise regression (partial F' stepwise/fit.txt && grep -q 'q_dot: R^2 = .*kept: .*Mde' stepwise/fit.txt && grep -q 'stepwise regression, then equation error' stepwise/fit.txt && test -f stepwise/out/estimates.csv" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Issue 19. `flightid check log.ulg`: the shared PX4 sample log's info, topics with multi ids,
+# message sizes and data points, byte for byte pyulog's ulog_info output (sample_info.txt)
+# between the "ulog:" and "ok:" lines; skipped (77) when ../shared is absent.
+add_test(NAME apps/cli_check_ulog COMMAND bash -c "f=\"$1/../shared/real-logs/px4-ulog\"; test -f \"$f/sample.ulg\" || exit 77; \"$0\" check \"$f/sample.ulg\" > check_ulog.txt && sed '1d;$d' check_ulog.txt | cmp - \"$f/sample_info.txt\" && tail -1 check_ulog.txt | grep -q '^ok: the log reads'" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(apps/cli_check_ulog PROPERTIES SKIP_RETURN_CODE 77)
+# `flightid reconstruct` of the simulated nose-boom flight: the corrected log with the recorded
+# columns and rows (1501 samples), the note with the alpha vane's delay, the fit's files.
+add_test(NAME apps/cli_reconstruct COMMAND bash -c "rm -rf fpr && \"$0\" reconstruct \"$1/datasets/experiments/fpr-six-dof/experiment.yaml\" --out=fpr > fpr.txt && head -1 fpr/log.csv | grep -q '^time_s,elevator_deg,ax_mps2,' && test $(wc -l < fpr/log.csv) -eq 1502 && grep -q 'shift_alpha = -0.0[45]' fpr/reconstruction.txt && test -f fpr/fit.json && grep -q 'flight-path reconstruction (output error): converged' fpr.txt" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -20,7 +20,9 @@ TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
   for (const char* flight :
        {"nt33a-longitudinal-3211", "nt33a-lateral-doublets",
         "nt33a-longitudinal-multisine", "six-dof-turbulence",
-        "closed-loop-unstable"}) {
+        "closed-loop-unstable",
+        // Issue 19: the flights with planted sensor errors.
+        "nt33a-multisine-elevator-delay", "fpr-six-dof"}) {
     const std::string dir = "datasets/flights/" + std::string(flight) + "/";
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README

@@ -23,6 +23,7 @@ inputs:
   FE: {signal: step, start: 0, amplitude: 7999.9963380367772, unit: N}
 envelope: {alpha: [-0.2, 0.35], beta: [-0.2, 0.2], V: [80, 130]}
 channels:
+  de:         {column: elevator_deg, unit: deg, noise: 0.01}
   ax:         {column: ax_mps2, unit: m/s^2, noise: 0.002, bias: 0.05}
   ay:         {column: ay_mps2, unit: m/s^2, noise: 0.002, bias: -0.03}
   az:         {column: az_mps2, unit: m/s^2, noise: 0.002, bias: 0.08}

@@ -70,7 +70,8 @@ FitSummary FitExperiment(const Experiment& e,
                      "channel " + e.shifts.front().channel +
                          ": shift: estimate needs output error (fit: method: "
                          "output_error); " +
-                         ToString(fit.method) + " uses the samples as they are");
+                         ToString(fit.method) +
+                         " uses the samples as they are");
   }
   ParameterSet start = e.parameters;
   FitSummary summary;

@@ -32,6 +32,11 @@ std::string WithSigma(const EstimatedParameter& est) {
   std::string text = est.name + " = " + FormatNumber("%.6g", est.value);
   if (est.free) {
     text += " +- " + FormatNumber("%.3g", est.standard_error);
+    // The bound corrected for colored residuals (Morelli & Klein 1997), the
+    // one to read when turbulence or model error colors the residuals.
+    if (std::isfinite(est.corrected_standard_error))
+      text += " (colored-residual sigma " +
+              FormatNumber("%.3g", est.corrected_standard_error) + ")";
   } else {
     text += " (fixed)";
   }
@@ -46,8 +51,8 @@ bool IsSensorError(const EstimatedParameter& est) {
   if (est.kind != ParameterKind::kModel) return false;
   auto ends = [&](const std::string& tail) {
     return est.name.size() > tail.size() &&
-           est.name.compare(est.name.size() - tail.size(), tail.size(),
-                            tail) == 0;
+           est.name.compare(est.name.size() - tail.size(), tail.size(), tail) ==
+               0;
   };
   return ends("_bias") || ends("_scale") || est.name.rfind("wind_", 0) == 0;
 }
@@ -57,7 +62,7 @@ bool IsSensorError(const EstimatedParameter& est) {
 std::string ReconstructionSummary::Note() const {
   std::string text =
       "# Flight-path reconstruction: " + fit.BriefReport() +
-      "\n# Sensor errors estimated (SI; sigma the Cramer-Rao bound):\n";
+      "\n# Sensor errors estimated (SI; +- the Cramer-Rao bound):\n";
   for (const auto& line : estimates) text += line + "\n";
   text += "# Applied to the channels of log.csv:\n";
   for (const auto& line : corrections) text += line + "\n";
@@ -105,8 +110,7 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
   for (const auto& est : fit.estimates) {
     if (est.kind == ParameterKind::kShift) shift_values.Add(est);
   }
-  const Experiment shifted =
-      WithShiftsApplied(e, ShiftValues(e, shift_values));
+  const Experiment shifted = WithShiftsApplied(e, ShiftValues(e, shift_values));
   std::vector<double> p = e.parameters.ModelValues();
   for (const auto& est : fit.estimates) {
     if (est.kind == ParameterKind::kModel && est.index >= 0)
@@ -118,7 +122,8 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
 
   // The columns of the log: the time, then each data item's record columns.
   std::vector<DataRecord> records;
-  for (const auto& d : e.spec.data) records.push_back(ReadDataRecord(e.spec, d));
+  for (const auto& d : e.spec.data)
+    records.push_back(ReadDataRecord(e.spec, d));
   std::vector<std::string> columns;
   const std::string time_column = records.front().time_column;
   columns.push_back(time_column);
@@ -141,8 +146,7 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
       if (model.FindInput(c.model_name) >= 0 ||
           std::find(fit.output_names.begin(), fit.output_names.end(),
                     c.model_name) != fit.output_names.end()) {
-        r.corrections.push_back(c.model_name + " (expression '" +
-                                c.expression +
+        r.corrections.push_back(c.model_name + " (expression '" + c.expression +
                                 "'): not written (no column to correct)");
       }
       continue;
@@ -150,8 +154,8 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
     Corrected k;
     k.to_si = c.to_si;
     const int input = model.FindInput(c.model_name);
-    const auto out = std::find(fit.output_names.begin(),
-                               fit.output_names.end(), c.model_name);
+    const auto out = std::find(fit.output_names.begin(), fit.output_names.end(),
+                               c.model_name);
     if (input >= 0) {
       k.input = true;
       k.index = input;
@@ -165,17 +169,17 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
     std::string line = c.model_name + " (column " + c.column + ", " +
                        (c.unit_text.empty() ? "SI" : c.unit_text) + "): ";
     if (c.estimate_shift) {
-      const int q = shift_values.Find("shift_" + c.model_name,
-                                      ParameterKind::kShift);
+      const int q =
+          shift_values.Find("shift_" + c.model_name, ParameterKind::kShift);
       line += "shifted " +
               FormatNumber("%+.4g", q >= 0 ? shift_values[q].value : 0.0) +
               " s (shift_" + c.model_name + "), ";
     } else if (c.shift != 0.0) {
       line += "shifted " + FormatNumber("%+.4g", c.shift) + " s (given), ";
     }
-    const bool has_true =
-        k.input ? input_true[static_cast<size_t>(k.index)] >= 0
-                : output_true[static_cast<size_t>(k.index)] >= 0;
+    const bool has_true = k.input
+                              ? input_true[static_cast<size_t>(k.index)] >= 0
+                              : output_true[static_cast<size_t>(k.index)] >= 0;
     if (has_true) {
       line += k.input ? "replaced by " + c.model_name +
                             "_true = the reading less its bias, over (1 + "
@@ -203,9 +207,9 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
     std::vector<double> y(static_cast<size_t>(seg.samples()) *
                           static_cast<size_t>(ny)),
         workspace;
-    const int bad = SimulateOutputs(model, seg.inputs, seg.dt,
-                                    options.fit.interpolation, p.data(),
-                                    x0.data(), all_outputs, workspace, y.data());
+    const int bad =
+        SimulateOutputs(model, seg.inputs, seg.dt, options.fit.interpolation,
+                        p.data(), x0.data(), all_outputs, workspace, y.data());
     if (bad >= 0) {
       throw NumericalError(
           "the fitted kinematic model diverges in segment " + seg.name +
@@ -221,13 +225,14 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
     const DataRecord& record =
         records[static_cast<size_t>(std::max(seg.data_item, 0))];
     const std::vector<double>& t_rec =
-        record.log.data[static_cast<size_t>(record.log.Find(record.time_column))];
+        record.log
+            .data[static_cast<size_t>(record.log.Find(record.time_column))];
     for (int k = 0; k < seg.samples(); ++k) {
       const double t = seg.time[static_cast<size_t>(k)];
       const double* yk = y.data() + static_cast<size_t>(k) * ny;
       // The recorded row at this time, if there is one.
-      const auto it = std::lower_bound(t_rec.begin(), t_rec.end(),
-                                       t - 1e-6 * seg.dt);
+      const auto it =
+          std::lower_bound(t_rec.begin(), t_rec.end(), t - 1e-6 * seg.dt);
       const long row = it != t_rec.end() && std::abs(*it - t) <= 1e-6 * seg.dt
                            ? static_cast<long>(it - t_rec.begin())
                            : -1;
@@ -243,10 +248,10 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
           } else {
             const int tr = output_true[static_cast<size_t>(q.index)];
             const double z = seg.measured(k, q.index);
-            si = tr >= 0 ? z - (yk[e.fit_outputs[static_cast<size_t>(
-                                    q.index)]] +
-                                bias[static_cast<size_t>(q.index)] - yk[tr])
-                         : z;
+            si = tr >= 0
+                     ? z - (yk[e.fit_outputs[static_cast<size_t>(q.index)]] +
+                            bias[static_cast<size_t>(q.index)] - yk[tr])
+                     : z;
           }
           csv.Number(si / q.to_si);
           continue;
@@ -256,8 +261,8 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
           csv.Empty();
           continue;
         }
-        const double v = record.log.data[static_cast<size_t>(col)]
-                                        [static_cast<size_t>(row)];
+        const double v =
+            record.log.data[static_cast<size_t>(col)][static_cast<size_t>(row)];
         if (std::isfinite(v)) {
           csv.Number(v);
         } else {

@@ -1,0 +1,156 @@
+// Flight-path reconstruction (flightid/pipeline/reconstruct_pipeline.h) on a
+// simulated flight whose sensors carry known errors, and on the ATTAS
+// maneuvers (../shared; skipped when absent).
+#include "flightid/pipeline/reconstruct_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "flightid/core/error.h"
+#include "flightid/io/flight_log.h"
+#include "test_util.h"
+
+namespace flightid {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+const EstimatedParameter* Estimate(const FitSummary& fit,
+                                   const std::string& name) {
+  for (const auto& est : fit.estimates) {
+    if (est.name == name) return &est;
+  }
+  return nullptr;
+}
+
+ReconstructionSummary Reconstruct(const std::string& experiment) {
+  const Experiment e = LoadExperiment(experiment);
+  FitPipelineOptions options;
+  options.fit = e.spec.fit;
+  options.threads = 1;
+  return ReconstructFlightPath(e, options);
+}
+
+// The reconstruction of the simulated flight, once for the tests below.
+const ReconstructionSummary& SimulatedFlight() {
+  static const ReconstructionSummary r = Reconstruct(
+      testing::SourcePath("datasets/experiments/fpr-six-dof/experiment.yaml"));
+  return r;
+}
+
+// datasets/flights/fpr-six-dof/maneuver.yaml plants these errors (SI; the
+// gyro biases are given there in deg/s, the vane biases in deg; a delay tau
+// is the shift -tau). Each must be recovered within 3 of its Cramer-Rao
+// sigmas: the flight has no turbulence and the model is the kinematics the
+// simulation integrates, so the estimates are unbiased up to the IMU noise
+// the output-error formulation does not model (small here: 0.002 m/s^2,
+// 0.005 deg/s).
+TEST(Reconstruction, SimulatedSensorErrorsAreRecoveredWithinThreeSigma) {
+  const ReconstructionSummary& r = SimulatedFlight();
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  EXPECT_EQ(r.fit.method, FitMethod::kFlightPathReconstruction);
+  const struct {
+    const char* name;
+    double truth;
+  } kPlanted[] = {
+      {"ax_bias", 0.05},          {"ay_bias", -0.03},
+      {"az_bias", 0.08},          {"p_bias", 0.2 * kDeg},
+      {"q_bias", -0.15 * kDeg},   {"r_bias", 0.1 * kDeg},
+      {"alpha_bias", 0.5 * kDeg}, {"alpha_scale", 0.04},
+      {"beta_bias", -0.4 * kDeg}, {"beta_scale", -0.03},
+      {"shift_alpha", -0.05},     {"shift_beta", -0.05},
+  };
+  for (const auto& p : kPlanted) {
+    const EstimatedParameter* est = Estimate(r.fit, p.name);
+    ASSERT_NE(est, nullptr) << p.name;
+    ASSERT_TRUE(est->free) << p.name;
+    ASSERT_TRUE(std::isfinite(est->standard_error) && est->standard_error > 0)
+        << p.name;
+    EXPECT_NEAR(est->value, p.truth, 3 * est->standard_error)
+        << p.name << ": " << est->value << " +- " << est->standard_error;
+  }
+}
+
+// The corrected log: the recorded columns with the estimated errors taken
+// out, in their own names and units. p_dps moves by exactly -p_bias (its
+// scale factor is fixed at 0); columns the experiment does not map (the
+// elevator) are copied as recorded.
+TEST(Reconstruction, CorrectedLogTakesTheErrorsOut) {
+  const ReconstructionSummary& r = SimulatedFlight();
+  const std::string path = ::testing::TempDir() + "corrected.csv";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(r.corrected_log.c_str(), f);
+    std::fclose(f);
+  }
+  const io::FlightLog corrected = io::ReadFlightLog(path);
+  const io::FlightLog recorded = io::ReadFlightLog(
+      testing::SourcePath("datasets/flights/fpr-six-dof/log.csv"));
+  ASSERT_EQ(corrected.rows(), recorded.rows());
+  ASSERT_EQ(corrected.columns, recorded.columns);
+  const EstimatedParameter* p_bias = Estimate(r.fit, "p_bias");
+  ASSERT_NE(p_bias, nullptr);
+  auto column = [](const io::FlightLog& log, const std::string& name) {
+    return log.data[static_cast<size_t>(log.Find(name))];
+  };
+  const auto p0 = column(recorded, "p_dps"), p1 = column(corrected, "p_dps");
+  for (size_t k = 0; k < p0.size(); k += 100) {
+    // p_scale is fixed at 0: p_true = p - p_bias; the CSV's 12 digits.
+    EXPECT_NEAR(p1[k], p0[k] - p_bias->value / kDeg, 1e-9) << k;
+  }
+  EXPECT_EQ(column(corrected, "elevator_deg"),
+            column(recorded, "elevator_deg"));
+  EXPECT_NE(r.Note().find("shift_alpha"), std::string::npos) << r.Note();
+  EXPECT_NE(r.Note().find("alpha (column alpha_deg, deg): shifted"),
+            std::string::npos)
+      << r.Note();
+}
+
+TEST(Reconstruction, RefusesAModelWithoutTrueOutputs) {
+  const std::string why = testing::MessageOf<InputError>([] {
+    const Experiment e = LoadExperiment(testing::SourcePath(
+        "datasets/experiments/nt33a-longitudinal/experiment.yaml"));
+    FitPipelineOptions options;
+    options.fit = e.spec.fit;
+    ReconstructFlightPath(e, options);
+  });
+  EXPECT_NE(why.find("needs a kinematic model whose outputs <name>_true"),
+            std::string::npos)
+      << why;
+}
+
+// The ATTAS elevator maneuvers (Jategaonkar 2015 supplement): the
+// reconstruction converges, every sensor error it estimates (the ax, az and
+// q biases, the alpha channel's bias and scale factor) is identifiable with
+// a finite Cramer-Rao bound, and the note lists them with their sigma. The
+// book gives no reference values for this check; the figures are printed.
+TEST(Reconstruction, AttasRunsAndReportsTheBiases) {
+  const std::string exp = testing::SourcePath(
+      "datasets/experiments/attas-flight-path-reconstruction/experiment.yaml");
+  if (!std::filesystem::exists(testing::SharedPath(
+          "flight-data/attas-short-period/attas_elv1.csv"))) {
+    GTEST_SKIP() << "../shared/flight-data/attas-short-period is absent (it "
+                    "is not part of users' clones)";
+  }
+  const ReconstructionSummary r = Reconstruct(exp);
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  for (const char* name :
+       {"ax_bias", "az_bias", "q_bias", "alpha_bias", "alpha_scale"}) {
+    const EstimatedParameter* est = Estimate(r.fit, name);
+    ASSERT_NE(est, nullptr) << name;
+    EXPECT_TRUE(est->free && est->identifiable) << name;
+    EXPECT_TRUE(std::isfinite(est->standard_error) && est->standard_error > 0)
+        << name;
+    EXPECT_NE(r.Note().find(std::string(name) + " = "), std::string::npos)
+        << r.Note();
+  }
+  std::printf("%s", r.Note().c_str());
+}
+
+}  // namespace
+}  // namespace flightid
