@@ -57,8 +57,8 @@ TEST(ExperimentFile, Errors) {
           "f_in, f_out, multiple_shooting, shooting_interval)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
-      p + ":3:15: method must be output_error, equation_error or "
-          "stepwise_regression");
+      p + ":3:15: method must be output_error, equation_error, "
+          "stepwise_regression or flight_path_reconstruction");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),
             p + ":1:1: the experiment has no data (data: - {file: log.csv})");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "
