@@ -22,3 +22,12 @@ DEFINE_string(log,
               "beside it as <log>.truth.csv and the experiment that fits it "
               "as <log>.experiment.yaml. init: the CSV log(s) to fit, "
               "comma-separated.");
+// The output folder and the one-line summary of `fit` and `reconstruct`.
+DEFINE_string(
+    out,
+    "",
+    "Folder for estimates.csv, fit.json and timehistories.csv (written "
+    "atomically: complete or not at all; reconstruct adds log.csv, the "
+    "corrected channels, and reconstruction.txt). Empty: print the summary "
+    "only.");
+DEFINE_bool(quiet, false, "Print only the one-line summary.");

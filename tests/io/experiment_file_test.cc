@@ -60,7 +60,8 @@ TEST(ExperimentFile, Errors) {
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
       p + ":3:15: method must be output_error, equation_error, "
           "stepwise_regression, stabilized_output_error, "
-          "frequency_equation_error or frequency_output_error");
+          "frequency_equation_error, frequency_output_error or "
+          "flight_path_reconstruction");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),
             p + ":1:1: the experiment has no data (data: - {file: log.csv})");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "

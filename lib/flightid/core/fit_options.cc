@@ -14,6 +14,7 @@ constexpr EnumName<FitMethod> kMethods[] = {
     {FitMethod::kStabilizedOutputError, "stabilized_output_error"},
     {FitMethod::kFrequencyEquationError, "frequency_equation_error"},
     {FitMethod::kFrequencyOutputError, "frequency_output_error"},
+    {FitMethod::kFlightPathReconstruction, "flight_path_reconstruction"},
 };
 constexpr EnumName<StartValues> kStarts[] = {
     {StartValues::kModel, "model"},

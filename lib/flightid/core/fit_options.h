@@ -31,6 +31,10 @@ enum class FitMethod {
   kFrequencyOutputError,    // "frequency_output_error": transfer functions
                             // of the linearized model against the
                             // transformed outputs, R per output
+  // "flight_path_reconstruction": output error on a kinematic model (the IMU
+  // as inputs), then the recorded channels corrected for the estimated sensor
+  // errors (flightid/pipeline/reconstruct_pipeline.h)
+  kFlightPathReconstruction,
 };
 // True for the two frequency-domain methods.
 bool IsFrequencyDomain(FitMethod method);

@@ -91,7 +91,9 @@ std::string FitSummary::BriefReport() const {
       << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
-  o << "output error: "
+  o << (method == FitMethod::kFlightPathReconstruction
+            ? "flight-path reconstruction (output error): "
+            : "output error: ")
     << (converged() ? "converged"
         : termination == FitTermination::kFailedCheck
             ? "converged, but NOT TO BE TRUSTED"

@@ -20,6 +20,7 @@
 //     az: az_mps2
 //   fit:
 //     method: output_error      # or equation_error, stepwise_regression,
+//                               # stabilized_output_error,
 //                               # frequency_equation_error,
 //                               # frequency_output_error
 //     f_in: 4                   # stepwise: partial F to enter ...
@@ -39,6 +40,9 @@
 //                               # on request
 //     robust_loss: none         # huber | cauchy (outlying samples)
 //     robust_scale: 1.345       # in noise sigmas (default per loss)
+//     multiple_shooting: auto   # or always | never (unstable aircraft)
+//     shooting_interval: 1      # s, the length of a piece
+//     cross_check: true         # output error checked by equation error
 //     band: [0.1, 1.5]          # frequency-domain analysis band, Hz (needed
 //                               # by the frequency-domain methods)
 //     frequency_spacing: 0      # Hz; 0: each maneuver's resolution 1/T
@@ -47,6 +51,22 @@
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel
 // from columns.
+//
+// Issue 19 (flightid/identify/experiment.h has the rules):
+//   data:
+//     - {name: flight, files: [part1.csv, part2.csv]}   # concatenated
+//     - {name: px4, file: flight.ulg, resample_hz: 100,  # a PX4 ULog
+//        topics: {vehicle_attitude: [phi, rollspeed],
+//                 "sensor_combined@1": all}}
+//   channels:
+//     de: {column: elevator_deg, unit: deg, shift: estimate}  # an unknown
+//     alpha: {column: aoa, shift: {start: 0, bounds: [-0.3, 0.3]}}
+//   parameters:                  # the model's values for this experiment
+//     x_alpha: 6.5
+//     q_bias: {value: 0, free: false, bounds: [-0.1, 0.1]}
+//   fit:
+//     method: flight_path_reconstruction   # flightid/pipeline/
+//                                          # reconstruct_pipeline.h
 #pragma once
 
 #include <string>

@@ -10,6 +10,7 @@
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/io/state_space_file.h"
+#include "flightid/io/ulog.h"
 #include "flightid/io/yaml_reader.h"
 #include "flightid/models/compiled_model.h"
 #include "flightid/models/unit_check.h"
@@ -55,6 +56,7 @@ FileKind DetectFileKind(const std::string& path) {
   if (EndsWith(path, ".csv"))
     return io::LooksLikeStateSpaceFile(path) ? FileKind::kStateSpace
                                              : FileKind::kTable;
+  if (EndsWith(path, ".ulg")) return FileKind::kULog;
   const YAML::Node root =
       io::YamlReader::Load(io::YamlReader::Slurp(path, "file"), path);
   if (!root.IsMap()) {
@@ -146,6 +148,14 @@ std::string CheckFile(const std::string& path) {
              path +
              ", or flightid validate --estimates=DIR --reference=" + path +
              "\n";
+    }
+    case FileKind::kULog: {
+      // The topics, multi ids, message sizes and data points; the fields
+      // are read as channels "topic.field" (io::FlightLogFromULog).
+      const io::ULogFile file = io::ReadULog(path);
+      return "ulog: " + path + "\n" + io::FormatULogInfo(file) +
+             "ok: the log reads (data: - {file: " + path +
+             ", topics: {...}} in an experiment)\n";
     }
   }
   return "";

@@ -206,6 +206,15 @@ FitSummary FitExperiment(const Experiment& e,
   if (!options.IsValid(&why))
     throw InputError(e.spec.path, options.fit.source_line, 0, "fit: " + why);
   const FitOptions& fit = options.fit;
+  if (!e.shifts.empty() && fit.method != FitMethod::kOutputError &&
+      fit.method != FitMethod::kFlightPathReconstruction) {
+    throw InputError(e.spec.path, e.shifts.front().line, 0,
+                     "channel " + e.shifts.front().channel +
+                         ": shift: estimate needs output error (fit: method: "
+                         "output_error); " +
+                         ToString(fit.method) +
+                         " uses the samples as they are");
+  }
   ParameterSet start = e.parameters;
   FitSummary summary;
   std::string log;
@@ -233,7 +242,8 @@ FitSummary FitExperiment(const Experiment& e,
     }
   }
   if (fit.method == FitMethod::kOutputError ||
-      fit.method == FitMethod::kStabilizedOutputError) {
+      fit.method == FitMethod::kStabilizedOutputError ||
+      fit.method == FitMethod::kFlightPathReconstruction) {
     OutputErrorOptions oe = OutputErrorOptions::From(fit, e);
     // Several maneuvers: Ceres evaluates their residual blocks on every core
     // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
@@ -249,6 +259,9 @@ FitSummary FitExperiment(const Experiment& e,
       summary = EstimateStabilizedOutputError(e, start, oe);
       for (std::string& w : ClosedLoopWarnings(e))
         summary.warnings.push_back(std::move(w));
+    } else if (fit.method == FitMethod::kFlightPathReconstruction) {
+      // Kinematics, not aerodynamics: nothing for equation error to check.
+      summary = EstimateOutputError(e, start, oe);
     } else {
       summary = CheckedOutputError(
           e, start, oe, fit,
@@ -275,13 +288,26 @@ FitSummary FitExperiment(const Experiment& e,
     }
     FlyRegression(flown, start, &summary);
   }
+  if (fit.method == FitMethod::kFlightPathReconstruction)
+    summary.method = FitMethod::kFlightPathReconstruction;
   summary.log = log + summary.log;
   AttachProvenance(e, &summary);
   return summary;
 }
 
-void AttachProvenance(const Experiment& e, FitSummary* s) {
-  FLIGHTID_CHECK(s->segments.size() == e.segments.size());
+void AttachProvenance(const Experiment& experiment, FitSummary* s) {
+  FLIGHTID_CHECK(s->segments.size() == experiment.segments.size());
+  // The data as the fit saw them: channels with an estimated shift shifted
+  // by its estimate.
+  ParameterSet shifts;
+  for (const auto& est : s->estimates) {
+    if (est.kind == ParameterKind::kShift) shifts.Add(est);
+  }
+  const Experiment shifted =
+      experiment.shifts.empty()
+          ? Experiment()
+          : WithShiftsApplied(experiment, ShiftValues(experiment, shifts));
+  const Experiment& e = experiment.shifts.empty() ? experiment : shifted;
   const ModelDefinition& def = e.model->definition();
   s->input_names.clear();
   s->input_units.clear();
@@ -327,7 +353,9 @@ void AttachProvenance(const Experiment& e, FitSummary* s) {
   record("experiment", e.spec.path);
   record("model", e.spec.model_file);
   for (const auto& include : def.includes) record("model include", include);
-  for (const auto& d : e.spec.data) record("data", d.file);
+  for (const auto& d : e.spec.data) {
+    for (const auto& file : d.Files()) record("data", file);
+  }
 }
 
 }  // namespace flightid

@@ -239,6 +239,10 @@ class ReportWriter {
       case FitMethod::kFrequencyOutputError:
         return "frequency-domain output error (transfer functions of the "
                "linearized model, noise covariance relaxed)";
+      case FitMethod::kFlightPathReconstruction:
+        return "flight-path reconstruction: output error on the kinematic "
+               "model, the IMU as inputs; sensor biases, scale factors and "
+               "time shifts estimated";
     }
     return ToString(fit_.method);
   }
