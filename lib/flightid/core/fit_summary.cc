@@ -66,6 +66,22 @@ ParameterSet FitSummary::FittedParameters() const {
   return set;
 }
 
+ParameterSet FitSummary::MovedTo(const ParameterSet& start) const {
+  ParameterSet moved = start;
+  for (const auto& e : estimates) {
+    if (e.kind == ParameterKind::kModel) moved.SetValue(e.name, e.value);
+    if (e.kind == ParameterKind::kShift) {  // a channel's time shift
+      const int i = moved.Find(e.name, ParameterKind::kShift);
+      if (i >= 0) {
+        moved[i].value = e.value;
+      } else {
+        moved.Add(e);
+      }
+    }
+  }
+  return moved;
+}
+
 const EstimatedParameter* FitSummary::Find(const std::string& name) const {
   for (const auto& e : estimates) {
     if (e.kind == ParameterKind::kModel && e.name == name) return &e;

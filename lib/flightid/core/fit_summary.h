@@ -159,6 +159,10 @@ struct FitSummary {
   Eigen::MatrixXd Correlation() const;
   // The model parameters at their estimates (free and bounds as declared).
   ParameterSet FittedParameters() const;
+  // `start` with each model parameter and time shift moved to its estimate
+  // (free, bounds and priors as in `start`): where a following fit starts.
+  // Only values change; the model stays as compiled.
+  ParameterSet MovedTo(const ParameterSet& start) const;
   // The estimate of a model parameter, or null.
   const EstimatedParameter* Find(const std::string& name) const;
 

@@ -128,11 +128,7 @@ CrossCheck RunIndependentEstimate(const Experiment& e,
     return check;
   }
   check.available = true;
-  check.regression_parameters = start;
-  for (const auto& est : check.regression.estimates) {
-    if (est.kind == ParameterKind::kModel)
-      check.regression_parameters.SetValue(est.name, est.value);
-  }
+  check.regression_parameters = check.regression.MovedTo(start);
   check.regression_modes = ModelEigenvalues(e, check.regression_parameters);
   return check;
 }

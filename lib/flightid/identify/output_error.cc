@@ -121,29 +121,10 @@ namespace {
 using internal::EstimateOutputErrorCore;
 using internal::MultipleShootingFit;
 
-// The start values moved to a fit's estimates of the model parameters and
-// shifts (free, bounds and priors as they were): plain output error again, from
-// where multiple shooting ended. Only values change; the model stays as
-// compiled.
-ParameterSet StartingFrom(const ParameterSet& start, const FitSummary& fit) {
-  ParameterSet moved = start;
-  for (const auto& est : fit.estimates) {
-    if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
-    if (est.kind == ParameterKind::kShift) {
-      const int i = moved.Find(est.name, ParameterKind::kShift);
-      if (i >= 0) {
-        moved[i].value = est.value;
-      } else {
-        moved.Add(est);
-      }
-    }
-  }
-  return moved;
-}
-
 // A multiple-shooting fit without uncertainty is a start for plain output
-// error: only its estimates are used (StartingFrom, WithUncertainty). Its time
-// histories and fit metrics over every piece go before the plain fit runs.
+// error: only its estimates are used (FitSummary::MovedTo, WithUncertainty).
+// Its time histories and fit metrics over every piece go before the plain fit
+// runs.
 void KeepEstimatesOnly(FitSummary* s) {
   FitSummary slim;
   slim.estimates = std::move(s->estimates);
@@ -159,7 +140,7 @@ FitSummary WithUncertainty(const Experiment& e,
                            const ParameterSet& start,
                            const OutputErrorOptions& options,
                            const FitSummary& ms) {
-  return MultipleShootingFit(e, StartingFrom(start, ms), options, true, &ms);
+  return MultipleShootingFit(e, ms.MovedTo(start), options, true, &ms);
 }
 
 }  // namespace
@@ -189,7 +170,7 @@ FitSummary EstimateOutputError(const Experiment& e,
     FitSummary ms = MultipleShootingFit(e, start, options, false, nullptr);
     if (!ms.converged()) return plain;
     KeepEstimatesOnly(&ms);
-    const ParameterSet retry = StartingFrom(start, ms);
+    const ParameterSet retry = ms.MovedTo(start);
     if (!internal::StartDivergence(e, retry, options.interpolation)) {
       FitSummary again = EstimateOutputErrorCore(e, retry, options, {});
       if (again.IsSolutionUsable()) {
@@ -219,7 +200,7 @@ FitSummary EstimateOutputError(const Experiment& e,
   }
   // Plain output error again, from the multiple-shooting estimates.
   KeepEstimatesOnly(&ms);
-  const ParameterSet retry = StartingFrom(start, ms);
+  const ParameterSet retry = ms.MovedTo(start);
   why = *diverged;
   if (!internal::StartDivergence(e, retry, options.interpolation)) {
     FitSummary s = EstimateOutputErrorCore(e, retry, options, {});

@@ -16,14 +16,6 @@ namespace {
 const char kMeasuredPrefix[] = "stabilizer_";
 const char kGainPrefix[] = "stabilizer_gain_";
 
-ParameterSet MovedTo(const ParameterSet& start, const FitSummary& fit) {
-  ParameterSet moved = start;
-  for (const auto& est : fit.estimates) {
-    if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
-  }
-  return moved;
-}
-
 double LargestRealPart(const Experiment& e, const ParameterSet& values) {
   const auto modes = ModelEigenvalues(e, values);
   return modes.empty() ? 0.0 : modes.front().real();
@@ -114,7 +106,7 @@ FitSummary EstimateStabilizedOutputError(
     try {
       const FitSummary regression = EstimateEquationError(e, start);
       unstable =
-          std::max(unstable, LargestRealPart(e, MovedTo(start, regression)));
+          std::max(unstable, LargestRealPart(e, regression.MovedTo(start)));
     } catch (const InputError&) {
       // Not linear in its parameters: the start model's roots alone.
     }
@@ -133,7 +125,7 @@ FitSummary EstimateStabilizedOutputError(
       if (values[i].name.rfind(kGainPrefix, 0) == 0) values[i].value = gain;
     }
     const FitSummary s = EstimateOutputError(stabilized, values, staged);
-    current = MovedTo(current, s);
+    current = s.MovedTo(current);
     stages +=
         (stages.empty() ? "" : ", ") + FormatNumber("%.3g", gain) +
         " 1/s (N/2 ln det R = " + FormatNumber("%.6g", OutputErrorCost(s)) +

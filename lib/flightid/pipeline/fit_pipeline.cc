@@ -37,10 +37,7 @@ namespace {
 void FlyRegression(const Experiment& e,
                    const ParameterSet& parameters,
                    FitSummary* s) {
-  ParameterSet fitted = parameters;
-  for (const auto& est : s->estimates) {
-    if (est.kind == ParameterKind::kModel) fitted.SetValue(est.name, est.value);
-  }
+  const ParameterSet fitted = s->MovedTo(parameters);
   const PredictionSummary flown = Predict(e, fitted, e.spec.fit.interpolation);
   s->fits = flown.fits;
   s->output_names = flown.output_names;
@@ -61,15 +58,6 @@ void FlyRegression(const Experiment& e,
     s->segments.push_back(std::move(history));
   }
   s->noise_variance /= static_cast<double>(samples);
-}
-
-// The start values moved to a fit's estimates of the model parameters.
-ParameterSet MovedTo(const ParameterSet& start, const FitSummary& fit) {
-  ParameterSet moved = start;
-  for (const auto& est : fit.estimates) {
-    if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
-  }
-  return moved;
 }
 
 // Output error from `start`, or the NumericalError's message when it cannot
@@ -237,7 +225,7 @@ FitSummary FitExperiment(const Experiment& e,
     } else {
       log += "start values from equation error (" +
              std::to_string(summary.estimates.size()) + " parameters)\n";
-      start = MovedTo(start, summary);
+      start = summary.MovedTo(start);
       regression_start = summary;
     }
   }
