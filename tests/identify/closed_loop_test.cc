@@ -13,12 +13,12 @@
 // model never runs away from the data, so the automatic switch to multiple
 // shooting (MultipleShootingMode::kAuto) does not engage.
 //
-// These tests pin down today's behaviour of each path on the same data:
+// These tests pin down each estimator of the identify API on the same data:
 // plain output error (the trap), equation error, multiple shooting, output
 // error from equation-error start values, a start model that runs away, and
-// the model with the control law in it. Assertions for a new default can be
-// added from the helpers below (Truth, Estimates, OpenLoopEigenvalues,
-// RelativeError, PlainOutputError).
+// the model with the control law in it. What `flightid fit` does by default
+// (the equation-error cross-check and the path it takes) is tested in
+// tests/apps/fit_checks_test.cc.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
