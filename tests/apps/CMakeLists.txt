@@ -77,10 +77,11 @@ add_test(NAME apps/cli_fit_stepwise COMMAND bash -c "rm -rf stepwise && mkdir st
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The checks of `flightid fit` on the closed-loop trap (identify/cross_check.h).
 flightid_add_test(apps fit_checks_test DEPS flightid_commands)
-# Issue 19. `flightid check log.ulg`: the shared PX4 sample log's info, topics with multi ids,
+# Issue 19. `flightid check log.ulg`: the shared PX4 sample logs' info (sample.ulg and the
+# appended sample_appended_multiple.ulg, the two with a reference ulog_info output), topics with multi ids,
 # message sizes and data points, byte for byte pyulog's ulog_info output (sample_info.txt)
 # between the "ulog:" and "ok:" lines; skipped (77) when ../shared is absent.
-add_test(NAME apps/cli_check_ulog COMMAND bash -c "f=\"$1/../shared/real-logs/px4-ulog\"; test -f \"$f/sample.ulg\" || exit 77; \"$0\" check \"$f/sample.ulg\" > check_ulog.txt && sed '1d;$d' check_ulog.txt | cmp - \"$f/sample_info.txt\" && tail -1 check_ulog.txt | grep -q '^ok: the log reads'" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+add_test(NAME apps/cli_check_ulog COMMAND bash -c "f=\"$1/../shared/real-logs/px4-ulog\"; test -f \"$f/sample.ulg\" || exit 77; for n in sample sample_appended_multiple; do \"$0\" check \"$f/$n.ulg\" > check_ulog.txt && sed '1d;$d' check_ulog.txt | cmp - \"$f/$n\"_info.txt && tail -1 check_ulog.txt | grep -q '^ok: the log reads' || exit 1; done" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(apps/cli_check_ulog PROPERTIES SKIP_RETURN_CODE 77)
 # `flightid reconstruct` of the simulated nose-boom flight: the corrected log with the recorded
