@@ -144,6 +144,22 @@ int Main(int argc, char** argv) {
                 << command->name << "')\n";
       return kExitBadInput;
     }
+    // A value the flag's type cannot hold (--runs=abc, --seed=-1) is a usage
+    // error too; gflags alone would exit 1. SetCommandLineOption parses it as
+    // ParseCommandLineFlags will, without exiting.
+    const size_t eq = arg.find('=');
+    const bool separate = eq == std::string::npos && info.type != "bool" &&
+                          info.name == name && i + 1 < argc;
+    if ((eq != std::string::npos || separate) && info.name == name &&
+        info.type != "string") {
+      const std::string value = separate ? argv[i + 1] : arg.substr(eq + 1);
+      if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+        std::cerr << "flightid " << command->name << ": --" << name << "="
+                  << value << " is not a valid " << info.type
+                  << " (see 'flightid help " << command->name << "')\n";
+        return kExitBadInput;
+      }
+    }
   }
   // Parse the flags after the command name; what is left are positional
   // arguments.

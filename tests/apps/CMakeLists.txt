@@ -88,3 +88,7 @@ set_tests_properties(apps/cli_check_ulog PROPERTIES SKIP_RETURN_CODE 77)
 # columns and rows (1501 samples), the note with the alpha vane's delay, the fit's files.
 add_test(NAME apps/cli_reconstruct COMMAND bash -c "rm -rf fpr && \"$0\" reconstruct \"$1/datasets/experiments/fpr-six-dof/experiment.yaml\" --out=fpr > fpr.txt && head -1 fpr/log.csv | grep -q '^time_s,elevator_deg,ax_mps2,' && test $(wc -l < fpr/log.csv) -eq 1502 && grep -q 'shift_alpha = -0.0[45]' fpr/reconstruction.txt && test -f fpr/fit.json && grep -q 'flight-path reconstruction (output error): converged' fpr.txt" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A flag value its type cannot hold is a usage error: exit 2 and the flag named (gflags alone
+# would exit 1).
+add_test(NAME apps/cli_bad_flag_value COMMAND bash -c "\"$0\" montecarlo x.yaml --runs=abc 2> bad_value.txt; code=$?; grep -q -- '--runs=abc is not a valid int32' bad_value.txt && [ $code -eq 2 ] && { \"$0\" montecarlo x.yaml --seed=-1 2> bad_value.txt; test $? -eq 2 && grep -q -- '--seed=-1 is not a valid uint64' bad_value.txt; }" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
