@@ -380,6 +380,40 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
     }
     bias_outputs.push_back(static_cast<int>(it - fitted.begin()));
   }
+  // Each data item: initial states of states that exist, a name of its own,
+  // data not listed twice (their samples would count twice and the sigmas
+  // shrink by sqrt(2)).
+  for (size_t k = 0; k < spec.data.size(); ++k) {
+    const DataSpec& d = spec.data[k];
+    for (const auto& [state, value] : d.initial_state) {
+      if (model.FindState(state) >= 0) continue;
+      std::vector<std::string> states;
+      for (const auto& x : model.definition().states) states.push_back(x.name);
+      throw InputError(spec.path, d.line, 0,
+                       "initial_state: '" + state +
+                           "' is not a state of the model" +
+                           DidYouMean(state, states));
+    }
+    for (size_t j = 0; j < k; ++j) {
+      const DataSpec& other = spec.data[j];
+      if (other.name == d.name) {
+        throw InputError(spec.path, d.line, 0,
+                         "segment name '" + d.name +
+                             "' is used twice (first on line " +
+                             std::to_string(other.line) +
+                             "): give each data item its own name");
+      }
+      if (other.file == d.file && other.window_begin == d.window_begin &&
+          other.window_end == d.window_end && other.Files() == d.Files()) {
+        throw InputError(spec.path, d.line, 0,
+                         "the data of segment " + d.name +
+                             " are those of segment " + other.name + " (line " +
+                             std::to_string(other.line) +
+                             "): the same samples would count twice; list "
+                             "them once, or give another window");
+      }
+    }
+  }
   for (const auto& c : spec.channels) {
     const bool known = model.FindState(c.model_name) >= 0 ||
                        model.FindInput(c.model_name) >= 0 ||
@@ -392,6 +426,32 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
                        "channel '" + c.model_name +
                            "' is not a state, input or output of the model" +
                            DidYouMean(c.model_name, names));
+    }
+    // The channel's unit converts to the model quantity's: it must have its
+    // dimension (deg for a rad state converts; m/s for it is a mistake).
+    // Angles are dimensionless (core/units.h), so deg/s and 1/s agree.
+    if (!c.unit_text.empty()) {
+      const DeclaredQuantity* q = nullptr;
+      const ModelDefinition& def = model.definition();
+      for (const auto* list : {&def.states, &def.inputs}) {
+        for (const DeclaredQuantity& x : *list) {
+          if (!q && x.name == c.model_name) q = &x;
+        }
+      }
+      for (const OutputDeclaration& y : def.outputs) {
+        if (!q && y.name == c.model_name) q = &y;
+      }
+      std::string why;
+      const std::optional<Unit> unit = ParseUnit(c.unit_text, &why);
+      if (q && unit && !(unit->dimension == q->unit.dimension)) {
+        throw InputError(spec.path, c.line, 0,
+                         "channel '" + c.model_name + "': unit " + c.unit_text +
+                             " is not of the dimension of the "
+                             "model's " +
+                             q->unit_text +
+                             " (give the column's unit in the model "
+                             "quantity's dimension)");
+      }
     }
     if (!c.estimate_shift) continue;
     ChannelShift shift;
