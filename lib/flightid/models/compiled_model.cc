@@ -315,8 +315,9 @@ int CompiledModel::FindOutput(const std::string& name) const {
 
 std::shared_ptr<const CompiledModel> CompileCheckedModel(
     ModelDefinition definition) {
-  // Compiled first: its structural errors (a duplicate name, an unknown symbol) name the
-  // first cause, which a unit check of a malformed model would only echo.
+  // Compiled first: its structural errors (a duplicate name, an unknown symbol)
+  // name the first cause, which a unit check of a malformed model would only
+  // echo.
   auto model = std::make_shared<const CompiledModel>(std::move(definition));
   RequireConsistentUnits(model->definition());
   return model;

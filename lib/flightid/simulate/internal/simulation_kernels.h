@@ -63,7 +63,6 @@ inline void RungeKuttaUpdate(double h,
     x->v[j] += h * (k1.v[j] + 2.0 * (k2.v[j] + k3.v[j]) + k4.v[j]);
 }
 
-
 // *acc += a * b; for Jets without the temporaries of the operator form (in
 // SIMD packets, internal::JetCombine), and with half the work when a factor
 // has no derivative part (a double).
@@ -156,6 +155,5 @@ inline void DenseAffineStep(int n_runtime,
     next[r] = acc;
   }
 }
-
 
 }  // namespace flightid::internal
