@@ -21,6 +21,7 @@
 #include "flightid/models/linearize.h"
 #include "flightid/pipeline/fitted_model.h"
 #include "flightid/report/linear_report.h"
+#include "flightid/trim/operating_point.h"
 
 DEFINE_string(at,
               "",
@@ -51,23 +52,7 @@ void ReadPoint(const std::string& at,
     const io::ParameterTable table = io::ReadParameterTable(at);
     for (const auto& e : table.entries()) point[e.name] = e.value;
   }
-  const ModelDefinition& d = model.definition();
-  x->assign(d.states.size(), 0.0);
-  u->assign(d.inputs.size(), 0.0);
-  for (const auto& [name, value] : point) {
-    const int i = model.FindState(name), j = model.FindInput(name);
-    if (i >= 0) {
-      (*x)[static_cast<size_t>(i)] = value;
-    } else if (j >= 0) {
-      (*u)[static_cast<size_t>(j)] = value;
-    } else {
-      std::vector<std::string> names;
-      for (const auto& q : d.states) names.push_back(q.name);
-      for (const auto& q : d.inputs) names.push_back(q.name);
-      throw InputError("--at: '" + name + "' is neither a state nor an " +
-                       "input of " + d.file + DidYouMean(name, names));
-    }
-  }
+  NamedOperatingPoint(model, point, "--at", x, u);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "flightid/pipeline/fitted_model.h"
 #include "flightid/simulate/model_simulation.h"
 #include "flightid/trim/model_trim.h"
+#include "flightid/trim/operating_point.h"
 
 namespace flightid::python {
 
@@ -43,31 +44,6 @@ std::map<std::string, double> NameValues(const py::object& o) {
   for (const auto& [k, v] : o.cast<py::dict>())
     values[py::str(k)] = v.cast<double>();
   return values;
-}
-
-// An operating point given by name (states and inputs; the others 0).
-void PointOf(const CompiledModel& model,
-             const std::map<std::string, double>& at,
-             std::vector<double>* x,
-             std::vector<double>* u) {
-  const ModelDefinition& d = model.definition();
-  x->assign(d.states.size(), 0.0);
-  u->assign(d.inputs.size(), 0.0);
-  for (const auto& [name, value] : at) {
-    const int i = model.FindState(name), j = model.FindInput(name);
-    if (i >= 0) {
-      (*x)[static_cast<size_t>(i)] = value;
-    } else if (j >= 0) {
-      (*u)[static_cast<size_t>(j)] = value;
-    } else {
-      std::vector<std::string> names;
-      for (const auto& q : d.states) names.push_back(q.name);
-      for (const auto& q : d.inputs) names.push_back(q.name);
-      throw InputError(d.file, 0, 0,
-                       "'" + name + "' is neither a state nor an input" +
-                           DidYouMean(name, names));
-    }
-  }
 }
 
 py::dict ModeDict(const Mode& mode) {
@@ -156,7 +132,7 @@ void BindModel(py::module_& m) {
             const std::vector<double> values =
                 ParameterValues(model, parameters);
             std::vector<double> x, u_unused;
-            PointOf(model, NameValues(x0), &x, &u_unused);
+            NamedOperatingPoint(model, NameValues(x0), "x0", &x, &u_unused);
             std::vector<int> outputs(static_cast<size_t>(model.num_outputs()));
             for (int j = 0; j < model.num_outputs(); ++j)
               outputs[static_cast<size_t>(j)] = j;
@@ -242,7 +218,7 @@ void BindModel(py::module_& m) {
         const std::vector<double> values =
             ParameterValues(*model.compiled, parameters);
         std::vector<double> x, u;
-        PointOf(*model.compiled, NameValues(at), &x, &u);
+        NamedOperatingPoint(*model.compiled, NameValues(at), "at", &x, &u);
         return std::make_shared<StateSpaceModel>(
             LinearizeModel(*model.compiled, values, x, u));
       },

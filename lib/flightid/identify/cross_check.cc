@@ -31,18 +31,26 @@ std::string ModeList(const std::vector<std::complex<double>>& modes) {
   return text.empty() ? "none" : text;
 }
 
+// The first sample of the first segment: its initial state and inputs, the
+// trim the maneuver starts from.
+void FirstSample(const Experiment& e,
+                 std::vector<double>* x0,
+                 std::vector<double>* u0) {
+  const Segment& first = e.segments.front();
+  x0->assign(first.initial_state.data(),
+             first.initial_state.data() + first.initial_state.size());
+  u0->resize(static_cast<size_t>(first.inputs.cols()));
+  for (Eigen::Index j = 0; j < first.inputs.cols(); ++j)
+    (*u0)[static_cast<size_t>(j)] = first.inputs(0, j);
+}
+
 }  // namespace
 
 std::vector<std::complex<double>> ModelEigenvalues(
     const Experiment& e, const ParameterSet& parameters) {
   if (e.segments.empty()) return {};
-  const Segment& first = e.segments.front();
-  const std::vector<double> x0(
-      first.initial_state.data(),
-      first.initial_state.data() + first.initial_state.size());
-  std::vector<double> u0(static_cast<size_t>(first.inputs.cols()));
-  for (Eigen::Index j = 0; j < first.inputs.cols(); ++j)
-    u0[static_cast<size_t>(j)] = first.inputs(0, j);
+  std::vector<double> x0, u0;
+  FirstSample(e, &x0, &u0);
   StateSpaceModel linear;
   try {
     linear = LinearizeModel(*e.model, parameters.ModelValues(), x0, u0);
@@ -116,17 +124,25 @@ std::string CrossCheck::Warning() const {
 
 CrossCheck RunIndependentEstimate(const Experiment& e,
                                   const ParameterSet& start) {
-  CrossCheck check;
-  check.duration_s = LongestSegment(e);
   try {
-    check.regression = EstimateEquationError(e, start);
+    return CrossCheckWith(e, start, EstimateEquationError(e, start));
   } catch (const InputError& error) {
+    CrossCheck check;
     check.skipped = error.what();
     return check;
   } catch (const NumericalError& error) {
+    CrossCheck check;
     check.skipped = error.what();
     return check;
   }
+}
+
+CrossCheck CrossCheckWith(const Experiment& e,
+                          const ParameterSet& start,
+                          FitSummary regression) {
+  CrossCheck check;
+  check.duration_s = LongestSegment(e);
+  check.regression = std::move(regression);
   check.available = true;
   check.regression_parameters = check.regression.MovedTo(start);
   check.regression_modes = ModelEigenvalues(e, check.regression_parameters);
@@ -204,8 +220,8 @@ std::optional<std::string> WhitenessWarning(const FitSummary& fit) {
   if (!(ratio > kColoredRatio)) return std::nullopt;
   return "residuals far from white: the colored-residual standard error of " +
          name + " is " + FormatNumber("%.3g", ratio) +
-         " times its Cramer-Rao bound (a good model on flight data gives 2 "
-         "to 5); the data hold dynamics the model misses (turbulence, an "
+         " times its Cramer-Rao bound (the bundled fits of good models give "
+         "1.0 to 7.0); the data hold dynamics the model misses (turbulence, an "
          "unmodelled mode, feedback through an input) or the fit is at a "
          "wrong minimum: quote the corrected sigma, and check the model";
 }
@@ -218,13 +234,8 @@ std::vector<std::string> ClosedLoopWarnings(const Experiment& e) {
   // values): a state an input drives directly, such as an actuator, follows it
   // by causation, not by feedback, and is left out of that input's
   // regressors, unless the input drives every state.
-  const Segment& first = e.segments.front();
-  std::vector<double> x0(
-      first.initial_state.data(),
-      first.initial_state.data() + first.initial_state.size());
-  std::vector<double> u0(static_cast<size_t>(first.inputs.cols()));
-  for (Eigen::Index j = 0; j < first.inputs.cols(); ++j)
-    u0[static_cast<size_t>(j)] = first.inputs(0, j);
+  std::vector<double> x0, u0;
+  FirstSample(e, &x0, &u0);
   Eigen::MatrixXd B;
   try {
     B = LinearizeModel(*e.model, e.parameters.ModelValues(), x0, u0).B;

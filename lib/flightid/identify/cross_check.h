@@ -25,9 +25,10 @@
 //               so only a difference of both size and significance is named.
 //   whiteness   colored-residual standard errors more than kColoredRatio
 //               times the Cramer-Rao bounds: the residuals are far from white
-//               (Morelli & Klein 1997 report ratios of 2 to 5 for flight data
-//               with a good model; the closed-loop trap gives 15, output error
-//               on turbulence 13).
+//               (Morelli & Klein 1997). Measured on the bundled fits: 1.0 to
+//               1.1 on the simulated NT-33A flights, 3.4 to 7.0 at the truth
+//               of the closed-loop case, 3.5 on the real ATTAS data; the
+//               closed-loop trap gives 15, output error on turbulence 13.
 //   closed loop an input whose variance the measured states explain to
 //               R^2 >= kClosedLoopR2 (least squares with a constant; the
 //               states the input drives directly, such as an actuator, left
@@ -110,6 +111,10 @@ struct CrossCheck {
 // the reason when it cannot run).
 CrossCheck RunIndependentEstimate(const Experiment& experiment,
                                   const ParameterSet& start);
+// The same from an equation-error fit already made from `start`.
+CrossCheck CrossCheckWith(const Experiment& experiment,
+                          const ParameterSet& start,
+                          FitSummary regression);
 
 // Compares `fit` with the independent estimate held in `check` (fills the
 // modes and disagreements).

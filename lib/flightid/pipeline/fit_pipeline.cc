@@ -106,7 +106,8 @@ FitSummary CheckedOutputError(const Experiment& e,
     warnings.push_back(*w);
   CrossCheck check;
   if (fit.cross_check) {
-    check = RunIndependentEstimate(e, regression ? e.parameters : start);
+    check = regression ? CrossCheckWith(e, e.parameters, *regression)
+                       : RunIndependentEstimate(e, start);
     if (!check.available) {
       *log += "cross-check by equation error skipped: " + check.skipped + "\n";
     }

@@ -5,6 +5,7 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
+#include "flightid/core/names.h"
 #include "flightid/models/linearize.h"
 
 namespace flightid {
@@ -104,6 +105,31 @@ OperatingPoint TrimNearMeanCondition(const CompiledModel& model,
       " near the data's mean flight condition (residual " +
       FormatNumber("%.3g", point.residual_norm) +
       " SI after 50 iterations): give the operating point (--at)");
+}
+
+void NamedOperatingPoint(const CompiledModel& model,
+                         const std::map<std::string, double>& values,
+                         const std::string& source,
+                         std::vector<double>* x,
+                         std::vector<double>* u) {
+  const ModelDefinition& d = model.definition();
+  x->assign(d.states.size(), 0.0);
+  u->assign(d.inputs.size(), 0.0);
+  for (const auto& [name, value] : values) {
+    const int i = model.FindState(name), j = model.FindInput(name);
+    if (i >= 0) {
+      (*x)[static_cast<size_t>(i)] = value;
+    } else if (j >= 0) {
+      (*u)[static_cast<size_t>(j)] = value;
+    } else {
+      std::vector<std::string> names;
+      for (const auto& q : d.states) names.push_back(q.name);
+      for (const auto& q : d.inputs) names.push_back(q.name);
+      throw InputError(source + ": '" + name +
+                       "' is neither a state nor an input of " + d.file +
+                       DidYouMean(name, names));
+    }
+  }
 }
 
 }  // namespace flightid

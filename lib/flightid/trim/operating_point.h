@@ -18,6 +18,7 @@
 // speed, angles and rates stay.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,15 @@ struct MeanFlightCondition {
   std::vector<double> state_mean, state_deviation;
   std::vector<double> input_mean, input_deviation;
 };
+
+// The point of states and inputs given by name (the others 0), SI, model
+// order. Throws InputError naming `source` (a flag, a file) and the closest
+// name for one that is neither a state nor an input.
+void NamedOperatingPoint(const CompiledModel& model,
+                         const std::map<std::string, double>& values,
+                         const std::string& source,
+                         std::vector<double>* x,
+                         std::vector<double>* u);
 
 // Throws NumericalError when the model is not finite near the condition or
 // no trim is found within 50 iterations.
