@@ -92,3 +92,5 @@ add_test(NAME apps/cli_reconstruct COMMAND bash -c "rm -rf fpr && \"$0\" reconst
 # would exit 1).
 add_test(NAME apps/cli_bad_flag_value COMMAND bash -c "\"$0\" montecarlo x.yaml --runs=abc 2> bad_value.txt; code=$?; grep -q -- '--runs=abc is not a valid int32' bad_value.txt && [ $code -eq 2 ] && { \"$0\" montecarlo x.yaml --seed=-1 2> bad_value.txt; test $? -eq 2 && grep -q -- '--seed=-1 is not a valid uint64' bad_value.txt; }" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# validate, report and predict on a fit's folder, moved and from another working directory.
+flightid_add_test(apps validate_report_command_test DEPS flightid_commands)

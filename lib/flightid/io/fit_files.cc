@@ -26,9 +26,22 @@ std::string PathRelativeTo(const std::string& path, const std::string& folder) {
 }
 
 std::string ResolveInFolder(const std::string& path,
-                            const std::string& folder) {
+                            const std::string& folder,
+                            const std::string& written_in) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
-  return (fs::path(folder.empty() ? "." : folder) / path)
+  const std::string here = (fs::path(folder.empty() ? "." : folder) / path)
+                               .lexically_normal()
+                               .string();
+  std::error_code ec;
+  if (written_in.empty() || fs::exists(here, ec)) return here;
+  const std::string there =
+      (fs::path(written_in) / path).lexically_normal().string();
+  return fs::exists(there, ec) ? there : here;
+}
+
+std::string AbsoluteFolder(const std::string& folder) {
+  std::error_code ec;
+  return fs::absolute(folder.empty() ? "." : folder, ec)
       .lexically_normal()
       .string();
 }
@@ -174,6 +187,12 @@ FitOptions ReadOptions(const YAML::Node& n) {
 
 FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   FitSummary s;
+  // The folder's files are named relative to it; a folder moved away from
+  // them finds them where the fit wrote it ("written_in").
+  const std::string written_in = S(root["written_in"]);
+  auto resolve = [&](const YAML::Node& n) {
+    return ResolveInFolder(S(n), folder, written_in);
+  };
   const std::string format = S(root["format"]);
   if (format != kFormat) {
     throw InputError(folder + "/fit.json", 0, 0,
@@ -280,7 +299,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   for (const auto& seg : root["segments"]) {
     SegmentTimeHistory t;
     t.name = S(seg["name"]);
-    t.file = ResolveInFolder(S(seg["file"]), folder);
+    t.file = resolve(seg["file"]);
     t.dt = D(seg["dt_s"]);
     std::vector<double> x0;
     for (const auto& v : seg["initial_state"]) x0.push_back(D(v));
@@ -292,8 +311,8 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   s.warnings = Strings(root["warnings"]);
   // The experiment as used.
   ExperimentSpec& x = s.experiment;
-  x.path = ResolveInFolder(S(root["experiment"]), folder);
-  x.model_file = ResolveInFolder(S(root["model_file"]), folder);
+  x.path = resolve(root["experiment"]);
+  x.model_file = resolve(root["model_file"]);
   x.time_column = S(root["time_column"]);
   for (const auto& c : root["channels"]) {
     ChannelSpec ch;
@@ -309,7 +328,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   for (const auto& d : root["data"]) {
     DataSpec item;
     item.name = S(d["name"]);
-    item.file = ResolveInFolder(S(d["file"]), folder);
+    item.file = resolve(d["file"]);
     if (d["window"] && d["window"].IsSequence() && d["window"].size() == 2) {
       item.window_begin = D(d["window"][0]);
       item.window_end = D(d["window"][1]);
@@ -320,8 +339,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   }
   x.fit = ReadOptions(root["options"]);
   for (const auto& f : root["files"]) {
-    s.files.push_back(
-        {S(f["role"]), ResolveInFolder(S(f["path"]), folder), S(f["sha256"])});
+    s.files.push_back({S(f["role"]), resolve(f["path"]), S(f["sha256"])});
   }
   return s;
 }
@@ -360,6 +378,7 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
       .Field("version", s.version)
       .Field("date", s.date)
       .Field("command_line", s.command_line)
+      .Field("written_in", AbsoluteFolder(folder))
       .Field("experiment", rel(s.experiment.path))
       .Field("model_file", rel(s.experiment.model_file))
       .Field("model", s.model_name)
@@ -604,7 +623,8 @@ std::optional<ValidationRequest> ReadValidationRequest(
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
     ValidationRequest r;
-    r.reference = ResolveInFolder(S(root["reference"]), folder);
+    r.reference =
+        ResolveInFolder(S(root["reference"]), folder, S(root["written_in"]));
     r.sigma_limit = D(root["sigma_limit"]);
     return r;
   } catch (const YAML::Exception& e) {
@@ -618,7 +638,8 @@ std::optional<std::string> ReadPredictionRequest(const std::string& folder) {
   if (!fs::exists(path)) return std::nullopt;
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
-    return ResolveInFolder(S(root["experiment"]), folder);
+    return ResolveInFolder(S(root["experiment"]), folder,
+                           S(root["written_in"]));
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1,
                      "malformed prediction result: " + e.msg);
@@ -631,6 +652,7 @@ std::string PredictionJson(const std::string& experiment,
                            const std::string& folder) {
   JsonWriter j;
   j.BeginObject()
+      .Field("written_in", AbsoluteFolder(folder))
       .Field("experiment", PathRelativeTo(experiment, folder))
       .Field("parameters_from", ".");
   j.Key("parameters_not_given").BeginArray();

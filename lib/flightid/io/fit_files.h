@@ -13,8 +13,10 @@
 //                      output the measured and model values and the residual
 //
 // Paths in fit.json are written relative to DIR and resolved against DIR when
-// read, so a moved folder, or a command run from another working directory,
-// finds the model and the experiment. Numbers are written to round-trip
+// read, so a command run from another working directory, or on a folder moved
+// together with its inputs, finds the model and the experiment; a folder moved
+// alone finds them where they were ("written_in", the absolute DIR of the
+// fit). Numbers are written to round-trip
 // exactly (JSON) or with 12 significant digits (CSV).
 //
 // Two small files of other commands live there too and are read here for the
@@ -60,8 +62,15 @@ std::string PredictionJson(const std::string& experiment,
                            const std::vector<OutputFit>& fits,
                            const std::string& folder);
 
-// `path` relative to `folder` (both made absolute first), and back.
+// `path` relative to `folder` (both made absolute first), and back. The
+// files write "written_in", the absolute folder they were written in: a path
+// that does not exist relative to `folder` (the folder was moved, the files
+// it names were not) resolves against `written_in` where it exists there.
 std::string PathRelativeTo(const std::string& path, const std::string& folder);
-std::string ResolveInFolder(const std::string& path, const std::string& folder);
+std::string ResolveInFolder(const std::string& path,
+                            const std::string& folder,
+                            const std::string& written_in = "");
+// `folder` made absolute and normal ("." for "").
+std::string AbsoluteFolder(const std::string& folder);
 
 }  // namespace flightid::io

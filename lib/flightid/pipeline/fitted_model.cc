@@ -1,6 +1,7 @@
 #include "flightid/pipeline/fitted_model.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "flightid/core/error.h"
@@ -44,6 +45,13 @@ FittedModel FittedModelOf(FitSummary fit,
 FittedModel LoadFittedModel(const std::string& folder) {
   FitSummary fit = io::ReadFitFolder(folder);
   const std::string model_file = fit.experiment.model_file;
+  std::error_code ec;
+  if (!std::filesystem::exists(model_file, ec)) {
+    throw InputError(folder + "/fit.json", 0, 0,
+                     "the model file of the fit, " + model_file +
+                         ", is neither there nor where the fit was written: "
+                         "put it back, or fit again");
+  }
   auto model = LoadModelFile(model_file);
   std::vector<std::string> notes;
   for (const auto& f : fit.files) {

@@ -218,6 +218,7 @@ std::string ValidationReport::FormatText() const {
 std::string ValidationReport::ToJson(const std::string& folder) const {
   JsonWriter j;
   j.BeginObject()
+      .Field("written_in", io::AbsoluteFolder(folder))
       .Field("reference", io::PathRelativeTo(reference_path, folder))
       .Field("fit", fit_dir)
       .Field("sigma_limit", sigma_limit)
