@@ -68,27 +68,18 @@ int RunLinearize(const LinearizeCommand& c,
     return kExitBadInput;
   }
   return Guarded("linearize", err, [&]() -> int {
-    std::shared_ptr<const CompiledModel> model;
-    std::vector<double> values, x, u;
-    std::string source = c.model, at = c.at;
-    if (!c.parameters.empty()) {
-      const FittedModel fitted = LoadFittedModel(c.parameters);
-      model = c.model.empty() ? fitted.model : LoadModelFile(c.model);
-      values = ParameterValuesFor(*model, fitted.fit);
-      if (source.empty()) source = fitted.fit.experiment.model_file;
-      source += " with the estimates of " + c.parameters;
-      if (at.empty()) {
-        const OperatingPoint point = OperatingPointOf(fitted);
-        x = point.x, u = point.u;
-        at = "the fit's operating point (" + point.description + ")";
-      }
-    } else {
-      model = LoadModelFile(c.model);
-      for (const auto& p : model->definition().parameters)
-        values.push_back(p.value);
+    const ModelAtValues m = LoadModelAtValues(c.model, c.parameters);
+    const CompiledModel& model = *m.model;
+    const std::string& source = m.description;
+    std::vector<double> x, u;
+    std::string at = c.at;
+    if (m.fitted && at.empty()) {
+      const OperatingPoint point = OperatingPointOf(*m.fitted);
+      x = point.x, u = point.u;
+      at = "the fit's operating point (" + point.description + ")";
     }
-    if (!c.at.empty()) ReadPoint(c.at, *model, &x, &u);
-    const StateSpaceModel ss = LinearizeModel(*model, values, x, u);
+    if (!c.at.empty()) ReadPoint(c.at, model, &x, &u);
+    const StateSpaceModel ss = LinearizeModel(model, m.values, x, u);
     std::string text = FormatStateSpace(
         ss, "linearization of " + source + " at " + at +
                 " (automatic differentiation: exact to rounding; SI units)");

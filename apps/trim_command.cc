@@ -55,35 +55,25 @@ int RunTrim(const TrimCommand& c, std::ostream& out, std::ostream& err) {
     options.hold = NameValues("hold", c.hold);
     options.free = SplitList(c.free);
     options.zero = SplitList(c.zero);
-    std::shared_ptr<const CompiledModel> model;
-    std::vector<double> values;
-    std::string source = c.model;
-    if (!c.parameters.empty()) {
-      const FittedModel fitted = LoadFittedModel(c.parameters);
-      model = c.model.empty() ? fitted.model : LoadModelFile(c.model);
-      values = ParameterValuesFor(*model, fitted.fit);
-      if (source.empty()) source = fitted.fit.experiment.model_file;
-      source += " with the estimates of " + c.parameters;
-    } else {
-      model = LoadModelFile(c.model);
-      for (const auto& p : model->definition().parameters)
-        values.push_back(p.value);
-    }
-    const TrimSummary t = TrimModel(*model, values, options);
+    const ModelAtValues m = LoadModelAtValues(c.model, c.parameters);
+    const CompiledModel& model = *m.model;
+    const std::vector<double>& values = m.values;
+    const std::string& source = m.description;
+    const TrimSummary t = TrimModel(model, values, options);
     out << "trim of " << source << " (" << t.iterations
         << " iterations): residual " << t.residual_norm << " (SI)\n"
-        << FormatTrim(*model, t);
+        << FormatTrim(model, t);
     if (!t.IsSolutionUsable()) {
       err << "flightid trim: " << t.message << "\n";
       return kExitFailure;
     }
     if (!c.operating_point.empty()) {
       WriteFilesAtomically(
-          {{c.operating_point, OperatingPointTable(*model, t, source)}});
+          {{c.operating_point, OperatingPointTable(model, t, source)}});
       out << "wrote " << c.operating_point << "\n";
     }
     if (c.linearize) {
-      const StateSpaceModel ss = LinearizeModel(*model, values, t.x, t.u);
+      const StateSpaceModel ss = LinearizeModel(model, values, t.x, t.u);
       out << "\n"
           << FormatModesText(AnalyzeStateSpaceModes(ss, source + " at trim"),
                              ModeReportOptions());

@@ -94,3 +94,7 @@ add_test(NAME apps/cli_bad_flag_value COMMAND bash -c "\"$0\" montecarlo x.yaml 
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # validate, report and predict on a fit's folder, moved and from another working directory.
 flightid_add_test(apps validate_report_command_test DEPS flightid_commands)
+# trim, linearize and simulate in C++: the written files checked against the model itself.
+flightid_add_test(apps model_commands_test DEPS flightid_commands)
+# design and batch in C++.
+flightid_add_test(apps design_batch_command_test DEPS flightid_commands)

@@ -83,7 +83,9 @@ bool MultisineDesignOptions::IsValid(std::string* why) const {
   };
   if (inputs.empty()) return fail("give the inputs to excite");
   if (!(f0_hz > 0 && f1_hz > f0_hz && std::isfinite(f1_hz)))
-    return fail("the band f0,f1 needs 0 < f0 < f1 (Hz)");
+    return fail("the band " + FormatNumber("%.6g", f0_hz) + "," +
+                FormatNumber("%.6g", f1_hz) +
+                " Hz needs 0 < f0 < f1: give the band as f0,f1");
   if (!(sample_rate_hz > 0) || !std::isfinite(sample_rate_hz))
     return fail("the sample rate must be positive (Hz)");
   if (!(f1_hz < sample_rate_hz / 2))
@@ -106,7 +108,7 @@ DesignSummary DesignManeuverInputs(const ManeuverSpec& m) {
 
 DesignSummary DesignMultisines(const MultisineDesignOptions& o) {
   std::string why;
-  if (!o.IsValid(&why)) throw InputError("design: " + why);
+  if (!o.IsValid(&why)) throw InputError(why);
   const std::optional<Unit> unit = ParseUnit(o.unit, &why);
   if (!unit) throw InputError("design: unit " + o.unit + ": " + why);
   SampleCount(o.period_s, o.sample_rate_hz);  // before the phase search

@@ -67,6 +67,24 @@ FittedModel LoadFittedModel(const std::string& folder) {
   return fitted;
 }
 
+ModelAtValues LoadModelAtValues(const std::string& model_file,
+                                const std::string& fit_folder) {
+  ModelAtValues m;
+  m.description = model_file;
+  if (fit_folder.empty()) {
+    m.model = LoadModelFile(model_file);
+    for (const auto& p : m.model->definition().parameters)
+      m.values.push_back(p.value);
+    return m;
+  }
+  m.fitted = LoadFittedModel(fit_folder);
+  m.model = model_file.empty() ? m.fitted->model : LoadModelFile(model_file);
+  m.values = ParameterValuesFor(*m.model, m.fitted->fit);
+  if (model_file.empty()) m.description = m.fitted->fit.experiment.model_file;
+  m.description += " with the estimates of " + fit_folder;
+  return m;
+}
+
 OperatingPoint OperatingPointOf(const FittedModel& f) {
   const CompiledModel& model = *f.model;
   const int n = model.num_states(), m = model.num_inputs();

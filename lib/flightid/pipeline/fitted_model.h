@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,21 @@ FittedModel FittedModelOf(FitSummary fit,
 // model file of the same aircraft.
 std::vector<double> ParameterValuesFor(const CompiledModel& model,
                                        const FitSummary& fit);
+
+// A model file at its own parameter values, or at a fit's estimates: what
+// `flightid trim`, `linearize` and `simulate` evaluate.
+struct ModelAtValues {
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<double> values;  // every model parameter, model order
+  // "<model file>" or "<model file> with the estimates of DIR".
+  std::string description;
+  std::optional<FittedModel> fitted;  // with a fit's folder
+};
+// `model_file` at its values; with `fit_folder`, at the fit's estimates
+// (ParameterValuesFor), the fit's own model file when `model_file` is empty.
+// Throws InputError as LoadModelFile and LoadFittedModel do.
+ModelAtValues LoadModelAtValues(const std::string& model_file,
+                                const std::string& fit_folder);
 
 // Where to linearize: zero for an affine (linear) model, whose linearization
 // is the same everywhere; else the trim nearest the data's mean flight
