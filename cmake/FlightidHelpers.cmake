@@ -1,6 +1,8 @@
-# flightid_add_library(<layer> SOURCES ... [DEPS ...] [INSTALL_INTERNAL])
+# flightid_add_library(<layer> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...] [INSTALL_INTERNAL])
 #   One static library per layer of lib/flightid/, target flightid_<layer>, alias flightid::<layer>.
-#   DEPS are PUBLIC: a PUBLIC link means "may include" (the layer order is in lib/flightid/README.md).
+#   DEPS are PUBLIC: what the layer's headers include (the layer order is in
+#   lib/flightid/README.md); PRIVATE_DEPS what only its sources include. A layer links exactly
+#   what it includes.
 #   The layer's headers are installed, but for its internal/ folder: those headers are the
 #   implementation's. INSTALL_INTERNAL installs them too, for a layer whose public templates
 #   include them (the SIMD kernels of models/ and simulate/): installed so the templates compile
@@ -8,7 +10,7 @@
 set(FLIGHTID_WARNINGS -Wall -Wextra -Wpedantic)
 
 function(flightid_add_library layer)
-  cmake_parse_arguments(ARG "INSTALL_INTERNAL" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL_INTERNAL" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target flightid_${layer})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(flightid::${layer} ALIAS ${target})
@@ -17,7 +19,7 @@ function(flightid_add_library layer)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${target} PRIVATE ${FLIGHTID_WARNINGS})
-  target_link_libraries(${target} PUBLIC ${ARG_DEPS})
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   install(TARGETS ${target} EXPORT flightidTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   if(ARG_INSTALL_INTERNAL)
     install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flightid/${layer}
@@ -29,7 +31,9 @@ function(flightid_add_library layer)
 endfunction()
 
 # flightid_add_test(<area> <file> [DEPS ...])
-#   Builds tests/<area>/<file>.cc with the seeded test main; CTest name <area>/<file>.
+#   Builds tests/<area>/<file>.cc with the seeded test main; CTest name <area>/<file>. Its
+#   ::testing::TempDir() is a folder of its own in the build tree (TEST_TMPDIR), so tests, and
+#   two builds tested at once, never share temporary files.
 function(flightid_add_test area file)
   cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
   set(target test_${area}_${file})
@@ -37,8 +41,10 @@ function(flightid_add_test area file)
   target_compile_options(${target} PRIVATE ${FLIGHTID_WARNINGS})
   target_link_libraries(${target} PRIVATE flightid_test_main ${ARG_DEPS})
   add_test(NAME ${area}/${file} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(temp ${CMAKE_CURRENT_BINARY_DIR}/tmp/${file})
+  file(MAKE_DIRECTORY ${temp})
   set_tests_properties(${area}/${file} PROPERTIES
-    ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${temp}/")
   if(ARG_LABELS)
     set_tests_properties(${area}/${file} PROPERTIES LABELS "${ARG_LABELS}")
   endif()

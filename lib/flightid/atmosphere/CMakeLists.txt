@@ -1,3 +1,3 @@
 flightid_add_library(atmosphere
   SOURCES standard_atmosphere.cc
-  DEPS flightid::core)
+  PRIVATE_DEPS flightid::core)

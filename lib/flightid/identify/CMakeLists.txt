@@ -3,5 +3,6 @@ flightid_add_library(identify
   # frequency-domain identification
   frequency_estimators.cc recursive_frequency_estimator.cc internal/frequency_core.cc
   internal/state_regressors.cc
-  DEPS flightid::models flightid::inputs flightid::simulate flightid::io Ceres::ceres
-       flightid::frequency flightid::trim)
+  DEPS flightid::core flightid::io flightid::models flightid::simulate flightid::frequency
+       Eigen3::Eigen Ceres::ceres
+  PRIVATE_DEPS flightid::inputs flightid::trim)

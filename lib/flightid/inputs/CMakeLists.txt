@@ -1,3 +1,3 @@
 flightid_add_library(inputs
   SOURCES signals.cc
-  DEPS flightid::core Ceres::ceres)
+  PRIVATE_DEPS Ceres::ceres)

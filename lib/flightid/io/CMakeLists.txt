@@ -1,3 +1,4 @@
 flightid_add_library(io
   SOURCES csv.cc experiment_file.cc fit_files.cc flight_log.cc input_file.cc model_file.cc parameter_table.cc state_space_file.cc ulog.cc yaml_reader.cc
-  DEPS flightid::core flightid::frames yaml-cpp)
+  DEPS flightid::core yaml-cpp
+  PRIVATE_DEPS flightid::frames)

@@ -1,3 +1,4 @@
 flightid_add_library(report
   SOURCES html_report.cc linear_report.cc mode_report.cc svg_plot.cc
-  DEPS flightid::modes flightid::identify flightid::validate)
+  DEPS flightid::core flightid::models flightid::modes flightid::validate
+  PRIVATE_DEPS flightid::identify)

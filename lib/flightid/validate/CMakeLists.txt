@@ -1,3 +1,4 @@
 flightid_add_library(validate
   SOURCES validation.cc
-  DEPS flightid::modes flightid::io)
+  DEPS flightid::core flightid::io flightid::modes Eigen3::Eigen
+  PRIVATE_DEPS flightid::models)
