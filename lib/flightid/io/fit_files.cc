@@ -25,25 +25,25 @@ std::string PathRelativeTo(const std::string& path, const std::string& folder) {
   return relative.empty() ? p.string() : relative.string();
 }
 
-std::string ResolveInFolder(const std::string& path,
-                            const std::string& folder,
-                            const std::string& written_in) {
-  if (path.empty() || fs::path(path).is_absolute()) return path;
-  const std::string here = (fs::path(folder.empty() ? "." : folder) / path)
-                               .lexically_normal()
-                               .string();
-  std::error_code ec;
-  if (written_in.empty() || fs::exists(here, ec)) return here;
-  const std::string there =
-      (fs::path(written_in) / path).lexically_normal().string();
-  return fs::exists(there, ec) ? there : here;
-}
-
 std::string AbsoluteFolder(const std::string& folder) {
   std::error_code ec;
   return fs::absolute(folder.empty() ? "." : folder, ec)
       .lexically_normal()
       .string();
+}
+
+std::string ResolveInFolder(const std::string& path,
+                            const std::string& folder,
+                            const std::string& written_in) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  // Absolute, so what a report prints names the file from anywhere.
+  std::error_code ec;
+  const std::string here =
+      (fs::path(AbsoluteFolder(folder)) / path).lexically_normal().string();
+  if (written_in.empty() || fs::exists(here, ec)) return here;
+  const std::string there =
+      (fs::path(written_in) / path).lexically_normal().string();
+  return fs::exists(there, ec) ? there : here;
 }
 
 namespace {

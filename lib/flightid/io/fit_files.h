@@ -66,6 +66,7 @@ std::string PredictionJson(const std::string& experiment,
 // files write "written_in", the absolute folder they were written in: a path
 // that does not exist relative to `folder` (the folder was moved, the files
 // it names were not) resolves against `written_in` where it exists there.
+// The resolved path is absolute.
 std::string PathRelativeTo(const std::string& path, const std::string& folder);
 std::string ResolveInFolder(const std::string& path,
                             const std::string& folder,

@@ -1,6 +1,7 @@
 #include "flightid/report/html_report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -20,6 +21,22 @@ const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c",
 // A number in a table cell: "&ndash;" where there is none.
 std::string Num(double v, const char* f = "%.4g") {
   return std::isfinite(v) ? FormatNumber(f, v) : "&ndash;";
+}
+
+// A mode's natural frequency, damping ratio and inverse time constant, each
+// as "value <plus_minus> sigma"; `none` for the first two of a real mode.
+std::array<std::string, 3> ModeCells(const ModeWithUncertainty& m,
+                                     const std::string& plus_minus,
+                                     const std::string& none) {
+  const ModeCharacteristics& c = m.mode.characteristics;
+  auto with_sigma = [&](double value, double sigma) {
+    return Num(value) + plus_minus + Num(sigma, "%.2g");
+  };
+  return {
+      c.oscillatory ? with_sigma(c.natural_frequency, m.natural_frequency_sigma)
+                    : none,
+      c.oscillatory ? with_sigma(c.damping_ratio, m.damping_ratio_sigma) : none,
+      with_sigma(c.inverse_time_constant, m.inverse_time_constant_sigma)};
 }
 
 std::string CorrelationColor(double r) {
@@ -176,19 +193,10 @@ class ReportWriter {
             "<th>&omega;<sub>n</sub> (rad/s)</th><th>&zeta; (-)</th><th>1/"
             "&tau; (1/s)</th></tr>";
       for (const auto& m : in_.modes->modes) {
-        const ModeCharacteristics& c = m.mode.characteristics;
-        const bool osc = c.oscillatory;
+        const auto cells = ModeCells(m, " &plusmn; ", "&ndash;");
         h_ << "<tr><td class=\"l\">" << HtmlEscape(DisplayName(m.mode.kind))
-           << "</td><td>"
-           << (osc ? Num(c.natural_frequency) + " &plusmn; " +
-                         Num(m.natural_frequency_sigma, "%.2g")
-                   : "&ndash;")
-           << "</td><td>"
-           << (osc ? Num(c.damping_ratio) + " &plusmn; " +
-                         Num(m.damping_ratio_sigma, "%.2g")
-                   : "&ndash;")
-           << "</td><td>" << Num(c.inverse_time_constant) << " &plusmn; "
-           << Num(m.inverse_time_constant_sigma, "%.2g") << "</td></tr>";
+           << "</td><td>" << cells[0] << "</td><td>" << cells[1] << "</td><td>"
+           << cells[2] << "</td></tr>";
       }
       h_ << "</table>";
     }
@@ -605,31 +613,16 @@ class ReportWriter {
            "|\n|---|---|---|---|\n";
     for (const auto& m : in_.modes->modes) {
       const ModeCharacteristics& c = m.mode.characteristics;
-      const bool osc = c.oscillatory;
       const std::string kind = DisplayName(m.mode.kind);
+      const auto html = ModeCells(m, " &plusmn; ", "&ndash;");
+      const auto md = ModeCells(m, " ± ", "-");
       h_ << "<tr><td class=\"l\">" << HtmlEscape(kind) << "</td><td>"
          << Num(c.eigenvalue.real())
-         << (osc ? " &plusmn; " + Num(c.eigenvalue.imag()) + "j" : "")
-         << "</td><td>"
-         << (osc ? Num(c.natural_frequency) + " &plusmn; " +
-                       Num(m.natural_frequency_sigma, "%.2g")
-                 : "&ndash;")
-         << "</td><td>"
-         << (osc ? Num(c.damping_ratio) + " &plusmn; " +
-                       Num(m.damping_ratio_sigma, "%.2g")
-                 : "&ndash;")
-         << "</td><td>" << Num(c.inverse_time_constant) << " &plusmn; "
-         << Num(m.inverse_time_constant_sigma, "%.2g") << "</td></tr>";
-      md_ << "| " << MdEscape(kind) << " | "
-          << (osc ? Num(c.natural_frequency) + " ± " +
-                        Num(m.natural_frequency_sigma, "%.2g")
-                  : "-")
-          << " | "
-          << (osc ? Num(c.damping_ratio) + " ± " +
-                        Num(m.damping_ratio_sigma, "%.2g")
-                  : "-")
-          << " | " << Num(c.inverse_time_constant) << " ± "
-          << Num(m.inverse_time_constant_sigma, "%.2g") << " |\n";
+         << (c.oscillatory ? " &plusmn; " + Num(c.eigenvalue.imag()) + "j" : "")
+         << "</td><td>" << html[0] << "</td><td>" << html[1] << "</td><td>"
+         << html[2] << "</td></tr>";
+      md_ << "| " << MdEscape(kind) << " | " << md[0] << " | " << md[1] << " | "
+          << md[2] << " |\n";
     }
     h_ << "</table><p class=\"small\">Linearized at "
        << HtmlEscape(in_.modes->linear.description)
