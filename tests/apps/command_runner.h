@@ -10,7 +10,7 @@
 
 #include "test_util.h"
 
-namespace flightid::apps::testing {
+namespace flightid::testing {
 
 struct Ran {
   int code = -1;
@@ -54,4 +54,4 @@ class ScopedWorkingDirectory {
   std::filesystem::path previous_;
 };
 
-}  // namespace flightid::apps::testing
+}  // namespace flightid::testing

@@ -24,7 +24,8 @@ Dimension Dimension::Power(int e) const {
   return {length * e, mass * e, time * e, temperature * e};
 }
 
-std::string Dimension::SiUnit() const {
+std::string UnitSymbol(
+    std::initializer_list<std::pair<const char*, int>> factors) {
   std::string numerator, denominator;
   auto add = [](std::string* s, const char* symbol, int exponent) {
     if (exponent == 0) return;
@@ -32,15 +33,18 @@ std::string Dimension::SiUnit() const {
     *s += symbol;
     if (exponent != 1) *s += "^" + std::to_string(exponent);
   };
-  const std::pair<const char*, int> parts[] = {
-      {"kg", mass}, {"m", length}, {"K", temperature}, {"s", time}};
-  for (const auto& [symbol, e] : parts)
+  for (const auto& [symbol, e] : factors)
     add(e > 0 ? &numerator : &denominator, symbol, std::abs(e));
   if (numerator.empty() && denominator.empty()) return "-";
   if (numerator.empty()) numerator = "1";
   if (denominator.empty()) return numerator;
   const bool compound = denominator.find('*') != std::string::npos;
   return numerator + "/" + (compound ? "(" + denominator + ")" : denominator);
+}
+
+std::string Dimension::SiUnit() const {
+  return UnitSymbol(
+      {{"kg", mass}, {"m", length}, {"K", temperature}, {"s", time}});
 }
 
 namespace {

@@ -8,9 +8,11 @@
 // m/s^2, the flight-test meaning of "g"), not the gram.
 #pragma once
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace flightid {
 
@@ -30,6 +32,12 @@ struct Dimension {
   // The SI unit of this dimension, e.g. "m/s^2", "kg*m^2", "1/s", "-".
   std::string SiUnit() const;
 };
+
+// Unit symbols with exponents written as SI prints them: {{"kg", 1}, {"m", 1},
+// {"s", -2}} -> "kg*m/s^2"; {{"s", -1}} -> "1/s"; nothing -> "-"; a
+// compound denominator in parentheses.
+std::string UnitSymbol(
+    std::initializer_list<std::pair<const char*, int>> factors);
 
 struct Unit {
   double to_si = 1.0;  // value_si = value * to_si

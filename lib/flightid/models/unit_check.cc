@@ -40,26 +40,12 @@ const Quantity kSecond{dim::kTime, 0};
 
 // SI symbols, rad among them: "kg*m/s^2", "rad/s^2", "1/rad", "-".
 std::string Text(const Quantity& q) {
-  std::string numerator, denominator;
-  auto add = [](std::string* s, const char* symbol, int exponent) {
-    if (exponent == 0) return;
-    if (!s->empty()) *s += "*";
-    *s += symbol;
-    if (exponent != 1) *s += "^" + std::to_string(exponent);
-  };
   const Dimension& d = q.dimension;
-  const std::pair<const char*, int> parts[] = {{"kg", d.mass},
-                                               {"m", d.length},
-                                               {"K", d.temperature},
-                                               {"rad", q.angle},
-                                               {"s", d.time}};
-  for (const auto& [symbol, e] : parts)
-    add(e > 0 ? &numerator : &denominator, symbol, std::abs(e));
-  if (numerator.empty() && denominator.empty()) return "-";
-  if (numerator.empty()) numerator = "1";
-  if (denominator.empty()) return numerator;
-  const bool compound = denominator.find('*') != std::string::npos;
-  return numerator + "/" + (compound ? "(" + denominator + ")" : denominator);
+  return UnitSymbol({{"kg", d.mass},
+                     {"m", d.length},
+                     {"K", d.temperature},
+                     {"rad", q.angle},
+                     {"s", d.time}});
 }
 
 // A term of a sum whose terms do not all conform, not yet judged: it gives
