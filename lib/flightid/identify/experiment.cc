@@ -518,6 +518,24 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
           "time does not increase (duplicate or decreasing stamps) on " +
               at.text);
     }
+    // A channel shifted by as much as the record is long takes none of its
+    // samples from the data: Interpolate holds the end values beyond the
+    // record, so the channel would be a constant (1e308 s, or ms given as s).
+    const double record_s = t_all[rows.back()] - t_all[rows.front()];
+    for (const ChannelSpec& c : spec.channels) {
+      // An estimated shift starts at c.shift; its bounds only limit the
+      // search.
+      if (!(std::abs(c.shift) < record_s)) {
+        throw InputError(
+            spec.path, c.line, 0,
+            "channel " + c.model_name + ": a time shift of " +
+                Seconds(c.shift) + (c.estimate_shift ? " (the start)" : "") +
+                " is not shorter than the record of segment " + d.name + " (" +
+                Seconds(record_s) +
+                "), so no sample would come from the data; give the shift "
+                "in s, shorter than the record");
+      }
+    }
     std::vector<double> steps;
     for (size_t k = 1; k < rows.size(); ++k)
       steps.push_back(t_all[rows[k]] - t_all[rows[k - 1]]);
