@@ -1,6 +1,9 @@
 #include "flightid/simulate/maneuver_file.h"
 
+#include <cmath>
+
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/io/experiment_file.h"
 #include "flightid/io/yaml_reader.h"
 
@@ -38,6 +41,18 @@ class ManeuverReader : public io::YamlReader {
       Fail(root["duration"], "duration must be positive (s)");
     if (!(m.sample_rate > 0))
       Fail(root["sample_rate"], "sample_rate must be positive (Hz)");
+    // Refused before anything is sampled: the limit of `flightid design`
+    // (pipeline/design_pipeline.cc), 10^7 samples (55 h at 50 Hz).
+    constexpr double kMaxSamples = 1e7;
+    const double samples = std::floor(m.duration * m.sample_rate + 1e-9) + 1;
+    if (!(samples <= kMaxSamples)) {
+      Fail(root["duration"] ? root["duration"] : root["sample_rate"],
+           FormatNumber("%.3g", samples) + " samples (" +
+               FormatNumber("%.6g", m.duration) + " s at " +
+               FormatNumber("%.6g", m.sample_rate) +
+               " Hz) are over the limit of 1e+07: shorten the duration or "
+               "lower the sample_rate");
+    }
     sample_rate_ = m.sample_rate;
     if (const YAML::Node x0 = root["initial_state"]) {
       if (!x0.IsMap())
