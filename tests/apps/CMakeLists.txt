@@ -98,3 +98,8 @@ flightid_add_test(apps validate_report_command_test DEPS flightid_commands)
 flightid_add_test(apps model_commands_test DEPS flightid_commands)
 # design and batch in C++.
 flightid_add_test(apps design_batch_command_test DEPS flightid_commands)
+# Issue 21: 46 free parameters through multiple shooting (tests/data/many_parameters) end in exit 0
+# or 1 (here 1: five iterations do not converge), with the fit's folder written and readable, not
+# in SIGFPE or SIGABRT.
+add_test(NAME apps/cli_fit_many_parameters COMMAND bash -c "rm -rf many_parameters && \"$0\" fit \"$1/tests/data/many_parameters/experiment.yaml\" --out=many_parameters > many_parameters.txt; code=$?; [ $code -le 1 ] && grep -q 'multiple shooting: 4 pieces' many_parameters.txt && \"$0\" report many_parameters > /dev/null" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -9,9 +9,52 @@
 #include <utility>
 
 #include "flightid/core/format.h"
+#include "flightid/identify/fit_metrics.h"
 #include "flightid/identify/internal/output_error_core.h"
 
 namespace flightid::internal {
+namespace {
+
+// The result over the experiment's segments, as the pipeline and the fit's
+// files expect it: a segment's model outputs are its pieces' joined (where
+// two pieces share a sample, the later piece's, from its estimated initial
+// state), and the fit metrics are those of the joined outputs against the data
+// (shifted by the estimated shifts). The initial states of the pieces stay
+// among the estimates.
+void JoinPieces(const Experiment& e,
+                const std::vector<int>& segment_of_piece,
+                FitSummary* s) {
+  if (s->segments.size() != segment_of_piece.size()) return;  // a failure
+  std::vector<SegmentTimeHistory> joined(e.segments.size());
+  std::vector<Eigen::MatrixXd> model_outputs(e.segments.size());
+  std::vector<int> filled(e.segments.size(), 0);
+  for (size_t g = 0; g < e.segments.size(); ++g) {
+    model_outputs[g].resize(e.segments[g].samples(),
+                            static_cast<Eigen::Index>(s->output_names.size()));
+    joined[g].name = e.segments[g].name;
+  }
+  for (size_t k = 0; k < segment_of_piece.size(); ++k) {
+    const size_t g = static_cast<size_t>(segment_of_piece[k]);
+    const Eigen::MatrixXd& piece = s->segments[k].model;
+    const int first = filled[g] == 0 ? 0 : filled[g] - 1;  // the shared one
+    model_outputs[g].middleRows(first, piece.rows()) = piece;
+    filled[g] = first + static_cast<int>(piece.rows());
+  }
+  ParameterSet shifts;
+  for (const auto& est : s->estimates) {
+    if (est.kind == ParameterKind::kShift) shifts.Add(est);
+  }
+  const Experiment shifted = e.shifts.empty()
+                                 ? Experiment()
+                                 : WithShiftsApplied(e, ShiftValues(e, shifts));
+  s->fits = ComputeFitMetrics(e.shifts.empty() ? e : shifted, model_outputs,
+                              s->output_names, s->output_units);
+  for (size_t g = 0; g < e.segments.size(); ++g)
+    joined[g].model = std::move(model_outputs[g]);
+  s->segments = std::move(joined);
+}
+
+}  // namespace
 
 FitSummary MultipleShootingFit(const Experiment& e,
                                const ParameterSet& start,
@@ -26,6 +69,7 @@ FitSummary MultipleShootingFit(const Experiment& e,
   pieces.notes = e.notes;
   pieces.shifts = e.shifts;
   Continuity continuity;
+  std::vector<int> segment_of_piece;
   const int n = e.model->num_states();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
   Eigen::VectorXi count = Eigen::VectorXi::Zero(n);
@@ -34,7 +78,10 @@ FitSummary MultipleShootingFit(const Experiment& e,
         5, static_cast<int>(std::lround(options.shooting_interval_s / seg.dt)));
     int first_piece = -1;
     for (int begin = 0; begin + 2 < seg.samples(); begin += length) {
-      const int end = std::min(begin + length, seg.samples() - 1);
+      int end = std::min(begin + length, seg.samples() - 1);
+      // A tail too short for a piece of its own (3 samples) joins the last
+      // piece: every sample is in a piece.
+      if (seg.samples() - 1 - end < 2) end = seg.samples() - 1;
       Segment p;
       p.name = seg.name + "#" + std::to_string(begin);
       p.file = seg.file;
@@ -66,6 +113,7 @@ FitSummary MultipleShootingFit(const Experiment& e,
       if (first_piece >= 0) continuity.pairs.push_back({index - 1, index});
       first_piece = first_piece < 0 ? index : first_piece;
       pieces.segments.push_back(std::move(p));
+      segment_of_piece.push_back(static_cast<int>(&seg - e.segments.data()));
       if (end == seg.samples() - 1) break;
     }
     for (int i = 0; i < n && seg.measured_states.rows() > 0; ++i) {
@@ -93,6 +141,9 @@ FitSummary MultipleShootingFit(const Experiment& e,
   }
   FitSummary s =
       EstimateOutputErrorCore(pieces, start, options, continuity, uncertainty);
+  // The result (with uncertainty) is over the experiment's segments; a start
+  // for plain output error keeps its pieces.
+  if (uncertainty) JoinPieces(e, segment_of_piece, &s);
   s.warnings.insert(
       s.warnings.begin(),
       "multiple shooting: " + std::to_string(pieces.segments.size()) +

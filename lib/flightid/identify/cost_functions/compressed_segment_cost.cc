@@ -50,6 +50,10 @@ class NormalSums : public SampleRows {
   }
 
   void Flush() {
+    // Nothing since the last block (a segment a multiple of block_ long):
+    // a rank update of depth 0 would divide by zero in Eigen's blocking
+    // heuristic (SIGFPE past 45 unknowns).
+    if (filled_ == 0) return;
     for (int j = 0; j < ny_; ++j) {
       const auto G = G_[static_cast<size_t>(j)].leftCols(filled_);
       const auto r = r_[static_cast<size_t>(j)].head(filled_);
