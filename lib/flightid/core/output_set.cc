@@ -16,6 +16,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -23,6 +24,7 @@
 
 #include "flightid/core/cleanup_on_signal.h"
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/core/sha256.h"
 
 namespace flightid {
@@ -426,15 +428,20 @@ struct InputFile {
   struct stat st;
 };
 
-std::vector<InputFile> StatInputs(const std::vector<std::string>& inputs) {
+// The inputs of the options and every file the process has read
+// (inputs_read.h).
+std::vector<InputFile> StatInputs(const std::vector<std::string>& listed) {
+  std::vector<std::string> inputs = listed;
+  for (std::string& read : InputsRead()) inputs.push_back(std::move(read));
   std::vector<InputFile> found;
+  std::set<std::pair<dev_t, ino_t>> seen;
   for (const std::string& given : inputs) {
     InputFile in;
     in.given = given;
     if (::stat(given.c_str(), &in.st) != 0) continue;
     std::error_code ec;
     in.canonical = fs::canonical(given, ec).string();
-    if (ec) continue;
+    if (ec || !seen.insert({in.st.st_dev, in.st.st_ino}).second) continue;
     found.push_back(in);
   }
   return found;
@@ -448,6 +455,18 @@ bool IsInside(const std::string& path, const std::string& folder) {
 
 bool SameFile(const struct stat& a, const struct stat& b) {
   return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+// The input (listed, or read by the process since the folder was opened) that
+// `path` is, or nullptr.
+std::optional<InputFile> InputAt(const std::string& path,
+                                 const std::vector<std::string>& listed) {
+  struct stat st;
+  if (!Lstat(path, &st)) return std::nullopt;
+  for (const InputFile& in : StatInputs(listed)) {
+    if (SameFile(in.st, st)) return in;
+  }
+  return std::nullopt;
 }
 
 bool ValidSetName(const std::string& name) {
@@ -784,7 +803,8 @@ void OutputFolder::Write(const std::string& name, std::string_view contents) {
                          "not starting with '.')");
   }
   if (std::find(inputs_inside_.begin(), inputs_inside_.end(), name) !=
-      inputs_inside_.end()) {
+          inputs_inside_.end() ||
+      InputAt(dir_ + "/" + name, options_.inputs)) {
     throw InputError(Label(), 0, 0,
                      "writing " + name + " would replace the input " + name +
                          "; choose another output folder");
@@ -811,7 +831,8 @@ void OutputFolder::Drop(const std::string& name) {
     throw std::logic_error("OutputFolder::Drop needs Mode::kAmend");
   }
   if (std::find(inputs_inside_.begin(), inputs_inside_.end(), name) !=
-      inputs_inside_.end()) {
+          inputs_inside_.end() ||
+      InputAt(dir_ + "/" + name, options_.inputs)) {
     throw InputError(Label(), 0, 0,
                      "dropping " + name + " would delete the input " + name +
                          "; choose another output folder");
@@ -1167,8 +1188,17 @@ void OutputFiles::Commit() {
   }
   {
     CleanupGate gate;
-    // What each path is now (something may have appeared since the check).
+    // What each path is now (something may have appeared since the check),
+    // and whether it is a file read since.
     for (const Target& t : targets_) {
+      if (const std::optional<InputFile> in =
+              InputAt(t.path, options_.inputs)) {
+        const std::string label =
+            t.flag.empty() ? t.given : t.flag + "=" + t.given;
+        throw InputError(label, 0, 0,
+                         "is the input " + in->given +
+                             " (the same file); choose another output path");
+      }
       struct stat st;
       if (Lstat(t.path, &st) && !S_ISREG(st.st_mode)) {
         const std::string label =
@@ -1204,6 +1234,17 @@ void WriteFilesAtomically(
   for (const auto& [path, contents] : files) paths.push_back({path, ""});
   OutputFiles out(paths, OutputSetOptions());
   for (const auto& [path, contents] : files) out.Write(path, contents);
+  out.Commit();
+}
+
+void WriteOutputFiles(const std::string& command,
+                      const std::vector<OutputFileContents>& files) {
+  std::vector<std::pair<std::string, std::string>> paths;
+  for (const OutputFileContents& f : files) paths.push_back({f.path, f.flag});
+  OutputSetOptions options;
+  options.command = command;
+  OutputFiles out(paths, options);
+  for (const OutputFileContents& f : files) out.Write(f.path, f.contents);
   out.Commit();
 }
 

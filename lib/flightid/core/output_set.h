@@ -129,7 +129,8 @@ struct OutputSetOptions {
   // "--out=DIR". Empty: messages name the path alone.
   std::string flag;
   // Files and folders the command reads (as given; missing ones are
-  // ignored). An output may not be, hold, or lie inside one of them.
+  // ignored). An output may not be, hold, or lie inside one of them, nor
+  // inside any file the process has read (inputs_read.h), listed or not.
   std::vector<std::string> inputs;
   // Names a folder without a record may hold and still be replaced as the
   // output of an earlier flightid, e.g. {"fit.json", "estimates.csv",
@@ -247,10 +248,26 @@ class OutputFiles {
   bool committed_ = false;
 };
 
-// Today's one-call form: OutputFiles with default options (no inputs, no
-// flags). Creates missing parent folders.
+// The one-call form without flags: OutputFiles with default options (the
+// inputs are the files the process has read). Creates missing parent folders.
 void WriteFilesAtomically(
     const std::vector<std::pair<std::string, std::string>>& files);
+
+// A file a command writes: its path, the flag that named it ("" for none,
+// e.g. the truth file beside --log=x.csv) and its contents.
+struct OutputFileContents {
+  std::string path;
+  std::string flag;
+  std::string contents;
+};
+
+// The files of `command` as one OutputFiles transaction: all paths checked
+// (and refused, naming the flag, when one is a device, a FIFO, a file inside a
+// flightid output folder, or an input: any file the process has read,
+// inputs_read.h) and locked before any is written, then each renamed into
+// place. Creates missing parent folders.
+void WriteOutputFiles(const std::string& command,
+                      const std::vector<OutputFileContents>& files);
 
 struct OutputSetFile {
   std::string name;

@@ -1,5 +1,6 @@
 #include "flightid/io/fit_files.h"
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -8,7 +9,9 @@
 
 #include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/core/json_writer.h"
+#include "flightid/core/output_set.h"
 #include "flightid/io/flight_log.h"
 
 namespace flightid::io {
@@ -552,7 +555,12 @@ FitSummary ReadFitJson(const std::string& folder) {
   const std::string path = folder + "/fit.json";
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
-    return ParseFitJson(root, folder);
+    FitSummary fit = ParseFitJson(root, folder);
+    // The files the fit was made from are inputs of whatever is made from
+    // it: no output of validate, predict, report, batch, simulate
+    // --parameters, ... may replace them (flightid/core/inputs_read.h).
+    for (const auto& f : fit.files) NoteInputRead(f.path);
+    return fit;
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1,
                      "malformed fit result: " + e.msg);
@@ -560,6 +568,12 @@ FitSummary ReadFitJson(const std::string& folder) {
 }
 
 FitSummary ReadFitFolder(const std::string& folder) {
+  // A folder with the record of its set (flightid/core/output_set.h) must
+  // match it: no file missing or of another size (a folder of a flightid
+  // that wrote no record is read as it is).
+  struct stat st;
+  if (::stat((folder + "/" + kOutputSetRecordName).c_str(), &st) == 0)
+    OpenOutputFolder(folder, {"fit.json", "timehistories.csv"});
   FitSummary s = ReadFitJson(folder);
   const std::string path = folder + "/timehistories.csv";
   const FlightLog th = ReadFlightLog(path);

@@ -11,6 +11,7 @@
 #include <new>
 
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 
 namespace flightid::io {
 
@@ -162,6 +163,7 @@ InputFile::InputFile(const std::string& path,
     RefuseKind(path, opened.st_mode);
   }
   size_ = static_cast<uint64_t>(opened.st_size);
+  NoteInputRead(path);
   if (size_ > max_bytes_) {
     ::close(fd_);
     fd_ = -1;

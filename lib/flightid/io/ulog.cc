@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/frames/rotations.h"
 
 namespace flightid::io {
@@ -1160,6 +1161,7 @@ ULogFile ReadULog(const std::string& path, const ULogReadOptions& options) {
     int fd;
     ~FdCloser() { ::close(fd); }
   } closer{fd};
+  NoteInputRead(path);
   struct stat st;
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     throw InputError(path, 0, 0,

@@ -1,0 +1,23 @@
+// The files this process has read. Every reader of io/ notes the file it opens
+// (io::InputFile, the ULog reader, the batch manifest), and every output set
+// (output_set.h) treats the files noted as inputs, besides those its options
+// list: no command can replace, or write into a folder that holds, a file it
+// has read, whether or not it remembered to name that file. The list lives as
+// long as the process (a `batch` run, a Python session): an output is refused
+// that would replace any file read before it.
+//
+// Thread safety: both functions may be called from any thread.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace flightid {
+
+// Notes `path` (as given; made absolute against the current folder now).
+void NoteInputRead(const std::string& path);
+
+// The files noted so far, absolute, each once, in the order first noted.
+std::vector<std::string> InputsRead();
+
+}  // namespace flightid
