@@ -7,8 +7,8 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
+#include "flightid/core/output_set.h"
 #include "flightid/pipeline/batch_pipeline.h"
 
 DEFINE_int32(jobs, 0, "Fits run at once (0: one per core).");
@@ -38,12 +38,19 @@ int RunBatch(const BatchCommand& c, std::ostream& out, std::ostream& err) {
                          "' is not i/n with 0 <= i < n");
       }
     }
-    const BatchSummary summary =
-        RunBatch(ReadManifest(c.manifest), options,
-                 [&](size_t done, size_t total, const BatchRow& row) {
-                   err << "\r[" << done << "/" << total << "] "
-                       << row.experiment << std::string(8, ' ') << std::flush;
-                 });
+    const std::vector<BatchRow> rows = ReadManifest(c.manifest);
+    // The summary's path checked and locked before the fits (checked again
+    // against every file read when it is written).
+    const std::string path =
+        !c.summary.empty() ? c.summary : BatchSummaryPath(c.manifest, options);
+    OutputSetOptions o;
+    o.command = "batch";
+    OutputFiles summary_file({{path, c.summary.empty() ? "" : "--summary"}}, o);
+    const BatchSummary summary = RunBatch(
+        rows, options, [&](size_t done, size_t total, const BatchRow& row) {
+          err << "\r[" << done << "/" << total << "] " << row.experiment
+              << std::string(8, ' ') << std::flush;
+        });
     err << "\n";
     for (const auto& r : summary.rows) {
       std::string text = r.text;
@@ -51,9 +58,8 @@ int RunBatch(const BatchCommand& c, std::ostream& out, std::ostream& err) {
       out << r.row.experiment << " -> " << r.row.out << ": " << text << "\n";
     }
     out << summary.table;
-    const std::string path =
-        !c.summary.empty() ? c.summary : BatchSummaryPath(c.manifest, options);
-    WriteFilesAtomically({{path, summary.csv}});
+    summary_file.Write(path, summary.csv);
+    summary_file.Commit();
     out << summary.rows.size() << " rows (shard " << options.shard << "/"
         << options.shards << "), " << summary.failed()
         << " failed or not converged; wrote " << path << "\n";

@@ -14,8 +14,8 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
+#include "flightid/core/output_set.h"
 #include "flightid/pipeline/design_pipeline.h"
 
 DEFINE_string(signals,
@@ -69,7 +69,7 @@ int RunDesign(const DesignCommand& c, std::ostream& out, std::ostream& err) {
       o.minimize_peak_factor = c.phases == "minimized";
       design = DesignMultisines(o);
     }
-    WriteFilesAtomically({{c.signals, design.Csv()}});
+    WriteOutputFiles("design", {{c.signals, "--signals", design.Csv()}});
     out << design.Report() << "wrote " << c.signals << "\n";
     return kExitOk;
   });

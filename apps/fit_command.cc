@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 #include "command.h"
 #include "commands.h"
@@ -39,6 +40,10 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
   }
   return Guarded("fit", err, [&]() -> int {
     const Experiment experiment = LoadExperiment(c.experiment);
+    // Opened once the inputs are read (they are then refused as outputs) and
+    // before the fit (a refusal costs nothing).
+    std::unique_ptr<OutputFolder> folder;
+    if (!c.out.empty()) folder = OpenFitFolder(c.out);
     FitPipelineOptions options;
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
@@ -47,7 +52,7 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
         CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine();
     const FittedModel fitted =
         FittedModelOf(std::move(summary), experiment.model, c.out);
-    if (!c.out.empty()) WriteFitFolder(fitted, c.report);
+    if (folder) WriteFitFolder(fitted, c.report, folder.get());
     const FitSummary& fit = fitted.fit;
     out << (c.quiet ? fit.BriefReport() + "\n" : fit.log + fit.FullReport());
     if (!c.out.empty() && !c.quiet)

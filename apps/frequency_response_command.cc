@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "commands.h"
 #include "flightid/core/error.h"
 #include "flightid/core/output_set.h"
+#include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/frequency_response_pipeline.h"
 
 DEFINE_string(fr_out,
@@ -84,16 +86,29 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
     std::string why;
     if (!options.IsValid(&why)) throw InputError(why);
     const Experiment experiment = LoadExperiment(c.experiment);
+    // DIR's set (a fit's folder, or a folder of its own) amended with the
+    // responses: opened once the inputs are read, before the estimation.
+    std::unique_ptr<OutputFolder> folder;
+    if (!c.out.empty()) {
+      OutputSetOptions o;
+      o.command = "frequency-response";
+      o.flag = "--fr_out";
+      o.earlier_names = FitFolderNames();
+      folder =
+          std::make_unique<OutputFolder>(c.out, o, OutputFolder::Mode::kAmend);
+    }
     ResponseData data = ResponseData::Of(experiment);
     const FrequencyResponseSummary s =
         EstimateFrequencyResponses(data, options);
     out << s.FormatText();
-    if (!c.out.empty()) {
-      std::vector<std::pair<std::string, std::string>> files = {
-          {c.out + "/frequency_response.csv", s.Csv()}};
-      if (s.equivalent)
-        files.push_back({c.out + "/equivalent_system.csv", s.EquivalentCsv()});
-      WriteFilesAtomically(files);
+    if (folder) {
+      folder->Write("frequency_response.csv", s.Csv());
+      if (s.equivalent) {
+        folder->Write("equivalent_system.csv", s.EquivalentCsv());
+      } else {
+        folder->Drop("equivalent_system.csv");  // of an earlier request
+      }
+      folder->Commit();
       out << "wrote " << c.out << "/frequency_response.csv"
           << (s.equivalent ? ", equivalent_system.csv" : "") << "\n";
     }

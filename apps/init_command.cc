@@ -46,7 +46,9 @@ int RunInit(const InitCommand& c, std::ostream& out, std::ostream& err) {
                        "--experiment=<new file>, or remove it)");
     }
     const InitSummary summary = InitExperiment(options);
-    WriteFilesAtomically({{options.experiment, summary.yaml}});
+    WriteOutputFiles(
+        "init", {{options.experiment,
+                  c.experiment.empty() ? "" : "--experiment", summary.yaml}});
     out << "wrote " << options.experiment << ": time column '"
         << summary.time_column << "', " << summary.segments << " segment"
         << (summary.segments == 1 ? "" : "s") << ", " << summary.channels.size()

@@ -11,9 +11,9 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
+#include "flightid/core/output_set.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/io/state_space_file.h"
@@ -89,8 +89,9 @@ int RunLinearize(const LinearizeCommand& c,
       text += std::string("\n(no aircraft blocks: ") + e.what() + ")\n";
     }
     if (!c.state_space.empty()) {
-      WriteFilesAtomically(
-          {{c.state_space,
+      WriteOutputFiles(
+          "linearize",
+          {{c.state_space, "--state_space",
             io::FormatStateSpaceFile(ss, "linearization of " + source + " at " +
                                              at + " (flightid linearize)")}});
       text += "\nwrote " + c.state_space + "\n";

@@ -2,11 +2,14 @@
 // folder.
 #include <gflags/gflags.h>
 
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
+#include "flightid/core/output_set.h"
+#include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/report_pipeline.h"
 
 DEFINE_string(html,
@@ -29,8 +32,26 @@ int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
     if (md.size() > 5 && md.compare(md.size() - 5, 5, ".html") == 0)
       md.resize(md.size() - 5);
     md += ".md";
+    // A report inside DIR joins its set (DIR locked before the fit is read);
+    // one elsewhere is a pair of single files.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const bool inside =
+        fs::weakly_canonical(fs::absolute(html).parent_path(), ec) ==
+        fs::weakly_canonical(fs::absolute(c.folder), ec);
+    std::unique_ptr<OutputFolder> folder;
+    if (inside) folder = AmendFitFolder(c.folder, "report", "");
     const IdentificationReport r = ReportFit(LoadFittedModel(c.folder));
-    WriteFilesAtomically({{html, r.html}, {md, r.markdown}});
+    if (folder) {
+      const std::string html_name = fs::path(html).filename().string();
+      const std::string md_name = fs::path(md).filename().string();
+      folder->Write(html_name, r.html);
+      folder->Write(md_name, r.markdown);
+      folder->Commit();
+    } else {
+      WriteOutputFiles("report",
+                       {{html, "--html", r.html}, {md, "", r.markdown}});
+    }
     out << "wrote " << html << " and " << md << "\n";
     return kExitOk;
   });

@@ -6,7 +6,7 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
+#include "flightid/core/output_set.h"
 #include "flightid/pipeline/fitted_model.h"
 #include "flightid/pipeline/init_pipeline.h"
 #include "flightid/simulate/synthetic_log.h"
@@ -55,10 +55,11 @@ int RunSimulate(const SimulateCommand& c,
     truth += ".truth.csv";
     // The experiment that fits the log: the maneuver's own channel map.
     const std::string experiment = ExperimentPathForLog(c.log);
-    WriteFilesAtomically(
-        {{c.log, SyntheticLogCsv(log)},
-         {truth, log.truth_table},
-         {experiment, ExperimentForManeuver(maneuver, c.log, experiment)}});
+    WriteOutputFiles(
+        "simulate",
+        {{c.log, "--log", SyntheticLogCsv(log)},
+         {truth, "", log.truth_table},
+         {experiment, "", ExperimentForManeuver(maneuver, c.log, experiment)}});
     out << "wrote " << c.log << " (" << log.samples() << " samples), " << truth
         << " and " << experiment << " (flightid fit " << experiment
         << " --out=DIR fits it)\n";

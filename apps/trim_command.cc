@@ -7,8 +7,8 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
+#include "flightid/core/output_set.h"
 #include "flightid/io/model_file.h"
 #include "flightid/models/linearize.h"
 #include "flightid/modes/aircraft_modes.h"
@@ -68,8 +68,8 @@ int RunTrim(const TrimCommand& c, std::ostream& out, std::ostream& err) {
       return kExitFailure;
     }
     if (!c.operating_point.empty()) {
-      WriteFilesAtomically(
-          {{c.operating_point, OperatingPointTable(model, t, source)}});
+      WriteOutputFiles("trim", {{c.operating_point, "--operating_point",
+                                 OperatingPointTable(model, t, source)}});
       out << "wrote " << c.operating_point << "\n";
     }
     if (c.linearize) {

@@ -3,10 +3,12 @@
 #include <gflags/gflags.h>
 
 #include <iostream>
+#include <memory>
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
+#include "flightid/core/output_set.h"
+#include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/validate_pipeline.h"
 
 DEFINE_string(
@@ -40,12 +42,22 @@ int RunValidate(const ValidateCommand& c,
     return kExitBadInput;
   }
   return Guarded("validate", err, [&]() -> int {
-    const FitValidation v =
-        ValidateFit(LoadFittedModel(c.estimates), c.reference, options);
-    WriteFilesAtomically(
-        {{c.estimates + "/validation.json", v.report.ToJson(c.estimates)}});
+    // DIR locked before the fit is read: the validation joins the set it
+    // was made from.
+    const std::unique_ptr<OutputFolder> folder =
+        AmendFitFolder(c.estimates, "validate", "--estimates");
+    const FittedModel fitted = LoadFittedModel(c.estimates);
+    const FitValidation v = ValidateFit(fitted, c.reference, options);
+    folder->Write("validation.json", v.report.ToJson(c.estimates));
+    ReportOptions report;
+    report.reference = c.reference;
+    report.sigma_limit = c.sigma_limit;
+    const bool rewrote = RewriteReport(fitted, report, folder.get());
+    folder->Commit();
     out << v.report.FormatText();
-    out << "wrote " << c.estimates << "/validation.json\n";
+    out << "wrote " << c.estimates << "/validation.json"
+        << (rewrote ? ", report.html and report.md (with the validation)" : "")
+        << "\n";
     return v.report.failed() == 0 ? kExitOk : kExitFailure;
   });
 }

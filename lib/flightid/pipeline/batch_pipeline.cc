@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "flightid/core/csv_writer.h"
@@ -12,14 +13,16 @@
 #include "flightid/core/format.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/io/fit_files.h"
+#include "flightid/io/input_file.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
 
 namespace flightid {
 
 std::vector<BatchRow> ReadManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, 0, "cannot read the manifest");
+  // Through io/ (a regular file within the YAML size limit, noted as read).
+  std::istringstream in(
+      io::ReadTextFile(path, "manifest", io::ReadLimits::FromEnvironment()));
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   std::string line;
   std::vector<BatchRow> rows;
@@ -71,6 +74,8 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
   }
   try {
     const Experiment e = LoadExperiment(row.experiment);
+    const std::unique_ptr<OutputFolder> folder =
+        OpenFitFolder(row.out, "batch", "");
     FitPipelineOptions options;
     options.fit = e.spec.fit;
     options.threads = 1;
@@ -78,7 +83,7 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
     summary.command_line = "batch row: " + row.experiment + " (manifest line " +
                            std::to_string(row.line) + ")";
     FittedModel fitted = FittedModelOf(std::move(summary), e.model, row.out);
-    WriteFitFolder(fitted, false);
+    WriteFitFolder(fitted, false, folder.get());
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;
   } catch (const InputError& e) {
