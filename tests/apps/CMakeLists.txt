@@ -98,6 +98,22 @@ flightid_add_test(apps validate_report_command_test DEPS flightid_commands)
 flightid_add_test(apps model_commands_test DEPS flightid_commands)
 # design and batch in C++.
 flightid_add_test(apps design_batch_command_test DEPS flightid_commands)
+# Issue 21: `flightid fit --out=DIR` killed with SIGINT or SIGKILL at seeded moments (four folders
+# at once); each kill leaves DIR with the old or the new complete set. 40 kills in the default suite
+# (about 3 s of CPU), the 200 of the issue under the label long.
+flightid_add_test(apps fit_kill_test)
+set_tests_properties(apps/fit_kill_test PROPERTIES
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_FIT_KILLS=40")
+add_test(NAME apps/fit_kill_test_200 COMMAND test_apps_fit_kill_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps/fit_kill_test_200 PROPERTIES LABELS long
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_FIT_KILLS=200")
+add_dependencies(test_apps_fit_kill_test flightid_cli)
+target_compile_definitions(test_apps_fit_kill_test PRIVATE FLIGHTID_CLI="$<TARGET_FILE:flightid_cli>")
+target_link_libraries(test_apps_fit_kill_test PRIVATE flightid_core)
+# Issue 21: every command that writes refuses an output that is one of its inputs, and one that
+# fails with its output set open leaves the old set as it was (tests/apps/output_is_input.sh).
+add_test(NAME apps/output_is_input COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/output_is_input.sh
+         $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR})
 # Issue 21: 46 free parameters through multiple shooting (tests/data/many_parameters) end in exit 0
 # or 1 (here 1: five iterations do not converge), with the fit's folder written and readable, not
 # in SIGFPE or SIGABRT.

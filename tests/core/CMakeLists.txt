@@ -7,7 +7,8 @@ flightid_add_test(core json_writer_test)
 flightid_add_test(core sha256_test)
 flightid_add_test(core output_set_test)
 # The kill test starts output_set_writer and kills it 200 times: about 20 s of CPU (62 s on two
-# cores shared with a load average of 12; the figures are printed).
+# cores shared with a load average of 12; the figures are printed), under the label long; the
+# default suite kills it 40 times (20 per scheme of commit).
 add_executable(output_set_writer output_set_writer.cc)
 target_compile_options(output_set_writer PRIVATE ${FLIGHTID_WARNINGS})
 target_link_libraries(output_set_writer PRIVATE flightid_core)
@@ -15,3 +16,9 @@ flightid_add_test(core output_set_kill_test)
 add_dependencies(test_core_output_set_kill_test output_set_writer)
 target_compile_definitions(test_core_output_set_kill_test PRIVATE
   FLIGHTID_OUTPUT_SET_WRITER="$<TARGET_FILE:output_set_writer>")
+set_tests_properties(core/output_set_kill_test PROPERTIES
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_OUTPUT_SET_KILLS=20")
+add_test(NAME core/output_set_kill_test_200 COMMAND test_core_output_set_kill_test
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(core/output_set_kill_test_200 PROPERTIES LABELS long
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_OUTPUT_SET_KILLS=100")

@@ -7,7 +7,9 @@
 // with that transaction's exact contents and no file of another set; after a
 // SIGINT no temporary of the killed writer is left, and when it had committed
 // (so had swept the parent at its start) nothing at all beside the folder.
-// About 20 s of CPU in the Release build (the figures are printed).
+// About 20 s of CPU in the Release build (the figures are printed): the 200
+// kills run under the label `long`; the default suite runs 40
+// (FLIGHTID_OUTPUT_SET_KILLS, the kills of each scheme, default 100).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -269,17 +272,20 @@ TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
   const auto start = Clock::now();
   const std::string base =
       ::testing::TempDir() + "output_set_kill_" + std::to_string(::getpid());
+  const char* env = std::getenv("FLIGHTID_OUTPUT_SET_KILLS");
+  const int kills = env ? std::atoi(env) : 100;
+  ASSERT_GT(kills, 0);
   KillStudy exchange, fallback;
   std::thread other([&] {
-    fallback = Kills(base + "_two_renames", true, 100, testing::Seed() + 1);
+    fallback = Kills(base + "_two_renames", true, kills, testing::Seed() + 1);
   });
-  exchange = Kills(base + "_exchange", false, 100, testing::Seed());
+  exchange = Kills(base + "_exchange", false, kills, testing::Seed());
   other.join();
   const double seconds =
       std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_EQ(exchange.failure, "");
   EXPECT_EQ(fallback.failure, "");
-  std::cout << "200 kills in " << seconds << " s\n";
+  std::cout << 2 * kills << " kills in " << seconds << " s\n";
   for (const auto& [scheme, s] :
        {std::pair<const char*, const KillStudy&>{"exchange", exchange},
         std::pair<const char*, const KillStudy&>{"two renames", fallback}}) {
