@@ -13,6 +13,7 @@
 #include "flightid/core/names.h"
 #include "flightid/io/experiment_file.h"
 #include "flightid/io/flight_log.h"
+#include "flightid/io/input_file.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/ulog.h"
 
@@ -544,6 +545,38 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
                      sorted.begin() + static_cast<long>(sorted.size() / 2),
                      sorted.end());
     const double dt_median = sorted[sorted.size() / 2];
+    // Resampling is checked before the grid is allocated: a rate far above
+    // the record's only interpolates (linear interpolation adds no
+    // information between two samples), and the grid is a log's rows.
+    if (resample) {
+      const double rate_hz = 1.0 / dt_median;
+      constexpr double kMaxUpsampling = 10;
+      if (!(spec.fit.resample_hz <= kMaxUpsampling * rate_hz)) {
+        throw InputError(
+            spec.path, d.line, 0,
+            "segment " + d.name + ": fit: resample_hz: " +
+                FormatNumber("%g", spec.fit.resample_hz) + " Hz is " +
+                FormatNumber("%.3g", spec.fit.resample_hz / rate_hz) +
+                " times the rate of its record (" +
+                FormatNumber("%.6g", rate_hz) +
+                " Hz), where interpolation adds no information; resample at "
+                "most at 10 times the record's rate (" +
+                FormatNumber("%.6g", kMaxUpsampling * rate_hz) + " Hz)");
+      }
+      const io::ReadLimits limits = io::ReadLimits::FromEnvironment();
+      const double samples = std::floor(record_s * spec.fit.resample_hz) + 1;
+      if (!(samples <= static_cast<double>(limits.max_rows))) {
+        throw InputError(
+            spec.path, d.line, 0,
+            "segment " + d.name + ": resampled at " +
+                FormatNumber("%g", spec.fit.resample_hz) + " Hz its " +
+                Seconds(record_s) + " are " + FormatNumber("%.3g", samples) +
+                " samples, over the limit of " +
+                std::to_string(limits.max_rows) + " rows of a log; " +
+                io::HowToRaise("FLIGHTID_MAX_ROWS", "max_rows",
+                               FormatNumber("%.0f", samples)));
+      }
+    }
     // Gaps end the runs of rows that become segments; irregular steps
     // inside a run need resampling.
     std::vector<size_t> irregular;
