@@ -41,10 +41,31 @@ class Reader : public YamlReader {
       : YamlReader(std::move(path)), depth_(depth), limits_(limits) {}
 
   // A name with a unit; `unit_node` is null when no unit is written ("-").
+  // A declared name: an identifier (a letter or '_', then letters, digits
+  // and '_'), the only names an equation can use; anything else (a name
+  // starting with '=' would be a formula where estimates.csv is opened in a
+  // spreadsheet) is refused at its key.
+  std::string Name(const YAML::Node& key) const {
+    const std::string name = Scalar(key, "name");
+    const auto letter = [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    };
+    bool ok = !name.empty() && letter(name[0]);
+    for (char c : name) ok = ok && (letter(c) || (c >= '0' && c <= '9'));
+    if (!ok) {
+      std::string shown;  // bytes outside printable ASCII as '?'
+      for (char c : name.substr(0, 60)) shown += c >= ' ' && c <= '~' ? c : '?';
+      Fail(key, "'" + shown +
+                    "' is not a name an equation can use: begin with a letter "
+                    "or '_', then letters, digits and '_'");
+    }
+    return name;
+  }
+
   DeclaredQuantity Declare(const YAML::Node& key,
                            const YAML::Node& unit_node) const {
     DeclaredQuantity q;
-    q.name = key.as<std::string>();
+    q.name = Name(key);
     q.where = Where(key, 0);
     q.unit_text = unit_node && !unit_node.IsNull()
                       ? Scalar(unit_node, "unit of " + q.name)
@@ -213,7 +234,7 @@ class Reader : public YamlReader {
   //        values: [..] or [[..], ..] (a row per first breakpoint), unit: u}
   LookupTable Table(const YAML::Node& key, const YAML::Node& value) const {
     LookupTable t;
-    t.name = key.as<std::string>();
+    t.name = Name(key);
     t.where = Where(key, 0);
     const std::string what = "table " + t.name;
     if (!value.IsMap())
