@@ -298,8 +298,11 @@ TEST(OutputSetKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
               << " the set in flight (committed, not yet reported), " << s.aside
               << " fell between the two renames; " << s.left_by_sigkill
               << " SIGKILLs left temporaries, swept by the next writer\n";
-    // Both outcomes are seen, or the kills did not reach the commit.
-    if (s.failure.empty()) {
+    // Both outcomes are seen, or the kills did not reach the commit. The
+    // set in flight is left only by a kill between a commit's rename and its
+    // report, a window only some of 100 kills hit; a short run checks the
+    // sets alone.
+    if (s.failure.empty() && kills >= 100) {
       EXPECT_GT(s.old_sets, 0) << scheme;
       EXPECT_GT(s.new_sets, 0) << scheme;
     }
