@@ -102,11 +102,11 @@ flightid_add_test(apps design_batch_command_test DEPS flightid_commands)
 # at once); each kill leaves DIR with the old or the new complete set. 40 kills in the default suite
 # (about 3 s of CPU), the 200 of the issue under the label long.
 flightid_add_test(apps fit_kill_test)
-set_tests_properties(apps/fit_kill_test PROPERTIES
-  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_FIT_KILLS=40")
+set_property(TEST apps/fit_kill_test APPEND PROPERTY ENVIRONMENT "FLIGHTID_FIT_KILLS=40")
 add_test(NAME apps/fit_kill_test_200 COMMAND test_apps_fit_kill_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/fit_kill_test_200)
 set_tests_properties(apps/fit_kill_test_200 PROPERTIES LABELS long
-  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_FIT_KILLS=200")
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/fit_kill_test_200/;FLIGHTID_FIT_KILLS=200")
 add_dependencies(test_apps_fit_kill_test flightid_cli)
 target_compile_definitions(test_apps_fit_kill_test PRIVATE FLIGHTID_CLI="$<TARGET_FILE:flightid_cli>")
 target_link_libraries(test_apps_fit_kill_test PRIVATE flightid_core)

@@ -16,9 +16,10 @@ flightid_add_test(core output_set_kill_test)
 add_dependencies(test_core_output_set_kill_test output_set_writer)
 target_compile_definitions(test_core_output_set_kill_test PRIVATE
   FLIGHTID_OUTPUT_SET_WRITER="$<TARGET_FILE:output_set_writer>")
-set_tests_properties(core/output_set_kill_test PROPERTIES
-  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_OUTPUT_SET_KILLS=20")
+set_property(TEST core/output_set_kill_test APPEND PROPERTY ENVIRONMENT
+  "FLIGHTID_OUTPUT_SET_KILLS=20")
 add_test(NAME core/output_set_kill_test_200 COMMAND test_core_output_set_kill_test
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/output_set_kill_test_200)
 set_tests_properties(core/output_set_kill_test_200 PROPERTIES LABELS long
-  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLIGHTID_OUTPUT_SET_KILLS=100")
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/output_set_kill_test_200/;FLIGHTID_OUTPUT_SET_KILLS=100")
