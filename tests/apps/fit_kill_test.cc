@@ -10,9 +10,11 @@
 // staging folder, temporary or lock file); what SIGKILLs leave is swept by the
 // next writer, and the last run leaves nothing but DIR.
 //
-// The kills are spread uniformly from a run's start to 1.5 times the time a
-// whole run takes here and now (the fastest of three, measured first), so
-// that they land before, during and after the files are written.
+// The kills are spread uniformly from a run's start over a window that begins
+// at 1.5 times the time a whole run takes here and now (the fastest of three,
+// measured first) and follows the load (about a fifth of the runs finish
+// before their signal), so that they land before, during and after the files
+// are written.
 // FLIGHTID_FIT_KILLS (default 200) sets the number of kills, shared among
 // four folders killed at once; what the kills found is printed. The default
 // suite runs 40 (about 3 s of CPU), the `long` label the 200 of the issue.
@@ -101,7 +103,7 @@ std::string CompleteSet(const std::string& dir, std::string* why) {
 
 struct Study {
   std::string failure;
-  double run_s = 0;
+  double run_s = 0, last_window_s = 0;
   int kills = 0, by_sigint = 0, finished = 0, old_sets = 0, new_sets = 0,
       absent = 0, left_by_sigkill = 0;
 };
@@ -130,13 +132,18 @@ Study Kills(const std::string& work, int kills, unsigned seed) {
   fs::remove_all(parent);
 
   std::mt19937 random(seed);
-  std::uniform_real_distribution<double> delay(0.0, 1.5 * study.run_s);
+  // The window follows the load: it shrinks by 10 % after a run that
+  // finished before its signal and grows by 3 % after one that did not, so
+  // that about a fifth finish (0.22 ln 0.9 + 0.78 ln 1.03 = 0) and the other
+  // kills spread over the whole run, its commit included.
+  double window = 1.5 * study.run_s;
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
   std::string previous;  // the record of the set DIR held before the kill
   std::set<std::string> left_before;  // beside DIR before the kill
   for (int i = 0; i < kills; ++i) {
     const bool report = random() % 2;
     const int signal = (random() % 2) ? SIGINT : SIGKILL;
-    const double wait = delay(random);
+    const double wait = fraction(random) * window;
     const pid_t pid = StartFit(work, report);
     std::this_thread::sleep_for(std::chrono::duration<double>(wait));
     ::kill(pid, signal);
@@ -152,6 +159,8 @@ Study Kills(const std::string& work, int kills, unsigned seed) {
                   std::to_string(status) + ")");
     }
     study.finished += finished;
+    window *= finished ? 0.9 : 1.03;
+    study.last_window_s = window;
     study.by_sigint += killed && signal == SIGINT;
     std::string why, now;
     // Where a file system refuses RENAME_EXCHANGE, a SIGKILL between the two
@@ -261,7 +270,8 @@ TEST(FitKill, EveryKillLeavesTheOldOrTheNewCompleteSet) {
     all.absent += s.absent;
     all.left_by_sigkill += s.left_by_sigkill;
     std::cout << "  one whole fit with --report: " << s.run_s * 1e3
-              << " ms (kills within 1.5 times that)\n";
+              << " ms; kills within 1.5 times that at first, within "
+              << s.last_window_s * 1e3 << " ms at the end\n";
   }
   std::cout << all.kills << " kills of flightid fit in " << seconds
             << " s: " << all.finished << " runs finished before the signal, "
