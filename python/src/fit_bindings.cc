@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/models/linearize.h"
 #include "flightid/pipeline/batch_pipeline.h"
@@ -287,6 +288,7 @@ void BindFit(py::module_& m) {
       .def(
           "save",
           [](FittedModel& f, const std::string& folder, bool report) {
+            ForgetInputsRead();  // a command of its own (inputs_read.h)
             f.folder = folder;
             WriteFitFolder(f, report);
           },

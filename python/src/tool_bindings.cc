@@ -5,6 +5,7 @@
 
 #include "bindings.h"
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/core/output_set.h"
 #include "flightid/pipeline/design_pipeline.h"
 #include "flightid/pipeline/fitted_model.h"
@@ -19,6 +20,7 @@ void BindTools(py::module_& m) {
       "simulate",
       [](const std::string& maneuver_file, unsigned long long seed,
          const std::string& aircraft, py::object fit, const std::string& log) {
+        ForgetInputsRead();  // a command of its own (inputs_read.h)
         ManeuverSpec maneuver = ReadManeuverFile(maneuver_file);
         if (!aircraft.empty()) {
           maneuver.model_file = aircraft;
@@ -28,6 +30,7 @@ void BindTools(py::module_& m) {
         std::string source;
         if (!fit.is_none()) {
           const FittedModel& f = fit.cast<const FittedModel&>();
+          for (const auto& r : f.fit.files) NoteInputRead(r.path);
           fitted = f.fit.FittedParameters();
           source = f.folder.empty() ? "a fit in memory" : f.folder;
         }
@@ -71,6 +74,7 @@ void BindTools(py::module_& m) {
       "_init",
       [](const std::vector<std::string>& logs, const std::string& model,
          const std::string& out, const std::string& time) {
+        ForgetInputsRead();  // a command of its own (inputs_read.h)
         InitOptions options;
         options.logs = logs;
         options.model = model;
@@ -106,6 +110,7 @@ void BindTools(py::module_& m) {
       "_write_files_atomically",
       [](const std::vector<std::pair<std::string, std::string>>& files) {
         py::gil_scoped_release release;
+        ForgetInputsRead();  // a command of its own (inputs_read.h)
         WriteFilesAtomically(files);
       },
       py::arg("files"),

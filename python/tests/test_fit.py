@@ -1,6 +1,7 @@
 """flightid.fit against `flightid fit`: the same estimates, standard errors and R to the last
 digit the command prints, and the result's arrays as views of the C++ FitSummary."""
 import re
+import shutil
 
 import numpy as np
 import pytest
@@ -89,6 +90,28 @@ def test_fit_options_from_a_dict(nt33a_fit):
         flightid.fit(e, {"methd": "equation_error"})
     with pytest.raises(flightid.InputError, match="is not one of"):
         flightid.FitOptions(method="least_squares")
+
+
+def test_a_loaded_folder_is_written_again_but_never_over_an_input(tmp_path):
+    # Issue 21: what a session loaded is not an input of a later save (each call that writes
+    # starts its own list of inputs), but the files a fit was made from are. The small
+    # short-period experiment of tests/data/bad, copied: a refusal that failed would replace it.
+    for name in ("good.csv", "good_model.yaml"):
+        shutil.copy(SOURCE / "tests/data/bad/support" / name, tmp_path / name)
+    (tmp_path / "exp.yaml").write_text(
+        "model: good_model.yaml\ntime: time\ndata: [good.csv]\n"
+        "channels: {alpha: alpha, q: q, de: de}\nfit: {outputs: [alpha, q]}\n")
+    fit = flightid.fit(flightid.load_experiment(str(tmp_path / "exp.yaml")))
+    folder = str(tmp_path / "fit")
+    fit.save(folder)
+    flightid.load_fit(folder)
+    fit.save(folder)
+    data = tmp_path / "good.csv"
+    before = data.read_bytes()
+    with pytest.raises(flightid.InputError, match="is the input"):
+        flightid.simulate(str(SOURCE / "tests/data/stepwise/maneuver.yaml"), fit=fit,
+                          log=str(data))
+    assert data.read_bytes() == before
 
 
 def test_save_and_load_fit_round_trip(nt33a_fit, tmp_path, cli):

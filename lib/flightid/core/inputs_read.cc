@@ -31,6 +31,13 @@ void NoteInputRead(const std::string& path) {
   if (r.seen.insert(absolute).second) r.paths.push_back(absolute);
 }
 
+void ForgetInputsRead() {
+  Registry& r = TheRegistry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.paths.clear();
+  r.seen.clear();
+}
+
 std::vector<std::string> InputsRead() {
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);

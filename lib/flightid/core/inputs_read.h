@@ -20,4 +20,12 @@ void NoteInputRead(const std::string& path);
 // The files noted so far, absolute, each once, in the order first noted.
 std::vector<std::string> InputsRead();
 
+// Empties the list. The command line runs one command per process and never
+// needs it; a process that runs one command after another (the Python
+// module) calls it where a command that writes begins, so that a fit's folder
+// loaded earlier in the session can be written again. A command that writes
+// from results in memory names their inputs itself (WriteFitFolder notes the
+// files its fit was made from).
+void ForgetInputsRead();
+
 }  // namespace flightid

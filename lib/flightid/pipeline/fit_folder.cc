@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "flightid/core/inputs_read.h"
 #include "flightid/io/fit_files.h"
 #include "flightid/pipeline/report_pipeline.h"
 
@@ -59,7 +60,9 @@ void WriteFitFolder(const FittedModel& fitted,
 }
 
 void WriteFitFolder(const FittedModel& fitted, bool report) {
-  WriteFitFolder(fitted, report, OpenFitFolder(fitted.folder).get());
+  // The files the fit was made from are inputs, whatever was read since.
+  for (const auto& f : fitted.fit.files) NoteInputRead(f.path);
+  WriteFitFolder(fitted, report, OpenFitFolder(fitted.folder, "fit", "").get());
 }
 
 bool RewriteReport(const FittedModel& fitted,

@@ -38,7 +38,8 @@ std::unique_ptr<OutputFolder> AmendFitFolder(const std::string& dir,
 void WriteFitFolder(const FittedModel& fitted,
                     bool report,
                     OutputFolder* folder);
-// The same into fitted.folder, opened now.
+// The same into fitted.folder, opened now; the files fitted.fit names as
+// those it was made from are inputs (core/inputs_read.h).
 void WriteFitFolder(const FittedModel& fitted, bool report);
 
 // When the set of `folder` (from AmendFitFolder) has a report, writes it again
