@@ -3,10 +3,14 @@
 // (output_set.h) treats the files noted as inputs, besides those its options
 // list: no command can replace, or write into a folder that holds, a file it
 // has read, whether or not it remembered to name that file. The list lives as
-// long as the process (a `batch` run, a Python session): an output is refused
-// that would replace any file read before it.
+// long as the process (a `batch` run: no row replaces a file another row
+// read) unless ForgetInputsRead empties it (the Python module, at each call
+// that writes). A fit's JSON notes the files the fit was made from
+// (io/fit_files.h), so what is made from a fit never replaces them either.
 //
-// Thread safety: both functions may be called from any thread.
+// Thread safety: every function may be called from any thread; a
+// ForgetInputsRead while another thread's command runs drops that command's
+// inputs too.
 #pragma once
 
 #include <string>
