@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 21: every command that writes refuses an output that is one of its inputs (the same file,
-# a folder holding one, a file of a fit's set), and a command that fails once its output set is
+# a folder holding one, a file of a fit's set) or that is a device or a FIFO, and a command that fails once its output set is
 # open leaves the old set as it was. For each case of the table below: exit 2, exactly one message
 # line containing the expected fragment, the protected file or folder byte for byte as before, no
 # temporary, staging folder or lock file left anywhere in the work folder.
@@ -49,9 +49,12 @@ predict that fails keeps the old set	fitdir	no_such.csv: cannot open flight log	
 frequency-response out holds the log	fr	writing frequency_response.csv would replace the input	frequency-response expf_fr.yaml --fr_out=fr
 batch summary is the manifest	manifest.csv	--summary=manifest.csv: is the input	batch manifest.csv --summary=manifest.csv
 init experiment is the log	good.csv	good.csv: exists; flightid init does not replace it	init --log=good.csv --model=good_model.yaml --experiment=good.csv
+report html is a device	fitdir	--html=/dev/null: is a character device, not a regular file	report fitdir --html=/dev/null
+simulate log is a FIFO	man.yaml	--log=fifo.csv: is a FIFO (named pipe), not a regular file	simulate --maneuver=man.yaml --log=fifo.csv
 EOF
 )
 sed 's|good.csv|no_such.csv|' exp.yaml > exp_missing.yaml
+mkfifo fifo.csv
 cp -a fitdir fitdir_foreign && cp ref.csv fitdir_foreign/validation.csv
 
 fingerprint() {  # the bytes of a file, or of every file of a folder with its names
