@@ -193,11 +193,12 @@ TEST(SpectralEstimates, WhiteNoiseLevelAndWelchAverages) {
 }
 
 // The composite of 10, 20 and 40 s windows on a single-input flight (q of
-// the short period, output noise 0.01 rad/s): within its bands against the
-// true response as above (the composite's eps is the smallest window's, so
-// the bands are those of one window, taken with the fewest averages of the
-// three, the widest: at most 7 of 37 outside the 95 % band, binomial
-// probability of 8 or more 0.1 %), and its eps the smallest of the windows'.
+// the short period, output noise 0.01 rad/s): within its 95 % confidence
+// circles against the true response (the composite's radius is the bound for
+// fully correlated windows, at least as wide as the exact circle: at most 7
+// of 37 outside, binomial probability of 8 or more 0.1 %), and its eps at
+// least the smallest of the windows' (eps_c = sum a_k eps_k |H_k| / |H_c|
+// with a_k >= 0, sum a_k = 1 and sum a_k |H_k| >= |H_c|).
 TEST(SpectralEstimates, CompositeOfThreeWindows) {
   const double dt = 0.02, duration = 300.0;
   const int substeps = 4;
@@ -229,23 +230,109 @@ TEST(SpectralEstimates, CompositeOfThreeWindows) {
     o.window_length_s = length;
     windows.push_back(EstimateFrequencyResponse(r.inputs.col(0), y, dt, w, o));
   }
-  const double z95 = NormalizedErrorQuantile(
-      *std::min_element(composite.effective_averages.begin(),
-                        composite.effective_averages.end()),
-      0.95);
   int outside = 0;
   for (Eigen::Index m = 0; m < w.size(); ++m) {
     double best = INFINITY;
     for (const auto& e : windows)
       best = std::min(best, e.magnitude_random_error[m]);
-    EXPECT_DOUBLE_EQ(composite.magnitude_random_error[m], best);
+    EXPECT_GE(composite.magnitude_random_error[m], best * (1 - 1e-12));
     const std::complex<double> truth = FrequencyResponse(model, w[m])(1, 0);
-    outside += NormalizedError(composite.frequency_response[m], truth,
-                               composite.magnitude_random_error[m]) > z95;
+    const std::complex<double> h = composite.frequency_response[m];
+    outside +=
+        std::abs(h - truth) > composite.confidence_radius[m] * std::abs(h);
   }
   std::printf("  composite: %d of %d outside the 95 %% band\n", outside,
               static_cast<int>(w.size()));
   EXPECT_LE(outside, 7);
+}
+
+// The 95 % confidence circle on a record as short as the bundled flights'
+// (40 s, windows of 20, 10 and 5 s: 3 to 15 averages), over 150 independent
+// flights (random-phase multisines, output noise 0.04 rad/s on q of the
+// short period: coherence 0.24 to 0.99; with less noise the leakage, which
+// the coherence counts as noise, widens the circle and it holds more than
+// 95 %), at 0.5, 1.0, 1.5 and 2.0 Hz
+// (four frequencies 0.5 Hz apart: more than two resolution bandwidths of the
+// shortest window, so the estimates at them are nearly independent): 600
+// trials of "is the truth inside?".
+//
+// Against the noise-free output passed through the same segments as a
+// reference (the estimator's bias cancels; flightid/frequency/
+// spectral_estimates.h), a single window without overlap (independent
+// segments: the circle is exact, Goodman's F distribution) holds the truth
+// in Bin(600, 0.95) trials: mean 570, sd 5.3; accepted within 3 sd, 554 to
+// 586 (a check that fails with probability 0.3 % for a correct circle). With
+// 50 % overlap n is Welch's equivalent count, an approximation: the same
+// tolerance from below (at least 554); from above it is not asserted: the
+// coherence counts the leakage as noise, which widens the circle a little,
+// and with the approximate n (measured over five seeds: 574 to 586 of 600)
+// the upper end would be a coin toss. The composite's radius is a bound
+// (fully correlated windows): at least 554, the lower end. Against the true
+// G(jw) instead of the reference, the 5 s window's bias shows: printed, not
+// asserted.
+TEST(SpectralEstimates, ConfidenceCircleHoldsItsLevelOnShortRecords) {
+  const double dt = 0.02, duration = 40.0;
+  const int substeps = 4, flights = 150;
+  const StateSpaceModel model =
+      testing::ShortPeriod(testing::ShortPeriodTruth());
+  Eigen::VectorXd w(4);
+  w << 2 * M_PI * 0.5, 2 * M_PI * 1.0, 2 * M_PI * 1.5, 2 * M_PI * 2.0;
+  Eigen::VectorXcd truth(w.size());
+  for (Eigen::Index m = 0; m < w.size(); ++m)
+    truth[m] = FrequencyResponse(model, w[m])(1, 0);
+  const Eigen::Index n = static_cast<Eigen::Index>(duration / dt) + 1;
+  SpectralOptions independent;
+  independent.window_length_s = 10.0;
+  independent.overlap_fraction = 0.0;
+  SpectralOptions overlapped;
+  overlapped.window_length_s = 10.0;
+  int inside_independent = 0, inside_overlapped = 0, inside_composite = 0;
+  int inside_truth = 0, trials = 0;
+  double coherence_lo = 1, coherence_hi = 0;
+  for (int f = 0; f < flights; ++f) {
+    const testing::RandomMultisine x(testing::Seed() + 100 + f, 0.02,
+                                     dt / substeps / 2, duration + 1);
+    const testing::SimulatedRecord r = testing::SimulateRk4(
+        model, [&](double t) { return Eigen::VectorXd::Constant(1, x(t)); }, dt,
+        n, substeps);
+    const Eigen::VectorXd clean = r.outputs.col(1);
+    const Eigen::VectorXd y =
+        clean + testing::WhiteNoise(n, Eigen::VectorXd::Constant(1, 0.04),
+                                    testing::Seed() + 1000 + f)
+                    .col(0);
+    const Eigen::VectorXd u = r.inputs.col(0);
+    auto inside = [&](const SpectralEstimate& e, Eigen::Index m,
+                      std::complex<double> centre) {
+      const std::complex<double> h = e.frequency_response[m];
+      return std::abs(h - centre) <= e.confidence_radius[m] * std::abs(h);
+    };
+    const SpectralEstimate a =
+        EstimateFrequencyResponse(u, y, dt, w, independent, &clean);
+    const SpectralEstimate b =
+        EstimateFrequencyResponse(u, y, dt, w, overlapped, &clean);
+    const SpectralEstimate c = EstimateCompositeFrequencyResponse(
+        u, y, dt, w, {20.0, 10.0, 5.0}, SpectralOptions(), &clean);
+    for (Eigen::Index m = 0; m < w.size(); ++m) {
+      inside_independent += inside(a, m, a.reference_response[m]);
+      inside_overlapped += inside(b, m, b.reference_response[m]);
+      inside_composite += inside(c, m, c.reference_response[m]);
+      inside_truth += inside(c, m, truth[m]);
+      coherence_lo = std::min(coherence_lo, c.coherence[m]);
+      coherence_hi = std::max(coherence_hi, c.coherence[m]);
+      ++trials;
+    }
+  }
+  std::printf(
+      "  %d trials, coherence %.2f .. %.2f; inside the 95 %% circle: "
+      "independent segments %d, 50 %% overlap %d, composite %d (about the "
+      "truth instead of the reference: %d)\n",
+      trials, coherence_lo, coherence_hi, inside_independent, inside_overlapped,
+      inside_composite, inside_truth);
+  ASSERT_EQ(trials, 600);
+  EXPECT_GE(inside_independent, 554);
+  EXPECT_LE(inside_independent, 586);
+  EXPECT_GE(inside_overlapped, 554);
+  EXPECT_GE(inside_composite, 554);
 }
 
 TEST(SpectralEstimates, LowCoherenceBands) {

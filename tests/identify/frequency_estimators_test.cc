@@ -169,13 +169,18 @@ TEST(FrequencyEstimators, AttasWithinThreeSigmaOfThePublishedEstimates) {
 // histories and R, the identified model's transfer functions sit beside the
 // data's frequency responses, and the report has the Bode plots.
 //
-// Not asserted: that the model lies within the coherence-based 95 % band
-// (|ln|H_model/H|| and the phase difference within 2 eps; Bendat & Piersol
-// 2010, sec. 9.2) at 95 % of the coherent frequencies. Measured here, q/de
-// agrees within about 0.1 dB and 1.5 deg at 0.3-1.1 Hz, but eps, a random
-// error only, is 0.004-0.03 there, narrower than the bias of the Hann-windowed
-// estimates, so 16-42 % of the coherent frequencies fall inside (the numbers
-// are printed). The comparison needs a bias-error term first.
+// The data's responses against the model (printed): the fit's simulated
+// outputs go through the same windows as the measured ones, so the 95 %
+// confidence circles are centred on the model's estimate, which carries the
+// estimator's bias (up to 2-3 dB at 0.05-0.3 Hz on this 40 s record, also
+// printed). Measured: 96-100 % of the coherent frequencies of alpha, q,
+// theta and az/de inside (before, about G(jw) with a 2 eps box, 16-42 %).
+// Not asserted: the 100 log-spaced frequencies are correlated over the
+// windows' resolution (0.3 Hz for the 5 s window), so there are only a few
+// independent trials in 0.05-1.5 Hz and no binomial tolerance; the level of
+// the circle is checked on 600 independent trials in
+// tests/frequency/spectral_estimates_test.cc. Asserted: the model's
+// estimate is there for every pair, and its bias is finite.
 TEST(FrequencyEstimators, PipelineFitAndReportWithBodePlots) {
   const Experiment e =
       Load(kMultisine.experiment, FitMethod::kFrequencyOutputError,
@@ -195,11 +200,14 @@ TEST(FrequencyEstimators, PipelineFitAndReportWithBodePlots) {
   fr.min_frequency_hz = 0.05;
   fr.max_frequency_hz = kMultisine.f1;
   const FrequencyResponseSummary r =
-      EstimateFrequencyResponses(ResponseData::Of(e), fr, &fitted);
+      EstimateFrequencyResponses(ResponseData::Of(fit), fr, &fitted);
   std::printf("%s", r.FormatText().c_str());
   ASSERT_NE(r.Find("q", "de"), nullptr);
-  for (const PairFrequencyResponse& p : r.pairs)
+  for (const PairFrequencyResponse& p : r.pairs) {
     EXPECT_EQ(p.model_response.size(), p.response.size());
+    EXPECT_EQ(p.model_estimate.size(), p.response.size());
+    EXPECT_TRUE(std::isfinite(p.estimator_bias_db)) << p.output;
+  }
   // The report of the fit (its experiment has a band) has the Bode plots.
   ReportOptions ro;
   ro.use_folder_requests = false;

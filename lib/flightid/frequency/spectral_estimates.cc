@@ -79,6 +79,7 @@ double RandomError(double coherence, double averages) {
 void FillSiso(const Eigen::VectorXd& gxx,
               const Eigen::VectorXd& gyy,
               const Eigen::VectorXcd& gxy,
+              const Eigen::VectorXcd& gxr,
               double averages,
               SpectralEstimate* e) {
   const Eigen::Index M = gxx.size();
@@ -89,15 +90,31 @@ void FillSiso(const Eigen::VectorXd& gxx,
   e->coherence.resize(M);
   e->magnitude_random_error.resize(M);
   e->phase_random_error_deg.resize(M);
+  e->confidence_radius.resize(M);
+  e->reference_cross_spectrum = gxr;
+  e->reference_response.resize(gxr.size());
   for (Eigen::Index m = 0; m < M; ++m) {
     e->frequency_response[m] = gxy[m] / gxx[m];
     e->coherence[m] = std::norm(gxy[m]) / (gxx[m] * gyy[m]);
     e->magnitude_random_error[m] = RandomError(e->coherence[m], averages);
     e->phase_random_error_deg[m] = e->magnitude_random_error[m] * 180.0 / M_PI;
+    e->confidence_radius[m] = ConfidenceRadius(e->coherence[m], averages, 1);
+    if (gxr.size()) e->reference_response[m] = gxr[m] / gxx[m];
   }
 }
 
 }  // namespace
+
+double ConfidenceRadius(double coherence,
+                        double averages,
+                        int inputs,
+                        double level) {
+  const double v = 2.0 * (averages - static_cast<double>(inputs));
+  if (!(v > 0) || !(coherence > 0)) return INFINITY;
+  const double g2 = std::min(coherence, 1.0);
+  const double f = 0.5 * v * (std::pow(1.0 - level, -2.0 / v) - 1.0);
+  return std::sqrt(f * (1.0 - g2) / (0.5 * v * g2));
+}
 
 std::string ToString(SpectralWindow window) {
   switch (window) {
@@ -178,26 +195,34 @@ SpectralEstimate EstimateFrequencyResponse(const Eigen::VectorXd& input,
                                            const Eigen::VectorXd& output,
                                            double dt,
                                            const Eigen::VectorXd& w,
-                                           const SpectralOptions& options) {
-  if (input.size() != output.size())
+                                           const SpectralOptions& options,
+                                           const Eigen::VectorXd* reference) {
+  if (input.size() != output.size() ||
+      (reference && reference->size() != output.size()))
     throw InputError("spectral estimate: " + std::to_string(input.size()) +
                      " input samples but " + std::to_string(output.size()) +
-                     " output samples");
-  Eigen::MatrixXd channels(input.size(), 2);
-  channels << input, output;
+                     " output samples" +
+                     (reference ? " and " + std::to_string(reference->size()) +
+                                      " reference samples"
+                                : ""));
+  Eigen::MatrixXd channels(input.size(), reference ? 3 : 2);
+  channels.col(0) = input;
+  channels.col(1) = output;
+  if (reference) channels.col(2) = *reference;
   const SegmentAverages a = AverageSegments(channels, dt, w, options);
   const Eigen::Index M = w.size();
   Eigen::VectorXd gxx(M), gyy(M);
-  Eigen::VectorXcd gxy(M);
+  Eigen::VectorXcd gxy(M), gxr(reference ? M : 0);
   for (Eigen::Index m = 0; m < M; ++m) {
     const Eigen::MatrixXcd& G = a.G[static_cast<size_t>(m)];
     gxx[m] = G(0, 0).real();
     gyy[m] = G(1, 1).real();
     gxy[m] = G(0, 1);
+    if (reference) gxr[m] = G(0, 2);
   }
   SpectralEstimate e;
   e.frequencies_rad_per_s = w;
-  FillSiso(gxx, gyy, gxy, a.effective, &e);
+  FillSiso(gxx, gyy, gxy, gxr, a.effective, &e);
   e.window_lengths_s = {options.window_length_s};
   e.segments = {a.segments};
   e.effective_averages = {a.effective};
@@ -217,21 +242,29 @@ SpectralEstimate CompositeFrequencyResponse(
           "composite frequency response: the windows' frequencies differ");
   }
   const Eigen::Index M = w.size();
+  const bool reference = windows[0].reference_cross_spectrum.size() == M;
   Eigen::VectorXd gxx = Eigen::VectorXd::Zero(M), gyy = gxx, weight = gxx;
-  Eigen::VectorXd best = Eigen::VectorXd::Constant(M, INFINITY);
-  Eigen::VectorXcd gxy = Eigen::VectorXcd::Zero(M);
+  Eigen::VectorXcd gxy = Eigen::VectorXcd::Zero(M),
+                   gxr = Eigen::VectorXcd::Zero(reference ? M : 0);
   SpectralEstimate c;
   c.frequencies_rad_per_s = w;
+  std::vector<Eigen::VectorXd> weights;
   for (const SpectralEstimate& e : windows) {
+    if (reference && e.reference_cross_spectrum.size() != M)
+      throw InputError(
+          "composite frequency response: a window without the reference "
+          "output");
+    Eigen::VectorXd wt(M);
     for (Eigen::Index m = 0; m < M; ++m) {
       const double eps = e.magnitude_random_error[m];
-      const double wt = 1.0 / std::max(eps * eps, 1e-300);
-      gxx[m] += wt * e.input_autospectrum[m];
-      gyy[m] += wt * e.output_autospectrum[m];
-      gxy[m] += wt * e.cross_spectrum[m];
-      weight[m] += wt;
-      best[m] = std::min(best[m], eps);
+      wt[m] = 1.0 / std::max(eps * eps, 1e-300);
+      gxx[m] += wt[m] * e.input_autospectrum[m];
+      gyy[m] += wt[m] * e.output_autospectrum[m];
+      gxy[m] += wt[m] * e.cross_spectrum[m];
+      if (reference) gxr[m] += wt[m] * e.reference_cross_spectrum[m];
+      weight[m] += wt[m];
     }
+    weights.push_back(wt);
     c.window_lengths_s.insert(c.window_lengths_s.end(),
                               e.window_lengths_s.begin(),
                               e.window_lengths_s.end());
@@ -243,9 +276,26 @@ SpectralEstimate CompositeFrequencyResponse(
   gxx.array() /= weight.array();
   gyy.array() /= weight.array();
   gxy.array() /= weight.array().cast<Complex>();
-  FillSiso(gxx, gyy, gxy, 1.0, &c);
-  c.magnitude_random_error = best;
-  c.phase_random_error_deg = best * 180.0 / M_PI;
+  if (reference) gxr.array() /= weight.array().cast<Complex>();
+  FillSiso(gxx, gyy, gxy, gxr, 1.0, &c);
+  // H_c = sum_k a_k H_k, a_k = w_k G_xx,k / sum_j w_j G_xx,j: the errors'
+  // bound sum_k a_k eps_k |H_k| (fully correlated windows; see the header).
+  for (Eigen::Index m = 0; m < M; ++m) {
+    double eps = 0, radius = 0;
+    for (size_t k = 0; k < windows.size(); ++k) {
+      const SpectralEstimate& e = windows[k];
+      if (weights[k][m] == 0.0) continue;
+      const double a =
+          weights[k][m] * e.input_autospectrum[m] / (weight[m] * gxx[m]);
+      const double h = std::abs(e.frequency_response[m]);
+      eps += a * e.magnitude_random_error[m] * h;
+      radius += a * e.confidence_radius[m] * h;
+    }
+    const double hc = std::abs(c.frequency_response[m]);
+    c.magnitude_random_error[m] = eps / hc;
+    c.confidence_radius[m] = radius / hc;
+  }
+  c.phase_random_error_deg = c.magnitude_random_error * 180.0 / M_PI;
   return c;
 }
 
@@ -255,12 +305,14 @@ SpectralEstimate EstimateCompositeFrequencyResponse(
     double dt,
     const Eigen::VectorXd& w,
     const std::vector<double>& window_lengths_s,
-    const SpectralOptions& options) {
+    const SpectralOptions& options,
+    const Eigen::VectorXd* reference) {
   std::vector<SpectralEstimate> windows;
   for (double length : window_lengths_s) {
     SpectralOptions o = options;
     o.window_length_s = length;
-    windows.push_back(EstimateFrequencyResponse(input, output, dt, w, o));
+    windows.push_back(
+        EstimateFrequencyResponse(input, output, dt, w, o, reference));
   }
   return CompositeFrequencyResponse(windows);
 }
@@ -270,15 +322,22 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
     const Eigen::VectorXd& output,
     double dt,
     const Eigen::VectorXd& w,
-    const SpectralOptions& options) {
-  if (inputs.rows() != output.size())
+    const SpectralOptions& options,
+    const Eigen::VectorXd* reference) {
+  if (inputs.rows() != output.size() ||
+      (reference && reference->size() != output.size()))
     throw InputError("conditioned spectral estimate: " +
                      std::to_string(inputs.rows()) + " input samples but " +
-                     std::to_string(output.size()) + " output samples");
+                     std::to_string(output.size()) + " output samples" +
+                     (reference ? " and " + std::to_string(reference->size()) +
+                                      " reference samples"
+                                : ""));
   const Eigen::Index q = inputs.cols(), M = w.size();
   if (q < 1) throw InputError("conditioned spectral estimate: no inputs");
-  Eigen::MatrixXd channels(inputs.rows(), q + 1);
-  channels << inputs, output;
+  Eigen::MatrixXd channels(inputs.rows(), q + (reference ? 2 : 1));
+  channels.leftCols(q) = inputs;
+  channels.col(q) = output;
+  if (reference) channels.col(q + 1) = *reference;
   const SegmentAverages a = AverageSegments(channels, dt, w, options);
   if (a.effective <= static_cast<double>(q))
     throw InputError(
@@ -297,6 +356,8 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
   e.ordinary_coherence.resize(M, q);
   e.magnitude_random_error.resize(M, q);
   e.phase_random_error_deg.resize(M, q);
+  e.confidence_radius.resize(M, q);
+  if (reference) e.reference_response.resize(M, q);
   const double dof = a.effective - static_cast<double>(q - 1);
   for (Eigen::Index m = 0; m < M; ++m) {
     const Eigen::MatrixXcd& G = a.G[static_cast<size_t>(m)];
@@ -309,6 +370,9 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
     const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Gxx);
     const Eigen::VectorXcd H = lu.solve(Gxy);
     e.frequency_response.row(m) = H.transpose();
+    if (reference)
+      e.reference_response.row(m) =
+          lu.solve(Eigen::VectorXcd(G.col(q + 1).head(q))).transpose();
     e.multiple_coherence[m] = (Gxy.adjoint() * H)(0, 0).real() / Gyy;
     for (Eigen::Index i = 0; i < q; ++i) {
       const double gaa = Gxx(i, i).real();
@@ -342,6 +406,8 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
       e.magnitude_random_error(m, i) = RandomError(partial, dof);
       e.phase_random_error_deg(m, i) =
           e.magnitude_random_error(m, i) * 180.0 / M_PI;
+      e.confidence_radius(m, i) =
+          ConfidenceRadius(partial, a.effective, static_cast<int>(q));
     }
   }
   return e;

@@ -41,15 +41,45 @@
 // G_nn = (1 - gamma^2_{ay.r}) G_yy.r) and q - 1 degrees of freedom spent on
 // the conditioning.
 //
+// Confidence region (Goodman 1965; Bendat & Piersol sec. 9.2.4): for Gaussian
+// noise, given the inputs, S_xx |H_hat - H|^2 and the residual sum of n
+// averages are sigma^2/2 chi^2_2 and sigma^2/2 chi^2_{2(n-q)}, independent, so
+//   |H_hat - H|^2 / |H_hat|^2 <= F_{2, 2(n-q); p} (1 - gamma^2) / ((n - q) gamma^2)
+// with probability p: a circle about H_hat in the complex plane, exact for
+// independent segments (for large n the radius tends to eps sqrt(chi^2_2;p),
+// 2.45 eps at 95 %; with n = 3 averages it is 1.9 times that). F(2, v) has the
+// closed-form quantile F_p = (v/2) [(1 - p)^(-2/v) - 1]. q = 1 for a single
+// input; conditioned on q - 1 others, the partial coherence.
+//
 // Composite of several window lengths (Tischler & Remple ch. 8, CIFER's
 // COMPOSITE, here in closed form): at each frequency the windows' spectra
 // G_xx, G_yy, G_xy are averaged with weights 1 / eps_k^2 (eps_k the random
 // error of |H| of window k); H and gamma^2 follow from the averaged spectra.
 // Short windows (more averages) dominate at high frequency, long windows
 // (resolution) at low frequency, where their coherence is higher. The
-// composite's random error is the smallest eps_k of the windows: the windows
-// use the same data, so treating them as independent (1 / sum 1/eps_k^2)
-// would claim too much.
+// composite is H_c = sum_k a_k H_k with a_k = w_k G_xx,k / sum_j w_j G_xx,j;
+// the windows use the same data, so their errors correlate (by at most 1),
+// and |H_c - H| <= sum_k a_k |H_k - H|: the composite's random error and
+// confidence radius are taken as sum_k a_k eps_k |H_k| / |H_c| and the same
+// of the radii (the bound for fully correlated windows; treating them as
+// independent, 1 / sum 1/eps_k^2, would claim too much).
+//
+// Bias: a windowed segment is not the system's response to the windowed
+// input alone (the response to the input before the segment leaks in, and
+// the window smooths H over its resolution bandwidth, 1.5 / T_w Hz for Hann;
+// Bendat & Piersol sec. 8.5, 9.1.4), so H_hat is biased, and for short
+// records (few averages) the bias can exceed the random error: on the
+// bundled 40 s elevator multisine (nt33a-longitudinal-frequency, windows 20,
+// 10 and 5 s) it reaches 2.2 dB in |q/de| at 0.05-0.3 Hz, where the circle's
+// radius is 3-20 % (measured by the pipeline, which prints it). Using a
+// window only above two of its cycles made it larger there (2.8 dB), so all
+// windows take part everywhere, weighted as above. The bias is
+// the same for any output passed through the same segments, windows and
+// weights: H_hat is linear in the output for given inputs (sum_i X_i^* Y_i /
+// sum_i |X_i|^2). A reference output (e.g. an identified model's simulated
+// outputs) passed alongside is therefore estimated with the data's own bias,
+// and H_hat - H_hat_ref is the estimate of the response from the inputs to
+// the residual y - y_ref alone, to which the confidence region above applies.
 // clang-format on
 #pragma once
 
@@ -100,6 +130,12 @@ struct SpectralEstimate {
   // number in rad.
   Eigen::VectorXd magnitude_random_error;
   Eigen::VectorXd phase_random_error_deg;
+  // The radius of the 95 % confidence circle of H (above), a fraction of |H|.
+  Eigen::VectorXd confidence_radius;
+  // With a reference output: its cross-spectrum G_{x y_ref} and its response
+  // G_{x y_ref} / G_xx through the same segments and weights (else empty).
+  Eigen::VectorXcd reference_cross_spectrum;
+  Eigen::VectorXcd reference_response;
   // The window lengths combined (one for a single window), segments and
   // effective averages of each.
   std::vector<double> window_lengths_s;
@@ -123,19 +159,32 @@ struct ConditionedSpectralEstimate {
   Eigen::MatrixXd ordinary_coherence;            // frequency x input
   Eigen::MatrixXd magnitude_random_error;  // frequency x input, eps(|H_a|)
   Eigen::MatrixXd phase_random_error_deg;  // frequency x input
+  Eigen::MatrixXd confidence_radius;       // frequency x input, 95 %
+  // With a reference output: G_xx^-1 G_{x y_ref} (frequency x input).
+  Eigen::MatrixXcd reference_response;
   int segments = 0;
   double effective_averages = 0.0;
 };
 
-// Single input, single output. Throws InputError for invalid options, samples
-// of different lengths, a record shorter than one window, or frequencies
-// outside (0, pi / dt).
+// The level-p confidence radius of H as a fraction of |H_hat| (above), from
+// the (partial) coherence, the averages n and the inputs q; infinite when n <=
+// q or gamma^2 = 0.
+double ConfidenceRadius(double coherence,
+                        double averages,
+                        int inputs,
+                        double level = 0.95);
+
+// Single input, single output; `reference_output` (may be null), of the
+// output's length, is estimated alongside (above). Throws InputError for
+// invalid options, samples of different lengths, a record shorter than one
+// window, or frequencies outside (0, pi / dt).
 SpectralEstimate EstimateFrequencyResponse(
     const Eigen::VectorXd& input,
     const Eigen::VectorXd& output,
     double sample_period_s,
     const Eigen::VectorXd& frequencies_rad_per_s,
-    const SpectralOptions& options = SpectralOptions());
+    const SpectralOptions& options = SpectralOptions(),
+    const Eigen::VectorXd* reference_output = nullptr);
 
 // The composite of the windows (same frequencies; see above). Throws
 // InputError when they are empty or their frequencies differ.
@@ -150,7 +199,8 @@ SpectralEstimate EstimateCompositeFrequencyResponse(
     double sample_period_s,
     const Eigen::VectorXd& frequencies_rad_per_s,
     const std::vector<double>& window_lengths_s,
-    const SpectralOptions& options = SpectralOptions());
+    const SpectralOptions& options = SpectralOptions(),
+    const Eigen::VectorXd* reference_output = nullptr);
 
 // Several (correlated) inputs, one output: inputs is samples x q.
 ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
@@ -158,7 +208,8 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
     const Eigen::VectorXd& output,
     double sample_period_s,
     const Eigen::VectorXd& frequencies_rad_per_s,
-    const SpectralOptions& options = SpectralOptions());
+    const SpectralOptions& options = SpectralOptions(),
+    const Eigen::VectorXd* reference_output = nullptr);
 
 // A run of consecutive frequencies whose coherence is below the threshold.
 struct LowCoherenceBand {

@@ -203,6 +203,7 @@ ResponseData ResponseData::Of(const FitSummary& fit) {
     d.sample_periods_s.push_back(s.dt);
     d.inputs.push_back(s.inputs);
     d.outputs.push_back(s.measured);
+    d.model_outputs.push_back(s.model);
   }
   d.band_min_hz = fit.experiment.fit.band_min_hz;
   d.band_max_hz = fit.experiment.fit.band_max_hz;
@@ -228,6 +229,17 @@ FrequencyResponseSummary EstimateFrequencyResponses(
   if (S == 0 || q == 0 || d.output_names.empty())
     throw InputError("frequency response: no maneuver, input or output");
   FrequencyResponseSummary out;
+  // The model's outputs pass through the estimator with the data when the
+  // model is compared and they are there.
+  const bool reference = model && d.model_outputs.size() == S;
+  for (size_t g = 0; reference && g < S; ++g) {
+    if (d.model_outputs[g].rows() != d.outputs[g].rows() ||
+        d.model_outputs[g].cols() != d.outputs[g].cols())
+      throw InputError("frequency response: segment " + d.segments[g] +
+                       " has " + std::to_string(d.model_outputs[g].rows()) +
+                       " model samples for " +
+                       std::to_string(d.outputs[g].rows()) + " measured");
+  }
   // Window lengths.
   double shortest = INFINITY, slowest_rate = INFINITY, largest_dt = 0;
   for (size_t g = 0; g < S; ++g) {
@@ -331,9 +343,12 @@ FrequencyResponseSummary EstimateFrequencyResponses(
           for (double L : windows)
             if (fits(g, L)) use.push_back(L);
           if (use.empty()) continue;
+          const Eigen::VectorXd y_model =
+              reference ? Eigen::VectorXd(d.model_outputs[g].col(oc))
+                        : Eigen::VectorXd();
           maneuvers.push_back(EstimateCompositeFrequencyResponse(
               d.inputs[g].col(i), d.outputs[g].col(oc), d.sample_periods_s[g],
-              w, use, spectral));
+              w, use, spectral, reference ? &y_model : nullptr));
         }
         if (maneuvers.empty()) continue;
         const SpectralEstimate c = maneuvers.size() == 1
@@ -347,6 +362,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         p.response = c.frequency_response;
         p.coherence = c.coherence;
         p.magnitude_random_error = c.magnitude_random_error;
+        p.confidence_radius = c.confidence_radius;
+        p.model_estimate = c.reference_response;
         out.pairs.push_back(std::move(p));
       }
       continue;
@@ -364,6 +381,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       p.response = Eigen::VectorXcd::Constant(M, Complex(kNaN, kNaN));
       p.coherence = Eigen::VectorXd::Constant(M, kNaN);
       p.magnitude_random_error = Eigen::VectorXd::Constant(M, INFINITY);
+      p.confidence_radius = Eigen::VectorXd::Constant(M, INFINITY);
+      if (reference)
+        p.model_estimate = Eigen::VectorXcd::Constant(M, Complex(kNaN, kNaN));
     }
     for (size_t g = 0; g < S; ++g) {
       bool all = true;
@@ -374,10 +394,13 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         if (!fits(g, L)) continue;
         spectral.window_length_s = L;
         ConditionedSpectralEstimate e;
+        const Eigen::VectorXd y_model =
+            reference ? Eigen::VectorXd(d.model_outputs[g].col(oc))
+                      : Eigen::VectorXd();
         try {
           e = EstimateConditionedFrequencyResponses(
               d.inputs[g], d.outputs[g].col(oc), d.sample_periods_s[g], w,
-              spectral);
+              spectral, reference ? &y_model : nullptr);
         } catch (const InputError&) {
           continue;  // too few averages for the conditioning
         }
@@ -389,6 +412,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
               p.magnitude_random_error[m] = eps;
               p.response[m] = e.frequency_response(m, i);
               p.coherence[m] = e.partial_coherence(m, i);
+              p.confidence_radius[m] = e.confidence_radius(m, i);
+              if (reference) p.model_estimate[m] = e.reference_response(m, i);
             }
           }
         }
@@ -440,19 +465,29 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       if (yo < 0 || ui < 0) continue;
       p.model_response.resize(M);
       int coherent = 0, within = 0;
+      double bias_db = 0, bias_deg = 0;
       for (Eigen::Index m = 0; m < M; ++m) {
         p.model_response[m] = G[static_cast<size_t>(m)](yo, ui);
         if (!(p.coherence[m] >= options.coherence_threshold)) continue;
-        const double eps = p.magnitude_random_error[m];
-        const Complex ratio = p.model_response[m] / p.response[m];
+        // The centre: the model's outputs through the same estimator where
+        // they are there (the estimator's bias cancels), else G(jw).
+        const Complex centre =
+            p.model_estimate.size() ? p.model_estimate[m] : p.model_response[m];
         ++coherent;
-        if (std::abs(std::log(std::abs(ratio))) <= 2 * eps &&
-            std::abs(std::arg(ratio)) <= 2 * eps)
+        if (std::abs(p.response[m] - centre) <=
+            p.confidence_radius[m] * std::abs(p.response[m]))
           ++within;
+        if (p.model_estimate.size()) {
+          const Complex b = p.model_estimate[m] / p.model_response[m];
+          bias_db = std::max(bias_db, std::abs(20 * std::log10(std::abs(b))));
+          bias_deg = std::max(bias_deg, std::abs(std::arg(b)) * 180 / M_PI);
+        }
       }
       p.coherent_frequencies = coherent;
       p.model_within_band =
           coherent > 0 ? static_cast<double>(within) / coherent : kNaN;
+      p.estimator_bias_db = p.model_estimate.size() ? bias_db : kNaN;
+      p.estimator_bias_deg = p.model_estimate.size() ? bias_deg : kNaN;
     }
   }
   // The equivalent system.
@@ -594,14 +629,18 @@ std::string FrequencyResponseSummary::FormatText() const {
       if (!std::isfinite(p.coherence[m])) continue;
       sum += p.coherence[m], lo = std::min(lo, p.coherence[m]), ++n;
     }
-    const std::string model =
-        p.model_response.size() == 0
-            ? "-"
-            : (std::isfinite(p.model_within_band)
-                   ? FormatNumber("%.0f", 100 * p.model_within_band) +
-                         " % of " + std::to_string(p.coherent_frequencies) +
-                         " coherent frequencies"
-                   : "no coherent frequency");
+    std::string model = "-";
+    if (p.model_response.size()) {
+      model = std::isfinite(p.model_within_band)
+                  ? FormatNumber("%.0f", 100 * p.model_within_band) + " % of " +
+                        std::to_string(p.coherent_frequencies) +
+                        " coherent frequencies"
+                  : "no coherent frequency";
+      if (std::isfinite(p.estimator_bias_db))
+        model += " (estimator bias up to " +
+                 FormatNumber("%.2f", p.estimator_bias_db) + " dB, " +
+                 FormatNumber("%.1f", p.estimator_bias_deg) + " deg)";
+    }
     std::snprintf(b, sizeof(b), "  %-16s %-11s %8.3f %8.3f %-22s %s\n",
                   (p.output + "/" + p.input).c_str(),
                   p.conditioned ? "conditioned" : "ordinary", n ? sum / n : 0.0,
@@ -610,6 +649,11 @@ std::string FrequencyResponseSummary::FormatText() const {
                   model.c_str());
     o << b;
   }
+  if (!model_description.empty())
+    o << "  (within: |H - H_model| <= r |H|, r the 95 % confidence radius of "
+         "H from the coherence and the averages; H_model the model's "
+         "simulated outputs through the same windows where the fit has them, "
+         "else G(jw))\n";
   for (const auto& wtext : warnings) o << "warning: " << wtext << "\n";
   if (equivalent) o << equivalent->FormatText();
   return o.str();
@@ -620,7 +664,8 @@ std::string FrequencyResponseSummary::Csv() const {
   c.Comment(
       "frequency responses (flightid frequency-response): H = output/input, "
       "e^{-jwt}; coherence ordinary or, when conditioned, partial; "
-      "magnitude_random_error eps is a fraction of |H|");
+      "magnitude_random_error eps and confidence_radius_95 (Goodman's 95 % "
+      "circle of H) are fractions of |H|");
   bool with_model = false;
   for (const auto& p : pairs)
     with_model = with_model || p.model_response.size();
@@ -630,17 +675,25 @@ std::string FrequencyResponseSummary::Csv() const {
       .Text("frequency_rad_per_s");
   c.Text("magnitude_db").Text("phase_deg").Text("coherence");
   c.Text("magnitude_random_error").Text("phase_random_error_deg");
-  c.Text("conditioned");
-  if (with_model) c.Text("model_magnitude_db").Text("model_phase_deg");
+  c.Text("confidence_radius_95").Text("conditioned");
+  if (with_model) {
+    c.Text("model_magnitude_db").Text("model_phase_deg");
+    c.Text("model_estimate_magnitude_db").Text("model_estimate_phase_deg");
+  }
   c.EndRow();
   const Eigen::VectorXd& w = frequencies_rad_per_s;
   for (const auto& p : pairs) {
     const Eigen::VectorXd mag = p.MagnitudeDb(), phase = p.PhaseDeg();
-    Eigen::VectorXd model_mag, model_phase;
+    Eigen::VectorXd model_mag, model_phase, estimate_mag, estimate_phase;
     if (p.model_response.size()) {
       const auto bode = BodeMagnitudeDbAndPhaseDeg(p.model_response);
       model_mag = bode.first;
       model_phase = AlignPhase(phase, bode.second);
+    }
+    if (p.model_estimate.size()) {
+      const auto bode = BodeMagnitudeDbAndPhaseDeg(p.model_estimate);
+      estimate_mag = bode.first;
+      estimate_phase = AlignPhase(phase, bode.second);
     }
     for (Eigen::Index m = 0; m < w.size(); ++m) {
       c.Text(p.output).Text(p.input);
@@ -648,10 +701,15 @@ std::string FrequencyResponseSummary::Csv() const {
       c.Number(mag[m]).Number(phase[m]).Number(p.coherence[m]);
       c.Number(p.magnitude_random_error[m])
           .Number(p.magnitude_random_error[m] * 180 / M_PI);
-      c.Text(p.conditioned ? "yes" : "no");
+      c.Number(p.confidence_radius[m]).Text(p.conditioned ? "yes" : "no");
       if (with_model) {
         if (p.model_response.size()) {
           c.Number(model_mag[m]).Number(model_phase[m]);
+        } else {
+          c.Empty().Empty();
+        }
+        if (p.model_estimate.size()) {
+          c.Number(estimate_mag[m]).Number(estimate_phase[m]);
         } else {
           c.Empty().Empty();
         }

@@ -18,13 +18,22 @@
 // coherence_threshold (0.6, Tischler & Remple's guideline) are listed as a
 // warning, per pair.
 //
-// Against an identified model (a fit's folder): its transfer functions at its
-// operating point (flightid/pipeline/fitted_model.h), and per pair the
-// fraction of the coherent frequencies where the model lies within the 95 %
-// band of the estimate, |ln(|H_model| / |H|)| <= 2 eps and |angle H_model -
-// angle H| <= 2 eps rad (eps the normalized random error of |H|, which is also
-// the standard deviation of its phase in rad; Bendat & Piersol, "Random
-// Data", 4th ed., 2010, sec. 9.2).
+// Against an identified model (a fit's folder): its transfer functions G(jw)
+// at its operating point (flightid/pipeline/fitted_model.h), and per pair the
+// fraction of the coherent frequencies where the data's estimate lies within
+// its 95 % confidence circle (flightid/frequency/spectral_estimates.h:
+// Goodman's F(2, 2(n - q)) region from the coherence and the averages; a box
+// of 2 eps in log-magnitude and phase would hold 91 %, not 95 %, and only for
+// many averages) about the model. The model's simulated outputs, when the
+// data carry them (a fit's time histories), pass through the same segments,
+// windows and weights as the measured ones: the circle is then centred on
+// the model's estimate, which carries the estimator's bias (leakage and
+// resolution, largest for short windows at low frequency), and the largest
+// difference between the model's estimate and G(jw) in the coherent band is
+// reported as the estimator's bias. The coherence counts leakage as noise,
+// so on records whose errors are mostly leakage (simulated, nearly noise-free
+// flights) the circle is wider than the measurement noise alone would make it
+// and the fraction within exceeds 95 %.
 #pragma once
 
 #include <Eigen/Core>
@@ -85,11 +94,18 @@ struct PairFrequencyResponse {
   // gamma^2: ordinary (single input) or partial (conditioned).
   Eigen::VectorXd coherence;
   Eigen::VectorXd magnitude_random_error;  // eps, a fraction of |H|
+  // The radius of the 95 % confidence circle of H, a fraction of |H|.
+  Eigen::VectorXd confidence_radius;
   std::vector<LowCoherenceBand> low_coherence;
   // The identified model's G(jw) for this pair (empty without a model), and
   // the fraction of the coherent frequencies within the 95 % band (NaN when
   // none is coherent).
   Eigen::VectorXcd model_response;
+  // The model's simulated outputs through the same estimator (empty without
+  // them), and the largest |20 log10 |ratio|| (dB) and |angle| (deg) of it to
+  // G(jw) over the coherent frequencies: the estimator's bias (NaN without).
+  Eigen::VectorXcd model_estimate;
+  double estimator_bias_db = 0.0, estimator_bias_deg = 0.0;
   double model_within_band = 0.0;
   int coherent_frequencies = 0;
 
@@ -138,6 +154,8 @@ struct ResponseData {
   std::vector<std::string> segments;
   std::vector<double> sample_periods_s;
   std::vector<Eigen::MatrixXd> inputs, outputs;  // samples x channels
+  // The identified model's outputs of a fit (as `outputs`), else empty.
+  std::vector<Eigen::MatrixXd> model_outputs;
 
   // The model inputs and the fitted outputs of the experiment's maneuvers.
   static ResponseData Of(const Experiment& experiment);
