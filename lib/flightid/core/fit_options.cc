@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "flightid/core/enum_names.h"
+#include "flightid/core/error.h"
 
 namespace flightid {
 
@@ -119,6 +120,21 @@ bool FitOptions::IsValid(std::string* why) const {
       return fail("the noise variance of " + name + " must be positive");
   }
   return true;
+}
+
+Eigen::VectorXd FitOptions::FixedNoiseVariances(
+    const std::vector<std::string>& fitted_outputs,
+    const std::string& experiment_file) const {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(fitted_outputs.size()));
+  for (size_t j = 0; j < fitted_outputs.size(); ++j) {
+    const auto it = noise_variance.find(fitted_outputs[j]);
+    if (it == noise_variance.end())
+      throw InputError(experiment_file, source_line, 0,
+                       "fit: noise: gives no variance for output '" +
+                           fitted_outputs[j] + "'");
+    r[static_cast<Eigen::Index>(j)] = it->second;
+  }
+  return r;
 }
 
 }  // namespace flightid

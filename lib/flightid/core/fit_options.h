@@ -9,6 +9,7 @@
 // identification pipeline (flightid/pipeline/fit_pipeline.h).
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <string_view>
@@ -137,6 +138,13 @@ struct FitOptions {
   int source_line = 0;
 
   bool IsValid(std::string* why) const;
+
+  // The fixed noise variances (noise_variance) of the fitted outputs, in
+  // their order. Throws InputError naming `experiment_file`, source_line and
+  // the first output that has none.
+  Eigen::VectorXd FixedNoiseVariances(
+      const std::vector<std::string>& fitted_outputs,
+      const std::string& experiment_file) const;
 };
 
 }  // namespace flightid

@@ -109,6 +109,13 @@ class ChannelResolver {
 
 }  // namespace
 
+std::vector<std::string> Experiment::FittedOutputNames() const {
+  std::vector<std::string> names;
+  for (int o : fit_outputs)
+    names.push_back(model->definition().outputs[static_cast<size_t>(o)].name);
+  return names;
+}
+
 Experiment LoadExperiment(const ExperimentSpec& spec) {
   return LoadExperiment(spec, {});
 }

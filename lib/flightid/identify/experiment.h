@@ -86,6 +86,9 @@ struct Experiment {
   // The channels whose time shift is estimated (shift: estimate), in channel
   // map order.
   std::vector<ChannelShift> shifts;
+
+  // The model output names of fit_outputs, in their order.
+  std::vector<std::string> FittedOutputNames() const;
 };
 
 Experiment LoadExperiment(const ExperimentSpec& spec);

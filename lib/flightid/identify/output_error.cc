@@ -63,22 +63,9 @@ OutputErrorOptions OutputErrorOptions::From(const FitOptions& f,
   o.robust_scale = f.robust_scale;
   o.multiple_shooting = f.multiple_shooting;
   o.shooting_interval_s = f.shooting_interval_s;
-  if (!f.estimate_noise) {
-    o.noise_variance.resize(static_cast<Eigen::Index>(e.fit_outputs.size()));
-    for (size_t j = 0; j < e.fit_outputs.size(); ++j) {
-      const std::string& name =
-          e.model->definition()
-              .outputs[static_cast<size_t>(e.fit_outputs[j])]
-              .name;
-      const auto it = f.noise_variance.find(name);
-      if (it == f.noise_variance.end()) {
-        throw InputError(
-            e.spec.path, f.source_line, 0,
-            "fit: noise: gives no variance for output '" + name + "'");
-      }
-      o.noise_variance[static_cast<Eigen::Index>(j)] = it->second;
-    }
-  }
+  if (!f.estimate_noise)
+    o.noise_variance =
+        f.FixedNoiseVariances(e.FittedOutputNames(), e.spec.path);
   return o;
 }
 

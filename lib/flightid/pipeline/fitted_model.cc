@@ -62,19 +62,11 @@ FittedModel LoadFittedModel(const std::string& folder) {
 OperatingPoint OperatingPointOf(const FittedModel& f) {
   const CompiledModel& model = *f.model;
   const int n = model.num_states(), m = model.num_inputs();
-  if (model.is_affine()) {
-    OperatingPoint zero;
-    zero.x.assign(static_cast<size_t>(n), 0.0);
-    zero.u.assign(static_cast<size_t>(m), 0.0);
-    zero.description = "zero (a linear model: the same everywhere)";
-    return zero;
-  }
+  if (model.is_affine()) return ZeroOperatingPoint(model);
   // The identified model flown through each segment from its initial state:
   // its states every `stride` samples (about 200 per segment), and the
   // inputs, give the mean flight condition and the spread about it.
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(n + m),
-                  sum2 = Eigen::VectorXd::Zero(n + m);
-  double count = 0;
+  MeanFlightConditionSums sums(n, m);
   std::vector<double> workspace;
   for (const auto& s : f.fit.segments) {
     if (s.initial_state.size() != n || s.inputs.cols() != m ||
@@ -89,7 +81,7 @@ OperatingPoint OperatingPointOf(const FittedModel& f) {
       for (int i = 0; i < n; ++i) z[i] = x[static_cast<size_t>(i)];
       z.tail(m) = s.inputs.row(k).transpose();
       if (!z.allFinite()) break;
-      sum += z, sum2 += z.cwiseProduct(z), count += 1;
+      sums.Add(z);
       const int length = std::min(stride, samples - 1 - k);
       if (length <= 0) break;
       const int bad = SimulateModel(
@@ -100,21 +92,13 @@ OperatingPoint OperatingPointOf(const FittedModel& f) {
       x = next;
     }
   }
-  if (count == 0) {
+  if (sums.count() == 0) {
     throw NumericalError(
         "the fit in " + f.folder +
         " has no time histories to take the mean flight condition from: give "
         "the operating point (--at)");
   }
-  MeanFlightCondition c;
-  const Eigen::VectorXd mean = sum / count;
-  const Eigen::VectorXd deviation =
-      (sum2 / count - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
-  c.state_mean.assign(mean.data(), mean.data() + n);
-  c.state_deviation.assign(deviation.data(), deviation.data() + n);
-  c.input_mean.assign(mean.data() + n, mean.data() + n + m);
-  c.input_deviation.assign(deviation.data() + n, deviation.data() + n + m);
-  return TrimNearMeanCondition(model, f.values, c);
+  return TrimNearMeanCondition(model, f.values, sums.Condition());
 }
 
 FittedModes ModesOf(const FittedModel& f, const OperatingPoint& point) {

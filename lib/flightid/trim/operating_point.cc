@@ -10,6 +10,41 @@
 
 namespace flightid {
 
+OperatingPoint ZeroOperatingPoint(const CompiledModel& model) {
+  OperatingPoint zero;
+  zero.x.assign(static_cast<size_t>(model.num_states()), 0.0);
+  zero.u.assign(static_cast<size_t>(model.num_inputs()), 0.0);
+  zero.description = "zero (a linear model: the same everywhere)";
+  return zero;
+}
+
+MeanFlightConditionSums::MeanFlightConditionSums(int states, int inputs)
+    : states_(states),
+      inputs_(inputs),
+      sum_(Eigen::VectorXd::Zero(states + inputs)),
+      sum2_(Eigen::VectorXd::Zero(states + inputs)) {}
+
+void MeanFlightConditionSums::Add(const Eigen::VectorXd& z) {
+  FLIGHTID_CHECK(z.size() == sum_.size());
+  sum_ += z;
+  sum2_ += z.cwiseProduct(z);
+  count_ += 1;
+}
+
+MeanFlightCondition MeanFlightConditionSums::Condition() const {
+  FLIGHTID_CHECK(count_ > 0);
+  const Eigen::VectorXd mean = sum_ / count_;
+  const Eigen::VectorXd deviation =
+      (sum2_ / count_ - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
+  const int n = states_, m = inputs_;
+  MeanFlightCondition c;
+  c.state_mean.assign(mean.data(), mean.data() + n);
+  c.state_deviation.assign(deviation.data(), deviation.data() + n);
+  c.input_mean.assign(mean.data() + n, mean.data() + n + m);
+  c.input_deviation.assign(deviation.data() + n, deviation.data() + n + m);
+  return c;
+}
+
 OperatingPoint TrimNearMeanCondition(const CompiledModel& model,
                                      const std::vector<double>& parameters,
                                      const MeanFlightCondition& c) {

@@ -18,6 +18,7 @@
 // speed, angles and rates stay.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,6 +42,26 @@ struct OperatingPoint {
 struct MeanFlightCondition {
   std::vector<double> state_mean, state_deviation;
   std::vector<double> input_mean, input_deviation;
+};
+
+// Zero states and inputs: where an affine (linear) model, whose
+// linearization is the same everywhere, is taken.
+OperatingPoint ZeroOperatingPoint(const CompiledModel& model);
+
+// The mean flight condition of samples z = (x, u) (model order, SI) and the
+// standard deviation about it (divided by the count).
+class MeanFlightConditionSums {
+ public:
+  MeanFlightConditionSums(int states, int inputs);
+  void Add(const Eigen::VectorXd& z);
+  double count() const { return count_; }
+  // Requires count() > 0.
+  MeanFlightCondition Condition() const;
+
+ private:
+  int states_, inputs_;
+  Eigen::VectorXd sum_, sum2_;
+  double count_ = 0;
 };
 
 // The point of states and inputs given by name (the others 0), SI, model
