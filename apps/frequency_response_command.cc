@@ -80,7 +80,7 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
     }
     options.coherence_threshold = c.coherence;
     if (!c.equivalent.empty())
-      options.equivalent = ParseEquivalentSystem("--equivalent", c.equivalent);
+      options.equivalent = ParseEquivalentSystem("equivalent", c.equivalent);
     std::string why;
     if (!options.IsValid(&why)) throw InputError(why);
     const Experiment experiment = LoadExperiment(c.experiment);

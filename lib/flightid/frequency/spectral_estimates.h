@@ -41,7 +41,7 @@
 // G_nn = (1 - gamma^2_{ay.r}) G_yy.r) and q - 1 degrees of freedom spent on
 // the conditioning.
 //
-// Confidence region (Goodman 1965; Bendat & Piersol sec. 9.2.4): for Gaussian
+// Confidence region (Goodman 1965; Bendat & Piersol ch. 9): for Gaussian
 // noise, given the inputs, S_xx |H_hat - H|^2 and the residual sum of n
 // averages are sigma^2/2 chi^2_2 and sigma^2/2 chi^2_{2(n-q)}, independent, so
 //   |H_hat - H|^2 / |H_hat|^2 <= F_{2, 2(n-q); p} (1 - gamma^2) / ((n - q) gamma^2)
@@ -67,7 +67,7 @@
 // Bias: a windowed segment is not the system's response to the windowed
 // input alone (the response to the input before the segment leaks in, and
 // the window smooths H over its resolution bandwidth, 1.5 / T_w Hz for Hann;
-// Bendat & Piersol sec. 8.5, 9.1.4), so H_hat is biased, and for short
+// Bendat & Piersol ch. 8 and 9), so H_hat is biased, and for short
 // records (few averages) the bias can exceed the random error: on the
 // bundled 40 s elevator multisine (nt33a-longitudinal-frequency, windows 20,
 // 10 and 5 s) it reaches 2.2 dB in |q/de| at 0.05-0.3 Hz, where the circle's

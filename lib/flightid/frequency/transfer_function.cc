@@ -82,4 +82,15 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> BodeMagnitudeDbAndPhaseDeg(
   return {mag, phase};
 }
 
+Eigen::VectorXd AlignPhaseDeg(const Eigen::VectorXd& reference,
+                              Eigen::VectorXd curve) {
+  for (Eigen::Index m = 0; m < curve.size() && m < reference.size(); ++m) {
+    if (std::isfinite(reference[m]) && std::isfinite(curve[m])) {
+      curve.array() -= 360.0 * std::round((curve[m] - reference[m]) / 360.0);
+      break;
+    }
+  }
+  return curve;
+}
+
 }  // namespace flightid

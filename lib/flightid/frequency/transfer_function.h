@@ -154,4 +154,10 @@ Eigen::MatrixXcd FrequencyResponse(const StateSpaceModel& model,
 std::pair<Eigen::VectorXd, Eigen::VectorXd> BodeMagnitudeDbAndPhaseDeg(
     const Eigen::VectorXcd& response);
 
+// The phase curve (deg) moved by one multiple of 360 deg to lie within 180 deg
+// of `reference` at the first index where both are finite (a model's Bode
+// phase beside the data's, both unwrapped).
+Eigen::VectorXd AlignPhaseDeg(const Eigen::VectorXd& reference,
+                              Eigen::VectorXd curve);
+
 }  // namespace flightid

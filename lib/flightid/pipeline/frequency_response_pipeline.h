@@ -42,31 +42,12 @@
 #include <vector>
 
 #include "flightid/core/fit_summary.h"
-#include "flightid/frequency/equivalent_system.h"
 #include "flightid/frequency/spectral_estimates.h"
 #include "flightid/identify/experiment.h"
+#include "flightid/pipeline/equivalent_system_fit.h"
 #include "flightid/pipeline/fitted_model.h"
 
 namespace flightid {
-
-// A low-order equivalent system of one pair, output/input:
-//   K prod_i (s + z_i) e^{-tau s} / [prod_j (s^2 + 2 zeta_j wn_j s + wn_j^2)
-//   prod_l (s + p_l)]
-// with `numerator` first-order zeros and a denominator of order `denominator`
-// (denominator / 2 second-order pairs, one first-order pole if odd), fitted
-// over [min, max] rad/s (default 0.1-10 rad/s, the MIL-STD-1797A band).
-struct EquivalentSystemRequest {
-  std::string output, input;
-  int numerator = 1;
-  int denominator = 2;
-  double min_frequency_rad_per_s = 0.1;
-  double max_frequency_rad_per_s = 10.0;
-};
-
-// "q/de:1/2" (output/input:numerator/denominator, orders 0-4), optionally
-// ",band=0.5-15" (rad/s). Throws InputError naming --flag and the text.
-EquivalentSystemRequest ParseEquivalentSystem(const std::string& flag,
-                                              const std::string& text);
 
 struct FrequencyResponseOptions {
   // The band (Hz); both 0: the experiment's fit: band, else from 2 cycles of
@@ -111,17 +92,7 @@ struct PairFrequencyResponse {
 
   Eigen::VectorXd MagnitudeDb() const;
   Eigen::VectorXd PhaseDeg() const;  // unwrapped
-};
-
-struct EquivalentSystemFit {
-  EquivalentSystemRequest request;
-  EquivalentSystemSummary summary;
-  // The equivalent system's Bode values at every analysis frequency.
-  Eigen::VectorXd magnitude_db, phase_deg;
-  // "K (s + z1) e^{-tau s} / (s^2 + 2 zeta wn s + wn^2)" with the values.
-  std::string Formula() const;
-  // The parameters with sigma, J and the MIL-STD-1797A guidance.
-  std::string FormatText() const;
+  std::string ResponseUnit() const;  // "(rad/s)/(rad)"
 };
 
 struct FrequencyResponseSummary {
