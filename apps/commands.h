@@ -80,6 +80,10 @@ int RunValidate(const ValidateCommand& command,
 struct ReportCommand {
   std::string folder;  // the fit's folder
   std::string html;    // default folder/report.html; .md beside it
+  // A low-order equivalent system, as flightid frequency-response
+  // --equivalent (output/input:numerator/denominator[,band=w0-w1]); empty:
+  // the default for a frequency-domain fit, none otherwise.
+  std::string equivalent;
 };
 int RunReport(const ReportCommand& command,
               std::ostream& out,

@@ -14,12 +14,14 @@ DEFINE_string(html,
               "Report file to write (default DIR/report.html); the Markdown "
               "summary goes beside it (.md).");
 
+DECLARE_string(equivalent);  // flightid frequency-response's flag
+
 namespace flightid::apps {
 
 int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
   if (c.folder.empty()) {
     err << "flightid report: usage: flightid report <fit output folder> "
-           "[--html=report.html]\n";
+           "[--html=report.html] [--equivalent=q/de:1/2]\n";
     return kExitBadInput;
   }
   return Guarded("report", err, [&]() -> int {
@@ -29,7 +31,11 @@ int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
     if (md.size() > 5 && md.compare(md.size() - 5, 5, ".html") == 0)
       md.resize(md.size() - 5);
     md += ".md";
-    const IdentificationReport r = ReportFit(LoadFittedModel(c.folder));
+    ReportOptions options;
+    if (!c.equivalent.empty())
+      options.equivalent = ParseEquivalentSystem("equivalent", c.equivalent);
+    const IdentificationReport r =
+        ReportFit(LoadFittedModel(c.folder), options);
     WriteFilesAtomically({{html, r.html}, {md, r.markdown}});
     out << "wrote " << html << " and " << md << "\n";
     return kExitOk;
@@ -43,7 +49,8 @@ int ReportFromFlags(const std::vector<std::string>& positional) {
                  "[--html=report.html]\n";
     return kExitBadInput;
   }
-  return RunReport({positional[0], FLAGS_html}, std::cout, std::cerr);
+  return RunReport({positional[0], FLAGS_html, FLAGS_equivalent}, std::cout,
+                   std::cerr);
 }
 }  // namespace
 
@@ -51,7 +58,7 @@ FLIGHTID_REGISTER_COMMAND(
     report,
     "report",
     "write the self-contained HTML report of a fit (and a Markdown summary)",
-    "flightid report <DIR> [--html=report.html]",
+    "flightid report <DIR> [--html=report.html] [--equivalent=q/de:1/2]",
     __FILE__,
     &ReportFromFlags);
 

@@ -77,6 +77,42 @@ TEST(FrequencyResponseCommand, BadFlagsAreOneMessageAndExitCode2) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// `flightid report`: a frequency-domain fit's report has the equivalent
+// system of its most coherent pair by default, --equivalent asks for another;
+// a malformed --equivalent is exit 2 naming the flag, with the report left as
+// it was.
+TEST(ReportCommand, WritesTheEquivalentSystemSection) {
+  const std::string dir = ::testing::TempDir() + "report_equivalent";
+  std::filesystem::remove_all(dir);
+  FitCommand fit;
+  fit.experiment = LateralWithBand(dir);
+  fit.out = dir + "/fit";
+  fit.quiet = true;
+  std::ostringstream o, e;
+  ASSERT_EQ(RunFit(fit, o, e), kExitOk) << e.str();
+  std::ostringstream o1, e1;
+  ASSERT_EQ(RunReport({fit.out, "", ""}, o1, e1), kExitOk) << e1.str();
+  const std::string by_default = testing::ReadFile(fit.out + "/report.html");
+  EXPECT_NE(by_default.find("<h3>Low-order equivalent system"),
+            std::string::npos);
+  EXPECT_NE(by_default.find("The default for a frequency-domain fit"),
+            std::string::npos);
+  std::ostringstream o2, e2;
+  ASSERT_EQ(RunReport({fit.out, "", "r/dr:1/2,band=0.5-9"}, o2, e2), kExitOk)
+      << e2.str();
+  const std::string asked = testing::ReadFile(fit.out + "/report.html");
+  EXPECT_NE(asked.find("<h3>Low-order equivalent system r / dr</h3>"),
+            std::string::npos);
+  EXPECT_NE(asked.find("0.5 to 9 rad/s"), std::string::npos);
+  std::ostringstream o3, e3;
+  EXPECT_EQ(RunReport({fit.out, "", "r/dr:9/2"}, o3, e3), kExitBadInput);
+  EXPECT_NE(e3.str().find("--equivalent=r/dr:9/2: the orders are whole "
+                          "numbers from 0 to 4"),
+            std::string::npos)
+      << e3.str();
+  EXPECT_EQ(testing::ReadFile(fit.out + "/report.html"), asked);
+}
+
 // The real-time estimator replayed: the convergence table and, at the end,
 // the batch estimate (the library test checks the digits).
 TEST(RecursiveFitCommand, PrintsTheConvergenceAndEndsOnTheBatchEstimate) {

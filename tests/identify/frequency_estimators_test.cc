@@ -215,6 +215,25 @@ TEST(FrequencyEstimators, PipelineFitAndReportWithBodePlots) {
   EXPECT_NE(report.html.find("<h2>Frequency responses</h2>"),
             std::string::npos);
   EXPECT_NE(report.markdown.find("## Frequency responses"), std::string::npos);
+  // A frequency-domain fit: the equivalent system of the most coherent pair
+  // (q/de here, mean coherence 0.98) in the short-period form, its
+  // parameters with sigma and unit, and J.
+  EXPECT_NE(report.html.find("<h3>Low-order equivalent system q / de</h3>"),
+            std::string::npos);
+  for (const char* text :
+       {"zero 1 (1/T_theta2 for pitch rate)", "wn 1", "zeta 1", "tau",
+        "mismatch cost J", "(rad/s)/(rad) * s^-1", "<th>&sigma;</th>",
+        "MIL-STD-1797A"})
+    EXPECT_NE(report.html.find(text), std::string::npos) << text;
+  EXPECT_NE(report.markdown.find("### Low-order equivalent system q / de"),
+            std::string::npos);
+  // Asked for: another pair and form.
+  ro.equivalent = ParseEquivalentSystem("equivalent", "alpha/de:0/2");
+  const IdentificationReport asked = ReportFit(fitted, ro);
+  EXPECT_NE(asked.html.find("<h3>Low-order equivalent system alpha / de</h3>"),
+            std::string::npos);
+  EXPECT_NE(asked.html.find("Asked for (--equivalent)."), std::string::npos);
+  EXPECT_EQ(asked.html.find("1/T_theta2"), std::string::npos);
 }
 
 }  // namespace

@@ -191,7 +191,8 @@ std::vector<EquivalentSystemFit::NamedValue> EquivalentSystemFit::Parameters(
                          (excess ? " * s^" + std::to_string(-excess) : "")});
   const bool pitch = request.numerator == 1 && request.denominator == 2;
   for (size_t i = 0; i < p.zeros_rad_per_s.size(); ++i)
-    v.push_back({pitch ? "1/T_theta2 (zero)" : "zero " + std::to_string(i + 1),
+    v.push_back({"zero " + std::to_string(i + 1) +
+                     (pitch ? " (1/T_theta2 for pitch rate)" : ""),
                  p.zeros_rad_per_s[i], s.zeros_rad_per_s[i], "rad/s"});
   for (size_t j = 0; j < p.natural_frequencies_rad_per_s.size(); ++j) {
     const std::string k = std::to_string(j + 1);
@@ -218,7 +219,7 @@ std::string EquivalentSystemFit::FormatText(
     << " rad/s, coherence-weighted:\n  " << Formula() << "\n";
   char line[200];
   for (const NamedValue& p : Parameters(response_unit)) {
-    std::snprintf(line, sizeof(line), "  %-18s = %s +- %s %s\n", p.name.c_str(),
+    std::snprintf(line, sizeof(line), "  %-32s = %s +- %s %s\n", p.name.c_str(),
                   FormatSignificant(p.value, 5).c_str(),
                   FormatSignificant(p.sigma, 2).c_str(), p.unit.c_str());
     o << line;

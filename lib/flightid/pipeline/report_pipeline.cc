@@ -20,7 +20,8 @@ std::vector<double> Values(const Eigen::VectorXd& v) {
 
 // The typed section of the report from the frequency responses.
 ReportFrequencyResponses ForReport(const FrequencyResponseSummary& s,
-                                   const FrequencyResponseOptions& options) {
+                                   const FrequencyResponseOptions& options,
+                                   const std::string& choice) {
   ReportFrequencyResponses r;
   const Eigen::VectorXd& w = s.frequencies_rad_per_s;
   for (Eigen::Index m = 0; m < w.size(); ++m)
@@ -52,17 +53,11 @@ ReportFrequencyResponses ForReport(const FrequencyResponseSummary& s,
     if (p.model_response.size()) {
       const auto bode = BodeMagnitudeDbAndPhaseDeg(p.model_response);
       b.model_magnitude_db = Values(bode.first);
-      Eigen::VectorXd model_phase = bode.second;
-      for (Eigen::Index m = 0; m < model_phase.size(); ++m) {
-        if (std::isfinite(phase[m])) {
-          model_phase.array() -=
-              360.0 * std::round((model_phase[m] - phase[m]) / 360.0);
-          break;
-        }
-      }
-      b.model_phase_deg = Values(model_phase);
+      b.model_phase_deg = Values(AlignPhaseDeg(phase, bode.second));
       b.model_within_band = p.model_within_band;
       b.coherent_frequencies = p.coherent_frequencies;
+      b.estimator_bias_db = p.estimator_bias_db;
+      b.estimator_bias_deg = p.estimator_bias_deg;
     }
     if (s.equivalent && s.equivalent->request.output == p.output &&
         s.equivalent->request.input == p.input) {
@@ -71,9 +66,63 @@ ReportFrequencyResponses ForReport(const FrequencyResponseSummary& s,
     }
     r.pairs.push_back(std::move(b));
   }
-  if (s.equivalent) r.equivalent_text = s.equivalent->FormatText();
+  if (s.equivalent) {
+    const EquivalentSystemFit& fit = *s.equivalent;
+    const PairFrequencyResponse* pair =
+        s.Find(fit.request.output, fit.request.input);
+    ReportEquivalentSystem e;
+    e.output = fit.request.output;
+    e.input = fit.request.input;
+    e.formula = fit.Formula();
+    e.band =
+        FormatNumber("%.4g", fit.request.min_frequency_rad_per_s) + " to " +
+        FormatNumber("%.4g", fit.request.max_frequency_rad_per_s) + " rad/s (" +
+        std::to_string(fit.summary.frequencies_used) + " frequencies)";
+    for (const auto& v : fit.Parameters(pair ? pair->ResponseUnit() : ""))
+      e.parameters.push_back({v.name, v.value, v.sigma, v.unit});
+    e.cost = fit.summary.cost;
+    e.good_match = fit.summary.IsGoodMatch();
+    e.usable = fit.summary.IsSolutionUsable();
+    e.message = fit.summary.message;
+    e.choice = choice;
+    r.equivalent.push_back(std::move(e));
+  }
   r.warnings = s.warnings;
   return r;
+}
+
+// The default equivalent system of a frequency-domain fit: of the pair with
+// the highest mean coherence, the MIL-STD-1797A short-period form K (s +
+// 1/T_theta2) e^{-tau s} / (s^2 + 2 zeta wn s + wn^2) over 0.1-10 rad/s (the
+// standard's band). Fitted into `s` (its Bode curves with the pair's), and the
+// sentence that says so.
+std::string DefaultEquivalentSystem(FrequencyResponseSummary* s) {
+  const PairFrequencyResponse* best = nullptr;
+  double best_mean = -1;
+  for (const PairFrequencyResponse& p : s->pairs) {
+    double sum = 0;
+    int n = 0;
+    for (Eigen::Index m = 0; m < p.coherence.size(); ++m)
+      if (std::isfinite(p.coherence[m])) sum += p.coherence[m], ++n;
+    if (n > 0 && sum / n > best_mean) best = &p, best_mean = sum / n;
+  }
+  if (!best) return "";
+  EquivalentSystemRequest r;
+  r.output = best->output;
+  r.input = best->input;
+  try {
+    s->equivalent =
+        FitEquivalentSystemTo(r, s->frequencies_rad_per_s, best->response,
+                              best->coherence, best->PhaseDeg());
+  } catch (const InputError&) {
+    return "";  // no frequency of the pair in 0.1-10 rad/s
+  }
+  return "The default for a frequency-domain fit: the pair with the highest "
+         "mean coherence (" +
+         FormatNumber("%.3f", best_mean) +
+         ") in the short-period form of MIL-STD-1797A (numerator 1, "
+         "denominator 2); choose another with flightid report "
+         "--equivalent=output/input:numerator/denominator.";
 }
 
 }  // namespace
@@ -120,15 +169,19 @@ IdentificationReport ReportFit(const FittedModel& fitted,
     in.prediction = &*prediction;
   }
   // Bode plots, when the experiment has a band or an equivalent system is
-  // asked for.
+  // asked for; for a frequency-domain fit an equivalent system by default.
   std::optional<ReportFrequencyResponses> bode;
   if (fitted.fit.experiment.fit.has_band() || options.equivalent) {
     FrequencyResponseOptions f;
     f.equivalent = options.equivalent;
     try {
-      bode = ForReport(
-          EstimateFrequencyResponses(ResponseData::Of(fitted.fit), f, &fitted),
-          f);
+      FrequencyResponseSummary s =
+          EstimateFrequencyResponses(ResponseData::Of(fitted.fit), f, &fitted);
+      std::string choice = "Asked for (--equivalent).";
+      if (!s.equivalent && IsFrequencyDomain(fitted.fit.method)) {
+        choice = DefaultEquivalentSystem(&s);
+      }
+      bode = ForReport(s, f, choice);
       in.frequency_responses = &*bode;
     } catch (const NumericalError& e) {
       notes.push_back(std::string("no frequency responses: ") + e.what());

@@ -30,7 +30,9 @@ struct ReportOptions {
   // Bode plots (flightid/pipeline/frequency_response_pipeline.h): drawn when
   // the fit's experiment has a frequency band (fit: band:) or an equivalent
   // system is asked for, from the fit's time histories, against the
-  // identified model.
+  // identified model. A frequency-domain fit without a request gets the
+  // equivalent system of its most coherent pair in the 1/2 (short-period)
+  // form of MIL-STD-1797A, 0.1-10 rad/s.
   std::optional<EquivalentSystemRequest> equivalent;
 };
 

@@ -532,7 +532,14 @@ class ReportWriter {
               ? "&ndash;"
               : (std::isfinite(p.model_within_band)
                      ? Num(100 * p.model_within_band, "%.0f") + " % of " +
-                           std::to_string(p.coherent_frequencies)
+                           std::to_string(p.coherent_frequencies) +
+                           (std::isfinite(p.estimator_bias_db)
+                                ? " (bias up to " +
+                                      Num(p.estimator_bias_db, "%.2f") +
+                                      " dB, " +
+                                      Num(p.estimator_bias_deg, "%.1f") +
+                                      " deg)"
+                                : "")
                      : "no coherent frequency");
       const char* kind = p.conditioned ? "conditioned (MISO)" : "ordinary";
       h_ << "<tr><td class=\"l\">" << HtmlEscape(pair)
@@ -578,19 +585,56 @@ class ReportWriter {
       plots << RenderSvg(c);
     }
     h_ << "</table><p class=\"small\">The model lies within the 95 % band "
-          "where |ln(|H<sub>model</sub>|/|H|)| and |&ang;H<sub>model</sub> "
-          "&minus; &ang;H| are both at most 2&epsilon; (&epsilon; the "
-          "normalized random error of the estimate), counted over the "
-          "frequencies with &gamma;&sup2; &ge; "
-       << Num(f.coherence_threshold, "%.2g") << ".</p>";
+          "where |H &minus; H<sub>model</sub>| &le; r|H|, r the radius of "
+          "the 95 % confidence circle of the estimate H (Goodman's F "
+          "distribution from the coherence and the number of averages), "
+          "counted over the frequencies with &gamma;&sup2; &ge; "
+       << Num(f.coherence_threshold, "%.2g")
+       << "; H<sub>model</sub> is the model's simulated outputs through the "
+          "same windows (it carries the estimator's bias, the largest "
+          "difference from G(j&omega;) given in brackets).</p>";
     for (const auto& w : f.warnings)
       h_ << "<div class=\"warn\">" << HtmlEscape(w) << "</div>";
-    if (!f.equivalent_text.empty()) {
-      h_ << "<h3>Low-order equivalent system</h3><pre>"
-         << HtmlEscape(f.equivalent_text) << "</pre>";
-      md_ << "\n```\n" << f.equivalent_text << "```\n";
-    }
+    for (const auto& e : f.equivalent) EquivalentSystem(e);
     h_ << plots.str();
+  }
+
+  // The low-order equivalent system: its parameters with sigma and unit and
+  // the mismatch cost against the MIL-STD-1797A criterion.
+  void EquivalentSystem(const ReportEquivalentSystem& e) {
+    const std::string pair = e.output + " / " + e.input;
+    h_ << "<h3>Low-order equivalent system " << HtmlEscape(pair) << "</h3><p>"
+       << HtmlEscape(e.choice) << " Fitted to the frequency "
+       << "response, weighted by its coherence, over " << HtmlEscape(e.band)
+       << ":</p><p><code>" << HtmlEscape(e.formula) << "</code></p>";
+    md_ << "\n### Low-order equivalent system " << MdEscape(pair) << "\n\n"
+        << e.choice << " Over " << e.band << ": `" << e.formula
+        << "`\n\n| parameter | value | sigma | unit |\n|---|---|---|---|\n";
+    h_ << "<table><tr><th class=\"l\">parameter</th><th>value</th><th>"
+          "&sigma;</th><th class=\"l\">unit</th></tr>";
+    for (const auto& p : e.parameters) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(p.name) << "</td><td>"
+         << Num(p.value, "%.5g") << "</td><td>" << Num(p.sigma, "%.2g")
+         << "</td><td class=\"l\">" << HtmlEscape(p.unit) << "</td></tr>";
+      md_ << "| " << MdEscape(p.name) << " | " << Num(p.value, "%.5g") << " | "
+          << Num(p.sigma, "%.2g") << " | " << MdEscape(p.unit) << " |\n";
+    }
+    const std::string verdict =
+        e.good_match ? "&le; 100: the low-order form describes the response"
+                     : "&gt; 100: the low-order form does not describe the "
+                       "response";
+    h_ << "<tr><td class=\"l\">mismatch cost J</td><td>" << Num(e.cost, "%.4g")
+       << "</td><td>&ndash;</td><td class=\"l\">-"
+       << "</td></tr></table><p class=\"small\">J " << verdict
+       << " (MIL-STD-1797A; Tischler &amp; Remple 2012, ch. 12). &sigma; "
+          "from the residual variance of the fit, not a Cram&eacute;r-Rao "
+          "bound.</p>";
+    md_ << "| mismatch cost J | " << Num(e.cost, "%.4g") << " | - | - |\n\n"
+        << (e.good_match ? "J <= 100: a good match" : "J > 100: not a match")
+        << " (MIL-STD-1797A); sigma from the residual variance of the fit.\n";
+    if (!e.usable)
+      h_ << "<div class=\"warn\">The equivalent-system fit is not usable: "
+         << HtmlEscape(e.message) << "</div>";
   }
 
   // The identified model's modes (always, when they could be computed), then

@@ -46,6 +46,30 @@ struct ReportBodePair {
   // 95 % band of the estimate (NaN: none coherent).
   double model_within_band = 0.0;
   int coherent_frequencies = 0;
+  // The estimator's bias (the model's estimate against G(jw)): the largest
+  // |dB| and |deg| over the coherent frequencies (NaN: not known).
+  double estimator_bias_db = 0.0, estimator_bias_deg = 0.0;
+};
+
+// A low-order equivalent system of one pair (flightid/pipeline/
+// equivalent_system_fit.h): its parameters with sigma and unit, the
+// mismatch cost and how the pair and form were chosen.
+struct ReportEquivalentParameter {
+  std::string name;  // "K", "1/T_theta2", "wn", "zeta", "tau", ...
+  double value = 0.0, sigma = 0.0;
+  std::string unit;
+};
+struct ReportEquivalentSystem {
+  std::string output, input;
+  std::string formula;  // with the values
+  std::string band;     // "0.1 to 10 rad/s, 40 frequencies"
+  std::vector<ReportEquivalentParameter> parameters;
+  double cost = 0.0;  // the MIL-STD-1797A mismatch cost J
+  bool good_match = false;
+  bool usable = false;
+  std::string message;  // the solver's, when not usable
+  // Why this pair and form (a default for frequency-domain fits, or asked).
+  std::string choice;
 };
 
 struct ReportFrequencyResponses {
@@ -53,7 +77,7 @@ struct ReportFrequencyResponses {
   std::vector<double> frequency_hz;
   double coherence_threshold = 0.6;
   std::vector<ReportBodePair> pairs;
-  std::string equivalent_text;  // the equivalent system's result, or ""
+  std::vector<ReportEquivalentSystem> equivalent;  // none or one
   std::vector<std::string> warnings;
 };
 
