@@ -17,12 +17,14 @@ DEFINE_string(html,
               "Report file to write (default DIR/report.html); the Markdown "
               "summary goes beside it (.md).");
 
+DECLARE_string(equivalent);  // flightid frequency-response's flag
+
 namespace flightid::apps {
 
 int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
   if (c.folder.empty()) {
     err << "flightid report: usage: flightid report <fit output folder> "
-           "[--html=report.html]\n";
+           "[--html=report.html] [--equivalent=q/de:1/2]\n";
     return kExitBadInput;
   }
   return Guarded("report", err, [&]() -> int {
@@ -32,6 +34,9 @@ int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
     if (md.size() > 5 && md.compare(md.size() - 5, 5, ".html") == 0)
       md.resize(md.size() - 5);
     md += ".md";
+    ReportOptions options;  // a bad --equivalent is refused before anything
+    if (!c.equivalent.empty())
+      options.equivalent = ParseEquivalentSystem("equivalent", c.equivalent);
     // A report inside DIR joins its set (DIR locked before the fit is read);
     // one elsewhere is a pair of single files.
     namespace fs = std::filesystem;
@@ -41,7 +46,8 @@ int RunReport(const ReportCommand& c, std::ostream& out, std::ostream& err) {
         fs::weakly_canonical(fs::absolute(c.folder), ec);
     std::unique_ptr<OutputFolder> folder;
     if (inside) folder = AmendFitFolder(c.folder, "report", "");
-    const IdentificationReport r = ReportFit(LoadFittedModel(c.folder));
+    const IdentificationReport r =
+        ReportFit(LoadFittedModel(c.folder), options);
     if (folder) {
       const std::string html_name = fs::path(html).filename().string();
       const std::string md_name = fs::path(md).filename().string();
@@ -64,7 +70,8 @@ int ReportFromFlags(const std::vector<std::string>& positional) {
                  "[--html=report.html]\n";
     return kExitBadInput;
   }
-  return RunReport({positional[0], FLAGS_html}, std::cout, std::cerr);
+  return RunReport({positional[0], FLAGS_html, FLAGS_equivalent}, std::cout,
+                   std::cerr);
 }
 }  // namespace
 
@@ -72,7 +79,7 @@ FLIGHTID_REGISTER_COMMAND(
     report,
     "report",
     "write the self-contained HTML report of a fit (and a Markdown summary)",
-    "flightid report <DIR> [--html=report.html]",
+    "flightid report <DIR> [--html=report.html] [--equivalent=q/de:1/2]",
     __FILE__,
     &ReportFromFlags);
 

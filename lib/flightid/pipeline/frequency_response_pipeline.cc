@@ -22,123 +22,13 @@ using Complex = std::complex<double>;
 
 std::string Hz(double w) { return FormatNumber("%.4g", w / (2 * M_PI)); }
 
-// The phase of `curve` (deg) moved by a multiple of 360 deg to lie within 180
-// deg of `reference` at the first index where both are finite.
-Eigen::VectorXd AlignPhase(const Eigen::VectorXd& reference,
-                           Eigen::VectorXd curve) {
-  for (Eigen::Index m = 0; m < curve.size(); ++m) {
-    if (std::isfinite(reference[m]) && std::isfinite(curve[m])) {
-      curve.array() -= 360.0 * std::round((curve[m] - reference[m]) / 360.0);
-      break;
-    }
-  }
-  return curve;
-}
-
 bool Varies(const Eigen::VectorXd& x) {
   if (x.size() < 2) return false;
   const double lo = x.minCoeff(), hi = x.maxCoeff();
   return hi - lo > 1e-12 * (1.0 + std::max(std::abs(lo), std::abs(hi)));
 }
 
-// The starts of the multi-start equivalent-system fit: the characteristic
-// frequency wc at 8 log-spaced values of the band; zeros at wc (0.5, 0.25,
-// ...), the second-order pairs at wc (1, 2, ...) with zeta 0.5, a first-order
-// pole at wc, tau 0.02 s; K matched to the data's mean magnitude and phase.
-std::vector<EquivalentSystemParameters> Starts(const EquivalentSystemRequest& r,
-                                               const Eigen::VectorXd& w,
-                                               const Eigen::VectorXcd& H) {
-  std::vector<EquivalentSystemParameters> starts;
-  const double lo = std::max(r.min_frequency_rad_per_s, w.minCoeff());
-  const double hi = std::min(r.max_frequency_rad_per_s, w.maxCoeff());
-  const int count = r.denominator + r.numerator > 0 ? 8 : 1;
-  for (int c = 0; c < count; ++c) {
-    const double wc =
-        count == 1
-            ? std::sqrt(lo * hi)
-            : lo * std::pow(hi / lo, (c + 0.5) / static_cast<double>(count));
-    EquivalentSystemParameters p;
-    for (int i = 0; i < r.numerator; ++i)
-      p.zeros_rad_per_s.push_back(wc * std::pow(0.5, i + 1));
-    for (int j = 0; j < r.denominator / 2; ++j) {
-      p.natural_frequencies_rad_per_s.push_back(wc * std::pow(2.0, j));
-      p.damping_ratios.push_back(0.5);
-    }
-    if (r.denominator % 2 == 1) p.poles_rad_per_s.push_back(wc);
-    p.delay_s = 0.02;
-    // K: the mean dB difference and the circular mean phase difference over
-    // the band.
-    double db = 0;
-    Complex phase(0, 0);
-    int n = 0;
-    for (Eigen::Index m = 0; m < w.size(); ++m) {
-      if (w[m] < lo || w[m] > hi || !std::isfinite(std::abs(H[m]))) continue;
-      double mag, deg;
-      EquivalentSystemResponse(p, w[m], &mag, &deg);
-      db += 20 * std::log10(std::abs(H[m])) - mag;
-      phase += std::polar(1.0, std::arg(H[m]) - deg * M_PI / 180);
-      ++n;
-    }
-    if (n == 0) break;
-    p.gain = std::pow(10.0, db / n / 20.0) *
-             (std::abs(std::arg(phase)) > M_PI / 2 ? -1.0 : 1.0);
-    starts.push_back(p);
-  }
-  return starts;
-}
-
-std::string WithSigma(double v, double s, const char* unit) {
-  return FormatSignificant(v, 5) + " +- " + FormatSignificant(s, 2) +
-         (unit[0] ? std::string(" ") + unit : "");
-}
-
 }  // namespace
-
-EquivalentSystemRequest ParseEquivalentSystem(const std::string& flag,
-                                              const std::string& text) {
-  auto fail = [&](const std::string& why) -> EquivalentSystemRequest {
-    throw InputError("--" + flag + "=" + text + ": " + why + " (e.g. --" +
-                     flag +
-                     "=q/de:1/2 for K (s + z) e^{-tau s} "
-                     "/ (s^2 + 2 zeta wn s + wn^2), optionally ,band=0.1-10 "
-                     "in rad/s)");
-  };
-  EquivalentSystemRequest r;
-  std::string spec = text, band;
-  const size_t comma = text.find(',');
-  if (comma != std::string::npos) {
-    spec = text.substr(0, comma);
-    band = text.substr(comma + 1);
-  }
-  const size_t slash = spec.find('/'), colon = spec.find(':');
-  if (slash == std::string::npos || colon == std::string::npos || colon < slash)
-    return fail("expected output/input:numerator/denominator");
-  r.output = spec.substr(0, slash);
-  r.input = spec.substr(slash + 1, colon - slash - 1);
-  const std::string orders = spec.substr(colon + 1);
-  const size_t over = orders.find('/');
-  if (r.output.empty() || r.input.empty() || over == std::string::npos)
-    return fail("expected output/input:numerator/denominator");
-  auto order = [&](const std::string& s) {
-    if (s.size() != 1 || s[0] < '0' || s[0] > '4')
-      fail("the orders are whole numbers from 0 to 4");
-    return s[0] - '0';
-  };
-  r.numerator = order(orders.substr(0, over));
-  r.denominator = order(orders.substr(over + 1));
-  if (!band.empty()) {
-    double lo = 0, hi = 0;
-    char dash = 0, rest = 0;
-    if (band.rfind("band=", 0) != 0 ||
-        std::sscanf(band.c_str() + 5, "%lf%c%lf%c", &lo, &dash, &hi, &rest) !=
-            3 ||
-        dash != '-' || !(lo > 0) || !(hi > lo))
-      return fail("the band is band=w0-w1 in rad/s with 0 < w0 < w1");
-    r.min_frequency_rad_per_s = lo;
-    r.max_frequency_rad_per_s = hi;
-  }
-  return r;
-}
 
 bool FrequencyResponseOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& s) {
@@ -203,6 +93,7 @@ ResponseData ResponseData::Of(const FitSummary& fit) {
     d.sample_periods_s.push_back(s.dt);
     d.inputs.push_back(s.inputs);
     d.outputs.push_back(s.measured);
+    d.model_outputs.push_back(s.model);
   }
   d.band_min_hz = fit.experiment.fit.band_min_hz;
   d.band_max_hz = fit.experiment.fit.band_max_hz;
@@ -228,6 +119,17 @@ FrequencyResponseSummary EstimateFrequencyResponses(
   if (S == 0 || q == 0 || d.output_names.empty())
     throw InputError("frequency response: no maneuver, input or output");
   FrequencyResponseSummary out;
+  // The model's outputs pass through the estimator with the data when the
+  // model is compared and they are there.
+  const bool reference = model && d.model_outputs.size() == S;
+  for (size_t g = 0; reference && g < S; ++g) {
+    if (d.model_outputs[g].rows() != d.outputs[g].rows() ||
+        d.model_outputs[g].cols() != d.outputs[g].cols())
+      throw InputError("frequency response: segment " + d.segments[g] +
+                       " has " + std::to_string(d.model_outputs[g].rows()) +
+                       " model samples for " +
+                       std::to_string(d.outputs[g].rows()) + " measured");
+  }
   // Window lengths.
   double shortest = INFINITY, slowest_rate = INFINITY, largest_dt = 0;
   for (size_t g = 0; g < S; ++g) {
@@ -331,9 +233,12 @@ FrequencyResponseSummary EstimateFrequencyResponses(
           for (double L : windows)
             if (fits(g, L)) use.push_back(L);
           if (use.empty()) continue;
+          const Eigen::VectorXd y_model =
+              reference ? Eigen::VectorXd(d.model_outputs[g].col(oc))
+                        : Eigen::VectorXd();
           maneuvers.push_back(EstimateCompositeFrequencyResponse(
               d.inputs[g].col(i), d.outputs[g].col(oc), d.sample_periods_s[g],
-              w, use, spectral));
+              w, use, spectral, reference ? &y_model : nullptr));
         }
         if (maneuvers.empty()) continue;
         const SpectralEstimate c = maneuvers.size() == 1
@@ -347,6 +252,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         p.response = c.frequency_response;
         p.coherence = c.coherence;
         p.magnitude_random_error = c.magnitude_random_error;
+        p.confidence_radius = c.confidence_radius;
+        p.model_estimate = c.reference_response;
         out.pairs.push_back(std::move(p));
       }
       continue;
@@ -364,6 +271,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       p.response = Eigen::VectorXcd::Constant(M, Complex(kNaN, kNaN));
       p.coherence = Eigen::VectorXd::Constant(M, kNaN);
       p.magnitude_random_error = Eigen::VectorXd::Constant(M, INFINITY);
+      p.confidence_radius = Eigen::VectorXd::Constant(M, INFINITY);
+      if (reference)
+        p.model_estimate = Eigen::VectorXcd::Constant(M, Complex(kNaN, kNaN));
     }
     for (size_t g = 0; g < S; ++g) {
       bool all = true;
@@ -374,10 +284,13 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         if (!fits(g, L)) continue;
         spectral.window_length_s = L;
         ConditionedSpectralEstimate e;
+        const Eigen::VectorXd y_model =
+            reference ? Eigen::VectorXd(d.model_outputs[g].col(oc))
+                      : Eigen::VectorXd();
         try {
           e = EstimateConditionedFrequencyResponses(
               d.inputs[g], d.outputs[g].col(oc), d.sample_periods_s[g], w,
-              spectral);
+              spectral, reference ? &y_model : nullptr);
         } catch (const InputError&) {
           continue;  // too few averages for the conditioning
         }
@@ -389,6 +302,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
               p.magnitude_random_error[m] = eps;
               p.response[m] = e.frequency_response(m, i);
               p.coherence[m] = e.partial_coherence(m, i);
+              p.confidence_radius[m] = e.confidence_radius(m, i);
+              if (reference) p.model_estimate[m] = e.reference_response(m, i);
             }
           }
         }
@@ -440,19 +355,29 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       if (yo < 0 || ui < 0) continue;
       p.model_response.resize(M);
       int coherent = 0, within = 0;
+      double bias_db = 0, bias_deg = 0;
       for (Eigen::Index m = 0; m < M; ++m) {
         p.model_response[m] = G[static_cast<size_t>(m)](yo, ui);
         if (!(p.coherence[m] >= options.coherence_threshold)) continue;
-        const double eps = p.magnitude_random_error[m];
-        const Complex ratio = p.model_response[m] / p.response[m];
+        // The centre: the model's outputs through the same estimator where
+        // they are there (the estimator's bias cancels), else G(jw).
+        const Complex centre =
+            p.model_estimate.size() ? p.model_estimate[m] : p.model_response[m];
         ++coherent;
-        if (std::abs(std::log(std::abs(ratio))) <= 2 * eps &&
-            std::abs(std::arg(ratio)) <= 2 * eps)
+        if (std::abs(p.response[m] - centre) <=
+            p.confidence_radius[m] * std::abs(p.response[m]))
           ++within;
+        if (p.model_estimate.size()) {
+          const Complex b = p.model_estimate[m] / p.model_response[m];
+          bias_db = std::max(bias_db, std::abs(20 * std::log10(std::abs(b))));
+          bias_deg = std::max(bias_deg, std::abs(std::arg(b)) * 180 / M_PI);
+        }
       }
       p.coherent_frequencies = coherent;
       p.model_within_band =
           coherent > 0 ? static_cast<double>(within) / coherent : kNaN;
+      p.estimator_bias_db = p.model_estimate.size() ? bias_db : kNaN;
+      p.estimator_bias_deg = p.model_estimate.size() ? bias_deg : kNaN;
     }
   }
   // The equivalent system.
@@ -466,36 +391,8 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       throw InputError("--equivalent: no frequency response " + r.output + "/" +
                        r.input + " in the data (there are " + known + ")");
     }
-    EquivalentSystemOptions eo;
-    eo.min_frequency_rad_per_s = r.min_frequency_rad_per_s;
-    eo.max_frequency_rad_per_s = r.max_frequency_rad_per_s;
-    Eigen::VectorXd coherence = pair->coherence;
-    for (Eigen::Index m = 0; m < M; ++m)
-      if (!std::isfinite(coherence[m])) coherence[m] = 0.0;
-    std::optional<EquivalentSystemSummary> best;
-    for (const auto& start : Starts(r, w, pair->response)) {
-      EquivalentSystemSummary s =
-          FitEquivalentSystem(w, pair->response, coherence, start, eo);
-      const bool better = !best ||
-                          (s.IsSolutionUsable() && !best->IsSolutionUsable()) ||
-                          (s.IsSolutionUsable() == best->IsSolutionUsable() &&
-                           s.cost < best->cost);
-      if (better) best = std::move(s);
-    }
-    if (!best)
-      throw InputError(
-          "--equivalent: no frequency of " + r.output + "/" + r.input + " in " +
-          FormatNumber("%.4g", r.min_frequency_rad_per_s) + " to " +
-          FormatNumber("%.4g", r.max_frequency_rad_per_s) + " rad/s");
-    EquivalentSystemFit fit;
-    fit.request = r;
-    fit.summary = std::move(*best);
-    fit.magnitude_db.resize(M);
-    fit.phase_deg.resize(M);
-    for (Eigen::Index m = 0; m < M; ++m)
-      EquivalentSystemResponse(fit.summary.estimates, w[m],
-                               &fit.magnitude_db[m], &fit.phase_deg[m]);
-    fit.phase_deg = AlignPhase(pair->PhaseDeg(), fit.phase_deg);
+    EquivalentSystemFit fit = FitEquivalentSystemTo(
+        r, w, pair->response, pair->coherence, pair->PhaseDeg());
     if (!fit.summary.IsSolutionUsable())
       out.warnings.push_back("the equivalent system fit of " + r.output + "/" +
                              r.input +
@@ -503,188 +400,6 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     out.equivalent = std::move(fit);
   }
   return out;
-}
-
-std::string EquivalentSystemFit::Formula() const {
-  const EquivalentSystemParameters& p = summary.estimates;
-  std::ostringstream o;
-  o << FormatSignificant(p.gain, 5);
-  for (double z : p.zeros_rad_per_s)
-    o << " (s + " << FormatSignificant(z, 4) << ")";
-  // e^{-tau s}; a negative estimated tau (a lead, not physical) as e^(+...).
-  o << (p.delay_s < 0 ? " e^(+" : " e^(-")
-    << FormatSignificant(std::abs(p.delay_s), 3) << " s) / [";
-  bool first = true;
-  for (size_t j = 0; j < p.natural_frequencies_rad_per_s.size(); ++j) {
-    const double wn = p.natural_frequencies_rad_per_s[j],
-                 zeta = p.damping_ratios[j];
-    o << (first ? "" : " ") << "(s^2 + " << FormatSignificant(2 * zeta * wn, 4)
-      << " s + " << FormatSignificant(wn * wn, 4) << ")";
-    first = false;
-  }
-  for (double pole : p.poles_rad_per_s) {
-    o << (first ? "" : " ") << "(s + " << FormatSignificant(pole, 4) << ")";
-    first = false;
-  }
-  if (first) o << "1";
-  o << "]";
-  return o.str();
-}
-
-std::string EquivalentSystemFit::FormatText() const {
-  const EquivalentSystemParameters &p = summary.estimates,
-                                   &s = summary.standard_errors;
-  std::ostringstream o;
-  o << "low-order equivalent system " << request.output << "/" << request.input
-    << " (numerator " << request.numerator << ", denominator "
-    << request.denominator << ") over " << summary.frequencies_used
-    << " frequencies in "
-    << FormatNumber("%.4g", request.min_frequency_rad_per_s) << " to "
-    << FormatNumber("%.4g", request.max_frequency_rad_per_s)
-    << " rad/s, coherence-weighted:\n  " << Formula() << "\n";
-  o << "  K       = " << WithSigma(p.gain, s.gain, "") << "\n";
-  for (size_t i = 0; i < p.zeros_rad_per_s.size(); ++i)
-    o << "  zero " << i + 1 << "  = "
-      << WithSigma(p.zeros_rad_per_s[i], s.zeros_rad_per_s[i], "rad/s")
-      << (i == 0 && request.numerator == 1 && request.denominator == 2
-              ? "   (1/T_theta2 for pitch rate)"
-              : "")
-      << "\n";
-  for (size_t j = 0; j < p.natural_frequencies_rad_per_s.size(); ++j) {
-    o << "  wn " << j + 1 << "    = "
-      << WithSigma(p.natural_frequencies_rad_per_s[j],
-                   s.natural_frequencies_rad_per_s[j], "rad/s")
-      << "\n  zeta " << j + 1 << "  = "
-      << WithSigma(p.damping_ratios[j], s.damping_ratios[j], "") << "\n";
-  }
-  for (size_t l = 0; l < p.poles_rad_per_s.size(); ++l)
-    o << "  pole " << l + 1 << "  = "
-      << WithSigma(p.poles_rad_per_s[l], s.poles_rad_per_s[l], "rad/s") << "\n";
-  o << "  tau     = " << WithSigma(p.delay_s, s.delay_s, "s") << "\n";
-  o << "  mismatch cost J = " << FormatNumber("%.4g", summary.cost)
-    << (summary.IsGoodMatch()
-            ? " <= 100: the low-order form describes the response "
-            : " > 100: the low-order form does not describe the response ")
-    << "(MIL-STD-1797A; Tischler & Remple 2012, ch. 12: J <= 100 is a good "
-       "match)\n";
-  o << "  (sigma from the residual variance of the fit, not a Cramer-Rao "
-       "bound)\n";
-  return o.str();
-}
-
-std::string FrequencyResponseSummary::FormatText() const {
-  std::ostringstream o;
-  const Eigen::VectorXd& w = frequencies_rad_per_s;
-  o << "frequency responses at " << w.size() << " log-spaced frequencies, "
-    << Hz(w[0]) << " to " << Hz(w[w.size() - 1]) << " Hz; Hann windows of";
-  for (size_t i = 0; i < window_lengths_s.size(); ++i)
-    o << (i ? ", " : " ") << FormatNumber("%.4g", window_lengths_s[i]);
-  o << " s combined (composite)\n";
-  for (const auto& n : notes) o << "note: " << n << "\n";
-  if (!model_description.empty()) o << "model: " << model_description << "\n";
-  char b[256];
-  std::snprintf(b, sizeof(b), "  %-16s %-11s %8s %8s %-22s %s\n", "pair",
-                "method", "mean g2", "min g2", "coherent everywhere",
-                "model within the 95 % band");
-  o << b;
-  for (const auto& p : pairs) {
-    double sum = 0, lo = INFINITY;
-    int n = 0;
-    for (Eigen::Index m = 0; m < p.coherence.size(); ++m) {
-      if (!std::isfinite(p.coherence[m])) continue;
-      sum += p.coherence[m], lo = std::min(lo, p.coherence[m]), ++n;
-    }
-    const std::string model =
-        p.model_response.size() == 0
-            ? "-"
-            : (std::isfinite(p.model_within_band)
-                   ? FormatNumber("%.0f", 100 * p.model_within_band) +
-                         " % of " + std::to_string(p.coherent_frequencies) +
-                         " coherent frequencies"
-                   : "no coherent frequency");
-    std::snprintf(b, sizeof(b), "  %-16s %-11s %8.3f %8.3f %-22s %s\n",
-                  (p.output + "/" + p.input).c_str(),
-                  p.conditioned ? "conditioned" : "ordinary", n ? sum / n : 0.0,
-                  n ? lo : 0.0,
-                  p.low_coherence.empty() ? "yes" : "no (see warnings)",
-                  model.c_str());
-    o << b;
-  }
-  for (const auto& wtext : warnings) o << "warning: " << wtext << "\n";
-  if (equivalent) o << equivalent->FormatText();
-  return o.str();
-}
-
-std::string FrequencyResponseSummary::Csv() const {
-  CsvWriter c;
-  c.Comment(
-      "frequency responses (flightid frequency-response): H = output/input, "
-      "e^{-jwt}; coherence ordinary or, when conditioned, partial; "
-      "magnitude_random_error eps is a fraction of |H|");
-  bool with_model = false;
-  for (const auto& p : pairs)
-    with_model = with_model || p.model_response.size();
-  c.Text("output")
-      .Text("input")
-      .Text("frequency_hz")
-      .Text("frequency_rad_per_s");
-  c.Text("magnitude_db").Text("phase_deg").Text("coherence");
-  c.Text("magnitude_random_error").Text("phase_random_error_deg");
-  c.Text("conditioned");
-  if (with_model) c.Text("model_magnitude_db").Text("model_phase_deg");
-  c.EndRow();
-  const Eigen::VectorXd& w = frequencies_rad_per_s;
-  for (const auto& p : pairs) {
-    const Eigen::VectorXd mag = p.MagnitudeDb(), phase = p.PhaseDeg();
-    Eigen::VectorXd model_mag, model_phase;
-    if (p.model_response.size()) {
-      const auto bode = BodeMagnitudeDbAndPhaseDeg(p.model_response);
-      model_mag = bode.first;
-      model_phase = AlignPhase(phase, bode.second);
-    }
-    for (Eigen::Index m = 0; m < w.size(); ++m) {
-      c.Text(p.output).Text(p.input);
-      c.Number(w[m] / (2 * M_PI)).Number(w[m]);
-      c.Number(mag[m]).Number(phase[m]).Number(p.coherence[m]);
-      c.Number(p.magnitude_random_error[m])
-          .Number(p.magnitude_random_error[m] * 180 / M_PI);
-      c.Text(p.conditioned ? "yes" : "no");
-      if (with_model) {
-        if (p.model_response.size()) {
-          c.Number(model_mag[m]).Number(model_phase[m]);
-        } else {
-          c.Empty().Empty();
-        }
-      }
-      c.EndRow();
-    }
-  }
-  return c.Release();
-}
-
-std::string FrequencyResponseSummary::EquivalentCsv() const {
-  if (!equivalent) return "";
-  const EquivalentSystemFit& e = *equivalent;
-  const PairFrequencyResponse* p = Find(e.request.output, e.request.input);
-  CsvWriter c;
-  std::istringstream text(e.FormatText());
-  for (std::string line; std::getline(text, line);) c.Comment(line);
-  c.Text("frequency_hz").Text("frequency_rad_per_s").Text("magnitude_db");
-  c.Text("phase_deg").Text("coherence").Text("equivalent_magnitude_db");
-  c.Text("equivalent_phase_deg").Text("in_band");
-  c.EndRow();
-  const Eigen::VectorXd mag = p->MagnitudeDb(), phase = p->PhaseDeg();
-  const Eigen::VectorXd& w = frequencies_rad_per_s;
-  for (Eigen::Index m = 0; m < w.size(); ++m) {
-    c.Number(w[m] / (2 * M_PI)).Number(w[m]).Number(mag[m]).Number(phase[m]);
-    c.Number(p->coherence[m]).Number(e.magnitude_db[m]).Number(e.phase_deg[m]);
-    c.Text(w[m] >= e.request.min_frequency_rad_per_s &&
-                   w[m] <= e.request.max_frequency_rad_per_s
-               ? "yes"
-               : "no");
-    c.EndRow();
-  }
-  return c.Release();
 }
 
 }  // namespace flightid

@@ -18,13 +18,22 @@
 // coherence_threshold (0.6, Tischler & Remple's guideline) are listed as a
 // warning, per pair.
 //
-// Against an identified model (a fit's folder): its transfer functions at its
-// operating point (flightid/pipeline/fitted_model.h), and per pair the
-// fraction of the coherent frequencies where the model lies within the 95 %
-// band of the estimate, |ln(|H_model| / |H|)| <= 2 eps and |angle H_model -
-// angle H| <= 2 eps rad (eps the normalized random error of |H|, which is also
-// the standard deviation of its phase in rad; Bendat & Piersol, "Random
-// Data", 4th ed., 2010, sec. 9.2).
+// Against an identified model (a fit's folder): its transfer functions G(jw)
+// at its operating point (flightid/pipeline/fitted_model.h), and per pair the
+// fraction of the coherent frequencies where the data's estimate lies within
+// its 95 % confidence circle (flightid/frequency/spectral_estimates.h:
+// Goodman's F(2, 2(n - q)) region from the coherence and the averages; a box
+// of 2 eps in log-magnitude and phase would hold 91 %, not 95 %, and only for
+// many averages) about the model. The model's simulated outputs, when the
+// data carry them (a fit's time histories), pass through the same segments,
+// windows and weights as the measured ones: the circle is then centred on
+// the model's estimate, which carries the estimator's bias (leakage and
+// resolution, largest for short windows at low frequency), and the largest
+// difference between the model's estimate and G(jw) in the coherent band is
+// reported as the estimator's bias. The coherence counts leakage as noise,
+// so on records whose errors are mostly leakage (simulated, nearly noise-free
+// flights) the circle is wider than the measurement noise alone would make it
+// and the fraction within exceeds 95 %.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,31 +42,12 @@
 #include <vector>
 
 #include "flightid/core/fit_summary.h"
-#include "flightid/frequency/equivalent_system.h"
 #include "flightid/frequency/spectral_estimates.h"
 #include "flightid/identify/experiment.h"
+#include "flightid/pipeline/equivalent_system_fit.h"
 #include "flightid/pipeline/fitted_model.h"
 
 namespace flightid {
-
-// A low-order equivalent system of one pair, output/input:
-//   K prod_i (s + z_i) e^{-tau s} / [prod_j (s^2 + 2 zeta_j wn_j s + wn_j^2)
-//   prod_l (s + p_l)]
-// with `numerator` first-order zeros and a denominator of order `denominator`
-// (denominator / 2 second-order pairs, one first-order pole if odd), fitted
-// over [min, max] rad/s (default 0.1-10 rad/s, the MIL-STD-1797A band).
-struct EquivalentSystemRequest {
-  std::string output, input;
-  int numerator = 1;
-  int denominator = 2;
-  double min_frequency_rad_per_s = 0.1;
-  double max_frequency_rad_per_s = 10.0;
-};
-
-// "q/de:1/2" (output/input:numerator/denominator, orders 0-4), optionally
-// ",band=0.5-15" (rad/s). Throws InputError naming --flag and the text.
-EquivalentSystemRequest ParseEquivalentSystem(const std::string& flag,
-                                              const std::string& text);
 
 struct FrequencyResponseOptions {
   // The band (Hz); both 0: the experiment's fit: band, else from 2 cycles of
@@ -85,27 +75,24 @@ struct PairFrequencyResponse {
   // gamma^2: ordinary (single input) or partial (conditioned).
   Eigen::VectorXd coherence;
   Eigen::VectorXd magnitude_random_error;  // eps, a fraction of |H|
+  // The radius of the 95 % confidence circle of H, a fraction of |H|.
+  Eigen::VectorXd confidence_radius;
   std::vector<LowCoherenceBand> low_coherence;
   // The identified model's G(jw) for this pair (empty without a model), and
   // the fraction of the coherent frequencies within the 95 % band (NaN when
   // none is coherent).
   Eigen::VectorXcd model_response;
+  // The model's simulated outputs through the same estimator (empty without
+  // them), and the largest |20 log10 |ratio|| (dB) and |angle| (deg) of it to
+  // G(jw) over the coherent frequencies: the estimator's bias (NaN without).
+  Eigen::VectorXcd model_estimate;
+  double estimator_bias_db = 0.0, estimator_bias_deg = 0.0;
   double model_within_band = 0.0;
   int coherent_frequencies = 0;
 
   Eigen::VectorXd MagnitudeDb() const;
   Eigen::VectorXd PhaseDeg() const;  // unwrapped
-};
-
-struct EquivalentSystemFit {
-  EquivalentSystemRequest request;
-  EquivalentSystemSummary summary;
-  // The equivalent system's Bode values at every analysis frequency.
-  Eigen::VectorXd magnitude_db, phase_deg;
-  // "K (s + z1) e^{-tau s} / (s^2 + 2 zeta wn s + wn^2)" with the values.
-  std::string Formula() const;
-  // The parameters with sigma, J and the MIL-STD-1797A guidance.
-  std::string FormatText() const;
+  std::string ResponseUnit() const;  // "(rad/s)/(rad)"
 };
 
 struct FrequencyResponseSummary {
@@ -138,6 +125,8 @@ struct ResponseData {
   std::vector<std::string> segments;
   std::vector<double> sample_periods_s;
   std::vector<Eigen::MatrixXd> inputs, outputs;  // samples x channels
+  // The identified model's outputs of a fit (as `outputs`), else empty.
+  std::vector<Eigen::MatrixXd> model_outputs;
 
   // The model inputs and the fitted outputs of the experiment's maneuvers.
   static ResponseData Of(const Experiment& experiment);
