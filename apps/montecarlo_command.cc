@@ -46,7 +46,9 @@ int RunMonteCarlo(const MonteCarloCommand& c,
     };
     if (!c.plan.empty()) {
       const ExperimentSpec spec = io::ReadExperimentFile(c.experiment);
-      require_output_error(spec);
+      // A planned flight may be fitted by filter error too (turbulence).
+      if (spec.fit.method != FitMethod::kFilterError)
+        require_output_error(spec);
       mc = RunPlannedMonteCarlo(spec, ReadManeuverFile(c.plan), mc_options);
       truth = c.plan + "; noise: its sensors";
     } else {

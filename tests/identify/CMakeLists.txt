@@ -21,3 +21,6 @@ flightid_add_test(identify lateral_test DEPS flightid_test_synthetic)
 flightid_add_test(identify stepwise_regression_test)
 flightid_add_test(identify turbulence_fit_test LABELS long)
 flightid_add_test(identify closed_loop_test DEPS flightid_identify)
+# The filter-error method.
+flightid_add_test(identify filter_cost_test DEPS flightid_test_synthetic)
+flightid_add_test(identify filter_error_test DEPS flightid_pipeline)

@@ -11,6 +11,7 @@ constexpr EnumName<FitMethod> kMethods[] = {
     {FitMethod::kOutputError, "output_error"},
     {FitMethod::kEquationError, "equation_error"},
     {FitMethod::kStepwiseRegression, "stepwise_regression"},
+    {FitMethod::kFilterError, "filter_error"},
 };
 constexpr EnumName<StartValues> kStarts[] = {
     {StartValues::kModel, "model"},
@@ -99,6 +100,18 @@ bool FitOptions::IsValid(std::string* why) const {
   for (const auto& [name, variance] : noise_variance) {
     if (!(variance > 0))
       return fail("the noise variance of " + name + " must be positive");
+  }
+  // Filter error.
+  if (method == FitMethod::kFilterError) {
+    if (robust_loss != RobustLoss::kNone)
+      return fail("robust_loss is an output-error option, not filter_error's");
+  } else if (!process_noise.empty()) {
+    return fail("process_noise is an option of method filter_error");
+  }
+  for (const auto& [name, start] : process_noise_start) {
+    if (!(start >= 0) || !std::isfinite(start))
+      return fail("the process noise of " + name +
+                  " must be a finite value >= 0 ((state unit)/sqrt(s))");
   }
   return true;
 }

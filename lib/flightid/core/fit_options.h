@@ -21,6 +21,8 @@ enum class FitMethod {
   kEquationError,       // "equation_error": regression on measured states
   kStepwiseRegression,  // "stepwise_regression": term selection, then
                         // equation error
+  kFilterError,         // "filter_error": maximum likelihood with a Kalman
+                        // filter in the loop (process and measurement noise)
 };
 std::string ToString(FitMethod method);
 bool FromString(std::string_view name, FitMethod* method);
@@ -99,6 +101,18 @@ struct FitOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   // The length of a multiple-shooting piece, s.
   double shooting_interval_s = 1.0;
+
+  // Filter error (method: filter_error; flightid/identify/filter_error.h).
+  // The states with process noise: the diagonal of the distribution matrix F
+  // of x' = f(x, u) + F w (w white, unit intensity), estimated unless
+  // process_noise_fixed. Start values per state in (state unit)/sqrt(s)
+  // (process_noise: {q: 0.01}); states without one start from the default.
+  // Empty: every state that the fitted outputs depend on.
+  std::vector<std::string> process_noise;
+  std::map<std::string, double> process_noise_start;
+  bool process_noise_fixed = false;
+  // The line of the process_noise key (0: none), for messages.
+  int process_noise_line = 0;
 
   // The line of the `fit:` block in the experiment file (0: none), for
   // messages.

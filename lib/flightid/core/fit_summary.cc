@@ -74,7 +74,8 @@ const EstimatedParameter* FitSummary::Find(const std::string& name) const {
 
 std::string FitSummary::BriefReport() const {
   std::ostringstream o;
-  if (method != FitMethod::kOutputError) {  // equation error, after stepwise
+  if (method != FitMethod::kOutputError &&
+      method != FitMethod::kFilterError) {  // equation error, after stepwise
                                             // or not
     o << (method == FitMethod::kEquationError ? ""
                                               : "stepwise regression, then ")
@@ -82,8 +83,9 @@ std::string FitSummary::BriefReport() const {
       << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
-  o << "output error: " << (converged() ? "converged" : "NOT converged")
-    << " after " << relaxations << " noise relaxations, " << solver_iterations
+  o << (method == FitMethod::kFilterError ? "filter error: " : "output error: ")
+    << (converged() ? "converged" : "NOT converged") << " after "
+    << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
     << " ms; " << message;
   if (robust_loss != RobustLoss::kNone) {

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "flightid/core/error.h"
+#include "flightid/identify/filter_error.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/simulate/model_simulation.h"
 #include "flightid/simulate/synthetic_log.h"
@@ -196,6 +197,14 @@ MonteCarloSummary RunPlannedMonteCarlo(const ExperimentSpec& spec,
     p.unit = parameters[i].unit;
     p.truth = truth[t].value;
     mc.parameters.push_back(p);
+  }
+  if (first.spec.fit.method == FitMethod::kFilterError) {
+    // Filter error: flights with process noise (a maneuver's turbulence).
+    const FilterErrorOptions filter =
+        FilterErrorOptions::From(first.spec.fit, first);
+    return Reduce(mc, index, mc_options, [&](int run) {
+      return EstimateFilterError(run == 0 ? first : fly(run).first, filter);
+    });
   }
   return Reduce(mc, index, mc_options, [&](int run) {
     return EstimateOutputError(run == 0 ? first : fly(run).first, options);

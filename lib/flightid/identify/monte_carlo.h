@@ -11,6 +11,8 @@
 //    its sensors' noise, biases, delays ...) with its own seed, puts that
 //    flight (as data, not text) in place of every data file of the
 //    experiment, and fits. The truth is the maneuver's parameter values.
+//    An experiment of method filter_error is fitted by filter error
+//    (flightid/identify/filter_error.h): flights in turbulence.
 //
 // The runs are independent and go on `threads` threads; the noise of run r
 // depends on (seed, r) only, so the result does not depend on the thread count.

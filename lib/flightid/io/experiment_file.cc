@@ -136,7 +136,9 @@ class ExperimentReader : public YamlReader {
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
                "start_values", "robust_loss", "robust_scale", "f_in", "f_out",
-               "multiple_shooting", "shooting_interval"},
+               "multiple_shooting", "shooting_interval",
+               // filter error
+               "process_noise", "process_noise_fixed"},
               "fit");
     Enum(fit, "method", &f.method);
     for (const char* key : {"f_in", "f_out"}) {
@@ -208,9 +210,55 @@ class ExperimentReader : public YamlReader {
         Fail(fit["shooting_interval"],
              "shooting_interval must be positive (s)");
     }
+    ProcessNoise(fit, &f);
     std::string why;
     if (!f.IsValid(&why)) Fail(fit, why);
     return f;
+  }
+
+  // Filter error: `process_noise: [q, alpha]` (the states, default starts) or
+  // `process_noise: {q: 0.01, alpha: 0.001}` (start values, (state
+  // unit)/sqrt(s)); `process_noise_fixed: true` keeps them. The names are
+  // checked against the model's states when the experiment is fitted.
+  void ProcessNoise(const YAML::Node& fit, FitOptions* f) const {
+    const YAML::Node n = fit["process_noise"];
+    if (n) {
+      f->process_noise_line = n.Mark().line + 1;
+      if (n.IsSequence()) {
+        f->process_noise = StringList(n, "process_noise");
+      } else if (n.IsMap()) {
+        for (const auto& kv : n) {
+          const std::string name = kv.first.as<std::string>();
+          const double v = Number(kv.second, "process noise");
+          if (!(v >= 0))
+            Fail(kv.second,
+                 "a process-noise value is >= 0 ((state unit)/sqrt(s))");
+          f->process_noise.push_back(name);
+          f->process_noise_start[name] = v;
+        }
+      } else {
+        Fail(n,
+             "process_noise must be a list of states or {state: start "
+             "value, ...}");
+      }
+      for (size_t a = 0; a < f->process_noise.size(); ++a) {
+        for (size_t b = a + 1; b < f->process_noise.size(); ++b) {
+          if (f->process_noise[a] == f->process_noise[b])
+            Fail(n, "process_noise names '" + f->process_noise[a] + "' twice");
+        }
+      }
+    }
+    if (const YAML::Node fixed = fit["process_noise_fixed"]) {
+      const std::string text = Scalar(fixed, "process_noise_fixed");
+      if (text != "true" && text != "false")
+        Fail(fixed, "process_noise_fixed must be true or false");
+      f->process_noise_fixed = text == "true";
+    }
+    if ((n || fit["process_noise_fixed"]) &&
+        f->method != FitMethod::kFilterError)
+      Fail(n ? n : fit["process_noise_fixed"],
+           "process_noise is an option of method filter_error (method: "
+           "filter_error)");
   }
 };
 

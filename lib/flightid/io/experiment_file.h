@@ -12,7 +12,8 @@
 //     de: {column: elevator_deg, unit: deg, shift: -0.02}
 //     da: {expression: "(ail_right - ail_left)/2", unit: deg}
 //   fit:
-//     method: output_error      # or equation_error, stepwise_regression
+//     method: output_error      # or equation_error, stepwise_regression,
+//                               # filter_error
 //     f_in: 4                   # stepwise: partial F to enter ...
 //     f_out: 4                  # ... and to stay
 //     start_values: model       # or equation_error (output error starts
@@ -30,6 +31,12 @@
 //                               # on request
 //     robust_loss: none         # huber | cauchy (outlying samples)
 //     robust_scale: 1.345       # in noise sigmas (default per loss)
+//     # method filter_error (flightid/identify/filter_error.h):
+//     process_noise: [w, q]     # states with process noise (F estimated),
+//                               # or {w: 0.5, q: 0.02}: start values,
+//                               # (state unit)/sqrt(s); none: every state
+//                               # the outputs depend on
+//     process_noise_fixed: false    # true: F held at the given values
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel

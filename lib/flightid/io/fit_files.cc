@@ -97,6 +97,14 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
       .Field("f_out", o.f_out)
       .Field("multiple_shooting", ToString(o.multiple_shooting))
       .Field("shooting_interval_s", o.shooting_interval_s);
+  // Filter error.
+  j.Key("process_noise").BeginArray();
+  for (const auto& s : o.process_noise) j.String(s);
+  j.EndArray();
+  j.Key("process_noise_start").BeginObject();
+  for (const auto& [name, v] : o.process_noise_start) j.Field(name, v);
+  j.EndObject();
+  j.Field("process_noise_fixed", o.process_noise_fixed);
   j.EndObject();
 }
 
@@ -156,6 +164,12 @@ FitOptions ReadOptions(const YAML::Node& n) {
   o.f_out = D(n["f_out"]);
   o.multiple_shooting = Enum(n["multiple_shooting"], o.multiple_shooting);
   o.shooting_interval_s = D(n["shooting_interval_s"]);
+  // Filter error (absent from the fits of other methods' versions).
+  if (n["process_noise"]) o.process_noise = Strings(n["process_noise"]);
+  for (const auto& kv : n["process_noise_start"])
+    o.process_noise_start[kv.first.as<std::string>()] = D(kv.second);
+  if (n["process_noise_fixed"])
+    o.process_noise_fixed = n["process_noise_fixed"].as<bool>();
   return o;
 }
 

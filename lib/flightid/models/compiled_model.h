@@ -121,6 +121,22 @@ class CompiledModel {
     BoundOutputs(x, u, workspace, y);
   }
 
+  // The outputs and state derivatives from the tape alone, binding
+  // everything: for any scalar type, nested Jets included (second
+  // derivatives: the filter-error method differentiates the linearization
+  // A = df/dx with respect to the parameters). Model files only: a C++ model
+  // (is_native()) has no tape and instantiates a closed set of scalars.
+  template <typename T, typename U>
+  void TapeOutputs(
+      const T* x, const U* u, const T* p, T* workspace, T* y, T* xdot) const {
+    for (int i = 0; i < num_parameters(); ++i)
+      workspace[parameter_base_ + i] = p[i];
+    BindStatesAndInputs(x, u, workspace);
+    EvaluateRange(tape_, 0, tape_.code.size(), workspace);
+    for (int i = 0; i < num_outputs(); ++i) y[i] = workspace[output_slots_[i]];
+    ReadDerivatives(workspace, xdot);
+  }
+
   // True when x' = f(x, u) and y = h(x, u) are affine in the states and inputs
   // for every parameter value (no product, quotient or function of states and
   // inputs): the linear models. The simulation then propagates the exact

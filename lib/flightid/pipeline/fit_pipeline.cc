@@ -8,6 +8,7 @@
 #include "flightid/core/sha256.h"
 #include "flightid/core/version.h"
 #include "flightid/identify/equation_error.h"
+#include "flightid/identify/filter_error.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/prediction.h"
 #include "flightid/identify/stepwise_regression.h"
@@ -104,6 +105,18 @@ FitSummary FitExperiment(const Experiment& e,
                          static_cast<int>(std::thread::hardware_concurrency()));
     }
     summary = EstimateOutputError(e, start, oe);
+  }
+  if (fit.method == FitMethod::kFilterError) {
+    FilterErrorOptions fe = FilterErrorOptions::From(fit, e);
+    if (e.segments.size() > 1) {
+      fe.solver.num_threads =
+          options.threads > 0
+              ? options.threads
+              : std::max(1,
+                         static_cast<int>(std::thread::hardware_concurrency()));
+    }
+    summary = EstimateFilterError(e, start, fe);
+    log += summary.log;
   }
   summary.log = log;
   AttachProvenance(e, &summary);

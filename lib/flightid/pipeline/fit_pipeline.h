@@ -8,6 +8,8 @@
 //   method output_error          output error from the model file's values,
 //                                or (start_values: equation_error) from an
 //                                equation-error fit's estimates
+//   method filter_error          filter error (process noise estimated), from
+//                                the same start values
 //
 // The result is one FitSummary whatever the path, with the data, the
 // experiment as used and the input files with their SHA-256 attached: what

@@ -84,6 +84,7 @@ class ReportWriter {
     Data();
     Model();
     Estimates();
+    ProcessNoise();
     Correlation();
     TimeHistories();
     Modes();
@@ -130,6 +131,10 @@ class ReportWriter {
         return "equation error (linear regression on the measured states)";
       case FitMethod::kStepwiseRegression:
         return "stepwise regression, then equation error";
+      case FitMethod::kFilterError:
+        return "filter error (maximum likelihood with a steady-state Kalman "
+               "filter, process noise estimated, exact autodiff "
+               "sensitivities)";
     }
     return ToString(fit_.method);
   }
@@ -289,6 +294,47 @@ class ReportWriter {
          << HtmlEscape(fit_.output_units[k]) << ")^2</td></tr>";
     }
     h_ << "</table>";
+  }
+
+  // Filter error: the estimated process noise and how white the innovations
+  // are (a filter that models the turbulence leaves white innovations; the
+  // same band as the residuals' below).
+  void ProcessNoise() {
+    if (fit_.method != FitMethod::kFilterError) return;
+    h_ << "<h2>Process noise and innovations</h2><p>Filter error: "
+          "x&prime; = f(x, u) + F w with w white of unit intensity; the "
+          "residuals are the innovations z &minus; y<sub>pred</sub> of the "
+          "steady-state Kalman filter, and R is the measurement noise.</p>"
+       << "<table><tr><th class=\"l\">process noise</th><th>F</th>"
+          "<th>&sigma; (Cram&eacute;r-Rao)</th><th>start</th><th "
+          "class=\"l\">unit</th></tr>";
+    md_ << "\n## Process noise (filter error)\n\n| term | F | sigma | unit "
+           "|\n|---|---|---|---|\n";
+    for (const auto& e : fit_.estimates) {
+      if (e.kind != ParameterKind::kNoise) continue;
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(e.name) << "</td><td>"
+         << Num(e.value, "%.4g") << "</td><td>"
+         << (e.free ? Num(e.standard_error, "%.3g") : "fixed") << "</td><td>"
+         << Num(e.start, "%.4g") << "</td><td class=\"l\">"
+         << HtmlEscape(e.unit) << "</td></tr>";
+      md_ << "| " << MdEscape(e.name) << " | " << Num(e.value, "%.4g") << " | "
+          << (e.free ? Num(e.standard_error, "%.3g") : "fixed") << " | "
+          << MdEscape(e.unit) << " |\n";
+    }
+    h_ << "</table><table><tr><th class=\"l\">segment</th><th "
+          "class=\"l\">output</th><th>innovation rms</th><th "
+          "class=\"l\">unit</th><th>whiteness: lags outside "
+          "&plusmn;2/&radic;N</th></tr>";
+    for (const auto& f : fit_.fits) {
+      h_ << "<tr><td class=\"l\">" << HtmlEscape(f.segment)
+         << "</td><td class=\"l\">" << HtmlEscape(f.output) << "</td><td>"
+         << Num(f.rms) << "</td><td class=\"l\">" << HtmlEscape(f.unit)
+         << "</td><td>" << Num(100 * f.whiteness_outside, "%.0f")
+         << " % of " << f.lags << "</td></tr>";
+    }
+    h_ << "</table><p class=\"small\">White innovations leave about 5 % of "
+          "the lags outside the band. The convergence table's det R is det B, "
+          "the innovation covariance.</p>";
   }
 
   void Correlation() {

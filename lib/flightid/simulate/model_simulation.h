@@ -74,6 +74,41 @@ inline void RungeKuttaUpdate(double h,
     x->v[j] += h * (k1.v[j] + 2.0 * (k2.v[j] + k3.v[j]) + k4.v[j]);
 }
 
+// The stages k2, k3, k4 of the Runge-Kutta step from sample k at state x,
+// given k1 = f(x, u_k), on a bound workspace; the step is then
+// x += dt/6 (k1 + 2 (k2 + k3) + k4) (RungeKuttaUpdate). `tmp` holds n and `u`
+// m scalars of scratch. The filter-error method's prediction
+// (flightid/identify/filter_error.h) takes the same step.
+template <typename T>
+[[gnu::always_inline]] inline void RungeKuttaStages(
+    const CompiledModel& model,
+    const Eigen::MatrixXd& inputs,
+    Eigen::Index k,
+    double dt,
+    bool linear,
+    T* w,
+    const T* x,
+    const T* k1,
+    T* k2,
+    T* k3,
+    T* k4,
+    T* tmp,
+    double* u) {
+  const int n = model.num_states(), m = model.num_inputs();
+  const double half_dt = 0.5 * dt;
+  for (int i = 0; i < m; ++i)
+    u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
+  for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k1[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k2);
+  for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k2[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k3);
+  if (linear) {
+    for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
+  }
+  for (int i = 0; i < n; ++i) Axpy(x[i], dt, k3[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k4);
+}
+
 // Runge-Kutta over the tape: four model evaluations per step.
 template <typename T, typename Sink>
 int SimulateRungeKutta(const CompiledModel& model,
@@ -93,7 +128,7 @@ int SimulateRungeKutta(const CompiledModel& model,
       all_outputs(static_cast<size_t>(model.num_outputs())), yk(ny);
   std::vector<double> u(static_cast<size_t>(m));
   const bool linear = interpolation == InputInterpolation::kLinear;
-  const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
+  const double sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
     for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
     model.BoundOutputs(x.data(), u.data(), w, all_outputs.data());
@@ -108,17 +143,8 @@ int SimulateRungeKutta(const CompiledModel& model,
     if (k + 1 == samples) break;
     // k1 at (x, u_k): the output pass above already evaluated the derivatives.
     model.ReadDerivatives(w, k1.data());
-    for (int i = 0; i < m; ++i)
-      u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
-    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k1[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k2.data());
-    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k2[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k3.data());
-    if (linear) {
-      for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
-    }
-    for (int i = 0; i < n; ++i) Axpy(x[i], dt, k3[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k4.data());
+    RungeKuttaStages(model, inputs, k, dt, linear, w, x.data(), k1.data(),
+                     k2.data(), k3.data(), k4.data(), tmp.data(), u.data());
     for (int i = 0; i < n; ++i) {
       RungeKuttaUpdate(sixth_dt, k1[i], k2[i], k3[i], k4[i], &x[i]);
       if (!isfinite(x[i])) {
@@ -230,29 +256,41 @@ inline void DenseAffineStep(int n_runtime,
 // is linear in (x, w0, wm, w1), w = B u + c:
 //   x+ = Phi x + G0 w0 + Gm wm + G1 w1,
 // with Phi = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and G0, Gm, G1 its input
-// weights. The matrices are formed once (exactly, from the tape's affine
-// decomposition) and each step costs two small matrix-vector products.
-template <typename T, typename Sink>
-int SimulateAffine(const CompiledModel& model,
-                   const Eigen::MatrixXd& inputs,
-                   double dt,
-                   InputInterpolation interpolation,
-                   const std::vector<int>& outputs,
-                   T* w,
-                   const T* x0,
-                   Sink&& sink,
-                   T* final_state) {
-  using std::isfinite;
+// weights; with linear interpolation (w_m the mean of the ends)
+//   x+ = Phi x + P u_k + Q u_k+1 + g,   P = (G0 + Gm/2) B, Q = (Gm/2 + G1) B,
+// under zero-order hold P = (G0 + Gm + G1) B, Q = 0; g = (G0 + Gm + G1) c.
+// The matrices are formed once per parameter set (exactly, from the tape's
+// affine decomposition) by AffineTransitionOf; the simulation below and the
+// filter-error method's prediction (flightid/identify/filter_error.h) step
+// with the same matrices.
+template <typename T>
+struct AffineTransition {
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  Matrix A, B, C, D;  // x' = A x + B u + c, y = C x + D u + e (the outputs
+  Vector c, e;        // asked for)
+  Matrix Phi, P, Q;   // x+ = Phi x + P u_k + Q u_k+1 + g
+  Vector g;
+};
+
+// The transition of a bound affine model (BindParameters on `w`) at step dt,
+// for the model outputs `outputs`.
+template <typename T>
+AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
+                                       const T* w,
+                                       double dt,
+                                       InputInterpolation interpolation,
+                                       const std::vector<int>& outputs) {
+  using Matrix = typename AffineTransition<T>::Matrix;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
-  const Eigen::Index samples = inputs.rows();
+  AffineTransition<T> t;
+  Matrix &A = t.A, &B = t.B, &C = t.C, &D = t.D;
   // The affine decomposition BindParameters formed.
   const T* K = model.AffineCoefficients(w);
   const int stride = 1 + n + m;
-  Matrix A(n, n), B(n, m), C(ny, n), D(ny, m);
-  Vector c(n), e(ny);
+  A.resize(n, n), B.resize(n, m), C.resize(ny, n), D.resize(ny, m);
+  t.c.resize(n), t.e.resize(ny);
   auto fill = [&](const T* row, T* constant, auto&& state, auto&& input) {
     *constant = row[0];
     for (int i = 0; i < n; ++i) state(i) = row[1 + i];
@@ -260,12 +298,12 @@ int SimulateAffine(const CompiledModel& model,
   };
   for (int r = 0; r < n; ++r) {
     fill(
-        K + r * stride, &c[r], [&](int i) -> T& { return A(r, i); },
+        K + r * stride, &t.c[r], [&](int i) -> T& { return A(r, i); },
         [&](int i) -> T& { return B(r, i); });
   }
   for (int j = 0; j < ny; ++j) {
     fill(
-        K + (n + outputs[static_cast<size_t>(j)]) * stride, &e[j],
+        K + (n + outputs[static_cast<size_t>(j)]) * stride, &t.e[j],
         [&](int i) -> T& { return C(j, i); },
         [&](int i) -> T& { return D(j, i); });
   }
@@ -283,17 +321,39 @@ int SimulateAffine(const CompiledModel& model,
     return x_in + sixth * (k1 + T(2.0) * (k2 + k3) + k4);
   };
   const Matrix I = Matrix::Identity(n, n), Z = Matrix::Zero(n, n);
-  const Matrix Phi = step(I, Z, Z, Z), G0 = step(Z, I, Z, Z),
-               Gm = step(Z, Z, I, Z), G1 = step(Z, Z, Z, I);
-  const Vector g = (G0 + Gm + G1).lazyProduct(c);
-  // x+ = Phi x + P u_k + Q u_k+1 + g (linear interpolation: u_m is the mean).
-  Matrix P, Q;
+  t.Phi = step(I, Z, Z, Z);
+  const Matrix G0 = step(Z, I, Z, Z), Gm = step(Z, Z, I, Z),
+               G1 = step(Z, Z, Z, I);
+  t.g = (G0 + Gm + G1).lazyProduct(t.c);
   if (interpolation == InputInterpolation::kLinear) {
-    P = (G0 + T(0.5) * Gm).lazyProduct(B);
-    Q = (T(0.5) * Gm + G1).lazyProduct(B);
+    t.P = (G0 + T(0.5) * Gm).lazyProduct(B);
+    t.Q = (T(0.5) * Gm + G1).lazyProduct(B);
   } else {
-    P = (G0 + Gm + G1).lazyProduct(B), Q = Matrix::Zero(n, m);
+    t.P = (G0 + Gm + G1).lazyProduct(B), t.Q = Matrix::Zero(n, m);
   }
+  return t;
+}
+
+// The affine simulation: the transition matrices of AffineTransitionOf, each
+// step two small matrix-vector products.
+template <typename T, typename Sink>
+int SimulateAffine(const CompiledModel& model,
+                   const Eigen::MatrixXd& inputs,
+                   double dt,
+                   InputInterpolation interpolation,
+                   const std::vector<int>& outputs,
+                   T* w,
+                   const T* x0,
+                   Sink&& sink,
+                   T* final_state) {
+  using std::isfinite;
+  const int n = model.num_states(), m = model.num_inputs(),
+            ny = static_cast<int>(outputs.size());
+  const Eigen::Index samples = inputs.rows();
+  const AffineTransition<T> t =
+      AffineTransitionOf(model, w, dt, interpolation, outputs);
+  const auto &C = t.C, &D = t.D, &Phi = t.Phi, &P = t.P, &Q = t.Q;
+  const auto &e = t.e, &g = t.g;
   // The per-sample products as lists of nonzero terms, split into those with
   // derivatives and those without (kept as doubles: half the work of a Jet
   // product). Outputs that are states make C a constant selection: one term

@@ -1,0 +1,925 @@
+// The filter-error method (filter_error.h): the problem, the relaxation of R
+// and of the weighting, the uncertainty, the summary.
+#include "flightid/identify/filter_error.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "flightid/core/error.h"
+#include "flightid/core/format.h"
+#include "flightid/identify/cost_functions/filter_cost.h"
+#include "flightid/identify/fit_metrics.h"
+#include "flightid/identify/information.h"
+#include "flightid/identify/internal/output_error_core.h"
+#include "flightid/identify/output_error.h"
+#include "flightid/identify/parameter_layout.h"
+
+namespace flightid {
+
+FilterErrorOptions::FilterErrorOptions() : solver(OutputErrorOptions().solver) {}
+
+bool FilterErrorOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
+  if (!(convergence > 0 && convergence < 1))
+    return fail("convergence must be in (0, 1)");
+  if (!estimate_noise &&
+      (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
+    return fail(
+        "a fixed noise covariance needs a positive variance for every fitted "
+        "output");
+  }
+  if (!process_noise_start.empty() &&
+      process_noise_start.size() != process_noise.size())
+    return fail("one process-noise start value per process-noise term");
+  for (double v : process_noise_start) {
+    if (!(v >= 0) && !std::isnan(v))
+      return fail("process-noise start values must be >= 0");
+  }
+  for (size_t a = 0; a < process_noise.size(); ++a) {
+    for (size_t b = a + 1; b < process_noise.size(); ++b) {
+      if (process_noise[a] == process_noise[b])
+        return fail("'" + process_noise[a] + "' is named twice in process_noise");
+    }
+  }
+  if (!(minimum_noise_fraction > 0 && minimum_noise_fraction < 1))
+    return fail("minimum_noise_fraction must be in (0, 1)");
+  std::string solver_why;
+  if (!solver.IsValid(&solver_why))
+    return fail("solver options: " + solver_why);
+  return true;
+}
+
+FilterErrorOptions FilterErrorOptions::From(const FitOptions& f,
+                                            const Experiment& e) {
+  FilterErrorOptions o;
+  const OutputErrorOptions oe = OutputErrorOptions::From(f, e);
+  o.solver = oe.solver;
+  o.convergence = f.convergence;
+  o.interpolation = f.interpolation;
+  o.estimate_noise = f.estimate_noise;
+  o.noise_variance = oe.noise_variance;
+  o.estimate_process_noise = !f.process_noise_fixed;
+  const int line =
+      f.process_noise_line > 0 ? f.process_noise_line : f.source_line;
+  for (const std::string& name : f.process_noise) {
+    if (e.model->FindState(name) < 0 && e.model->FindInput(name) < 0) {
+      std::string known;
+      for (const auto& s : e.model->definition().states)
+        known += (known.empty() ? "" : ", ") + s.name;
+      std::string inputs;
+      for (const auto& u : e.model->definition().inputs)
+        inputs += (inputs.empty() ? "" : ", ") + u.name;
+      throw InputError(e.spec.path, line, 0,
+                       "process_noise: '" + name +
+                           "' is neither a state nor an input of the model "
+                           "(states: " +
+                           known + "; inputs: " + inputs + ")");
+    }
+    o.process_noise.push_back(name);
+    const auto it = f.process_noise_start.find(name);
+    o.process_noise_start.push_back(
+        it == f.process_noise_start.end()
+            ? std::numeric_limits<double>::quiet_NaN()
+            : it->second);
+  }
+  for (const auto& [name, value] : f.process_noise_start) {
+    if (std::find(f.process_noise.begin(), f.process_noise.end(), name) ==
+        f.process_noise.end())
+      throw InputError(e.spec.path, line, 0,
+                       "process_noise: '" + name + "' has no entry");
+  }
+  return o;
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The unit of F_i: (state unit)/sqrt(s).
+std::string NoiseUnit(const std::string& state_unit) {
+  if (state_unit == "-" || state_unit.empty()) return "1/s^0.5";
+  const std::string per_second = "/s";
+  if (state_unit.size() > per_second.size() &&
+      state_unit.compare(state_unit.size() - per_second.size(),
+                         per_second.size(), per_second) == 0)
+    return state_unit.substr(0, state_unit.size() - per_second.size()) +
+           "/s^1.5";
+  return state_unit + "/s^0.5";
+}
+
+// The unit of the F of an input's noise: (input unit) sqrt(s).
+std::string InputNoiseUnit(const std::string& input_unit) {
+  if (input_unit == "-" || input_unit.empty()) return "s^0.5";
+  const std::string per_second = "/s";
+  if (input_unit.size() > per_second.size() &&
+      input_unit.compare(input_unit.size() - per_second.size(),
+                         per_second.size(), per_second) == 0)
+    return input_unit + "^0.5";
+  return input_unit + "*s^0.5";
+}
+
+// The state or input of term t.
+std::string NoiseTermName(const ModelDefinition& def,
+                          const FilterShared& shared,
+                          size_t t) {
+  const int state = shared.noise_states[t];
+  return state >= 0
+             ? def.states[static_cast<size_t>(state)].name
+             : def.inputs[static_cast<size_t>(shared.noise_inputs[t])].name;
+}
+
+ceres::Problem::Options ProblemOptions() {
+  ceres::Problem::Options o;
+  o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return o;
+}
+
+// The filter of every segment at the current values.
+struct FilterPass {
+  std::vector<Eigen::MatrixXd> innovations;  // samples x ny per segment
+  std::vector<FilterDiagnostics> filters;
+  Eigen::MatrixXd S;      // (1/N) sum nu nu^T
+  Eigen::MatrixXd B, M;   // sample-weighted means of B and C P C^T
+  double det_b = kNaN;    // det of B
+  bool ok = false;
+  std::string failure;    // why not
+};
+
+class FilterErrorProblem {
+ public:
+  FilterErrorProblem(const Experiment& e,
+                     const ParameterSet& start,
+                     const FilterErrorOptions& options)
+      : e_(e),
+        layout_(e, start),
+        problem_(ProblemOptions()),
+        solver_(options.solver) {
+    if (e.segments.empty())
+      throw InputError(e.spec.path, 0, 0, "no data segments to fit");
+    if (e.model->is_native() && !e.model->is_affine()) {
+      throw InputError(e.spec.path, 0, 0,
+                       "filter error linearizes a nonlinear model by nested "
+                       "Jets over its tape: give the model as a model file "
+                       "(a C++ model has none)");
+    }
+    shared_.model = e.model.get();
+    shared_.outputs = e.fit_outputs;
+    shared_.interpolation = options.interpolation;
+    shared_.parameter_values = layout_.parameters().ModelValues();
+    shared_.free_parameters = layout_.shared();
+    const int ny = static_cast<int>(e.fit_outputs.size());
+    shared_.measurement_variance = Eigen::VectorXd::Ones(ny);
+    theta_ = layout_.SharedStart();
+    local_ = layout_.LocalStart();
+  }
+
+  // The process-noise terms (per term a state, or -1 and an input), their
+  // start values and whether they are estimated; then the costs and the
+  // Ceres problem.
+  void SetUp(const std::vector<int>& states,
+             const std::vector<int>& inputs,
+             const std::vector<double>& start,
+             bool estimate) {
+    shared_.noise_states = states;
+    shared_.noise_inputs = inputs;
+    shared_.noise_values = start;
+    shared_.free_noise.clear();
+    if (estimate) {
+      for (size_t t = 0; t < states.size(); ++t) {
+        shared_.free_noise.push_back(static_cast<int>(t));
+        theta_.push_back(start[t]);
+      }
+    }
+    const int k = shared_.num_shared();
+    if (k + layout_.num_local_total() == 0)
+      throw InputError(e_.spec.path, 0, 0,
+                       "nothing to estimate: every parameter is fixed");
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (int s = 0; s < layout_.num_segments(); ++s) {
+      costs_.push_back(std::make_unique<FilterSegmentCost>(
+          &shared_, &e_.segments[static_cast<size_t>(s)], layout_.segment(s)));
+      compressed_.push_back(
+          std::make_unique<CompressedFilterCost>(costs_.back().get()));
+      std::vector<double*> blocks;
+      if (k > 0) blocks.push_back(theta_.data());
+      if (!local_[static_cast<size_t>(s)].empty()) {
+        blocks.push_back(local_[static_cast<size_t>(s)].data());
+        ordering->AddElementToGroup(local_[static_cast<size_t>(s)].data(), 0);
+      }
+      problem_.AddResidualBlock(compressed_.back().get(), nullptr, blocks);
+    }
+    const int km = layout_.num_shared();
+    if (k > 0) {
+      ordering->AddElementToGroup(theta_.data(), 1);
+      for (int i = 0; i < km; ++i) {
+        const Parameter& p =
+            layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]];
+        if (p.lower) problem_.SetParameterLowerBound(theta_.data(), i, *p.lower);
+        if (p.upper) problem_.SetParameterUpperBound(theta_.data(), i, *p.upper);
+        if (p.prior_mean) {
+          priors_.push_back(
+              std::make_unique<PriorCost>(k, i, *p.prior_mean, *p.prior_sigma));
+          problem_.AddResidualBlock(priors_.back().get(), nullptr,
+                                    theta_.data());
+        }
+      }
+      // F_i >= 0: its sign is not identifiable (F F^T).
+      for (int i = km; i < k; ++i)
+        problem_.SetParameterLowerBound(theta_.data(), i, 0.0);
+    }
+    if (layout_.num_local_total() > 0) {
+      solver_.linear_solver_type =
+          e_.segments.size() > 20 ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+      solver_.linear_solver_ordering = ordering;
+    }
+  }
+
+  const Experiment& experiment() const { return e_; }
+  const ParameterLayout& layout() const { return layout_; }
+  const FilterShared& shared() const { return shared_; }
+  const std::vector<double>& theta() const { return theta_; }
+  const std::vector<std::vector<double>>& local() const { return local_; }
+  const std::vector<std::unique_ptr<FilterSegmentCost>>& costs() const {
+    return costs_;
+  }
+  const ceres::Solver::Options& solver_options() const { return solver_; }
+  int num_outputs() const { return static_cast<int>(e_.fit_outputs.size()); }
+
+  // The current F_i (free ones from theta).
+  std::vector<double> NoiseValues() const {
+    std::vector<double> v = shared_.noise_values;
+    const size_t km = shared_.free_parameters.size();
+    for (size_t i = 0; i < shared_.free_noise.size(); ++i)
+      v[static_cast<size_t>(shared_.free_noise[i])] = theta_[km + i];
+    return v;
+  }
+  // Sets every F (the fixed values; for a problem without free ones).
+  void SetNoise(const std::vector<double>& values) {
+    shared_.noise_values = values;
+    Invalidate();
+  }
+  // Multiplies every free F_i by `factor`.
+  void ScaleFreeNoise(double factor) {
+    const size_t km = shared_.free_parameters.size();
+    for (size_t i = 0; i < shared_.free_noise.size(); ++i)
+      theta_[km + i] *= factor;
+    Invalidate();
+  }
+  void SetMeasurementNoise(const Eigen::VectorXd& R) {
+    shared_.measurement_variance = R;
+    Invalidate();
+  }
+  // The weighting of each segment: L with L^T L = B^-1 (L = chol(B)^-1,
+  // lower triangular).
+  void SetWeighting(const std::vector<FilterDiagnostics>& filters) {
+    for (size_t s = 0; s < costs_.size(); ++s) {
+      const Eigen::MatrixXd& B = filters[s].innovation_covariance;
+      const Eigen::LLT<Eigen::MatrixXd> llt(B);
+      const Eigen::MatrixXd L = llt.matrixL();
+      costs_[s]->SetWhitening(
+          L.triangularView<Eigen::Lower>().solve(
+              Eigen::MatrixXd::Identity(B.rows(), B.cols())));
+    }
+    Invalidate();
+  }
+
+  // The filter of every segment at the current values, with the pooled
+  // innovation statistics.
+  FilterPass Run(std::vector<Eigen::MatrixXd>* states = nullptr) const {
+    FilterPass pass;
+    const int ny = num_outputs();
+    pass.S = Eigen::MatrixXd::Zero(ny, ny);
+    pass.B = Eigen::MatrixXd::Zero(ny, ny);
+    pass.M = Eigen::MatrixXd::Zero(ny, ny);
+    double total = 0;
+    if (states) states->resize(costs_.size());
+    for (size_t s = 0; s < costs_.size(); ++s) {
+      Eigen::MatrixXd nu;
+      FilterDiagnostics d;
+      if (!costs_[s]->Innovations(theta_.data(), local_[s].data(), &nu, &d,
+                                  states ? &(*states)[s] : nullptr)) {
+        pass.failure = "segment '" + e_.segments[s].name + "' (" +
+                       e_.segments[s].file +
+                       "): the filter failed (no stabilizing solution of the "
+                       "Riccati equation, or a state that is not finite)";
+        return pass;
+      }
+      const double n = static_cast<double>(nu.rows());
+      pass.S += nu.transpose() * nu;
+      pass.B += n * d.innovation_covariance;
+      pass.M += n * d.output_covariance;
+      total += n;
+      pass.innovations.push_back(std::move(nu));
+      pass.filters.push_back(std::move(d));
+    }
+    pass.S /= total;
+    pass.B /= total;
+    pass.M /= total;
+    pass.det_b = pass.B.determinant();
+    pass.ok = std::isfinite(pass.det_b) && pass.det_b > 0;
+    if (!pass.ok) pass.failure = "the innovation covariance is singular";
+    return pass;
+  }
+
+  void Solve(const ceres::Solver::Options& options,
+             ceres::Solver::Summary* summary) {
+    ceres::Solve(options, &problem_, summary);
+  }
+
+ private:
+  void Invalidate() {
+    for (auto& c : compressed_) c->Invalidate();
+  }
+
+  const Experiment& e_;
+  ParameterLayout layout_;
+  FilterShared shared_;
+  std::vector<double> theta_;  // [free model parameters | free F_i]
+  std::vector<std::vector<double>> local_;
+  std::vector<std::unique_ptr<FilterSegmentCost>> costs_;
+  std::vector<std::unique_ptr<CompressedFilterCost>> compressed_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> priors_;
+  ceres::Problem problem_;
+  ceres::Solver::Options solver_;
+};
+
+// The relative sizes of the default starts of the process noise
+// (FilterErrorOptions::process_noise_start): for a state 0.1 std(x_i) /
+// sqrt(1 s), from the state's measured channel where there is one, else from
+// the states predicted from the start values (with no process noise: the
+// simulation); for an input the smallest F_j whose column df/du_j gives some
+// state that much; 1 (SI) where neither moves (a gust state). `columns` are
+// the distribution columns (states x terms) of the start's filter.
+std::vector<double> DefaultNoiseStart(
+    const Experiment& e,
+    const std::vector<int>& states,
+    const Eigen::MatrixXd& columns,
+    const std::vector<Eigen::MatrixXd>& simulated) {
+  const int n = e.model->num_states();
+  std::vector<double> sigma(static_cast<size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0, sum2 = 0, count = 0;
+    for (size_t s = 0; s < e.segments.size(); ++s) {
+      const Segment& seg = e.segments[s];
+      const bool measured = seg.measured_states.cols() > i &&
+                            seg.measured_states.rows() == seg.samples() &&
+                            seg.measured_states.col(i).allFinite();
+      const Eigen::VectorXd x =
+          measured ? Eigen::VectorXd(seg.measured_states.col(i))
+                   : (s < simulated.size() && simulated[s].cols() > i
+                          ? Eigen::VectorXd(simulated[s].col(i))
+                          : Eigen::VectorXd());
+      if (x.size() == 0 || !x.allFinite()) continue;
+      sum += x.sum(), sum2 += x.squaredNorm();
+      count += static_cast<double>(x.size());
+    }
+    const double variance =
+        count > 1 ? (sum2 - sum * sum / count) / (count - 1) : 0.0;
+    sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, variance));
+  }
+  std::vector<double> start;
+  for (size_t t = 0; t < states.size(); ++t) {
+    double f = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const double b = states[t] >= 0 ? (i == states[t] ? 1.0 : 0.0)
+                                      : (columns.cols() > static_cast<Eigen::Index>(t)
+                                             ? std::abs(columns(i, static_cast<Eigen::Index>(t)))
+                                             : 0.0);
+      if (b > 0 && sigma[static_cast<size_t>(i)] > 0)
+        f = std::min(f, 0.1 * sigma[static_cast<size_t>(i)] / b);
+    }
+    start.push_back(std::isfinite(f) ? f : 1.0);
+  }
+  return start;
+}
+
+struct RelaxationOutcome {
+  FitTermination termination = FitTermination::kNoConvergence;
+  std::string message;
+  int relaxations = 0, solver_iterations = 0;
+  std::vector<RelaxationStep> history;
+  std::vector<std::string> warnings;
+};
+
+// Steps 1 and 2 of the relaxation (filter_error.h) at `pass`: the new R, and
+// the free F_i rescaled. Returns the outputs whose R_j was held at the floor.
+std::vector<int> UpdateNoise(FilterErrorProblem* problem,
+                             const FilterPass& pass,
+                             const FilterErrorOptions& options,
+                             Eigen::VectorXd* R) {
+  std::vector<int> held;
+  if (!options.estimate_noise) return held;
+  const int ny = problem->num_outputs();
+  double c = 1.0;
+  const bool any_free_noise = !problem->shared().free_noise.empty();
+  if (any_free_noise) {
+    c = (pass.B.ldlt().solve(pass.S)).trace() / ny;
+    if (!(c > 0) || !std::isfinite(c)) c = 1.0;
+    problem->ScaleFreeNoise(std::sqrt(c));
+  }
+  for (int j = 0; j < ny; ++j) {
+    const double explained = any_free_noise ? c * pass.M(j, j) : pass.M(j, j);
+    const double floor = options.minimum_noise_fraction * pass.S(j, j);
+    double r = pass.S(j, j) - explained;
+    if (r < floor) {
+      r = floor;
+      held.push_back(j);
+    }
+    (*R)[j] = r > 0 ? r : 1e-300;
+  }
+  problem->SetMeasurementNoise(*R);
+  return held;
+}
+
+RelaxationOutcome Relax(FilterErrorProblem* problem,
+                        const FilterErrorOptions& options,
+                        Eigen::VectorXd* R,
+                        FilterPass* current) {
+  RelaxationOutcome result;
+  const ceres::Solver::Options& solver = problem->solver_options();
+  const ModelDefinition& def = problem->experiment().model->definition();
+  double det_b = current->det_b;
+  double last_change = 1.0;
+  double carried_radius = std::numeric_limits<double>::infinity();
+  std::vector<int> held;
+  for (int relax = 0; relax < options.max_relaxations; ++relax) {
+    problem->SetWeighting(current->filters);
+    ceres::Solver::Options pass = solver;
+    // As output error: Gauss-Newton steps from the start of each pass, the
+    // last pass's radius carried when it was smaller; loose passes while the
+    // noise still moves (flightid/identify/noise_relaxation.cc).
+    pass.initial_trust_region_radius = std::min(
+        std::max(solver.initial_trust_region_radius, 1e12), carried_radius);
+    const bool loose = last_change > 1e-2;
+    if (loose) {
+      pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
+      pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
+    }
+    ceres::Solver::Summary s;
+    problem->Solve(pass, &s);
+    if (!s.iterations.empty())
+      carried_radius = std::max(s.iterations.back().trust_region_radius, 1e-8);
+    result.solver_iterations += static_cast<int>(s.iterations.size());
+    result.relaxations = relax + 1;
+    RelaxationStep step;
+    step.solver_iterations = static_cast<int>(s.iterations.size());
+    step.rejected_steps = s.num_unsuccessful_steps;
+    step.cost = s.final_cost;
+    if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
+      result.termination = FitTermination::kFailure;
+      result.message = "solver failed: " + s.message;
+      result.history.push_back(step);
+      return result;
+    }
+    FilterPass after = problem->Run();
+    if (!after.ok) {
+      result.termination = FitTermination::kFailure;
+      result.message = after.failure;
+      result.history.push_back(step);
+      return result;
+    }
+    held = UpdateNoise(problem, after, options, R);
+    FilterPass next = problem->Run();
+    if (!next.ok) {
+      result.termination = FitTermination::kFailure;
+      result.message = next.failure;
+      result.history.push_back(step);
+      return result;
+    }
+    step.det_r = next.det_b;
+    result.history.push_back(step);
+    const double change = std::abs(next.det_b - det_b) / det_b;
+    last_change = change;
+    det_b = next.det_b;
+    *current = std::move(next);
+    if (change < options.convergence && loose &&
+        relax + 1 < options.max_relaxations) {
+      last_change = 0.0;  // converged on a loose pass: confirm with a tight one
+      continue;
+    }
+    if (change < options.convergence) {
+      const bool solved = s.termination_type == ceres::CONVERGENCE ||
+                          s.termination_type == ceres::NO_CONVERGENCE;
+      result.termination =
+          solved ? FitTermination::kConverged : FitTermination::kNoConvergence;
+      result.message = "det(B) of the innovations changed by " +
+                       FormatNumber("%.2e", change) + " < " +
+                       FormatNumber("%.1e", options.convergence) +
+                       " (solver: " + s.message + ")";
+      if (s.termination_type == ceres::NO_CONVERGENCE) {
+        result.termination = FitTermination::kNoConvergence;
+        result.message += "; the last solve hit its iteration limit";
+      }
+      break;
+    }
+    if (!options.estimate_noise && problem->shared().free_noise.empty()) {
+      // Nothing relaxes: the weighting follows the parameters only.
+      if (change < 1e-12) break;
+    }
+    if (relax + 1 == options.max_relaxations) {
+      result.termination = FitTermination::kNoConvergence;
+      result.message = "stopped after " +
+                       std::to_string(options.max_relaxations) +
+                       " relaxations; det(B) still changing by " +
+                       FormatNumber("%.2e", change);
+    }
+  }
+  for (int j : held) {
+    result.warnings.push_back(
+        "the measurement noise of " +
+        def.outputs[static_cast<size_t>(
+                        problem->experiment()
+                            .fit_outputs[static_cast<size_t>(j)])]
+            .name +
+        " is held at " + FormatNumber("%.3g", options.minimum_noise_fraction) +
+        " of its innovation variance: the process noise would explain "
+        "more than there is (the compatibility condition of F and R); "
+        "check the process-noise states");
+  }
+  return result;
+}
+
+struct FilterUncertainty {
+  Eigen::MatrixXd covariance, corrected;
+  std::vector<bool> unidentifiable;
+};
+
+// Cramer-Rao bounds from the innovations and the colored-residual
+// correction, in the order [shared | local[0] | local[1] | ...].
+FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
+                              const FilterErrorOptions& options) {
+  const ParameterLayout& layout = problem.layout();
+  const int k = problem.shared().num_shared();
+  const Eigen::Index p = k + layout.num_local_total();
+  const int ny = problem.num_outputs();
+  std::vector<internal::SegmentJacobian> blocks;
+  std::vector<Eigen::MatrixXd> whitened;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
+  int column = k;
+  const auto& costs = problem.costs();
+  for (size_t s = 0; s < costs.size(); ++s) {
+    const int nl = costs[s]->layout().size();
+    internal::SegmentJacobian b;
+    for (int c = 0; c < k; ++c) b.cols.push_back(c);
+    for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
+    column += nl;
+    if (!costs[s]->WhitenedColumns(problem.theta().data(),
+                                   problem.local()[s].data(), &b.columns)) {
+      throw NumericalError("the filter of segment '" +
+                           problem.experiment().segments[s].name +
+                           "' failed at the solution (sensitivities)");
+    }
+    const int samples = costs[s]->segment().samples();
+    AddSegmentInformation(b, samples, &F);
+    std::vector<double> r(static_cast<size_t>(samples * ny));
+    costs[s]->WhitenedResiduals(problem.theta().data(),
+                                problem.local()[s].data(), r.data());
+    whitened.push_back(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic,
+                                                      Eigen::Dynamic,
+                                                      Eigen::RowMajor>>(
+        r.data(), samples, ny));
+    blocks.push_back(std::move(b));
+  }
+  // Gaussian priors: 1/sigma^2 on their diagonal.
+  for (int i = 0; i < layout.num_shared(); ++i) {
+    const Parameter& q =
+        layout.parameters()[layout.shared()[static_cast<size_t>(i)]];
+    if (q.prior_mean) F(i, i) += 1.0 / (*q.prior_sigma * *q.prior_sigma);
+  }
+  const InformationAnalysis information = AnalyzeInformation(F);
+  FilterUncertainty u;
+  u.covariance = information.covariance;
+  u.unidentifiable = information.unidentifiable;
+  u.corrected =
+      options.colored_residual_lags > 0
+          ? Eigen::MatrixXd(
+                u.covariance *
+                internal::ColoredResidualMiddle(
+                    &blocks, whitened, std::vector<double>(ny, 1.0), p,
+                    options.colored_residual_lags) *
+                u.covariance)
+          : Eigen::MatrixXd::Constant(p, p, kNaN);
+  return u;
+}
+
+FitSummary Summarize(const FilterErrorProblem& problem,
+                     const RelaxationOutcome& relaxation,
+                     const FilterPass& pass,
+                     const Eigen::VectorXd& R,
+                     const FilterUncertainty* uncertainty,
+                     const FilterErrorOptions& options) {
+  const Experiment& e = problem.experiment();
+  const ModelDefinition& def = e.model->definition();
+  const ParameterLayout& layout = problem.layout();
+  const FilterShared& shared = problem.shared();
+  FitSummary summary;
+  summary.method = FitMethod::kFilterError;
+  summary.termination = relaxation.termination;
+  summary.message = relaxation.message;
+  summary.relaxations = relaxation.relaxations;
+  summary.solver_iterations = relaxation.solver_iterations;
+  summary.history = relaxation.history;
+  summary.noise_variance = R;
+  for (int j : e.fit_outputs) {
+    summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
+    summary.output_units.push_back(
+        def.outputs[static_cast<size_t>(j)].DisplayUnit());
+  }
+  for (const auto& u : def.inputs) {
+    summary.input_names.push_back(u.name);
+    summary.input_units.push_back(u.DisplayUnit());
+  }
+  // Estimates: the model parameters and per-segment unknowns of the layout,
+  // then the F_i; covariance order [model | F | per-segment].
+  std::vector<int> layout_free;
+  summary.estimates =
+      layout.Estimates(problem.theta().data(), problem.local(), &layout_free);
+  const size_t km = static_cast<size_t>(layout.num_shared());
+  summary.free_indices.assign(layout_free.begin(), layout_free.begin() + km);
+  const std::vector<double> noise = problem.NoiseValues();
+  for (size_t t = 0; t < shared.noise_states.size(); ++t) {
+    Parameter p;
+    p.kind = ParameterKind::kNoise;
+    p.name = "F_" + NoiseTermName(def, shared, t);
+    const int state = shared.noise_states[t];
+    p.unit =
+        state >= 0
+            ? NoiseUnit(def.states[static_cast<size_t>(state)].DisplayUnit())
+            : InputNoiseUnit(
+                  def.inputs[static_cast<size_t>(shared.noise_inputs[t])]
+                      .DisplayUnit());
+    p.index = state;
+    p.value = noise[t];
+    p.free = std::find(shared.free_noise.begin(), shared.free_noise.end(),
+                       static_cast<int>(t)) != shared.free_noise.end();
+    p.lower = 0.0;
+    EstimatedParameter est = EstimatedParameter::Declared(p);
+    est.start = shared.noise_values[t];
+    est.value = noise[t];
+    if (p.free)
+      summary.free_indices.push_back(static_cast<int>(summary.estimates.size()));
+    summary.estimates.push_back(est);
+  }
+  summary.free_indices.insert(summary.free_indices.end(),
+                              layout_free.begin() + km, layout_free.end());
+  for (int a : summary.free_indices) {
+    EstimatedParameter& est = summary.estimates[static_cast<size_t>(a)];
+    if (est.kind == ParameterKind::kInitialState ||
+        est.kind == ParameterKind::kBias)
+      continue;
+    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
+    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
+                   (est.upper && *est.upper - est.value < tol);
+  }
+  if (uncertainty) {
+    summary.covariance = uncertainty->covariance;
+    const bool corrected = options.colored_residual_lags > 0;
+    for (size_t a = 0; a < summary.free_indices.size(); ++a) {
+      EstimatedParameter& est =
+          summary.estimates[static_cast<size_t>(summary.free_indices[a])];
+      const Eigen::Index i = static_cast<Eigen::Index>(a);
+      est.identifiable = !uncertainty->unidentifiable[a];
+      est.standard_error =
+          est.identifiable ? std::sqrt(summary.covariance(i, i)) : kNaN;
+      est.corrected_standard_error =
+          est.identifiable && corrected
+              ? std::sqrt(std::max(0.0, uncertainty->corrected(i, i)))
+              : kNaN;
+    }
+  }
+  // The filter's predicted outputs and the fit quality of the innovations.
+  std::vector<Eigen::MatrixXd> predicted;
+  for (size_t s = 0; s < e.segments.size(); ++s)
+    predicted.push_back(e.segments[s].measured - pass.innovations[s]);
+  summary.fits = ComputeFitMetrics(e, predicted, summary.output_names,
+                                   summary.output_units);
+  for (size_t s = 0; s < e.segments.size(); ++s) {
+    SegmentTimeHistory history;
+    history.name = e.segments[s].name;
+    history.model = std::move(predicted[s]);
+    summary.segments.push_back(std::move(history));
+  }
+  summary.warnings = relaxation.warnings;
+  if (uncertainty) {
+    const Eigen::MatrixXd correlation = summary.Correlation();
+    const Eigen::Index p = correlation.rows();
+    for (Eigen::Index a = 0; a < p; ++a) {
+      const auto& est = summary.estimates[static_cast<size_t>(
+          summary.free_indices[static_cast<size_t>(a)])];
+      const std::string label =
+          est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
+      if (!est.identifiable) {
+        summary.warnings.push_back(
+            label +
+            " is not identifiable from these data (the information "
+            "matrix is singular in its direction)" +
+            (est.kind == ParameterKind::kNoise
+                 ? ": no process noise found on that state; fix it at 0 or "
+                   "leave the state out of process_noise"
+                 : ": fix it or add excitation"));
+      } else if (est.at_bound) {
+        summary.warnings.push_back(
+            label + " is at its bound; its standard error is not meaningful");
+      }
+      for (Eigen::Index b = a + 1; b < p; ++b) {
+        const auto& other = summary.estimates[static_cast<size_t>(
+            summary.free_indices[static_cast<size_t>(b)])];
+        if (std::abs(correlation(a, b)) > options.correlation_warning) {
+          summary.warnings.push_back(
+              "|correlation(" + label + ", " + other.name +
+              (other.segment.empty() ? "" : " (" + other.segment + ")") +
+              ")| = " + FormatNumber("%.3f", std::abs(correlation(a, b))) +
+              " > " + FormatNumber("%.2f", options.correlation_warning));
+        }
+      }
+    }
+  }
+  if (!summary.converged())
+    summary.warnings.push_back("the fit did not converge: " + summary.message +
+                               "; the values are the best so far");
+  // What the filter found, for the log.
+  std::string log = "filter error: innovation covariance B (diagonal):";
+  for (Eigen::Index j = 0; j < pass.B.rows(); ++j)
+    log += " " + summary.output_names[static_cast<size_t>(j)] + " " +
+           FormatNumber("%.4g", pass.B(j, j));
+  log += "; det B " + FormatNumber("%.6g", pass.det_b) + "; det R " +
+         FormatNumber("%.6g", R.prod()) + "; process noise";
+  for (size_t t = 0; t < noise.size(); ++t)
+    log += " F_" + NoiseTermName(def, shared, t) + " " +
+           FormatNumber("%.4g", noise[t]);
+  if (!pass.filters.empty()) {
+    log += "; states in the Riccati equation:";
+    for (int i : pass.filters.front().filtered_states)
+      log += " " + def.states[static_cast<size_t>(i)].name;
+  }
+  summary.log = log + "\n";
+  return summary;
+}
+
+}  // namespace
+
+FitSummary EstimateFilterError(const Experiment& e,
+                               const ParameterSet& start,
+                               const FilterErrorOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("filter-error options: " + why);
+  const int ny = static_cast<int>(e.fit_outputs.size());
+  if (!options.estimate_noise && options.noise_variance.size() != ny)
+    throw InputError("filter-error options: one noise variance per output");
+  // The terms: a state, or an input.
+  std::vector<int> states, inputs;
+  for (const std::string& name : options.process_noise) {
+    const int state = e.model->FindState(name);
+    const int input = state < 0 ? e.model->FindInput(name) : -1;
+    if (state < 0 && input < 0)
+      throw InputError("filter-error options: process noise on '" + name +
+                       "', which is neither a state nor an input of " +
+                       e.model->definition().name);
+    states.push_back(state);
+    inputs.push_back(input);
+  }
+  // The simulation from the start (no process noise yet): R0 from its
+  // residuals, the default F from its states.
+  FilterErrorProblem probe(e, start, options);
+  probe.SetUp(states, inputs, std::vector<double>(states.size(), 0.0), false);
+  std::vector<Eigen::MatrixXd> simulated;
+  const FilterPass simulation = probe.Run(&simulated);
+  Eigen::VectorXd R(ny);
+  if (simulation.ok) {
+    R = simulation.S.diagonal();
+  } else {
+    // A start that diverges (an unstable aircraft): the noise from the
+    // measured outputs' first differences, var(dz)/2.
+    R.setZero();
+    double n = 0;
+    for (const Segment& seg : e.segments) {
+      const Eigen::MatrixXd dz = seg.measured.bottomRows(seg.samples() - 1) -
+                                 seg.measured.topRows(seg.samples() - 1);
+      R += dz.colwise().squaredNorm().transpose() / 2.0;
+      n += static_cast<double>(dz.rows());
+    }
+    R /= std::max(1.0, n);
+  }
+  for (Eigen::Index j = 0; j < ny; ++j) {
+    if (!(R[j] > 0) || !std::isfinite(R[j])) R[j] = 1e-12;
+  }
+  if (!options.estimate_noise) R = options.noise_variance;
+  // The distribution columns and, without named terms, the states the
+  // outputs depend on, from the filter's linearization at the start (every
+  // state given noise).
+  std::vector<double> noise_values;
+  {
+    FilterErrorProblem all(e, start, options);
+    std::vector<int> every_state = states, every_input = inputs;
+    if (states.empty()) {
+      for (int i = 0; i < e.model->num_states(); ++i) {
+        every_state.push_back(i);
+        every_input.push_back(-1);
+      }
+    }
+    all.SetUp(every_state, every_input,
+              std::vector<double>(every_state.size(), 1.0), false);
+    all.SetMeasurementNoise(R);
+    const FilterPass linearized = all.Run();
+    if (!linearized.ok || linearized.filters.empty())
+      throw NumericalError(
+          "filter error: the model's linearization at the start values has "
+          "no steady-state filter (" +
+          linearized.failure + ")");
+    if (states.empty()) {
+      for (int i : linearized.filters.front().filtered_states) {
+        states.push_back(i);
+        inputs.push_back(-1);
+      }
+    }
+    std::vector<double> noise_start = options.process_noise_start;
+    noise_start.resize(states.size(), kNaN);
+    const Eigen::MatrixXd columns =
+        options.process_noise.empty()
+            ? Eigen::MatrixXd()
+            : linearized.filters.front().noise_columns;
+    const std::vector<double> shape = DefaultNoiseStart(
+        e, states, columns,
+        simulation.ok ? simulated : std::vector<Eigen::MatrixXd>());
+    // The terms without a start value: the shape above times the common
+    // factor at which the filter's predicted-output variance C P C^T equals
+    // the measurement noise R on average (a gain of about 1/2), by bisection
+    // on its logarithm.
+    std::vector<bool> given(states.size());
+    for (size_t t = 0; t < states.size(); ++t)
+      given[t] = !std::isnan(noise_start[t]);
+    if (std::find(given.begin(), given.end(), false) != given.end()) {
+      FilterErrorProblem scale(e, start, options);
+      auto trial = [&](double factor) {
+        std::vector<double> values = noise_start;
+        for (size_t t = 0; t < states.size(); ++t) {
+          if (!given[t]) values[t] = factor * shape[t];
+        }
+        return values;
+      };
+      scale.SetUp(states, inputs, trial(1.0), false);
+      scale.SetMeasurementNoise(R);
+      double lo = std::log(1e-8), hi = std::log(1e8);
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        scale.SetNoise(trial(std::exp(mid)));
+        const FilterPass pass = scale.Run();
+        const double ratio =
+            pass.ok ? (pass.M.diagonal().array() / R.array()).mean() : 1e300;
+        (ratio > 1.0 ? hi : lo) = mid;
+      }
+      noise_start = trial(std::exp(0.5 * (lo + hi)));
+    }
+    noise_values = std::move(noise_start);
+  }
+  FilterErrorProblem problem(e, start, options);
+  problem.SetUp(states, inputs, noise_values, options.estimate_process_noise);
+  problem.SetMeasurementNoise(R);
+  FilterPass current = problem.Run();
+  if (!current.ok)
+    throw NumericalError("filter error at the start values: " +
+                         current.failure);
+  // The start's noise made consistent (relaxation steps 1 and 2), so the
+  // first pass weights with the innovation covariance of its own filter.
+  UpdateNoise(&problem, current, options, &R);
+  current = problem.Run();
+  if (!current.ok)
+    throw NumericalError("filter error at the start values: " +
+                         current.failure);
+  RelaxationOutcome relaxation = Relax(&problem, options, &R, &current);
+  if (relaxation.termination == FitTermination::kFailure) {
+    // The values where the solver stopped, if the filter still runs there.
+    FilterPass last = problem.Run();
+    if (last.ok) current = std::move(last);
+  }
+  problem.SetWeighting(current.filters);
+  const FftPlanScope fft_plans;
+  FitSummary summary;
+  if (relaxation.termination != FitTermination::kFailure) {
+    const FilterUncertainty uncertainty = Uncertainty(problem, options);
+    summary = Summarize(problem, relaxation, current, R, &uncertainty, options);
+  } else {
+    summary = Summarize(problem, relaxation, current, R, nullptr, options);
+  }
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return summary;
+}
+
+FitSummary EstimateFilterError(const Experiment& e,
+                               const FilterErrorOptions& options) {
+  return EstimateFilterError(e, e.parameters, options);
+}
+
+}  // namespace flightid

@@ -1,0 +1,336 @@
+// The filter of the filter-error method (flightid/identify/cost_functions/
+// filter_cost.h): the Riccati solution, the Jacobians through the filter and
+// the gain, the output-error limit F = 0, and the square-root information
+// form.
+#include "flightid/identify/cost_functions/filter_cost.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "flightid/identify/internal/riccati.h"
+#include "flightid/io/model_file.h"
+#include "synthetic.h"
+#include "test_util.h"
+
+namespace flightid {
+namespace {
+
+using internal::DynamicMatrix;
+
+// The residual of the filter Riccati equation (riccati.h) at P.
+Eigen::MatrixXd RiccatiResidual(const Eigen::MatrixXd& Phi,
+                                const Eigen::MatrixXd& C,
+                                const Eigen::MatrixXd& R,
+                                const Eigen::MatrixXd& Q,
+                                const Eigen::MatrixXd& P) {
+  const Eigen::MatrixXd B = C * P * C.transpose() + R;
+  return Phi * P * Phi.transpose() -
+         Phi * P * C.transpose() * B.inverse() * C * P * Phi.transpose() + Q -
+         P;
+}
+
+// A random system: Phi with spectral radius `radius` (an unstable one above
+// 1), two outputs, process noise on two of four states.
+struct RandomSystem {
+  explicit RandomSystem(double radius, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n;
+    Eigen::MatrixXd M(4, 4);
+    for (int i = 0; i < 16; ++i) M(i) = n(rng);
+    const double rho = M.eigenvalues().cwiseAbs().maxCoeff();
+    Phi = radius / rho * M;
+    C = Eigen::MatrixXd(2, 4);
+    for (int i = 0; i < 8; ++i) C(i) = n(rng);
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(4, 2);
+    F(1, 0) = 0.3, F(3, 1) = 0.7;
+    Q = F * F.transpose();
+    R = Eigen::Vector2d(0.04, 0.09).asDiagonal();
+  }
+  Eigen::MatrixXd Phi, C, Q, R;
+};
+
+// The doubling algorithm solves the equation to rounding, and its solution is
+// the stabilizing one (the filter's closed loop Phi (I - K C) inside the unit
+// circle), for stable and unstable Phi. The residual bound: SDA converges
+// quadratically to the fixed point, so what is left is the rounding of the
+// matrix products, a few eps times |Phi|^2 |P| (|Phi| < 3 here): 1e-12 |P|.
+TEST(FilterRiccati, DoublingSolvesTheEquation) {
+  for (const double radius : {0.97, 1.05, 1.3}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      const RandomSystem s(radius, seed * 7 + testing::Seed());
+      DynamicMatrix<double> P;
+      const internal::RiccatiStatus status = internal::SolveFilterRiccati<
+          double>(s.Phi, s.C, s.R.inverse(), s.Q, &P);
+      ASSERT_TRUE(status.converged) << "radius " << radius;
+      EXPECT_LT(RiccatiResidual(s.Phi, s.C, s.R, s.Q, P).norm(),
+                1e-12 * P.norm())
+          << "radius " << radius << " seed " << seed;
+      const Eigen::MatrixXd K =
+          P * s.C.transpose() * (s.C * P * s.C.transpose() + s.R).inverse();
+      const Eigen::MatrixXd closed =
+          s.Phi * (Eigen::MatrixXd::Identity(4, 4) - K * s.C);
+      EXPECT_LT(closed.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
+      EXPECT_LE(status.iterations, 40);
+    }
+  }
+}
+
+// Run with Jets, the iteration gives the derivative of the solution: against
+// central differences of the double solution in each element of Phi, C, Q.
+// Step 1e-6 of O(1) entries: truncation O(h^2 |P'''|) ~ 1e-12 and rounding
+// eps |P| / h ~ 1e-10, so 1e-7 relative to the largest derivative.
+TEST(FilterRiccati, JetDerivativesMatchDifferences) {
+  using J = ceres::Jet<double, 3>;
+  const RandomSystem s(1.1, 3 + testing::Seed());
+  auto jets = [](const Eigen::MatrixXd& M) {
+    DynamicMatrix<J> out(M.rows(), M.cols());
+    for (Eigen::Index i = 0; i < M.size(); ++i) out(i) = J(M(i));
+    return out;
+  };
+  DynamicMatrix<J> Phi = jets(s.Phi), C = jets(s.C), Q = jets(s.Q),
+                   Ri = jets(s.R.inverse());
+  Phi(0, 1).v[0] = 1.0;  // direction 0: Phi(0, 1)
+  C(1, 2).v[1] = 1.0;    // direction 1: C(1, 2)
+  Q(1, 1).v[2] = 1.0;    // direction 2: Q(1, 1)
+  DynamicMatrix<J> P;
+  ASSERT_TRUE(internal::SolveFilterRiccati<J>(Phi, C, Ri, Q, &P).converged);
+  const double h = 1e-6;
+  for (int d = 0; d < 3; ++d) {
+    Eigen::MatrixXd Phi_p = s.Phi, Phi_m = s.Phi, C_p = s.C, C_m = s.C,
+                    Q_p = s.Q, Q_m = s.Q;
+    if (d == 0) Phi_p(0, 1) += h, Phi_m(0, 1) -= h;
+    if (d == 1) C_p(1, 2) += h, C_m(1, 2) -= h;
+    if (d == 2) Q_p(1, 1) += h, Q_m(1, 1) -= h;
+    DynamicMatrix<double> Pp, Pm;
+    ASSERT_TRUE(internal::SolveFilterRiccati<double>(Phi_p, C_p,
+                                                     s.R.inverse(), Q_p, &Pp)
+                    .converged);
+    ASSERT_TRUE(internal::SolveFilterRiccati<double>(Phi_m, C_m,
+                                                     s.R.inverse(), Q_m, &Pm)
+                    .converged);
+    const Eigen::MatrixXd numeric = (Pp - Pm) / (2 * h);
+    Eigen::MatrixXd exact(4, 4);
+    for (Eigen::Index i = 0; i < 16; ++i) exact(i) = P(i).v[d];
+    EXPECT_LT((exact - numeric).cwiseAbs().maxCoeff(),
+              1e-7 * exact.cwiseAbs().maxCoeff())
+        << "direction " << d;
+  }
+}
+
+// A filter-error problem on a synthetic flight: model parameters, process
+// noise terms, the segment's layout.
+struct FilterFixture {
+  FilterFixture(const std::string& model_file,
+                std::vector<double> truth,
+                std::vector<double> noise_sigma,
+                std::vector<int> noise_states,
+                std::vector<int> noise_inputs,
+                std::vector<double> noise,
+                double dt,
+                double duration,
+                std::vector<double> initial_state = {},
+                std::vector<double> input_offset = {},
+                std::vector<double> input_scale = {}) {
+    options.model_file = model_file;
+    options.truth = truth;
+    options.noise_sigma = noise_sigma;
+    options.dt = dt;
+    options.duration_s = duration;
+    options.initial_state = initial_state;
+    options.input_offset = input_offset;
+    options.input_scale = input_scale;
+    experiment = testing::MakeSyntheticExperiment(options);
+    shared.model = experiment.model.get();
+    shared.outputs = experiment.fit_outputs;
+    shared.parameter_values = truth;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      if (experiment.parameters[static_cast<int>(i)].free)
+        shared.free_parameters.push_back(static_cast<int>(i));
+    }
+    shared.noise_states = noise_states;
+    shared.noise_inputs = noise_inputs;
+    shared.noise_values = noise;
+    for (size_t t = 0; t < noise.size(); ++t)
+      shared.free_noise.push_back(static_cast<int>(t));
+    shared.measurement_variance = Eigen::VectorXd(noise_sigma.size());
+    for (size_t j = 0; j < noise_sigma.size(); ++j)
+      shared.measurement_variance[static_cast<Eigen::Index>(j)] =
+          std::pow(2 * noise_sigma[j], 2);
+  }
+  // The shared unknowns: the free model parameters, then the F.
+  std::vector<double> Shared() const {
+    std::vector<double> v;
+    for (int i : shared.free_parameters)
+      v.push_back(shared.parameter_values[static_cast<size_t>(i)]);
+    for (double f : shared.noise_values) v.push_back(f);
+    return v;
+  }
+  testing::SyntheticOptions options;
+  Experiment experiment;
+  FilterShared shared;
+};
+
+// The NT-33A linear longitudinal model (4 states, 5 outputs), 10 free
+// derivatives, process noise on w and q.
+FilterFixture Linear() {
+  return FilterFixture(
+      "datasets/models/nt33a_longitudinal_body.yaml",
+      {-0.0391, 0.0815, -0.248, -0.936, 0.00104331, -0.0271325, -0.694,
+       0.157277, -4.08432, -4.19, -0.00498688, 0.0, 0.0},
+      {0.1, 0.001, 0.001, 0.001, 0.05}, {1, 2}, {-1, -1}, {0.3, 0.02}, 0.04,
+      10.0);
+}
+
+// A lower-triangular whitening with cross terms.
+Eigen::MatrixXd Whitening(int ny) {
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(ny, ny);
+  for (int j = 0; j < ny; ++j) {
+    L(j, j) = 1.0 + 0.1 * j;
+    for (int l = 0; l < j; ++l) L(j, l) = 0.05 * (j - l);
+  }
+  return L;
+}
+
+// ceres::GradientChecker: the Jet Jacobian of the whitened innovations, gain
+// and Riccati solution included, against central differences, on the shared
+// block (derivatives and F) and the segment's block (initial states and a
+// bias). Its default relative precision 1e-6 is that of Ceres' own checks;
+// the filter is smooth in every unknown (the Riccati solution is analytic
+// where it is stabilizing).
+TEST(FilterSegmentCost, LinearJacobianAgreesWithFiniteDifferences) {
+  const FilterFixture f = Linear();
+  SegmentLayout layout;
+  layout.free_states = {0, 2};
+  layout.bias_outputs = {1};
+  FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
+  cost.SetWhitening(Whitening(5));
+  std::vector<double> shared = f.Shared(), local = {0.1, 0.001, 0.0005};
+  std::vector<double*> blocks = {shared.data(), local.data()};
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+}
+
+// The nonlinear point-mass model: the gain of its linearization at the
+// initial state and mean input, differentiated through nested Jets (dA/dtheta
+// of the linearization A = df/dx), with one term on a state (q) and one on an
+// input (the elevator: the column df/dde).
+TEST(FilterSegmentCost, NonlinearJacobianAgreesWithFiniteDifferences) {
+  const std::string file = "datasets/models/longitudinal_point_mass.yaml";
+  const ModelDefinition d = io::ReadModelFile(testing::SourcePath(file));
+  std::vector<double> truth;
+  for (const auto& p : d.parameters) truth.push_back(p.value);
+  const FilterFixture f(file, truth, {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05},
+                        {3, -1}, {-1, 0}, {0.01, 0.002}, 0.1, 8.0,
+                        {104.67, 0.05, 0.05, 0.0}, {-0.02, 8000.0},
+                        {1.0, 40000.0});
+  ASSERT_FALSE(f.experiment.model->is_affine());
+  SegmentLayout layout;
+  layout.free_states = {1, 3};
+  FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
+  cost.SetWhitening(Whitening(7));
+  std::vector<double> shared = f.Shared(), local = {0.05, 0.0};
+  std::vector<double*> blocks = {shared.data(), local.data()};
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+}
+
+// Over 32 unknowns the Jacobian comes in chunks, each its own filter run:
+// the same as one pass (GradientChecker over 34 unknowns).
+TEST(FilterSegmentCost, ChunkedJacobianAgrees) {
+  const FilterFixture f = Linear();
+  SegmentLayout layout;
+  layout.free_states = {0, 1, 2, 3};
+  for (int i = 0; i < 18; ++i) layout.bias_outputs.push_back(i % 5);
+  FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
+  ASSERT_GT(cost.num_unknowns(), 32);
+  std::vector<double> shared = f.Shared(), local(22, 0.001);
+  std::vector<double*> blocks = {shared.data(), local.data()};
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+}
+
+// With F = 0 the gain is 0 and the predictor is the simulation: the
+// innovations are output error's residuals (the same RK4 transition
+// matrices; only the order of the sums differs, so 1e-12 of the outputs'
+// scale), for the affine and the nonlinear model.
+TEST(FilterSegmentCost, NoProcessNoiseIsOutputError) {
+  FilterFixture f = Linear();
+  f.shared.noise_values = {0.0, 0.0};
+  const FilterSegmentCost cost(&f.shared, &f.experiment.segments[0],
+                               SegmentLayout());
+  const std::vector<double> shared = f.Shared();
+  Eigen::MatrixXd innovations;
+  FilterDiagnostics diagnostics;
+  ASSERT_TRUE(cost.Innovations(shared.data(), nullptr, &innovations,
+                               &diagnostics));
+  EXPECT_EQ(diagnostics.gain.cwiseAbs().maxCoeff(), 0.0);
+  SharedProblem oe;
+  oe.model = f.shared.model;
+  oe.outputs = f.shared.outputs;
+  oe.free_parameters = f.shared.free_parameters;
+  oe.parameter_values = f.shared.parameter_values;
+  const SegmentCost simulation(&oe, &f.experiment.segments[0], SegmentLayout());
+  const Eigen::MatrixXd residuals =
+      simulation.Residuals(shared.data(), nullptr);
+  const double scale = f.experiment.segments[0].measured.cwiseAbs().maxCoeff();
+  EXPECT_LT((innovations - residuals).cwiseAbs().maxCoeff(), 1e-12 * scale);
+}
+
+// The square-root information form: |c|^2 = |r|^2, R^T R = J^T J and
+// R^T c = J^T r against the full whitened rows (whose Jacobian the checks
+// above verify). Rounding of sums over 1250 rows: 1e-9 relative.
+TEST(CompressedFilterCost, SameGaussNewtonModel) {
+  const FilterFixture f = Linear();
+  SegmentLayout layout;
+  layout.free_states = {0};
+  layout.bias_outputs = {2};
+  FilterSegmentCost full(&f.shared, &f.experiment.segments[0], layout);
+  full.SetWhitening(Whitening(5));
+  const CompressedFilterCost compressed(&full);
+  std::vector<double> shared = f.Shared(), local = {0.05, 0.0002};
+  std::vector<double*> blocks = {shared.data(), local.data()};
+  const int m = full.num_residuals(), k = full.num_shared(),
+            nl = layout.size(), p = k + nl;
+  Eigen::VectorXd r(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jk(m,
+                                                                            k),
+      Jl(m, nl);
+  double* jacobians[] = {Jk.data(), Jl.data()};
+  ASSERT_TRUE(full.Evaluate(blocks.data(), r.data(), jacobians));
+  Eigen::MatrixXd J(m, p);
+  J << Jk, Jl;
+  Eigen::VectorXd c(p + 1);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Rk(
+      p + 1, k),
+      Rl(p + 1, nl);
+  double* compressed_jacobians[] = {Rk.data(), Rl.data()};
+  ASSERT_TRUE(
+      compressed.Evaluate(blocks.data(), c.data(), compressed_jacobians));
+  Eigen::MatrixXd R(p + 1, p);
+  R << Rk, Rl;
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  EXPECT_NEAR(c.squaredNorm(), r.squaredNorm(), 1e-9 * r.squaredNorm());
+  EXPECT_LT((R.transpose() * R - JtJ).norm(), 1e-9 * JtJ.norm());
+  EXPECT_LT((R.transpose() * c - J.transpose() * r).norm(),
+            1e-9 * (J.transpose() * r).norm());
+}
+
+}  // namespace
+}  // namespace flightid
