@@ -21,7 +21,8 @@
 
 namespace flightid {
 
-FilterErrorOptions::FilterErrorOptions() : solver(OutputErrorOptions().solver) {}
+FilterErrorOptions::FilterErrorOptions()
+    : solver(OutputErrorOptions().solver) {}
 
 bool FilterErrorOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& s) {
@@ -47,7 +48,8 @@ bool FilterErrorOptions::IsValid(std::string* why) const {
   for (size_t a = 0; a < process_noise.size(); ++a) {
     for (size_t b = a + 1; b < process_noise.size(); ++b) {
       if (process_noise[a] == process_noise[b])
-        return fail("'" + process_noise[a] + "' is named twice in process_noise");
+        return fail("'" + process_noise[a] +
+                    "' is named twice in process_noise");
     }
   }
   if (!(minimum_noise_fraction > 0 && minimum_noise_fraction < 1))
@@ -147,11 +149,11 @@ ceres::Problem::Options ProblemOptions() {
 struct FilterPass {
   std::vector<Eigen::MatrixXd> innovations;  // samples x ny per segment
   std::vector<FilterDiagnostics> filters;
-  Eigen::MatrixXd S;      // (1/N) sum nu nu^T
-  Eigen::MatrixXd B, M;   // sample-weighted means of B and C P C^T
-  double det_b = kNaN;    // det of B
+  Eigen::MatrixXd S;     // (1/N) sum nu nu^T
+  Eigen::MatrixXd B, M;  // sample-weighted means of B and C P C^T
+  double det_b = kNaN;   // det of B
   bool ok = false;
-  std::string failure;    // why not
+  std::string failure;  // why not
 };
 
 class FilterErrorProblem {
@@ -223,8 +225,10 @@ class FilterErrorProblem {
       for (int i = 0; i < km; ++i) {
         const Parameter& p =
             layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]];
-        if (p.lower) problem_.SetParameterLowerBound(theta_.data(), i, *p.lower);
-        if (p.upper) problem_.SetParameterUpperBound(theta_.data(), i, *p.upper);
+        if (p.lower)
+          problem_.SetParameterLowerBound(theta_.data(), i, *p.lower);
+        if (p.upper)
+          problem_.SetParameterUpperBound(theta_.data(), i, *p.upper);
         if (p.prior_mean) {
           priors_.push_back(
               std::make_unique<PriorCost>(k, i, *p.prior_mean, *p.prior_sigma));
@@ -285,9 +289,8 @@ class FilterErrorProblem {
       const Eigen::MatrixXd& B = filters[s].innovation_covariance;
       const Eigen::LLT<Eigen::MatrixXd> llt(B);
       const Eigen::MatrixXd L = llt.matrixL();
-      costs_[s]->SetWhitening(
-          L.triangularView<Eigen::Lower>().solve(
-              Eigen::MatrixXd::Identity(B.rows(), B.cols())));
+      costs_[s]->SetWhitening(L.triangularView<Eigen::Lower>().solve(
+          Eigen::MatrixXd::Identity(B.rows(), B.cols())));
     }
     Invalidate();
   }
@@ -390,10 +393,12 @@ std::vector<double> DefaultNoiseStart(
   for (size_t t = 0; t < states.size(); ++t) {
     double f = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
-      const double b = states[t] >= 0 ? (i == states[t] ? 1.0 : 0.0)
-                                      : (columns.cols() > static_cast<Eigen::Index>(t)
-                                             ? std::abs(columns(i, static_cast<Eigen::Index>(t)))
-                                             : 0.0);
+      const double b =
+          states[t] >= 0
+              ? (i == states[t] ? 1.0 : 0.0)
+              : (columns.cols() > static_cast<Eigen::Index>(t)
+                     ? std::abs(columns(i, static_cast<Eigen::Index>(t)))
+                     : 0.0);
       if (b > 0 && sigma[static_cast<size_t>(i)] > 0)
         f = std::min(f, 0.1 * sigma[static_cast<size_t>(i)] / b);
     }
@@ -536,9 +541,9 @@ RelaxationOutcome Relax(FilterErrorProblem* problem,
   for (int j : held) {
     result.warnings.push_back(
         "the measurement noise of " +
-        def.outputs[static_cast<size_t>(
-                        problem->experiment()
-                            .fit_outputs[static_cast<size_t>(j)])]
+        def
+            .outputs[static_cast<size_t>(
+                problem->experiment().fit_outputs[static_cast<size_t>(j)])]
             .name +
         " is held at " + FormatNumber("%.3g", options.minimum_noise_fraction) +
         " of its innovation variance: the process noise would explain "
@@ -583,10 +588,10 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
     std::vector<double> r(static_cast<size_t>(samples * ny));
     costs[s]->WhitenedResiduals(problem.theta().data(),
                                 problem.local()[s].data(), r.data());
-    whitened.push_back(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic,
-                                                      Eigen::Dynamic,
-                                                      Eigen::RowMajor>>(
-        r.data(), samples, ny));
+    whitened.push_back(
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                       Eigen::RowMajor>>(r.data(), samples,
+                                                         ny));
     blocks.push_back(std::move(b));
   }
   // Gaussian priors: 1/sigma^2 on their diagonal.
@@ -601,12 +606,11 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
   u.unidentifiable = information.unidentifiable;
   u.corrected =
       options.colored_residual_lags > 0
-          ? Eigen::MatrixXd(
-                u.covariance *
-                internal::ColoredResidualMiddle(
-                    &blocks, whitened, std::vector<double>(ny, 1.0), p,
-                    options.colored_residual_lags) *
-                u.covariance)
+          ? Eigen::MatrixXd(u.covariance *
+                            internal::ColoredResidualMiddle(
+                                &blocks, whitened, std::vector<double>(ny, 1.0),
+                                p, options.colored_residual_lags) *
+                            u.covariance)
           : Eigen::MatrixXd::Constant(p, p, kNaN);
   return u;
 }
@@ -666,7 +670,8 @@ FitSummary Summarize(const FilterErrorProblem& problem,
     est.start = shared.noise_values[t];
     est.value = noise[t];
     if (p.free)
-      summary.free_indices.push_back(static_cast<int>(summary.estimates.size()));
+      summary.free_indices.push_back(
+          static_cast<int>(summary.estimates.size()));
     summary.estimates.push_back(est);
   }
   summary.free_indices.insert(summary.free_indices.end(),

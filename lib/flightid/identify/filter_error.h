@@ -9,8 +9,8 @@
 // w continuous white noise of unit intensity, v_k white with covariance
 // R = diag(R_j), F = diag(F_i) on the states named in `process_noise` (the
 // distribution matrix; F_i in (state unit)/sqrt(s)); a term may also name an
-// input, whose noise enters through df/du (FilterErrorOptions). The one-step predictor
-// is a steady-state Kalman filter at the sample step
+// input, whose noise enters through df/du (FilterErrorOptions). The one-step
+// predictor is a steady-state Kalman filter at the sample step
 // (flightid/identify/cost_functions/filter_cost.h): the prediction is the RK4
 // step of the simulation (for an affine model its transition matrices Phi,
 // P, Q, g; so F -> 0 is output error), the correction x_hat = x_pred + K nu
@@ -59,8 +59,8 @@
 //
 // The result is a FitSummary (flightid/core/fit_summary.h) filled as output
 // error fills it: estimates with the F appended (ParameterKind::kNoise,
-// named F_<state or input>), the covariance in the order [model parameters | F |
-// per-segment unknowns], R, the filter's predicted outputs as the model time
+// named F_<state or input>), the covariance in the order [model parameters | F
+// | per-segment unknowns], R, the filter's predicted outputs as the model time
 // histories and the innovations as residuals with their fit metrics; the
 // history's det_r is det B, the innovation covariance.
 //

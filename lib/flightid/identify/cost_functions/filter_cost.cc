@@ -94,15 +94,15 @@ struct SecondJet : ceres::Jet<Inner, K> {
     return ScalarValue(static_cast<const Base&>(a));
   }
   static double Value(double a) { return a; }
-#define FLIGHTID_SECOND_JET_COMPARISON(op)                             \
-  friend bool operator op(const SecondJet& a, const SecondJet& b) {    \
-    return Value(a) op Value(b);                                       \
-  }                                                                    \
-  friend bool operator op(const SecondJet& a, double b) {              \
-    return Value(a) op b;                                              \
-  }                                                                    \
-  friend bool operator op(double a, const SecondJet& b) {              \
-    return a op Value(b);                                              \
+#define FLIGHTID_SECOND_JET_COMPARISON(op)                          \
+  friend bool operator op(const SecondJet& a, const SecondJet& b) { \
+    return Value(a) op Value(b);                                    \
+  }                                                                 \
+  friend bool operator op(const SecondJet& a, double b) {           \
+    return Value(a) op b;                                           \
+  }                                                                 \
+  friend bool operator op(double a, const SecondJet& b) {           \
+    return a op Value(b);                                           \
   }
   FLIGHTID_SECOND_JET_COMPARISON(<)
   FLIGHTID_SECOND_JET_COMPARISON(>)
@@ -148,8 +148,7 @@ void LinearizeStates(const CompiledModel& model,
     if (noise_inputs[static_cast<size_t>(t)] >= 0) directions.push_back(n + t);
   }
   std::vector<L> xl(static_cast<size_t>(n)), ul(static_cast<size_t>(m)),
-      pl(static_cast<size_t>(np)),
-      yl(static_cast<size_t>(model.num_outputs())),
+      pl(static_cast<size_t>(np)), yl(static_cast<size_t>(model.num_outputs())),
       xdot(static_cast<size_t>(n)),
       w(static_cast<size_t>(model.workspace_size()));
   model.InitializeWorkspace(w.data());
@@ -162,8 +161,8 @@ void LinearizeStates(const CompiledModel& model,
     for (int d = chunk; d < end; ++d) {
       const int dir = directions[static_cast<size_t>(d)];
       L& seed = dir < n ? xl[static_cast<size_t>(dir)]
-                        : ul[static_cast<size_t>(noise_inputs[static_cast<size_t>(
-                              dir - n)])];
+                        : ul[static_cast<size_t>(
+                              noise_inputs[static_cast<size_t>(dir - n)])];
       seed.v[d - chunk] = T(1.0);
     }
     model.TapeOutputs(xl.data(), ul.data(), pl.data(), w.data(), yl.data(),
@@ -181,8 +180,8 @@ void LinearizeStates(const CompiledModel& model,
       if (dir < n) {
         for (int j = 0; j < ny; ++j)
           (*C)(j, dir) =
-              yl[static_cast<size_t>(outputs[static_cast<size_t>(j)])].v[d -
-                                                                         chunk];
+              yl[static_cast<size_t>(outputs[static_cast<size_t>(j)])]
+                  .v[d - chunk];
       }
     }
   }
@@ -242,7 +241,8 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
   DynamicMatrix<T> Af(nf, nf), Phif(nf, nf), Cf(ny, nf);
   for (Eigen::Index a = 0; a < nf; ++a) {
     for (Eigen::Index b = 0; b < nf; ++b) {
-      Af(a, b) = A(states[static_cast<size_t>(a)], states[static_cast<size_t>(b)]);
+      Af(a, b) =
+          A(states[static_cast<size_t>(a)], states[static_cast<size_t>(b)]);
       Phif(a, b) =
           Phi(states[static_cast<size_t>(a)], states[static_cast<size_t>(b)]);
     }
@@ -262,18 +262,19 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
       for (Eigen::Index b = 0; b < nf; ++b)
         Qc(a, b) += f2 * ba * noise_columns(states[static_cast<size_t>(b)], t);
     }
-    any_noise =
-        any_noise || (enters && ScalarValue(noise[static_cast<size_t>(t)]) != 0.0);
+    any_noise = any_noise ||
+                (enters && ScalarValue(noise[static_cast<size_t>(t)]) != 0.0);
   }
   DynamicMatrix<T> P = DynamicMatrix<T>::Zero(nf, nf);
   int iterations = 0;
   if (any_noise && nf > 0) {
-    const DynamicMatrix<T> Phi_half = internal::RungeKuttaTransition(Af, 0.5 * h);
+    const DynamicMatrix<T> Phi_half =
+        internal::RungeKuttaTransition(Af, 0.5 * h);
     const DynamicMatrix<T> Q =
-        (DynamicMatrix<T>(Phif.lazyProduct(Qc.lazyProduct(
-             DynamicMatrix<T>(Phif.transpose())))) +
-         T(4.0) * DynamicMatrix<T>(Phi_half.lazyProduct(Qc.lazyProduct(
-                      DynamicMatrix<T>(Phi_half.transpose())))) +
+        (DynamicMatrix<T>(Phif.lazyProduct(
+             Qc.lazyProduct(DynamicMatrix<T>(Phif.transpose())))) +
+         T(4.0) * DynamicMatrix<T>(Phi_half.lazyProduct(
+                      Qc.lazyProduct(DynamicMatrix<T>(Phi_half.transpose())))) +
          Qc) *
         T(h / 6.0);
     DynamicMatrix<T> R_inverse = DynamicMatrix<T>::Zero(ny, ny);
@@ -412,7 +413,8 @@ int RunFilter(const FilterShared& s,
     if constexpr (std::is_same_v<T, double>) {
       if (states) {
         if (k == 0) states->resize(samples, n);
-        for (int i = 0; i < n; ++i) (*states)(k, i) = xp[static_cast<size_t>(i)];
+        for (int i = 0; i < n; ++i)
+          (*states)(k, i) = xp[static_cast<size_t>(i)];
       }
     }
     if (k + 1 == samples) break;
@@ -436,9 +438,9 @@ int RunFilter(const FilterShared& s,
       }
     } else {
       model.BoundDerivatives(xh.data(), u.data(), w, k1.data());
-      internal::RungeKuttaStages(model, seg.inputs, k, dt, linear, w,
-                                 xh.data(), k1.data(), k2.data(), k3.data(),
-                                 k4.data(), tmp.data(), un.data());
+      internal::RungeKuttaStages(model, seg.inputs, k, dt, linear, w, xh.data(),
+                                 k1.data(), k2.data(), k3.data(), k4.data(),
+                                 tmp.data(), un.data());
       xp = xh;
       for (int i = 0; i < n; ++i)
         internal::RungeKuttaUpdate(

@@ -88,7 +88,7 @@ struct FilterDiagnostics {
   // The distribution column of each process-noise term (states x terms): a
   // unit vector, or df/du_j.
   Eigen::MatrixXd noise_columns;
-  std::vector<int> filtered_states;       // the states in the Riccati equation
+  std::vector<int> filtered_states;  // the states in the Riccati equation
   int riccati_iterations = 0;
 };
 

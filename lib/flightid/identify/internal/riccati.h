@@ -175,8 +175,8 @@ RiccatiStatus SolveFilterRiccati(const DynamicMatrix<T>& Phi,
     HW.transposeInPlace();  // H W^-1
     const DynamicMatrix<T> WA = right.leftCols(n), WG = right.rightCols(n);
     DynamicMatrix<T> H_next = H + A.transpose().lazyProduct(HW.lazyProduct(A));
-    const DynamicMatrix<T> G_next = G + A.lazyProduct(WG.lazyProduct(
-                                            DynamicMatrix<T>(A.transpose())));
+    const DynamicMatrix<T> G_next =
+        G + A.lazyProduct(WG.lazyProduct(DynamicMatrix<T>(A.transpose())));
     const DynamicMatrix<T> A_next = A.lazyProduct(WA);
     // Symmetric by construction; symmetrized against rounding.
     H_next = (H_next + H_next.transpose()).eval() * T(0.5);
