@@ -54,11 +54,12 @@ TEST(ExperimentFile, Errors) {
           "method, outputs, "
           "initial_state, noise, biases, interpolation, max_iterations, "
           "convergence, resample_hz, start_values, robust_loss, robust_scale, "
-          "f_in, f_out, multiple_shooting, shooting_interval)");
+          "f_in, f_out, multiple_shooting, shooting_interval, process_noise, "
+          "process_noise_fixed)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
-      p + ":3:15: method must be output_error, equation_error or "
-          "stepwise_regression");
+      p + ":3:15: method must be output_error, equation_error, "
+          "stepwise_regression or filter_error");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),
             p + ":1:1: the experiment has no data (data: - {file: log.csv})");
   EXPECT_EQ(ErrorOf("model: m.yaml\ndata: [a.csv]\nchannels:\n  de: {column: "
