@@ -1,6 +1,7 @@
 // `flightid fit` and `flightid check`.
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "command.h"
@@ -9,14 +10,20 @@
 #include "flightid/pipeline/check_pipeline.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/recursive_fit_pipeline.h"
 
-DEFINE_string(
-    out,
-    "",
-    "Folder for estimates.csv, fit.json and timehistories.csv (written "
-    "atomically: complete or not at all). Empty: print the summary only.");
-DEFINE_bool(quiet, false, "Print only the one-line summary.");
+DECLARE_string(out);  // shared_flags.cc (fit, reconstruct)
+DECLARE_bool(quiet);  // shared_flags.cc (fit, reconstruct)
 DEFINE_bool(report, false, "Also write DIR/report.html (needs --out).");
+DEFINE_bool(recursive,
+            false,
+            "Replay the maneuvers through the real-time frequency-domain "
+            "estimator (needs fit: band:) and print how the estimates and "
+            "their sigmas converge, the end against the batch "
+            "frequency_equation_error estimate; writes nothing.");
+DEFINE_double(interval,
+              1.0,
+              "With --recursive: the time between printed estimates, s.");
 
 namespace flightid::apps {
 
@@ -35,14 +42,37 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     FitPipelineOptions options;
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
-    const FittedModel fitted = FittedModelOf(FitExperiment(experiment, options),
-                                             experiment.model, c.out);
+    FitSummary summary = FitExperiment(experiment, options);
+    summary.command_line =
+        CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine();
+    const FittedModel fitted =
+        FittedModelOf(std::move(summary), experiment.model, c.out);
     if (!c.out.empty()) WriteFitFolder(fitted, c.report);
     const FitSummary& fit = fitted.fit;
     out << (c.quiet ? fit.BriefReport() + "\n" : fit.log + fit.FullReport());
     if (!c.out.empty() && !c.quiet)
       out << "wrote " << c.out << "/" << FitFolderFiles(c.report) << "\n";
     return fit.converged() ? kExitOk : kExitFailure;
+  });
+}
+
+int RunRecursiveFit(const RecursiveFitCommand& c,
+                    std::ostream& out,
+                    std::ostream& err) {
+  if (c.experiment.empty()) {
+    err << "flightid fit: give the experiment file: flightid fit "
+           "experiment.yaml --recursive\n";
+    return kExitBadInput;
+  }
+  if (!(c.interval_s > 0) || !std::isfinite(c.interval_s)) {
+    err << "flightid fit: --interval must be a positive time in s\n";
+    return kExitBadInput;
+  }
+  return Guarded("fit", err, [&]() -> int {
+    const RecursiveFitReport r =
+        RunRecursiveFit(LoadExperiment(c.experiment), c.interval_s);
+    out << r.FormatText();
+    return std::isfinite(r.MaxRelativeDifference()) ? kExitOk : kExitFailure;
   });
 }
 
@@ -53,7 +83,13 @@ int RunCheck(const std::string& path, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   return Guarded("check", err, [&]() -> int {
-    out << CheckFile(path);
+    try {
+      out << CheckFile(path);
+    } catch (const InputError& e) {
+      // The one message line on err; what to do about it on out.
+      out << CheckNextStep(path, e);
+      throw;
+    }
     return kExitOk;
   });
 }
@@ -65,6 +101,15 @@ int FitFromFlags(const std::vector<std::string>& positional) {
     std::cerr << "flightid fit: expected one experiment file (flightid fit "
                  "experiment.yaml --out=DIR)\n";
     return kExitBadInput;
+  }
+  if (FLAGS_recursive) {
+    if (!FLAGS_out.empty() || FLAGS_report) {
+      std::cerr << "flightid fit: --recursive writes nothing; drop --out and "
+                   "--report\n";
+      return kExitBadInput;
+    }
+    return RunRecursiveFit({positional[0], FLAGS_interval}, std::cout,
+                           std::cerr);
   }
   FitCommand c;
   c.experiment = positional[0];
@@ -89,10 +134,13 @@ FLIGHTID_REGISTER_COMMAND(
     fit,
     "fit",
     "estimate the free parameters of a model from flight data (output error, "
-    "equation error, stepwise regression)",
-    "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet]",
+    "equation error, stepwise regression, frequency-domain equation and output "
+    "error)",
+    "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet] | "
+    "--recursive [--interval=1]",
     __FILE__,
-    &FitFromFlags);
+    &FitFromFlags,
+    {"out", "quiet"});
 // `check` takes no flags of its own; its help lists none.
 FLIGHTID_REGISTER_COMMAND(
     check,

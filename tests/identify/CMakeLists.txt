@@ -21,6 +21,11 @@ flightid_add_test(identify lateral_test DEPS flightid_test_synthetic)
 flightid_add_test(identify stepwise_regression_test)
 flightid_add_test(identify turbulence_fit_test LABELS long)
 flightid_add_test(identify closed_loop_test DEPS flightid_identify)
+# Frequency-domain identification.
+flightid_add_test(identify frequency_estimators_test)
+flightid_add_test(identify recursive_frequency_estimator_test DEPS flightid_test_synthetic)
+# Time shifts as unknowns: the interpolation and a planted 60 ms elevator delay (issue 19).
+flightid_add_test(identify channel_shift_test)
 # The filter-error method.
 flightid_add_test(identify filter_cost_test DEPS flightid_test_synthetic)
 flightid_add_test(identify filter_error_test DEPS flightid_pipeline)

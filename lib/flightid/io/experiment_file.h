@@ -1,26 +1,35 @@
 // Experiment files: what to fit, to what data, how. YAML, paths relative to the
 // file:
 //
-//   model: ../../models/short_period_bias.yaml
+// clang-format off
+// Example (datasets/experiments/nt33a-longitudinal/experiment.yaml):
+//
+//   model: ../../models/nt33a_longitudinal_body.yaml
 //   time: time_s                       # the time column of every data file
 //   data:
-//     - {name: elv1, file: attas_elv1.csv}
-//     - {name: elv2, file: attas_elv2.csv, window: [25.04, 50.0],
-//        initial_state: {alpha: 0.0389, q: -0.0027}}
+//     - {name: first, file: ../../flights/nt33a-longitudinal-3211/log.csv,
+//        window: [0, 30], initial_state: {u: 0, w: 0, q: 0, theta: 0}}
+//     - {name: second, file: ../../flights/nt33a-longitudinal-3211/log.csv,
+//        window: [30, 60]}
 //   channels:                          # model name -> data column
-//     alpha: alpha_rad
-//     de: {column: elevator_deg, unit: deg, shift: -0.02}
-//     da: {expression: "(ail_right - ail_left)/2", unit: deg}
+//     u: u_mps
+//     de: {column: elevator_deg, unit: deg, shift: 0}
+//     alpha: {expression: "alpha_deg", unit: deg}
+//     q: {column: q_dps, unit: deg/s}
+//     theta: {column: theta_deg, unit: deg}
+//     az: az_mps2
 //   fit:
 //     method: output_error      # or equation_error, stepwise_regression,
-//                               # filter_error
+//                               # filter_error, stabilized_output_error,
+//                               # frequency_equation_error,
+//                               # frequency_output_error
 //     f_in: 4                   # stepwise: partial F to enter ...
 //     f_out: 4                  # ... and to stay
 //     start_values: model       # or equation_error (output error starts
 //                               # from its estimates)
-//     outputs: [alpha, q]
-//     initial_state: first_sample   # first_sample | estimate | given per
-//                                   # data item
+//     outputs: [u, alpha, q, theta, az]
+//     initial_state: estimate   # or first_sample; values given in a data
+//                               # item take precedence
 //     noise: estimate           # or {alpha: 1e-6, q: 4e-6} (variances, SI)
 //     biases: []                # outputs with a bias per segment
 //     interpolation: linear     # inputs between samples: linear | zoh
@@ -31,16 +40,39 @@
 //                               # on request
 //     robust_loss: none         # huber | cauchy (outlying samples)
 //     robust_scale: 1.345       # in noise sigmas (default per loss)
+//     multiple_shooting: auto   # or always | never (unstable aircraft)
+//     shooting_interval: 1      # s, the length of a piece
+//     cross_check: true         # output error checked by equation error
+//     band: [0.1, 1.5]          # frequency-domain analysis band, Hz (needed
+//                               # by the frequency-domain methods)
+//     frequency_spacing: 0      # Hz; 0: each maneuver's resolution 1/T
 //     # method filter_error (flightid/identify/filter_error.h):
-//     process_noise: [w, q]     # states with process noise (F estimated),
-//                               # or {w: 0.5, q: 0.02}: start values,
-//                               # (state unit)/sqrt(s); none: every state
-//                               # the outputs depend on
-//     process_noise_fixed: false    # true: F held at the given values
+//     #   process_noise: [w, q]       # states with process noise (F
+//     #                               # estimated), or {w: 0.5, q: 0.02}:
+//     #                               # start values, (state unit)/sqrt(s);
+//     #                               # none: every state the outputs use
+//     #   process_noise_fixed: false  # true: F held at the given values
+// clang-format on
 //
 // A channel's unit converts the column to SI; shift moves its samples later by
 // that many seconds (linear interpolation); an expression derives a channel
 // from columns.
+//
+// Issue 19 (flightid/identify/experiment.h has the rules):
+//   data:
+//     - {name: flight, files: [part1.csv, part2.csv]}   # concatenated
+//     - {name: px4, file: flight.ulg, resample_hz: 100,  # a PX4 ULog
+//        topics: {vehicle_attitude: [phi, rollspeed],
+//                 "sensor_combined@1": all}}
+//   channels:
+//     de: {column: elevator_deg, unit: deg, shift: estimate}  # an unknown
+//     alpha: {column: aoa, shift: {start: 0, bounds: [-0.3, 0.3]}}
+//   parameters:                  # the model's values for this experiment
+//     x_alpha: 6.5
+//     q_bias: {value: 0, free: false, bounds: [-0.1, 0.1]}
+//   fit:
+//     method: flight_path_reconstruction   # flightid/pipeline/
+//                                          # reconstruct_pipeline.h
 #pragma once
 
 #include <string>

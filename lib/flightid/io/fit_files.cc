@@ -96,7 +96,12 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
       .Field("f_in", o.f_in)
       .Field("f_out", o.f_out)
       .Field("multiple_shooting", ToString(o.multiple_shooting))
-      .Field("shooting_interval_s", o.shooting_interval_s);
+      .Field("shooting_interval_s", o.shooting_interval_s)
+      .Field("cross_check", o.cross_check);
+  // Frequency-domain analysis.
+  j.Field("band_min_hz", o.band_min_hz)
+      .Field("band_max_hz", o.band_max_hz)
+      .Field("frequency_spacing_hz", o.frequency_spacing_hz);
   // Filter error.
   j.Key("process_noise").BeginArray();
   for (const auto& s : o.process_noise) j.String(s);
@@ -164,6 +169,14 @@ FitOptions ReadOptions(const YAML::Node& n) {
   o.f_out = D(n["f_out"]);
   o.multiple_shooting = Enum(n["multiple_shooting"], o.multiple_shooting);
   o.shooting_interval_s = D(n["shooting_interval_s"]);
+  if (n["cross_check"]) o.cross_check = n["cross_check"].as<bool>();
+  // Frequency-domain analysis (absent in fits of earlier versions: none).
+  for (auto [key, value] :
+       {std::pair{"band_min_hz", &o.band_min_hz},
+        std::pair{"band_max_hz", &o.band_max_hz},
+        std::pair{"frequency_spacing_hz", &o.frequency_spacing_hz}}) {
+    if (n[key]) *value = D(n[key]);
+  }
   // Filter error (absent from the fits of other methods' versions).
   if (n["process_noise"]) o.process_noise = Strings(n["process_noise"]);
   for (const auto& kv : n["process_noise_start"])
@@ -183,6 +196,8 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
                          "'): run the fit again");
   }
   s.version = S(root["version"]);
+  s.date = S(root["date"]);  // "" in the fit.json of earlier versions
+  s.command_line = S(root["command_line"]);
   s.model_name = S(root["model"]);
   s.method = Enum(root["method"], s.method);
   s.termination = Enum(root["termination"], s.termination);
@@ -302,6 +317,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
     ch.unit_text = S(c["unit"]) == "SI" ? "" : S(c["unit"]);
     ch.to_si = c["to_si"] ? D(c["to_si"]) : 1.0;
     ch.shift = D(c["shift_s"]);
+    ch.estimate_shift = c["shift_estimated"] && c["shift_estimated"].as<bool>();
     x.channels.push_back(ch);
   }
   for (const auto& d : root["data"]) {
@@ -356,6 +372,8 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
   j.BeginObject();
   j.Field("format", kFormat)
       .Field("version", s.version)
+      .Field("date", s.date)
+      .Field("command_line", s.command_line)
       .Field("experiment", rel(s.experiment.path))
       .Field("model_file", rel(s.experiment.model_file))
       .Field("model", s.model_name)
@@ -441,8 +459,11 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
         .Field("expression", c.expression)
         .Field("unit", c.unit_text.empty() ? std::string("SI") : c.unit_text)
         .Field("to_si", c.to_si)
-        .Field("shift_s", c.shift)
-        .EndObject();
+        .Field("shift_s", c.shift);
+    // An estimated shift: shift_s is its start, the estimate is with the
+    // other estimates (kind "shift").
+    if (c.estimate_shift) j.Field("shift_estimated", true);
+    j.EndObject();
   }
   j.EndArray();
   j.Key("data").BeginArray();

@@ -8,6 +8,11 @@
 // the start of a step, (u_k+u_k+1)/2 at the two midpoints and u_k+1 at the end;
 // with zero-order hold u_k throughout. Outputs at sample k are computed from
 // the state at sample k.
+//
+// The input history is anything with rows() and inputs(k, i) of a type
+// `Scalar` (an Eigen matrix of doubles; or a view whose samples are Jets, as
+// for inputs with an estimated time shift, flightid/identify/channel_shift.h,
+// whose sensitivity then flows through the simulation).
 #pragma once
 
 #include <ceres/jet.h>
@@ -29,12 +34,12 @@ namespace internal {
 // The stages k2, k3, k4 of the Runge-Kutta step from sample k at state x,
 // given k1 = f(x, u_k), on a bound workspace; the step is then
 // x += dt/6 (k1 + 2 (k2 + k3) + k4) (RungeKuttaUpdate). `tmp` holds n and `u`
-// m scalars of scratch. The filter-error method's prediction
+// m scalars of scratch (of the inputs' scalar). The filter-error method's prediction
 // (flightid/identify/filter_error.h) takes the same step.
-template <typename T>
+template <typename T, typename Inputs, typename U>
 [[gnu::always_inline]] inline void RungeKuttaStages(
     const CompiledModel& model,
-    const Eigen::MatrixXd& inputs,
+    const Inputs& inputs,
     Eigen::Index k,
     double dt,
     bool linear,
@@ -45,7 +50,7 @@ template <typename T>
     T* k3,
     T* k4,
     T* tmp,
-    double* u) {
+    U* u) {
   const int n = model.num_states(), m = model.num_inputs();
   const double half_dt = 0.5 * dt;
   for (int i = 0; i < m; ++i)
@@ -62,9 +67,9 @@ template <typename T>
 }
 
 // Runge-Kutta over the tape: four model evaluations per step.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateRungeKutta(const CompiledModel& model,
-                       const Eigen::MatrixXd& inputs,
+                       const Inputs& inputs,
                        double dt,
                        InputInterpolation interpolation,
                        const std::vector<int>& outputs,
@@ -78,7 +83,7 @@ int SimulateRungeKutta(const CompiledModel& model,
   const Eigen::Index samples = inputs.rows();
   std::vector<T> x(x0, x0 + n), k1(n), k2(n), k3(n), k4(n), tmp(n),
       all_outputs(static_cast<size_t>(model.num_outputs())), yk(ny);
-  std::vector<double> u(static_cast<size_t>(m));
+  std::vector<typename Inputs::Scalar> u(static_cast<size_t>(m));
   const bool linear = interpolation == InputInterpolation::kLinear;
   const double sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
@@ -195,9 +200,9 @@ AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
 
 // The affine simulation: the transition matrices of AffineTransitionOf, each
 // step two small matrix-vector products.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateAffine(const CompiledModel& model,
-                   const Eigen::MatrixXd& inputs,
+                   const Inputs& inputs,
                    double dt,
                    InputInterpolation interpolation,
                    const std::vector<int>& outputs,
@@ -246,7 +251,10 @@ int SimulateAffine(const CompiledModel& model,
   }
   std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
       yk(static_cast<size_t>(ny));
-  std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+  using U = typename Inputs::Scalar;
+  static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
+                "inputs are doubles, or of the simulation's scalar");
+  std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
   for (Eigen::Index k = 0; k < samples; ++k) {
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
     for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
@@ -329,9 +337,9 @@ T* BindWorkspace(const CompiledModel& model,
 // not). Models affine in (x, u) take the transition-matrix
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
 // the stage-by-stage evaluation.
-template <typename T, typename Sink>
+template <typename T, typename Inputs, typename Sink>
 int SimulateModel(const CompiledModel& model,
-                  const Eigen::MatrixXd& inputs,
+                  const Inputs& inputs,
                   double dt,
                   InputInterpolation interpolation,
                   const T* parameters,
@@ -353,9 +361,9 @@ int SimulateModel(const CompiledModel& model,
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model
 // outputs `outputs`. Returns the first sample index at which the state or an
 // output is not finite, or -1.
-template <typename T>
+template <typename T, typename Inputs>
 int SimulateOutputs(const CompiledModel& model,
-                    const Eigen::MatrixXd& inputs,
+                    const Inputs& inputs,
                     double dt,
                     InputInterpolation interpolation,
                     const T* parameters,
