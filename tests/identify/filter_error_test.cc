@@ -77,10 +77,7 @@ TEST(FilterError, NoProcessNoiseIsOutputError) {
 // (datasets/experiments/nt33a-longitudinal-turbulence) puts every derivative
 // within 3 of its own Cramer-Rao sigma of the truth; output error on the same
 // data misses by several of its sigma.
-// NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests): the
-// relaxation of R and F does not settle on this flight (after 30 relaxations
-// det B still changes by 55 %, 20 s), so the 3-sigma claim is not shown yet.
-TEST(FilterError, DISABLED_LinearFlightInTurbulence) {
+TEST(FilterError, LinearFlightInTurbulence) {
   const Experiment e = LoadExperiment(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
   FitPipelineOptions pipeline;
@@ -145,10 +142,7 @@ TEST(FilterError, DISABLED_LinearFlightInTurbulence) {
 // error with process noise on alpha and q converges, and its estimates are
 // within 3 sigma (its own) of output error's. The note of the run gives det R,
 // F and the time.
-// NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests): with
-// process noise on alpha and q the relaxation does not settle (R of alpha held
-// at its floor, det B still changing after 30 relaxations).
-TEST(FilterError, DISABLED_AttasShortPeriod) {
+TEST(FilterError, AttasShortPeriod) {
   if (!std::filesystem::exists(testing::SharedPath(
           "flight-data/attas-short-period/attas_elv1.csv"))) {
     GTEST_SKIP() << "../shared/flight-data/attas-short-period is absent (it "

@@ -185,12 +185,15 @@ class FilterErrorProblem {
   }
 
   // The process-noise terms (per term a state, or -1 and an input), their
-  // start values and whether they are estimated; then the costs and the
-  // Ceres problem.
+  // start values and whether they are estimated; with `measurement_noise`
+  // also the R_j of every output but the first as unknowns ln R_j (the
+  // concentrated likelihood, filter_error.h), starting there. Then the costs
+  // and the Ceres problem.
   void SetUp(const std::vector<int>& states,
              const std::vector<int>& inputs,
              const std::vector<double>& start,
-             bool estimate) {
+             bool estimate,
+             const Eigen::VectorXd* measurement_noise = nullptr) {
     shared_.noise_states = states;
     shared_.noise_inputs = inputs;
     shared_.noise_values = start;
@@ -199,6 +202,14 @@ class FilterErrorProblem {
       for (size_t t = 0; t < states.size(); ++t) {
         shared_.free_noise.push_back(static_cast<int>(t));
         theta_.push_back(start[t]);
+      }
+    }
+    shared_.free_measurement_noise.clear();
+    if (measurement_noise) {
+      shared_.measurement_variance = *measurement_noise;
+      for (int j = 1; j < num_outputs(); ++j) {
+        shared_.free_measurement_noise.push_back(j);
+        theta_.push_back(std::log((*measurement_noise)[j]));
       }
     }
     const int k = shared_.num_shared();
@@ -237,7 +248,8 @@ class FilterErrorProblem {
         }
       }
       // F_i >= 0: its sign is not identifiable (F F^T).
-      for (int i = km; i < k; ++i)
+      const int kf = km + static_cast<int>(shared_.free_noise.size());
+      for (int i = km; i < kf; ++i)
         problem_.SetParameterLowerBound(theta_.data(), i, 0.0);
     }
     if (layout_.num_local_total() > 0) {
@@ -281,6 +293,27 @@ class FilterErrorProblem {
   void SetMeasurementNoise(const Eigen::VectorXd& R) {
     shared_.measurement_variance = R;
     Invalidate();
+  }
+  // The current R (estimated ones from theta).
+  Eigen::VectorXd MeasurementNoise() const {
+    Eigen::VectorXd R = shared_.measurement_variance;
+    const size_t kr =
+        shared_.free_parameters.size() + shared_.free_noise.size();
+    for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i)
+      R[shared_.free_measurement_noise[i]] = std::exp(theta_[kr + i]);
+    return R;
+  }
+  // The weighting of the concentrated likelihood (on), or the fixed one.
+  void SetConcentrated(bool on) {
+    shared_.concentrated = on;
+    Invalidate();
+  }
+  // After the concentrated fit: R held at `R` and no longer an unknown (the
+  // shared block keeps its size, its trailing ln R_j unused), for the
+  // uncertainty and the summary. The problem is not solved again.
+  void HoldMeasurementNoise(const Eigen::VectorXd& R) {
+    shared_.free_measurement_noise.clear();
+    SetMeasurementNoise(R);
   }
   // The weighting of each segment: L with L^T L = B^-1 (L = chol(B)^-1,
   // lower triangular).
@@ -550,6 +583,67 @@ RelaxationOutcome Relax(FilterErrorProblem* problem,
         "more than there is (the compatibility condition of F and R); "
         "check the process-noise states");
   }
+  return result;
+}
+
+// The concentrated maximum likelihood (filter_error.h): one Gauss-Newton /
+// Levenberg-Marquardt solve of sum_k |r_k|^2 with the weighting of each
+// evaluation's own filter over theta, F, ln R_j (j > 0) and the per-segment
+// unknowns; then the common scale c of F^2 and R at its closed-form optimum
+// c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change), and R
+// held for the uncertainty. `current` receives the filter at the solution.
+RelaxationOutcome ConcentratedFit(FilterErrorProblem* problem,
+                                  Eigen::VectorXd* R,
+                                  FilterPass* current) {
+  RelaxationOutcome result;
+  problem->SetConcentrated(true);
+  ceres::Solver::Options solve = problem->solver_options();
+  solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
+  ceres::Solver::Summary s;
+  problem->Solve(solve, &s);
+  problem->SetConcentrated(false);
+  result.relaxations = 1;
+  result.solver_iterations = static_cast<int>(s.iterations.size());
+  RelaxationStep step;
+  step.solver_iterations = result.solver_iterations;
+  step.rejected_steps = s.num_unsuccessful_steps;
+  step.cost = s.final_cost;
+  auto fail = [&](const std::string& why) {
+    result.termination = FitTermination::kFailure;
+    result.message = why;
+    result.history.push_back(step);
+    return result;
+  };
+  if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable())
+    return fail("solver failed: " + s.message);
+  const FilterPass solved = problem->Run();
+  if (!solved.ok) return fail(solved.failure);
+  const int ny = problem->num_outputs();
+  double weighted = 0, samples = 0;
+  for (size_t k = 0; k < solved.innovations.size(); ++k) {
+    const Eigen::MatrixXd& nu = solved.innovations[k];
+    const Eigen::MatrixXd& B = solved.filters[k].innovation_covariance;
+    weighted += B.ldlt().solve(nu.transpose() * nu).trace();
+    samples += static_cast<double>(nu.rows());
+  }
+  const double c = weighted / (samples * ny);
+  if (!(c > 0) || !std::isfinite(c))
+    return fail("the innovations' scale is not finite");
+  *R = c * problem->MeasurementNoise();
+  problem->HoldMeasurementNoise(*R);
+  problem->ScaleFreeNoise(std::sqrt(c));
+  FilterPass final_pass = problem->Run();
+  if (!final_pass.ok) return fail(final_pass.failure);
+  step.det_r = final_pass.det_b;
+  result.history.push_back(step);
+  *current = std::move(final_pass);
+  const bool converged = s.termination_type == ceres::CONVERGENCE;
+  result.termination =
+      converged ? FitTermination::kConverged : FitTermination::kNoConvergence;
+  result.message = std::string("concentrated likelihood ") +
+                   (converged ? "converged" : "NOT converged") + " (" +
+                   s.message + "; noise scale c = " + FormatNumber("%.4g", c) +
+                   ")";
   return result;
 }
 
@@ -888,20 +982,29 @@ FitSummary EstimateFilterError(const Experiment& e,
     noise_values = std::move(noise_start);
   }
   FilterErrorProblem problem(e, start, options);
-  problem.SetUp(states, inputs, noise_values, options.estimate_process_noise);
+  // Both noises estimated: the concentrated likelihood; else the relaxation.
+  const bool concentrated = options.estimate_noise &&
+                            options.estimate_process_noise && !states.empty();
+  problem.SetUp(states, inputs, noise_values, options.estimate_process_noise,
+                concentrated ? &R : nullptr);
   problem.SetMeasurementNoise(R);
   FilterPass current = problem.Run();
   if (!current.ok)
     throw NumericalError("filter error at the start values: " +
                          current.failure);
-  // The start's noise made consistent (relaxation steps 1 and 2), so the
-  // first pass weights with the innovation covariance of its own filter.
-  UpdateNoise(&problem, current, options, &R);
-  current = problem.Run();
-  if (!current.ok)
-    throw NumericalError("filter error at the start values: " +
-                         current.failure);
-  RelaxationOutcome relaxation = Relax(&problem, options, &R, &current);
+  RelaxationOutcome relaxation;
+  if (concentrated) {
+    relaxation = ConcentratedFit(&problem, &R, &current);
+  } else {
+    // The start's noise made consistent (relaxation steps 1 and 2), so the
+    // first pass weights with the innovation covariance of its own filter.
+    UpdateNoise(&problem, current, options, &R);
+    current = problem.Run();
+    if (!current.ok)
+      throw NumericalError("filter error at the start values: " +
+                           current.failure);
+    relaxation = Relax(&problem, options, &R, &current);
+  }
   if (relaxation.termination == FitTermination::kFailure) {
     // The values where the solver stopped, if the filter still runs there.
     FilterPass last = problem.Run();

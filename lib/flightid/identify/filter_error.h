@@ -22,34 +22,51 @@
 // log-likelihood of the innovations is
 //   J = 1/2 sum_k nu_k^T B^-1 nu_k + N/2 ln det B,   B = C P C^T + R.
 //
-// The variant implemented: relaxation, as output error's (Jategaonkar sec.
-// 5.5, "relaxation with F-estimation"), with the measurement noise R as the
-// relaxed quantity. Each pass is Gauss-Newton (Ceres, Levenberg-Marquardt from
-// an undamped start) on theta, F, the initial states and biases for fixed R
-// and fixed weighting B (the innovation covariance at the pass's start):
+// The variant implemented, with both noises estimated (the default): the
+// concentrated maximum likelihood. The gain and B depend on F and R only
+// through F F^T / R and the common scale (F, R) -> (sqrt(c) F, c R) leaves K
+// and the innovations unchanged and multiplies B by c, so J is minimized over
+// c in closed form, c = sum_k nu_k^T B^-1 nu_k / (N ny), and what remains,
+//   J_c = N ny/2 ln[(det B)^(1/ny) sum_k nu_k^T B^-1 nu_k] + const,
+// is a monotone function of the sum of squares
+//   sum_k |r_k|^2,   r_k = (det B)^(1/(2 ny)) chol(B)^-1 nu_k,
+// with B = C P C^T + R of each evaluation's own filter. One Gauss-Newton /
+// Levenberg-Marquardt solve (Ceres) of that sum over theta, F, ln R_j of every
+// output but the first (the common scale fixed by holding R_1) and the
+// initial states and biases, with exact Jacobians (Jets through the Riccati
+// solution, B, its Cholesky factor and determinant); then c scales F^2 and R.
+// The result is the maximum-likelihood estimate of (theta, F, R) of the
+// steady-state filter itself (for several maneuvers each weighting carries its
+// own det B: exact where the maneuvers share B, as those of an affine model
+// do). There is no compatibility condition to enforce: R > 0 by its
+// logarithm, and P, K and B come from the Riccati equation of the current F
+// and R at every evaluation, so they are always those of a Kalman filter.
+// Why this variant: the relaxation of R between passes at fixed weighting
+// (below; Jategaonkar sec. 5.5, "relaxation with F-estimation", and the
+// F-correction that keeps it compatible) did not converge on the bundled
+// Dryden flight (det B still changing by 55 % after 30 relaxations) nor on
+// the ATTAS data (R of alpha pressed to its floor): with R and the weighting
+// held, the pass has no term that opposes a larger F (the ln det B of J), so
+// F grew in each pass and the R update took it back. The concentrated form
+// keeps that term in every step. It is Maine & Iliff's full likelihood
+// (RP-1168 ch. 5, the "all noise parameters estimated" formulation) made a
+// least-squares problem.
+//
+// With R given (estimate_noise = false) or F held (process noise fixed, e.g.
+// F -> 0, which is output error) the common scale is not free and the
+// relaxation is used instead: each pass Gauss-Newton on theta, F, the initial
+// states and biases for fixed R and fixed weighting B (the innovation
+// covariance at the pass's start),
 //   min 1/2 sum_k nu_k^T B^-1 nu_k,
 // with nu_k through the filter whose gain K(theta, F; R) is recomputed at
-// every evaluation (Jets through the Riccati solution). With R fixed the
-// pass is a prediction-error problem with a finite optimum in F; no F that a
-// pass returns makes the filter incompatible with its own R. Between passes,
-// with S = (1/N) sum nu nu^T the innovations' covariance:
-//   1. (F, R) -> (sqrt(c) F, c R) with c = tr(B^-1 S) / ny: the gain depends
-//      on F F^T / R only, so the innovations stay and this is the exact
-//      maximum-likelihood update of the common scale of the noise;
-//   2. R_j = S_jj - (C P C^T)_jj: the measurement noise that, added to the
-//      predicted-output covariance of the filter, gives the innovation
-//      variance found (the compatibility condition between F and R: the
-//      filter may not explain more of an output's innovation variance than
-//      there is). Where F would leave less than `minimum_noise_fraction` of
-//      S_jj, R_j is held there and a warning says so; the next pass lowers F.
+// every evaluation; between passes, with S = (1/N) sum nu nu^T:
+//   1. (F, R) -> (sqrt(c) F, c R) with c = tr(B^-1 S) / ny, when F is free;
+//   2. R_j = S_jj - (C P C^T)_jj (the compatibility condition between F and
+//      R); where F would leave less than `minimum_noise_fraction` of S_jj,
+//      R_j is held there and a warning says so;
 //   3. B = C P C^T + R of the filter with the new R is the next weighting.
-// The passes end when det B changes by less than `convergence`. With F = 0
-// the steps reduce to output error's R = diag(S).
-// Why this variant: holding R (not B) in the passes keeps every evaluation a
-// consistent Kalman filter (no compatibility violation inside a pass, where
-// Jategaonkar's variant with B held needs a heuristic F-correction after each
-// iteration, and Maine & Iliff's a constrained Gauss-Newton on K C), and
-// step 1 is exact because the gain is invariant to the common scale.
+// The passes end when det B changes by less than `convergence`. With F
+// fixed these steps are output error's R = diag(S) up to C P C^T.
 //
 // Uncertainty: Cramer-Rao bounds from the innovations, sqrt(diag(M^-1)),
 // M = sum_k (d nu_k)^T B^-1 (d nu_k) (Jategaonkar eq. 5.41; the dependence of

@@ -227,9 +227,10 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
                      const DynamicMatrix<T>& Phi,
                      const DynamicMatrix<T>& noise_columns,
                      const std::vector<T>& noise,
-                     const Eigen::VectorXd& R,
+                     const std::vector<T>& R,
                      double h,
                      DynamicMatrix<T>* K,
+                     DynamicMatrix<T>* innovation_covariance,
                      FilterDiagnostics* diagnostics) {
   const Eigen::Index n = A.rows(), ny = C.rows();
   const std::vector<int> states = FilteredStates(A, C);
@@ -278,7 +279,8 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
          Qc) *
         T(h / 6.0);
     DynamicMatrix<T> R_inverse = DynamicMatrix<T>::Zero(ny, ny);
-    for (Eigen::Index j = 0; j < ny; ++j) R_inverse(j, j) = T(1.0 / R[j]);
+    for (Eigen::Index j = 0; j < ny; ++j)
+      R_inverse(j, j) = T(1.0) / R[static_cast<size_t>(j)];
     const internal::RiccatiStatus status =
         internal::SolveFilterRiccati(Phif, Cf, R_inverse, Q, &P);
     if (!status.converged) return false;
@@ -287,7 +289,7 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
   // B = C P C^T + R; K = P C^T B^-1, from B K^T = C P.
   DynamicMatrix<T> CP = Cf.lazyProduct(P);
   DynamicMatrix<T> B = CP.lazyProduct(DynamicMatrix<T>(Cf.transpose()));
-  for (Eigen::Index j = 0; j < ny; ++j) B(j, j) += T(R[j]);
+  for (Eigen::Index j = 0; j < ny; ++j) B(j, j) += R[static_cast<size_t>(j)];
   DynamicMatrix<T> Kt = CP;
   if (!internal::Solve(B, &Kt)) return false;
   K->setZero(n, ny);
@@ -311,19 +313,59 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
             Pv(a, b);
     }
     diagnostics->innovation_covariance = values(B);
-    diagnostics->output_covariance =
-        diagnostics->innovation_covariance - Eigen::MatrixXd(R.asDiagonal());
+    diagnostics->output_covariance = diagnostics->innovation_covariance;
+    for (Eigen::Index j = 0; j < ny; ++j)
+      diagnostics->output_covariance(j, j) -=
+          ScalarValue(R[static_cast<size_t>(j)]);
     diagnostics->noise_columns = values(noise_columns);
     diagnostics->filtered_states = states;
     diagnostics->riccati_iterations = iterations;
   }
+  *innovation_covariance = std::move(B);
   return true;
 }
 
-// Runs the filter over a segment; sink(k, nu_k) with the ny innovations at
-// each sample. Returns -1, or the first sample at which a state or an output
-// is not finite, or -2 when the Riccati equation has no stabilizing solution.
-template <typename T, typename Sink>
+// The weighting of the concentrated likelihood (filter_cost.h):
+// W = (det B)^(1/(2 ny)) L^-1 with B = L L^T, lower triangular; false when B
+// is not positive definite. With Jets, W carries B's derivatives.
+template <typename T>
+bool ConcentratedWeighting(const DynamicMatrix<T>& B, DynamicMatrix<T>* W) {
+  using std::exp, std::log, std::sqrt;
+  const Eigen::Index ny = B.rows();
+  DynamicMatrix<T> L = DynamicMatrix<T>::Zero(ny, ny);
+  T log_det_half(0.0);  // sum ln L_jj = ln det B / 2
+  for (Eigen::Index j = 0; j < ny; ++j) {
+    T d = B(j, j);
+    for (Eigen::Index l = 0; l < j; ++l) d -= L(j, l) * L(j, l);
+    if (!(ScalarValue(d) > 0)) return false;
+    L(j, j) = sqrt(d);
+    log_det_half += log(L(j, j));
+    for (Eigen::Index i = j + 1; i < ny; ++i) {
+      T a = B(i, j);
+      for (Eigen::Index l = 0; l < j; ++l) a -= L(i, l) * L(j, l);
+      L(i, j) = a / L(j, j);
+    }
+  }
+  // L^-1 by forward substitution, column by column.
+  W->setZero(ny, ny);
+  for (Eigen::Index c = 0; c < ny; ++c) {
+    for (Eigen::Index j = c; j < ny; ++j) {
+      T a(j == c ? 1.0 : 0.0);
+      for (Eigen::Index l = c; l < j; ++l) a -= L(j, l) * (*W)(l, c);
+      (*W)(j, c) = a / L(j, j);
+    }
+  }
+  const T scale = exp(log_det_half / T(static_cast<double>(ny)));
+  for (Eigen::Index i = 0; i < W->size(); ++i) (*W)(i) *= scale;
+  return true;
+}
+
+// Runs the filter over a segment with measurement noise R; covariance(B)
+// once with the innovation covariance before the first sample (false ends the
+// run: -2), then sink(k, nu_k) with the ny innovations at each sample.
+// Returns -1, or the first sample at which a state or an output is not
+// finite, or -2 when the Riccati equation has no stabilizing solution.
+template <typename T, typename Covariance, typename Sink>
 int RunFilter(const FilterShared& s,
               const Segment& seg,
               const Eigen::VectorXd& mean_input,
@@ -331,6 +373,8 @@ int RunFilter(const FilterShared& s,
               const T* x0,
               const T* bias,
               const std::vector<T>& noise,
+              const std::vector<T>& R,
+              Covariance&& covariance,
               Sink&& sink,
               FilterDiagnostics* diagnostics,
               Eigen::MatrixXd* states = nullptr) {
@@ -363,10 +407,10 @@ int RunFilter(const FilterShared& s,
     const int i = s.noise_states[static_cast<size_t>(q)];
     if (i >= 0) Bn(i, q) = T(1.0);
   }
-  DynamicMatrix<T> K;
-  if (!SteadyStateGain(A, C, Phi, Bn, noise, s.measurement_variance, dt, &K,
-                       diagnostics))
+  DynamicMatrix<T> K, B;
+  if (!SteadyStateGain(A, C, Phi, Bn, noise, R, dt, &K, &B, diagnostics))
     return -2;
+  if (!covariance(static_cast<const DynamicMatrix<T>&>(B))) return -2;
   // The gain's nonzero entries (the states left out have none).
   struct GainTerm {
     int row, col;
@@ -458,7 +502,7 @@ int RunFilter(const FilterShared& s,
 // The unknowns as model parameters, initial state, biases and noise terms.
 template <typename T>
 struct Unknowns {
-  std::vector<T> p, x0, bias, noise;
+  std::vector<T> p, x0, bias, noise, R;
 };
 
 // With doubles.
@@ -477,6 +521,12 @@ void FillUnknowns(const FilterShared& s,
   for (size_t i = 0; i < s.free_noise.size(); ++i)
     u->noise[static_cast<size_t>(s.free_noise[i])] =
         shared[static_cast<size_t>(k) + i];
+  u->R.assign(s.measurement_variance.data(),
+              s.measurement_variance.data() + s.measurement_variance.size());
+  const size_t kr = static_cast<size_t>(k) + s.free_noise.size();
+  for (size_t i = 0; i < s.free_measurement_noise.size(); ++i)
+    u->R[static_cast<size_t>(s.free_measurement_noise[i])] =
+        std::exp(shared[kr + i]);
   u->x0.assign(seg.initial_state.data(),
                seg.initial_state.data() + seg.initial_state.size());
   u->bias.assign(s.outputs.size(), 0.0);
@@ -519,7 +569,7 @@ bool FilterSegmentCost::Innovations(const double* shared,
   innovations->resize(segment_->samples(), ny);
   const int bad = RunFilter(
       *shared_, *segment_, mean_input_, u.p.data(), u.x0.data(), u.bias.data(),
-      u.noise,
+      u.noise, u.R, [](const DynamicMatrix<double>&) { return true; },
       [&](Eigen::Index k, const double* nu) {
         for (int j = 0; j < ny; ++j) (*innovations)(k, j) = nu[j];
       },
@@ -533,10 +583,13 @@ bool FilterSegmentCost::WhitenedResiduals(const double* shared,
   Unknowns<double> u;
   FillUnknowns(*shared_, *segment_, layout_, shared, local, &u);
   const int ny = num_outputs();
-  const Eigen::MatrixXd& L = whitening_;
+  Eigen::MatrixXd L = whitening_;
   const int bad = RunFilter(
       *shared_, *segment_, mean_input_, u.p.data(), u.x0.data(), u.bias.data(),
-      u.noise,
+      u.noise, u.R,
+      [&](const DynamicMatrix<double>& B) {
+        return !shared_->concentrated || ConcentratedWeighting(B, &L);
+      },
       [&](Eigen::Index k, const double* nu) {
         double* r = residuals + k * ny;
         for (int j = 0; j < ny; ++j) {
@@ -560,9 +613,9 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
   Unknowns<double> base;
   FillUnknowns(s, *segment_, layout_, shared, local, &base);
   const Eigen::MatrixXd& L = whitening_;
+  DynamicMatrix<J> W;  // the concentrated weighting of this chunk's run
   std::vector<double> r(static_cast<size_t>(ny)),
       d(static_cast<size_t>(ny * N));
-  std::vector<J> white(static_cast<size_t>(ny));
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     auto seed = [&](double value, int column) {
       J v(value);
@@ -570,7 +623,7 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
       return v;
     };
     std::vector<J> p(base.p.size()), x0(base.x0.size()), bias(base.bias.size()),
-        noise(base.noise.size());
+        noise(base.noise.size()), R(base.R.size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(base.p[i]);
     for (int i = 0; i < ks; ++i) {
       const size_t index =
@@ -581,6 +634,13 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
     for (size_t i = 0; i < s.free_noise.size(); ++i) {
       const size_t index = static_cast<size_t>(s.free_noise[i]);
       noise[index] = seed(base.noise[index], ks + static_cast<int>(i));
+    }
+    for (size_t i = 0; i < R.size(); ++i) R[i] = J(base.R[i]);
+    const int kr = ks + static_cast<int>(s.free_noise.size());
+    for (size_t i = 0; i < s.free_measurement_noise.size(); ++i) {
+      using std::exp;
+      const size_t j = static_cast<size_t>(s.free_measurement_noise[i]);
+      R[j] = exp(seed(std::log(base.R[j]), kr + static_cast<int>(i)));
     }
     for (size_t i = 0; i < x0.size(); ++i) x0[i] = J(base.x0[i]);
     for (size_t i = 0; i < bias.size(); ++i) bias[i] = J(0.0);
@@ -599,7 +659,11 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
     auto sink = [&](Eigen::Index k, const J* nu) {
       for (int j = 0; j < ny; ++j) {
         J acc(0.0);
-        for (int l = 0; l <= j; ++l) MultiplyAdd(L(j, l), nu[l], &acc);
+        if (s.concentrated) {
+          for (int l = 0; l <= j; ++l) MultiplyAdd(W(j, l), nu[l], &acc);
+        } else {
+          for (int l = 0; l <= j; ++l) MultiplyAdd(L(j, l), nu[l], &acc);
+        }
         r[static_cast<size_t>(j)] = acc.a;
         double* out = d.data() + j * width;
         for (int c = 0; c < width; ++c) out[c] = acc.v[c];
@@ -607,8 +671,11 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
       rows->Sample(static_cast<int>(k), chunk, c1,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
+    auto covariance = [&](const DynamicMatrix<J>& B) {
+      return !s.concentrated || ConcentratedWeighting(B, &W);
+    };
     if (RunFilter(s, *segment_, mean_input_, p.data(), x0.data(), bias.data(),
-                  noise, sink, nullptr) != -1)
+                  noise, R, covariance, sink, nullptr) != -1)
       return false;
   }
   return true;

@@ -2,10 +2,17 @@
 //
 // FilterSegmentCost: the whitened innovations r_k = L nu_k of one maneuver,
 // nu_k = z_k - (y_pred,k + b), on the parameter blocks [free model parameters
-// | free process-noise terms] and [this segment's free initial states and
-// biases]. L is held fixed between relaxations (the weighting: L^T L = B^-1,
-// B the innovation covariance of the last relaxation), so the cost
-// 1/2 sum_k nu_k^T B^-1 nu_k is a least-squares problem for Ceres.
+// | free process-noise terms | free ln R_j] and [this segment's free initial
+// states and biases]. The weighting L is either
+//   - held fixed (SetWhitening: L^T L = B^-1, B the innovation covariance of
+//     the last relaxation), so the cost 1/2 sum_k nu_k^T B^-1 nu_k is a
+//     least-squares problem for Ceres; or
+//   - with FilterShared::concentrated, that of the evaluation's own filter,
+//     L = (det B)^(1/(2 ny)) chol(B)^-1 with B = C P C^T + R a function of
+//     the unknowns (Jets through the Riccati solution and the Cholesky
+//     factor): sum_k |r_k|^2 = (det B)^(1/ny) sum_k nu_k^T B^-1 nu_k is the
+//     negative log-likelihood with the common scale of F^2 and R
+//     concentrated out (flightid/identify/filter_error.h).
 //
 // The filter (Jategaonkar 2015, sec. 5.3; Maine & Iliff, NASA TP-1563, 1980)
 // runs at the sample step:
@@ -27,11 +34,11 @@
 // of an input with noise (FilterShared),
 // and P, K, B from the discrete Riccati equation
 // (flightid/identify/internal/riccati.h) with the measurement-noise covariance
-// R = diag(R_j) (fixed between relaxations). States the fitted outputs do not
-// depend on (in the linearization, directly or through other states: e.g. the
-// position of a 6-DOF model) are left out of the Riccati equation and keep a
-// zero gain. With F = 0 the gain is 0 and the filter is the output-error
-// simulation.
+// R = diag(R_j) (fixed between relaxations, or partly estimated as ln R_j).
+// States the fitted outputs do not depend on (in the linearization, directly or
+// through other states: e.g. the position of a 6-DOF model) are left out of the
+// Riccati equation and keep a zero gain. With F = 0 the gain is 0 and the
+// filter is the output-error simulation.
 //
 // Every quantity, the gain included, is computed with ceres::Jet when the
 // Jacobian is asked for: the sensitivities of the innovations are exact
@@ -71,11 +78,18 @@ struct FilterShared {
   std::vector<int> noise_inputs;
   std::vector<double> noise_values;
   std::vector<int> free_noise;
-  // R, the measurement-noise variance per fitted output (SI^2).
+  // R, the measurement-noise variance per fitted output (SI^2); the outputs
+  // in free_measurement_noise take theirs from the shared block instead, as
+  // ln R_j after the free F.
   Eigen::VectorXd measurement_variance;
+  std::vector<int> free_measurement_noise;
+  // The weighting of the concentrated likelihood (above) instead of the
+  // fixed whitening.
+  bool concentrated = false;
 
   int num_shared() const {
-    return static_cast<int>(free_parameters.size() + free_noise.size());
+    return static_cast<int>(free_parameters.size() + free_noise.size() +
+                            free_measurement_noise.size());
   }
 };
 
