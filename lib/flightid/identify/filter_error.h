@@ -45,12 +45,13 @@
 // (below; Jategaonkar sec. 5.5, "relaxation with F-estimation", and the
 // F-correction that keeps it compatible) did not converge on the bundled
 // Dryden flight (det B still changing by 55 % after 30 relaxations) nor on
-// the ATTAS data (R of alpha pressed to its floor): with R and the weighting
-// held, the pass has no term that opposes a larger F (the ln det B of J), so
-// F grew in each pass and the R update took it back. The concentrated form
-// keeps that term in every step. It is Maine & Iliff's full likelihood
-// (RP-1168 ch. 5, the "all noise parameters estimated" formulation) made a
-// least-squares problem.
+// the ATTAS data (R of alpha pressed to its floor). A likely reason (not
+// traced in detail): with R and the weighting held, a pass has no term that
+// opposes a larger F (the ln det B of J), and the R update afterwards has to
+// undo what the pass did; the concentrated form keeps that term in every
+// step and converged on both (tests/identify/filter_error_test.cc). It is the
+// full likelihood of Maine & Iliff (RP-1168 ch. 5, with every noise
+// parameter estimated) made a least-squares problem.
 //
 // With R given (estimate_noise = false) or F held (process noise fixed, e.g.
 // F -> 0, which is output error) the common scale is not free and the

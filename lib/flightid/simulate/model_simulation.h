@@ -34,23 +34,22 @@ namespace internal {
 // The stages k2, k3, k4 of the Runge-Kutta step from sample k at state x,
 // given k1 = f(x, u_k), on a bound workspace; the step is then
 // x += dt/6 (k1 + 2 (k2 + k3) + k4) (RungeKuttaUpdate). `tmp` holds n and `u`
-// m scalars of scratch (of the inputs' scalar). The filter-error method's prediction
-// (flightid/identify/filter_error.h) takes the same step.
+// m scalars of scratch (of the inputs' scalar). The filter-error method's
+// prediction (flightid/identify/filter_error.h) takes the same step.
 template <typename T, typename Inputs, typename U>
-[[gnu::always_inline]] inline void RungeKuttaStages(
-    const CompiledModel& model,
-    const Inputs& inputs,
-    Eigen::Index k,
-    double dt,
-    bool linear,
-    T* w,
-    const T* x,
-    const T* k1,
-    T* k2,
-    T* k3,
-    T* k4,
-    T* tmp,
-    U* u) {
+[[gnu::always_inline]] inline void RungeKuttaStages(const CompiledModel& model,
+                                                    const Inputs& inputs,
+                                                    Eigen::Index k,
+                                                    double dt,
+                                                    bool linear,
+                                                    T* w,
+                                                    const T* x,
+                                                    const T* k1,
+                                                    T* k2,
+                                                    T* k3,
+                                                    T* k4,
+                                                    T* tmp,
+                                                    U* u) {
   const int n = model.num_states(), m = model.num_inputs();
   const double half_dt = 0.5 * dt;
   for (int i = 0; i < m; ++i)
