@@ -5,5 +5,6 @@ flightid_add_library(identify
   internal/state_regressors.cc
   # the filter-error method
   filter_error.cc cost_functions/filter_cost.cc
-  DEPS flightid::models flightid::inputs flightid::simulate flightid::io Ceres::ceres
-       flightid::frequency flightid::trim)
+  DEPS flightid::core flightid::io flightid::models flightid::simulate flightid::frequency
+       Eigen3::Eigen Ceres::ceres
+  PRIVATE_DEPS flightid::inputs flightid::trim)

@@ -1,6 +1,7 @@
 #include "flightid/pipeline/fitted_model.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "flightid/core/error.h"
@@ -44,6 +45,13 @@ FittedModel FittedModelOf(FitSummary fit,
 FittedModel LoadFittedModel(const std::string& folder) {
   FitSummary fit = io::ReadFitFolder(folder);
   const std::string model_file = fit.experiment.model_file;
+  std::error_code ec;
+  if (!std::filesystem::exists(model_file, ec)) {
+    throw InputError(folder + "/fit.json", 0, 0,
+                     "the model file of the fit, " + model_file +
+                         ", is neither there nor where the fit was written: "
+                         "put it back, or fit again");
+  }
   auto model = LoadModelFile(model_file);
   std::vector<std::string> notes;
   for (const auto& f : fit.files) {
@@ -57,6 +65,24 @@ FittedModel LoadFittedModel(const std::string& folder) {
   FittedModel fitted = FittedModelOf(std::move(fit), std::move(model), folder);
   fitted.notes = std::move(notes);
   return fitted;
+}
+
+ModelAtValues LoadModelAtValues(const std::string& model_file,
+                                const std::string& fit_folder) {
+  ModelAtValues m;
+  m.description = model_file;
+  if (fit_folder.empty()) {
+    m.model = LoadModelFile(model_file);
+    for (const auto& p : m.model->definition().parameters)
+      m.values.push_back(p.value);
+    return m;
+  }
+  m.fitted = LoadFittedModel(fit_folder);
+  m.model = model_file.empty() ? m.fitted->model : LoadModelFile(model_file);
+  m.values = ParameterValuesFor(*m.model, m.fitted->fit);
+  if (model_file.empty()) m.description = m.fitted->fit.experiment.model_file;
+  m.description += " with the estimates of " + fit_folder;
+  return m;
 }
 
 OperatingPoint OperatingPointOf(const FittedModel& f) {
