@@ -93,8 +93,12 @@ TEST(FilterError, LinearFlightInTurbulence) {
   spec.fit.method = FitMethod::kOutputError;
   spec.fit.process_noise.clear();
   spec.fit.initial_state = InitialStateMode::kFirstSample;
-  spec.channels.push_back({"ug", "", "0*elevator_deg"});
-  spec.channels.push_back({"wg", "", "0*elevator_deg"});
+  for (const char* gust : {"ug", "wg"}) {
+    ChannelSpec zero;
+    zero.model_name = gust;
+    zero.expression = "0*elevator_deg";
+    spec.channels.push_back(zero);
+  }
   const Experiment plain = LoadExperiment(spec);
   const FitSummary oe = EstimateOutputError(
       plain, OutputErrorOptions::From(plain.spec.fit, plain));
