@@ -20,7 +20,7 @@
 #include "flightid/identify/filter_error.h"
 #include "flightid/identify/synthetic_experiment.h"
 #include "flightid/io/experiment_file.h"
-#include "flightid/io/model_file.h"
+#include "point_mass_case.h"
 
 namespace {
 
@@ -50,20 +50,8 @@ void BM_FilterErrorLinear1500(benchmark::State& state) {
 BENCHMARK(BM_FilterErrorLinear1500)->Unit(benchmark::kMillisecond);
 
 void BM_FilterErrorNonlinear600(benchmark::State& state) {
-  flightid::SyntheticExperimentOptions o;
-  o.model = flightid::io::ReadModelFile(
-      Source("datasets/models/longitudinal_point_mass.yaml"));
-  for (const auto& p : o.model.parameters) {
-    o.truth.push_back(p.value);
-    o.start.push_back(p.value);
-  }
-  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
-  o.duration_s = 59.9;
-  o.dt = 0.1;
-  o.input_scale = {1.0, 40000.0};
-  o.initial_state = {104.67, 0.05, 0.05, 0.0};
-  o.input_offset = {-0.02, 8000.0};
-  const flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
+  const flightid::Experiment e = flightid::MakeSyntheticExperiment(
+      flightid::bench::PointMass600(FLIGHTID_SOURCE_DIR, 1.0));
   flightid::FilterErrorOptions options;
   options.process_noise = {"alpha", "q"};
   Fit(state, e, options);

@@ -27,6 +27,7 @@
 #include "flightid/models/native_model.h"
 #include "flightid/simulate/model_simulation.h"
 #include "heap_tracker.h"
+#include "point_mass_case.h"
 
 namespace {
 
@@ -112,20 +113,9 @@ BENCHMARK(BM_FitLongitudinal6000)->Unit(benchmark::kMillisecond);
 // samples (60 s at 10 Hz), 7 outputs, elevator and thrust 3-2-1-1, start values
 // 20 % off: the case of tests/identify/nonlinear_model_test.cc.
 void BM_FitNonlinear600(benchmark::State& state) {
-  flightid::SyntheticExperimentOptions o;
-  o.model = flightid::io::ReadModelFile(
-      Source("datasets/models/longitudinal_point_mass.yaml"));
-  for (const auto& p : o.model.parameters) {
-    o.truth.push_back(p.value);
-    o.start.push_back(0.01 * static_cast<double>(state.range(0)) * p.value);
-  }
-  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
-  o.duration_s = 59.9;
-  o.dt = 0.1;
-  o.input_scale = {1.0, 40000.0};
-  o.initial_state = {104.67, 0.05, 0.05, 0.0};
-  o.input_offset = {-0.02, 8000.0};
-  const flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
+  const flightid::Experiment e =
+      flightid::MakeSyntheticExperiment(flightid::bench::PointMass600(
+          FLIGHTID_SOURCE_DIR, 0.01 * static_cast<double>(state.range(0))));
   const auto s =
       flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
   state.SetLabel(flightid::ToString(s.method) + ", " +

@@ -144,6 +144,47 @@ TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
   EXPECT_LE(mc.coverage, 0.99);
 }
 
+// Filter error in turbulence: the bundled flight in moderate Dryden
+// turbulence (datasets/flights/nt33a-longitudinal-turbulence/maneuver.yaml)
+// flown 100 times, each with its own turbulence and sensor noise, and fitted
+// by the bundled filter-error experiment (the Dryden gust states, F
+// estimated). The Cramer-Rao bounds of the innovations must describe the
+// scatter (scatter/sigma 0.8-1.25, issue 17; the sample standard deviation
+// of 100 runs is itself uncertain by 1/sqrt(2 x 99) = 7 %) and the 95 %
+// intervals must cover the truth 90-99 % of the time. As above, the
+// elevator's sensor noise is set to zero (input errors are not modelled).
+// NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests; 44 s
+// on 2 threads): 100 of 100 runs converge and the coverage is 0.928, but Zu
+// scatters 1.28 times its mean sigma (Xu 1.24, the other eight 0.93-1.17):
+// the bounds neglect the dependence of B on the unknowns (Jategaonkar eq.
+// 5.41), which may be what is missing; not traced yet.
+TEST(MonteCarlo, DISABLED_FilterErrorInTurbulenceHasTheRightSigmas) {
+  const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-turbulence/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.model_name == "de") channel.noise = 0;
+  }
+  const MonteCarloSummary mc = RunPlannedMonteCarlo(spec, maneuver, {100, 41});
+  std::printf("  converged runs %d of %d\n", mc.converged_runs, mc.runs);
+  EXPECT_GE(mc.converged_runs, 95);
+  ASSERT_EQ(mc.parameters.size(), 10u);
+  for (const auto& p : mc.parameters) {
+    const double ratio = p.scatter / p.mean_sigma;
+    std::printf(
+        "  %-4s truth %+.5g mean %+.5g scatter %.3g sigma %.3g ratio %.2f "
+        "coverage %.2f\n",
+        p.name.c_str(), p.truth, p.mean, p.scatter, p.mean_sigma, ratio,
+        p.coverage);
+    EXPECT_GE(ratio, 0.8) << p.name;
+    EXPECT_LE(ratio, 1.25) << p.name;
+  }
+  std::printf("  coverage over all parameters %.3f\n", mc.coverage);
+  EXPECT_GE(mc.coverage, 0.90);
+  EXPECT_LE(mc.coverage, 0.99);
+}
+
 // A maneuver whose model lacks a free parameter of the fitted model has no
 // truth for it: refused, naming the parameter.
 TEST(MonteCarlo, APlannedManeuverNeedsATruthForEveryFreeParameter) {
