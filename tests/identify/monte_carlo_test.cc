@@ -155,9 +155,10 @@ TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
 // elevator's sensor noise is set to zero (input errors are not modelled).
 // NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests; 44 s
 // on 2 threads): 100 of 100 runs converge and the coverage is 0.928, but Zu
-// scatters 1.28 times its mean sigma (Xu 1.24, the other eight 0.93-1.17):
-// the bounds neglect the dependence of B on the unknowns (Jategaonkar eq.
-// 5.41), which may be what is missing; not traced yet.
+// scatters 1.28 times its mean sigma (Xu 1.24, the other eight 0.93-1.17).
+// Not the neglected dependence of B on the unknowns: the full Fisher
+// information (with N/2 tr(B^-1 dB B^-1 dB) and every ln R_j as an unknown)
+// made the bounds smaller still (coverage 0.914); the cause is not traced.
 TEST(MonteCarlo, DISABLED_FilterErrorInTurbulenceHasTheRightSigmas) {
   const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
