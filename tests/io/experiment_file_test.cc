@@ -55,11 +55,11 @@ TEST(ExperimentFile, Errors) {
           "initial_state, noise, biases, interpolation, max_iterations, "
           "convergence, resample_hz, start_values, robust_loss, robust_scale, "
           "f_in, f_out, multiple_shooting, shooting_interval, cross_check, "
-          "band, frequency_spacing)");
+          "band, frequency_spacing, process_noise, process_noise_fixed)");
   EXPECT_EQ(
       ErrorOf("model: m.yaml\ndata: [a.csv]\nfit: {method: least_squares}\n"),
       p + ":3:15: method must be output_error, equation_error, "
-          "stepwise_regression, stabilized_output_error, "
+          "stepwise_regression, filter_error, stabilized_output_error, "
           "frequency_equation_error, frequency_output_error or "
           "flight_path_reconstruction");
   EXPECT_EQ(ErrorOf("model: m.yaml\n"),

@@ -22,6 +22,8 @@ enum class FitMethod {
   kEquationError,       // "equation_error": regression on measured states
   kStepwiseRegression,  // "stepwise_regression": term selection, then
                         // equation error
+  kFilterError,         // "filter_error": maximum likelihood with a Kalman
+                        // filter in the loop (process and measurement noise)
   // "stabilized_output_error": output error with the measured states fed
   // back, the gain then removed (flightid/identify/stabilized_output_error.h)
   kStabilizedOutputError,
@@ -132,6 +134,18 @@ struct FitOptions {
   double band_min_hz = 0.0, band_max_hz = 0.0;
   double frequency_spacing_hz = 0.0;
   bool has_band() const { return band_max_hz > 0.0; }
+
+  // Filter error (method: filter_error; flightid/identify/filter_error.h).
+  // The states with process noise: the diagonal of the distribution matrix F
+  // of x' = f(x, u) + F w (w white, unit intensity), estimated unless
+  // process_noise_fixed. Start values per state in (state unit)/sqrt(s)
+  // (process_noise: {q: 0.01}); states without one start from the default.
+  // Empty: every state that the fitted outputs depend on.
+  std::vector<std::string> process_noise;
+  std::map<std::string, double> process_noise_start;
+  bool process_noise_fixed = false;
+  // The line of the process_noise key (0: none), for messages.
+  int process_noise_line = 0;
 
   // The line of the `fit:` block in the experiment file (0: none), for
   // messages.

@@ -109,7 +109,8 @@ std::string FitSummary::BriefReport() const {
   }
   o << (method == FitMethod::kFlightPathReconstruction
             ? "flight-path reconstruction (output error): "
-            : "output error: ")
+        : method == FitMethod::kFilterError ? "filter error: "
+                                            : "output error: ")
     << (converged() ? "converged"
         : termination == FitTermination::kFailedCheck
             ? "converged, but NOT TO BE TRUSTED"

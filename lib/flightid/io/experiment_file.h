@@ -20,7 +20,7 @@
 //     az: az_mps2
 //   fit:
 //     method: output_error      # or equation_error, stepwise_regression,
-//                               # stabilized_output_error,
+//                               # filter_error, stabilized_output_error,
 //                               # frequency_equation_error,
 //                               # frequency_output_error
 //     f_in: 4                   # stepwise: partial F to enter ...
@@ -46,6 +46,12 @@
 //     band: [0.1, 1.5]          # frequency-domain analysis band, Hz (needed
 //                               # by the frequency-domain methods)
 //     frequency_spacing: 0      # Hz; 0: each maneuver's resolution 1/T
+//     # method filter_error (flightid/identify/filter_error.h):
+//     #   process_noise: [w, q]       # states with process noise (F
+//     #                               # estimated), or {w: 0.5, q: 0.02}:
+//     #                               # start values, (state unit)/sqrt(s);
+//     #                               # none: every state the outputs use
+//     #   process_noise_fixed: false  # true: F held at the given values
 // clang-format on
 //
 // A channel's unit converts the column to SI; shift moves its samples later by

@@ -118,6 +118,14 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
   j.Field("band_min_hz", o.band_min_hz)
       .Field("band_max_hz", o.band_max_hz)
       .Field("frequency_spacing_hz", o.frequency_spacing_hz);
+  // Filter error.
+  j.Key("process_noise").BeginArray();
+  for (const auto& s : o.process_noise) j.String(s);
+  j.EndArray();
+  j.Key("process_noise_start").BeginObject();
+  for (const auto& [name, v] : o.process_noise_start) j.Field(name, v);
+  j.EndObject();
+  j.Field("process_noise_fixed", o.process_noise_fixed);
   j.EndObject();
 }
 
@@ -185,6 +193,12 @@ FitOptions ReadOptions(const YAML::Node& n) {
         std::pair{"frequency_spacing_hz", &o.frequency_spacing_hz}}) {
     if (n[key]) *value = D(n[key]);
   }
+  // Filter error (absent from the fits of other methods' versions).
+  if (n["process_noise"]) o.process_noise = Strings(n["process_noise"]);
+  for (const auto& kv : n["process_noise_start"])
+    o.process_noise_start[kv.first.as<std::string>()] = D(kv.second);
+  if (n["process_noise_fixed"])
+    o.process_noise_fixed = n["process_noise_fixed"].as<bool>();
   return o;
 }
 

@@ -13,6 +13,7 @@
 #include "flightid/core/version.h"
 #include "flightid/identify/cross_check.h"
 #include "flightid/identify/equation_error.h"
+#include "flightid/identify/filter_error.h"
 #include "flightid/identify/frequency_estimators.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/prediction.h"
@@ -258,6 +259,17 @@ FitSummary FitExperiment(const Experiment& e,
                                                           : nullptr,
           &log);
     }
+  }
+  if (fit.method == FitMethod::kFilterError) {
+    FilterErrorOptions fe = FilterErrorOptions::From(fit, e);
+    if (e.segments.size() > 1) {
+      fe.solver.num_threads =
+          options.threads > 0
+              ? options.threads
+              : std::max(1,
+                         static_cast<int>(std::thread::hardware_concurrency()));
+    }
+    summary = EstimateFilterError(e, start, fe);
   }
   if (IsFrequencyDomain(fit.method)) {
     // Frequency-domain equation or output error; the estimates (with the
