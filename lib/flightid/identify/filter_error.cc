@@ -491,27 +491,17 @@ RelaxationOutcome Relax(FilterErrorProblem* problem,
   std::vector<int> held;
   for (int relax = 0; relax < options.max_relaxations; ++relax) {
     problem->SetWeighting(current->filters);
-    ceres::Solver::Options pass = solver;
     // As output error: Gauss-Newton steps from the start of each pass, the
     // last pass's radius carried when it was smaller; loose passes while the
     // noise still moves (flightid/identify/noise_relaxation.cc).
-    pass.initial_trust_region_radius = std::min(
-        std::max(solver.initial_trust_region_radius, 1e12), carried_radius);
     const bool loose = last_change > 1e-2;
-    if (loose) {
-      pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
-      pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
-    }
     ceres::Solver::Summary s;
-    problem->Solve(pass, &s);
-    if (!s.iterations.empty())
-      carried_radius = std::max(s.iterations.back().trust_region_radius, 1e-8);
+    problem->Solve(
+        internal::RelaxationPassOptions(solver, carried_radius, loose), &s);
+    carried_radius = internal::CarriedRadius(s, carried_radius);
     result.solver_iterations += static_cast<int>(s.iterations.size());
     result.relaxations = relax + 1;
-    RelaxationStep step;
-    step.solver_iterations = static_cast<int>(s.iterations.size());
-    step.rejected_steps = s.num_unsuccessful_steps;
-    step.cost = s.final_cost;
+    RelaxationStep step = internal::RelaxationStepOf(s);
     if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
       result.termination = FitTermination::kFailure;
       result.message = "solver failed: " + s.message;
@@ -604,10 +594,7 @@ RelaxationOutcome ConcentratedFit(FilterErrorProblem* problem,
   problem->SetConcentrated(false);
   result.relaxations = 1;
   result.solver_iterations = static_cast<int>(s.iterations.size());
-  RelaxationStep step;
-  step.solver_iterations = result.solver_iterations;
-  step.rejected_steps = s.num_unsuccessful_steps;
-  step.cost = s.final_cost;
+  RelaxationStep step = internal::RelaxationStepOf(s);
   auto fail = [&](const std::string& why) {
     result.termination = FitTermination::kFailure;
     result.message = why;
@@ -808,43 +795,9 @@ FitSummary Summarize(const FilterErrorProblem& problem,
     summary.segments.push_back(std::move(history));
   }
   summary.warnings = relaxation.warnings;
-  if (uncertainty) {
-    const Eigen::MatrixXd correlation = summary.Correlation();
-    const Eigen::Index p = correlation.rows();
-    for (Eigen::Index a = 0; a < p; ++a) {
-      const auto& est = summary.estimates[static_cast<size_t>(
-          summary.free_indices[static_cast<size_t>(a)])];
-      const std::string label =
-          est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
-      if (!est.identifiable) {
-        summary.warnings.push_back(
-            label +
-            " is not identifiable from these data (the information "
-            "matrix is singular in its direction)" +
-            (est.kind == ParameterKind::kNoise
-                 ? ": no process noise found on that state; fix it at 0 or "
-                   "leave the state out of process_noise"
-                 : ": fix it or add excitation"));
-      } else if (est.at_bound) {
-        summary.warnings.push_back(
-            label + " is at its bound; its standard error is not meaningful");
-      }
-      for (Eigen::Index b = a + 1; b < p; ++b) {
-        const auto& other = summary.estimates[static_cast<size_t>(
-            summary.free_indices[static_cast<size_t>(b)])];
-        if (std::abs(correlation(a, b)) > options.correlation_warning) {
-          summary.warnings.push_back(
-              "|correlation(" + label + ", " + other.name +
-              (other.segment.empty() ? "" : " (" + other.segment + ")") +
-              ")| = " + FormatNumber("%.3f", std::abs(correlation(a, b))) +
-              " > " + FormatNumber("%.2f", options.correlation_warning));
-        }
-      }
-    }
-  }
-  if (!summary.converged())
-    summary.warnings.push_back("the fit did not converge: " + summary.message +
-                               "; the values are the best so far");
+  if (uncertainty)
+    internal::AddEstimateWarnings(&summary, options.correlation_warning);
+  internal::AddConvergenceWarning(&summary);
   // What the filter found, for the log.
   std::string log = "filter error: innovation covariance B (diagonal):";
   for (Eigen::Index j = 0; j < pass.B.rows(); ++j)

@@ -12,6 +12,41 @@
 
 namespace flightid::internal {
 
+ceres::Solver::Options RelaxationPassOptions(
+    const ceres::Solver::Options& solver, double carried_radius, bool loose) {
+  ceres::Solver::Options pass = solver;
+  // Start from Gauss-Newton steps, as the classic output-error programs do:
+  // a tiny Levenberg-Marquardt damping, which a failed step increases (a
+  // failed step costs one simulation without sensitivities). Ceres' default
+  // radius (1e4) damps the directions of highly correlated parameters and
+  // makes LM crawl along them, a factor 3 per step.
+  // A later pass starts where the last one ended, and with its final
+  // radius when that was smaller: a pass that had to damp its steps (an
+  // active bound, which the projected steps of LM keep running into) would
+  // otherwise spend its first iterations rejecting undamped ones again.
+  pass.initial_trust_region_radius = std::min(
+      std::max(solver.initial_trust_region_radius, 1e12), carried_radius);
+  if (loose) {
+    pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
+    pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
+  }
+  return pass;
+}
+
+double CarriedRadius(const ceres::Solver::Summary& s, double carried) {
+  return s.iterations.empty()
+             ? carried
+             : std::max(s.iterations.back().trust_region_radius, 1e-8);
+}
+
+RelaxationStep RelaxationStepOf(const ceres::Solver::Summary& s) {
+  RelaxationStep step;
+  step.solver_iterations = static_cast<int>(s.iterations.size());
+  step.rejected_steps = s.num_unsuccessful_steps;
+  step.cost = s.final_cost;
+  return step;
+}
+
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options) {
   RelaxationResult result;
@@ -32,34 +67,14 @@ RelaxationResult RelaxNoise(OutputErrorProblem* problem,
   double carried_radius = std::numeric_limits<double>::infinity();
   for (int relax = 0; relax < options.max_relaxations; ++relax) {
     problem->SetNoiseVariance(R);
-    ceres::Solver::Options pass = solver;
-    // Start from Gauss-Newton steps, as the classic output-error programs do:
-    // a tiny Levenberg-Marquardt damping, which a failed step increases (a
-    // failed step costs one simulation without sensitivities). Ceres' default
-    // radius (1e4) damps the directions of highly correlated parameters and
-    // makes LM crawl along them, a factor 3 per step.
-    // A later pass starts where the last one ended, and with its final
-    // radius when that was smaller: a pass that had to damp its steps (an
-    // active bound, which the projected steps of LM keep running into) would
-    // otherwise spend its first iterations rejecting undamped ones again.
-    pass.initial_trust_region_radius = std::min(
-        std::max(solver.initial_trust_region_radius, 1e12), carried_radius);
     const bool loose = options.estimate_noise && last_change > 1e-2;
-    if (loose) {
-      pass.function_tolerance = std::max(solver.function_tolerance, 1e-6);
-      pass.parameter_tolerance = std::max(solver.parameter_tolerance, 1e-8);
-    }
     ceres::Solver::Summary s;
-    problem->Solve(pass, &s);
-    if (!s.iterations.empty())
-      carried_radius = std::max(s.iterations.back().trust_region_radius, 1e-8);
+    problem->Solve(RelaxationPassOptions(solver, carried_radius, loose), &s);
+    carried_radius = CarriedRadius(s, carried_radius);
 
     result.solver_iterations += static_cast<int>(s.iterations.size());
     result.relaxations = relax + 1;
-    RelaxationStep step;
-    step.solver_iterations = static_cast<int>(s.iterations.size());
-    step.rejected_steps = s.num_unsuccessful_steps;
-    step.cost = s.final_cost;
+    RelaxationStep step = RelaxationStepOf(s);
     if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
       result.termination = FitTermination::kFailure;
       result.message = "solver failed: " + s.message;

@@ -23,6 +23,50 @@ ParameterSet ShiftSet(const FitSummary& s) {
 }
 }  // namespace
 
+void AddEstimateWarnings(FitSummary* summary, double correlation_warning) {
+  const Eigen::MatrixXd correlation = summary->Correlation();
+  const Eigen::Index p = correlation.rows();
+  auto free_estimate = [&](Eigen::Index a) -> const EstimatedParameter& {
+    return summary->estimates[static_cast<size_t>(
+        summary->free_indices[static_cast<size_t>(a)])];
+  };
+  for (Eigen::Index a = 0; a < p; ++a) {
+    const EstimatedParameter& est = free_estimate(a);
+    const std::string label =
+        est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
+    if (!est.identifiable) {
+      summary->warnings.push_back(
+          label +
+          " is not identifiable from these data (the information matrix is "
+          "singular in its direction)" +
+          (est.kind == ParameterKind::kNoise
+               ? ": no process noise found on that state; fix it at 0 or "
+                 "leave the state out of process_noise"
+               : ": fix it or add excitation"));
+    }
+    if (est.at_bound)
+      summary->warnings.push_back(
+          label + " is at its bound; its standard error is not meaningful");
+    for (Eigen::Index b = a + 1; b < p; ++b) {
+      const EstimatedParameter& other = free_estimate(b);
+      if (std::abs(correlation(a, b)) > correlation_warning) {
+        summary->warnings.push_back(
+            "|correlation(" + label + ", " + other.name +
+            (other.segment.empty() ? "" : " (" + other.segment + ")") +
+            ")| = " + FormatNumber("%.3f", std::abs(correlation(a, b))) +
+            " > " + FormatNumber("%.2f", correlation_warning));
+      }
+    }
+  }
+}
+
+void AddConvergenceWarning(FitSummary* summary) {
+  if (!summary->converged())
+    summary->warnings.push_back(
+        "the fit did not converge: " + summary->message +
+        "; the values are the best so far");
+}
+
 FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const RelaxationResult& relaxation,
                                 const std::vector<Eigen::MatrixXd>& residuals,
@@ -102,39 +146,8 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
     summary.segments.push_back(std::move(history));
   }
   // Warnings: identifiability, correlations, bounds.
-  if (uncertainty) {
-    const Eigen::MatrixXd correlation = summary.Correlation();
-    const Eigen::Index p = correlation.rows();
-    for (Eigen::Index a = 0; a < p; ++a) {
-      const auto& est = summary.estimates[static_cast<size_t>(
-          summary.free_indices[static_cast<size_t>(a)])];
-      const std::string label =
-          est.name + (est.segment.empty() ? "" : " (" + est.segment + ")");
-      if (!est.identifiable) {
-        summary.warnings.push_back(
-            label +
-            " is not identifiable from these data (the information "
-            "matrix is singular in its direction): fix it or add excitation");
-      }
-      if (est.at_bound)
-        summary.warnings.push_back(
-            label + " is at its bound; its standard error is not meaningful");
-      for (Eigen::Index b = a + 1; b < p; ++b) {
-        const auto& other = summary.estimates[static_cast<size_t>(
-            summary.free_indices[static_cast<size_t>(b)])];
-        if (std::abs(correlation(a, b)) > options.correlation_warning) {
-          summary.warnings.push_back(
-              "|correlation(" + label + ", " + other.name +
-              (other.segment.empty() ? "" : " (" + other.segment + ")") +
-              ")| = " + FormatNumber("%.3f", std::abs(correlation(a, b))) +
-              " > " + FormatNumber("%.2f", options.correlation_warning));
-        }
-      }
-    }
-  }
-  if (!summary.converged())
-    summary.warnings.push_back("the fit did not converge: " + summary.message +
-                               "; the values are the best so far");
+  if (uncertainty) AddEstimateWarnings(&summary, options.correlation_warning);
+  AddConvergenceWarning(&summary);
   return summary;
 }
 

@@ -120,6 +120,16 @@ struct RelaxationResult {
   Eigen::VectorXd noise_variance;
   double downweighted_fraction = 0.0;
 };
+// One relaxation pass: the solver settings (Gauss-Newton steps from the
+// start, the last pass's trust-region radius when that was smaller, loose
+// tolerances while the noise still moves), the radius it leaves for the next
+// pass, and its entry in the history. Output error and filter error relax
+// the same way.
+ceres::Solver::Options RelaxationPassOptions(
+    const ceres::Solver::Options& solver, double carried_radius, bool loose);
+double CarriedRadius(const ceres::Solver::Summary& s, double carried);
+RelaxationStep RelaxationStepOf(const ceres::Solver::Summary& s);
+
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options);
 
@@ -141,6 +151,14 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const std::vector<Eigen::MatrixXd>& residuals,
                                 const Uncertainty* uncertainty,
                                 const OutputErrorOptions& options);
+
+// The warnings a reviewer must read about the free estimates of `summary`
+// (its covariance filled): unidentifiable ones (for a process-noise term: no
+// process noise on that state), ones at a bound, pairs correlated above
+// `correlation_warning`; and, in AddConvergenceWarning, a fit that did not
+// converge. Output error and filter error both end with them.
+void AddEstimateWarnings(FitSummary* summary, double correlation_warning);
+void AddConvergenceWarning(FitSummary* summary);
 
 // The stages in order. With `uncertainty` false the information matrix and
 // everything from it (standard errors, correlations, identifiability) are
