@@ -634,10 +634,8 @@ RelaxationOutcome ConcentratedFit(FilterErrorProblem* problem,
   return result;
 }
 
-struct FilterUncertainty {
-  Eigen::MatrixXd covariance, corrected;
-  std::vector<bool> unidentifiable;
-};
+// The covariance, corrected covariance and identifiability of output error.
+using FilterUncertainty = internal::Uncertainty;
 
 // Cramer-Rao bounds from the innovations and the colored-residual
 // correction, in the order [shared | local[0] | local[1] | ...].
@@ -762,26 +760,11 @@ FitSummary Summarize(const FilterErrorProblem& problem,
     if (est.kind == ParameterKind::kInitialState ||
         est.kind == ParameterKind::kBias)
       continue;
-    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
-    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
-                   (est.upper && *est.upper - est.value < tol);
+    est.at_bound = internal::IsAtBound(est);
   }
-  if (uncertainty) {
-    summary.covariance = uncertainty->covariance;
-    const bool corrected = options.colored_residual_lags > 0;
-    for (size_t a = 0; a < summary.free_indices.size(); ++a) {
-      EstimatedParameter& est =
-          summary.estimates[static_cast<size_t>(summary.free_indices[a])];
-      const Eigen::Index i = static_cast<Eigen::Index>(a);
-      est.identifiable = !uncertainty->unidentifiable[a];
-      est.standard_error =
-          est.identifiable ? std::sqrt(summary.covariance(i, i)) : kNaN;
-      est.corrected_standard_error =
-          est.identifiable && corrected
-              ? std::sqrt(std::max(0.0, uncertainty->corrected(i, i)))
-              : kNaN;
-    }
-  }
+  if (uncertainty)
+    internal::FillUncertainty(&summary, *uncertainty,
+                              options.colored_residual_lags > 0);
   // The filter's predicted outputs and the fit quality of the innovations.
   std::vector<Eigen::MatrixXd> predicted;
   for (size_t s = 0; s < e.segments.size(); ++s)

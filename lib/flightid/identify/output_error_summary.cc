@@ -23,6 +23,31 @@ ParameterSet ShiftSet(const FitSummary& s) {
 }
 }  // namespace
 
+bool IsAtBound(const EstimatedParameter& est) {
+  const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
+  return (est.lower && est.value - *est.lower < tol) ||
+         (est.upper && *est.upper - est.value < tol);
+}
+
+void FillUncertainty(FitSummary* summary,
+                     const Uncertainty& uncertainty,
+                     bool corrected) {
+  summary->covariance = uncertainty.covariance;
+  for (size_t a = 0; a < summary->free_indices.size(); ++a) {
+    EstimatedParameter& est =
+        summary->estimates[static_cast<size_t>(summary->free_indices[a])];
+    const Eigen::Index i = static_cast<Eigen::Index>(a);
+    est.identifiable = !uncertainty.unidentifiable[a];
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    est.standard_error =
+        est.identifiable ? std::sqrt(summary->covariance(i, i)) : kNaN;
+    est.corrected_standard_error =
+        est.identifiable && corrected
+            ? std::sqrt(std::max(0.0, uncertainty.corrected(i, i)))
+            : kNaN;
+  }
+}
+
 void AddEstimateWarnings(FitSummary* summary, double correlation_warning) {
   const Eigen::MatrixXd correlation = summary->Correlation();
   const Eigen::Index p = correlation.rows();
@@ -101,32 +126,14 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                        &summary.free_indices);
   for (int i : layout.shared()) {
     EstimatedParameter& est = summary.estimates[static_cast<size_t>(i)];
-    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
-    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
-                   (est.upper && *est.upper - est.value < tol);
+    est.at_bound = IsAtBound(est);
   }
   for (auto& est : summary.estimates) {
     if (est.kind != ParameterKind::kShift) continue;
-    const double tol = 1e-9 * std::max(1.0, std::abs(est.value));
-    est.at_bound = (est.lower && est.value - *est.lower < tol) ||
-                   (est.upper && *est.upper - est.value < tol);
+    est.at_bound = IsAtBound(est);
   }
-  if (uncertainty) {
-    summary.covariance = uncertainty->covariance;
-    const bool corrected = options.colored_residual_lags > 0;
-    for (size_t a = 0; a < summary.free_indices.size(); ++a) {
-      EstimatedParameter& est =
-          summary.estimates[static_cast<size_t>(summary.free_indices[a])];
-      const Eigen::Index i = static_cast<Eigen::Index>(a);
-      est.identifiable = !uncertainty->unidentifiable[a];
-      est.standard_error =
-          est.identifiable ? std::sqrt(summary.covariance(i, i)) : kNaN;
-      est.corrected_standard_error =
-          est.identifiable && corrected
-              ? std::sqrt(std::max(0.0, uncertainty->corrected(i, i)))
-              : kNaN;
-    }
-  }
+  if (uncertainty)
+    FillUncertainty(&summary, *uncertainty, options.colored_residual_lags > 0);
   // The model outputs and the fit quality per output and segment, against
   // the data as the fit used them (shifted where a shift is estimated).
   const Experiment shifted =

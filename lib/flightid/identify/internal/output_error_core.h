@@ -152,6 +152,14 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const Uncertainty* uncertainty,
                                 const OutputErrorOptions& options);
 
+// Whether an estimate lies on its bound (to 1e-9 of max(1, |value|)).
+bool IsAtBound(const EstimatedParameter& estimate);
+// The covariance, standard errors (Cramer-Rao; colored-residual where
+// `corrected`) and identifiability of the free estimates of `summary`.
+void FillUncertainty(FitSummary* summary,
+                     const Uncertainty& uncertainty,
+                     bool corrected);
+
 // The warnings a reviewer must read about the free estimates of `summary`
 // (its covariance filled): unidentifiable ones (for a process-noise term: no
 // process noise on that state), ones at a bound, pairs correlated above
