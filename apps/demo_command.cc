@@ -56,7 +56,7 @@ int RunDemo(const DemoCommand& c, std::ostream& out, std::ostream& err) {
       if (RunPredict({prediction, dir}, out, err) != kExitOk)
         status = kExitFailure;
     }
-    if (RunReport({dir, ""}, out, err) != kExitOk) return kExitBadInput;
+    if (RunReport({dir, "", ""}, out, err) != kExitOk) return kExitBadInput;
   }
   out << "\nopen " << c.out << "/longitudinal/report.html and " << c.out
       << "/lateral/report.html in a browser\n";

@@ -89,7 +89,7 @@ TEST(ValidateReportPredict, WorkOnAMovedFolderFromAnotherWorkingDirectory) {
   EXPECT_EQ(v.code, kExitOk) << v.err;
   const Ran p = RunCommand(RunPredict, PredictCommand{experiment, moved});
   EXPECT_EQ(p.code, kExitOk) << p.err;
-  const Ran h = RunCommand(RunReport, ReportCommand{moved, ""});
+  const Ran h = RunCommand(RunReport, ReportCommand{moved, "", ""});
   EXPECT_EQ(h.code, kExitOk) << h.err;
   EXPECT_TRUE(fs::exists(moved + "/report.html"));
   // The report did the recorded validation and prediction again.
@@ -140,7 +140,7 @@ TEST(ReportCommand, AMissingModelFileIsOneMessage) {
   const Ran f = RunCommand(RunFit, fit);
   ASSERT_EQ(f.code, kExitOk) << f.err;
   fs::remove(model);
-  const Ran r = RunCommand(RunReport, ReportCommand{root + "/fit", ""});
+  const Ran r = RunCommand(RunReport, ReportCommand{root + "/fit", "", ""});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_TRUE(IsOneLine(r.err)) << r.err;
   EXPECT_NE(r.err.find("fit.json"), std::string::npos) << r.err;
