@@ -450,8 +450,8 @@ class ReportWriter {
       h_ << "<tr><td class=\"l\">" << HtmlEscape(f.segment)
          << "</td><td class=\"l\">" << HtmlEscape(f.output) << "</td><td>"
          << Num(f.rms) << "</td><td class=\"l\">" << HtmlEscape(f.unit)
-         << "</td><td>" << Num(100 * f.whiteness_outside, "%.0f")
-         << " % of " << f.lags << "</td></tr>";
+         << "</td><td>" << Num(100 * f.whiteness_outside, "%.0f") << " % of "
+         << f.lags << "</td></tr>";
     }
     h_ << "</table><p class=\"small\">White innovations leave about 5 % of "
           "the lags outside the band. The convergence table's det R is det B, "
