@@ -438,15 +438,7 @@ FitSummary Summarize(const FilterErrorProblem& problem,
   summary.solver_iterations = relaxation.solver_iterations;
   summary.history = relaxation.history;
   summary.noise_variance = R;
-  for (int j : e.fit_outputs) {
-    summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
-    summary.output_units.push_back(
-        def.outputs[static_cast<size_t>(j)].DisplayUnit());
-  }
-  for (const auto& u : def.inputs) {
-    summary.input_names.push_back(u.name);
-    summary.input_units.push_back(u.DisplayUnit());
-  }
+  internal::SetSignalNames(e, &summary);
   // Estimates: the model parameters and per-segment unknowns of the layout,
   // then the F_i; covariance order [model | F | per-segment].
   std::vector<int> layout_free;

@@ -48,6 +48,19 @@ void FillUncertainty(FitSummary* summary,
   }
 }
 
+void SetSignalNames(const Experiment& e, FitSummary* summary) {
+  const ModelDefinition& def = e.model->definition();
+  for (int j : e.fit_outputs) {
+    summary->output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
+    summary->output_units.push_back(
+        def.outputs[static_cast<size_t>(j)].DisplayUnit());
+  }
+  for (const auto& u : def.inputs) {
+    summary->input_names.push_back(u.name);
+    summary->input_units.push_back(u.DisplayUnit());
+  }
+}
+
 void AddEstimateWarnings(FitSummary* summary, double correlation_warning) {
   const Eigen::MatrixXd correlation = summary->Correlation();
   const Eigen::Index p = correlation.rows();
@@ -97,9 +110,7 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const std::vector<Eigen::MatrixXd>& residuals,
                                 const Uncertainty* uncertainty,
                                 const OutputErrorOptions& options) {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const Experiment& e = problem.experiment();
-  const ModelDefinition& def = e.model->definition();
   const ParameterLayout& layout = problem.layout();
   FitSummary summary;
   summary.method = FitMethod::kOutputError;
@@ -111,15 +122,7 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
   summary.noise_variance = relaxation.noise_variance;
   summary.robust_loss = options.robust_loss;
   summary.downweighted_fraction = relaxation.downweighted_fraction;
-  for (int j : e.fit_outputs) {
-    summary.output_names.push_back(def.outputs[static_cast<size_t>(j)].name);
-    summary.output_units.push_back(
-        def.outputs[static_cast<size_t>(j)].DisplayUnit());
-  }
-  for (const auto& u : def.inputs) {
-    summary.input_names.push_back(u.name);
-    summary.input_units.push_back(u.DisplayUnit());
-  }
+  SetSignalNames(e, &summary);
 
   // Estimates: every model parameter, then the per-segment unknowns.
   summary.estimates = layout.Estimates(problem.shared().data(), problem.local(),

@@ -152,6 +152,9 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const Uncertainty* uncertainty,
                                 const OutputErrorOptions& options);
 
+// The fitted outputs and the inputs of `e`, names and display units, appended
+// to `summary`.
+void SetSignalNames(const Experiment& e, FitSummary* summary);
 // Whether an estimate lies on its bound (to 1e-9 of max(1, |value|)).
 bool IsAtBound(const EstimatedParameter& estimate);
 // The covariance, standard errors (Cramer-Rao; colored-residual where
