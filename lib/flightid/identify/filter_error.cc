@@ -23,23 +23,12 @@
 
 namespace flightid {
 
-FilterErrorOptions::FilterErrorOptions()
-    : solver(OutputErrorOptions().solver) {}
-
 bool FilterErrorOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& s) {
     if (why) *why = s;
     return false;
   };
-  if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
-  if (!(convergence > 0 && convergence < 1))
-    return fail("convergence must be in (0, 1)");
-  if (!estimate_noise &&
-      (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
-    return fail(
-        "a fixed noise covariance needs a positive variance for every fitted "
-        "output");
-  }
+  if (!RelaxationOptions::IsValid(why)) return false;
   if (!process_noise_start.empty() &&
       process_noise_start.size() != process_noise.size())
     return fail("one process-noise start value per process-noise term");
@@ -56,21 +45,13 @@ bool FilterErrorOptions::IsValid(std::string* why) const {
   }
   if (!(minimum_noise_fraction > 0 && minimum_noise_fraction < 1))
     return fail("minimum_noise_fraction must be in (0, 1)");
-  std::string solver_why;
-  if (!solver.IsValid(&solver_why))
-    return fail("solver options: " + solver_why);
   return true;
 }
 
 FilterErrorOptions FilterErrorOptions::From(const FitOptions& f,
                                             const Experiment& e) {
   FilterErrorOptions o;
-  const OutputErrorOptions oe = OutputErrorOptions::From(f, e);
-  o.solver = oe.solver;
-  o.convergence = f.convergence;
-  o.interpolation = f.interpolation;
-  o.estimate_noise = f.estimate_noise;
-  o.noise_variance = oe.noise_variance;
+  o.SetFrom(f, e);
   o.estimate_process_noise = !f.process_noise_fixed;
   const int line =
       f.process_noise_line > 0 ? f.process_noise_line : f.source_line;
@@ -113,6 +94,7 @@ using internal::InputNoiseUnit;
 using internal::NoiseTermName;
 using internal::NoiseUnit;
 using internal::ProblemOptions;
+using internal::RelaxationResult;
 
 // The relative sizes of the default starts of the process noise
 // (FilterErrorOptions::process_noise_start): for a state 0.1 std(x_i) /
@@ -166,14 +148,6 @@ std::vector<double> DefaultNoiseStart(
   return start;
 }
 
-struct RelaxationOutcome {
-  FitTermination termination = FitTermination::kNoConvergence;
-  std::string message;
-  int relaxations = 0, solver_iterations = 0;
-  std::vector<RelaxationStep> history;
-  std::vector<std::string> warnings;
-};
-
 // Steps 1 and 2 of the relaxation (filter_error.h) at `pass`: the new R, and
 // the free F_i rescaled. Returns the outputs whose R_j was held at the floor.
 std::vector<int> UpdateNoise(FilterErrorProblem* problem,
@@ -204,11 +178,11 @@ std::vector<int> UpdateNoise(FilterErrorProblem* problem,
   return held;
 }
 
-RelaxationOutcome Relax(FilterErrorProblem* problem,
-                        const FilterErrorOptions& options,
-                        Eigen::VectorXd* R,
-                        FilterPass* current) {
-  RelaxationOutcome result;
+RelaxationResult Relax(FilterErrorProblem* problem,
+                       const FilterErrorOptions& options,
+                       Eigen::VectorXd* R,
+                       FilterPass* current) {
+  RelaxationResult result;
   const ceres::Solver::Options& solver = problem->solver_options();
   const ModelDefinition& def = problem->experiment().model->definition();
   double det_b = current->det_b;
@@ -255,36 +229,18 @@ RelaxationOutcome Relax(FilterErrorProblem* problem,
     last_change = change;
     det_b = next.det_b;
     *current = std::move(next);
-    if (change < options.convergence && loose &&
-        relax + 1 < options.max_relaxations) {
+    const internal::PassVerdict verdict = internal::JudgeRelaxationPass(
+        change, loose, relax + 1 == options.max_relaxations,
+        options.max_relaxations, options.convergence, s,
+        "det(B) of the innovations", &result.termination, &result.message);
+    if (verdict == internal::PassVerdict::kConfirm) {
       last_change = 0.0;  // converged on a loose pass: confirm with a tight one
       continue;
     }
-    if (change < options.convergence) {
-      const bool solved = s.termination_type == ceres::CONVERGENCE ||
-                          s.termination_type == ceres::NO_CONVERGENCE;
-      result.termination =
-          solved ? FitTermination::kConverged : FitTermination::kNoConvergence;
-      result.message = "det(B) of the innovations changed by " +
-                       FormatNumber("%.2e", change) + " < " +
-                       FormatNumber("%.1e", options.convergence) +
-                       " (solver: " + s.message + ")";
-      if (s.termination_type == ceres::NO_CONVERGENCE) {
-        result.termination = FitTermination::kNoConvergence;
-        result.message += "; the last solve hit its iteration limit";
-      }
-      break;
-    }
+    if (verdict == internal::PassVerdict::kConverged) break;
     if (!options.estimate_noise && problem->shared().free_noise.empty()) {
       // Nothing relaxes: the weighting follows the parameters only.
       if (change < 1e-12) break;
-    }
-    if (relax + 1 == options.max_relaxations) {
-      result.termination = FitTermination::kNoConvergence;
-      result.message = "stopped after " +
-                       std::to_string(options.max_relaxations) +
-                       " relaxations; det(B) still changing by " +
-                       FormatNumber("%.2e", change);
     }
   }
   for (int j : held) {
@@ -308,10 +264,10 @@ RelaxationOutcome Relax(FilterErrorProblem* problem,
 // unknowns; then the common scale c of F^2 and R at its closed-form optimum
 // c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change), and R
 // held for the uncertainty. `current` receives the filter at the solution.
-RelaxationOutcome ConcentratedFit(FilterErrorProblem* problem,
-                                  Eigen::VectorXd* R,
-                                  FilterPass* current) {
-  RelaxationOutcome result;
+RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
+                                 Eigen::VectorXd* R,
+                                 FilterPass* current) {
+  RelaxationResult result;
   problem->SetConcentrated(true);
   ceres::Solver::Options solve = problem->solver_options();
   solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
@@ -377,11 +333,8 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
   int column = k;
   const auto& costs = problem.costs();
   for (size_t s = 0; s < costs.size(); ++s) {
-    const int nl = costs[s]->layout().size();
-    internal::SegmentJacobian b;
-    for (int c = 0; c < k; ++c) b.cols.push_back(c);
-    for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
-    column += nl;
+    internal::SegmentJacobian b =
+        internal::SegmentBlock(k, costs[s]->layout().size(), &column);
     if (!costs[s]->WhitenedColumns(problem.theta().data(),
                                    problem.local()[s].data(), &b.columns)) {
       throw NumericalError("the filter of segment '" +
@@ -405,23 +358,13 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
         layout.parameters()[layout.shared()[static_cast<size_t>(i)]];
     if (q.prior_mean) F(i, i) += 1.0 / (*q.prior_sigma * *q.prior_sigma);
   }
-  const InformationAnalysis information = AnalyzeInformation(F);
-  FilterUncertainty u;
-  u.covariance = information.covariance;
-  u.unidentifiable = information.unidentifiable;
-  u.corrected =
-      options.colored_residual_lags > 0
-          ? Eigen::MatrixXd(u.covariance *
-                            internal::ColoredResidualMiddle(
-                                &blocks, whitened, std::vector<double>(ny, 1.0),
-                                p, options.colored_residual_lags) *
-                            u.covariance)
-          : Eigen::MatrixXd::Constant(p, p, kNaN);
-  return u;
+  return internal::UncertaintyOf(F, &blocks, whitened,
+                                 std::vector<double>(ny, 1.0),
+                                 options.colored_residual_lags);
 }
 
 FitSummary Summarize(const FilterErrorProblem& problem,
-                     const RelaxationOutcome& relaxation,
+                     const RelaxationResult& relaxation,
                      const FilterPass& pass,
                      const Eigen::VectorXd& R,
                      const FilterUncertainty* uncertainty,
@@ -430,13 +373,8 @@ FitSummary Summarize(const FilterErrorProblem& problem,
   const ModelDefinition& def = e.model->definition();
   const ParameterLayout& layout = problem.layout();
   const FilterShared& shared = problem.shared();
-  FitSummary summary;
-  summary.method = FitMethod::kFilterError;
-  summary.termination = relaxation.termination;
-  summary.message = relaxation.message;
-  summary.relaxations = relaxation.relaxations;
-  summary.solver_iterations = relaxation.solver_iterations;
-  summary.history = relaxation.history;
+  FitSummary summary =
+      internal::SummaryOfRelaxation(FitMethod::kFilterError, relaxation);
   summary.noise_variance = R;
   internal::SetSignalNames(e, &summary);
   // Estimates: the model parameters and per-segment unknowns of the layout,
@@ -484,17 +422,7 @@ FitSummary Summarize(const FilterErrorProblem& problem,
     internal::FillUncertainty(&summary, *uncertainty,
                               options.colored_residual_lags > 0);
   // The filter's predicted outputs and the fit quality of the innovations.
-  std::vector<Eigen::MatrixXd> predicted;
-  for (size_t s = 0; s < e.segments.size(); ++s)
-    predicted.push_back(e.segments[s].measured - pass.innovations[s]);
-  summary.fits = ComputeFitMetrics(e, predicted, summary.output_names,
-                                   summary.output_units);
-  for (size_t s = 0; s < e.segments.size(); ++s) {
-    SegmentTimeHistory history;
-    history.name = e.segments[s].name;
-    history.model = std::move(predicted[s]);
-    summary.segments.push_back(std::move(history));
-  }
+  internal::SetModelOutputs(e, pass.innovations, &summary);
   summary.warnings = relaxation.warnings;
   if (uncertainty)
     internal::AddEstimateWarnings(&summary, options.correlation_warning);
@@ -646,7 +574,7 @@ FitSummary EstimateFilterError(const Experiment& e,
   if (!current.ok)
     throw NumericalError("filter error at the start values: " +
                          current.failure);
-  RelaxationOutcome relaxation;
+  RelaxationResult relaxation;
   if (concentrated) {
     relaxation = ConcentratedFit(&problem, &R, &current);
   } else {

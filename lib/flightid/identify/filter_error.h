@@ -96,23 +96,14 @@
 #include "flightid/core/fit_summary.h"
 #include "flightid/core/parameter_set.h"
 #include "flightid/identify/experiment.h"
+#include "flightid/identify/relaxation_options.h"
 
 namespace flightid {
 
-struct FilterErrorOptions {
-  // The solver of each pass; the constructor takes output error's
-  // (OutputErrorOptions::solver: Gauss-Newton on the normal equations, the
-  // per-segment blocks eliminated by Schur complement).
-  ceres::Solver::Options solver;
-  // Relaxations (R and weighting updates) at most.
-  int max_relaxations = 30;
-  // Relative change of det B between relaxations that ends them.
-  double convergence = 1e-6;
-  // Relax R (the maximum-likelihood estimate); or keep `noise_variance` (SI^2
-  // per fitted output).
-  bool estimate_noise = true;
-  Eigen::VectorXd noise_variance;
-  InputInterpolation interpolation = InputInterpolation::kLinear;
+// The solver, relaxation, noise and uncertainty settings are those of
+// RelaxationOptions (flightid/identify/relaxation_options.h); the solver's are
+// output error's.
+struct FilterErrorOptions : RelaxationOptions {
   // The process-noise terms by name: a state (x_i' = f_i + F w, F in (state
   // unit)/sqrt(s)) or an input (u_j + F w: a gust input that the data hold at
   // zero, F in (input unit) sqrt(s); the noise then enters as df/du_j, with
@@ -135,13 +126,6 @@ struct FilterErrorOptions {
   // R_j is not let below this fraction of the innovation variance S_jj (the
   // compatibility condition above).
   double minimum_noise_fraction = 0.01;
-  // |correlation| above which a pair of estimates is warned about.
-  double correlation_warning = 0.95;
-  // Lags of the innovations' autocorrelation in the colored-residual
-  // correction; 0 turns it off (reported as NaN).
-  int colored_residual_lags = 200;
-
-  FilterErrorOptions();
   // The options of an experiment's fit: block (process_noise names checked
   // against the model's states and inputs: InputError naming the experiment
   // file and line).

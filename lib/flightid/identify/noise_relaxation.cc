@@ -47,6 +47,39 @@ RelaxationStep RelaxationStepOf(const ceres::Solver::Summary& s) {
   return step;
 }
 
+PassVerdict JudgeRelaxationPass(double change,
+                                bool loose,
+                                bool last,
+                                int relaxations,
+                                double convergence,
+                                const ceres::Solver::Summary& s,
+                                const std::string& determinant,
+                                FitTermination* termination,
+                                std::string* message) {
+  if (change < convergence && loose && !last) return PassVerdict::kConfirm;
+  if (change < convergence) {
+    const bool solved = s.termination_type == ceres::CONVERGENCE ||
+                        s.termination_type == ceres::NO_CONVERGENCE;
+    *termination =
+        solved ? FitTermination::kConverged : FitTermination::kNoConvergence;
+    *message = determinant + " changed by " + FormatNumber("%.2e", change) +
+               " < " + FormatNumber("%.1e", convergence) +
+               " (solver: " + s.message + ")";
+    if (s.termination_type == ceres::NO_CONVERGENCE) {
+      *termination = FitTermination::kNoConvergence;
+      *message += "; the last solve hit its iteration limit";
+    }
+    return PassVerdict::kConverged;
+  }
+  if (last) {
+    *termination = FitTermination::kNoConvergence;
+    *message = "stopped after " + std::to_string(relaxations) +
+               " relaxations; " + determinant + " still changing by " +
+               FormatNumber("%.2e", change);
+  }
+  return PassVerdict::kNext;
+}
+
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options) {
   RelaxationResult result;
@@ -101,32 +134,15 @@ RelaxationResult RelaxNoise(OutputErrorProblem* problem,
     last_change = change;
     R = R_new;
     det_r = det_new;
-    if (change < options.convergence && loose &&
-        relax + 1 < options.max_relaxations) {
+    const PassVerdict verdict =
+        JudgeRelaxationPass(change, loose, relax + 1 == options.max_relaxations,
+                            options.max_relaxations, options.convergence, s,
+                            "det(R)", &result.termination, &result.message);
+    if (verdict == PassVerdict::kConfirm) {
       last_change = 0.0;  // converged on a loose pass: confirm with a tight one
       continue;
     }
-    if (change < options.convergence) {
-      const bool solved = s.termination_type == ceres::CONVERGENCE ||
-                          s.termination_type == ceres::NO_CONVERGENCE;
-      result.termination =
-          solved ? FitTermination::kConverged : FitTermination::kNoConvergence;
-      result.message = "det(R) changed by " + FormatNumber("%.2e", change) +
-                       " < " + FormatNumber("%.1e", options.convergence) +
-                       " (solver: " + s.message + ")";
-      if (s.termination_type == ceres::NO_CONVERGENCE) {
-        result.termination = FitTermination::kNoConvergence;
-        result.message += "; the last solve hit its iteration limit";
-      }
-      break;
-    }
-    if (relax + 1 == options.max_relaxations) {
-      result.termination = FitTermination::kNoConvergence;
-      result.message = "stopped after " +
-                       std::to_string(options.max_relaxations) +
-                       " noise relaxations; det(R) still changing by " +
-                       FormatNumber("%.2e", change);
-    }
+    if (verdict == PassVerdict::kConverged) break;
   }
   result.noise_variance = R;
   problem->SetNoiseVariance(R);

@@ -11,61 +11,29 @@
 
 namespace flightid {
 
-OutputErrorOptions::OutputErrorOptions() {
-  solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  // Gauss-Newton on the normal equations (the information matrix J^T W J), as
-  // in the classic output-error programs (Maine & Iliff 1986; SIDPAC oe.m);
-  // Ceres' Jacobi column scaling keeps them well conditioned.
-  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = 100;
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-12;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-}
-
 bool OutputErrorOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& s) {
     if (why) *why = s;
     return false;
   };
-  if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
+  if (!RelaxationOptions::IsValid(why)) return false;
   if (robust_loss != RobustLoss::kNone && !estimate_noise) {
     return fail(
         "a robust loss reweights between noise relaxations: it needs the noise "
         "covariance estimated (fit: noise: estimate)");
   }
   if (robust_scale < 0) return fail("robust_scale must be positive");
-  if (!(convergence > 0 && convergence < 1))
-    return fail("convergence must be in (0, 1)");
-  if (!estimate_noise &&
-      (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
-    return fail(
-        "a fixed noise covariance needs a positive variance for every fitted "
-        "output");
-  }
-  std::string solver_why;
-  if (!solver.IsValid(&solver_why))
-    return fail("solver options: " + solver_why);
   return true;
 }
 
 OutputErrorOptions OutputErrorOptions::From(const FitOptions& f,
                                             const Experiment& e) {
   OutputErrorOptions o;
-  o.solver.max_num_iterations = f.max_iterations;
-  o.convergence = f.convergence;
-  o.interpolation = f.interpolation;
-  o.estimate_noise = f.estimate_noise;
+  o.SetFrom(f, e);
   o.robust_loss = f.robust_loss;
   o.robust_scale = f.robust_scale;
   o.multiple_shooting = f.multiple_shooting;
   o.shooting_interval_s = f.shooting_interval_s;
-  if (!f.estimate_noise)
-    o.noise_variance =
-        f.FixedNoiseVariances(e.FittedOutputNames(), e.spec.path);
   return o;
 }
 

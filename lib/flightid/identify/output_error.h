@@ -37,30 +37,13 @@
 #include "flightid/core/fit_summary.h"
 #include "flightid/core/parameter_set.h"
 #include "flightid/identify/experiment.h"
+#include "flightid/identify/relaxation_options.h"
 
 namespace flightid {
 
-struct OutputErrorOptions {
-  // The solver of each relaxation pass; the constructor sets Gauss-Newton on
-  // the normal equations (Levenberg-Marquardt from an undamped start,
-  // DENSE_NORMAL_CHOLESKY; the per-segment blocks are eliminated by Schur
-  // complement when there are any), 100 iterations, tolerances 1e-12.
-  ceres::Solver::Options solver;
-  // Noise relaxations (R updates) at most.
-  int max_relaxations = 30;
-  // Relative change of det R between relaxations that ends them.
-  double convergence = 1e-6;
-  // Relax R (the maximum-likelihood estimate); or keep `noise_variance`.
-  bool estimate_noise = true;
-  // Per fitted output, when not estimated (SI^2).
-  Eigen::VectorXd noise_variance;
-  InputInterpolation interpolation = InputInterpolation::kLinear;
-  // |correlation| above which a pair of estimates is warned about.
-  double correlation_warning = 0.95;
-  // Lags of the residual autocorrelation used by the colored-residual
-  // correction of the standard errors (Morelli & Klein 1997); 0 turns the
-  // correction off (reported as NaN).
-  int colored_residual_lags = 200;
+// The solver, relaxation, noise and uncertainty settings are those of
+// RelaxationOptions (flightid/identify/relaxation_options.h).
+struct OutputErrorOptions : RelaxationOptions {
   // Robust estimation against outlying samples (spikes, dropouts): an
   // M-estimator by iteratively reweighted least squares. After each noise
   // relaxation every residual e = v / sigma_j gets the weight psi(e)/e of the
@@ -82,7 +65,6 @@ struct OutputErrorOptions {
   double shooting_interval_s = 1.0;
   double continuity_weight = 1000.0;
 
-  OutputErrorOptions();
   // The options an experiment's fit: block asks for; `experiment` gives the
   // fitted outputs for fit: noise: (InputError when one has no variance).
   static OutputErrorOptions From(const FitOptions& fit,

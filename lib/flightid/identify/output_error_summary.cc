@@ -105,6 +105,35 @@ void AddConvergenceWarning(FitSummary* summary) {
         "; the values are the best so far");
 }
 
+void SetModelOutputs(const Experiment& data,
+                     const std::vector<Eigen::MatrixXd>& residuals,
+                     FitSummary* summary) {
+  std::vector<Eigen::MatrixXd> model_outputs;
+  for (size_t s = 0; s < data.segments.size(); ++s)
+    model_outputs.push_back(data.segments[s].measured - residuals[s]);
+  summary->fits = ComputeFitMetrics(data, model_outputs, summary->output_names,
+                                    summary->output_units);
+  for (size_t s = 0; s < data.segments.size(); ++s) {
+    SegmentTimeHistory history;
+    history.name = data.segments[s].name;
+    history.model = std::move(model_outputs[s]);
+    summary->segments.push_back(std::move(history));
+  }
+}
+
+FitSummary SummaryOfRelaxation(FitMethod method,
+                               const RelaxationResult& relaxation) {
+  FitSummary summary;
+  summary.method = method;
+  summary.termination = relaxation.termination;
+  summary.message = relaxation.message;
+  summary.relaxations = relaxation.relaxations;
+  summary.solver_iterations = relaxation.solver_iterations;
+  summary.history = relaxation.history;
+  summary.noise_variance = relaxation.noise_variance;
+  return summary;
+}
+
 FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const RelaxationResult& relaxation,
                                 const std::vector<Eigen::MatrixXd>& residuals,
@@ -112,14 +141,7 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const OutputErrorOptions& options) {
   const Experiment& e = problem.experiment();
   const ParameterLayout& layout = problem.layout();
-  FitSummary summary;
-  summary.method = FitMethod::kOutputError;
-  summary.termination = relaxation.termination;
-  summary.message = relaxation.message;
-  summary.relaxations = relaxation.relaxations;
-  summary.solver_iterations = relaxation.solver_iterations;
-  summary.history = relaxation.history;
-  summary.noise_variance = relaxation.noise_variance;
+  FitSummary summary = SummaryOfRelaxation(FitMethod::kOutputError, relaxation);
   summary.robust_loss = options.robust_loss;
   summary.downweighted_fraction = relaxation.downweighted_fraction;
   SetSignalNames(e, &summary);
@@ -144,17 +166,7 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
           ? Experiment()
           : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)));
   const Experiment& data = e.shifts.empty() ? e : shifted;
-  std::vector<Eigen::MatrixXd> model_outputs;
-  for (size_t s = 0; s < e.segments.size(); ++s)
-    model_outputs.push_back(data.segments[s].measured - residuals[s]);
-  summary.fits = ComputeFitMetrics(data, model_outputs, summary.output_names,
-                                   summary.output_units);
-  for (size_t s = 0; s < e.segments.size(); ++s) {
-    SegmentTimeHistory history;
-    history.name = e.segments[s].name;
-    history.model = std::move(model_outputs[s]);
-    summary.segments.push_back(std::move(history));
-  }
+  SetModelOutputs(data, residuals, &summary);
   // Warnings: identifiability, correlations, bounds.
   if (uncertainty) AddEstimateWarnings(&summary, options.correlation_warning);
   AddConvergenceWarning(&summary);

@@ -84,11 +84,7 @@ Uncertainty EstimateUncertainty(OutputErrorProblem* problem,
   const auto& costs = problem->costs();
   for (size_t seg = 0; seg < costs.size(); ++seg) {
     const int rows = costs[seg]->num_residuals();
-    const int nl = costs[seg]->layout().size();
-    SegmentJacobian b;
-    for (int c = 0; c < k; ++c) b.cols.push_back(c);
-    for (int c = 0; c < nl; ++c) b.cols.push_back(column + c);
-    column += nl;
+    SegmentJacobian b = SegmentBlock(k, costs[seg]->layout().size(), &column);
     if (!costs[seg]->WeightedColumns(problem->shared().data(),
                                      problem->local()[seg].data(),
                                      &b.columns)) {
@@ -118,19 +114,35 @@ Uncertainty EstimateUncertainty(OutputErrorProblem* problem,
       }
     }
   }
+  return UncertaintyOf(F, &blocks, residuals, problem->output_weights(),
+                       options.colored_residual_lags);
+}
+
+SegmentJacobian SegmentBlock(int k, int nl, int* column) {
+  SegmentJacobian b;
+  for (int c = 0; c < k; ++c) b.cols.push_back(c);
+  for (int c = 0; c < nl; ++c) b.cols.push_back(*column + c);
+  *column += nl;
+  return b;
+}
+
+Uncertainty UncertaintyOf(const Eigen::MatrixXd& F,
+                          std::vector<SegmentJacobian>* blocks,
+                          const std::vector<Eigen::MatrixXd>& residuals,
+                          const std::vector<double>& weights,
+                          int lags) {
+  const Eigen::Index p = F.rows();
   const InformationAnalysis information = AnalyzeInformation(F);
   Uncertainty u;
   u.covariance = information.covariance;
   u.unidentifiable = information.unidentifiable;
-  u.corrected =
-      options.colored_residual_lags > 0
-          ? Eigen::MatrixXd(u.covariance *
-                            ColoredResidualMiddle(
-                                &blocks, residuals, problem->output_weights(),
-                                p, options.colored_residual_lags) *
-                            u.covariance)
-          : Eigen::MatrixXd::Constant(p, p,
-                                      std::numeric_limits<double>::quiet_NaN());
+  u.corrected = lags > 0
+                    ? Eigen::MatrixXd(u.covariance *
+                                      ColoredResidualMiddle(blocks, residuals,
+                                                            weights, p, lags) *
+                                      u.covariance)
+                    : Eigen::MatrixXd::Constant(
+                          p, p, std::numeric_limits<double>::quiet_NaN());
   return u;
 }
 

@@ -1,6 +1,8 @@
 #include "flightid/models/linear_models.h"
 
 #include <cmath>
+#include <initializer_list>
+#include <utility>
 
 #include "flightid/core/error.h"
 
@@ -8,17 +10,20 @@ namespace flightid {
 
 namespace {
 
-std::vector<Signal> ControlSignals(
-    const std::vector<LongitudinalControl>& controls) {
-  std::vector<Signal> s;
-  for (const auto& c : controls) s.push_back({c.name, "rad"});
-  return s;
-}
-std::vector<Signal> ControlSignals(
-    const std::vector<LateralControl>& controls) {
-  std::vector<Signal> s;
-  for (const auto& c : controls) s.push_back({c.name, "rad"});
-  return s;
+// B and the inputs of a model from its control derivatives: column j holds
+// control j's derivatives in the rows of their equations (`rows`: the row and
+// the derivative).
+template <typename Control>
+void SetControls(const std::vector<Control>& controls,
+                 std::initializer_list<std::pair<int, double Control::*>> rows,
+                 DescriptorModel* m) {
+  m->B.setZero(m->A.rows(), static_cast<Eigen::Index>(controls.size()));
+  m->inputs.clear();
+  for (size_t j = 0; j < controls.size(); ++j) {
+    for (const auto& [row, derivative] : rows)
+      m->B(row, static_cast<Eigen::Index>(j)) = controls[j].*derivative;
+    m->inputs.push_back({controls[j].name, "rad"});
+  }
 }
 
 // Appends output rows y = c x + d u to a model whose outputs so far are its
@@ -88,15 +93,13 @@ DescriptorModel LongitudinalStabilityDescriptor(
          V * d.Mu, d.Ma, d.Mq, 0.0,
          0.0, 0.0, 1.0, 0.0;
   // clang-format on
-  m.B.setZero(4, static_cast<Eigen::Index>(d.controls.size()));
-  for (size_t j = 0; j < d.controls.size(); ++j) {
-    m.B(0, j) = d.controls[j].X;
-    m.B(1, j) = d.controls[j].Z;
-    m.B(2, j) = d.controls[j].M;
-  }
+  SetControls(d.controls,
+              {{0, &LongitudinalControl::X},
+               {1, &LongitudinalControl::Z},
+               {2, &LongitudinalControl::M}},
+              &m);
   m.states = {
       {"u_over_V", "-"}, {"alpha", "rad"}, {"q", "rad/s"}, {"theta", "rad"}};
-  m.inputs = ControlSignals(d.controls);
   return m;
 }
 
@@ -131,14 +134,12 @@ DescriptorModel LongitudinalBodyDescriptor(
          d.Mu, d.Mw, d.Mq, 0.0,
          0.0, 0.0, 1.0, 0.0;
   // clang-format on
-  m.B.setZero(4, static_cast<Eigen::Index>(d.controls.size()));
-  for (size_t j = 0; j < d.controls.size(); ++j) {
-    m.B(0, j) = d.controls[j].X;
-    m.B(1, j) = d.controls[j].Z;
-    m.B(2, j) = d.controls[j].M;
-  }
+  SetControls(d.controls,
+              {{0, &LongitudinalControl::X},
+               {1, &LongitudinalControl::Z},
+               {2, &LongitudinalControl::M}},
+              &m);
   m.states = {{"u", "m/s"}, {"w", "m/s"}, {"q", "rad/s"}, {"theta", "rad"}};
-  m.inputs = ControlSignals(d.controls);
   return m;
 }
 
@@ -176,14 +177,12 @@ DescriptorModel LateralStabilityDescriptor(
          0.0, 1.0, 0.0, 0.0,
          d.Nb, d.Np, 0.0, d.Nr;
   // clang-format on
-  m.B.setZero(4, static_cast<Eigen::Index>(d.controls.size()));
-  for (size_t j = 0; j < d.controls.size(); ++j) {
-    m.B(0, j) = d.controls[j].Y;
-    m.B(1, j) = d.controls[j].L;
-    m.B(3, j) = d.controls[j].N;
-  }
+  SetControls(d.controls,
+              {{0, &LateralControl::Y},
+               {1, &LateralControl::L},
+               {3, &LateralControl::N}},
+              &m);
   m.states = {{"beta", "rad"}, {"p", "rad/s"}, {"phi", "rad"}, {"r", "rad/s"}};
-  m.inputs = ControlSignals(d.controls);
   return m;
 }
 
@@ -214,14 +213,12 @@ StateSpaceModel LateralBodyPrimedModel(const FlightCondition& fc,
          d.Nb, d.Np, d.Nr, 0.0,
          0.0, 1.0, std::tan(th0), 0.0;
   // clang-format on
-  m.B.setZero(4, static_cast<Eigen::Index>(d.controls.size()));
-  for (size_t j = 0; j < d.controls.size(); ++j) {
-    m.B(0, j) = d.controls[j].Y;
-    m.B(1, j) = d.controls[j].L;
-    m.B(2, j) = d.controls[j].N;
-  }
+  SetControls(d.controls,
+              {{0, &LateralControl::Y},
+               {1, &LateralControl::L},
+               {2, &LateralControl::N}},
+              &m);
   m.states = {{"beta", "rad"}, {"p", "rad/s"}, {"r", "rad/s"}, {"phi", "rad"}};
-  m.inputs = ControlSignals(d.controls);
   StateSpaceModel ss = m.Reduce();
   // ay = Y/m = V beta' - g cos(th0) phi + U0 r - W0 p.
   const Eigen::RowVectorXd c =

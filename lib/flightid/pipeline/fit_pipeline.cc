@@ -208,6 +208,14 @@ FitSummary FitExperiment(const Experiment& e,
   ParameterSet start = e.parameters;
   FitSummary summary;
   std::string log;
+  // Several maneuvers: Ceres evaluates their residual blocks on every core
+  // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
+  // parallel instead and asks for one thread each.
+  const int solver_threads =
+      e.segments.size() < 2 ? 1
+      : options.threads > 0
+          ? options.threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (fit.method == FitMethod::kStepwiseRegression) {
     // Choose the terms, then estimate the chosen model by equation error with
     // the others fixed at 0.
@@ -235,16 +243,7 @@ FitSummary FitExperiment(const Experiment& e,
       fit.method == FitMethod::kStabilizedOutputError ||
       fit.method == FitMethod::kFlightPathReconstruction) {
     OutputErrorOptions oe = OutputErrorOptions::From(fit, e);
-    // Several maneuvers: Ceres evaluates their residual blocks on every core
-    // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
-    // parallel instead and asks for one thread each.
-    if (e.segments.size() > 1) {
-      oe.solver.num_threads =
-          options.threads > 0
-              ? options.threads
-              : std::max(1,
-                         static_cast<int>(std::thread::hardware_concurrency()));
-    }
+    oe.solver.num_threads = solver_threads;
     if (fit.method == FitMethod::kStabilizedOutputError) {
       summary = EstimateStabilizedOutputError(e, start, oe);
       for (std::string& w : ClosedLoopWarnings(e))
@@ -262,13 +261,7 @@ FitSummary FitExperiment(const Experiment& e,
   }
   if (fit.method == FitMethod::kFilterError) {
     FilterErrorOptions fe = FilterErrorOptions::From(fit, e);
-    if (e.segments.size() > 1) {
-      fe.solver.num_threads =
-          options.threads > 0
-              ? options.threads
-              : std::max(1,
-                         static_cast<int>(std::thread::hardware_concurrency()));
-    }
+    fe.solver.num_threads = solver_threads;
     summary = EstimateFilterError(e, start, fe);
   }
   if (IsFrequencyDomain(fit.method)) {

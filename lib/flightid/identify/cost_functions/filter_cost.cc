@@ -684,147 +684,16 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
                                      SampleRows* rows) const {
-  // The Jet widths of SegmentCost::SimulateRows.
-  const int total = num_unknowns();
-  if (total <= 4) return EvaluateWithJets<4>(shared, local, rows);
-  if (total <= 6) return EvaluateWithJets<6>(shared, local, rows);
-  if (total <= 8) return EvaluateWithJets<8>(shared, local, rows);
-  if (total <= 10) return EvaluateWithJets<10>(shared, local, rows);
-  if (total <= 12) return EvaluateWithJets<12>(shared, local, rows);
-  if (total <= 16) return EvaluateWithJets<16>(shared, local, rows);
-  if (total <= 24) return EvaluateWithJets<24>(shared, local, rows);
-  return EvaluateWithJets<32>(shared, local, rows);
+  return WithJetWidth(num_unknowns(), [&](auto width) {
+    return EvaluateWithJets<decltype(width)::value>(shared, local, rows);
+  });
 }
-
-namespace {
-
-// Rows into Ceres' blocks [shared] and [local] (either may be null).
-class BlockRows : public SampleRows {
- public:
-  BlockRows(int ny,
-            int shared,
-            int local,
-            double* residuals,
-            double* shared_block,
-            double* local_block)
-      : ny_(ny),
-        shared_(shared),
-        local_(local),
-        residuals_(residuals),
-        shared_block_(shared_block),
-        local_block_(local_block) {}
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const size_t row = static_cast<size_t>(k * ny_ + j);
-      if (residuals) residuals_[row] = residuals[j];
-      for (int c = c0; c < c1; ++c) {
-        const double g = derivatives[j * width + c - c0];
-        if (c < shared_) {
-          if (shared_block_)
-            shared_block_[row * static_cast<size_t>(shared_) +
-                          static_cast<size_t>(c)] = g;
-        } else if (local_block_) {
-          local_block_[row * static_cast<size_t>(local_) +
-                       static_cast<size_t>(c - shared_)] = g;
-        }
-      }
-    }
-  }
-
- private:
-  const int ny_, shared_, local_;
-  double* residuals_;
-  double* shared_block_;
-  double* local_block_;
-};
-
-// Rows into one column per output and unknown.
-class ColumnRows : public SampleRows {
- public:
-  ColumnRows(int ny, int unknowns, int samples, SegmentCost::Columns* columns)
-      : ny_(ny), columns_(*columns) {
-    columns_.assign(static_cast<size_t>(ny),
-                    std::vector<std::vector<double>>(
-                        static_cast<size_t>(unknowns),
-                        std::vector<double>(static_cast<size_t>(samples))));
-  }
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double*,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      for (int c = c0; c < c1; ++c)
-        columns_[static_cast<size_t>(j)][static_cast<size_t>(c)]
-                [static_cast<size_t>(k)] = derivatives[j * width + c - c0];
-    }
-  }
-
- private:
-  const int ny_;
-  SegmentCost::Columns& columns_;
-};
-
-// A = sum g g^T (lower triangle, blocked rank updates), b = sum g r,
-// c = sum r^2 over the rows of every sample.
-class NormalSums : public SampleRows {
- public:
-  static constexpr int kBlock = 64;
-  NormalSums(int ny, int p, Eigen::MatrixXd* A, Eigen::VectorXd* b, double* c)
-      : ny_(ny), p_(p), A_(*A), b_(*b), c_(*c) {
-    A_.setZero(p, p);
-    b_.setZero(p);
-    c_ = 0;
-    G_.resize(p, kBlock * ny);
-    r_.resize(kBlock * ny);
-  }
-  void Sample(int,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override {
-    // One chunk holds every unknown here (Accumulate takes larger problems
-    // through whole rows).
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      for (int c = 0; c < width; ++c)
-        G_(c0 + c, filled_) = derivatives[j * width + c];
-      r_[filled_] = residuals[j];
-      ++filled_;
-    }
-    if (filled_ == G_.cols()) Flush();
-  }
-  void Flush() {
-    const auto G = G_.leftCols(filled_);
-    const auto r = r_.head(filled_);
-    A_.selfadjointView<Eigen::Lower>().rankUpdate(G);
-    b_.noalias() += G * r;
-    c_ += r.squaredNorm();
-    filled_ = 0;
-  }
-
- private:
-  const int ny_, p_;
-  Eigen::MatrixXd& A_;
-  Eigen::VectorXd& b_;
-  double& c_;
-  Eigen::MatrixXd G_;
-  Eigen::VectorXd r_;
-  int filled_ = 0;
-};
-
-}  // namespace
 
 bool FilterSegmentCost::WhitenedColumns(const double* shared,
                                         const double* local,
                                         SegmentCost::Columns* columns) const {
-  ColumnRows rows(num_outputs(), num_unknowns(), segment_->samples(), columns);
+  ColumnRows rows(num_outputs(), num_unknowns(), segment_->samples(),
+                  RowWeights{}, columns);
   return SimulateRows(shared, local, &rows);
 }
 
@@ -835,7 +704,7 @@ bool FilterSegmentCost::Evaluate(double const* const* parameters,
   const double* shared = k > 0 ? parameters[0] : nullptr;
   const double* local = Local(parameters);
   if (jacobians == nullptr) return WhitenedResiduals(shared, local, residuals);
-  BlockRows rows(num_outputs(), k, nl, residuals,
+  BlockRows rows(num_outputs(), k, nl, RowWeights{}, residuals,
                  k > 0 ? jacobians[0] : nullptr,
                  nl > 0 ? jacobians[k > 0 ? 1 : 0] : nullptr);
   return SimulateRows(shared, local, &rows);
@@ -854,23 +723,16 @@ bool CompressedFilterCost::Accumulate(const double* shared,
   const int p = cost_->num_unknowns(), ny = cost_->num_outputs();
   s.shared.assign(shared, shared + cost_->num_shared());
   s.local.assign(local, local + cost_->layout().size());
-  NormalSums sums(ny, p, &s.A, &s.b, &s.c);
-  if (p <= 32) {
-    if (!cost_->SimulateRows(shared, local, &sums)) return false;
-  } else {
-    // More unknowns than one Jet holds come in chunks of columns: the rows
-    // whole first.
-    const int m = cost_->num_residuals();
-    std::vector<double> r(static_cast<size_t>(m)),
-        J(static_cast<size_t>(m) * static_cast<size_t>(p));
-    BlockRows rows(ny, p, 0, r.data(), J.data(), nullptr);
-    if (!cost_->SimulateRows(shared, local, &rows)) return false;
-    for (int k = 0; k < m / ny; ++k)
-      sums.Sample(k, 0, p, r.data() + k * ny,
-                  J.data() + static_cast<size_t>(k) * static_cast<size_t>(ny) *
-                                 static_cast<size_t>(p));
-  }
-  sums.Flush();
+  // All outputs together: the whitening is inside the rows.
+  NormalSums sums(ny, p, cost_->segment().samples(), false, RowWeights{}, &s.A,
+                  &s.b, &s.c);
+  if (!AccumulateRows(
+          ny, p, cost_->num_residuals(),
+          [&](SampleRows* rows) {
+            return cost_->SimulateRows(shared, local, rows);
+          },
+          &sums))
+    return false;
   s.valid = true;
   return true;
 }
@@ -888,70 +750,20 @@ bool CompressedFilterCost::Evaluate(double const* const* parameters,
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
     // The cost alone: one run with doubles; |r| as the first residual.
-    std::vector<double> r(static_cast<size_t>(cost_->num_residuals()));
-    if (!cost_->WhitenedResiduals(shared, local, r.data())) return false;
-    double c = 0;
-    for (double v : r) c += v * v;
-    residuals[0] = std::sqrt(c);
-    return std::isfinite(c);
+    return NormOfResiduals(
+        cost_->num_residuals(),
+        [&](double* r) { return cost_->WhitenedResiduals(shared, local, r); },
+        residuals);
   }
   if (!cached && !Accumulate(shared, local)) return false;
-  if (!std::isfinite(sums_.c)) return false;
+  if (!std::isfinite(sums_.c[0])) return false;
   if (jacobians == nullptr) {
-    residuals[0] = std::sqrt(sums_.c);
+    residuals[0] = std::sqrt(sums_.c[0]);
     return true;
   }
-  SquareRootInformationResiduals(sums_.A, sums_.b, sums_.c, k, nl, residuals,
-                                 jacobians);
+  SquareRootInformationResiduals(sums_.A[0], sums_.b[0], sums_.c[0], k, nl,
+                                 residuals, jacobians);
   return true;
-}
-
-void SquareRootInformationResiduals(const Eigen::MatrixXd& A_lower,
-                                    const Eigen::VectorXd& b,
-                                    double c,
-                                    int k,
-                                    int nl,
-                                    double* residuals,
-                                    double** jacobians) {
-  const int p = k + nl;
-  const Eigen::MatrixXd A = A_lower.selfadjointView<Eigen::Lower>();
-  // With S = diag(A)^-1/2 the unit-diagonal S A S = P^T L D L^T P (pivoted
-  // LDL^T: A may be singular, an unidentifiable direction); then
-  // R = D^1/2 L^T P S^-1 and R^-T b = D^-1/2 L^-1 P S b. The scaling makes
-  // the rank decision independent of the parameters' units.
-  Eigen::VectorXd S(p);
-  for (int i = 0; i < p; ++i)
-    S[i] = A(i, i) > 0 ? 1.0 / std::sqrt(A(i, i)) : 1.0;
-  const Eigen::MatrixXd scaled = S.asDiagonal() * A * S.asDiagonal();
-  const Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt(scaled);
-  const Eigen::VectorXd D = ldlt.vectorD();
-  const Eigen::VectorXd y =
-      ldlt.matrixL().solve(ldlt.transpositionsP() * S.cwiseProduct(b));
-  const Eigen::MatrixXd PtL =
-      ldlt.transpositionsP().transpose() * Eigen::MatrixXd(ldlt.matrixL());
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(p, p);
-  double explained = 0;
-  for (int i = 0; i < p; ++i) {
-    if (!(D[i] > 1e-14)) continue;
-    const double d = std::sqrt(D[i]);
-    residuals[i] = y[i] / d;
-    explained += residuals[i] * residuals[i];
-    R.row(i) = d * PtL.col(i).transpose().cwiseQuotient(S.transpose());
-  }
-  residuals[p] = std::sqrt(std::max(0.0, c - explained));
-  if (!jacobians) return;
-  double* jt = k > 0 ? jacobians[0] : nullptr;
-  double* jl = nl > 0 ? jacobians[k > 0 ? 1 : 0] : nullptr;
-  for (int i = 0; i <= p; ++i) {
-    for (int q = 0; q < p; ++q) {
-      const double v = i < p ? R(i, q) : 0.0;
-      if (q < k) {
-        if (jt) jt[i * k + q] = v;
-      } else if (jl) {
-        jl[i * nl + q - k] = v;
-      }
-    }
-  }
 }
 
 }  // namespace flightid

@@ -62,12 +62,7 @@
 namespace flightid {
 
 // What the segments of a filter-error fit share.
-struct FilterShared {
-  const CompiledModel* model = nullptr;
-  std::vector<int> outputs;          // model output index per fitted output
-  std::vector<int> free_parameters;  // model parameter index per shared unknown
-  std::vector<double> parameter_values;  // all model parameters
-  InputInterpolation interpolation = InputInterpolation::kLinear;
+struct FilterShared : SharedModel {
   // The process-noise terms. Term t enters the state noise_states[t]
   // (x_i' = f_i + F_t w_t, F_t in (state unit)/sqrt(s)), or, when that is -1,
   // the input noise_inputs[t] (u_j + F_t w_t: x' = f + (df/du_j) F_t w_t,
@@ -184,28 +179,14 @@ class CompressedFilterCost : public ceres::CostFunction {
   struct Sums {
     bool valid = false;
     std::vector<double> shared, local;
-    Eigen::MatrixXd A;
-    Eigen::VectorXd b;
-    double c = 0;
+    std::vector<Eigen::MatrixXd> A;  // one group (NormalSums)
+    std::vector<Eigen::VectorXd> b;
+    std::vector<double> c;
   };
   bool Accumulate(const double* shared, const double* local) const;
 
   const FilterSegmentCost* cost_;
   mutable Sums sums_;
 };
-
-// The square-root information residuals of a least-squares term with normal
-// sums A = J^T J (lower triangle used), b = J^T r, c = r^T r on p = k + nl
-// unknowns: residuals[0, p] = [R^-T b ; sqrt(c - |R^-T b|^2)], and when
-// `jacobians` is given their Jacobian [R ; 0] into the blocks [k] and [nl]
-// (either may be absent). R from a pivoted LDL^T of the unit-diagonal scaled
-// A, so a singular direction (an unidentifiable parameter) gets a zero row.
-void SquareRootInformationResiduals(const Eigen::MatrixXd& A,
-                                    const Eigen::VectorXd& b,
-                                    double c,
-                                    int k,
-                                    int nl,
-                                    double* residuals,
-                                    double** jacobians);
 
 }  // namespace flightid

@@ -103,6 +103,7 @@ bool SegmentCost::WeightedResiduals(const double* theta,
                       }) >= 0) {
     return false;
   }
+  const RowWeights w = weighted ? row_weights(true) : RowWeights{};
   for (int k = 0; k < segment_->samples(); ++k) {
     for (int j = 0; j < ny; ++j) {
       double& r = residuals[k * ny + j];
@@ -111,8 +112,7 @@ bool SegmentCost::WeightedResiduals(const double* theta,
           q < 0 ? segment_->measured(k, j)
                 : ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
                                 k, segment_->dt, theta[num_model_ + q]);
-      r = RowWeight(k * ny + j, weighted) *
-          (z - (r + bias[static_cast<size_t>(j)]));
+      r = w(k * ny + j, j) * (z - (r + bias[static_cast<size_t>(j)]));
     }
   }
   return true;
@@ -267,120 +267,16 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
                                SampleRows* rows) const {
-  // Jet widths in steps of two up to 12 (the SSE2 vector of the portable
-  // build holds two doubles: a wider Jet than needed is wasted work in every
-  // operation), then coarser.
-  const int total = num_unknowns();
-  if (total <= 4) return EvaluateWithJets<4>(theta, local, rows);
-  if (total <= 6) return EvaluateWithJets<6>(theta, local, rows);
-  if (total <= 8) return EvaluateWithJets<8>(theta, local, rows);
-  if (total <= 10) return EvaluateWithJets<10>(theta, local, rows);
-  if (total <= 12) return EvaluateWithJets<12>(theta, local, rows);
-  if (total <= 16) return EvaluateWithJets<16>(theta, local, rows);
-  if (total <= 24) return EvaluateWithJets<24>(theta, local, rows);
-  return EvaluateWithJets<32>(theta, local, rows);
+  return WithJetWidth(num_unknowns(), [&](auto width) {
+    return EvaluateWithJets<decltype(width)::value>(theta, local, rows);
+  });
 }
-
-double SegmentCost::RowWeight(int row, bool weighted) const {
-  if (!weighted) return 1.0;
-  const int ny = static_cast<int>(shared_->outputs.size());
-  return OutputWeight(row % ny) * SampleWeight(row);
-}
-
-namespace {
-
-// Weighted rows into Ceres' blocks [shared] and [local] (either may be null:
-// a constant block), or with `combined` into one row-major matrix on all the
-// unknowns.
-class WeightedRows : public SampleRows {
- public:
-  WeightedRows(const SegmentCost& cost,
-               int ny,
-               int shared,
-               double* residuals,
-               double* shared_block,
-               double* local_block,
-               bool combined)
-      : cost_(cost),
-        ny_(ny),
-        shared_(combined ? cost.num_unknowns() : shared),
-        local_(cost.num_unknowns() - shared_),
-        residuals_(residuals),
-        shared_block_(shared_block),
-        local_block_(local_block) {}
-
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const size_t row = static_cast<size_t>(k * ny_ + j);
-      const double w = cost_.RowWeight(static_cast<int>(row), true);
-      if (residuals) residuals_[row] = w * residuals[j];
-      const double* g = derivatives + j * width;
-      for (int c = c0; c < c1; ++c) {
-        if (c < shared_) {
-          if (shared_block_)
-            shared_block_[row * static_cast<size_t>(shared_) +
-                          static_cast<size_t>(c)] = w * g[c - c0];
-        } else if (local_block_) {
-          local_block_[row * static_cast<size_t>(local_) +
-                       static_cast<size_t>(c - shared_)] = w * g[c - c0];
-        }
-      }
-    }
-  }
-
- private:
-  const SegmentCost& cost_;
-  const int ny_;
-  const int shared_, local_;
-  double* residuals_;
-  double* shared_block_;
-  double* local_block_;
-};
-
-// Weighted rows into one column per output and unknown.
-class WeightedColumnRows : public SampleRows {
- public:
-  WeightedColumnRows(const SegmentCost& cost, SegmentCost::Columns* columns)
-      : cost_(cost), ny_(cost.num_outputs()), columns_(*columns) {
-    columns_.assign(static_cast<size_t>(ny_),
-                    std::vector<std::vector<double>>(
-                        static_cast<size_t>(cost.num_unknowns()),
-                        std::vector<double>(static_cast<size_t>(
-                            cost.num_residuals() / std::max(ny_, 1)))));
-  }
-
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double*,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const double w = cost_.RowWeight(k * ny_ + j, true);
-      for (int c = c0; c < c1; ++c) {
-        columns_[static_cast<size_t>(j)][static_cast<size_t>(c)]
-                [static_cast<size_t>(k)] = w * derivatives[j * width + c - c0];
-      }
-    }
-  }
-
- private:
-  const SegmentCost& cost_;
-  const int ny_;
-  SegmentCost::Columns& columns_;
-};
-
-}  // namespace
 
 bool SegmentCost::WeightedColumns(const double* theta,
                                   const double* local,
                                   Columns* columns) const {
-  WeightedColumnRows rows(*this, columns);
+  ColumnRows rows(num_outputs(), num_unknowns(), segment_samples(),
+                  row_weights(true), columns);
   return SimulateRows(theta, local, &rows);
 }
 
@@ -392,18 +288,9 @@ bool SegmentCost::Evaluate(double const* const* parameters,
   if (jacobians == nullptr)
     return WeightedResiduals(theta, local, residuals, true);
   const int nl = layout_.size();
-  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
-                    residuals, num_free_ > 0 ? jacobians[0] : nullptr,
-                    nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr, false);
-  return SimulateRows(theta, local, &rows);
-}
-
-bool SegmentCost::WeightedJacobian(const double* theta,
-                                   const double* local,
-                                   double* residuals,
-                                   double* jacobian) const {
-  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
-                    residuals, jacobian, nullptr, true);
+  BlockRows rows(num_outputs(), num_free_, nl, row_weights(true), residuals,
+                 num_free_ > 0 ? jacobians[0] : nullptr,
+                 nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr);
   return SimulateRows(theta, local, &rows);
 }
 

@@ -38,19 +38,25 @@
 #include <vector>
 
 #include "flightid/identify/channel_shift.h"
+#include "flightid/identify/cost_functions/sample_rows.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/identify/parameter_layout.h"
 #include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
 
-struct SharedProblem {
+// What the segments of a time-domain fit share about the model (output
+// error's SharedProblem, filter error's FilterShared).
+struct SharedModel {
   const CompiledModel* model = nullptr;
   std::vector<int> outputs;          // model output index per fitted output
   std::vector<int> free_parameters;  // model parameter index per shared unknown
   std::vector<double>
       parameter_values;  // all model parameters (fixed ones are used as is)
   InputInterpolation interpolation = InputInterpolation::kLinear;
+};
+
+struct SharedProblem : SharedModel {
   // The estimated shifts (Experiment::shifts): shared unknowns after the
   // free model parameters.
   std::vector<ChannelShift> shifts;
@@ -73,19 +79,6 @@ ShiftedInputs<T> InputsWithShifts(const Segment& segment,
   return ShiftedInputs<T>(segment.inputs, segment.dt, std::move(sources),
                           std::move(at));
 }
-
-// Receives the simulated rows of one sample k: the ny unweighted residuals
-// (first chunk only, else null) and d(residual)/d(unknown) for the unknown
-// columns [c0, c1), row-major ny x (c1 - c0).
-class SampleRows {
- public:
-  virtual ~SampleRows() = default;
-  virtual void Sample(int k,
-                      int c0,
-                      int c1,
-                      const double* residuals,
-                      const double* derivatives) = 0;
-};
 
 class SegmentCost : public ceres::CostFunction {
  public:
@@ -111,25 +104,19 @@ class SegmentCost : public ceres::CostFunction {
   void set_sample_weights(std::shared_ptr<const std::vector<double>> weights) {
     sample_weights_ = std::move(weights);
   }
-  // The factor of residual row k * ny + j: w_j times the row's robust weight.
-  double RowWeight(int row, bool weighted) const;
-  double SampleWeight(int row) const {
-    return sample_weights_ ? (*sample_weights_)[static_cast<size_t>(row)] : 1.0;
+  // The factors of the residual rows: w_j times the row's robust weight, or
+  // (without `output_weights`) the robust weight alone.
+  RowWeights row_weights(bool output_weights) const {
+    return {output_weights ? weights_.get() : nullptr, sample_weights_.get()};
   }
   double OutputWeight(int j) const {
     return weights_ ? (*weights_)[static_cast<size_t>(j)] : 1.0;
   }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
-  // The weighted residuals (num_residuals()) and their Jacobian on all the
-  // unknowns, [shared | local], row-major num_residuals() x num_unknowns().
-  bool WeightedJacobian(const double* theta,
-                        const double* local,
-                        double* residuals,
-                        double* jacobian) const;
   // The weighted Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = w d(residual of output j at sample k)/du_c.
-  using Columns = std::vector<std::vector<std::vector<double>>>;
+  using Columns = SensitivityColumns;
   bool WeightedColumns(const double* theta,
                        const double* local,
                        Columns* columns) const;

@@ -119,7 +119,12 @@ struct RelaxationResult {
   std::vector<RelaxationStep> history;
   Eigen::VectorXd noise_variance;
   double downweighted_fraction = 0.0;
+  std::vector<std::string> warnings;
 };
+// A summary of `method` with the relaxation's termination, message, counts,
+// history and R.
+FitSummary SummaryOfRelaxation(FitMethod method,
+                               const RelaxationResult& relaxation);
 // One relaxation pass: the solver settings (Gauss-Newton steps from the
 // start, the last pass's trust-region radius when that was smaller, loose
 // tolerances while the noise still moves), the radius it leaves for the next
@@ -129,6 +134,23 @@ ceres::Solver::Options RelaxationPassOptions(
     const ceres::Solver::Options& solver, double carried_radius, bool loose);
 double CarriedRadius(const ceres::Solver::Summary& s, double carried);
 RelaxationStep RelaxationStepOf(const ceres::Solver::Summary& s);
+// The verdict on a relaxation pass (solver summary `s`) after which the
+// determinant of the noise covariance (`determinant`: "det(R)", or "det(B)
+// of the innovations") changed by the relative `change`. Below
+// `convergence` on a loose pass, one tight pass is to confirm it
+// (kConfirm); on a tight one the relaxation has converged (kConverged, with
+// its termination and message); else kNext, and on the `last` pass the
+// termination and message of a relaxation that did not settle.
+enum class PassVerdict { kNext, kConfirm, kConverged };
+PassVerdict JudgeRelaxationPass(double change,
+                                bool loose,
+                                bool last,
+                                int relaxations,
+                                double convergence,
+                                const ceres::Solver::Summary& s,
+                                const std::string& determinant,
+                                FitTermination* termination,
+                                std::string* message);
 
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options);
@@ -155,6 +177,12 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
 // The fitted outputs and the inputs of `e`, names and display units, appended
 // to `summary`.
 void SetSignalNames(const Experiment& e, FitSummary* summary);
+// The model outputs, the data's measured outputs minus the `residuals` (or
+// the filter's innovations; samples x fitted outputs per segment), as the
+// summary's segment time histories, and their fit metrics.
+void SetModelOutputs(const Experiment& data,
+                     const std::vector<Eigen::MatrixXd>& residuals,
+                     FitSummary* summary);
 // Whether an estimate lies on its bound (to 1e-9 of max(1, |value|)).
 bool IsAtBound(const EstimatedParameter& estimate);
 // The covariance, standard errors (Cramer-Rao; colored-residual where
@@ -190,6 +218,10 @@ struct SegmentJacobian {
   // ColoredResidualMiddle
   std::vector<std::vector<std::vector<double>>> columns;
 };
+// The block of a segment with nl unknowns of its own after the k shared ones:
+// its columns are [0, k) and [*column, *column + nl) of the covariance order
+// [shared | local[0] | local[1] | ...]; *column moves past them.
+SegmentJacobian SegmentBlock(int k, int nl, int* column);
 
 // F += J^T J of the segment's columns (`samples` rows per output), on its
 // global columns.
@@ -209,5 +241,15 @@ Eigen::MatrixXd ColoredResidualMiddle(
     const std::vector<double>& weights,             // per output
     Eigen::Index p,
     Eigen::Index max_lag);
+
+// The Cramer-Rao bounds of the information matrix F (AnalyzeInformation:
+// rank-revealing, with the unidentifiable unknowns named) and, for lags > 0,
+// their colored-residual correction F^-1 M F^-1 (ColoredResidualMiddle, which
+// consumes the blocks' columns), else NaN.
+Uncertainty UncertaintyOf(const Eigen::MatrixXd& F,
+                          std::vector<SegmentJacobian>* blocks,
+                          const std::vector<Eigen::MatrixXd>& residuals,
+                          const std::vector<double>& weights,
+                          int lags);
 
 }  // namespace flightid::internal

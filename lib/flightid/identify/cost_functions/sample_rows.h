@@ -1,0 +1,217 @@
+// Where the sensitivities of a time-domain cost go, sample by sample.
+//
+// Output error (segment_cost.h) and filter error (filter_cost.h) both run a
+// simulation, or a filter, in ceres::Jet and produce, at each sample k, the ny
+// residuals r_k and their derivatives on the unknowns. What is made of those
+// rows is the same for both and lives here:
+//   - BlockRows: the rows into Ceres' residual and Jacobian blocks (the plain
+//     least-squares form);
+//   - ColumnRows: the Jacobian by output and unknown (the per-output
+//     information matrices of the Cramer-Rao bounds);
+//   - NormalSums: A = sum g g^T, b = sum g r, c = sum r^2, accumulated in
+//     blocks of samples by rank-k updates (the square-root information form,
+//     Bierman 1977, ch. 5; Maine & Iliff's data compression), never the
+//     m x p Jacobian;
+//   - SquareRootInformationResiduals: the p + 1 residuals [R^-T b ; |r_perp|]
+//     with Jacobian [R ; 0] that give Levenberg-Marquardt the steps of the m
+//     original rows (segment_cost.h has the algebra).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+namespace flightid {
+
+// Receives the simulated rows of one sample k: the ny unweighted residuals
+// (first chunk only, else null) and d(residual)/d(unknown) for the unknown
+// columns [c0, c1), row-major ny x (c1 - c0).
+class SampleRows {
+ public:
+  virtual ~SampleRows() = default;
+  virtual void Sample(int k,
+                      int c0,
+                      int c1,
+                      const double* residuals,
+                      const double* derivatives) = 0;
+};
+
+// The factor on residual row k * ny + j: w_j (per output) times s_row (per
+// row: the robust IRLS weights); an absent vector is all ones.
+struct RowWeights {
+  const std::vector<double>* output = nullptr;
+  const std::vector<double>* row = nullptr;
+
+  double operator()(int row_index, int j) const {
+    return (output ? (*output)[static_cast<size_t>(j)] : 1.0) *
+           (row ? (*row)[static_cast<size_t>(row_index)] : 1.0);
+  }
+};
+
+// The Jacobian by output and unknown: columns[j][c][k] = d r_j,k / du_c.
+using SensitivityColumns = std::vector<std::vector<std::vector<double>>>;
+
+// Weighted rows into Ceres' blocks [shared] (the first `shared` unknowns) and
+// [local] (the rest), either of which may be null (a constant block). With
+// shared = every unknown, one row-major matrix on all of them.
+class BlockRows : public SampleRows {
+ public:
+  BlockRows(int ny,
+            int shared,
+            int local,
+            RowWeights weights,
+            double* residuals,
+            double* shared_block,
+            double* local_block)
+      : ny_(ny),
+        shared_(shared),
+        local_(local),
+        weights_(weights),
+        residuals_(residuals),
+        shared_block_(shared_block),
+        local_block_(local_block) {}
+
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double* residuals,
+              const double* derivatives) override;
+
+ private:
+  const int ny_, shared_, local_;
+  const RowWeights weights_;
+  double* residuals_;
+  double* shared_block_;
+  double* local_block_;
+};
+
+// Weighted rows into SensitivityColumns (ny x unknowns x samples).
+class ColumnRows : public SampleRows {
+ public:
+  ColumnRows(int ny,
+             int unknowns,
+             int samples,
+             RowWeights weights,
+             SensitivityColumns* columns);
+
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double* residuals,
+              const double* derivatives) override;
+
+ private:
+  const int ny_;
+  const RowWeights weights_;
+  SensitivityColumns& columns_;
+};
+
+// The normal sums of the weighted rows, per fitted output (`per_output`: the
+// output weights are applied later, so one accumulation serves several
+// relaxation passes) or of all outputs together: A_g = sum g g^T (lower
+// triangle), b_g = sum g r, c_g = sum r^2. The rows of up to kBlock samples
+// are gathered and added by one rank-k update (a BLAS-3 product instead of
+// one outer product per row). Every Sample() must carry all p columns (one
+// chunk: AccumulateRows takes care of larger problems); call Flush() after
+// the last one.
+class NormalSums : public SampleRows {
+ public:
+  static constexpr int kBlock = 64;
+
+  NormalSums(int ny,
+             int p,
+             int samples,
+             bool per_output,
+             RowWeights weights,
+             std::vector<Eigen::MatrixXd>* A,
+             std::vector<Eigen::VectorXd>* b,
+             std::vector<double>* c);
+
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double* residuals,
+              const double* derivatives) override;
+  void Flush();
+
+ private:
+  const int ny_;
+  const bool per_output_;
+  const RowWeights weights_;
+  std::vector<Eigen::MatrixXd>& A_;
+  std::vector<Eigen::VectorXd>& b_;
+  std::vector<double>& c_;
+  std::vector<Eigen::MatrixXd> G_;  // p x (block columns) per group
+  std::vector<Eigen::VectorXd> r_;
+  int filled_ = 0;  // samples since the last Flush
+  int block_ = kBlock;
+};
+
+// Feeds `sums` every sample of `simulate_rows(SampleRows*)` (a cost's
+// SimulateRows on m residual rows of ny outputs and p unknowns). Past 32
+// unknowns the simulation comes in chunks of columns (one Jet each), so the
+// rows are formed whole first, the one case that stores them.
+template <typename SimulateRows>
+bool AccumulateRows(
+    int ny, int p, int m, SimulateRows&& simulate_rows, NormalSums* sums) {
+  if (p <= 32) {
+    if (!simulate_rows(static_cast<SampleRows*>(sums))) return false;
+  } else {
+    std::vector<double> r(static_cast<size_t>(m)),
+        J(static_cast<size_t>(m) * static_cast<size_t>(p));
+    BlockRows rows(ny, p, 0, RowWeights{}, r.data(), J.data(), nullptr);
+    if (!simulate_rows(static_cast<SampleRows*>(&rows))) return false;
+    for (int k = 0; k < m / ny; ++k)
+      sums->Sample(k, 0, p, r.data() + k * ny,
+                   J.data() + static_cast<size_t>(k) * static_cast<size_t>(ny) *
+                                  static_cast<size_t>(p));
+  }
+  sums->Flush();
+  return true;
+}
+
+// The square-root information residuals of a least-squares term with normal
+// sums A = J^T J (lower triangle used), b = J^T r, c = r^T r on p = k + nl
+// unknowns: residuals[0, p] = [R^-T b ; sqrt(c - |R^-T b|^2)], and when
+// `jacobians` is given their Jacobian [R ; 0] into the blocks [k] and [nl]
+// (either may be absent). R from a pivoted LDL^T of the unit-diagonal scaled
+// A, so a singular direction (an unidentifiable parameter) gets a zero row.
+void SquareRootInformationResiduals(const Eigen::MatrixXd& A,
+                                    const Eigen::VectorXd& b,
+                                    double c,
+                                    int k,
+                                    int nl,
+                                    double* residuals,
+                                    double** jacobians);
+
+// The Jet width of a cost's sensitivities: f(std::integral_constant<int, N>)
+// for the smallest compiled N that holds `unknowns`, in steps of two up to 12
+// (the SSE2 vector of the portable build holds two doubles: a wider Jet than
+// needed is wasted work in every operation), then coarser; past 32 unknowns,
+// 32 (the columns in chunks, one simulation each).
+template <typename F>
+bool WithJetWidth(int unknowns, F&& f) {
+  if (unknowns <= 4) return f(std::integral_constant<int, 4>{});
+  if (unknowns <= 6) return f(std::integral_constant<int, 6>{});
+  if (unknowns <= 8) return f(std::integral_constant<int, 8>{});
+  if (unknowns <= 10) return f(std::integral_constant<int, 10>{});
+  if (unknowns <= 12) return f(std::integral_constant<int, 12>{});
+  if (unknowns <= 16) return f(std::integral_constant<int, 16>{});
+  if (unknowns <= 24) return f(std::integral_constant<int, 24>{});
+  return f(std::integral_constant<int, 32>{});
+}
+
+// The cost alone as the first of a compressed term's residuals: |r| from the
+// m residuals that `residuals_of(double*)` fills (one run with doubles).
+template <typename ResidualsOf>
+bool NormOfResiduals(int m, ResidualsOf&& residuals_of, double* residual) {
+  std::vector<double> r(static_cast<size_t>(m));
+  if (!residuals_of(r.data())) return false;
+  double c = 0;
+  for (double v : r) c += v * v;
+  residual[0] = std::sqrt(c);
+  return std::isfinite(c);
+}
+
+}  // namespace flightid
