@@ -2,7 +2,8 @@
 #   make demo   install missing Debian packages, configure, build, run the main job
 #   make test   the same set-up, then the whole test suite (ctest), in the Release build and
 #               again under AddressSanitizer + UndefinedBehaviorSanitizer (make sanitize)
-#   make fuzz   each libFuzzer target for FUZZ_SECONDS (clang), seeded from tests/fuzz/corpus;
+#   make fuzz   each libFuzzer target for FUZZ_SECONDS (clang), JOBS at a time, seeded from
+#               tests/fuzz/corpus;
 #               .ci/run runs it after make test
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
@@ -69,13 +70,7 @@ fuzz:
 	    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > /dev/null; \
 	fi
 	@cmake --build build-fuzz -j $(JOBS) --target flight_log_fuzzer expression_fuzzer model_file_fuzzer ulog_fuzzer
-	@for f in flight_log expression model_file ulog; do mkdir -p build-fuzz/corpus/$$f; \
-	  build-fuzz/tests/fuzz/$${f}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
-	    build-fuzz/corpus/$$f tests/fuzz/corpus/$$f > build-fuzz/$$f.log 2>&1; status=$$?; \
-	  echo "$$f: $$(grep -E '^Done|DONE' build-fuzz/$$f.log | tail -1)"; \
-	  if [ $$status -ne 0 ]; then tail -40 build-fuzz/$$f.log; \
-	    echo "fuzzer $$f failed: the input is the crash-* file above; add it to tests/fuzz/corpus/$$f"; \
-	    exit 1; fi; done
+	@bash cmake/run_fuzzers.sh $(FUZZ_SECONDS) $(JOBS) flight_log expression model_file ulog
 
 clean:
 	rm -rf $(BUILD_DIR) $(SANITIZE_DIR) build-fuzz
