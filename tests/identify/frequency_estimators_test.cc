@@ -172,14 +172,14 @@ TEST(FrequencyEstimators, AttasWithinThreeSigmaOfThePublishedEstimates) {
 // The data's responses against the model (printed): the fit's simulated
 // outputs go through the same windows as the measured ones, so the 95 %
 // confidence circles are centred on the model's estimate, which carries the
-// estimator's bias (up to 2-3 dB at 0.05-0.3 Hz on this 40 s record, also
-// printed). Measured: 96-100 % of the coherent frequencies of alpha, q,
-// theta and az/de inside (before, about G(jw) with a 2 eps box, 16-42 %).
-// Not asserted: the 100 log-spaced frequencies are correlated over the
-// windows' resolution (0.3 Hz for the 5 s window), so there are only a few
-// independent trials in 0.05-1.5 Hz and no binomial tolerance; the level of
-// the circle is checked on 600 independent trials in
-// tests/frequency/spectral_estimates_test.cc. Asserted: the model's
+// estimator's bias (up to 2-6 dB on this 40 s record, also
+// printed). Measured: 96-100 % of the informative frequencies of the five
+// pairs inside. Not asserted here: the 100 log-spaced frequencies are
+// correlated over the windows' resolution; the count is asserted against a
+// binomial bound on nearly independent frequencies in
+// tests/pipeline/frequency_response_pipeline_test.cc (the level of the
+// circle on 600 independent trials in
+// tests/frequency/spectral_estimates_test.cc). Asserted: the model's
 // estimate is there for every pair, and its bias is finite.
 TEST(FrequencyEstimators, PipelineFitAndReportWithBodePlots) {
   const Experiment e =
@@ -200,7 +200,7 @@ TEST(FrequencyEstimators, PipelineFitAndReportWithBodePlots) {
   fr.min_frequency_hz = 0.05;
   fr.max_frequency_hz = kMultisine.f1;
   const FrequencyResponseSummary r =
-      EstimateFrequencyResponses(ResponseData::Of(fit), fr, &fitted);
+      EstimateFrequencyResponses(ResponseData::Of(fit), fr, fitted);
   std::printf("%s", r.FormatText().c_str());
   ASSERT_NE(r.Find("q", "de"), nullptr);
   for (const PairFrequencyResponse& p : r.pairs) {

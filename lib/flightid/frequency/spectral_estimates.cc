@@ -353,6 +353,7 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
   e.frequency_response.resize(M, q);
   e.multiple_coherence.resize(M);
   e.partial_coherence.resize(M, q);
+  e.conditioned_input_autospectrum.resize(M, q);
   e.ordinary_coherence.resize(M, q);
   e.magnitude_random_error.resize(M, q);
   e.phase_random_error_deg.resize(M, q);
@@ -403,6 +404,7 @@ ConditionedSpectralEstimate EstimateConditionedFrequencyResponses(
       }
       const double partial = std::norm(g_iy) / (g_ii.real() * g_yy.real());
       e.partial_coherence(m, i) = partial;
+      e.conditioned_input_autospectrum(m, i) = g_ii.real();
       e.magnitude_random_error(m, i) = RandomError(partial, dof);
       e.phase_random_error_deg(m, i) =
           e.magnitude_random_error(m, i) * 180.0 / M_PI;

@@ -156,7 +156,10 @@ struct ConditionedSpectralEstimate {
   Eigen::MatrixXcd frequency_response;           // frequency x input, H_a
   Eigen::VectorXd multiple_coherence;            // gamma^2_{y:x}
   Eigen::MatrixXd partial_coherence;             // frequency x input
-  Eigen::MatrixXd ordinary_coherence;            // frequency x input
+  // frequency x input: G_aa.r, input a's autospectrum conditioned on the
+  // others (its part the other inputs do not explain).
+  Eigen::MatrixXd conditioned_input_autospectrum;
+  Eigen::MatrixXd ordinary_coherence;      // frequency x input
   Eigen::MatrixXd magnitude_random_error;  // frequency x input, eps(|H_a|)
   Eigen::MatrixXd phase_random_error_deg;  // frequency x input
   Eigen::MatrixXd confidence_radius;       // frequency x input, 95 %

@@ -296,6 +296,18 @@ FitSummary FitExperiment(const Experiment& e,
   return summary;
 }
 
+SegmentTimeHistory TimeHistoryOf(const Segment& seg) {
+  SegmentTimeHistory h;
+  h.name = seg.name;
+  h.file = seg.file;
+  h.dt = seg.dt;
+  h.time = seg.time;
+  h.inputs = seg.inputs;
+  h.measured = seg.measured;
+  h.initial_state = seg.initial_state;
+  return h;
+}
+
 void AttachProvenance(const Experiment& experiment, FitSummary* s) {
   FLIGHTID_CHECK(s->segments.size() == experiment.segments.size());
   // The data as the fit saw them: channels with an estimated shift shifted
@@ -319,13 +331,9 @@ void AttachProvenance(const Experiment& experiment, FitSummary* s) {
   for (size_t g = 0; g < e.segments.size(); ++g) {
     const Segment& seg = e.segments[g];
     SegmentTimeHistory& h = s->segments[g];
-    h.name = seg.name;
-    h.file = seg.file;
-    h.dt = seg.dt;
-    h.time = seg.time;
-    h.inputs = seg.inputs;
-    h.measured = seg.measured;
-    h.initial_state = seg.initial_state;
+    Eigen::MatrixXd model = std::move(h.model);
+    h = TimeHistoryOf(seg);
+    h.model = std::move(model);
     for (const auto& est : s->estimates) {
       if (est.kind == ParameterKind::kInitialState && est.segment == seg.name &&
           est.index >= 0 && est.index < h.initial_state.size())

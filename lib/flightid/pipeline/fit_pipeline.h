@@ -44,4 +44,9 @@ FitSummary FitExperiment(const Experiment& experiment,
 // date (now, UTC) of a summary, from the experiment it was fitted to.
 void AttachProvenance(const Experiment& experiment, FitSummary* summary);
 
+// A segment's data as a fit records them (name, file, dt, time, inputs,
+// measured outputs, the initial state it starts from), without the model's
+// outputs.
+SegmentTimeHistory TimeHistoryOf(const Segment& segment);
+
 }  // namespace flightid

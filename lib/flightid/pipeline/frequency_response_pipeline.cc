@@ -11,7 +11,9 @@
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
 #include "flightid/frequency/transfer_function.h"
+#include "flightid/identify/prediction.h"
 #include "flightid/models/linearize.h"
+#include "flightid/pipeline/fit_pipeline.h"
 
 namespace flightid {
 
@@ -108,10 +110,53 @@ const PairFrequencyResponse* FrequencyResponseSummary::Find(
   return nullptr;
 }
 
+ComparedModel ComparedModelOf(const FittedModel& fitted) {
+  ComparedModel m;
+  m.model = fitted.model;
+  m.values = fitted.values;
+  m.point = OperatingPointOf(fitted);
+  m.description = fitted.model->definition().name + " at " +
+                  m.point.description + " (" + fitted.folder + ")";
+  return m;
+}
+
+ComparedModel ExperimentModelAt(const Experiment& e,
+                                const ParameterSet& parameters,
+                                const std::string& source,
+                                ResponseData* data) {
+  const PredictionSummary flown =
+      Predict(e, parameters, e.spec.fit.interpolation);
+  data->model_outputs = flown.model_outputs;
+  // A fit of the experiment's maneuvers at these values, without estimates:
+  // what OperatingPointOf flies the model through for a nonlinear model.
+  FittedModel f;
+  f.folder = e.spec.model_file + " " + source;  // for OperatingPointOf's errors
+  f.model = e.model;
+  for (const auto& p : e.model->definition().parameters) {
+    const int i = parameters.Find(p.name);
+    f.values.push_back(i >= 0 ? parameters[i].value : p.value);
+  }
+  f.fit.experiment = e.spec;
+  for (const Segment& s : e.segments)
+    f.fit.segments.push_back(TimeHistoryOf(s));
+  ComparedModel m = ComparedModelOf(f);
+  m.description = e.model->definition().name + " (" + e.spec.model_file + ") " +
+                  source + ", linearized at " + m.point.description;
+  return m;
+}
+
+FrequencyResponseSummary EstimateFrequencyResponses(
+    const ResponseData& data,
+    const FrequencyResponseOptions& options,
+    const FittedModel& model) {
+  const ComparedModel m = ComparedModelOf(model);
+  return EstimateFrequencyResponses(data, options, &m);
+}
+
 FrequencyResponseSummary EstimateFrequencyResponses(
     const ResponseData& d,
     const FrequencyResponseOptions& options,
-    const FittedModel* model) {
+    const ComparedModel* model) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("frequency response: " + why);
   const size_t S = d.inputs.size();
@@ -164,15 +209,33 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     throw InputError("frequency response: the band " +
                      FormatNumber("%.4g", f0) + " to " +
                      FormatNumber("%.4g", f1) + " Hz is empty");
-  const int M = options.frequencies;
+  // Log-spaced, or every 3/T_w from f0 (nearly independent estimates).
+  const double step_hz = 3.0 / windows.back();
+  const int M = options.resolution_spaced
+                    ? 1 + static_cast<int>(std::floor((f1 - f0) / step_hz))
+                    : options.frequencies;
   Eigen::VectorXd w(M);
-  for (int m = 0; m < M; ++m)
-    w[m] = 2 * M_PI * f0 * std::pow(f1 / f0, m / static_cast<double>(M - 1));
+  for (int m = 0; m < M; ++m) {
+    w[m] = 2 * M_PI *
+           (options.resolution_spaced ? f0 + m * step_hz
+                                      : f0 * std::pow(f1 / f0, m / (M - 1.0)));
+  }
   out.frequencies_rad_per_s = w;
+  out.resolution_spaced = options.resolution_spaced;
+  out.coherence_threshold = options.coherence_threshold;
+  if (options.resolution_spaced)
+    out.notes.push_back(
+        std::to_string(M) + " frequencies every " +
+        FormatNumber("%.4g", step_hz) + " Hz (3/T of the " +
+        FormatNumber("%.4g", windows.back()) +
+        " s window: nearly independent estimates, so the count within the "
+        "95 % band is binomial)");
   SpectralOptions spectral;
   spectral.overlap_fraction = options.overlap_fraction;
+  // A window is used in a maneuver that holds two segments of it at least
+  // (one segment has coherence 1 and no confidence region).
   auto fits = [&](size_t g, double L) {
-    return L <=
+    return L * (2.0 - options.overlap_fraction) <=
            static_cast<double>(d.inputs[g].rows() - 1) * d.sample_periods_s[g] +
                1e-9;
   };
@@ -180,10 +243,13 @@ FrequencyResponseSummary EstimateFrequencyResponses(
     bool any = false;
     for (size_t g = 0; g < S; ++g) any = any || fits(g, L);
     if (!any)
-      throw InputError("frequency response: the window of " +
-                       FormatNumber("%.4g", L) +
-                       " s is longer than every maneuver (the shortest is " +
-                       FormatNumber("%.4g", shortest) + " s)");
+      throw InputError(
+          "frequency response: the window of " + FormatNumber("%.4g", L) +
+          " s does not fit twice in any maneuver (two segments overlapping " +
+          FormatNumber("%.0f", 100 * options.overlap_fraction) + " % need " +
+          FormatNumber("%.4g", L * (2.0 - options.overlap_fraction)) +
+          " s; the shortest maneuver is " + FormatNumber("%.4g", shortest) +
+          " s): give shorter --windows");
   }
   // Correlated inputs?
   bool correlated = false;
@@ -253,6 +319,7 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         p.coherence = c.coherence;
         p.magnitude_random_error = c.magnitude_random_error;
         p.confidence_radius = c.confidence_radius;
+        p.input_autospectrum = c.input_autospectrum;
         p.model_estimate = c.reference_response;
         out.pairs.push_back(std::move(p));
       }
@@ -272,6 +339,7 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       p.coherence = Eigen::VectorXd::Constant(M, kNaN);
       p.magnitude_random_error = Eigen::VectorXd::Constant(M, INFINITY);
       p.confidence_radius = Eigen::VectorXd::Constant(M, INFINITY);
+      p.input_autospectrum = Eigen::VectorXd::Constant(M, kNaN);
       if (reference)
         p.model_estimate = Eigen::VectorXcd::Constant(M, Complex(kNaN, kNaN));
     }
@@ -303,6 +371,7 @@ FrequencyResponseSummary EstimateFrequencyResponses(
               p.response[m] = e.frequency_response(m, i);
               p.coherence[m] = e.partial_coherence(m, i);
               p.confidence_radius[m] = e.confidence_radius(m, i);
+              p.input_autospectrum[m] = e.conditioned_input_autospectrum(m, i);
               if (reference) p.model_estimate[m] = e.reference_response(m, i);
             }
           }
@@ -341,24 +410,50 @@ FrequencyResponseSummary EstimateFrequencyResponses(
   }
   // The identified model.
   if (model) {
-    const OperatingPoint point = OperatingPointOf(*model);
+    const OperatingPoint& point = model->point;
     const StateSpaceModel ss =
         LinearizeModel(*model->model, model->values, point.x, point.u);
-    out.model_description = model->model->definition().name + " at " +
-                            point.description + " (" + model->folder + ")";
+    out.model_description = model->description;
     std::vector<Eigen::MatrixXcd> G;
     for (Eigen::Index m = 0; m < M; ++m)
       G.push_back(FrequencyResponse(ss, w[m]));
+    // The residual's density 2 sigma^2 dt per output, over the maneuvers.
+    std::vector<double> noise_density(d.output_names.size(), kNaN);
+    for (size_t o = 0; reference && o < d.output_names.size(); ++o) {
+      double sum = 0, count = 0;
+      for (size_t g = 0; g < S; ++g) {
+        const Eigen::VectorXd r =
+            d.outputs[g].col(static_cast<Eigen::Index>(o)) -
+            d.model_outputs[g].col(static_cast<Eigen::Index>(o));
+        const double mean = r.mean();
+        sum += 2.0 * (r.array() - mean).square().sum() * d.sample_periods_s[g];
+        count += static_cast<double>(r.size());
+      }
+      noise_density[o] = sum / count;
+    }
     for (auto& p : out.pairs) {
       const int yo = model->model->FindOutput(p.output),
                 ui = model->model->FindInput(p.input);
       if (yo < 0 || ui < 0) continue;
+      const auto oi = static_cast<size_t>(
+          std::find(d.output_names.begin(), d.output_names.end(), p.output) -
+          d.output_names.begin());
       p.model_response.resize(M);
+      if (p.model_estimate.size()) p.expected_coherence.resize(M);
       int coherent = 0, within = 0;
       double bias_db = 0, bias_deg = 0;
       for (Eigen::Index m = 0; m < M; ++m) {
         p.model_response[m] = G[static_cast<size_t>(m)](yo, ui);
-        if (!(p.coherence[m] >= options.coherence_threshold)) continue;
+        double screen = p.coherence[m];
+        if (p.model_estimate.size()) {
+          const double signal =
+              std::norm(p.model_estimate[m]) * p.input_autospectrum[m];
+          p.expected_coherence[m] = signal / (signal + noise_density[oi]);
+          screen = p.expected_coherence[m];
+        }
+        if (!(screen >= options.coherence_threshold) ||
+            !std::isfinite(p.confidence_radius[m]))
+          continue;
         // The centre: the model's outputs through the same estimator where
         // they are there (the estimator's bias cancels), else G(jw).
         const Complex centre =
@@ -374,6 +469,7 @@ FrequencyResponseSummary EstimateFrequencyResponses(
         }
       }
       p.coherent_frequencies = coherent;
+      p.within_frequencies = within;
       p.model_within_band =
           coherent > 0 ? static_cast<double>(within) / coherent : kNaN;
       p.estimator_bias_db = p.model_estimate.size() ? bias_db : kNaN;

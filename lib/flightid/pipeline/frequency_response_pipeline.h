@@ -18,8 +18,10 @@
 // coherence_threshold (0.6, Tischler & Remple's guideline) are listed as a
 // warning, per pair.
 //
-// Against an identified model (a fit's folder): its transfer functions G(jw)
-// at its operating point (flightid/pipeline/fitted_model.h), and per pair the
+// Against a model (a fit's folder, or an experiment's model at given values:
+// its file values, a fit's estimates, the truth of a simulation): its transfer
+// functions G(jw) at its operating point (flightid/pipeline/fitted_model.h),
+// and per pair the
 // fraction of the coherent frequencies where the data's estimate lies within
 // its 95 % confidence circle (flightid/frequency/spectral_estimates.h:
 // Goodman's F(2, 2(n - q)) region from the coherence and the averages; a box
@@ -34,9 +36,48 @@
 // so on records whose errors are mostly leakage (simulated, nearly noise-free
 // flights) the circle is wider than the measurement noise alone would make it
 // and the fraction within exceeds 95 %.
+//
+// Which frequencies are checked: those where the model says the data are
+// informative, the expected coherence
+//   gamma_e^2 = S / (S + G_nn),  S = |H_model|^2 G_xx (G_xx conditioned on
+//   the other inputs where the responses are), G_nn = 2 sigma^2 dt,
+// sigma^2 the variance of the output's residual (measured - model) over the
+// maneuvers (white noise of variance sigma^2 sampled every dt has the
+// one-sided density 2 sigma^2 dt), at least coherence_threshold. Screening by
+// the data's own coherence instead would select on the noise the circle is
+// about: Goodman's region holds 95 % of all estimates, but at a frequency
+// where the input explains little of the output the data's coherence exceeds
+// 0.6 only when the noise happens to line up with the input, and then the
+// estimate is outside the circle (with n = 4 independent averages and no
+// signal, the estimated gamma^2 has the Beta(1, n - 1) distribution,
+// P(gamma^2 > 0.6) = 0.4^3 = 6.4 %, and each estimate with gamma^2 above
+// about 0.66 lies outside its circle; Bendat & Piersol, "Random Data", 4th
+// ed., Wiley 2010, ch. 9): measured on the lateral doublets with one 15 s
+// window, 0 of 2 and 0 of 1 inside for ay/da and phi/dr about the true
+// model. S and sigma^2 do not depend on the noise at that frequency (sigma^2
+// averages it over the whole record). A window is used only in a maneuver
+// that holds two of its segments (a single segment has coherence 1 and no
+// confidence region), and frequencies with an infinite circle are not
+// counted.
+//
+// The log-spaced frequencies are correlated over the windows' resolution, so
+// the fraction within is not a count of independent trials. With
+// resolution_spaced the frequencies are linearly spaced by 3/T_w, T_w the
+// shortest window: the Fourier coefficients of white noise through a Hann
+// window of length T_w are correlated as the transform of w^2 = 3/8 -
+// cos(2 pi t/T_w)/2 + cos(4 pi t/T_w)/8, i.e. -2/3 one bin (1/T_w) apart, 1/6
+// two bins apart and 0 from three bins on (the Hann window's kernel: Harris,
+// "On the use of windows for harmonic analysis with the discrete Fourier
+// transform", Proc. IEEE 66(1), 1978, 51-83); the longer windows, whose
+// lengths are whole multiples of T_w by default, are then a whole number >=
+// 3 of their bins apart too. Given the inputs, the checks at these
+// frequencies are then independent trials, and the number within is
+// Bin(n, 0.95) for a correct model (or more, the circle being wider where
+// leakage counts as noise): a count that can be tested.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +105,10 @@ struct FrequencyResponseOptions {
   // Inputs whose mutual coherence exceeds this are treated as correlated.
   double input_coherence_threshold = 0.3;
   std::optional<EquivalentSystemRequest> equivalent;
+  // The frequencies linearly spaced from the band's lower end by 3/T_w of the
+  // shortest window (nearly independent estimates) instead of `frequencies`
+  // log-spaced ones.
+  bool resolution_spaced = false;
 
   bool IsValid(std::string* why) const;
 };
@@ -77,6 +122,9 @@ struct PairFrequencyResponse {
   Eigen::VectorXd magnitude_random_error;  // eps, a fraction of |H|
   // The radius of the 95 % confidence circle of H, a fraction of |H|.
   Eigen::VectorXd confidence_radius;
+  // G_xx, the input's one-sided autospectrum ((input unit)^2/Hz),
+  // conditioned on the other inputs where the responses are.
+  Eigen::VectorXd input_autospectrum;
   std::vector<LowCoherenceBand> low_coherence;
   // The identified model's G(jw) for this pair (empty without a model), and
   // the fraction of the coherent frequencies within the 95 % band (NaN when
@@ -87,8 +135,13 @@ struct PairFrequencyResponse {
   // G(jw) over the coherent frequencies: the estimator's bias (NaN without).
   Eigen::VectorXcd model_estimate;
   double estimator_bias_db = 0.0, estimator_bias_deg = 0.0;
+  // With the model's outputs: gamma_e^2 (above), the frequencies checked
+  // being those where it is at least the threshold (else, without them, the
+  // data's coherence).
+  Eigen::VectorXd expected_coherence;
   double model_within_band = 0.0;
   int coherent_frequencies = 0;
+  int within_frequencies = 0;  // of the coherent ones
 
   Eigen::VectorXd MagnitudeDb() const;
   Eigen::VectorXd PhaseDeg() const;  // unwrapped
@@ -101,7 +154,11 @@ struct FrequencyResponseSummary {
   std::vector<PairFrequencyResponse> pairs;
   std::optional<EquivalentSystemFit> equivalent;
   std::vector<std::string> notes, warnings;
-  std::string model_description;  // the model compared, if any
+  // The model compared, if any: "<model name> at <operating point> (<model
+  // file> at its file values | with the estimates of DIR | ...)".
+  std::string model_description;
+  bool resolution_spaced = false;    // the frequencies every 3/T_w
+  double coherence_threshold = 0.6;  // of the options
 
   const PairFrequencyResponse* Find(const std::string& output,
                                     const std::string& input) const;
@@ -136,13 +193,43 @@ struct ResponseData {
   double band_min_hz = 0.0, band_max_hz = 0.0;
 };
 
-// Throws InputError for invalid options, a window longer than every maneuver,
-// frequencies at or above the Nyquist frequency, or an equivalent-system pair
-// that is not in the data. `model` (may be null): the identified model to
-// compare with.
+// A model the responses are compared with: its transfer functions at `point`.
+struct ComparedModel {
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<double> values;  // every model parameter, model order
+  OperatingPoint point;
+  std::string description;  // FrequencyResponseSummary::model_description
+};
+
+// A fit's model at its estimates and operating point (OperatingPointOf).
+ComparedModel ComparedModelOf(const FittedModel& fitted);
+
+// The experiment's model at `parameters` (matched by name; the model file's
+// value where there is none: the experiment's own parameters, a fit's
+// PredictionParameters, a simulation's truth), `source` saying which values
+// they are ("at its file values", "with the estimates of DIR"). The model is
+// flown through the experiment's maneuvers (flightid/identify/prediction.h),
+// its outputs put in `data` (ResponseData::Of(experiment)) as the model's
+// outputs, and linearized at zero when it is affine, else at the trim
+// nearest the mean flight condition of that flight. Throws NumericalError
+// when the simulation diverges or no trim is found.
+ComparedModel ExperimentModelAt(const Experiment& experiment,
+                                const ParameterSet& parameters,
+                                const std::string& source,
+                                ResponseData* data);
+
+// Throws InputError for invalid options, a window that fits twice in no
+// maneuver, frequencies at or above the Nyquist frequency, or an
+// equivalent-system pair that is not in the data. `model` (may be null): the
+// model to compare with.
 FrequencyResponseSummary EstimateFrequencyResponses(
     const ResponseData& data,
     const FrequencyResponseOptions& options,
-    const FittedModel* model = nullptr);
+    const ComparedModel* model = nullptr);
+// The same against a fit's model (ComparedModelOf).
+FrequencyResponseSummary EstimateFrequencyResponses(
+    const ResponseData& data,
+    const FrequencyResponseOptions& options,
+    const FittedModel& model);
 
 }  // namespace flightid

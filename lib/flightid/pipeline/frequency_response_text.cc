@@ -22,7 +22,8 @@ std::string PairFrequencyResponse::ResponseUnit() const {
 std::string FrequencyResponseSummary::FormatText() const {
   std::ostringstream o;
   const Eigen::VectorXd& w = frequencies_rad_per_s;
-  o << "frequency responses at " << w.size() << " log-spaced frequencies, "
+  o << "frequency responses at " << w.size()
+    << (resolution_spaced ? " evenly " : " log-") << "spaced frequencies, "
     << Hz(w[0]) << " to " << Hz(w[w.size() - 1]) << " Hz; Hann windows of";
   for (size_t i = 0; i < window_lengths_s.size(); ++i)
     o << (i ? ", " : " ") << FormatNumber("%.4g", window_lengths_s[i]);
@@ -44,10 +45,13 @@ std::string FrequencyResponseSummary::FormatText() const {
     std::string model = "-";
     if (p.model_response.size()) {
       model = std::isfinite(p.model_within_band)
-                  ? FormatNumber("%.0f", 100 * p.model_within_band) + " % of " +
+                  ? std::to_string(p.within_frequencies) + " of " +
                         std::to_string(p.coherent_frequencies) +
-                        " coherent frequencies"
-                  : "no coherent frequency";
+                        (p.expected_coherence.size() ? " informative"
+                                                     : " coherent") +
+                        " frequencies (" +
+                        FormatNumber("%.0f", 100 * p.model_within_band) + " %)"
+                  : "no frequency to check";
       if (std::isfinite(p.estimator_bias_db))
         model += " (estimator bias up to " +
                  FormatNumber("%.2f", p.estimator_bias_db) + " dB, " +
@@ -64,8 +68,11 @@ std::string FrequencyResponseSummary::FormatText() const {
   if (!model_description.empty())
     o << "  (within: |H - H_model| <= r |H|, r the 95 % confidence radius of "
          "H from the coherence and the averages; H_model the model's "
-         "simulated outputs through the same windows where the fit has them, "
-         "else G(jw))\n";
+         "simulated outputs through the same windows, else G(jw); "
+         "informative: the model's expected coherence |H_model|^2 G_xx / "
+         "(|H_model|^2 G_xx + 2 sigma^2 dt) >= "
+      << FormatNumber("%.2f", coherence_threshold)
+      << ", sigma^2 the residual variance of the output)\n";
   for (const auto& wtext : warnings) o << "warning: " << wtext << "\n";
   if (equivalent) {
     const PairFrequencyResponse* p =
@@ -82,6 +89,9 @@ std::string FrequencyResponseSummary::Csv() const {
       "e^{-jwt}; coherence ordinary or, when conditioned, partial; "
       "magnitude_random_error eps and confidence_radius_95 (Goodman's 95 % "
       "circle of H) are fractions of |H|");
+  if (!model_description.empty())
+    c.Comment("model (model_* columns, the 95 % bands drawn about it): " +
+              model_description);
   bool with_model = false;
   for (const auto& p : pairs)
     with_model = with_model || p.model_response.size();

@@ -10,6 +10,11 @@
 
 namespace flightid {
 
+// The values a fit's model is flown with: its model parameters and its
+// estimated channel shifts (FitSummary::FittedParameters and the kShift
+// estimates).
+ParameterSet PredictionParameters(const FittedModel& fitted);
+
 // `experiment` is loaded from its file; its model must name the fit's
 // parameters (the others keep the model file's values and are listed).
 PredictionSummary PredictWithFit(const FittedModel& fitted,

@@ -176,7 +176,7 @@ IdentificationReport ReportFit(const FittedModel& fitted,
     f.equivalent = options.equivalent;
     try {
       FrequencyResponseSummary s =
-          EstimateFrequencyResponses(ResponseData::Of(fitted.fit), f, &fitted);
+          EstimateFrequencyResponses(ResponseData::Of(fitted.fit), f, fitted);
       std::string choice = "Asked for (--equivalent).";
       if (!s.equivalent && IsFrequencyDomain(fitted.fit.method)) {
         choice = DefaultEquivalentSystem(&s);

@@ -642,11 +642,15 @@ class ReportWriter {
           "where |H &minus; H<sub>model</sub>| &le; r|H|, r the radius of "
           "the 95 % confidence circle of the estimate H (Goodman's F "
           "distribution from the coherence and the number of averages), "
-          "counted over the frequencies with &gamma;&sup2; &ge; "
+          "counted over the frequencies where the model's expected "
+          "coherence |H<sub>model</sub>|&sup2;G<sub>xx</sub> / "
+          "(|H<sub>model</sub>|&sup2;G<sub>xx</sub> + 2&sigma;&sup2;dt), "
+          "&sigma;&sup2; the output's residual variance, is at least "
        << Num(f.coherence_threshold, "%.2g")
-       << "; H<sub>model</sub> is the model's simulated outputs through the "
-          "same windows (it carries the estimator's bias, the largest "
-          "difference from G(j&omega;) given in brackets).</p>";
+       << " (the data's own coherence would select on the noise the circle "
+          "is about); H<sub>model</sub> is the model's simulated outputs "
+          "through the same windows (it carries the estimator's bias, the "
+          "largest difference from G(j&omega;) given in brackets).</p>";
     for (const auto& w : f.warnings)
       h_ << "<div class=\"warn\">" << HtmlEscape(w) << "</div>";
     for (const auto& e : f.equivalent) EquivalentSystem(e);

@@ -42,8 +42,9 @@ struct ReportBodePair {
   // Empty when there is none; the phases aligned with the data's.
   std::vector<double> model_magnitude_db, model_phase_deg;
   std::vector<double> equivalent_magnitude_db, equivalent_phase_deg;
-  // Of the coherent frequencies, the fraction where the model lies within the
-  // 95 % band of the estimate (NaN: none coherent).
+  // Of the informative frequencies (the model's expected coherence above the
+  // threshold: flightid/pipeline/frequency_response_pipeline.h), the fraction
+  // where the model lies within the 95 % band of the estimate (NaN: none).
   double model_within_band = 0.0;
   int coherent_frequencies = 0;
   // The estimator's bias (the model's estimate against G(jw)): the largest
