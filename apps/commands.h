@@ -31,8 +31,8 @@ int RunRecursiveFit(const RecursiveFitCommand& command,
                     std::ostream& out,
                     std::ostream& err);
 
-// `flightid frequency-response`: non-parametric frequency responses and an
-// optional low-order equivalent system.
+// `flightid frequency-response`: non-parametric frequency responses against
+// a model's transfer functions and an optional low-order equivalent system.
 struct FrequencyResponseCommand {
   std::string experiment;
   std::string out;         // folder for the CSV files; empty: print only
@@ -41,6 +41,10 @@ struct FrequencyResponseCommand {
   std::string windows;     // "20,10,5" s; empty: T/2, T/4, T/8
   double coherence = 0.6;  // gamma^2 warning threshold
   std::string equivalent;  // "q/de:1/2[,band=w0-w1]"; empty: none
+  // A fit's folder: the model compared at its estimates; empty: the
+  // experiment's model at its file values.
+  std::string parameters;
+  bool resolution_spaced = false;  // every 3/T_w instead of log-spaced
 };
 int RunFrequencyResponse(const FrequencyResponseCommand& command,
                          std::ostream& out,

@@ -1,7 +1,10 @@
 // `flightid frequency-response`: the non-parametric frequency responses of an
 // experiment's data for every input-output pair (composite of several Hann
 // window lengths, coherence, MISO conditioning of correlated inputs), written
-// as CSV, and optionally a low-order equivalent system of one pair
+// as CSV, against a model's transfer functions with the data's 95 %
+// confidence circles about the model (the experiment's model at its file
+// values, or with --parameters=DIR at a fit's estimates), and optionally a
+// low-order equivalent system of one pair
 // (flightid/pipeline/frequency_response_pipeline.h).
 #include <gflags/gflags.h>
 
@@ -18,7 +21,9 @@
 #include "flightid/core/error.h"
 #include "flightid/core/output_set.h"
 #include "flightid/pipeline/fit_folder.h"
+#include "flightid/pipeline/fitted_model.h"
 #include "flightid/pipeline/frequency_response_pipeline.h"
+#include "flightid/pipeline/predict_pipeline.h"
 
 DEFINE_string(fr_out,
               "",
@@ -38,6 +43,13 @@ DEFINE_string(windows,
 DEFINE_double(coherence,
               0.6,
               "Coherence gamma^2 below which a band is listed as a warning.");
+DEFINE_bool(resolution_spaced,
+            false,
+            "Analysis frequencies every 3/T of the shortest window from the "
+            "band's lower end (nearly independent estimates: the count "
+            "within the 95 % band is then binomial) instead of "
+            "--frequencies log-spaced ones.");
+DECLARE_string(parameters);  // shared_flags.cc
 DEFINE_string(equivalent,
               "",
               "A low-order equivalent system of one pair: "
@@ -85,7 +97,26 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
       options.equivalent = ParseEquivalentSystem("equivalent", c.equivalent);
     std::string why;
     if (!options.IsValid(&why)) throw InputError(why);
+    options.resolution_spaced = c.resolution_spaced;
     const Experiment experiment = LoadExperiment(c.experiment);
+    // The model compared: the experiment's model at its file values, or at
+    // the estimates of a fit's folder (read before anything is written).
+    ParameterSet values = experiment.parameters;
+    std::string source = "at its file values";
+    if (!c.parameters.empty()) {
+      const FittedModel fitted = LoadFittedModel(c.parameters);
+      for (const auto& e : fitted.fit.estimates) {
+        if (e.kind == ParameterKind::kModel && e.free &&
+            experiment.model->FindParameter(e.name) < 0)
+          throw InputError(
+              "--parameters=" + c.parameters + ": the fit is of " +
+              fitted.fit.experiment.model_file + " and estimated '" + e.name +
+              "', which the experiment's model " + experiment.spec.model_file +
+              " does not have: give a fit of that model");
+      }
+      values = PredictionParameters(fitted);
+      source = "with the estimates of " + c.parameters;
+    }
     // DIR's set (a fit's folder, or a folder of its own) amended with the
     // responses: opened once the inputs are read, before the estimation.
     std::unique_ptr<OutputFolder> folder;
@@ -98,8 +129,10 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
           std::make_unique<OutputFolder>(c.out, o, OutputFolder::Mode::kAmend);
     }
     ResponseData data = ResponseData::Of(experiment);
+    const ComparedModel model =
+        ExperimentModelAt(experiment, values, source, &data);
     const FrequencyResponseSummary s =
-        EstimateFrequencyResponses(data, options);
+        EstimateFrequencyResponses(data, options, &model);
     out << s.FormatText();
     if (folder) {
       folder->Write("frequency_response.csv", s.Csv());
@@ -133,6 +166,8 @@ int FrequencyResponseFromFlags(const std::vector<std::string>& positional) {
   c.windows = FLAGS_windows;
   c.coherence = FLAGS_coherence;
   c.equivalent = FLAGS_equivalent;
+  c.parameters = FLAGS_parameters;
+  c.resolution_spaced = FLAGS_resolution_spaced;
   return RunFrequencyResponse(c, std::cout, std::cerr);
 }
 
@@ -142,10 +177,13 @@ FLIGHTID_REGISTER_COMMAND(
     frequency_response,
     "frequency-response",
     "non-parametric frequency responses of an experiment's data (composite "
-    "windows, coherence, MISO conditioning) and low-order equivalent systems",
-    "flightid frequency-response <experiment.yaml> [--fr_out=DIR] "
-    "[--fr_band=f0,f1] [--windows=20,10,5] [--equivalent=q/de:1/2]",
+    "windows, coherence, MISO conditioning) against a model's transfer "
+    "functions, and low-order equivalent systems",
+    "flightid frequency-response <experiment.yaml> [--parameters=FITDIR] "
+    "[--fr_out=DIR] [--fr_band=f0,f1] [--windows=20,10,5] "
+    "[--resolution_spaced] [--equivalent=q/de:1/2]",
     __FILE__,
-    &FrequencyResponseFromFlags);
+    &FrequencyResponseFromFlags,
+    {"parameters"});
 
 }  // namespace flightid::apps

@@ -7,7 +7,8 @@ DEFINE_string(parameters,
               "",
               "A fit's output folder (DIR of 'flightid fit --out=DIR'): its "
               "estimates are the parameter values (predict flies them; modes, "
-              "linearize, trim and simulate use the identified model).");
+              "linearize, trim and simulate use the identified model; "
+              "frequency-response compares the data with it).");
 
 // modes and init.
 DEFINE_string(model,

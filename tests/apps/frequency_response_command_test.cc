@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command.h"
+#include "command_runner.h"
 #include "commands.h"
 #include "test_util.h"
 
@@ -75,6 +76,101 @@ TEST(FrequencyResponseCommand, BadFlagsAreOneMessageAndExitCode2) {
   EXPECT_EQ(RunFrequencyResponse(c, o2, e2), kExitBadInput);
   EXPECT_NE(e2.str().find("dx"), std::string::npos) << e2.str();
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// --parameters=DIR: the bands drawn about the experiment's model at a fit's
+// estimates, and the output says so; without it, about the model file's
+// values. The 3-2-1-1's start values are about 30 % off (the model file
+// says), so about them fewer estimates are inside than about the fit (the
+// statistics of the count: tests/pipeline/frequency_response_pipeline_test.cc).
+TEST(FrequencyResponseCommand, ComparesWithTheModelAtAFitsEstimates) {
+  const std::string dir = testing::FreshFolder("fr_cmd_parameters");
+  const std::string experiment = testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml");
+  FitCommand fit;
+  fit.experiment = experiment;
+  fit.out = dir + "/fit";
+  fit.quiet = true;
+  const testing::Ran fitted = testing::RunCommand(RunFit, fit);
+  ASSERT_EQ(fitted.code, kExitOk) << fitted.err;
+  FrequencyResponseCommand c;
+  c.experiment = experiment;
+  c.parameters = fit.out;
+  c.out = dir + "/fr";
+  c.resolution_spaced = true;
+  const testing::Ran at_fit = testing::RunCommand(RunFrequencyResponse, c);
+  ASSERT_EQ(at_fit.code, kExitOk) << at_fit.err;
+  std::printf("%s", at_fit.out.c_str());
+  const std::string model_line = "model: nt33a_longitudinal_body (";
+  EXPECT_NE(at_fit.out.find(model_line), std::string::npos) << at_fit.out;
+  EXPECT_NE(at_fit.out.find(") with the estimates of " + fit.out +
+                            ", linearized at zero"),
+            std::string::npos)
+      << at_fit.out;
+  EXPECT_NE(at_fit.out.find("evenly spaced frequencies"), std::string::npos);
+  const std::string csv = testing::ReadFile(c.out + "/frequency_response.csv");
+  EXPECT_NE(csv.find("the 95 % bands drawn about it): nt33a_longitudinal_body"),
+            std::string::npos);
+  EXPECT_NE(csv.find("with the estimates of " + fit.out), std::string::npos);
+  EXPECT_NE(csv.find(",model_magnitude_db,model_phase_deg,"),
+            std::string::npos);
+  // q/de, the pair with the most informative frequencies: "k of n".
+  auto inside = [](const std::string& text) {
+    const size_t at = text.find("  q/de ");
+    const size_t of = text.find(" of ", at);
+    EXPECT_NE(of, std::string::npos) << text;
+    const size_t start = text.rfind(' ', of - 1) + 1;
+    return std::stoi(text.substr(start, of - start));
+  };
+  // Without --parameters: the model file's values, said as much.
+  c.parameters.clear();
+  c.out.clear();
+  const testing::Ran at_file = testing::RunCommand(RunFrequencyResponse, c);
+  ASSERT_EQ(at_file.code, kExitOk) << at_file.err;
+  EXPECT_NE(at_file.out.find(") at its file values, linearized at zero"),
+            std::string::npos)
+      << at_file.out;
+  EXPECT_LT(inside(at_file.out), inside(at_fit.out));
+}
+
+// A bad --parameters: one line naming the folder, exit 2, nothing written.
+TEST(FrequencyResponseCommand, BadParametersFolderIsOneMessageAndExitCode2) {
+  const std::string dir = testing::FreshFolder("fr_cmd_bad_parameters");
+  FrequencyResponseCommand c;
+  c.experiment = testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal/experiment.yaml");
+  c.out = dir + "/fr";
+  // No such folder; a folder that holds no fit.
+  std::filesystem::create_directories(dir + "/empty");
+  for (const std::string& bad : {dir + "/absent", dir + "/empty"}) {
+    c.parameters = bad;
+    const testing::Ran r = testing::RunCommand(RunFrequencyResponse, c);
+    EXPECT_EQ(r.code, kExitBadInput) << bad;
+    EXPECT_TRUE(testing::IsOneLine(r.err)) << r.err;
+    EXPECT_EQ(r.err.rfind("flightid frequency-response: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(c.out));
+  }
+  // A fit of another model (the lateral one): its parameters are not the
+  // longitudinal model's.
+  FitCommand fit;
+  fit.experiment =
+      testing::SourcePath("datasets/experiments/nt33a-lateral/experiment.yaml");
+  fit.out = dir + "/lateral";
+  fit.quiet = true;
+  ASSERT_EQ(testing::RunCommand(RunFit, fit).code, kExitOk);
+  c.parameters = fit.out;
+  const testing::Ran r = testing::RunCommand(RunFrequencyResponse, c);
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_TRUE(testing::IsOneLine(r.err)) << r.err;
+  EXPECT_NE(r.err.find("--parameters=" + fit.out + ": the fit is of " +
+                       testing::SourcePath(
+                           "datasets/models/nt33a_lateral_body_primed.yaml") +
+                       " and estimated 'Yv'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(c.out));
 }
 
 // `flightid report`: a frequency-domain fit's report has the equivalent
