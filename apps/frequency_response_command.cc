@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -129,10 +130,22 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
           std::make_unique<OutputFolder>(c.out, o, OutputFolder::Mode::kAmend);
     }
     ResponseData data = ResponseData::Of(experiment);
-    const ComparedModel model =
-        ExperimentModelAt(experiment, values, source, &data);
-    const FrequencyResponseSummary s =
-        EstimateFrequencyResponses(data, options, &model);
+    // The model file's values may be guesses that diverge or do not trim:
+    // then the responses without a model; a fit's estimates must fly.
+    std::optional<ComparedModel> model;
+    std::string no_model;
+    try {
+      model = ExperimentModelAt(experiment, values, source, &data);
+    } catch (const NumericalError& e) {
+      if (!c.parameters.empty()) throw;
+      data.model_outputs.clear();
+      no_model = e.what();
+    }
+    FrequencyResponseSummary s =
+        EstimateFrequencyResponses(data, options, model ? &*model : nullptr);
+    if (!no_model.empty())
+      s.notes.push_back("no model compared: the model file at its values: " +
+                        no_model);
     out << s.FormatText();
     if (folder) {
       folder->Write("frequency_response.csv", s.Csv());

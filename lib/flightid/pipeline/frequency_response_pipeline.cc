@@ -472,8 +472,9 @@ FrequencyResponseSummary EstimateFrequencyResponses(
       p.within_frequencies = within;
       p.model_within_band =
           coherent > 0 ? static_cast<double>(within) / coherent : kNaN;
-      p.estimator_bias_db = p.model_estimate.size() ? bias_db : kNaN;
-      p.estimator_bias_deg = p.model_estimate.size() ? bias_deg : kNaN;
+      const bool bias = p.model_estimate.size() && coherent > 0;
+      p.estimator_bias_db = bias ? bias_db : kNaN;
+      p.estimator_bias_deg = bias ? bias_deg : kNaN;
     }
   }
   // The equivalent system.

@@ -132,7 +132,8 @@ struct PairFrequencyResponse {
   Eigen::VectorXcd model_response;
   // The model's simulated outputs through the same estimator (empty without
   // them), and the largest |20 log10 |ratio|| (dB) and |angle| (deg) of it to
-  // G(jw) over the coherent frequencies: the estimator's bias (NaN without).
+  // G(jw) over the frequencies checked: the estimator's bias (NaN without
+  // them or without a frequency to check).
   Eigen::VectorXcd model_estimate;
   double estimator_bias_db = 0.0, estimator_bias_deg = 0.0;
   // With the model's outputs: gamma_e^2 (above), the frequencies checked
