@@ -105,17 +105,9 @@ int RunFrequencyResponse(const FrequencyResponseCommand& c,
     ParameterSet values = experiment.parameters;
     std::string source = "at its file values";
     if (!c.parameters.empty()) {
-      const FittedModel fitted = LoadFittedModel(c.parameters);
-      for (const auto& e : fitted.fit.estimates) {
-        if (e.kind == ParameterKind::kModel && e.free &&
-            experiment.model->FindParameter(e.name) < 0)
-          throw InputError(
-              "--parameters=" + c.parameters + ": the fit is of " +
-              fitted.fit.experiment.model_file + " and estimated '" + e.name +
-              "', which the experiment's model " + experiment.spec.model_file +
-              " does not have: give a fit of that model");
-      }
-      values = PredictionParameters(fitted);
+      values =
+          PredictionParametersFor(LoadFittedModel(c.parameters), experiment,
+                                  "--parameters=" + c.parameters);
       source = "with the estimates of " + c.parameters;
     }
     // DIR's set (a fit's folder, or a folder of its own) amended with the

@@ -14,6 +14,12 @@ namespace flightid {
 // estimated channel shifts (FitSummary::FittedParameters and the kShift
 // estimates).
 ParameterSet PredictionParameters(const FittedModel& fitted);
+// The same for flying `experiment`'s model, which must have every parameter
+// the fit estimated: else InputError naming `flag` (the option that gave the
+// fit's folder) and the first parameter it lacks.
+ParameterSet PredictionParametersFor(const FittedModel& fitted,
+                                     const Experiment& experiment,
+                                     const std::string& flag);
 
 // `experiment` is loaded from its file; its model must name the fit's
 // parameters (the others keep the model file's values and are listed).
