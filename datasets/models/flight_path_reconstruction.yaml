@@ -15,10 +15,16 @@
 #   psi' = (q sin(phi) + r cos(phi)) / cos(theta)
 #   h' = u sin(theta) - v sin(phi) cos(theta) - w cos(phi) cos(theta)
 # The wind is constant in NED axes (wind_north, wind_east, wind_down: the air moves with that
-# velocity; fixed at 0 here, free it with parameters: in the experiment when the maneuvers turn
-# through enough heading to separate it from the air-data biases); the air-relative velocity is
-# (u, v, w) - body_from_ned (wind). The vanes sit on a boom at (x, y, z) from the c.g. (body
-# axes, m: x forward): the flow there is the air-relative velocity plus omega x r = (q z - r y,
+# velocity; fixed at 0 here); the air-relative velocity is (u, v, w) - body_from_ned (wind).
+# Without a measurement of the inertial velocity a constant horizontal wind is not observable:
+# the inertial velocity obeys V' = f + g - omega x V and the body components of a constant NED
+# wind W' = -omega x W, so the air-relative velocity V - W obeys the same equation whatever the
+# wind, which only trades against the initial state; the altitude sees the vertical wind. The
+# outputs v_north, v_east, v_down, the inertial velocity in NED axes (ned_from_body (u, v, w),
+# what a GPS receiver measures; Jategaonkar 2015, ch. 10), make it observable: fit them and free
+# wind_north, wind_east (and wind_down) with parameters: in the experiment (datasets/experiments/
+# fpr-six-dof-wind). The vanes sit on a boom at (x, y, z) from the c.g. (body axes, m: x
+# forward): the flow there is the air-relative velocity plus omega x r = (q z - r y,
 # r x - p z, p y - q x), so the alpha vane reads atan2(w + p y - q x, u + q z - r y) and the beta
 # vane asin(v + r x - p z over the local speed), each as (1 + scale) angle + bias. Airspeed is
 # that of the c.g. Every sensor's parameters are named <output>_bias and <output>_scale; the
@@ -102,6 +108,9 @@ definitions:
   - ubl = ua + qt*z_beta - rt*y_beta
   - vbl = va + rt*x_beta - pt*z_beta
   - wbl = wa + pt*y_beta - qt*x_beta
+  - vn = cos(theta)*cos(psi)*u + (sin(phi)*sin(theta)*cos(psi) - cos(phi)*sin(psi))*v + (cos(phi)*sin(theta)*cos(psi) + sin(phi)*sin(psi))*w
+  - ve = cos(theta)*sin(psi)*u + (sin(phi)*sin(theta)*sin(psi) + cos(phi)*cos(psi))*v + (cos(phi)*sin(theta)*sin(psi) - sin(phi)*cos(psi))*w
+  - vd = -sin(theta)*u + sin(phi)*cos(theta)*v + cos(phi)*cos(theta)*w
 equations:
   - u_dot = axt + rt*v - qt*w - g*sin(theta)
   - v_dot = ayt + pt*w - rt*u + g*cos(theta)*sin(phi)
@@ -118,6 +127,9 @@ outputs:
   theta: {unit: rad, equation: theta + theta_bias}
   psi: {unit: rad, equation: psi + psi_bias}
   h: {unit: m, equation: h + h_bias}
+  v_north: {unit: m/s, equation: vn}
+  v_east: {unit: m/s, equation: ve}
+  v_down: {unit: m/s, equation: vd}
   V_true: {unit: m/s, equation: Vt}
   alpha_true: {unit: rad, equation: "atan2(wa, ua)"}
   beta_true: {unit: rad, equation: asin(va/Vt)}

@@ -6,7 +6,8 @@
 #   beta_boom  = asin((va + r x - p z) / |local flow|)
 # The flights of datasets/flights/fpr-six-dof are flown with it, so that flight-path
 # reconstruction (flight_path_reconstruction.yaml, whose vanes are modelled the same way) has
-# position errors to correct.
+# position errors to correct. v_north, v_east and v_down are the inertial velocity in NED axes,
+# what a GPS receiver measures (six_dof.yaml's north_dot, east_dot and -h_dot).
 name: six_dof_nose_boom
 description: Nonlinear 6-DOF model with Euler angles and alpha/beta vanes on a nose boom
 include: six_dof.yaml
@@ -21,3 +22,6 @@ definitions:
 outputs:
   alpha_boom: {unit: rad, equation: "atan2(wb, ub)"}
   beta_boom: {unit: rad, equation: "asin(vb/sqrt(ub^2 + vb^2 + wb^2))"}
+  v_north: {unit: m/s, equation: north_dot}
+  v_east: {unit: m/s, equation: east_dot}
+  v_down: {unit: m/s, equation: -h_dot}

@@ -42,36 +42,72 @@ const ReconstructionSummary& SimulatedFlight() {
   return r;
 }
 
+struct Planted {
+  const char* name;
+  double truth;  // SI
+};
+
 // datasets/flights/fpr-six-dof/maneuver.yaml plants these errors (SI; the
 // gyro biases are given there in deg/s, the vane biases in deg; a delay tau
-// is the shift -tau). Each must be recovered within 3 of its Cramer-Rao
-// sigmas: the flight has no turbulence and the model is the kinematics the
-// simulation integrates, so the estimates are unbiased up to the IMU noise
-// the output-error formulation does not model (small here: 0.002 m/s^2,
-// 0.005 deg/s).
-TEST(Reconstruction, SimulatedSensorErrorsAreRecoveredWithinThreeSigma) {
-  const ReconstructionSummary& r = SimulatedFlight();
-  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
-  EXPECT_EQ(r.fit.method, FitMethod::kFlightPathReconstruction);
-  const struct {
-    const char* name;
-    double truth;
-  } kPlanted[] = {
-      {"ax_bias", 0.05},          {"ay_bias", -0.03},
-      {"az_bias", 0.08},          {"p_bias", 0.2 * kDeg},
-      {"q_bias", -0.15 * kDeg},   {"r_bias", 0.1 * kDeg},
-      {"alpha_bias", 0.5 * kDeg}, {"alpha_scale", 0.04},
-      {"beta_bias", -0.4 * kDeg}, {"beta_scale", -0.03},
-      {"shift_alpha", -0.05},     {"shift_beta", -0.05},
-  };
-  for (const auto& p : kPlanted) {
-    const EstimatedParameter* est = Estimate(r.fit, p.name);
+// is the shift -tau); fpr-six-dof-wind plants the same.
+constexpr Planted kSensorErrors[] = {
+    {"ax_bias", 0.05},          {"ay_bias", -0.03},
+    {"az_bias", 0.08},          {"p_bias", 0.2 * kDeg},
+    {"q_bias", -0.15 * kDeg},   {"r_bias", 0.1 * kDeg},
+    {"alpha_bias", 0.5 * kDeg}, {"alpha_scale", 0.04},
+    {"beta_bias", -0.4 * kDeg}, {"beta_scale", -0.03},
+    {"shift_alpha", -0.05},     {"shift_beta", -0.05},
+};
+
+// Each planted value must be estimated, free, with a finite Cramer-Rao
+// sigma, and within 3 of those sigmas of the truth.
+template <size_t N>
+void ExpectWithinThreeSigma(const FitSummary& fit,
+                            const Planted (&planted)[N]) {
+  for (const Planted& p : planted) {
+    const EstimatedParameter* est = Estimate(fit, p.name);
     ASSERT_NE(est, nullptr) << p.name;
     ASSERT_TRUE(est->free) << p.name;
     ASSERT_TRUE(std::isfinite(est->standard_error) && est->standard_error > 0)
         << p.name;
     EXPECT_NEAR(est->value, p.truth, 3 * est->standard_error)
         << p.name << ": " << est->value << " +- " << est->standard_error;
+  }
+}
+
+// Each of the planted errors within 3 of its Cramer-Rao sigmas: the flight
+// has no turbulence and the model is the kinematics the simulation
+// integrates, so the estimates are unbiased up to the IMU noise the
+// output-error formulation does not model (small here: 0.002 m/s^2,
+// 0.005 deg/s).
+TEST(Reconstruction, SimulatedSensorErrorsAreRecoveredWithinThreeSigma) {
+  const ReconstructionSummary& r = SimulatedFlight();
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  EXPECT_EQ(r.fit.method, FitMethod::kFlightPathReconstruction);
+  ExpectWithinThreeSigma(r.fit, kSensorErrors);
+}
+
+// The same flight in a constant wind, 5 m/s north and -3 m/s east, no
+// vertical wind (datasets/flights/fpr-six-dof-wind), with the GPS velocity
+// in NED axes fitted and the three wind components free: each wind
+// component and each sensor error within 3 Cramer-Rao sigmas of the truth,
+// for the reason above. And the wind is determined, not merely bracketed by
+// a wide sigma: the fit of 1501 samples must know each component better
+// than one GPS velocity sample does (its noise, 0.05 m/s).
+TEST(Reconstruction, ConstantWindIsRecoveredWithinThreeSigma) {
+  const ReconstructionSummary r = Reconstruct(testing::SourcePath(
+      "datasets/experiments/fpr-six-dof-wind/experiment.yaml"));
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  constexpr Planted kWind[] = {
+      {"wind_north", 5.0}, {"wind_east", -3.0}, {"wind_down", 0.0}};
+  ExpectWithinThreeSigma(r.fit, kWind);
+  ExpectWithinThreeSigma(r.fit, kSensorErrors);
+  for (const Planted& w : kWind) {
+    const EstimatedParameter* est = Estimate(r.fit, w.name);
+    ASSERT_NE(est, nullptr) << w.name;
+    EXPECT_LT(est->standard_error, 0.05) << w.name;
+    EXPECT_NE(r.Note().find(std::string(w.name) + " = "), std::string::npos)
+        << r.Note();
   }
 }
 

@@ -22,7 +22,7 @@ TEST(SyntheticLog, BundledFlightsRegenerateIdentically) {
         "nt33a-longitudinal-multisine", "six-dof-turbulence",
         "closed-loop-unstable",
         // Issue 19: the flights with planted sensor errors.
-        "nt33a-multisine-elevator-delay", "fpr-six-dof"}) {
+        "nt33a-multisine-elevator-delay", "fpr-six-dof", "fpr-six-dof-wind"}) {
     const std::string dir = "datasets/flights/" + std::string(flight) + "/";
     const ManeuverSpec m = ReadManeuverFile(
         dir + "maneuver.yaml");  // relative paths as in the README
