@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "flightid/core/error.h"
+#include "flightid/core/format.h"
 #include "flightid/io/ulog.h"
 #include "flightid/pipeline/fit_pipeline.h"
 #include "test_util.h"
@@ -150,77 +154,152 @@ TEST(Experiment, GapsSplitTheLogIntoSegments) {
   EXPECT_NE(notes.find("2 gaps in the sampling"), std::string::npos) << notes;
 }
 
-// A log with a gap fits as it is, with the estimates of the same data split
-// by hand into two windows: the same residuals in the same order, so the
-// same numbers up to the rounding of the solver (1e-9 of a sigma). The NT-33A
-// elevator multisine (25 Hz) with 16.04 .. 17.96 s cut out.
-TEST(Experiment, LogWithAGapFitsAsTheHandSplitOne) {
+// The bundled NT-33A elevator multisine (25 Hz, 40 s): the lines before the
+// data (the header) and each data row with its time.
+struct LogLines {
+  std::string head;
+  std::vector<std::pair<double, std::string>> rows;
+};
+
+LogLines MultisineLog() {
   const std::string source = testing::ReadFile(testing::SourcePath(
       "datasets/flights/nt33a-longitudinal-multisine/log.csv"));
-  ASSERT_FALSE(source.empty());
-  std::string gappy;
+  LogLines log;
   size_t start = 0;
-  int cut = 0;
   while (start < source.size()) {
     size_t end = source.find('\n', start);
     if (end == std::string::npos) end = source.size() - 1;
     const std::string line = source.substr(start, end - start + 1);
     start = end + 1;
-    if (line[0] != '#' && line[0] != 't') {
-      const double t = std::stod(line);
-      if (t > 16.02 && t < 17.98) {
-        ++cut;
-        continue;
-      }
+    if (line[0] == '#' || line[0] == 't') {
+      log.head += line;
+    } else {
+      log.rows.emplace_back(std::stod(line), line);
     }
-    gappy += line;
+  }
+  return log;
+}
+
+// An experiment file fitting the NT-33A multisine's channels to the
+// longitudinal body-axis model, with these data items (YAML list lines).
+std::string MultisineExperiment(const std::string& data_items) {
+  return "model: " +
+         testing::SourcePath("datasets/models/nt33a_longitudinal_body.yaml") +
+         "\ntime: time_s\ndata:\n" + data_items +
+         "channels:\n  de: {column: elevator_deg, unit: deg}\n  u: u_mps\n"
+         "  alpha: {column: alpha_deg, unit: deg}\n  q: {column: q_dps, unit: "
+         "deg/s}\n  theta: {column: theta_deg, unit: deg}\n  az: az_mps2\n"
+         "fit:\n  outputs: [u, alpha, q, theta, az]\n  initial_state: "
+         "estimate\n";
+}
+
+// The experiments written as `a_file` and `b_file`, loaded (each with
+// `segments` segments of the same names and lengths) and fitted on one
+// thread: converged, with the same estimates in the same order.
+std::pair<FitSummary, FitSummary> FitBoth(const std::string& a_file,
+                                          const std::string& b_file,
+                                          size_t segments) {
+  const flightid::Experiment a = LoadExperiment(Dir() + a_file);
+  const flightid::Experiment b = LoadExperiment(Dir() + b_file);
+  EXPECT_EQ(a.segments.size(), segments);
+  EXPECT_EQ(b.segments.size(), segments);
+  for (size_t s = 0; s < std::min(a.segments.size(), b.segments.size()); ++s) {
+    EXPECT_EQ(a.segments[s].samples(), b.segments[s].samples());
+    EXPECT_EQ(a.segments[s].name, b.segments[s].name);
+  }
+  FitPipelineOptions options;
+  options.fit = a.spec.fit;
+  options.threads = 1;
+  std::pair<FitSummary, FitSummary> fits;
+  fits.first = FitExperiment(a, options);
+  options.fit = b.spec.fit;
+  fits.second = FitExperiment(b, options);
+  EXPECT_TRUE(fits.first.converged() && fits.second.converged());
+  EXPECT_EQ(fits.first.estimates.size(), fits.second.estimates.size());
+  for (size_t k = 0;
+       k < std::min(fits.first.estimates.size(), fits.second.estimates.size());
+       ++k) {
+    EXPECT_EQ(fits.first.estimates[k].name, fits.second.estimates[k].name);
+    EXPECT_EQ(fits.first.estimates[k].segment,
+              fits.second.estimates[k].segment);
+  }
+  return fits;
+}
+
+// A log with a gap fits as it is, with the estimates of the same data split
+// by hand into two windows: the same residuals in the same order, so the
+// same numbers up to the rounding of the solver (1e-9 of a sigma). The NT-33A
+// elevator multisine (25 Hz) with 16.04 .. 17.96 s cut out.
+TEST(Experiment, LogWithAGapFitsAsTheHandSplitOne) {
+  const LogLines source = MultisineLog();
+  ASSERT_FALSE(source.rows.empty());
+  std::string gappy = source.head;
+  int cut = 0;
+  for (const auto& [t, line] : source.rows) {
+    if (t > 16.02 && t < 17.98) {
+      ++cut;
+    } else {
+      gappy += line;
+    }
   }
   ASSERT_EQ(cut, 49);
   Write("gappy.csv", gappy);
-  const std::string model =
-      testing::SourcePath("datasets/models/nt33a_longitudinal_body.yaml");
-  const std::string tail =
-      "channels:\n  de: {column: elevator_deg, unit: deg}\n  u: u_mps\n"
-      "  alpha: {column: alpha_deg, unit: deg}\n  q: {column: q_dps, unit: "
-      "deg/s}\n  theta: {column: theta_deg, unit: deg}\n  az: az_mps2\n"
-      "fit:\n  outputs: [u, alpha, q, theta, az]\n  initial_state: "
-      "estimate\n";
-  Write("gappy.yaml", "model: " + model +
-                          "\ntime: time_s\ndata:\n  - {name: m, file: "
-                          "gappy.csv}\n" +
-                          tail);
+  Write("gappy.yaml", MultisineExperiment("  - {name: m, file: gappy.csv}\n"));
   const std::string log = testing::SourcePath(
       "datasets/flights/nt33a-longitudinal-multisine/log.csv");
-  Write("split.yaml",
-        "model: " + model +
-            "\ntime: time_s\ndata:\n  - {name: "
-            "m.1, file: " +
-            log + ", window: [0, 16.01]}\n  - {name: m.2, file: " + log +
-            ", window: [17.99, 40]}\n" + tail);
-  const flightid::Experiment gaps = LoadExperiment(Dir() + "gappy.yaml");
-  const flightid::Experiment split = LoadExperiment(Dir() + "split.yaml");
-  ASSERT_EQ(gaps.segments.size(), 2u);
-  ASSERT_EQ(split.segments.size(), 2u);
-  for (int s = 0; s < 2; ++s) {
-    EXPECT_EQ(gaps.segments[s].samples(), split.segments[s].samples());
-    EXPECT_EQ(gaps.segments[s].name, split.segments[s].name);
-  }
-  FitPipelineOptions options;
-  options.fit = gaps.spec.fit;
-  options.threads = 1;
-  const FitSummary a = FitExperiment(gaps, options);
-  options.fit = split.spec.fit;
-  const FitSummary b = FitExperiment(split, options);
-  ASSERT_TRUE(a.converged() && b.converged());
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (size_t i = 0; i < a.estimates.size(); ++i) {
+  Write("split.yaml", MultisineExperiment("  - {name: m.1, file: " + log +
+                                          ", window: [0, 16.01]}\n  - {name: "
+                                          "m.2, file: " +
+                                          log + ", window: [17.99, 40]}\n"));
+  const auto [a, b] = FitBoth("gappy.yaml", "split.yaml", 2);
+  for (size_t i = 0; i < std::min(a.estimates.size(), b.estimates.size());
+       ++i) {
     const auto& x = a.estimates[i];
     const auto& y = b.estimates[i];
-    EXPECT_EQ(x.name, y.name);
-    EXPECT_EQ(x.segment, y.segment);
     if (!y.free) continue;
     EXPECT_NEAR(x.value, y.value, 1e-9 * y.standard_error + 1e-14) << x.name;
     EXPECT_NEAR(x.standard_error, y.standard_error, 1e-6 * y.standard_error)
+        << x.name;
+  }
+}
+
+// Issue 19's case: maneuvers recorded back to back with a 30 s pause in one
+// log (the multisine's second half, from 20 s, stamped 30 s later) fit
+// without editing, with the estimates of the same rows given by hand as two
+// recordings (two files, two data items). Both are the same least-squares
+// problem, the same residuals in the same order on one thread, so every
+// estimate and sigma agrees to rounding: 1e-10 relative, a million times
+// the double precision's 2.2e-16 for the accumulated rounding of ~20
+// Gauss-Newton solves.
+TEST(Experiment, ThirtySecondGapFitsAsTwoListedRecordings) {
+  const LogLines source = MultisineLog();
+  ASSERT_EQ(source.rows.size(), 1001u);
+  std::string first = source.head, second = source.head;
+  for (const auto& [t, line] : source.rows) {
+    if (t < 19.99) {
+      first += line;
+    } else {
+      second += FormatNumber("%.10g", t + 30.0) + line.substr(line.find(','));
+    }
+  }
+  Write("pause_1.csv", first);
+  Write("pause_2.csv", second);
+  Write("pause.csv", first + second.substr(source.head.size()));
+  Write("pause.yaml", MultisineExperiment("  - {name: m, file: pause.csv}\n"));
+  Write("recordings.yaml",
+        MultisineExperiment("  - {name: m.1, file: pause_1.csv}\n"
+                            "  - {name: m.2, file: pause_2.csv}\n"));
+  const auto [a, b] = FitBoth("pause.yaml", "recordings.yaml", 2);
+  for (size_t i = 0; i < std::min(a.estimates.size(), b.estimates.size());
+       ++i) {
+    const auto& x = a.estimates[i];
+    const auto& y = b.estimates[i];
+    if (!y.free) continue;
+    // Relative to |value| + sigma, for initial states near 0.
+    EXPECT_NEAR(x.value, y.value,
+                1e-10 * (std::abs(y.value) + y.standard_error))
+        << x.name;
+    EXPECT_NEAR(x.standard_error, y.standard_error, 1e-10 * y.standard_error)
         << x.name;
   }
 }
