@@ -130,14 +130,12 @@ FitSummary WithUncertainty(const Experiment& e,
   return MultipleShootingFit(e, ms.MovedTo(start), options, true, &ms);
 }
 
-}  // namespace
-
 // The choice between plain output error and multiple shooting
 // (OutputErrorOptions::multiple_shooting), decided by the simulation from the
 // start values and by the usability of the plain solution.
-FitSummary EstimateOutputError(const Experiment& e,
-                               const ParameterSet& start,
-                               const OutputErrorOptions& options) {
+FitSummary ChooseAndEstimate(const Experiment& e,
+                             const ParameterSet& start,
+                             const OutputErrorOptions& options) {
   using Mode = MultipleShootingMode;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("output-error options: " + why);
@@ -210,6 +208,21 @@ FitSummary EstimateOutputError(const Experiment& e,
                      "multiple-shooting fit. " +
                          why);
   return ms;
+}
+
+}  // namespace
+
+// The wall time of the fit is that of the whole path: the multiple-shooting
+// stages and every plain pass, not only the pass whose estimates are kept.
+FitSummary EstimateOutputError(const Experiment& e,
+                               const ParameterSet& start,
+                               const OutputErrorOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  FitSummary s = ChooseAndEstimate(e, start, options);
+  s.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return s;
 }
 
 FitSummary EstimateOutputError(const Experiment& e,
