@@ -186,6 +186,26 @@ TEST(Reconstruction, AttasRunsAndReportsTheBiases) {
         << r.Note();
   }
   std::printf("%s", r.Note().c_str());
+
+  // Reproducible: `flightid reconstruct` (every core: the two maneuvers'
+  // residual blocks evaluated in parallel) gives the corrected log and the
+  // estimates of the one-thread fit bit for bit. Only the fit's wall time
+  // may differ between runs.
+  const Experiment e = LoadExperiment(exp);
+  FitPipelineOptions options;
+  options.fit = e.spec.fit;
+  options.threads = 0;
+  const ReconstructionSummary again = ReconstructFlightPath(e, options);
+  EXPECT_TRUE(again.corrected_log == r.corrected_log);
+  EXPECT_EQ(again.estimates, r.estimates);
+  ASSERT_EQ(again.fit.estimates.size(), r.fit.estimates.size());
+  for (size_t k = 0; k < r.fit.estimates.size(); ++k) {
+    EXPECT_EQ(again.fit.estimates[k].value, r.fit.estimates[k].value)
+        << r.fit.estimates[k].name;
+    EXPECT_EQ(again.fit.estimates[k].standard_error,
+              r.fit.estimates[k].standard_error)
+        << r.fit.estimates[k].name;
+  }
 }
 
 }  // namespace
