@@ -9,6 +9,7 @@
 #include "command.h"
 #include "command_runner.h"
 #include "commands.h"
+#include "flightid/core/format.h"
 #include "flightid/io/fit_files.h"
 #include "flightid/io/flight_log.h"
 #include "test_util.h"
@@ -112,6 +113,38 @@ TEST(BatchCommand, FitsEveryRowReportsTheFailedOneAndResumes) {
   EXPECT_EQ(again.code, kExitFailure);
   EXPECT_NE(again.out.find("lat: skipped"), std::string::npos) << again.out;
   EXPECT_EQ(flightid::testing::ReadFile(dir + "/m.summary.csv"), text);
+}
+
+// An experiment with shift: estimate (the bundled elevator-delay one): its
+// estimated shift is a column of the table, with its standard error, and a
+// line of the summary, like the model parameters.
+TEST(BatchCommand, EstimatedTimeShiftsAreInTheTableAndTheSummary) {
+  const std::string dir = FreshFolder("batch_shift");
+  std::ofstream(dir + "/m.csv")
+      << "experiment,out\n"
+      << SourcePath(
+             "datasets/experiments/nt33a-multisine-elevator-delay/"
+             "experiment.yaml")
+      << ",delay\n";
+  BatchCommand b;
+  b.manifest = dir + "/m.csv";
+  b.jobs = 1;
+  const Ran r = RunCommand(RunBatch, b);
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  const FitSummary fit = io::ReadFitJson(dir + "/delay");
+  const EstimatedParameter* shift = nullptr;
+  for (const auto& e : fit.estimates) {
+    if (e.kind == ParameterKind::kShift && e.name == "shift_de") shift = &e;
+  }
+  ASSERT_NE(shift, nullptr);
+  EXPECT_NE(r.out.find("shift_de (s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(FormatNumber("%.5g", shift->value) + " (" +
+                       FormatNumber("%.2g", shift->standard_error) + ")"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(flightid::testing::ReadFile(dir + "/m.summary.csv")
+                .find(",yes,shift_de,shift,,"),
+            std::string::npos);
 }
 
 }  // namespace

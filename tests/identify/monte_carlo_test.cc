@@ -186,6 +186,47 @@ TEST(MonteCarlo, DISABLED_FilterErrorInTurbulenceHasTheRightSigmas) {
   EXPECT_LE(mc.coverage, 0.99);
 }
 
+// An estimated time shift (shift: estimate) is part of the truth: the
+// bundled elevator-delay experiment (the elevator channel lags 60 ms,
+// datasets/flights/nt33a-multisine-elevator-delay) in both kinds of Monte
+// Carlo, 30 runs each. Checking its fit, the clean outputs are those of the
+// fitted model driven by the elevator as the fit shifted it, so the refits
+// must find the fitted shift_de again; flying the maneuver, the truth is
+// minus the sensor's planted delay. Each time shift_de is in the table and
+// its mean within 4 standard errors of the mean (scatter / sqrt(30)) of the
+// truth. (Before, the shift was left out of the table and the check
+// simulated the unshifted elevator.) As above, the planned flight's elevator
+// noise is set to zero.
+TEST(MonteCarlo, AnEstimatedTimeShiftIsRecovered) {
+  constexpr int kRuns = 30;
+  const std::string file = testing::SourcePath(
+      "datasets/experiments/nt33a-multisine-elevator-delay/experiment.yaml");
+  const Experiment e = LoadExperiment(file);
+  const OutputErrorOptions options = OutputErrorOptions::From(e.spec.fit, e);
+  const FitSummary fit = EstimateOutputError(e, options);
+  ASSERT_TRUE(fit.converged()) << fit.message;
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-multisine-elevator-delay/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.model_name == "de") channel.noise = 0;
+  }
+  const MonteCarloSummary check = RunMonteCarlo(e, options, fit, {kRuns, 5});
+  const MonteCarloSummary planned =
+      RunPlannedMonteCarlo(io::ReadExperimentFile(file), maneuver, {kRuns, 5});
+  for (const MonteCarloSummary* mc : {&check, &planned}) {
+    EXPECT_EQ(mc->converged_runs, kRuns);
+    const MonteCarloParameter* shift = nullptr;
+    for (const auto& p : mc->parameters) {
+      if (p.name == "shift_de") shift = &p;
+    }
+    ASSERT_NE(shift, nullptr);
+    EXPECT_EQ(shift->unit, "s");
+    EXPECT_NEAR(shift->mean, shift->truth,
+                4 * shift->scatter / std::sqrt(double{kRuns}));
+  }
+  EXPECT_EQ(planned.parameters.back().truth, -0.06);
+}
+
 // A maneuver whose model lacks a free parameter of the fitted model has no
 // truth for it: refused, naming the parameter.
 TEST(MonteCarlo, APlannedManeuverNeedsATruthForEveryFreeParameter) {

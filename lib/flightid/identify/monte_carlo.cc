@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -40,10 +41,18 @@ MonteCarloSummary Reduce(MonteCarloSummary mc,
         const FitSummary s = fit(r);
         RunResult& out = results[static_cast<size_t>(r)];
         out.converged = s.converged();
-        for (int i : index) {
-          out.value.push_back(s.estimates[static_cast<size_t>(i)].value);
-          out.sigma.push_back(
-              s.estimates[static_cast<size_t>(i)].standard_error);
+        for (size_t q = 0; q < index.size(); ++q) {
+          const size_t i = static_cast<size_t>(index[q]);
+          // Every refit lays out its estimates as the first (model
+          // parameters, then the estimated shifts, then per segment).
+          if (i >= s.estimates.size() ||
+              s.estimates[i].name != mc.parameters[q].name) {
+            throw NumericalError("montecarlo: refit " + std::to_string(r) +
+                                 " has no estimate '" + mc.parameters[q].name +
+                                 "' in its place");
+          }
+          out.value.push_back(s.estimates[i].value);
+          out.sigma.push_back(s.estimates[i].standard_error);
         }
       } catch (...) {
         if (!failed.exchange(true)) failure = std::current_exception();
@@ -104,8 +113,21 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
   std::vector<double> truth(static_cast<size_t>(np));
   for (int i = 0; i < np; ++i)
     truth[static_cast<size_t>(i)] = fit.estimates[static_cast<size_t>(i)].value;
+  // The fitted shifts are part of the truth: the clean outputs are the fitted
+  // model's, driven by the inputs as the fit shifted them (channel_shift.h).
+  ParameterSet fitted_shifts;
+  for (const auto& est : fit.estimates) {
+    if (est.kind == ParameterKind::kShift) fitted_shifts.Add(est);
+  }
+  const std::vector<double> shift = ShiftValues(e, fitted_shifts);
+  const Experiment shifted = WithShiftsApplied(e, shift);
   std::vector<Eigen::MatrixXd> clean;
-  for (const Segment& seg : e.segments) {
+  // Per segment and estimated shift of a fitted output, the record the
+  // estimator shifts: the clean output moved back by the shift, src(t) =
+  // y(t + s), so that the estimator's src(t - s) is y(t) (inputs keep their
+  // recorded samples, the truth's inputs).
+  std::vector<std::vector<Eigen::VectorXd>> clean_sources;
+  for (const Segment& seg : shifted.segments) {
     Eigen::VectorXd x0 = seg.initial_state;
     Eigen::VectorXd bias = Eigen::VectorXd::Zero(seg.measured.cols());
     for (const auto& est : fit.estimates) {
@@ -127,14 +149,29 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
       for (Eigen::Index j = 0; j < ny; ++j)
         z(k, j) = y[static_cast<size_t>(k * ny + j)] + bias[j];
     }
+    std::vector<Eigen::VectorXd> sources(e.shifts.size());
+    for (size_t q = 0; q < e.shifts.size(); ++q) {
+      if (e.shifts[q].input) continue;
+      const Eigen::VectorXd y_j = z.col(e.shifts[q].index);
+      sources[q].resize(z.rows());
+      for (Eigen::Index k = 0; k < z.rows(); ++k) {
+        sources[q][k] = CatmullRom(y_j.data(), static_cast<int>(y_j.size()),
+                                   static_cast<double>(k) + shift[q] / seg.dt);
+      }
+    }
     clean.push_back(z);
+    clean_sources.push_back(std::move(sources));
   }
   MonteCarloSummary mc;
   std::vector<int> index;
-  for (int i = 0; i < np; ++i) {
-    const auto& est = fit.estimates[static_cast<size_t>(i)];
+  // The model parameters and the shifts (they follow the np parameters).
+  for (size_t i = 0; i < fit.estimates.size(); ++i) {
+    const auto& est = fit.estimates[i];
+    if (est.kind != ParameterKind::kShift &&
+        (est.kind != ParameterKind::kModel || static_cast<int>(i) >= np))
+      continue;
     if (!est.free || !est.identifiable) continue;
-    index.push_back(i);
+    index.push_back(static_cast<int>(i));
     MonteCarloParameter p;
     p.name = est.name, p.unit = est.unit, p.truth = est.value;
     mc.parameters.push_back(p);
@@ -153,6 +190,15 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
         for (Eigen::Index j = 0; j < z.cols(); ++j)
           z(k, j) =
               clean[s](k, j) + std::sqrt(fit.noise_variance[j]) * normal(rng);
+      }
+      // A shifted output's record: its clean record and the same noise.
+      for (size_t q = 0; q < e.shifts.size(); ++q) {
+        if (e.shifts[q].input) continue;
+        const Eigen::Index j = e.shifts[q].index;
+        copy.segments[s].shift_sources[q] =
+            ShiftSource{std::make_shared<const Eigen::VectorXd>(
+                            clean_sources[s][q] + (z.col(j) - clean[s].col(j))),
+                        0};
       }
     }
     return EstimateOutputError(copy, e.parameters, options);
@@ -196,6 +242,35 @@ MonteCarloSummary RunPlannedMonteCarlo(const ExperimentSpec& spec,
     p.name = parameters[i].name;
     p.unit = parameters[i].unit;
     p.truth = truth[t].value;
+    mc.parameters.push_back(p);
+  }
+  // The estimated shifts (after the model parameters in every fit): the truth
+  // of shift_<channel> is minus the delay the maneuver's sensor of that
+  // column records with (a sensor that lags by tau has shift -tau), 0 for a
+  // sensor without one.
+  for (size_t q = 0; q < first.shifts.size(); ++q) {
+    const std::string& channel = first.shifts[q].channel;
+    std::string column;
+    for (const ChannelSpec& c : spec.channels) {
+      if (c.model_name == channel) column = c.column;
+    }
+    const SensorSpec* sensor = nullptr;
+    for (const SensorSpec& m : maneuver.channels) {
+      if (!column.empty() && m.column == column) sensor = &m;
+    }
+    if (sensor == nullptr) {
+      throw InputError(spec.path, first.shifts[q].line, 0,
+                       "channel " + channel +
+                           ": its shift is estimated, but no channel of the "
+                           "maneuver records the column '" +
+                           column + "': there is no truth to compare shift_" +
+                           channel + " with");
+    }
+    index.push_back(parameters.size() + static_cast<int>(q));
+    MonteCarloParameter p;
+    p.name = first.shifts[q].Name();
+    p.unit = "s";
+    p.truth = -sensor->delay;
     mc.parameters.push_back(p);
   }
   if (first.spec.fit.method == FitMethod::kFilterError) {

@@ -14,6 +14,12 @@
 //    An experiment of method filter_error is fitted by filter error
 //    (flightid/identify/filter_error.h): flights in turbulence.
 //
+// Estimated time shifts (shift: estimate) are followed like the model
+// parameters: checking a fit, the clean data are the fitted model's outputs
+// driven by the inputs as the fit shifted them (a shifted output's record is
+// the clean output moved back by its shift); flying a maneuver, the truth of
+// shift_<channel> is minus the delay of the maneuver's sensor of that column.
+//
 // The runs are independent and go on `threads` threads; the noise of run r
 // depends on (seed, r) only, so the result does not depend on the thread count.
 #pragma once
@@ -44,8 +50,9 @@ struct MonteCarloParameter {
 
 struct MonteCarloSummary {
   int runs = 0, converged_runs = 0;
-  std::vector<MonteCarloParameter> parameters;  // the free model parameters
-  double coverage = 0;                          // over all parameters and runs
+  // The free model parameters, then the estimated shifts.
+  std::vector<MonteCarloParameter> parameters;
+  double coverage = 0;  // over all parameters and runs
 };
 
 // Runs that do not converge are left out (counted in converged_runs). Throws

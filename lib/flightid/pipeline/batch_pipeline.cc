@@ -100,7 +100,8 @@ namespace {
 
 // The table and the long form of the fits that left a fit.json.
 void Summarize(BatchSummary* summary) {
-  std::vector<std::string> names, units;  // free model parameters, in order
+  // The free model parameters and estimated time shifts, in order.
+  std::vector<std::string> names, units;
   std::vector<FitSummary> fits(summary->rows.size());
   std::vector<bool> read(summary->rows.size(), false);
   CsvWriter csv;
@@ -130,7 +131,9 @@ void Summarize(BatchSummary* summary) {
           .Number(e.free ? e.standard_error : 0.0, "%.6g")
           .Number(e.free ? e.corrected_standard_error : 0.0, "%.6g")
           .EndRow();
-      if (e.kind != ParameterKind::kModel || !e.free ||
+      if ((e.kind != ParameterKind::kModel &&
+           e.kind != ParameterKind::kShift) ||
+          !e.free ||
           std::find(names.begin(), names.end(), e.name) != names.end())
         continue;
       names.push_back(e.name);
@@ -150,7 +153,12 @@ void Summarize(BatchSummary* summary) {
         fits[i].converged() ? "yes" : "NO"};
     for (const auto& name : names) {
       std::string cell = "-";
-      const EstimatedParameter* e = fits[i].Find(name);
+      const EstimatedParameter* e = nullptr;
+      for (const auto& est : fits[i].estimates) {
+        if (est.name == name && (est.kind == ParameterKind::kModel ||
+                                 est.kind == ParameterKind::kShift))
+          e = &est;
+      }
       if (e && e->free)
         cell = FormatNumber("%.5g", e->value) + " (" +
                FormatNumber("%.2g", e->standard_error) + ")";
@@ -164,7 +172,8 @@ void Summarize(BatchSummary* summary) {
       width[c] = std::max(width[c], line[c].size());
   }
   std::string text =
-      "\nestimates (standard error) of the free model parameters:\n";
+      "\nestimates (standard error) of the free model parameters and "
+      "time shifts:\n";
   for (const auto& line : table) {
     for (size_t c = 0; c < line.size(); ++c) {
       const std::string pad(width[c] - line[c].size(), ' ');
