@@ -1,6 +1,7 @@
 #include "flightid/identify/experiment.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -46,6 +47,21 @@ std::string Rows(const std::vector<int>& lines) {
   return s;
 }
 
+// A column's name as a channel expression writes it: each character an
+// identifier cannot hold (the '.', '[', ']' and '@' of the ULog columns
+// "topic@1.field[0]") becomes '_', a trailing one dropped. So
+// "vehicle_local_position.z" is vehicle_local_position_z and
+// "sensor_combined.gyro_rad[1]" sensor_combined_gyro_rad_1 in an expression.
+std::string IdentifierOf(const std::string& column) {
+  std::string id = column;
+  for (char& c : id) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  }
+  while (id.size() > 1 && id.back() == '_' && column.back() != '_')
+    id.pop_back();
+  return id;
+}
+
 // The channels of one log, mapped to model names, in SI.
 class ChannelResolver {
  public:
@@ -84,10 +100,21 @@ class ChannelResolver {
       v = log_.data[static_cast<size_t>(col)];
     } else {
       TapeBuilder builder(static_cast<int>(log_.columns.size()));
+      std::vector<std::string> identifiers;
+      for (const auto& column : log_.columns)
+        identifiers.push_back(IdentifierOf(column));
       const int out = builder.Compile(
           c->expression, c->expression_where,
-          [&](const std::string& name) { return log_.Find(name); },
-          log_.columns);
+          [&](const std::string& name) {
+            const int exact = log_.Find(name);
+            if (exact >= 0) return exact;
+            const auto it =
+                std::find(identifiers.begin(), identifiers.end(), name);
+            return it == identifiers.end()
+                       ? -1
+                       : static_cast<int>(it - identifiers.begin());
+          },
+          identifiers);
       const Tape tape = builder.Finish();
       std::vector<double> slots(static_cast<size_t>(tape.num_slots));
       LoadConstants(tape, slots.data());
