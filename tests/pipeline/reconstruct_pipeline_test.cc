@@ -8,10 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "flightid/core/error.h"
+#include "flightid/io/experiment_file.h"
 #include "flightid/io/flight_log.h"
+#include "flightid/simulate/maneuver_file.h"
+#include "flightid/simulate/synthetic_log.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -109,6 +113,40 @@ TEST(Reconstruction, ConstantWindIsRecoveredWithinThreeSigma) {
     EXPECT_NE(r.Note().find(std::string(w.name) + " = "), std::string::npos)
         << r.Note();
   }
+}
+
+// The same flight with the vanes lagging 40 ms, two whole samples at 50 Hz,
+// in place of 50 ms: each shift must again be within 3 sigma of -0.04 s.
+// NOT YET PASSING (disabled; run with --gtest_also_run_disabled_tests, 2 s):
+// shift_alpha = -0.0334 +- 0.0002 s and shift_beta = -0.0347 +- 0.0002 s,
+// 30 sigma off, pulled towards -0.03 s, half a sample. An output's shift is
+// applied to the noisy measurement by Catmull-Rom interpolation, which
+// averages neighbouring samples' noise (at half a sample, weights -1/16,
+// 9/16, 9/16, -1/16: 0.64 of the variance): between samples the shifted
+// record is less noisy and the cost lower, which draws the estimate to
+// half-sample shifts. The bundled flight's 50 ms is 2.5 samples, such a
+// point, so the bias does not show there. Input shifts are not affected (the
+// planned Monte Carlo of the elevator-delay experiment with 40 and 50 ms lags:
+// mean -0.0401 and -0.0498 s, sigma 0.0006 s). The cure is to interpolate
+// the smooth model output at t + s instead of the measurement at t - s.
+TEST(Reconstruction, DISABLED_WholeSampleOutputDelaysAreRecovered) {
+  ManeuverSpec maneuver = ReadManeuverFile(
+      testing::SourcePath("datasets/flights/fpr-six-dof/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.delay != 0) channel.delay = 0.04;
+  }
+  ExperimentSpec spec = io::ReadExperimentFile(
+      testing::SourcePath("datasets/experiments/fpr-six-dof/experiment.yaml"));
+  const std::map<std::string, io::FlightLog> logs = {
+      {spec.data.front().file, GenerateSyntheticLog(maneuver, 2026).log}};
+  const Experiment e = LoadExperiment(spec, logs);
+  FitPipelineOptions options;
+  options.fit = e.spec.fit;
+  options.threads = 1;
+  const ReconstructionSummary r = ReconstructFlightPath(e, options);
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  constexpr Planted kDelays[] = {{"shift_alpha", -0.04}, {"shift_beta", -0.04}};
+  ExpectWithinThreeSigma(r.fit, kDelays);
 }
 
 // The corrected log: the recorded columns with the estimated errors taken
