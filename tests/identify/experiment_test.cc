@@ -119,22 +119,22 @@ TEST(Experiment, SamplingAndChannelErrorsNameTheRows) {
 // "topic.field[1]") with '_' for each character an identifier cannot hold:
 // PX4's altitude up is -vehicle_local_position_z.
 TEST(Experiment, ExpressionsNameULogStyleColumns) {
+  // The channels of kChannels with q from this expression.
+  auto with_q = [](const std::string& q) {
+    return Experiment(
+        std::string(kChannels).replace(std::string(kChannels).find("q: q"), 4,
+                                       "q: {expression: \"" + q + "\"}"));
+  };
   Write("log.csv",
         "t,aoa_deg,gyro@1.rad[1],el,er\n0,2,0.1,1,3\n0.1,4,0.2,2,4\n0.2,6,0.3,"
         "3,5\n");
-  Write("exp.yaml",
-        Experiment("  alpha: {column: aoa_deg, unit: deg}\n  q: {expression: "
-                   "\"-gyro_1_rad_1\"}\n  de: {expression: \"(el + er)/2\", "
-                   "unit: deg}\n"));
+  Write("exp.yaml", with_q("-gyro_1_rad_1"));
   const flightid::Experiment e = LoadExperiment(Dir() + "exp.yaml");
   ASSERT_EQ(e.segments.size(), 1u);
   EXPECT_EQ(e.segments[0].measured(2, 1), -0.3);
   // A misspelt one is refused with the closest name as written in
   // expressions.
-  Write("exp.yaml",
-        Experiment("  alpha: {column: aoa_deg, unit: deg}\n  q: {expression: "
-                   "\"-gyro_1_rad_2\"}\n  de: {expression: \"(el + er)/2\", "
-                   "unit: deg}\n"));
+  Write("exp.yaml", with_q("-gyro_1_rad_2"));
   const std::string why = testing::MessageOf<InputError>(
       [] { LoadExperiment(Dir() + "exp.yaml"); });
   EXPECT_NE(why.find("did you mean 'gyro_1_rad_1'"), std::string::npos) << why;

@@ -225,10 +225,12 @@ TEST(Reconstruction, AttasRunsAndReportsTheBiases) {
   }
   std::printf("%s", r.Note().c_str());
 
-  // Reproducible: `flightid reconstruct` (every core: the two maneuvers'
-  // residual blocks evaluated in parallel) gives the corrected log and the
-  // estimates of the one-thread fit bit for bit. Only the fit's wall time
-  // may differ between runs.
+  // Reproducible: `flightid reconstruct` (every core: the two maneuvers
+  // evaluated in parallel) gives the corrected log and the estimates of the
+  // one-thread fit bit for bit, after the other fits of this program have
+  // left the heap as they did (the order in which Ceres eliminated the
+  // segments followed their addresses; output_error_core.h). Only the fit's
+  // wall time may differ between runs.
   const Experiment e = LoadExperiment(exp);
   FitPipelineOptions options;
   options.fit = e.spec.fit;

@@ -2,8 +2,12 @@
 // the unknowns, one residual block per segment on [shared | its own], the
 // bounds, priors and continuity blocks, and the solver that eliminates the
 // per-segment blocks.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <thread>
+#include <vector>
 
 #include "flightid/core/error.h"
 #include "flightid/identify/internal/output_error_core.h"
@@ -45,12 +49,37 @@ std::optional<std::string> StartDivergence(const Experiment& e,
 }
 
 namespace {
-ceres::Problem::Options ProblemOptions() {
+ceres::Problem::Options ProblemOptions(ceres::EvaluationCallback* callback) {
   ceres::Problem::Options o;
   o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  o.evaluation_callback = callback;
   return o;
 }
 }  // namespace
+
+void OutputErrorProblem::ParallelSegments::PrepareForEvaluation(
+    bool evaluate_jacobians, bool /*new_evaluation_point*/) {
+  // The cost alone (a trial step) is one simulation with doubles per segment,
+  // left to Ceres; the sums need the Jets. Ceres has copied the point into
+  // theta_ and the local blocks.
+  const auto& compressed = problem_->compressed_;
+  if (!evaluate_jacobians || threads <= 1 || compressed.size() < 2) return;
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    // A failed simulation leaves the sums invalid; Evaluate then tries again
+    // and reports it to Ceres.
+    for (size_t s = next++; s < compressed.size(); s = next++) {
+      compressed[s]->Prepare(problem_->theta_.data(),
+                             problem_->local_blocks_[s]);
+    }
+  };
+  std::vector<std::thread> pool;
+  const size_t n =
+      std::min(compressed.size(), static_cast<size_t>(threads)) - 1;
+  for (size_t t = 0; t < n; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
 
 OutputErrorProblem::OutputErrorProblem(const Experiment& e,
                                        const ParameterSet& start,
@@ -58,7 +87,7 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
                                        const Continuity& continuity)
     : experiment_(e),
       layout_(e, start),
-      problem_(ProblemOptions()),
+      problem_(ProblemOptions(&parallel_segments_)),
       solver_(options.solver),
       options_(options),
       robust_(options.robust_loss != RobustLoss::kNone) {
@@ -75,6 +104,16 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
   shared_problem_.shifts = e.shifts;
   theta_ = layout_.SharedStart();
   local_ = layout_.LocalStart();
+  size_t local_size = 0;
+  for (const auto& l : local_) local_size += l.size();
+  local_storage_.resize(local_size);
+  local_size = 0;
+  for (const auto& l : local_) {
+    local_blocks_.push_back(l.empty() ? nullptr
+                                      : local_storage_.data() + local_size);
+    local_size += l.size();
+  }
+  CopyLocalToBlocks();
   const int k = layout_.num_shared();
   const int local_total = layout_.num_local_total();
   if (k + local_total == 0)
@@ -100,8 +139,8 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
     std::vector<double*> blocks;
     if (k > 0) blocks.push_back(theta_.data());
     if (!local_[s].empty()) {
-      blocks.push_back(local_[s].data());
-      ordering->AddElementToGroup(local_[s].data(), 0);
+      blocks.push_back(local_blocks_[s]);
+      ordering->AddElementToGroup(local_blocks_[s], 0);
     }
     // A segment with no more samples than unknowns (the pieces of multiple
     // shooting) keeps its sums for the current output weights only: its
@@ -128,8 +167,8 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
         static_cast<int>(local_[static_cast<size_t>(a)].size()));
     cost->AddParameterBlock(
         static_cast<int>(local_[static_cast<size_t>(b)].size()));
-    blocks.push_back(local_[static_cast<size_t>(a)].data());
-    blocks.push_back(local_[static_cast<size_t>(b)].data());
+    blocks.push_back(local_blocks_[static_cast<size_t>(a)]);
+    blocks.push_back(local_blocks_[static_cast<size_t>(b)]);
     cost->SetNumResiduals(static_cast<int>(continuity.weights.size()));
     other_blocks_.push_back(problem_.AddResidualBlock(cost, nullptr, blocks));
   }
@@ -178,7 +217,23 @@ void OutputErrorProblem::SetNoiseVariance(const Eigen::VectorXd& R) {
 
 void OutputErrorProblem::Solve(const ceres::Solver::Options& options,
                                ceres::Solver::Summary* summary) {
-  ceres::Solve(options, &problem_, summary);
+  // The segments in parallel through the evaluation callback, Ceres on one
+  // thread: the same bits on any number of threads.
+  ceres::Solver::Options serial = options;
+  parallel_segments_.threads = options.num_threads;
+  serial.num_threads = 1;
+  CopyLocalToBlocks();
+  ceres::Solve(serial, &problem_, summary);
+  for (size_t s = 0; s < local_.size(); ++s) {
+    if (local_blocks_[s])
+      std::copy(local_blocks_[s], local_blocks_[s] + local_[s].size(),
+                local_[s].begin());
+  }
+}
+
+void OutputErrorProblem::CopyLocalToBlocks() {
+  for (size_t s = 0; s < local_.size(); ++s)
+    std::copy(local_[s].begin(), local_[s].end(), local_blocks_[s]);
 }
 
 double OutputErrorProblem::Reweight(
@@ -198,8 +253,9 @@ Eigen::VectorXd OutputErrorProblem::NoiseVariance(
 std::vector<double*> OutputErrorProblem::ParameterBlocks() {
   std::vector<double*> blocks;
   if (!theta_.empty()) blocks.push_back(theta_.data());
-  for (auto& l : local_) {
-    if (!l.empty()) blocks.push_back(l.data());
+  CopyLocalToBlocks();
+  for (double* l : local_blocks_) {
+    if (l) blocks.push_back(l);
   }
   return blocks;
 }

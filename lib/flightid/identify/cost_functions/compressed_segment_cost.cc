@@ -140,6 +140,16 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
   return true;
 }
 
+bool CompressedSegmentCost::Prepare(const double* theta,
+                                    const double* local) const {
+  if (combine_outputs_) return true;
+  if (sums_.valid &&
+      std::equal(sums_.theta.begin(), sums_.theta.end(), theta) &&
+      std::equal(sums_.local.begin(), sums_.local.end(), local))
+    return true;
+  return Accumulate(theta, local);
+}
+
 bool CompressedSegmentCost::Evaluate(double const* const* parameters,
                                      double* residuals,
                                      double** jacobians) const {

@@ -195,6 +195,12 @@ class CompressedSegmentCost : public ceres::CostFunction {
                 double* residuals,
                 double** jacobians) const override;
 
+  // Forms the sums at (theta, local) unless they are there already, so that
+  // the next Evaluate there only combines them; nothing for combined sums,
+  // which are not kept. For OutputErrorProblem's evaluation callback, which
+  // prepares every segment in parallel. False when the simulation fails.
+  bool Prepare(const double* theta, const double* local) const;
+
   // The sums depend on the robust sample weights: call after changing them.
   // (The output weights are applied when the residuals are formed: the sums
   // of a relaxation pass's start point serve the next pass too.)

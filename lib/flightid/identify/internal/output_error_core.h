@@ -99,12 +99,38 @@ class OutputErrorProblem {
   SharedProblem shared_problem_;
   std::vector<double> theta_;
   std::vector<std::vector<double>> local_;
+  // The per-segment unknowns as Ceres holds them: one array, segment after
+  // segment. Ceres orders the blocks it eliminates first by their addresses
+  // (a std::set of pointers), and the order of the segments in the Schur
+  // complement's sums would otherwise follow the heap: results differing in
+  // their last bits with what ran before in the process. local_ is copied in
+  // before each solve and out after it.
+  std::vector<double> local_storage_;
+  std::vector<double*> local_blocks_;  // per segment; null when it has none
+  void CopyLocalToBlocks();
   std::shared_ptr<std::vector<double>> weights_;
   std::vector<std::unique_ptr<SegmentCost>> costs_;
   std::vector<std::unique_ptr<CompressedSegmentCost>> compressed_;
   std::vector<std::unique_ptr<ceres::CostFunction>> owned_;
   std::vector<std::shared_ptr<std::vector<double>>> root_weights_;
   std::vector<ceres::ResidualBlockId> other_blocks_;
+  // Evaluates the segments' sums on `threads` threads before Ceres asks for
+  // the Jacobian (output_error_problem.cc), so that Ceres itself runs on one
+  // thread: its parallel Schur elimination adds the blocks' contributions in
+  // the order the threads arrive, and the results would vary in their last
+  // bits from run to run.
+  class ParallelSegments : public ceres::EvaluationCallback {
+   public:
+    explicit ParallelSegments(OutputErrorProblem* problem)
+        : problem_(problem) {}
+    void PrepareForEvaluation(bool evaluate_jacobians,
+                              bool new_evaluation_point) override;
+    int threads = 1;
+
+   private:
+    OutputErrorProblem* problem_;
+  };
+  ParallelSegments parallel_segments_{this};
   ceres::Problem problem_;
   ceres::Solver::Options solver_;
   OutputErrorOptions options_;
