@@ -251,6 +251,15 @@ std::pair<FitSummary, FitSummary> FitBoth(const std::string& a_file,
   return fits;
 }
 
+// check(x, y) for each free estimate y of `b` and x, the same one of `a`.
+template <typename Check>
+void ForEachFreePair(const FitSummary& a, const FitSummary& b, Check check) {
+  for (size_t i = 0; i < std::min(a.estimates.size(), b.estimates.size());
+       ++i) {
+    if (b.estimates[i].free) check(a.estimates[i], b.estimates[i]);
+  }
+}
+
 // A log with a gap fits as it is, with the estimates of the same data split
 // by hand into two windows: the same residuals in the same order, so the
 // same numbers up to the rounding of the solver (1e-9 of a sigma). The NT-33A
@@ -277,15 +286,13 @@ TEST(Experiment, LogWithAGapFitsAsTheHandSplitOne) {
                                           "m.2, file: " +
                                           log + ", window: [17.99, 40]}\n"));
   const auto [a, b] = FitBoth("gappy.yaml", "split.yaml", 2);
-  for (size_t i = 0; i < std::min(a.estimates.size(), b.estimates.size());
-       ++i) {
-    const auto& x = a.estimates[i];
-    const auto& y = b.estimates[i];
-    if (!y.free) continue;
-    EXPECT_NEAR(x.value, y.value, 1e-9 * y.standard_error + 1e-14) << x.name;
-    EXPECT_NEAR(x.standard_error, y.standard_error, 1e-6 * y.standard_error)
-        << x.name;
-  }
+  ForEachFreePair(
+      a, b, [](const EstimatedParameter& x, const EstimatedParameter& y) {
+        EXPECT_NEAR(x.value, y.value, 1e-9 * y.standard_error + 1e-14)
+            << x.name;
+        EXPECT_NEAR(x.standard_error, y.standard_error, 1e-6 * y.standard_error)
+            << x.name;
+      });
 }
 
 // Issue 19's case: maneuvers recorded back to back with a 30 s pause in one
@@ -315,18 +322,16 @@ TEST(Experiment, ThirtySecondGapFitsAsTwoListedRecordings) {
         MultisineExperiment("  - {name: m.1, file: pause_1.csv}\n"
                             "  - {name: m.2, file: pause_2.csv}\n"));
   const auto [a, b] = FitBoth("pause.yaml", "recordings.yaml", 2);
-  for (size_t i = 0; i < std::min(a.estimates.size(), b.estimates.size());
-       ++i) {
-    const auto& x = a.estimates[i];
-    const auto& y = b.estimates[i];
-    if (!y.free) continue;
-    // Relative to |value| + sigma, for initial states near 0.
-    EXPECT_NEAR(x.value, y.value,
-                1e-10 * (std::abs(y.value) + y.standard_error))
-        << x.name;
-    EXPECT_NEAR(x.standard_error, y.standard_error, 1e-10 * y.standard_error)
-        << x.name;
-  }
+  ForEachFreePair(a, b,
+                  [](const EstimatedParameter& x, const EstimatedParameter& y) {
+                    // Relative to |value| + sigma, for initial states near 0.
+                    EXPECT_NEAR(x.value, y.value,
+                                1e-10 * (std::abs(y.value) + y.standard_error))
+                        << x.name;
+                    EXPECT_NEAR(x.standard_error, y.standard_error,
+                                1e-10 * y.standard_error)
+                        << x.name;
+                  });
 }
 
 // A PX4 ULog as a data item: the topics' fields become channels, resampled
