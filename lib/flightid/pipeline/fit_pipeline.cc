@@ -235,9 +235,10 @@ FitSummary FitExperiment(const Experiment& e,
       fit.method == FitMethod::kStabilizedOutputError ||
       fit.method == FitMethod::kFlightPathReconstruction) {
     OutputErrorOptions oe = OutputErrorOptions::From(fit, e);
-    // Several maneuvers: Ceres evaluates their residual blocks on every core
-    // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
-    // parallel instead and asks for one thread each.
+    // Several maneuvers: their sums are formed on every core, Ceres itself
+    // runs on one thread (internal/output_error_core.h; bench/RESULTS.md,
+    // BM_FitManeuversAllCores). `batch` runs whole fits in parallel instead
+    // and asks for one thread each.
     if (e.segments.size() > 1) {
       oe.solver.num_threads =
           options.threads > 0
