@@ -208,9 +208,11 @@ FitSummary FitExperiment(const Experiment& e,
   ParameterSet start = e.parameters;
   FitSummary summary;
   std::string log;
-  // Several maneuvers: Ceres evaluates their residual blocks on every core
-  // (bench/RESULTS.md, BM_FitManeuversAllCores). `batch` runs whole fits in
-  // parallel instead and asks for one thread each.
+  // Several maneuvers: output error forms their sums on every core, Ceres
+  // itself runs on one thread (internal/output_error_core.h; bench/RESULTS.md,
+  // BM_FitManeuversAllCores); filter error's blocks are evaluated by Ceres on
+  // every core. `batch` runs whole fits in parallel instead and asks for one
+  // thread each.
   const int solver_threads =
       e.segments.size() < 2 ? 1
       : options.threads > 0

@@ -51,16 +51,26 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
   return true;
 }
 
+bool CompressedSegmentCost::Prepare(const double* theta,
+                                    const double* local) const {
+  if (combine_outputs_) return true;
+  return HoldsSumsAt(theta, local) || Accumulate(theta, local);
+}
+
+bool CompressedSegmentCost::HoldsSumsAt(const double* theta,
+                                        const double* local) const {
+  return sums_.valid &&
+         std::equal(sums_.theta.begin(), sums_.theta.end(), theta) &&
+         std::equal(sums_.local.begin(), sums_.local.end(), local);
+}
+
 bool CompressedSegmentCost::Evaluate(double const* const* parameters,
                                      double* residuals,
                                      double** jacobians) const {
   const int k = cost_->num_shared(), p = cost_->num_unknowns(), nl = p - k;
   const double* theta = k > 0 ? parameters[0] : nullptr;
   const double* local = cost_->Local(parameters);
-  const bool cached =
-      sums_.valid &&
-      std::equal(sums_.theta.begin(), sums_.theta.end(), theta) &&
-      std::equal(sums_.local.begin(), sums_.local.end(), local);
+  const bool cached = HoldsSumsAt(theta, local);
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
     // The cost alone: one simulation with doubles; |r| as the first residual.

@@ -182,6 +182,12 @@ class CompressedSegmentCost : public ceres::CostFunction {
                 double* residuals,
                 double** jacobians) const override;
 
+  // Forms the sums at (theta, local) unless they are there already, so that
+  // the next Evaluate there only combines them; nothing for combined sums,
+  // which are not kept. For OutputErrorProblem's evaluation callback, which
+  // prepares every segment in parallel. False when the simulation fails.
+  bool Prepare(const double* theta, const double* local) const;
+
   // The sums depend on the robust sample weights: call after changing them.
   // (The output weights are applied when the residuals are formed: the sums
   // of a relaxation pass's start point serve the next pass too.)
@@ -200,6 +206,8 @@ class CompressedSegmentCost : public ceres::CostFunction {
     std::vector<double> c;
   };
   bool Accumulate(const double* theta, const double* local) const;
+  // Whether the sums are those at (theta, local).
+  bool HoldsSumsAt(const double* theta, const double* local) const;
 
   const SegmentCost* cost_;
   const bool combine_outputs_;
