@@ -21,8 +21,11 @@ tmp=$(mktemp)
   echo "Peak memory of loading a 10^6-row, 40-column log (454 MB of text, 320 MB of numbers), measured"
   echo "with \`/usr/bin/time -v flightid check\` on such a file: see the closing note of issue #4."
   echo
-  echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %."
-  echo "The headline fits are therefore also run 7 times; their medians are in the first table."
+  echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %,"
+  echo "and whole runs of this script days apart by up to 70 % on code that did not change (the"
+  echo "CSV parser, modal analysis). The headline fits are therefore also run 7 times; their medians"
+  echo "are in the first table. To compare two builds, count instructions instead, which do not"
+  echo "depend on the machine's speed: valgrind --tool=callgrind build/apps/flightid fit ..."
   echo
   echo "## Peer comparison (headline)"
   echo
