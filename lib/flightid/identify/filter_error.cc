@@ -14,11 +14,9 @@
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
 #include "flightid/identify/cost_functions/filter_cost.h"
-#include "flightid/identify/fit_metrics.h"
 #include "flightid/identify/information.h"
 #include "flightid/identify/internal/filter_error_problem.h"
 #include "flightid/identify/internal/output_error_core.h"
-#include "flightid/identify/output_error.h"
 #include "flightid/identify/parameter_layout.h"
 
 namespace flightid {
