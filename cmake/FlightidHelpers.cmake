@@ -30,21 +30,32 @@ function(flightid_add_library layer)
   endif()
 endfunction()
 
-# flightid_add_test(<area> <file> [DEPS ...])
+# flightid_add_test(<area> <file> [DEPS ...] [LABELS ...] [LONG_CASES <gtest pattern>])
 #   Builds tests/<area>/<file>.cc with the seeded test main; CTest name <area>/<file>. Its
 #   ::testing::TempDir() is a folder of its own in the build tree (TEST_TMPDIR), so tests, and
-#   two builds tested at once, never share temporary files.
+#   two builds tested at once, never share temporary files. LONG_CASES: the cases matching the
+#   pattern run as a second CTest entry <area>/<file>_long labelled `long` (the Release half of
+#   make test runs them; the Sanitize half leaves them out), the rest as <area>/<file>.
 function(flightid_add_test area file)
-  cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LONG_CASES" "DEPS;LABELS" ${ARGN})
   set(target test_${area}_${file})
   add_executable(${target} ${file}.cc)
   target_compile_options(${target} PRIVATE ${FLIGHTID_WARNINGS})
   target_link_libraries(${target} PRIVATE flightid_test_main ${ARG_DEPS})
-  add_test(NAME ${area}/${file} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set(temp ${CMAKE_CURRENT_BINARY_DIR}/tmp/${file})
   file(MAKE_DIRECTORY ${temp})
-  set_tests_properties(${area}/${file} PROPERTIES
-    ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${temp}/")
+  set(environment "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${temp}/")
+  if(ARG_LONG_CASES)
+    add_test(NAME ${area}/${file} COMMAND ${target} --gtest_filter=-${ARG_LONG_CASES}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME ${area}/${file}_long COMMAND ${target} --gtest_filter=${ARG_LONG_CASES}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(${area}/${file}_long PROPERTIES ENVIRONMENT "${environment}"
+                         LABELS "long;${ARG_LABELS}")
+  else()
+    add_test(NAME ${area}/${file} COMMAND ${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+  set_tests_properties(${area}/${file} PROPERTIES ENVIRONMENT "${environment}")
   if(ARG_LABELS)
     set_tests_properties(${area}/${file} PROPERTIES LABELS "${ARG_LABELS}")
   endif()
