@@ -7,9 +7,31 @@
 namespace flightid {
 namespace {
 
+// Every case runs twice: with the portable compression function and with the
+// SHA extensions (x86-64 processors that have them; elsewhere both runs are
+// the portable one, and the test says so).
+class Sha256Paths : public testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override {
+    if (GetParam() && !internal::Sha256HasShaExtensions()) {
+      GTEST_SKIP() << "this processor has no SHA extensions: only the portable "
+                      "compression function is tested";
+    }
+    internal::Sha256UseShaExtensions(GetParam());
+  }
+  void TearDown() override { internal::Sha256UseShaExtensions(true); }
+};
+
+INSTANTIATE_TEST_SUITE_P(Both,
+                         Sha256Paths,
+                         testing::Values(false, true),
+                         [](const testing::TestParamInfo<bool>& info) {
+                           return info.param ? "ShaExtensions" : "Portable";
+                         });
+
 // FIPS 180-2, appendix B (one block, two blocks, a million 'a'), and the
 // empty message.
-TEST(Sha256, MatchesTheStandardsExamples) {
+TEST_P(Sha256Paths, MatchesTheStandardsExamples) {
   EXPECT_EQ(Sha256Hex(""),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(Sha256Hex("abc"),
@@ -23,7 +45,7 @@ TEST(Sha256, MatchesTheStandardsExamples) {
 
 // Fed in pieces that straddle the 64-byte blocks, the digest is the same
 // (768 bytes 0..255 three times; the value is Python's hashlib.sha256).
-TEST(Sha256, PiecesGiveTheSameDigest) {
+TEST_P(Sha256Paths, PiecesGiveTheSameDigest) {
   std::string bytes;
   for (int r = 0; r < 3; ++r) {
     for (int i = 0; i < 256; ++i) bytes += static_cast<char>(i);

@@ -16,11 +16,13 @@ constexpr int kSlots = 1024;
 constexpr int kPathBytes = 4096;
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
-struct Slot {
-  std::atomic<int> kind{0};  // 0: free; otherwise 1 + CleanupKind
-  char path[kPathBytes];
-};
-Slot g_slots[kSlots];
+// A slot's state and its path are kept in separate arrays, both zero and
+// constant-initialized: the registry costs nothing at start-up, and a scan
+// reads 4 KiB of states rather than touching every page of the 4 MiB of paths.
+// g_kind[i] is 0 when slot i is free, -1 while it is being filled, and
+// otherwise 1 + CleanupKind.
+std::atomic<int> g_kind[kSlots] = {};
+char g_path[kSlots][kPathBytes] = {};
 
 // > 0: gates open; 0: none; -1: a cleanup has begun and the process is ending.
 std::atomic<int> g_gate{0};
@@ -33,14 +35,14 @@ void RemoveRegistered() {
   for (int kind : {1 + static_cast<int>(CleanupKind::kFile),
                    1 + static_cast<int>(CleanupKind::kFolder),
                    1 + static_cast<int>(CleanupKind::kLockFile)}) {
-    for (Slot& slot : g_slots) {
-      if (slot.kind.load(std::memory_order_acquire) != kind) continue;
+    for (int i = 0; i < kSlots; ++i) {
+      if (g_kind[i].load(std::memory_order_acquire) != kind) continue;
       if (kind == 1 + static_cast<int>(CleanupKind::kFolder)) {
-        ::rmdir(slot.path);
+        ::rmdir(g_path[i]);
       } else {
-        ::unlink(slot.path);
+        ::unlink(g_path[i]);
       }
-      slot.kind.store(0, std::memory_order_release);
+      g_kind[i].store(0, std::memory_order_release);
     }
   }
 }
@@ -71,7 +73,7 @@ void OnSignal(int signal_number) {
 }
 
 void ClearInChild() {
-  for (Slot& slot : g_slots) slot.kind.store(0);
+  for (std::atomic<int>& kind : g_kind) kind.store(0);
   g_gate.store(0);
   g_pending_signal.store(0);
 }
@@ -121,10 +123,9 @@ int RegisterForCleanup(const std::string& path, CleanupKind kind) {
   for (int i = 0; i < kSlots; ++i) {
     int expected = 0;
     // Claimed with a value the handler skips, filled, then published.
-    if (!g_slots[i].kind.compare_exchange_strong(expected, -1)) continue;
-    std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
-    g_slots[i].kind.store(1 + static_cast<int>(kind),
-                          std::memory_order_release);
+    if (!g_kind[i].compare_exchange_strong(expected, -1)) continue;
+    std::memcpy(g_path[i], path.c_str(), path.size() + 1);
+    g_kind[i].store(1 + static_cast<int>(kind), std::memory_order_release);
     return i;
   }
   return -1;
@@ -132,7 +133,7 @@ int RegisterForCleanup(const std::string& path, CleanupKind kind) {
 
 void UnregisterForCleanup(int registration) {
   if (registration < 0 || registration >= kSlots) return;
-  g_slots[registration].kind.store(0, std::memory_order_release);
+  g_kind[registration].store(0, std::memory_order_release);
 }
 
 }  // namespace flightid::internal

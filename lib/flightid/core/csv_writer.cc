@@ -14,6 +14,38 @@ bool ReadsAsNumber(std::string_view s) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
+// A printf format of the form %g, %.Ng, %.Nf or %.Ne (no flags, no width):
+// std::to_chars with that precision writes exactly what printf writes in the
+// C locale (C++17 [utility.to.chars]) and is several times faster (libstdc++
+// implements it with Ryu printf, Adams 2019). Other formats go to snprintf.
+bool PlainFormat(const char* format, std::chars_format* kind, int* precision) {
+  if (format[0] != '%') return false;
+  const char* p = format + 1;
+  *precision = 6;
+  if (*p == '.') {
+    ++p;
+    int digits = 0;
+    *precision = 0;
+    for (; *p >= '0' && *p <= '9' && digits < 3; ++p, ++digits)
+      *precision = 10 * *precision + (*p - '0');
+    if (digits == 0) return false;
+  }
+  if (p[1] != '\0') return false;
+  switch (*p) {
+    case 'g':
+      *kind = std::chars_format::general;
+      return true;
+    case 'f':
+      *kind = std::chars_format::fixed;
+      return true;
+    case 'e':
+      *kind = std::chars_format::scientific;
+      return true;
+    default:
+      return false;
+  }
+}
+
 }  // namespace
 
 std::string CsvWriter::Escape(std::string_view cell, char delimiter) {
@@ -49,9 +81,27 @@ CsvWriter& CsvWriter::Number(double value, const char* format) {
   } else if (std::isinf(value)) {
     text_ += value > 0 ? "inf" : "-inf";
   } else {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, format, value);
-    text_ += buffer;
+    // 1e308 in %.3f takes 313 characters.
+    char buffer[512];
+    std::chars_format kind{};
+    int precision = 0;
+    if (PlainFormat(format, &kind, &precision)) {
+      const std::to_chars_result written =
+          std::to_chars(buffer, buffer + sizeof buffer, value, kind, precision);
+      if (written.ec == std::errc()) {
+        text_.append(buffer, written.ptr);
+        return *this;
+      }
+    }
+    const int length = std::snprintf(buffer, sizeof buffer, format, value);
+    if (length >= 0 && static_cast<size_t>(length) < sizeof buffer) {
+      text_.append(buffer, static_cast<size_t>(length));
+    } else if (length > 0) {
+      std::string long_text(static_cast<size_t>(length) + 1, '\0');
+      std::snprintf(long_text.data(), long_text.size(), format, value);
+      long_text.pop_back();
+      text_ += long_text;
+    }
   }
   return *this;
 }

@@ -1,9 +1,16 @@
 #include "flightid/core/sha256.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <fstream>
 #include <vector>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
+#include <immintrin.h>
+#define FLIGHTID_SHA256_X86 1
+#endif
 
 namespace flightid {
 namespace {
@@ -25,13 +32,77 @@ inline std::uint32_t RotateRight(std::uint32_t x, int n) {
   return (x >> n) | (x << (32 - n));
 }
 
-}  // namespace
+// FIPS 180-4, section 6.2.2, one 64-byte block.
+void PortableBlock(std::uint32_t state[8], const unsigned char* block);
 
-Sha256::Sha256()
-    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-             0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+#ifdef FLIGHTID_SHA256_X86
+bool DetectShaExtensions() {
+  unsigned int a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return false;
+  const bool ssse3 = (c & bit_SSSE3) != 0, sse41 = (c & bit_SSE4_1) != 0;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  return ssse3 && sse41 && (b & bit_SHA) != 0;
+}
 
-void Sha256::Block(const unsigned char* block) {
+// The same compression with the SHA extensions: SHA256RNDS2 does two rounds
+// on the state held as (A,B,E,F) and (C,D,G,H); SHA256MSG1/MSG2 extend the
+// message schedule four words at a time (Intel, "Intel SHA Extensions", 2013,
+// whose round structure this follows). Rounds go four at a time, group g
+// using schedule words 4g..4g+3, kept in msg[g % 4].
+__attribute__((target("sha,sse4.1,ssse3"))) void ShaExtensionBlocks(
+    std::uint32_t state[8], const unsigned char* data, std::size_t count) {
+  const __m128i byte_swap =
+      _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i dcba = _mm_loadu_si128(reinterpret_cast<const __m128i*>(state));
+  __m128i hgfe = _mm_loadu_si128(reinterpret_cast<const __m128i*>(state + 4));
+  const __m128i cdab = _mm_shuffle_epi32(dcba, 0xB1);
+  const __m128i efgh = _mm_shuffle_epi32(hgfe, 0x1B);
+  __m128i abef = _mm_alignr_epi8(cdab, efgh, 8);
+  __m128i cdgh = _mm_blend_epi16(efgh, cdab, 0xF0);
+  for (; count > 0; --count, data += 64) {
+    const __m128i abef_saved = abef, cdgh_saved = cdgh;
+    __m128i msg[4];
+    for (int g = 0; g < 16; ++g) {
+      __m128i& current = msg[g % 4];
+      if (g < 4) {
+        current = _mm_shuffle_epi8(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 16 * g)),
+            byte_swap);
+      }
+      __m128i words = _mm_add_epi32(
+          current,
+          _mm_loadu_si128(reinterpret_cast<const __m128i*>(kRound + 4 * g)));
+      cdgh = _mm_sha256rnds2_epu32(cdgh, abef, words);
+      if (g >= 3 && g <= 14) {
+        __m128i& next = msg[(g + 1) % 4];
+        next =
+            _mm_add_epi32(next, _mm_alignr_epi8(current, msg[(g + 3) % 4], 4));
+        next = _mm_sha256msg2_epu32(next, current);
+      }
+      words = _mm_shuffle_epi32(words, 0x0E);
+      abef = _mm_sha256rnds2_epu32(abef, cdgh, words);
+      if (g >= 1 && g <= 12) {
+        __m128i& previous = msg[(g + 3) % 4];
+        previous = _mm_sha256msg1_epu32(previous, current);
+      }
+    }
+    abef = _mm_add_epi32(abef, abef_saved);
+    cdgh = _mm_add_epi32(cdgh, cdgh_saved);
+  }
+  const __m128i feba = _mm_shuffle_epi32(abef, 0x1B);
+  const __m128i dchg = _mm_shuffle_epi32(cdgh, 0xB1);
+  dcba = _mm_blend_epi16(feba, dchg, 0xF0);
+  hgfe = _mm_alignr_epi8(dchg, feba, 8);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(state), dcba);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(state + 4), hgfe);
+}
+
+std::atomic<bool> g_use_sha_extensions{DetectShaExtensions()};
+#else
+std::atomic<bool> g_use_sha_extensions{false};
+#endif
+
+void PortableBlock(std::uint32_t state[8], const unsigned char* block) {
   std::uint32_t w[64];
   for (int i = 0; i < 16; ++i) {
     w[i] = (std::uint32_t{block[4 * i]} << 24) |
@@ -46,8 +117,8 @@ void Sha256::Block(const unsigned char* block) {
                              RotateRight(w[i - 2], 19) ^ (w[i - 2] >> 10);
     w[i] = w[i - 16] + s0 + w[i - 7] + s1;
   }
-  std::uint32_t a = state_[0], b = state_[1], c = state_[2], d = state_[3];
-  std::uint32_t e = state_[4], f = state_[5], g = state_[6], h = state_[7];
+  std::uint32_t a = state[0], b = state[1], c = state[2], d = state[3];
+  std::uint32_t e = state[4], f = state[5], g = state[6], h = state[7];
   for (int i = 0; i < 64; ++i) {
     const std::uint32_t s1 =
         RotateRight(e, 6) ^ RotateRight(e, 11) ^ RotateRight(e, 25);
@@ -66,14 +137,43 @@ void Sha256::Block(const unsigned char* block) {
     b = a;
     a = t1 + t2;
   }
-  state_[0] += a;
-  state_[1] += b;
-  state_[2] += c;
-  state_[3] += d;
-  state_[4] += e;
-  state_[5] += f;
-  state_[6] += g;
-  state_[7] += h;
+  state[0] += a;
+  state[1] += b;
+  state[2] += c;
+  state[3] += d;
+  state[4] += e;
+  state[5] += f;
+  state[6] += g;
+  state[7] += h;
+}
+
+}  // namespace
+
+namespace internal {
+bool Sha256HasShaExtensions() {
+#ifdef FLIGHTID_SHA256_X86
+  return DetectShaExtensions();
+#else
+  return false;
+#endif
+}
+void Sha256UseShaExtensions(bool use) {
+  g_use_sha_extensions.store(use && Sha256HasShaExtensions());
+}
+}  // namespace internal
+
+Sha256::Sha256()
+    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+             0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+
+void Sha256::Blocks(const unsigned char* blocks, std::size_t count) {
+#ifdef FLIGHTID_SHA256_X86
+  if (g_use_sha_extensions.load(std::memory_order_relaxed)) {
+    ShaExtensionBlocks(state_.data(), blocks, count);
+    return;
+  }
+#endif
+  for (; count > 0; --count, blocks += 64) PortableBlock(state_.data(), blocks);
 }
 
 void Sha256::Update(std::string_view bytes) {
@@ -87,9 +187,11 @@ void Sha256::Update(std::string_view bytes) {
     p += take;
     n -= take;
     if (used + take < 64) return;
-    Block(buffer_.data());
+    Blocks(buffer_.data(), 1);
   }
-  for (; n >= 64; p += 64, n -= 64) Block(p);
+  Blocks(p, n / 64);
+  p += n - n % 64;
+  n %= 64;
   if (n > 0) std::memcpy(buffer_.data(), p, n);
 }
 
