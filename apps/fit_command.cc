@@ -11,6 +11,7 @@
 #include "flightid/pipeline/check_pipeline.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/reconstruct_pipeline.h"
 #include "flightid/pipeline/recursive_fit_pipeline.h"
 
 DECLARE_string(out);  // shared_flags.cc (fit, reconstruct)
@@ -47,16 +48,16 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     FitPipelineOptions options;
     options.fit = experiment.spec.fit;
     options.threads = c.threads;
-    FitSummary summary = FitExperiment(experiment, options);
-    summary.command_line =
-        CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine();
-    const FittedModel fitted =
-        FittedModelOf(std::move(summary), experiment.model, c.out);
+    const FittedModel fitted = FitOrReconstruct(
+        experiment, options,
+        CommandLine().empty() ? "flightid fit " + c.experiment : CommandLine(),
+        c.out);
     if (folder) WriteFitFolder(fitted, c.report, folder.get());
     const FitSummary& fit = fitted.fit;
     out << (c.quiet ? fit.BriefReport() + "\n" : fit.log + fit.FullReport());
     if (!c.out.empty() && !c.quiet)
-      out << "wrote " << c.out << "/" << FitFolderFiles(c.report) << "\n";
+      out << "wrote " << c.out << "/" << FitFolderFiles(fitted, c.report)
+          << "\n";
     return fit.converged() ? kExitOk : kExitFailure;
   });
 }

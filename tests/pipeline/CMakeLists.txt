@@ -6,3 +6,5 @@ flightid_add_test(pipeline reconstruct_pipeline_test
 # The data's frequency responses against the true and the fitted model's transfer functions, on
 # nearly independent frequencies, against a binomial bound (issue 18).
 flightid_add_test(pipeline frequency_response_pipeline_test)
+# fit and batch on a reconstruction experiment write its corrected log (issue 19).
+flightid_add_test(pipeline fit_or_reconstruct_test)

@@ -16,6 +16,7 @@
 #include "flightid/io/input_file.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/reconstruct_pipeline.h"
 
 namespace flightid {
 
@@ -79,10 +80,11 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
     FitPipelineOptions options;
     options.fit = e.spec.fit;
     options.threads = 1;
-    FitSummary summary = FitExperiment(e, options);
-    summary.command_line = "batch row: " + row.experiment + " (manifest line " +
-                           std::to_string(row.line) + ")";
-    FittedModel fitted = FittedModelOf(std::move(summary), e.model, row.out);
+    const FittedModel fitted =
+        FitOrReconstruct(e, options,
+                         "batch row: " + row.experiment + " (manifest line " +
+                             std::to_string(row.line) + ")",
+                         row.out);
     WriteFitFolder(fitted, false, folder.get());
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;

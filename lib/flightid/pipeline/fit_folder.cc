@@ -17,7 +17,9 @@ const std::vector<std::string>& FitFolderNames() {
                                                  "validation.json",
                                                  "prediction.json",
                                                  "frequency_response.csv",
-                                                 "equivalent_system.csv"};
+                                                 "equivalent_system.csv",
+                                                 "log.csv",
+                                                 "reconstruction.txt"};
   return names;
 }
 
@@ -49,6 +51,8 @@ void WriteFitFolder(const FittedModel& fitted,
   folder->Write("estimates.csv", io::EstimatesCsv(fitted.fit));
   folder->Write("fit.json", io::FitJson(fitted.fit, fitted.folder));
   folder->Write("timehistories.csv", io::TimeHistoriesCsv(fitted.fit));
+  for (const auto& [name, contents] : fitted.method_files)
+    folder->Write(name, contents);
   if (report) {
     ReportOptions options;
     options.use_folder_requests = false;
@@ -76,10 +80,10 @@ bool RewriteReport(const FittedModel& fitted,
   return true;
 }
 
-std::string FitFolderFiles(bool report) {
-  return report ? "estimates.csv, fit.json, timehistories.csv, report.html, "
-                  "report.md"
-                : "estimates.csv, fit.json, timehistories.csv";
+std::string FitFolderFiles(const FittedModel& fitted, bool report) {
+  std::string files = "estimates.csv, fit.json, timehistories.csv";
+  for (const auto& f : fitted.method_files) files += ", " + f.first;
+  return report ? files + ", report.html, report.md" : files;
 }
 
 }  // namespace flightid

@@ -50,7 +50,7 @@ bool RewriteReport(const FittedModel& fitted,
                    OutputFolder* folder);
 
 // The names of the files WriteFitFolder writes, for messages.
-std::string FitFolderFiles(bool report);
+std::string FitFolderFiles(const FittedModel& fitted, bool report);
 
 // Every file name a folder of `flightid fit`, `validate`, `predict`, `report`
 // and `frequency-response` can hold: a folder without a record holding only

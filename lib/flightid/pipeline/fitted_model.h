@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flightid/core/fit_summary.h"
@@ -26,6 +27,10 @@ struct FittedModel {
   std::vector<double> values;
   // Notes for the user (a model file changed since the fit, ...).
   std::vector<std::string> notes;
+  // Files the fit's method writes beside the fit's own, as (name, contents):
+  // a flight-path reconstruction's corrected log and note
+  // (pipeline/reconstruct_pipeline.h).
+  std::vector<std::pair<std::string, std::string>> method_files;
 };
 
 // Reads DIR (fit.json and timehistories.csv) and compiles the model file it

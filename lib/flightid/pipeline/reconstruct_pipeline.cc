@@ -276,6 +276,30 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
   return r;
 }
 
+std::vector<std::pair<std::string, std::string>> ReconstructionFiles(
+    const ReconstructionSummary& r) {
+  return {{"log.csv", r.corrected_log}, {"reconstruction.txt", r.Note()}};
+}
+
+FittedModel FitOrReconstruct(const Experiment& experiment,
+                             const FitPipelineOptions& options,
+                             const std::string& command_line,
+                             const std::string& folder) {
+  FitSummary fit;
+  std::vector<std::pair<std::string, std::string>> files;
+  if (options.fit.method == FitMethod::kFlightPathReconstruction) {
+    ReconstructionSummary r = ReconstructFlightPath(experiment, options);
+    files = ReconstructionFiles(r);
+    fit = std::move(r.fit);
+  } else {
+    fit = FitExperiment(experiment, options);
+  }
+  fit.command_line = command_line;
+  FittedModel fitted = FittedModelOf(std::move(fit), experiment.model, folder);
+  fitted.method_files = std::move(files);
+  return fitted;
+}
+
 void WriteReconstructionFolder(const ReconstructionSummary& r,
                                const std::string& dir,
                                const std::vector<std::string>& inputs) {
@@ -286,8 +310,8 @@ void WriteReconstructionFolder(const ReconstructionSummary& r,
   options.earlier_names = {"log.csv", "reconstruction.txt", "fit.json",
                            "estimates.csv", "timehistories.csv"};
   OutputFolder folder(dir, options);
-  folder.Write("log.csv", r.corrected_log);
-  folder.Write("reconstruction.txt", r.Note());
+  for (const auto& [name, contents] : ReconstructionFiles(r))
+    folder.Write(name, contents);
   folder.Write("fit.json", io::FitJson(r.fit, dir));
   folder.Write("estimates.csv", io::EstimatesCsv(r.fit));
   folder.Write("timehistories.csv", io::TimeHistoriesCsv(r.fit));

@@ -26,11 +26,13 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flightid/core/fit_summary.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/pipeline/fit_pipeline.h"
+#include "flightid/pipeline/fitted_model.h"
 
 namespace flightid {
 
@@ -61,6 +63,21 @@ struct ReconstructionSummary {
 // flown.
 ReconstructionSummary ReconstructFlightPath(const Experiment& experiment,
                                             const FitPipelineOptions& options);
+
+// The reconstruction's own files: log.csv (the corrected log) and
+// reconstruction.txt (the note), as (name, contents).
+std::vector<std::pair<std::string, std::string>> ReconstructionFiles(
+    const ReconstructionSummary& reconstruction);
+
+// What `flightid fit` and `batch` make of an experiment: FitExperiment, or,
+// for an experiment of fit: method: flight_path_reconstruction,
+// ReconstructFlightPath, whose files (ReconstructionFiles) are then written
+// beside the fit's; `command_line` is recorded in the fit, `folder` is
+// where it is to be written (FittedModelOf).
+FittedModel FitOrReconstruct(const Experiment& experiment,
+                             const FitPipelineOptions& options,
+                             const std::string& command_line,
+                             const std::string& folder);
 
 // The corrected log, the note and the fit's files (fit.json, estimates.csv,
 // timehistories.csv) written as one output set into `dir`: log.csv,
