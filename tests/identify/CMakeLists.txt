@@ -9,7 +9,10 @@ flightid_add_test(identify segment_cost_test DEPS flightid_test_synthetic)
 # (turbulence_fit_test) take 1-2 s here but about 107 s each under the sanitizers, most of the
 # Sanitize half of `make test`. That half skips the label (Makefile SANITIZE_CTEST_ARGS); their
 # code paths run sanitized in cli_montecarlo, cli_montecarlo_plan and nonlinear_model_test.
-flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic LABELS long)
+# The filter-error Monte Carlo in turbulence (100 filter-error fits, about 45 s) is its own
+# entry, so that ctest -j runs it beside the others.
+flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic LABELS long
+                  LONG_CASES MonteCarlo.FilterErrorInTurbulenceHasTheRightSigmas)
 flightid_add_test(identify attas_test)
 flightid_add_test(identify prediction_test)
 flightid_add_test(identify fit_metrics_test)

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <random>
 
+#include "flightid/identify/experiment.h"
+#include "flightid/identify/filter_error.h"
 #include "flightid/identify/internal/riccati.h"
 #include "flightid/io/model_file.h"
 #include "synthetic.h"
@@ -81,6 +83,133 @@ TEST(FilterRiccati, DoublingSolvesTheEquation) {
       EXPECT_LT(closed.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
       EXPECT_LE(status.iterations, 40);
     }
+  }
+}
+
+// Units make the equation badly scaled without changing its solution: the
+// same systems in states x' = T^-1 x of sizes 1e3 to 1e-3 (a gust in m/s
+// beside an angle in rad) and outputs z' = D z, D = diag(1e3, 1e-2) (a rate
+// gyro's R of 1e-7 beside an airspeed's), whose exact solution is
+// T^-1 P T^-T. W = I + G H of the doubling then reaches 1e12 and the doubling
+// alone lost up to 3 % of P on the bundled Dryden flight; the Newton
+// refinement (riccati.h) keeps every entry within 1e-10 of the scale
+// sqrt(P'_ii P'_jj) (the conditioning of the Stein equations, 1 / (1 -
+// rho^2) < 1e2 here, times the rounding of the unscaled problem).
+TEST(FilterRiccati, BadlyScaledUnitsGiveTheSameSolution) {
+  const Eigen::Vector4d t(1e3, 1.0, 1e-2, 1e-3);
+  const Eigen::Vector2d d(1e3, 1e-2);
+  for (const double radius : {0.97, 1.05, 1.3}) {
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      const RandomSystem s(radius, seed * 7 + testing::Seed());
+      DynamicMatrix<double> P, P_scaled;
+      ASSERT_TRUE(internal::SolveFilterRiccati<double>(s.Phi, s.C,
+                                                       s.R.inverse(), s.Q, &P)
+                      .converged);
+      const Eigen::MatrixXd Ti = t.cwiseInverse().asDiagonal();
+      const Eigen::MatrixXd Phi = Ti * s.Phi * t.asDiagonal();
+      const Eigen::MatrixXd C = d.asDiagonal() * s.C * t.asDiagonal();
+      const Eigen::MatrixXd R = d.asDiagonal() * s.R * d.asDiagonal();
+      const Eigen::MatrixXd Q = Ti * s.Q * Ti;
+      ASSERT_TRUE(internal::SolveFilterRiccati<double>(Phi, C, R.inverse(), Q,
+                                                       &P_scaled)
+                      .converged)
+          << "radius " << radius << " seed " << seed;
+      const Eigen::MatrixXd expected = Ti * P * Ti;
+      for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) {
+          EXPECT_LE(std::abs(P_scaled(i, j) - expected(i, j)),
+                    1e-10 * std::sqrt(expected(i, i) * expected(j, j)))
+              << "radius " << radius << " seed " << seed << " P(" << i << ","
+              << j << ")";
+        }
+      }
+    }
+  }
+}
+
+// The concentrated likelihood of the bundled Dryden flight
+// (datasets/experiments/nt33a-longitudinal-turbulence: 7 states, gusts with
+// P ~ 2e3 m^2/s^2 beside rate-gyro and vane variances of 1e-7 to 1e-6), at
+// its filter-error estimates (theta, F and R), is a smooth function of the
+// derivatives: each one's central differences of c = sum |r|^2 at h = 1e-6
+// and 1e-4 of its value agree within 1e-3 of the slope that one standard
+// error sigma_i away from the optimum has, 2 c / (N ny sigma_i) (the
+// likelihood is (N ny / 2) ln c, and rises by 1/2 over one sigma). With the
+// doubling's solution alone (riccati.h) they differed by 10 to 300 times that
+// slope: at such a point a step of 3e-12 in Xu moved the cost by 5e-4, and
+// the optimizer stopped wherever its steps fell into the noise.
+TEST(FilterSegmentCost, DrydenLikelihoodIsSmoothAtTheEstimates) {
+  const Experiment e = LoadExperiment(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
+  const FitSummary fit =
+      EstimateFilterError(e, FilterErrorOptions::From(e.spec.fit, e));
+  ASSERT_TRUE(fit.converged()) << fit.message;
+  FilterShared shared;
+  shared.model = e.model.get();
+  shared.outputs = e.fit_outputs;
+  shared.parameter_values = e.parameters.ModelValues();
+  SegmentLayout layout;
+  std::vector<double> local;
+  for (const auto& est : fit.estimates) {
+    if (est.kind == ParameterKind::kInitialState) {
+      layout.free_states.push_back(est.index);
+      local.push_back(est.value);
+    }
+  }
+  for (int i = 0; i < e.parameters.size(); ++i) {
+    if (!e.parameters[i].free) continue;
+    shared.free_parameters.push_back(i);
+    for (const auto& est : fit.estimates) {
+      if (est.kind == ParameterKind::kModel && est.name == e.parameters[i].name)
+        shared.parameter_values[static_cast<size_t>(i)] = est.value;
+    }
+  }
+  shared.noise_states = {e.model->FindState("ug"), e.model->FindState("wg1")};
+  shared.noise_inputs = {-1, -1};
+  for (const char* name : {"F_ug", "F_wg1"}) {
+    for (const auto& est : fit.estimates) {
+      if (est.name == name) shared.noise_values.push_back(est.value);
+    }
+  }
+  ASSERT_EQ(shared.noise_values.size(), 2u);
+  shared.free_noise = {0, 1};
+  shared.measurement_variance = fit.noise_variance;
+  shared.concentrated = true;
+  FilterSegmentCost cost(&shared, &e.segments[0], layout);
+  std::vector<double> theta;
+  for (int i : shared.free_parameters)
+    theta.push_back(shared.parameter_values[static_cast<size_t>(i)]);
+  theta.insert(theta.end(), shared.noise_values.begin(),
+               shared.noise_values.end());
+  std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
+  auto c = [&](const std::vector<double>& t) {
+    EXPECT_TRUE(cost.WhitenedResiduals(t.data(), local.data(), r.data()));
+    double sum = 0;
+    for (double v : r) sum += v * v;
+    return sum;
+  };
+  for (size_t i = 0; i < shared.free_parameters.size(); ++i) {
+    auto slope = [&](double relative) {
+      std::vector<double> t = theta;
+      const double h = relative * std::max(std::abs(theta[i]), 1e-3);
+      t[i] = theta[i] + h;
+      const double up = c(t);
+      t[i] = theta[i] - h;
+      return (up - c(t)) / (2 * h);
+    };
+    const std::string& name = e.parameters[shared.free_parameters[i]].name;
+    double sigma = 0;
+    for (const auto& est : fit.estimates) {
+      if (est.kind == ParameterKind::kModel && est.name == name)
+        sigma = est.standard_error;
+    }
+    ASSERT_GT(sigma, 0) << name;
+    const double samples = static_cast<double>(r.size());  // N ny
+    const double one_sigma_slope = 2 * c(theta) / (samples * sigma);
+    const double fine = slope(1e-6), coarse = slope(1e-4);
+    EXPECT_LE(std::abs(fine - coarse), 1e-3 * one_sigma_slope)
+        << "parameter " << name << ": slope " << fine << " at h = 1e-6, "
+        << coarse << " at 1e-4";
   }
 }
 
@@ -341,8 +470,25 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
   const ceres::GradientChecker checker(
       &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
       CheckerOptions());
-  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
-      << results.error_log;
+  checker.Probe(blocks.data(), 1e-6, &results);
+  // Every entry within 1e-6 of itself, as GradientChecker asks, or within
+  // 1e-12 of its column's largest entry: an entry 1e-9 of its column's size
+  // (one of 20000, 6.6e-11 in a column of 1e-2) is a difference of terms of
+  // the column's size, whose rounding in the Jets is of that order.
+  ASSERT_EQ(results.jacobians.size(), 2u);
+  for (size_t b = 0; b < results.jacobians.size(); ++b) {
+    const Eigen::MatrixXd& exact = results.jacobians[b];
+    const Eigen::MatrixXd& numeric = results.numeric_jacobians[b];
+    for (Eigen::Index c = 0; c < exact.cols(); ++c) {
+      const double column = exact.col(c).cwiseAbs().maxCoeff();
+      for (Eigen::Index i = 0; i < exact.rows(); ++i) {
+        const double e = exact(i, c), n = numeric(i, c);
+        EXPECT_LE(std::abs(e - n),
+                  1e-6 * std::max(std::abs(e), std::abs(n)) + 1e-12 * column)
+            << "block " << b << " row " << i << " column " << c;
+      }
+    }
+  }
   // The weighting is that of the filter: sum |r|^2 = (det B)^(1/ny)
   // sum nu^T B^-1 nu with B from the filter's diagnostics (to rounding).
   std::vector<double> r(static_cast<size_t>(cost.num_residuals()));

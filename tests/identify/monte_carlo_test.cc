@@ -153,13 +153,12 @@ TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
 // of 100 runs is itself uncertain by 1/sqrt(2 x 99) = 7 %) and the 95 %
 // intervals must cover the truth 90-99 % of the time. As above, the
 // elevator's sensor noise is set to zero (input errors are not modelled).
-// NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests; 44 s
-// on 2 threads): 100 of 100 runs converge and the coverage is 0.928, but Zu
-// scatters 1.28 times its mean sigma (Xu 1.24, the other eight 0.93-1.17).
-// Not the neglected dependence of B on the unknowns: the full Fisher
-// information (with N/2 tr(B^-1 dB B^-1 dB) and every ln R_j as an unknown)
-// made the bounds smaller still (coverage 0.914); the cause is not traced.
-TEST(MonteCarlo, DISABLED_FilterErrorInTurbulenceHasTheRightSigmas) {
+// Measured (seed 41): 100 of 100 runs converge, scatter/sigma 0.92-1.19
+// (Xu 1.19, Zu 1.13), coverage 0.945; 95 s on 2 threads at load 7. Before
+// the Newton refinement of the Riccati solution (identify/internal/
+// riccati.h) the likelihood was rough near the optimum, the fits stopped at
+// scattered points and Zu scattered 1.28 times its sigma.
+TEST(MonteCarlo, FilterErrorInTurbulenceHasTheRightSigmas) {
   const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
       "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
   ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(

@@ -269,6 +269,15 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
   problem->SetConcentrated(true);
   ceres::Solver::Options solve = problem->solver_options();
   solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
+  // The bounds F >= 0 make Ceres follow each trust-region step by a line
+  // search along its projection on the box (Coleman & Li 1996). Its default
+  // cubic interpolation evaluates the gradient, a whole Jacobian of the
+  // filter, at every trial point; the quadratic one needs the gradient at the
+  // start of the step only (known) and the cost at the trials, a filter run in
+  // doubles. bench/filter_error_benchmark: the nonlinear case 50 -> 23
+  // iterations (1.55 times fewer instructions), the linear one 42 -> 37 at the
+  // same instruction count; the estimates agree within the tolerances.
+  solve.line_search_interpolation_type = ceres::QUADRATIC;
   ceres::Solver::Summary s;
   problem->Solve(solve, &s);
   problem->SetConcentrated(false);

@@ -23,6 +23,22 @@
 // smooth map with the solution as its fixed point), and the loop runs until
 // both have settled.
 //
+// In finite precision the doubling can lose many digits: W_k = I + G_k H_k
+// has entries of the size of C^T R^-1 C times P, which for a rate gyro
+// (R ~ 1e-7 rad^2/s^2) and gust states (P ~ 1e3 m^2/s^2) is 1e10 and more.
+// On the bundled Dryden flight a change of 1e-12 in one derivative moved the
+// doubling's P by 3 % (and the likelihood with it), which left the
+// optimizer's steps and the Cramer-Rao bounds to the rounding. The doubling's
+// result is therefore refined by Newton's method for the Riccati equation
+// (Kleinman 1968; Hewer 1971, for the discrete form): from a stabilizing P,
+//   B = C P C^T + R,  K_p = Phi P C^T B^-1,  A_c = Phi - K_p C,
+//   P_next = A_c P_next A_c^T + K_p R K_p^T + Q,
+// a Stein equation, solved by Smith's doubling, X_0 = K_p R K_p^T + Q,
+// M_0 = A_c, X_{j+1} = X_j + M_j X_j M_j^T, M_{j+1} = M_j^2: a sum of
+// positive semidefinite terms, so nothing cancels, converging as
+// rho(A_c)^(2^j). Newton converges quadratically; its fixed point is the
+// Riccati solution and, with Jets, its derivative.
+//
 // The gain and the innovation covariance follow:
 //   B = C P C^T + R,   K = P C^T B^-1   (x_hat = x_pred + K (z - y_pred)).
 #pragma once
@@ -141,8 +157,88 @@ DynamicMatrix<T> RungeKuttaTransition(const DynamicMatrix<T>& A, double h) {
 
 struct RiccatiStatus {
   bool converged = false;
-  int iterations = 0;
+  int iterations = 0;    // doublings
+  int newton_steps = 0;  // refinements (RefineRiccati)
 };
+
+// The largest relative change between two matrices, of the values and of the
+// derivative parts (each against its own size).
+template <typename T>
+void RelativeChange(const DynamicMatrix<T>& next,
+                    const DynamicMatrix<T>& now,
+                    double* value,
+                    double* derivative) {
+  double change_value = 0, change_derivative = 0, size_value = 0,
+         size_derivative = 0;
+  for (Eigen::Index i = 0; i < next.size(); ++i) {
+    Magnitudes(T(next(i) - now(i)), &change_value, &change_derivative);
+    Magnitudes(next(i), &size_value, &size_derivative);
+  }
+  *value = size_value > 0 ? change_value / size_value : change_value;
+  *derivative = size_derivative > 0 ? change_derivative / size_derivative
+                                    : change_derivative;
+}
+
+// The solution X of the Stein equation X = M X M^T + S by Smith's doubling;
+// false when it does not settle (rho(M) >= 1) within `max_doublings`.
+template <typename T>
+bool SolveStein(DynamicMatrix<T> M,
+                DynamicMatrix<T> S,
+                DynamicMatrix<T>* X,
+                int max_doublings = 60) {
+  for (int j = 0; j < max_doublings; ++j) {
+    const DynamicMatrix<T> increment =
+        M.lazyProduct(DynamicMatrix<T>(S.lazyProduct(M.transpose())));
+    S += increment;
+    double value = 0, derivative = 0;
+    RelativeChange(S, DynamicMatrix<T>(S - increment), &value, &derivative);
+    if (!std::isfinite(value) || !std::isfinite(derivative)) return false;
+    if (value <= 1e-17 && derivative <= 1e-15) {
+      *X = (S + S.transpose()).eval() * T(0.5);
+      return true;
+    }
+    M = DynamicMatrix<T>(M.lazyProduct(M));
+  }
+  return false;
+}
+
+// Newton steps on the Riccati equation above from the stabilizing
+// approximation *P, until P changes by less than `tolerance` (values; the
+// derivative parts 100 times that), at most `max_steps`; *P is left as it was
+// when a step fails (a closed loop that is not stable, a singular B). The
+// number of steps taken, or -1.
+template <typename T>
+int RefineRiccati(const DynamicMatrix<T>& Phi,
+                  const DynamicMatrix<T>& C,
+                  const DynamicMatrix<T>& R,
+                  const DynamicMatrix<T>& Q,
+                  DynamicMatrix<T>* P,
+                  double tolerance = 1e-15,
+                  int max_steps = 8) {
+  DynamicMatrix<T> current = *P;
+  for (int step = 1; step <= max_steps; ++step) {
+    const DynamicMatrix<T> CP = C.lazyProduct(current);
+    DynamicMatrix<T> B = CP.lazyProduct(DynamicMatrix<T>(C.transpose())) + R;
+    // K_p^T = B^-1 C P Phi^T.
+    DynamicMatrix<T> Kt = CP.lazyProduct(DynamicMatrix<T>(Phi.transpose()));
+    if (!Solve(B, &Kt)) return -1;
+    const DynamicMatrix<T> K = Kt.transpose();
+    const DynamicMatrix<T> closed = Phi - K.lazyProduct(C);
+    const DynamicMatrix<T> forcing =
+        DynamicMatrix<T>(K.lazyProduct(DynamicMatrix<T>(R.lazyProduct(Kt)))) +
+        Q;
+    DynamicMatrix<T> next;
+    if (!SolveStein(closed, forcing, &next)) return -1;
+    double value = 0, derivative = 0;
+    RelativeChange(next, current, &value, &derivative);
+    current = std::move(next);
+    if (value <= tolerance && derivative <= 1e2 * tolerance) {
+      *P = std::move(current);
+      return step;
+    }
+  }
+  return -1;
+}
 
 // The stabilizing solution P of the filter Riccati equation above, by SDA.
 // `R_inverse` is R^-1 (ny x ny). Converged when the relative change of H_k
@@ -198,6 +294,19 @@ RiccatiStatus SolveFilterRiccati(const DynamicMatrix<T>& Phi,
     }
   }
   *P = H;
+  if (status.converged) {
+    // R from its inverse (diagonal in the filter-error method; general here).
+    DynamicMatrix<T> R =
+        DynamicMatrix<T>::Identity(R_inverse.rows(), R_inverse.cols());
+    if (Solve(R_inverse, &R)) {
+      DynamicMatrix<T> refined = H;
+      const int steps = RefineRiccati(Phi, C, R, Q, &refined);
+      if (steps > 0) {
+        *P = std::move(refined);
+        status.newton_steps = steps;
+      }
+    }
+  }
   return status;
 }
 
