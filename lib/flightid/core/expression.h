@@ -191,11 +191,14 @@ class TapeBuilder {
   void MarkSection();
   Tape Finish();
   int num_slots() const { return next_slot_; }
+  // The slot of a constant (one per distinct value), and dst = op(a, b, c)
+  // in a new slot: for the backends of the parser and of the recording of C++
+  // models (flightid/models/internal/tape_recorder.h).
+  int Constant(double value);
+  int Emit(OpCode op, int a, int b = -1, int c = -1);
 
  private:
   friend class TapeBackend;
-  int Constant(double value);
-  int Emit(OpCode op, int a, int b = -1, int c = -1);
   Tape tape_;
   const std::vector<InlineFunction>* functions_ = nullptr;
   int next_slot_;

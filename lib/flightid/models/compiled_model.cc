@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
@@ -20,6 +22,61 @@ const std::set<std::string>& ReservedNames() {
       "sin",  "cos", "tan", "asin", "acos", "atan", "atan2",
       "sqrt", "exp", "log", "abs",  "min",  "max"};
   return r;
+}
+
+// A recorded tape (native_model.h) with every product used once, by a sum in
+// the same section, fused into one multiply-add (TapeBuilder::Finish fuses
+// only a product right before its sum, and the order in which C++ evaluates
+// the operands of a + b is the compiler's); `live` are the slots read after
+// the tape runs. The tape is in SSA form (each slot written once), so the
+// operands of the product are still there at the sum.
+void FuseMultiplyAdds(Tape* tape, const std::vector<int>& live) {
+  // uses[s]: the instructions reading slot s, and the derivative and output
+  // slots (read after the run); producer[s]: the instruction writing it.
+  std::vector<int> uses(static_cast<size_t>(tape->num_slots), 0),
+      producer(static_cast<size_t>(tape->num_slots), -1);
+  std::vector<Instruction>& code = tape->code;
+  for (size_t k = 0; k < code.size(); ++k) {
+    const Instruction& i = code[k];
+    for (int s : {i.a, i.b, i.op == OpCode::kTable ? -1 : i.c}) {
+      if (s >= 0) ++uses[static_cast<size_t>(s)];
+    }
+    producer[static_cast<size_t>(i.dst)] = static_cast<int>(k);
+  }
+  for (int s : live) {
+    if (s >= 0) ++uses[static_cast<size_t>(s)];
+  }
+  const size_t dynamics_end = tape->section_ends.front();
+  auto section = [&](size_t k) { return k < dynamics_end ? 0 : 1; };
+  std::vector<bool> removed(code.size(), false);
+  for (size_t k = 0; k < code.size(); ++k) {
+    Instruction& i = code[k];
+    if (i.op != OpCode::kAdd) continue;
+    // The right operand first, as the compiler's left-to-right parse fuses
+    // it (either choice gives the same bits: the product is rounded, then
+    // the sum, in the same order; jet_tape.h).
+    for (const auto& [product, other] : {std::pair{i.b, i.a}, {i.a, i.b}}) {
+      const int j = producer[static_cast<size_t>(product)];
+      if (j < 0 || removed[static_cast<size_t>(j)] || product == other ||
+          code[static_cast<size_t>(j)].op != OpCode::kMul ||
+          uses[static_cast<size_t>(product)] != 1 ||
+          section(static_cast<size_t>(j)) != section(k))
+        continue;
+      const Instruction& mul = code[static_cast<size_t>(j)];
+      i = {OpCode::kMulAdd, i.dst, mul.a, mul.b, other};
+      removed[static_cast<size_t>(j)] = true;
+      break;
+    }
+  }
+  std::vector<Instruction> kept;
+  size_t kept_dynamics = 0;
+  for (size_t k = 0; k < code.size(); ++k) {
+    if (removed[k]) continue;
+    kept.push_back(code[k]);
+    if (k < dynamics_end) kept_dynamics = kept.size();
+  }
+  code = std::move(kept);
+  tape->section_ends = {kept_dynamics, code.size()};
 }
 
 }  // namespace
@@ -206,18 +263,36 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
 
 CompiledModel::CompiledModel(ModelDefinition d,
                              std::shared_ptr<const NativeDynamics> native)
-    : definition_(std::move(d)), native_(std::move(native)) {
+    : definition_(std::move(d)), native_(std::move(native)), is_native_(true) {
   const ModelDefinition& m = definition_;
   if (!native_) throw InputError(m.file, 0, 0, "no native model was given");
   if (m.states.empty())
     throw InputError(m.file, 0, 0, "the model declares no states");
   if (m.outputs.empty())
     throw InputError(m.file, 0, 0, "the model declares no outputs");
-  // Workspace: [states | inputs | parameters | constants | x' | y].
   input_base_ = num_states();
   parameter_base_ = input_base_ + num_inputs();
   constant_base_ = parameter_base_ + num_parameters();
   int next = constant_base_ + static_cast<int>(m.constants.size());
+  // Recorded onto the tape (native_model.h), then prepared as a model file's.
+  std::vector<double> values;
+  for (const auto& p : m.parameters) values.push_back(p.value);
+  if (std::optional<internal::RecordedModel> recorded =
+          native_->Record(num_states(), num_inputs(), values, num_outputs(),
+                          next, &why_no_tape_)) {
+    native_ = nullptr;
+    tape_ = std::move(recorded->tape);
+    derivative_slots_ = std::move(recorded->derivative_slots);
+    output_slots_ = std::move(recorded->output_slots);
+    std::vector<int> live = derivative_slots_;
+    live.insert(live.end(), output_slots_.begin(), output_slots_.end());
+    FuseMultiplyAdds(&tape_, live);
+    dynamics_end_ = tape_.section_ends.front();
+    HoistInvariants();
+    return;
+  }
+  // Evaluated directly; workspace [states | inputs | parameters | constants |
+  // x' | y].
   for (int i = 0; i < num_states(); ++i) derivative_slots_.push_back(next++);
   for (int i = 0; i < num_outputs(); ++i) output_slots_.push_back(next++);
   tape_.num_slots = next;

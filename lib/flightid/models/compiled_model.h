@@ -29,7 +29,9 @@ class CompiledModel {
  public:
   explicit CompiledModel(ModelDefinition definition);
   // A hand-written model (flightid/models/native_model.h) with the names,
-  // units and parameters of `definition`; its equations are not used.
+  // units and parameters of `definition`; its equations are not used. The
+  // class is recorded onto the tape when it can be (has_tape()), else
+  // evaluated directly.
   CompiledModel(ModelDefinition definition,
                 std::shared_ptr<const NativeDynamics> native);
 
@@ -124,8 +126,9 @@ class CompiledModel {
   // The outputs and state derivatives from the tape alone, binding
   // everything: for any scalar type, nested Jets included (second
   // derivatives: the filter-error method differentiates the linearization
-  // A = df/dx with respect to the parameters). Model files only: a C++ model
-  // (is_native()) has no tape and instantiates a closed set of scalars.
+  // A = df/dx with respect to the parameters). For models with a tape
+  // (has_tape()): a C++ model evaluated directly instantiates a closed set of
+  // scalars.
   template <typename T, typename U>
   void TapeOutputs(
       const T* x, const U* u, const T* p, T* workspace, T* y, T* xdot) const {
@@ -142,7 +145,12 @@ class CompiledModel {
   // inputs): the linear models. The simulation then propagates the exact
   // Runge-Kutta transition matrices instead of evaluating the tape per stage.
   bool is_affine() const { return affine_; }
-  bool is_native() const { return native_ != nullptr; }
+  // A C++ model class (flightid/models/native_model.h).
+  bool is_native() const { return is_native_; }
+  // The equations are on the tape: a model file, or a C++ class recorded onto
+  // it; else why_no_tape() says why the class is evaluated directly.
+  bool has_tape() const { return native_ == nullptr; }
+  const std::string& why_no_tape() const { return why_no_tape_; }
   // For an affine model after BindParameters: rows [c | A | B] of x'
   // (0 .. n-1), then [e | C | D] of y (n .. n + num_outputs() - 1), row-major
   // with stride 1 + n + m.
@@ -266,7 +274,10 @@ class CompiledModel {
   void HoistInvariants();
 
   ModelDefinition definition_;
+  // The C++ class when it is evaluated directly (not recorded), else null.
   std::shared_ptr<const NativeDynamics> native_;
+  bool is_native_ = false;
+  std::string why_no_tape_;
   Tape tape_;
   size_t prologue_end_ = 0, dynamics_end_ = 0;
   bool affine_ = false;

@@ -24,16 +24,35 @@
 // units, start values, bounds and priors (its equations are not used). Read it
 // from a model file (io::ReadModelFile) to keep one declaration of the names.
 //
-// The scalar types are a closed set, the ones the library evaluates with:
-// double and ceres::Jet<double, N> for N in FLIGHTID_NATIVE_JET_SIZES. (C++
-// has no virtual templates; Ceres' own cost functors are instantiated the same
-// way, at their call sites.)
+// The class is recorded once, when the CompiledModel is made, onto the tape
+// model files compile to (internal/tape_recorder.h: Derivatives and Outputs
+// run with a recording scalar), and is from then on evaluated as a model file
+// is: the parameter-only instructions hoisted, Jets in SIMD packets, an
+// affine model through transition matrices, and nested Jets for the filter
+// error method. So the class must be a pure function of its arguments (it is
+// not called again). The recording is refused, and the class evaluated
+// directly with the closed set of scalars below, when it compares a value
+// that depends on x, u or p (a branch, std::min, a loop until convergence)
+// or calls a function the tape lacks (sinh, tanh, hypot, floor, ...);
+// CompiledModel::has_tape() tells which, why_no_tape() why not. A class that
+// does not compile with the recording scalar opts out with
+//   static constexpr bool kRecordOnTape = false;
+//
+// The scalar types of direct evaluation are a closed set, the ones the library
+// evaluates with: double and ceres::Jet<double, N> for N in
+// FLIGHTID_NATIVE_JET_SIZES. (C++ has no virtual templates; Ceres' own cost
+// functors are instantiated the same way, at their call sites.)
 #pragma once
 
 #include <ceres/jet.h>
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <utility>
+#include <vector>
+
+#include "flightid/models/internal/tape_recorder.h"
 
 namespace flightid {
 
@@ -56,6 +75,18 @@ class NativeDynamics {
   FLIGHTID_NATIVE_JET_SIZES(FLIGHTID_NATIVE_DECLARE_JET)
 #undef FLIGHTID_NATIVE_DECLARE_JET
 #undef FLIGHTID_NATIVE_DECLARE
+  // The class recorded onto a tape (internal::RecordModel), or nullopt with
+  // the reason in *why; a NativeDynamics of its own is evaluated directly.
+  virtual std::optional<internal::RecordedModel> Record(
+      int /*num_states*/,
+      int /*num_inputs*/,
+      const std::vector<double>& /*parameters*/,
+      int /*num_outputs*/,
+      int /*num_bound*/,
+      std::string* why) const {
+    *why = "it is not a NativeAdapter";
+    return std::nullopt;
+  }
 };
 
 // NativeDynamics for a model class with templated Derivatives and Outputs.
@@ -77,6 +108,21 @@ class NativeAdapter final : public NativeDynamics {
   FLIGHTID_NATIVE_JET_SIZES(FLIGHTID_NATIVE_DEFINE_JET)
 #undef FLIGHTID_NATIVE_DEFINE_JET
 #undef FLIGHTID_NATIVE_DEFINE
+  std::optional<internal::RecordedModel> Record(
+      int num_states,
+      int num_inputs,
+      const std::vector<double>& parameters,
+      int num_outputs,
+      int num_bound,
+      std::string* why) const override {
+    if constexpr (internal::RecordsOnTape<Model>::value) {
+      return internal::RecordModel(model_, num_states, num_inputs, parameters,
+                                   num_outputs, num_bound, why);
+    } else {
+      *why = "the class opts out (kRecordOnTape = false)";
+      return std::nullopt;
+    }
+  }
 
  private:
   Model model_;

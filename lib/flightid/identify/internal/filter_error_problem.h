@@ -84,11 +84,13 @@ class FilterErrorProblem {
         solver_(options.solver) {
     if (e.segments.empty())
       throw InputError(e.spec.path, 0, 0, "no data segments to fit");
-    if (e.model->is_native() && !e.model->is_affine()) {
+    if (!e.model->has_tape() && !e.model->is_affine()) {
       throw InputError(e.spec.path, 0, 0,
                        "filter error linearizes a nonlinear model by nested "
-                       "Jets over its tape: give the model as a model file "
-                       "(a C++ model has none)");
+                       "Jets over its tape, and this C++ model has none (" +
+                           e.model->why_no_tape() +
+                           "): give the model as a model file, or write the "
+                           "class without that");
     }
     shared_.model = e.model.get();
     shared_.outputs = e.fit_outputs;
