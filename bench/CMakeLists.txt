@@ -1,6 +1,8 @@
 # Google Benchmark programs; run them with `bench/run.sh` (results go to bench/RESULTS.md).
 add_library(flightid_bench_main STATIC bench_main.cc heap_tracker.cc)
 target_link_libraries(flightid_bench_main PUBLIC flightid benchmark::benchmark)
+# the C++ model classes of examples/cpp
+target_include_directories(flightid_bench_main PUBLIC ${PROJECT_SOURCE_DIR}/examples/cpp)
 
 function(flightid_add_benchmark name)
   add_executable(${name} ${name}.cc)

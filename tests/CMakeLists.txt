@@ -1,5 +1,5 @@
 add_library(flightid_test_main STATIC test_main.cc)
-target_include_directories(flightid_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(flightid_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples/cpp)
 target_compile_definitions(flightid_test_main PRIVATE FLIGHTID_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(flightid_test_main PUBLIC GTest::gtest glog::glog flightid)
 

@@ -1,5 +1,6 @@
 // The nonlinear longitudinal point-mass case of the benchmarks
-// (identify_benchmark, filter_error_benchmark): the model file
+// (identify_benchmark, filter_error_benchmark) and of
+// tests/identify/native_model_test.cc: the model file
 // datasets/models/longitudinal_point_mass.yaml, 11 free coefficients, 600
 // samples (60 s at 10 Hz), 7 outputs with sensor noise, elevator and thrust
 // 3-2-1-1 about the trim; start values `start_factor` times the truth.
