@@ -8,10 +8,14 @@
 //  - BM_FitSamples: one maneuver, 10^3 .. 10^6 samples (cost linear in N).
 //  - BM_FitManeuvers: 1 .. 100 maneuvers of 500 samples with per-maneuver
 //    initial states.
-//  - BM_ModelFile / BM_NativeModel / BM_HandWritten: one evaluation of the
-//    short-period dynamics, double and Jet.
+//  - BM_ModelFile / BM_NativeModel / BM_NativeDirect / BM_HandWritten: one
+//    evaluation of the short-period dynamics, double and Jet.
 //  - BM_Simulate / BM_SimulateHandWritten: 6000 RK4 steps of it, double and
 //    Jet.
+//  - BM_SimulatePointMass, BM_FitShortPeriod, BM_FitPointMass: the same
+//    equations as a model file and as a C++ class (issue #20: within 1.5x):
+//    0 model file, 1 C++ class (recorded onto the tape), 2 the class
+//    evaluated directly (as every class was before the recording).
 // The fits also report their peak heap against their Jacobian (CountMemory).
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
@@ -27,7 +31,9 @@
 #include "flightid/models/native_model.h"
 #include "flightid/simulate/model_simulation.h"
 #include "heap_tracker.h"
+#include "longitudinal_point_mass.h"
 #include "point_mass_case.h"
+#include "short_period.h"
 
 namespace {
 
@@ -181,21 +187,19 @@ BENCHMARK(BM_FitManeuversAllCores)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The short-period dynamics, from the model file and hand-written.
+// The short-period dynamics, from the model file and hand-written
+// (examples/cpp/short_period.h).
+using flightid::examples::ShortPeriod;
 template <typename T>
 void HandWritten(const T* x, const T* u, const T* p, T* xdot) {
-  xdot[0] = p[0] + p[1] * x[0] + (T(1.0) + p[2]) * x[1] + p[3] * u[0];
-  xdot[1] = p[4] + p[5] * x[0] + p[6] * x[1] + p[7] * u[0];
+  ShortPeriod().Derivatives(x, u, p, xdot);
 }
-struct ShortPeriod {
-  template <typename T>
-  void Derivatives(const T* x, const T* u, const T* p, T* xdot) const {
-    HandWritten(x, u, p, xdot);
-  }
-  template <typename T>
-  void Outputs(const T* x, const T*, const T*, const T*, T* y) const {
-    y[0] = x[0], y[1] = x[1];
-  }
+
+// A C++ class evaluated directly: the path of a class the tape refuses
+// (flightid/models/internal/tape_recorder.h), and of all before it.
+template <typename Model>
+struct Direct : Model {
+  static constexpr bool kRecordOnTape = false;
 };
 
 flightid::ModelDefinition ShortPeriodDefinition() {
@@ -232,6 +236,12 @@ void BM_NativeModel(benchmark::State& state) {
                          ShortPeriodDefinition(),
                          flightid::MakeNativeDynamics(ShortPeriod{})));
 }
+template <typename T>
+void BM_NativeDirect(benchmark::State& state) {
+  Evaluate<T>(state, flightid::CompiledModel(
+                         ShortPeriodDefinition(),
+                         flightid::MakeNativeDynamics(Direct<ShortPeriod>{})));
+}
 // The hand-written function inlined into the loop.
 template <typename T>
 void BM_HandWritten(benchmark::State& state) {
@@ -250,15 +260,19 @@ void BM_HandWritten(benchmark::State& state) {
 using Jet8 = ceres::Jet<double, 8>;
 BENCHMARK_TEMPLATE(BM_ModelFile, double);
 BENCHMARK_TEMPLATE(BM_NativeModel, double);
+BENCHMARK_TEMPLATE(BM_NativeDirect, double);
 BENCHMARK_TEMPLATE(BM_HandWritten, double);
 BENCHMARK_TEMPLATE(BM_ModelFile, Jet8);
 BENCHMARK_TEMPLATE(BM_NativeModel, Jet8);
+BENCHMARK_TEMPLATE(BM_NativeDirect, Jet8);
 BENCHMARK_TEMPLATE(BM_HandWritten, Jet8);
 
 // A whole simulation, 6000 RK4 steps, as output error runs it: with doubles
 // (the cost alone) and with Jets over the 8 parameters (one Jacobian):
 //   0 model file, stage by stage   1 model file, transition matrices (affine)
-//   2 hand-written (native) model
+//   2 C++ class, recorded (affine: transition matrices, as 1)
+//   3 C++ class, recorded, stage by stage (as 0)
+//   4 C++ class evaluated directly, stage by stage (before the recording)
 template <typename T>
 T Seeded(double value, int i) {
   if constexpr (std::is_same_v<T, double>) {
@@ -272,10 +286,13 @@ template <typename T>
 void BM_Simulate(benchmark::State& state) {
   const int kind = static_cast<int>(state.range(0));
   const flightid::CompiledModel model =
-      kind == 2
+      kind == 2 || kind == 3
           ? flightid::CompiledModel(ShortPeriodDefinition(),
                                     flightid::MakeNativeDynamics(ShortPeriod{}))
-          : flightid::CompiledModel(ShortPeriodDefinition());
+      : kind == 4 ? flightid::CompiledModel(
+                        ShortPeriodDefinition(),
+                        flightid::MakeNativeDynamics(Direct<ShortPeriod>{}))
+                  : flightid::CompiledModel(ShortPeriodDefinition());
   Eigen::MatrixXd inputs(6000, 1);
   for (int k = 0; k < 6000; ++k) inputs(k, 0) = 0.02 * std::sin(0.01 * k);
   std::vector<T> p(8), x0 = {T(0.0), T(0.0)}, y(12000), w;
@@ -284,19 +301,92 @@ void BM_Simulate(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(flightid::SimulateOutputs(
         model, inputs, 0.01, flightid::InputInterpolation::kLinear, p.data(),
-        x0.data(), {0, 1}, w, y.data(), static_cast<T*>(nullptr), kind == 1));
+        x0.data(), {0, 1}, w, y.data(), static_cast<T*>(nullptr),
+        kind == 1 || kind == 2));
   }
 }
 BENCHMARK_TEMPLATE(BM_Simulate, double)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
+    ->DenseRange(0, 4)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Simulate, Jet8)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
+    ->DenseRange(0, 4)
     ->Unit(benchmark::kMicrosecond);
+
+// The nonlinear point-mass model (examples/cpp/point_mass_case.h): 0 the model
+// file, 1 the C++ class examples/cpp/longitudinal_point_mass.h (recorded), 2
+// the class evaluated directly.
+std::shared_ptr<const flightid::CompiledModel> PointMassModel(int kind) {
+  flightid::ModelDefinition d = flightid::io::ReadModelFile(
+      Source("datasets/models/longitudinal_point_mass.yaml"));
+  using flightid::examples::LongitudinalPointMass;
+  if (kind == 0) return std::make_shared<flightid::CompiledModel>(d);
+  return std::make_shared<flightid::CompiledModel>(
+      d, kind == 1
+             ? flightid::MakeNativeDynamics(LongitudinalPointMass{})
+             : flightid::MakeNativeDynamics(Direct<LongitudinalPointMass>{}));
+}
+
+// One simulation of the point-mass fit's flight (600 RK4 steps at 10 Hz,
+// the 7 outputs), with doubles and with Jets over the 11 coefficients (the
+// width output error takes for them, 12).
+template <typename T>
+void BM_SimulatePointMass(benchmark::State& state) {
+  const auto model = PointMassModel(static_cast<int>(state.range(0)));
+  const flightid::Experiment e = flightid::MakeSyntheticExperiment(
+      flightid::bench::PointMass600(FLIGHTID_SOURCE_DIR, 1.0));
+  const flightid::Segment& segment = e.segments.front();
+  std::vector<T> p, x0, y(static_cast<size_t>(segment.samples()) * 7), w;
+  for (size_t i = 0; i < 11; ++i)
+    p.push_back(Seeded<T>(model->definition().parameters[i].value,
+                          static_cast<int>(i)));
+  for (int i = 0; i < 4; ++i) x0.push_back(T(segment.initial_state[i]));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(flightid::SimulateOutputs(
+        *model, segment.inputs, segment.dt,
+        flightid::InputInterpolation::kLinear, p.data(), x0.data(),
+        {0, 1, 2, 3, 4, 5, 6}, w, y.data()));
+  }
+}
+using Jet12 = ceres::Jet<double, 12>;
+BENCHMARK_TEMPLATE(BM_SimulatePointMass, double)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_SimulatePointMass, Jet12)
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMicrosecond);
+
+// Whole output-error fits of the same equations as model file and C++ class.
+// The short period (affine): 30 s at 25 Hz, the 8 parameters from 20 % off
+// (the case of tests/identify/native_model_test.cc).
+void BM_FitShortPeriod(benchmark::State& state) {
+  flightid::SyntheticExperimentOptions o;
+  o.model = ShortPeriodDefinition();
+  o.truth = {-8.98779e-3, -0.483362, 0.104198, 0.676322,
+             0.475234,    -4.92651,  -2.00573, -7.20806};
+  for (double v : o.truth) o.start.push_back(1.2 * v);
+  o.noise_sigma = {0.0015, 0.003};
+  o.duration_s = 30.0;
+  o.seed = 3;
+  flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
+  const int kind = static_cast<int>(state.range(0));
+  if (kind > 0) {
+    e.model = std::make_shared<flightid::CompiledModel>(
+        ShortPeriodDefinition(),
+        kind == 1 ? flightid::MakeNativeDynamics(ShortPeriod{})
+                  : flightid::MakeNativeDynamics(Direct<ShortPeriod>{}));
+  }
+  Fit(state, e);
+}
+BENCHMARK(BM_FitShortPeriod)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// The point-mass fit of BM_FitNonlinear600 from 10 % off.
+void BM_FitPointMass(benchmark::State& state) {
+  flightid::Experiment e = flightid::MakeSyntheticExperiment(
+      flightid::bench::PointMass600(FLIGHTID_SOURCE_DIR, 1.1));
+  e.model = PointMassModel(static_cast<int>(state.range(0)));
+  Fit(state, e);
+}
+BENCHMARK(BM_FitPointMass)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // The same simulation written out by hand around the inlined function: the
 // fastest plain C++ (RK4, linear input interpolation, outputs = states).
