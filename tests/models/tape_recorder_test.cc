@@ -47,12 +47,18 @@ TEST(TapeRecorder, RecordsTheShortPeriodAsItsModelFile) {
 }
 
 TEST(TapeRecorder, RecordsTheNonlinearPointMass) {
+  const ModelDefinition d = io::ReadModelFile(
+      testing::SourcePath("datasets/models/longitudinal_point_mass.yaml"));
+  const CompiledModel file(d);
   const CompiledModel native(
-      io::ReadModelFile(
-          testing::SourcePath("datasets/models/longitudinal_point_mass.yaml")),
-      MakeNativeDynamics(examples::LongitudinalPointMass{}));
+      d, MakeNativeDynamics(examples::LongitudinalPointMass{}));
   ASSERT_TRUE(native.has_tape()) << native.why_no_tape();
   EXPECT_FALSE(native.is_affine());
+  // The definitions the class computes again in Outputs (qbar, CD, CL)
+  // repeat instructions of the dynamics and are removed, as are the
+  // sub-expressions the equations repeat (V / V0, alpha + sigmaT, m V), which
+  // the file computes each time: fewer instructions than the file's.
+  EXPECT_LT(native.num_instructions(), file.num_instructions());
 }
 
 // x' of the short period with a dead zone on the elevator: a branch on u.

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "flightid/core/error.h"
@@ -22,6 +23,45 @@ const std::set<std::string>& ReservedNames() {
       "sin",  "cos", "tan", "asin", "acos", "atan", "atan2",
       "sqrt", "exp", "log", "abs",  "min",  "max"};
   return r;
+}
+
+// A recorded tape (native_model.h) with each instruction that repeats an
+// earlier one (the same operation on the same slots) removed and its readers
+// sent to the earlier slot: the definitions a C++ class computes again in
+// Outputs (qbar, the coefficients), which a model file names once. The
+// outputs section runs after the dynamics section (BoundOutputs), and the tape
+// is in SSA form, so the earlier slot holds the value. `derivatives` and
+// `outputs` are renamed too. The same values: the same operation on the same
+// operands.
+void RemoveRepeatedInstructions(Tape* tape,
+                                std::vector<int>* derivatives,
+                                std::vector<int>* outputs) {
+  std::vector<int> renamed(static_cast<size_t>(tape->num_slots));
+  for (size_t s = 0; s < renamed.size(); ++s) renamed[s] = static_cast<int>(s);
+  auto rename = [&](int s) {
+    return s >= 0 ? renamed[static_cast<size_t>(s)] : s;
+  };
+  std::map<std::tuple<OpCode, int, int, int>, int> seen;
+  std::vector<Instruction> kept;
+  size_t kept_dynamics = 0;
+  const size_t dynamics_end = tape->section_ends.front();
+  for (size_t k = 0; k < tape->code.size(); ++k) {
+    Instruction i = tape->code[k];
+    i.a = rename(i.a), i.b = rename(i.b);
+    if (i.op != OpCode::kTable) i.c = rename(i.c);
+    const auto key = std::make_tuple(i.op, i.a, i.b, i.c);
+    if (const auto it = seen.find(key); it != seen.end()) {
+      renamed[static_cast<size_t>(i.dst)] = it->second;
+    } else {
+      seen.emplace(key, i.dst);
+      kept.push_back(i);
+    }
+    if (k < dynamics_end) kept_dynamics = kept.size();
+  }
+  tape->code = std::move(kept);
+  tape->section_ends = {kept_dynamics, tape->code.size()};
+  for (int& s : *derivatives) s = rename(s);
+  for (int& s : *outputs) s = rename(s);
 }
 
 // A recorded tape (native_model.h) with every product used once, by a sum in
@@ -284,6 +324,7 @@ CompiledModel::CompiledModel(ModelDefinition d,
     tape_ = std::move(recorded->tape);
     derivative_slots_ = std::move(recorded->derivative_slots);
     output_slots_ = std::move(recorded->output_slots);
+    RemoveRepeatedInstructions(&tape_, &derivative_slots_, &output_slots_);
     std::vector<int> live = derivative_slots_;
     live.insert(live.end(), output_slots_.begin(), output_slots_.end());
     FuseMultiplyAdds(&tape_, live);
