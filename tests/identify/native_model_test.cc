@@ -10,6 +10,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "flightid/identify/internal/steady_state_filter.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/io/model_file.h"
 #include "flightid/simulate/model_simulation.h"
@@ -171,6 +172,41 @@ TEST(NativeModel, RecordedEqualsTheDirectEvaluation) {
         EXPECT_EQ(yjr[j].v[k], yjd[j].v[k])
             << "output " << j << ", derivative " << k;
       }
+    }
+  }
+}
+
+// Filter error linearizes a nonlinear model by nested Jets over its tape
+// (TapeOutputs): the recorded class has one, and the same instructions give
+// the file's values and first and second derivatives to the bit.
+TEST(NativeModel, NestedJetsOverTheRecordedTape) {
+  const CompiledModel file(io::ReadModelFile(testing::SourcePath(kPointMass)));
+  const CompiledModel native = PointMass(examples::LongitudinalPointMass{});
+  using Inner = ceres::Jet<double, 4>;
+  using J = internal::SecondJet<Inner, 4>;
+  std::vector<J> x, p, y1(7), y2(7), xdot1(4), xdot2(4);
+  const double x0[4] = {104.67, 0.05, 0.05, 0.01}, u[2] = {-0.02, 8000.0};
+  for (int i = 0; i < 4; ++i) {
+    x.push_back(J(Inner(x0[i], i)));
+    x.back().v[i] = Inner(1.0);
+  }
+  for (const auto& d : file.definition().parameters) {
+    p.push_back(J(Inner(d.value)));
+  }
+  for (int i = 0; i < 4; ++i) p[static_cast<size_t>(i)].a.v[i] = 1.0;
+  std::vector<J> w1(static_cast<size_t>(file.workspace_size())),
+      w2(static_cast<size_t>(native.workspace_size()));
+  file.InitializeWorkspace(w1.data());
+  native.InitializeWorkspace(w2.data());
+  file.TapeOutputs(x.data(), u, p.data(), w1.data(), y1.data(), xdot1.data());
+  native.TapeOutputs(x.data(), u, p.data(), w2.data(), y2.data(), xdot2.data());
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(y1[j].a.a, y2[j].a.a) << "output " << j;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_EQ(y1[j].a.v[k], y2[j].a.v[k]) << "output " << j;
+      EXPECT_EQ(y1[j].v[k].a, y2[j].v[k].a) << "output " << j;
+      for (int l = 0; l < 4; ++l)
+        EXPECT_EQ(y1[j].v[k].v[l], y2[j].v[k].v[l]) << "output " << j;
     }
   }
 }
