@@ -9,25 +9,21 @@ criterion of maximum-likelihood output error with an unknown diagonal noise cova
 residual per output, re-estimated until det R stops changing. The simulation is that of flightid:
 classic RK4 at the sample step, the input linear between samples.
 
-Two peers, both with finite-difference sensitivities:
-  textbook  scipy.optimize.least_squares with its default '2-point' Jacobian, one simulation per
-            parameter perturbation, the noise relaxation around it;
-  careful   Gauss-Newton in numpy that propagates the nominal and all perturbed parameter vectors
-            through one vectorized RK4 loop (one Python loop over time for the whole Jacobian),
-            R re-estimated at every iteration as SIDPAC's oe.m does (Morelli & Klein 2016, ch. 6).
+The two peers and the integration are those of output_error_peers.py; here the model and its
+forward-difference sensitivities: the nominal and all perturbed parameter vectors propagated
+through one vectorized RK4 loop (one Python loop over time for the whole Jacobian). The textbook
+peer simulates one parameter vector at a time.
 
     nt33a_longitudinal.py textbook|careful LOG.CSV START.CSV [OUTPUTS]   -> JSON on stdout
 START.CSV is flightid's estimates.csv (columns name, value, start, ...): the start values are read
 from it, so both programs start from the same point. OUTPUTS: the fitted outputs, a subset of
 u,alpha,q,theta,az (default all five), as in the experiment's `fit: outputs:`.
 """
-import csv
-import json
 import sys
-import time
 
 import numpy as np
-from scipy.optimize import least_squares
+
+from output_error_peers import careful, read_start, report, rk4_history, textbook
 
 FT = 0.3048
 DEG = np.pi / 180.0
@@ -81,49 +77,12 @@ def matrices(theta):
     return A, B, C[:, FITTED, :], D[:, FITTED]
 
 
-def rk4_history(f, x0, de, dt):
-    """States at every sample: classic RK4 at the sample step, the input linear between samples
-    (the mean at the half step). x0 is one state vector or a batch of them (P x 4)."""
-    xs = np.empty((len(de),) + x0.shape)
-    x = x0
-    for k in range(len(de)):
-        xs[k] = x
-        if k + 1 == len(de):
-            break
-        u0, u1 = de[k], de[k + 1]
-        um = 0.5 * (u0 + u1)
-        k1 = f(x, u0)
-        k2 = f(x + 0.5 * dt * k1, um)
-        k3 = f(x + 0.5 * dt * k2, um)
-        k4 = f(x + dt * k3, u1)
-        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return xs
-
-
 # ----------------------------------------------------------------------------------------------
 # textbook: one parameter vector at a time, scipy least_squares
 def simulate(theta, t, de):
     A, B, C, D = (m[0] for m in matrices(theta))
     xs = rk4_history(lambda x, u: A @ x + B * u, np.zeros(4), de, t[1] - t[0])
     return xs @ C.T + np.outer(de, D)
-
-
-def textbook(t, de, z, start):
-    theta = start.copy()
-    R = np.mean((z - simulate(theta, t, de)) ** 2, axis=0)
-    for _ in range(30):
-        w = 1.0 / np.sqrt(R)
-        fun = lambda th: ((z - simulate(th, t, de)) * w).ravel()
-        sol = least_squares(fun, theta)
-        theta = sol.x
-        R_new = np.mean((z - simulate(theta, t, de)) ** 2, axis=0)
-        change = abs(np.prod(R_new) - np.prod(R)) / np.prod(R)
-        R = R_new
-        if change < 1e-6:
-            break
-    J = sol.jac  # of the weighted residuals at the solution
-    sigma = np.sqrt(np.diag(np.linalg.inv(J.T @ J)))
-    return theta, sigma, {"function_evaluations": int(sol.nfev)}
 
 
 # ----------------------------------------------------------------------------------------------
@@ -135,33 +94,11 @@ def simulate_batch(thetas, t, de):
     return np.einsum("pij,kpj->kpi", C, xs) + de[:, None, None] * D[None, :, :]
 
 
-def careful(t, de, z, start):
-    theta = start.copy()
-    n = len(theta)
-    det_old = np.inf
-    for iteration in range(100):
-        h = 1e-6 * np.maximum(np.abs(theta), 1e-4)
-        thetas = np.vstack([theta, theta + np.diag(h)])
-        Y = simulate_batch(thetas, t, de)
-        v = z - Y[:, 0, :]
-        R = np.mean(v**2, axis=0)
-        det = np.prod(R)  # the ML criterion once R is estimated: log det R
-        if det > det_old * (1 + 1e-12):  # the step went too far: halve it
-            step *= 0.5
-            theta = theta - step
-            continue
-        S = (Y[:, 1:, :] - Y[:, :1, :]) / h[None, :, None]  # (N, n, outputs) sensitivities
-        J = (S / np.sqrt(R)[None, None, :]).transpose(0, 2, 1).reshape(-1, n)
-        r = (v / np.sqrt(R)).reshape(-1)
-        M = J.T @ J
-        step = np.linalg.solve(M, J.T @ r)
-        small = np.max(np.abs(step) / np.maximum(np.abs(theta), 1e-12)) < 1e-7
-        if abs(det - det_old) / det < 1e-9 and small:
-            break
-        det_old = det
-        theta = theta + step
-    sigma = np.sqrt(np.diag(np.linalg.inv(M)))
-    return theta, sigma, {"iterations": iteration + 1}
+def fd_sensitivities(theta, t, de):
+    """Outputs and forward-difference sensitivities (relative step 1e-6) in one batch."""
+    h = 1e-6 * np.maximum(np.abs(theta), 1e-4)
+    Y = simulate_batch(np.vstack([theta, theta + np.diag(h)]), t, de)
+    return Y[:, 0, :], (Y[:, 1:, :] - Y[:, :1, :]) / h[None, :, None]
 
 
 def main():
@@ -169,15 +106,11 @@ def main():
     if len(sys.argv) > 4:
         FITTED[:] = [OUTPUTS.index(name) for name in sys.argv[4].split(",")]
     t, de, z = load(log)
-    with open(start_csv) as f:
-        rows = {r["name"]: r for r in csv.DictReader(f)}
-    start = np.array([float(rows[p]["start"]) for p in FREE])
-    fit = {"textbook": textbook, "careful": careful}[method]
-    t0 = time.perf_counter()
-    theta, sigma, info = fit(t, de, z, start)
-    seconds = time.perf_counter() - t0
-    json.dump({"method": method, "seconds": seconds, "names": FREE, "estimates": theta.tolist(),
-               "standard_errors": sigma.tolist(), **info}, sys.stdout)
+    start = read_start(start_csv, FREE)
+    if method == "textbook":
+        report(method, FREE, textbook, lambda th: simulate(th, t, de), z, start)
+    else:
+        report(method, FREE, careful, lambda th: fd_sensitivities(th, t, de), z, start)
 
 
 if __name__ == "__main__":
