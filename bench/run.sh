@@ -29,11 +29,12 @@ tmp=$(mktemp)
   echo
   echo "## Peer comparison (headline)"
   echo
-  echo "Two NT-33A longitudinal output-error fits (10 derivatives) by flightid and by the same fit"
-  echo "written in Python with Debian's numpy/scipy (bench/peer/nt33a_longitudinal.py), timed in"
-  echo "this run by \`bench/peer/compare.py $build/apps/flightid\`. The Python times exclude loading"
-  echo "the data; the flightid command time includes process start, CSV import and writing its"
-  echo "three files."
+  echo "Three output-error fits by flightid and by the same fit written in Python with Debian's"
+  echo "numpy/scipy (bench/peer/output_error_peers.py): two NT-33A linear longitudinal ones (10"
+  echo "derivatives, bench/peer/nt33a_longitudinal.py) and the nonlinear point mass from the hard"
+  echo "start of issue #20 (11 coefficients, bench/peer/point_mass.py), timed in this run by"
+  echo "\`bench/peer/compare.py $build/apps/flightid\`. The Python times exclude loading the data; the"
+  echo "flightid command time includes process start, CSV import and writing its three files."
   echo
   /usr/bin/python3 bench/peer/compare.py "$build/apps/flightid" ||
     echo "(peer comparison not run: see the message above)"

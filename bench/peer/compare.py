@@ -3,16 +3,23 @@
 
     bench/peer/compare.py FLIGHTID [--repeat N] [--check-only]
 
-Two cases, both the NT-33A linear longitudinal model with 10 free derivatives:
-  1. the bundled experiment datasets/experiments/nt33a-longitudinal (1501 samples, 5 outputs);
-  2. bench/peer/longitudinal6000: 6000 samples at 100 Hz, 4 outputs, the size of the
-     identification issue's headline case; its log is first simulated with `flightid simulate`.
-For each: `flightid fit` N times (median of the fit time flightid reports in fit.json, and of
-the whole command: process start, CSV import, fit, colored-residual correction, writing the
-three output files), then the two Python peers of bench/peer/nt33a_longitudinal.py (median of
-their fit time alone, data already loaded; the textbook peer runs 3 times on case 1 and once on
-case 2, where one run takes about a minute). Checks that all three land on the same estimates
-to 4 significant digits and prints Markdown tables of the times, ratios and estimates.
+Three cases:
+  1. the bundled experiment datasets/experiments/nt33a-longitudinal (the NT-33A linear
+     longitudinal model, 10 free derivatives, 1501 samples, 5 outputs);
+  2. bench/peer/longitudinal6000: the same model, 6000 samples at 100 Hz, 4 outputs, the size of
+     the identification issue's headline case;
+  3. bench/peer/point_mass_hard_start: the nonlinear longitudinal point-mass model, 11 free
+     coefficients, 600 samples at 10 Hz, 7 outputs, from the hard start of issue #20.
+The logs of cases 2 and 3 are first simulated with `flightid simulate`. For each:
+`flightid fit` N times (median of the fit time flightid reports in fit.json, and of the whole
+command: process start, CSV import, fit, colored-residual correction, writing the three output
+files), then the two Python peers (bench/peer/nt33a_longitudinal.py, bench/peer/point_mass.py,
+both on bench/peer/output_error_peers.py; median of their fit time alone, data already loaded;
+the careful peer runs 3 times, the textbook peer 3 times on cases 1 and 3 and once on case 2,
+where one run takes 20 s to a minute). The CPU times beside the wall times are those of the
+process (the peers: of the fit alone), the figures to quote on a loaded machine. Checks that all
+three land on the same estimates to 4 significant digits and prints Markdown tables of the
+times, ratios, iterations and estimates.
 Exit code 1 when estimates disagree, 77 when numpy or scipy is missing.
 --check-only runs case 1 once and prints only the agreement (the ctest apps/peer_agreement).
 """
@@ -20,6 +27,7 @@ import csv
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -28,17 +36,26 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-PEER = os.path.join(HERE, "nt33a_longitudinal.py")
+NT33A = os.path.join(HERE, "nt33a_longitudinal.py")
+POINT_MASS = os.path.join(HERE, "point_mass_hard_start")
 CASES = [
     {"title": "bundled NT-33A longitudinal experiment (1501 samples, 5 outputs, 10 derivatives)",
      "experiment": os.path.join(ROOT, "datasets/experiments/nt33a-longitudinal/experiment.yaml"),
      "log": os.path.join(ROOT, "datasets/flights/nt33a-longitudinal-3211/log.csv"),
-     "outputs": "u,alpha,q,theta,az", "textbook_runs": 3},
+     "peer": lambda log: [NT33A, log, "u,alpha,q,theta,az"], "textbook_runs": 3},
     {"title": "NT-33A longitudinal, 6000 samples at 100 Hz, 4 outputs, 10 derivatives",
      "experiment": os.path.join(HERE, "longitudinal6000/experiment.yaml"),
      "log": os.path.join(HERE, "longitudinal6000/log.csv"),
      "maneuver": os.path.join(HERE, "longitudinal6000/maneuver.yaml"),
-     "outputs": "u,alpha,q,theta", "textbook_runs": 1},
+     "peer": lambda log: [NT33A, log, "u,alpha,q,theta"], "textbook_runs": 1},
+    {"title": "nonlinear longitudinal point mass from the hard start of issue #20 (600 samples at "
+              "10 Hz, 7 outputs, 11 coefficients)",
+     "experiment": os.path.join(POINT_MASS, "experiment.yaml"),
+     "log": os.path.join(POINT_MASS, "log.csv"),
+     "maneuver": os.path.join(POINT_MASS, "maneuver.yaml"),
+     "peer": lambda log: [os.path.join(HERE, "point_mass.py"),
+                          os.path.join(POINT_MASS, "experiment.yaml")],
+     "careful": "vectorized complex-step Gauss-Newton", "textbook_runs": 3},
 ]
 
 
@@ -49,21 +66,28 @@ def same_to_4_digits(a, b):
     return abs(a - b) <= 0.5 * 10 ** (math.floor(math.log10(abs(a))) - 3)
 
 
+def children_cpu_seconds():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run_flightid(flightid, experiment, out):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), children_cpu_seconds()
     subprocess.run([flightid, "fit", experiment, "--out=" + out], check=True,
                    stdout=subprocess.DEVNULL)
-    command = time.perf_counter() - t0
+    command, cpu = time.perf_counter() - t0, children_cpu_seconds() - c0
     with open(os.path.join(out, "fit.json")) as f:
         fit = json.load(f)
     with open(os.path.join(out, "estimates.csv")) as f:
         est = {r["name"]: r for r in csv.DictReader(f)}
-    return fit["wall_time_s"], command, est
+    return {"fit_s": fit["wall_time_s"], "command_s": command, "command_cpu_s": cpu,
+            "estimates": est, "json": fit}
 
 
 def run_peer(method, case, estimates_csv):
-    p = subprocess.run([sys.executable, PEER, method, case["log"], estimates_csv,
-                        case["outputs"]], check=True, capture_output=True, text=True)
+    script, *args = case["peer"](case["log"])
+    p = subprocess.run([sys.executable, script, method, *args[:1], estimates_csv, *args[1:]],
+                       check=True, capture_output=True, text=True)
     return json.loads(p.stdout)
 
 
@@ -91,7 +115,7 @@ def compare(flightid, number, case, repeat, check_only):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "fit")
         runs = [run_flightid(flightid, case["experiment"], out) for _ in range(repeat)]
-        est = runs[-1][2]
+        est = runs[-1]["estimates"]
         peers = {m: [run_peer(m, case, os.path.join(out, "estimates.csv"))
                      for _ in range(1 if check_only or m == "textbook" and
                                     case["textbook_runs"] == 1 else 3)]
@@ -116,21 +140,42 @@ def compare(flightid, number, case, repeat, check_only):
     print("Estimates: " + ("the same to 4 significant digits" if ok else "DISAGREE"))
     print()
     if not check_only:
-        fit_s = statistics.median(r[0] for r in runs)
-        cmd_s = statistics.median(r[1] for r in runs)
-        print("| program | time (median) | flightid fit faster by | flightid command faster by |")
-        print("|---|---|---|---|")
-        print(f"| flightid fit (fit.json wall_time_s, {repeat} runs) | {1e3 * fit_s:.1f} ms | - | - |")
-        print(f"| flightid whole command ({repeat} runs) | {1e3 * cmd_s:.1f} ms | - | - |")
+        fit_s = statistics.median(r["fit_s"] for r in runs)
+        cmd_s = statistics.median(r["command_s"] for r in runs)
+        cmd_cpu = statistics.median(r["command_cpu_s"] for r in runs)
+        print("| program | time (median) | CPU time (median) | flightid fit faster by | "
+              "flightid command faster by | the same in CPU time |")
+        print("|---|---|---|---|---|---|")
+        print(f"| flightid fit (fit.json wall_time_s, {repeat} runs) | {1e3 * fit_s:.1f} ms | - "
+              "| - | - | - |")
+        print(f"| flightid whole command ({repeat} runs) | {1e3 * cmd_s:.1f} ms | "
+              f"{1e3 * cmd_cpu:.1f} ms | - | - | - |")
         for m, label in (("textbook", "Python textbook: scipy least_squares, 2-point FD"),
-                         ("careful", "Python careful: vectorized-FD Gauss-Newton")):
+                         ("careful", "Python careful: " +
+                          case.get("careful", "vectorized-FD Gauss-Newton"))):
             s = statistics.median(r["seconds"] for r in peers[m])
+            c = statistics.median(r["cpu_seconds"] for r in peers[m])
             print(f"| {label} ({len(peers[m])} run{'s' if len(peers[m]) > 1 else ''}) | "
-                  f"{1e3 * s:.0f} ms | {s / fit_s:.0f}x | {s / cmd_s:.0f}x |")
+                  f"{1e3 * s:.0f} ms | {1e3 * c:.0f} ms | {s / fit_s:.0f}x | {s / cmd_s:.0f}x | "
+                  f"{c / cmd_cpu:.0f}x |")
+        print()
+        print(iterations(runs[-1]["json"], peers))
         print()
     print("\n".join(lines))
     print()
     return ok
+
+
+def iterations(fit, peers):
+    """How far each program went: its iterations and the det R it ended on."""
+    det = math.prod(r["variance"] for r in fit["noise_covariance"])
+    tb, cf = peers["textbook"][0], peers["careful"][0]
+    return (f"Iterations: flightid {fit['relaxations']} noise relaxations, "
+            f"{fit['solver_iterations']} solver iterations (det R {det:.7g}); textbook "
+            f"{tb['relaxations']} least_squares solves between noise relaxations, "
+            f"{tb['simulations']} simulations (det R {tb['det_R']:.7g}); careful "
+            f"{cf['iterations']} Gauss-Newton iterations and {cf['step_halvings']} step halvings "
+            f"(det R {cf['det_R']:.7g}).")
 
 
 if __name__ == "__main__":
