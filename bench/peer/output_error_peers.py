@@ -84,13 +84,15 @@ def careful(sensitivities, z, start):
     the iterations (sensitivity evaluations that gave a step) and the halvings apart."""
     theta = start.copy()
     n = len(theta)
-    det_old = np.inf
+    det_old, step = np.inf, None
     halvings = 0
     for iteration in range(100):
         Y, S = sensitivities(theta)
         v = z - Y
         R = np.mean(v**2, axis=0)
         det = np.prod(R)  # the ML criterion once R is estimated: log det R
+        if step is None and not np.isfinite(det):
+            sys.exit("careful: the simulation from the start values is not finite")
         if not np.isfinite(det) or det > det_old * (1 + 1e-12):  # too far: halve the step
             step *= 0.5
             theta = theta - step
