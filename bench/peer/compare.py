@@ -86,8 +86,9 @@ def run_flightid(flightid, experiment, out):
 
 def run_peer(method, case, estimates_csv):
     script, *args = case["peer"](case["log"])
-    p = subprocess.run([sys.executable, script, method, *args[:1], estimates_csv, *args[1:]],
-                       check=True, capture_output=True, text=True)
+    # -B: the peers' shared module is not compiled into the source tree.
+    p = subprocess.run([sys.executable, "-B", script, method, *args[:1], estimates_csv,
+                        *args[1:]], check=True, capture_output=True, text=True)
     return json.loads(p.stdout)
 
 
