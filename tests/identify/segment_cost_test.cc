@@ -163,5 +163,94 @@ TEST(CompressedSegmentCost, ChunkedAndSingular) {
   ExpectSameModel(cost, 36, {theta.data(), local.data()});
 }
 
+// The simulation restarted from the measured states (SimulateRows and
+// WeightedResiduals with a restart interval, the start phase of output
+// error): its Jacobian against central differences of its own residuals, on
+// the shared parameters and the local block (whose initial states act only
+// until the first restart); and at every restart sample the residual of a
+// state measured by its own output is zero, since the restart puts the
+// measured value there.
+class RestartedCost : public ceres::CostFunction {
+ public:
+  RestartedCost(const SegmentCost& cost, int interval)
+      : cost_(cost), interval_(interval) {
+    set_num_residuals(cost.num_residuals());
+    *mutable_parameter_block_sizes() = cost.parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const double* theta = parameters[0];
+    const double* local = cost_.Local(parameters);
+    if (!jacobians)
+      return cost_.WeightedResiduals(theta, local, residuals, true, interval_);
+    struct Rows : SampleRows {
+      int ny, k, nl;
+      double *r, *jt, *jl;
+      void Sample(int sample,
+                  int c0,
+                  int c1,
+                  const double* residual,
+                  const double* derivatives) override {
+        for (int j = 0; j < ny; ++j) {
+          const int row = sample * ny + j;
+          if (residual) r[row] = residual[j];
+          for (int c = c0; c < c1; ++c) {
+            const double d = derivatives[j * (c1 - c0) + c - c0];
+            if (c < k && jt) jt[row * k + c] = d;
+            if (c >= k && jl) jl[row * nl + c - k] = d;
+          }
+        }
+      }
+    } rows;
+    rows.ny = cost_.num_outputs(), rows.k = cost_.num_shared();
+    rows.nl = cost_.num_unknowns() - rows.k;
+    rows.r = residuals, rows.jt = jacobians[0];
+    rows.jl = rows.nl > 0 ? jacobians[1] : nullptr;
+    return cost_.SimulateRows(theta, local, &rows, interval_);
+  }
+
+ private:
+  const SegmentCost& cost_;
+  const int interval_;
+};
+
+TEST(SegmentCost, RestartedSimulation) {
+  const ShortPeriod sp(0.0015, 6.0);
+  const Experiment& e = sp.experiment;
+  ASSERT_GT(e.segments[0].measured_states.rows(), 0);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  const SegmentCost cost(&sp.shared, &e.segments[0], layout);
+  EXPECT_TRUE(cost.HasMeasuredStates());
+  const int interval = 25;  // 1 s at 25 Hz
+  const RestartedCost restarted(cost, interval);
+  std::vector<double> theta = sp.options.truth, local = {0.01, -0.02};
+  for (double& v : theta) v *= 1.2;
+  std::vector<double*> blocks = {theta.data(), local.data()};
+  ceres::GradientChecker::ProbeResults results;
+  const ceres::GradientChecker checker(
+      &restarted,
+      static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+      << results.error_log;
+  std::vector<double> r(static_cast<size_t>(cost.num_residuals())),
+      plain(r.size());
+  ASSERT_TRUE(cost.WeightedResiduals(theta.data(), local.data(), r.data(),
+                                     false, interval));
+  ASSERT_TRUE(
+      cost.WeightedResiduals(theta.data(), local.data(), plain.data(), false));
+  // The outputs alpha, q are the states alpha, q (synthetic.h: a state is
+  // measured by the output of its name).
+  for (int k = interval; k < e.segments[0].samples(); k += interval) {
+    EXPECT_EQ(r[static_cast<size_t>(2 * k)], 0.0) << k;
+    EXPECT_EQ(r[static_cast<size_t>(2 * k + 1)], 0.0) << k;
+  }
+  // Before the first restart the two simulations are the same.
+  for (int q = 0; q < 2 * interval; ++q)
+    EXPECT_EQ(r[static_cast<size_t>(q)], plain[static_cast<size_t>(q)]);
+}
+
 }  // namespace
 }  // namespace flightid

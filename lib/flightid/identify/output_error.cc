@@ -40,6 +40,8 @@ bool OutputErrorOptions::IsValid(std::string* why) const {
   if (robust_scale < 0) return fail("robust_scale must be positive");
   if (!(convergence > 0 && convergence < 1))
     return fail("convergence must be in (0, 1)");
+  if (!(restart_interval_s >= 0) || !std::isfinite(restart_interval_s))
+    return fail("restart_interval_s must be positive (0: no restarts)");
   if (!estimate_noise &&
       (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
     return fail(
@@ -97,7 +99,29 @@ FitSummary EstimateOutputErrorCore(const Experiment& e,
     throw NumericalError(*diverged);
   }
   OutputErrorProblem problem(e, start, options, continuity);
-  const RelaxationResult relaxation = RelaxNoise(&problem, options);
+  RelaxationResult relaxation;
+  if (options.schedule == NoiseSchedule::kGaussNewton &&
+      continuity.pairs.empty() && options.estimate_noise &&
+      options.robust_loss == RobustLoss::kNone) {
+    relaxation = GaussNewtonWithNoise(&problem, options);
+    if (relaxation.termination != FitTermination::kConverged) {
+      // Relaxation from the last iterate.
+      RelaxationResult relaxed = RelaxNoise(&problem, options);
+      relaxed.message += " (relaxation after " +
+                         std::to_string(relaxation.solver_iterations) +
+                         " Gauss-Newton iterations with R re-estimated at "
+                         "each: " +
+                         relaxation.message + ")";
+      relaxed.solver_iterations += relaxation.solver_iterations;
+      relaxed.relaxations += relaxation.relaxations;
+      relaxation.history.insert(relaxation.history.end(),
+                                relaxed.history.begin(), relaxed.history.end());
+      relaxed.history = std::move(relaxation.history);
+      relaxation = std::move(relaxed);
+    }
+  } else {
+    relaxation = RelaxNoise(&problem, options);
+  }
   // The FFTs of the colored-residual correction and the fit metrics share
   // their plans.
   const FftPlanScope fft_plans;

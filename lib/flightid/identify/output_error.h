@@ -40,6 +40,13 @@
 
 namespace flightid {
 
+// How output error iterates on the parameters and the noise covariance R
+// (OutputErrorOptions::schedule).
+enum class NoiseSchedule {
+  kGaussNewton,  // one Gauss-Newton step per estimate of R
+  kRelaxation,   // theta to convergence for each R, then R again
+};
+
 struct OutputErrorOptions {
   // The solver of each relaxation pass; the constructor sets Gauss-Newton on
   // the normal equations (Levenberg-Marquardt from an undamped start,
@@ -81,6 +88,24 @@ struct OutputErrorOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   double shooting_interval_s = 1.0;
   double continuity_weight = 1000.0;
+  // The iteration on theta and R. kGaussNewton (plain output error with R
+  // estimated and no robust loss; the others relax): one Gauss-Newton step
+  // per R, R = diag((1/N) sum v v^T) at every iterate, which minimizes the
+  // likelihood with R concentrated out, (N/2) ln det R(theta); the steps are
+  // halved until that decreases (Jategaonkar 2015, sec. 4.10-4.11). Converged
+  // when the step at an iterate predicts a relative change of det R below
+  // `convergence`. While the simulation over the whole record fits worse
+  // than one restarted from the measured states every restart_interval_s
+  // (0: never), the iterations fit the restarted simulation: a start far from
+  // the optimum lets a long simulation drift (a slow phugoid), which makes
+  // the outputs very nonlinear in theta, and the restarts keep every piece
+  // near the data, as the measured initial values of multiple shooting do
+  // (Bock & Plitt 1984). Where this stalls (no decrease after the halvings,
+  // or max_relaxations steps), kRelaxation continues from its last iterate:
+  // theta solved by Ceres for fixed R, then R re-estimated, until det R
+  // changes by less than `convergence`.
+  NoiseSchedule schedule = NoiseSchedule::kGaussNewton;
+  double restart_interval_s = 2.0;
 
   OutputErrorOptions();
   // The options an experiment's fit: block asks for; `experiment` gives the

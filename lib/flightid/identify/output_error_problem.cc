@@ -2,6 +2,7 @@
 // the unknowns, one residual block per segment on [shared | its own], the
 // bounds, priors and continuity blocks, and the solver that eliminates the
 // per-segment blocks.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -162,6 +163,19 @@ std::vector<Eigen::MatrixXd> OutputErrorProblem::Residuals() const {
   for (size_t s = 0; s < costs_.size(); ++s)
     out.push_back(costs_[s]->Residuals(theta_.data(), local_[s].data()));
   return out;
+}
+
+void OutputErrorProblem::SetValues(
+    const std::vector<double>& shared,
+    const std::vector<std::vector<double>>& local) {
+  // In place: Ceres holds the addresses of these blocks.
+  FLIGHTID_CHECK(shared.size() == theta_.size() &&
+                 local.size() == local_.size());
+  std::copy(shared.begin(), shared.end(), theta_.begin());
+  for (size_t s = 0; s < local_.size(); ++s) {
+    FLIGHTID_CHECK(local[s].size() == local_[s].size());
+    std::copy(local[s].begin(), local[s].end(), local_[s].begin());
+  }
 }
 
 void OutputErrorProblem::SetNoiseVariance(const Eigen::VectorXd& R) {

@@ -23,6 +23,15 @@
 
 namespace flightid {
 
+// The default restart of SimulateModel: none. A restart functor is called as
+// restart(k, x) at the start of every sample k >= 1 with the state x there; it
+// may overwrite components of x (flightid/identify/output_error.h restarts
+// the simulation from measured states in its start phase).
+struct NoRestart {
+  template <typename T>
+  void operator()(Eigen::Index, T*) const {}
+};
+
 namespace internal {
 
 // out = x + h k, for doubles and (without Jet temporaries, in SIMD packets)
@@ -75,7 +84,7 @@ inline void RungeKuttaUpdate(double h,
 }
 
 // Runge-Kutta over the tape: four model evaluations per step.
-template <typename T, typename Sink>
+template <typename T, typename Sink, typename Restart = NoRestart>
 int SimulateRungeKutta(const CompiledModel& model,
                        const Eigen::MatrixXd& inputs,
                        double dt,
@@ -84,7 +93,8 @@ int SimulateRungeKutta(const CompiledModel& model,
                        T* w,
                        const T* x0,
                        Sink&& sink,
-                       T* final_state) {
+                       T* final_state,
+                       Restart&& restart = Restart()) {
   using std::isfinite;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
@@ -95,6 +105,7 @@ int SimulateRungeKutta(const CompiledModel& model,
   const bool linear = interpolation == InputInterpolation::kLinear;
   const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, x.data());
     for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
     model.BoundOutputs(x.data(), u.data(), w, all_outputs.data());
     for (int j = 0; j < ny; ++j) {
@@ -232,7 +243,7 @@ inline void DenseAffineStep(int n_runtime,
 // with Phi = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and G0, Gm, G1 its input
 // weights. The matrices are formed once (exactly, from the tape's affine
 // decomposition) and each step costs two small matrix-vector products.
-template <typename T, typename Sink>
+template <typename T, typename Sink, typename Restart = NoRestart>
 int SimulateAffine(const CompiledModel& model,
                    const Eigen::MatrixXd& inputs,
                    double dt,
@@ -241,7 +252,8 @@ int SimulateAffine(const CompiledModel& model,
                    T* w,
                    const T* x0,
                    Sink&& sink,
-                   T* final_state) {
+                   T* final_state,
+                   Restart&& restart = Restart()) {
   using std::isfinite;
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
@@ -329,6 +341,7 @@ int SimulateAffine(const CompiledModel& model,
       yk(static_cast<size_t>(ny));
   std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, xk.data());
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
     for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
     apply(c_var, c_con, xk, &yk);
@@ -409,8 +422,9 @@ T* BindWorkspace(const CompiledModel& model,
 // end, or on failure the state that was not finite (or whose outputs were
 // not). Models affine in (x, u) take the transition-matrix
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
-// the stage-by-stage evaluation.
-template <typename T, typename Sink>
+// the stage-by-stage evaluation. `restart` (NoRestart) may reset the state at
+// the start of each sample.
+template <typename T, typename Sink, typename Restart = NoRestart>
 int SimulateModel(const CompiledModel& model,
                   const Eigen::MatrixXd& inputs,
                   double dt,
@@ -421,14 +435,15 @@ int SimulateModel(const CompiledModel& model,
                   std::vector<T>& workspace,
                   Sink&& sink,
                   T* final_state = nullptr,
-                  bool affine = true) {
+                  bool affine = true,
+                  Restart&& restart = Restart()) {
   T* w = internal::BindWorkspace(model, parameters, workspace);
   if (affine && model.is_affine()) {
     return internal::SimulateAffine(model, inputs, dt, interpolation, outputs,
-                                    w, x0, sink, final_state);
+                                    w, x0, sink, final_state, restart);
   }
   return internal::SimulateRungeKutta(model, inputs, dt, interpolation, outputs,
-                                      w, x0, sink, final_state);
+                                      w, x0, sink, final_state, restart);
 }
 
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model

@@ -7,71 +7,50 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 
 namespace flightid {
-namespace {
+OutputNormalSums::OutputNormalSums(const SegmentCost& cost,
+                                   std::vector<Eigen::MatrixXd>* A,
+                                   std::vector<Eigen::VectorXd>* b,
+                                   std::vector<double>* c)
+    : cost_(cost),
+      ny_(cost.num_outputs()),
+      p_(cost.num_unknowns()),
+      A_(*A),
+      b_(*b),
+      c_(*c) {
+  A_.assign(static_cast<size_t>(ny_), Eigen::MatrixXd::Zero(p_, p_));
+  b_.assign(static_cast<size_t>(ny_), Eigen::VectorXd::Zero(p_));
+  c_.assign(static_cast<size_t>(ny_), 0.0);
+  // Blocks no longer than the segment (short pieces of multiple shooting).
+  block_ = std::max(1, std::min(kBlock, cost.segment_samples()));
+  G_.assign(static_cast<size_t>(ny_), Eigen::MatrixXd(p_, block_));
+  r_.assign(static_cast<size_t>(ny_), Eigen::VectorXd(block_));
+}
 
-// Accumulates, per output, the rows of a sample in blocks of kBlock samples
-// and adds each block to A_j with one rank-k update (a BLAS-3 product instead
-// of one outer product per row).
-class NormalSums : public SampleRows {
- public:
-  static constexpr int kBlock = 64;
-
-  NormalSums(const SegmentCost& cost,
-             int ny,
-             std::vector<Eigen::MatrixXd>* A,
-             std::vector<Eigen::VectorXd>* b,
-             std::vector<double>* c)
-      : cost_(cost), ny_(ny), p_(cost.num_unknowns()), A_(*A), b_(*b), c_(*c) {
-    A_.assign(static_cast<size_t>(ny), Eigen::MatrixXd::Zero(p_, p_));
-    b_.assign(static_cast<size_t>(ny), Eigen::VectorXd::Zero(p_));
-    c_.assign(static_cast<size_t>(ny), 0.0);
-    // Blocks no longer than the segment (short pieces of multiple shooting).
-    block_ = std::max(1, std::min(kBlock, cost.segment_samples()));
-    G_.assign(static_cast<size_t>(ny), Eigen::MatrixXd(p_, block_));
-    r_.assign(static_cast<size_t>(ny), Eigen::VectorXd(block_));
+void OutputNormalSums::Sample(
+    int k, int c0, int c1, const double* residuals, const double* derivatives) {
+  // One chunk holds every unknown (SegmentCost::SimulateRows chunks only
+  // past 32 unknowns; Accumulate takes those through full rows).
+  const int width = c1 - c0;
+  for (int j = 0; j < ny_; ++j) {
+    const double s = cost_.SampleWeight(k * ny_ + j);
+    auto& G = G_[static_cast<size_t>(j)];
+    for (int c = 0; c < width; ++c)
+      G(c0 + c, filled_) = s * derivatives[j * width + c];
+    r_[static_cast<size_t>(j)][filled_] = s * residuals[j];
   }
+  if (++filled_ == block_) Flush();
+}
 
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override {
-    // One chunk holds every unknown (SegmentCost::SimulateRows chunks only
-    // past 32 unknowns; Accumulate takes those through full rows).
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const double s = cost_.SampleWeight(k * ny_ + j);
-      auto& G = G_[static_cast<size_t>(j)];
-      for (int c = 0; c < width; ++c)
-        G(c0 + c, filled_) = s * derivatives[j * width + c];
-      r_[static_cast<size_t>(j)][filled_] = s * residuals[j];
-    }
-    if (++filled_ == block_) Flush();
+void OutputNormalSums::Flush() {
+  for (int j = 0; j < ny_; ++j) {
+    const auto G = G_[static_cast<size_t>(j)].leftCols(filled_);
+    const auto r = r_[static_cast<size_t>(j)].head(filled_);
+    A_[static_cast<size_t>(j)].selfadjointView<Eigen::Lower>().rankUpdate(G);
+    b_[static_cast<size_t>(j)].noalias() += G * r;
+    c_[static_cast<size_t>(j)] += r.squaredNorm();
   }
-
-  void Flush() {
-    for (int j = 0; j < ny_; ++j) {
-      const auto G = G_[static_cast<size_t>(j)].leftCols(filled_);
-      const auto r = r_[static_cast<size_t>(j)].head(filled_);
-      A_[static_cast<size_t>(j)].selfadjointView<Eigen::Lower>().rankUpdate(G);
-      b_[static_cast<size_t>(j)].noalias() += G * r;
-      c_[static_cast<size_t>(j)] += r.squaredNorm();
-    }
-    filled_ = 0;
-  }
-
- private:
-  const SegmentCost& cost_;
-  const int ny_, p_;
-  std::vector<Eigen::MatrixXd>& A_;
-  std::vector<Eigen::VectorXd>& b_;
-  std::vector<double>& c_;
-  std::vector<Eigen::MatrixXd> G_;  // p x kBlock per output
-  std::vector<Eigen::VectorXd> r_;
-  int filled_ = 0, block_ = kBlock;
-};
-
-}  // namespace
+  filled_ = 0;
+}
 
 CompressedSegmentCost::CompressedSegmentCost(const SegmentCost* cost,
                                              bool combine_outputs)
@@ -87,7 +66,7 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
   const int p = cost_->num_unknowns(), ny = cost_->num_outputs();
   s.theta.assign(theta, theta + cost_->num_shared());
   s.local.assign(local, local + cost_->layout().size());
-  NormalSums sums(*cost_, ny, &s.A, &s.b, &s.c);
+  OutputNormalSums sums(*cost_, &s.A, &s.b, &s.c);
   if (p <= 32) {
     if (!cost_->SimulateRows(theta, local, &sums)) return false;
   } else {

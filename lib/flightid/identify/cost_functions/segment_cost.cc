@@ -1,9 +1,35 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace flightid {
+
+namespace {
+
+// Every `interval` samples the measured states replace the simulated ones
+// (constants: no sensitivity), where they are finite.
+class MeasuredStateRestart {
+ public:
+  MeasuredStateRestart(const Segment& segment, int interval)
+      : states_(segment.measured_states),
+        interval_(states_.rows() > 0 ? interval : 0) {}
+  template <typename T>
+  void operator()(Eigen::Index k, T* x) const {
+    if (interval_ <= 0 || k % interval_ != 0) return;
+    for (Eigen::Index i = 0; i < states_.cols(); ++i) {
+      const double v = states_(k, i);
+      if (std::isfinite(v)) x[i] = T(v);
+    }
+  }
+
+ private:
+  const Eigen::MatrixXd& states_;
+  const int interval_;
+};
+
+}  // namespace
 
 SegmentCost::SegmentCost(const SharedProblem* shared,
                          const Segment* segment,
@@ -42,18 +68,30 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   return r;
 }
 
+bool SegmentCost::HasMeasuredStates() const {
+  return segment_->measured_states.array().isFinite().any();
+}
+
 bool SegmentCost::WeightedResiduals(const double* theta,
                                     const double* local,
                                     double* residuals,
-                                    bool weighted) const {
+                                    bool weighted,
+                                    int restart_interval) const {
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
   std::vector<double> workspace;
-  if (SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace,
-                      residuals) >= 0) {
+  const size_t width = static_cast<size_t>(ny);
+  if (SimulateModel(
+          *s.model, segment_->inputs, segment_->dt, s.interpolation, p.data(),
+          x0.data(), s.outputs, workspace,
+          [residuals, width](Eigen::Index k, const double* yk) {
+            std::copy(yk, yk + width,
+                      residuals + static_cast<size_t>(k) * width);
+          },
+          static_cast<double*>(nullptr), true,
+          MeasuredStateRestart(*segment_, restart_interval)) >= 0) {
     return false;
   }
   for (int k = 0; k < segment_->samples(); ++k) {
@@ -130,7 +168,8 @@ ContinuityFunctor::ContinuityFunctor(const SharedProblem* shared,
 template <int N>
 bool SegmentCost::EvaluateWithJets(const double* theta,
                                    const double* local,
-                                   SampleRows* rows) const {
+                                   SampleRows* rows,
+                                   int restart_interval) const {
   using J = ceres::Jet<double, N>;
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
@@ -179,7 +218,9 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
     if (SimulateModel(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace, sink) >= 0) {
+                      p.data(), x0.data(), s.outputs, workspace, sink,
+                      static_cast<J*>(nullptr), true,
+                      MeasuredStateRestart(*segment_, restart_interval)) >= 0) {
       return false;
     }
   }
@@ -188,19 +229,27 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 
 bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
-                               SampleRows* rows) const {
+                               SampleRows* rows,
+                               int restart_interval) const {
   // Jet widths in steps of two up to 12 (the SSE2 vector of the portable
   // build holds two doubles: a wider Jet than needed is wasted work in every
   // operation), then coarser.
   const int total = num_unknowns();
-  if (total <= 4) return EvaluateWithJets<4>(theta, local, rows);
-  if (total <= 6) return EvaluateWithJets<6>(theta, local, rows);
-  if (total <= 8) return EvaluateWithJets<8>(theta, local, rows);
-  if (total <= 10) return EvaluateWithJets<10>(theta, local, rows);
-  if (total <= 12) return EvaluateWithJets<12>(theta, local, rows);
-  if (total <= 16) return EvaluateWithJets<16>(theta, local, rows);
-  if (total <= 24) return EvaluateWithJets<24>(theta, local, rows);
-  return EvaluateWithJets<32>(theta, local, rows);
+  if (total <= 4)
+    return EvaluateWithJets<4>(theta, local, rows, restart_interval);
+  if (total <= 6)
+    return EvaluateWithJets<6>(theta, local, rows, restart_interval);
+  if (total <= 8)
+    return EvaluateWithJets<8>(theta, local, rows, restart_interval);
+  if (total <= 10)
+    return EvaluateWithJets<10>(theta, local, rows, restart_interval);
+  if (total <= 12)
+    return EvaluateWithJets<12>(theta, local, rows, restart_interval);
+  if (total <= 16)
+    return EvaluateWithJets<16>(theta, local, rows, restart_interval);
+  if (total <= 24)
+    return EvaluateWithJets<24>(theta, local, rows, restart_interval);
+  return EvaluateWithJets<32>(theta, local, rows, restart_interval);
 }
 
 double SegmentCost::RowWeight(int row, bool weighted) const {

@@ -106,26 +106,37 @@ class SegmentCost : public ceres::CostFunction {
                        const double* local,
                        Columns* columns) const;
   // Simulates the sensitivities and hands every sample's rows to `rows`.
+  // With `restart_interval` > 0 the simulation restarts every that many
+  // samples from the measured states (Segment::measured_states, where finite;
+  // the other states carry on): the start phase of output error
+  // (flightid/identify/internal/output_error_core.h, GaussNewtonWithNoise).
   bool SimulateRows(const double* theta,
                     const double* local,
-                    SampleRows* rows) const;
+                    SampleRows* rows,
+                    int restart_interval = 0) const;
   // -1, or the first sample where the simulation is not finite or leaves the
   // envelope (an output more than 10 x its measured range away from the data).
   int FirstNonFiniteSample(const double* theta,
                            const double* local,
                            bool envelope = true) const;
-  // The weighted (or not) residuals from a simulation with doubles.
+  // The weighted (or not) residuals from a simulation with doubles;
+  // `restart_interval` as in SimulateRows.
   bool WeightedResiduals(const double* theta,
                          const double* local,
                          double* residuals,
-                         bool weighted) const;
+                         bool weighted,
+                         int restart_interval = 0) const;
+  // True when some state of the segment is measured (restarts change the
+  // simulation).
+  bool HasMeasuredStates() const;
   const double* Local(double const* const* parameters) const;
 
  private:
   template <int N>
   bool EvaluateWithJets(const double* theta,
                         const double* local,
-                        SampleRows* rows) const;
+                        SampleRows* rows,
+                        int restart_interval) const;
   // The model parameters, initial state and output biases of the current
   // unknowns (double).
   void Unknowns(const double* theta,
@@ -139,6 +150,37 @@ class SegmentCost : public ceres::CostFunction {
   SegmentLayout layout_;
   std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
   int num_free_;  // shared unknowns
+};
+
+// Accumulates, per fitted output j over the segment's rows, A_j = sum g g^T
+// (lower triangle), b_j = sum g r and c_j = sum r^2, with g = s dr/du and
+// r = s * residual (s the robust sample weight, 1 without), for every unknown
+// of the segment. The rows are gathered in blocks of kBlock samples and added
+// to A_j with one rank-k update (a BLAS-3 product instead of one outer
+// product per row); call Flush() after the simulation.
+class OutputNormalSums : public SampleRows {
+ public:
+  static constexpr int kBlock = 64;
+  OutputNormalSums(const SegmentCost& cost,
+                   std::vector<Eigen::MatrixXd>* A,
+                   std::vector<Eigen::VectorXd>* b,
+                   std::vector<double>* c);
+  void Sample(int k,
+              int c0,
+              int c1,
+              const double* residuals,
+              const double* derivatives) override;
+  void Flush();
+
+ private:
+  const SegmentCost& cost_;
+  const int ny_, p_;
+  std::vector<Eigen::MatrixXd>& A_;
+  std::vector<Eigen::VectorXd>& b_;
+  std::vector<double>& c_;
+  std::vector<Eigen::MatrixXd> G_;  // p x kBlock per output
+  std::vector<Eigen::VectorXd> r_;
+  int filled_ = 0, block_ = kBlock;
 };
 
 class CompressedSegmentCost : public ceres::CostFunction {

@@ -6,6 +6,9 @@
 //   OutputErrorProblem   set-up: the unknowns (ParameterLayout), one residual
 //                        block per segment in square-root information form,
 //                        bounds, priors, continuity between pieces
+//   GaussNewtonWithNoise the classic iteration: one Gauss-Newton step per
+//                        estimate of R, after a start phase on the simulation
+//                        restarted from the measured states
 //   RelaxNoise           the relaxation loop: Gauss-Newton for fixed R, then
 //                        R = diag((1/N) sum v v^T), until det R settles
 //   EstimateUncertainty  Fisher information, Cramer-Rao and colored-residual
@@ -78,6 +81,9 @@ class OutputErrorProblem {
   // eliminates the per-segment blocks).
   const ceres::Solver::Options& solver_options() const { return solver_; }
 
+  // Moves the current values (sizes as shared() and local()).
+  void SetValues(const std::vector<double>& shared,
+                 const std::vector<std::vector<double>>& local);
   // The current values.
   const std::vector<double>& shared() const { return theta_; }
   const std::vector<std::vector<double>>& local() const { return local_; }
@@ -122,6 +128,12 @@ struct RelaxationResult {
 };
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options);
+// NoiseSchedule::kGaussNewton (noise_gauss_newton.cc) for plain output error
+// with R estimated and no robust loss. Leaves the problem at its last iterate
+// with R estimated there; a termination other than kConverged means the
+// relaxation should continue from there.
+RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options);
 
 struct Uncertainty {
   Eigen::MatrixXd covariance;        // Cramer-Rao, of the free unknowns

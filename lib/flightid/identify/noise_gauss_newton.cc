@@ -1,0 +1,527 @@
+// The classic output-error iteration (flightid/identify/internal/
+// output_error_core.h, GaussNewtonWithNoise; OutputErrorOptions::schedule):
+// one Gauss-Newton step per estimate of R (Maine & Iliff, NASA RP-1168, 1986;
+// Jategaonkar 2015, sec. 4.10-4.11, the program ml_oem2).
+//
+// With v_k the residuals of the N samples (all segments), c_j = sum_k v_kj^2
+// and R = diag(c_j / N), the negative log-likelihood with R concentrated out
+// is, up to a constant,
+//   L(u) = (N/2) sum_j ln(c_j(u) / N) + 1/2 sum_i ((theta_i - mu_i) / s_i)^2
+// (the second sum over the Gaussian priors). Its gradient is
+// sum_j J_j^T v_j / R_j + priors, and Gauss-Newton approximates its Hessian by
+// the information matrix sum_j J_j^T J_j / R_j + priors, which drops the
+// second derivatives of the outputs and the change of R along the step. The
+// step is therefore the Gauss-Newton step of the weighted least squares with
+// R = R(u), re-estimated at every iterate. It is halved until L decreases.
+// With the per-output sums A_j = J_j^T J_j, b_j = J_j^T v_j and c_j of every
+// segment (OutputNormalSums), the step, and the linearized prediction of L
+// after it,
+//   L_model(d) = (N/2) sum_j ln((c_j + 2 b_j^T d + d^T A_j d) / N) + priors,
+// cost p x p operations per output: one simulation with Jets per iteration,
+// one with doubles per trial step. The per-segment unknowns (initial states,
+// biases) are eliminated by their Schur complement; a bound on a parameter
+// that the step pushes against holds that parameter (active set), and steps
+// are projected onto the bounds.
+//
+// Converged when the step at an iterate predicts a relative change of det R,
+// (2/N)(L - L_model(d)), below the convergence tolerance: the step is taken
+// when it does not increase L, and the iteration ends.
+//
+// The start phase. From values far from the optimum a simulation over the
+// whole record drifts (the phugoid of a longitudinal model takes the speed
+// 10 m/s away in a minute), the outputs are then strongly nonlinear in theta
+// and a Gauss-Newton step predicts the decrease badly. Restarted from the
+// measured states every restart_interval_s, each piece of the simulation
+// stays near the data, as multiple shooting's pieces do from their measured
+// initial values (Bock & Plitt 1984), at the cost of one simulation as
+// before and with no extra unknowns. While the restarted simulation fits
+// better than the whole one, L is that of the restarted simulation; the
+// iteration leaves the phase at the first iterate where the whole record
+// fits at least as well, and ends on the plain likelihood.
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "flightid/core/format.h"
+#include "flightid/identify/internal/output_error_core.h"
+
+namespace flightid::internal {
+
+namespace {
+
+constexpr int kMaxHalvings = 10;
+// The regularization of the scaled normal equations (unit diagonal): that of
+// Ceres' Levenberg-Marquardt at its undamped start (trust region 1e12).
+constexpr double kRegularization = 1e-12;
+// Iterations of the start phase at most.
+constexpr int kMaxRestartedIterations = 10;
+// A full plain step that achieves less than this fraction of the decrease of
+// L it predicts starts the restarted phase.
+constexpr double kNonlinear = 0.25;
+
+// f(0) .. f(n - 1) on up to `threads` threads.
+template <typename F>
+void ParallelFor(int n, int threads, const F& f) {
+  if (threads <= 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+// The unknowns: shared theta, then each segment's local block.
+struct Point {
+  std::vector<double> theta;
+  std::vector<std::vector<double>> local;
+};
+
+// Per segment and output: A_j (lower triangle), b_j, c_j on the segment's
+// unknowns [theta | local].
+struct SegmentSums {
+  std::vector<Eigen::MatrixXd> A;
+  std::vector<Eigen::VectorXd> b;
+  std::vector<double> c;
+};
+
+class Iteration {
+ public:
+  Iteration(OutputErrorProblem* problem, const OutputErrorOptions& options)
+      : costs_(problem->costs()),
+        layout_(problem->layout()),
+        k_(layout_.num_shared()),
+        ny_(problem->num_outputs()),
+        threads_(std::max(1, options.solver.num_threads)) {
+    const Experiment& e = problem->experiment();
+    for (size_t s = 0; s < costs_.size(); ++s) {
+      samples_ += e.segments[s].samples();
+      int interval = 0;
+      if (options.restart_interval_s > 0 && costs_[s]->HasMeasuredStates()) {
+        interval = static_cast<int>(
+            std::lround(options.restart_interval_s / e.segments[s].dt));
+        if (interval < 2 || interval >= e.segments[s].samples()) interval = 0;
+      }
+      restart_intervals_.push_back(interval);
+      restartable_ = restartable_ || interval > 0;
+    }
+    for (int i = 0; i < k_; ++i) {
+      const Parameter& p =
+          layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]];
+      lower_.push_back(p.lower ? *p.lower
+                               : -std::numeric_limits<double>::infinity());
+      upper_.push_back(p.upper ? *p.upper
+                               : std::numeric_limits<double>::infinity());
+      if (p.prior_mean) priors_.push_back({i, *p.prior_mean, *p.prior_sigma});
+    }
+  }
+
+  bool restartable() const { return restartable_; }
+  double samples() const { return static_cast<double>(samples_); }
+
+  // c_j summed over the segments; false when a simulation is not finite.
+  bool Costs(const Point& u, bool restarted, Eigen::VectorXd* c) const {
+    std::vector<Eigen::VectorXd> per(costs_.size());
+    std::atomic<bool> ok{true};
+    ParallelFor(static_cast<int>(costs_.size()), threads_, [&](int s) {
+      const SegmentCost& cost = *costs_[static_cast<size_t>(s)];
+      std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
+      if (!cost.WeightedResiduals(u.theta.data(),
+                                  u.local[static_cast<size_t>(s)].data(),
+                                  r.data(), false, Interval(s, restarted))) {
+        ok = false;
+        return;
+      }
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(ny_);
+      for (size_t q = 0; q < r.size(); ++q)
+        sum[static_cast<Eigen::Index>(q % static_cast<size_t>(ny_))] +=
+            r[q] * r[q];
+      per[static_cast<size_t>(s)] = sum;
+    });
+    if (!ok) return false;
+    *c = Eigen::VectorXd::Zero(ny_);
+    for (const auto& v : per) *c += v;
+    return c->allFinite();
+  }
+
+  // The per-output sums of every segment; false when a simulation is not
+  // finite.
+  bool Linearize(const Point& u,
+                 bool restarted,
+                 std::vector<SegmentSums>* sums,
+                 Eigen::VectorXd* c) const {
+    sums->resize(costs_.size());
+    std::atomic<bool> ok{true};
+    ParallelFor(static_cast<int>(costs_.size()), threads_, [&](int s) {
+      SegmentSums& out = (*sums)[static_cast<size_t>(s)];
+      OutputNormalSums accumulate(*costs_[static_cast<size_t>(s)], &out.A,
+                                  &out.b, &out.c);
+      if (!costs_[static_cast<size_t>(s)]->SimulateRows(
+              u.theta.data(), u.local[static_cast<size_t>(s)].data(),
+              &accumulate, Interval(s, restarted))) {
+        ok = false;
+        return;
+      }
+      accumulate.Flush();
+    });
+    if (!ok) return false;
+    *c = Eigen::VectorXd::Zero(ny_);
+    for (const auto& s : *sums) {
+      for (int j = 0; j < ny_; ++j) (*c)[j] += s.c[static_cast<size_t>(j)];
+    }
+    return c->allFinite();
+  }
+
+  // L(u) from the output sums c.
+  double Merit(const Point& u, const Eigen::VectorXd& c) const {
+    double l = 0;
+    for (Eigen::Index j = 0; j < c.size(); ++j)
+      l += std::log(std::max(c[j], kTiny) / samples());
+    l *= 0.5 * samples();
+    for (const auto& p : priors_) {
+      const double z =
+          (u.theta[static_cast<size_t>(p.index)] - p.mean) / p.sigma;
+      l += 0.5 * z * z;
+    }
+    return l;
+  }
+
+  // The Gauss-Newton step at u for the weights w_j = N / c_j, with the
+  // active bounds held; *predicted gets L(u) - L_model(step).
+  Point Step(const Point& u,
+             const std::vector<SegmentSums>& sums,
+             const Eigen::VectorXd& c,
+             double* predicted) const {
+    const Eigen::VectorXd w = samples() * c.cwiseInverse();
+    const size_t segments = sums.size();
+    // H_s and g_s of each segment on [theta | local].
+    std::vector<Eigen::MatrixXd> H(segments);
+    std::vector<Eigen::VectorXd> g(segments);
+    for (size_t s = 0; s < segments; ++s) {
+      const Eigen::Index p = sums[s].b.front().size();
+      Eigen::MatrixXd lower = Eigen::MatrixXd::Zero(p, p);
+      g[s] = Eigen::VectorXd::Zero(p);
+      for (int j = 0; j < ny_; ++j) {
+        lower += w[j] * sums[s].A[static_cast<size_t>(j)];
+        g[s] += w[j] * sums[s].b[static_cast<size_t>(j)];
+      }
+      H[s] = lower.selfadjointView<Eigen::Lower>();
+    }
+    Eigen::MatrixXd Htt = Eigen::MatrixXd::Zero(k_, k_);
+    Eigen::VectorXd gt = Eigen::VectorXd::Zero(k_);
+    for (size_t s = 0; s < segments; ++s) {
+      Htt += H[s].topLeftCorner(k_, k_);
+      gt += g[s].head(k_);
+    }
+    for (const auto& p : priors_) {
+      const double z =
+          (u.theta[static_cast<size_t>(p.index)] - p.mean) / p.sigma;
+      Htt(p.index, p.index) += 1.0 / (p.sigma * p.sigma);
+      gt[p.index] += z / p.sigma;
+    }
+    // The held parameters: at a bound, with the step pushing out of it.
+    std::vector<bool> held(static_cast<size_t>(k_), false);
+    Point step;
+    for (int round = 0; round <= k_; ++round) {
+      step = Solve(H, g, Htt, gt, held);
+      bool changed = false;
+      for (int i = 0; i < k_; ++i) {
+        const size_t q = static_cast<size_t>(i);
+        if (held[q]) continue;
+        const double x = u.theta[q], d = step.theta[q];
+        const double tol = 1e-12 * std::max(1.0, std::abs(x));
+        if ((d < 0 && x - lower_[q] <= tol) ||
+            (d > 0 && upper_[q] - x <= tol)) {
+          held[q] = true;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    // Projected onto the bounds.
+    for (int i = 0; i < k_; ++i) {
+      const size_t q = static_cast<size_t>(i);
+      step.theta[q] =
+          std::clamp(u.theta[q] + step.theta[q], lower_[q], upper_[q]) -
+          u.theta[q];
+    }
+    *predicted = Merit(u, c) - ModelMerit(u, sums, c, step);
+    return step;
+  }
+
+  // L_model(d): the linearized outputs' sums after the step d.
+  double ModelMerit(const Point& u,
+                    const std::vector<SegmentSums>& sums,
+                    const Eigen::VectorXd& c,
+                    const Point& d) const {
+    Eigen::VectorXd after = c;
+    for (size_t s = 0; s < sums.size(); ++s) {
+      const Eigen::VectorXd ds = Concatenate(d, s);
+      for (int j = 0; j < ny_; ++j) {
+        const auto& A = sums[s].A[static_cast<size_t>(j)];
+        after[j] += 2.0 * sums[s].b[static_cast<size_t>(j)].dot(ds) +
+                    ds.dot(A.selfadjointView<Eigen::Lower>() * ds);
+      }
+    }
+    Point moved = u;
+    for (int i = 0; i < k_; ++i)
+      moved.theta[static_cast<size_t>(i)] += d.theta[static_cast<size_t>(i)];
+    return Merit(moved, after);
+  }
+
+  // u + alpha d, projected onto the bounds.
+  Point Advance(const Point& u, const Point& d, double alpha) const {
+    Point next = u;
+    for (int i = 0; i < k_; ++i) {
+      const size_t q = static_cast<size_t>(i);
+      next.theta[q] =
+          std::clamp(u.theta[q] + alpha * d.theta[q], lower_[q], upper_[q]);
+    }
+    for (size_t s = 0; s < u.local.size(); ++s) {
+      for (size_t q = 0; q < u.local[s].size(); ++q)
+        next.local[s][q] += alpha * d.local[s][q];
+    }
+    return next;
+  }
+
+ private:
+  static constexpr double kTiny = 1e-300;
+  struct Prior {
+    int index;
+    double mean, sigma;
+  };
+
+  int Interval(int s, bool restarted) const {
+    return restarted ? restart_intervals_[static_cast<size_t>(s)] : 0;
+  }
+
+  Eigen::VectorXd Concatenate(const Point& d, size_t s) const {
+    const auto& l = d.local[s];
+    Eigen::VectorXd v(k_ + static_cast<Eigen::Index>(l.size()));
+    for (int i = 0; i < k_; ++i) v[i] = d.theta[static_cast<size_t>(i)];
+    for (size_t q = 0; q < l.size(); ++q)
+      v[k_ + static_cast<Eigen::Index>(q)] = l[q];
+    return v;
+  }
+
+  // Solves H d = -g with the per-segment blocks eliminated (Schur
+  // complement), in the Jacobi-scaled variables (unit diagonal, so the
+  // regularization and the rank decisions do not depend on units), with the
+  // held shared unknowns at d_i = 0.
+  Point Solve(const std::vector<Eigen::MatrixXd>& H,
+              const std::vector<Eigen::VectorXd>& g,
+              const Eigen::MatrixXd& Htt,
+              const Eigen::VectorXd& gt,
+              const std::vector<bool>& held) const {
+    auto scale = [](const Eigen::VectorXd& diagonal) {
+      Eigen::VectorXd d(diagonal.size());
+      for (Eigen::Index i = 0; i < d.size(); ++i)
+        d[i] = diagonal[i] > 0 ? 1.0 / std::sqrt(diagonal[i]) : 1.0;
+      return d;
+    };
+    const Eigen::VectorXd Dt = scale(Htt.diagonal());
+    Eigen::MatrixXd S = Dt.asDiagonal() * Htt * Dt.asDiagonal();
+    Eigen::VectorXd r = Dt.cwiseProduct(gt);
+    const size_t segments = H.size();
+    std::vector<Eigen::VectorXd> Dl(segments);
+    std::vector<Eigen::LDLT<Eigen::MatrixXd>> Hll(segments);
+    std::vector<Eigen::MatrixXd> Htl(segments);  // scaled
+    std::vector<Eigen::VectorXd> gl(segments);   // scaled
+    for (size_t s = 0; s < segments; ++s) {
+      const Eigen::Index nl = H[s].rows() - k_;
+      if (nl == 0) continue;
+      Dl[s] = scale(H[s].diagonal().tail(nl));
+      Eigen::MatrixXd ll = Dl[s].asDiagonal() * H[s].bottomRightCorner(nl, nl) *
+                           Dl[s].asDiagonal();
+      ll.diagonal().array() += kRegularization;
+      Hll[s].compute(ll);
+      Htl[s] =
+          Dt.asDiagonal() * H[s].topRightCorner(k_, nl) * Dl[s].asDiagonal();
+      gl[s] = Dl[s].cwiseProduct(g[s].tail(nl));
+      if (k_ > 0) {
+        S -= Htl[s] * Hll[s].solve(Htl[s].transpose());
+        r -= Htl[s] * Hll[s].solve(gl[s]);
+      }
+    }
+    for (int i = 0; i < k_; ++i) {
+      if (!held[static_cast<size_t>(i)]) continue;
+      S.row(i).setZero();
+      S.col(i).setZero();
+      S(i, i) = 1.0;
+      r[i] = 0.0;
+    }
+    S.diagonal().array() += kRegularization;
+    Point d;
+    Eigen::VectorXd dt = Eigen::VectorXd::Zero(k_);
+    if (k_ > 0) dt = -S.ldlt().solve(r);
+    for (int i = 0; i < k_; ++i) {
+      if (held[static_cast<size_t>(i)]) dt[i] = 0.0;
+    }
+    d.theta.resize(static_cast<size_t>(k_));
+    for (int i = 0; i < k_; ++i)
+      d.theta[static_cast<size_t>(i)] = Dt[i] * dt[i];
+    d.local.resize(segments);
+    for (size_t s = 0; s < segments; ++s) {
+      const Eigen::Index nl = H[s].rows() - k_;
+      if (nl == 0) continue;
+      Eigen::VectorXd rhs = gl[s];
+      if (k_ > 0) rhs += Htl[s].transpose() * dt;
+      const Eigen::VectorXd dl = -Hll[s].solve(rhs);
+      d.local[s].resize(static_cast<size_t>(nl));
+      for (Eigen::Index q = 0; q < nl; ++q)
+        d.local[s][static_cast<size_t>(q)] = Dl[s][q] * dl[q];
+    }
+    return d;
+  }
+
+  const std::vector<std::unique_ptr<SegmentCost>>& costs_;
+  const ParameterLayout& layout_;
+  const int k_, ny_, threads_;
+  Eigen::Index samples_ = 0;
+  std::vector<int> restart_intervals_;
+  bool restartable_ = false;
+  std::vector<double> lower_, upper_;
+  std::vector<Prior> priors_;
+};
+
+}  // namespace
+
+RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options) {
+  RelaxationResult result;
+  const Iteration iteration(problem, options);
+  const double N = iteration.samples();
+  // Restarts are a shooting method: not with multiple shooting off.
+  bool may_restart = iteration.restartable() &&
+                     options.multiple_shooting != MultipleShootingMode::kNever;
+  Point u{problem->shared(), problem->local()};
+  // L at u from a simulation with doubles (c_merit), which decides every
+  // step; the step itself comes from the sums of the simulation with Jets
+  // (c_linear: the same up to rounding).
+  Eigen::VectorXd c_merit, c_linear;
+  if (!iteration.Costs(u, false, &c_merit)) {
+    result.termination = FitTermination::kFailure;
+    result.message = "the simulation from the start values is not finite";
+    return result;
+  }
+  double merit = iteration.Merit(u, c_merit);
+  bool restarted = false;
+  int restarted_iterations = 0;
+  // The plain L at the iterate where the start phase last stood.
+  double plain_merit = merit;
+  std::vector<SegmentSums> sums;
+  bool linearized = iteration.Linearize(u, false, &sums, &c_linear);
+  for (int it = 0; it < options.max_relaxations && linearized; ++it) {
+    double predicted = 0;
+    const Point d = iteration.Step(u, sums, c_linear, &predicted);
+    const bool last = !restarted && 2.0 * predicted / N < options.convergence;
+    RelaxationStep record;
+    record.solver_iterations = 1;
+    ++result.solver_iterations;
+    ++result.relaxations;
+    restarted_iterations += restarted;
+    // Halve until L decreases (the last step: until it does not increase).
+    const double before = merit;
+    Eigen::VectorXd c_new;
+    Point next;
+    bool accepted = false;
+    double alpha = 1.0, full_step_ratio = 0.0;
+    for (int h = 0; h <= kMaxHalvings && !accepted; ++h, alpha *= 0.5) {
+      next = iteration.Advance(u, d, alpha);
+      if (iteration.Costs(next, restarted, &c_new)) {
+        const double m = iteration.Merit(next, c_new);
+        accepted = last ? m <= merit : m < merit;
+        if (h == 0 && predicted > 0) full_step_ratio = (merit - m) / predicted;
+      }
+      if (!accepted) ++record.rejected_steps;
+    }
+    if (accepted) {
+      u = std::move(next);
+      c_merit = c_new;
+      merit = iteration.Merit(u, c_merit);
+    }
+    record.cost = 0.5 * N * (c_merit.array() / c_linear.array()).sum();
+    record.det_r = (c_merit / N).prod();
+    result.history.push_back(record);
+    if (last) {
+      result.termination = FitTermination::kConverged;
+      result.message = "the Gauss-Newton step changes det(R) by " +
+                       FormatNumber("%.2e", 2.0 * predicted / N) + " < " +
+                       FormatNumber("%.1e", options.convergence) +
+                       " (R re-estimated at each of " +
+                       std::to_string(result.solver_iterations) + " iterations";
+      if (restarted_iterations > 0) {
+        result.message += "; " + std::to_string(restarted_iterations) +
+                          " on the simulation restarted from the measured "
+                          "states every " +
+                          FormatNumber("%.3g", options.restart_interval_s) +
+                          " s";
+      }
+      result.message += ")";
+      break;
+    }
+    if (!restarted && may_restart && full_step_ratio < kNonlinear) {
+      // The whole-record simulation is far from linear along the step (the
+      // full step failed, or achieved less than kNonlinear of its predicted
+      // decrease): the start phase, once, where the restarted simulation
+      // fits better.
+      may_restart = false;
+      Eigen::VectorXd c_restarted;
+      if (iteration.Costs(u, true, &c_restarted) &&
+          iteration.Merit(u, c_restarted) < merit) {
+        restarted = true;
+        plain_merit = merit;
+        c_merit = c_restarted;
+        merit = iteration.Merit(u, c_merit);
+      }
+    } else if (restarted) {
+      // Leave the start phase where the whole record fits at least as well,
+      // or where the step improved its fit at least as much as the restarted
+      // one's (the long simulation no longer drifts away as theta moves), or
+      // where the phase stalled or took its share of iterations.
+      Eigen::VectorXd c_plain;
+      const bool finite = iteration.Costs(u, false, &c_plain);
+      const double plain_new = finite ? iteration.Merit(u, c_plain)
+                                      : std::numeric_limits<double>::infinity();
+      if (finite &&
+          (!accepted || restarted_iterations >= kMaxRestartedIterations ||
+           plain_new <= merit || plain_merit - plain_new >= before - merit)) {
+        restarted = false;
+        c_merit = c_plain;
+        merit = plain_new;
+      } else if (!accepted) {
+        break;  // no decrease, and the plain simulation is not finite here
+      }
+      plain_merit = plain_new;
+    } else if (!accepted) {
+      result.termination = FitTermination::kNoConvergence;
+      result.message = "no decrease of det(R) along the Gauss-Newton step";
+      break;
+    }
+    linearized = iteration.Linearize(u, restarted, &sums, &c_linear);
+  }
+  if (result.termination != FitTermination::kConverged &&
+      result.message.empty()) {
+    result.message = "no convergence within " +
+                     std::to_string(result.solver_iterations) +
+                     " Gauss-Newton iterations";
+  }
+  problem->SetValues(u.theta, u.local);
+  if (restarted && !iteration.Costs(u, false, &c_merit)) c_merit = c_linear;
+  result.noise_variance = c_merit / N;
+  for (Eigen::Index j = 0; j < result.noise_variance.size(); ++j) {
+    if (!(result.noise_variance[j] > 0)) result.noise_variance[j] = 1e-12;
+  }
+  problem->SetNoiseVariance(result.noise_variance);
+  return result;
+}
+
+}  // namespace flightid::internal

@@ -1,0 +1,200 @@
+// The Gauss-Newton schedule of output error (OutputErrorOptions::schedule,
+// lib/flightid/identify/noise_gauss_newton.cc): the same optimum as the
+// relaxation schedule, the textbook-hard start of the point-mass model in a
+// few iterations through the restarted start phase, bounds and priors, and
+// the hand-over to the relaxation where it stops.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flightid/identify/output_error.h"
+#include "flightid/io/model_file.h"
+#include "synthetic.h"
+#include "test_util.h"
+
+namespace flightid {
+namespace {
+
+const char kPointMass[] = "datasets/models/longitudinal_point_mass.yaml";
+// The start of issue 20: each coefficient of the point-mass model times
+// these factors (CD0 CDV CDa CL0 CLV CLa Cm0 CmV Cma Cmq Cmde), the kind of
+// start values output-error textbooks begin from.
+const double kHardFactors[] = {0.05, -0.15, 2.9, 1.55,  0.72, 1.67,
+                               0.37, -1.36, 0.5, 0.955, 0.69};
+
+// The point-mass flight of tests/identify/nonlinear_model_test.cc: 60 s at
+// 10 Hz, elevator and thrust 3-2-1-1, all seven outputs with noise; start
+// values factor_i x truth_i (factors null: `scale` x truth).
+Experiment PointMass(const double* factors, double scale) {
+  testing::SyntheticOptions o;
+  o.model_file = kPointMass;
+  const ModelDefinition d = io::ReadModelFile(testing::SourcePath(kPointMass));
+  for (size_t i = 0; i < d.parameters.size(); ++i) {
+    o.truth.push_back(d.parameters[i].value);
+    o.start.push_back((factors ? factors[i] : scale) * d.parameters[i].value);
+  }
+  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
+  o.duration_s = 59.9;
+  o.dt = 0.1;
+  o.amplitude = 0.02;
+  o.input_scale = {1.0, 40000.0};
+  o.initial_state = {104.67, 0.05, 0.05, 0.0};
+  o.input_offset = {-0.02, 8000.0};
+  return testing::MakeSyntheticExperiment(o);
+}
+
+// The ATTAS-like short period of output_error_test.cc, two maneuvers, with
+// estimated initial states and a bias on alpha per maneuver (Z0 fixed: it
+// and the biases are not separable): the per-segment blocks the Gauss-Newton
+// step eliminates by their Schur complement.
+Experiment ShortPeriodWithLocals() {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = {-8.98779e-3, -0.483362, 0.104198, 0.676322,
+             0.475234,    -4.92651,  -2.00573, -7.20806};
+  for (double v : o.truth) o.start.push_back(1.2 * v);
+  o.noise_sigma = {0.0015, 0.003};
+  o.seed = 5;
+  o.segments = 2;
+  o.estimate_initial_state = true;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  e.segments[0].measured.col(0).array() += 0.01;
+  for (auto& seg : e.segments) seg.bias_outputs = {0};
+  e.parameters[0].free = false;
+  e.parameters[0].value = o.truth[0];
+  return e;
+}
+
+double DetR(const FitSummary& s) { return s.noise_variance.prod(); }
+
+OutputErrorOptions Schedule(NoiseSchedule schedule, double convergence) {
+  OutputErrorOptions o;
+  o.schedule = schedule;
+  o.convergence = convergence;
+  return o;
+}
+
+// Both schedules stop when det R changes by less than the tolerance
+// (relatively). Near the optimum L = (N/2) ln det R is quadratic in the
+// unknowns with the information matrix as Hessian, so a change of det R
+// below eps leaves L within (N/2) eps of its minimum and each unknown within
+// sqrt(N eps) standard errors of the optimum: with eps = 1e-10 and N = 600
+// or 1000 samples, 2.5e-4 and 3.2e-4 sigma. The estimates are compared at
+// 1e-3 sigma and det R at 1e-9 (twice eps, and rounding).
+void ExpectSameOptimum(const Experiment& e) {
+  const FitSummary gn =
+      EstimateOutputError(e, Schedule(NoiseSchedule::kGaussNewton, 1e-10));
+  const FitSummary relaxed =
+      EstimateOutputError(e, Schedule(NoiseSchedule::kRelaxation, 1e-10));
+  ASSERT_TRUE(gn.converged()) << gn.FullReport();
+  ASSERT_TRUE(relaxed.converged()) << relaxed.FullReport();
+  EXPECT_NE(gn.message.find("Gauss-Newton step"), std::string::npos)
+      << gn.message;
+  EXPECT_NEAR(DetR(gn) / DetR(relaxed), 1.0, 1e-9);
+  ASSERT_EQ(gn.estimates.size(), relaxed.estimates.size());
+  for (size_t i = 0; i < gn.estimates.size(); ++i) {
+    const auto& a = gn.estimates[i];
+    const auto& b = relaxed.estimates[i];
+    if (!a.free) continue;
+    EXPECT_LT(std::abs(a.value - b.value), 1e-3 * b.standard_error)
+        << a.name << " " << a.segment << ": " << a.value << " against "
+        << b.value << " +- " << b.standard_error;
+    EXPECT_NEAR(a.standard_error / b.standard_error, 1.0, 1e-6) << a.name;
+  }
+  std::printf(
+      "  %d Gauss-Newton iterations against %d solver iterations in "
+      "%d relaxations; det R %.10g and %.10g\n",
+      gn.solver_iterations, relaxed.solver_iterations, relaxed.relaxations,
+      DetR(gn), DetR(relaxed));
+}
+
+TEST(GaussNewtonWithNoise, SameOptimumAsTheRelaxation) {
+  ExpectSameOptimum(PointMass(nullptr, 1.1));
+  ExpectSameOptimum(ShortPeriodWithLocals());
+}
+
+// The issue's criterion: the optimum of the relaxation (det R to 6 digits)
+// from the hard start in at most 8 iterations, through the restarted phase.
+TEST(GaussNewtonWithNoise, HardStartInAFewIterations) {
+  const Experiment e = PointMass(kHardFactors, 0.0);
+  const FitSummary s = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_EQ(s.method, FitMethod::kOutputError);
+  EXPECT_LE(s.solver_iterations, 8) << s.message;
+  EXPECT_NE(s.message.find("restarted from the measured states"),
+            std::string::npos)
+      << s.message;
+  const FitSummary relaxed =
+      EstimateOutputError(e, Schedule(NoiseSchedule::kRelaxation, 1e-6));
+  ASSERT_TRUE(relaxed.converged()) << relaxed.FullReport();
+  EXPECT_NEAR(DetR(s) / DetR(relaxed), 1.0, 5e-7);
+  std::printf("  hard start: %d iterations (%s); relaxation: %d in %d\n",
+              s.solver_iterations, s.message.c_str(), relaxed.solver_iterations,
+              relaxed.relaxations);
+}
+
+// With multiple shooting off there is no restarted phase (a shooting method);
+// plain Gauss-Newton with halved steps still reaches the optimum.
+TEST(GaussNewtonWithNoise, NoRestartsWithMultipleShootingOff) {
+  const Experiment e = PointMass(kHardFactors, 0.0);
+  OutputErrorOptions plain;
+  plain.multiple_shooting = MultipleShootingMode::kNever;
+  const FitSummary s = EstimateOutputError(e, plain);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_EQ(s.message.find("restarted"), std::string::npos) << s.message;
+  EXPECT_GE(s.history.front().rejected_steps, 1);  // the full step diverges
+  const FitSummary restarted = EstimateOutputError(e, OutputErrorOptions());
+  EXPECT_NEAR(DetR(s) / DetR(restarted), 1.0, 5e-7);
+}
+
+// An active bound and a tight prior (output_error_test.cc, BoundsAndPriors):
+// the held parameter sits on its bound and the prior dominates, as with the
+// relaxation.
+TEST(GaussNewtonWithNoise, BoundsAndPriors) {
+  testing::SyntheticOptions o;
+  o.model_file = "datasets/models/short_period_bias.yaml";
+  o.truth = {-8.98779e-3, -0.483362, 0.104198, 0.676322,
+             0.475234,    -4.92651,  -2.00573, -7.20806};
+  o.start = o.truth;
+  o.noise_sigma = {0.0015, 0.003};
+  o.seed = 8;
+  o.segments = 2;
+  Experiment e = testing::MakeSyntheticExperiment(o);
+  e.parameters[6].upper = -2.2;  // Mq: truth -2.006 lies outside
+  e.parameters[6].value = -2.5;
+  e.parameters[5].prior_mean = o.truth[5];
+  e.parameters[5].prior_sigma = 1e-4;
+  const FitSummary gn =
+      EstimateOutputError(e, Schedule(NoiseSchedule::kGaussNewton, 1e-10));
+  const FitSummary relaxed =
+      EstimateOutputError(e, Schedule(NoiseSchedule::kRelaxation, 1e-10));
+  ASSERT_TRUE(gn.converged()) << gn.FullReport();
+  EXPECT_NE(gn.message.find("Gauss-Newton step"), std::string::npos);
+  EXPECT_EQ(gn.estimates[6].value, -2.2);
+  EXPECT_TRUE(gn.estimates[6].at_bound);
+  for (size_t i = 0; i < gn.estimates.size(); ++i) {
+    if (i == 6) continue;  // at the bound: no standard error to compare with
+    EXPECT_LT(std::abs(gn.estimates[i].value - relaxed.estimates[i].value),
+              1e-3 * relaxed.estimates[i].standard_error)
+        << gn.estimates[i].name;
+  }
+}
+
+// Stopped by its iteration limit (max_relaxations), the schedule hands over
+// to the relaxation from its last iterate, which converges to the optimum.
+TEST(GaussNewtonWithNoise, RelaxationContinuesWhereItStops) {
+  const Experiment e = PointMass(nullptr, 1.1);
+  OutputErrorOptions limited;
+  limited.max_relaxations = 2;
+  const FitSummary s = EstimateOutputError(e, limited);
+  EXPECT_NE(s.message.find("relaxation after 2 Gauss-Newton iterations"),
+            std::string::npos)
+      << s.message;
+  ASSERT_EQ(s.history.size(), static_cast<size_t>(s.relaxations));
+  const FitSummary full = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(full.converged());
+  EXPECT_NEAR(DetR(s) / DetR(full), 1.0, 1e-4) << s.FullReport();
+}
+
+}  // namespace
+}  // namespace flightid
