@@ -39,14 +39,19 @@
 #include <string>
 
 #include "flightid/core/experiment_spec.h"
+#include "flightid/io/input_file.h"
 
 namespace flightid::io {
 
 // Reads and checks an experiment file: unknown keys (with the closest known
 // one), values out of range and unknown option names are InputErrors naming
 // the file, line and column. The `fit:` options come out typed
-// (flightid/core/fit_options.h) and valid (FitOptions::IsValid).
-ExperimentSpec ReadExperimentFile(const std::string& path);
+// (flightid/core/fit_options.h) and valid (FitOptions::IsValid). The file
+// must be a regular file within limits.max_yaml_bytes (io/input_file.h); the
+// model and data files it names are read later, by their own readers.
+ExperimentSpec ReadExperimentFile(
+    const std::string& path,
+    const ReadLimits& limits = ReadLimits::FromEnvironment());
 
 // `relative` resolved against the folder of `base_file` (absolute paths
 // unchanged).
