@@ -3,11 +3,17 @@
 //  - BM_FitLongitudinal6000: NT-33A 4-state longitudinal model file, 10 free
 //    parameters, one maneuver of 6000 samples (100 Hz, 60 s), 4 outputs,
 //    start 30 % off.
+//  - BM_FitNonlinearHardStart: the point-mass model from the textbook-hard
+//    start of issue 20, both noise schedules.
 //  - BM_FitAttas: the ATTAS short period, real data (skipped without
 //    ../shared).
+//  - BM_FitLateralPrBetaInput: lateral p-r model, beta as input, 2 x 1500
+//    samples, 12 parameters.
 //  - BM_FitSamples: one maneuver, 10^3 .. 10^6 samples (cost linear in N).
 //  - BM_FitManeuvers: 1 .. 100 maneuvers of 500 samples with per-maneuver
 //    initial states.
+//  - BM_Instructions: the headline fits to count under callgrind.
+//  - BM_Batch: `flightid batch` of 8 fits on one and on two cores.
 //  - BM_ModelFile / BM_NativeModel / BM_HandWritten: one evaluation of the
 //    short-period dynamics, double and Jet.
 //  - BM_Simulate / BM_SimulateHandWritten: 6000 RK4 steps of it, double and
@@ -15,7 +21,9 @@
 // The fits also report their peak heap against their Jacobian (CountMemory).
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
+#include <valgrind/callgrind.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -25,6 +33,7 @@
 #include "flightid/identify/synthetic_experiment.h"
 #include "flightid/io/model_file.h"
 #include "flightid/models/native_model.h"
+#include "flightid/pipeline/batch_pipeline.h"
 #include "flightid/simulate/model_simulation.h"
 #include "heap_tracker.h"
 
@@ -138,6 +147,57 @@ BENCHMARK(BM_FitNonlinear600)
     ->Arg(120)
     ->Unit(benchmark::kMillisecond);
 
+// The same flight from the textbook-hard start of issue 20: each coefficient
+// (CD0 CDV CDa CL0 CLV CLa Cm0 CmV Cma Cmq Cmde) times these factors. Arg 0:
+// the default schedule (Gauss-Newton with R re-estimated at every iterate,
+// after the start phase on the simulation restarted from the measured
+// states; OutputErrorOptions::schedule); arg 1: the relaxation (Ceres to
+// convergence for each R). The label has the iterations and det R.
+flightid::Experiment HardStart() {
+  const double kFactors[] = {0.05, -0.15, 2.9, 1.55,  0.72, 1.67,
+                             0.37, -1.36, 0.5, 0.955, 0.69};
+  flightid::SyntheticExperimentOptions o;
+  o.model = flightid::io::ReadModelFile(
+      Source("datasets/models/longitudinal_point_mass.yaml"));
+  for (size_t i = 0; i < o.model.parameters.size(); ++i) {
+    o.truth.push_back(o.model.parameters[i].value);
+    o.start.push_back(kFactors[i] * o.model.parameters[i].value);
+  }
+  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
+  o.duration_s = 59.9;
+  o.dt = 0.1;
+  o.input_scale = {1.0, 40000.0};
+  o.initial_state = {104.67, 0.05, 0.05, 0.0};
+  o.input_offset = {-0.02, 8000.0};
+  return flightid::MakeSyntheticExperiment(o);
+}
+
+void BM_FitNonlinearHardStart(benchmark::State& state) {
+  const flightid::Experiment e = HardStart();
+  flightid::OutputErrorOptions options;
+  if (state.range(0) == 1)
+    options.schedule = flightid::NoiseSchedule::kRelaxation;
+  const auto s = flightid::EstimateOutputError(e, options);
+  char det[32];
+  std::snprintf(det, sizeof(det), "%.9e", s.noise_variance.prod());
+  state.SetLabel(
+      std::string(state.range(0) == 1 ? "relaxation" : "gauss-newton") + ", " +
+      std::to_string(s.solver_iterations) + " iterations, " +
+      std::to_string(s.relaxations) + " R updates, det R " + det);
+  state.counters["iterations"] = s.solver_iterations;
+  bool converged = true;
+  for (auto _ : state) {
+    const auto fit = flightid::EstimateOutputError(e, options);
+    converged = converged && fit.converged();
+    benchmark::DoNotOptimize(fit.estimates.size());
+  }
+  if (!converged) state.SkipWithError("a fit did not converge");
+}
+BENCHMARK(BM_FitNonlinearHardStart)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
 void BM_FitAttas(benchmark::State& state) {
   const std::string exp =
       Source("datasets/experiments/attas-short-period/experiment.yaml");
@@ -154,6 +214,76 @@ void BM_FitAttas(benchmark::State& state) {
   CountMemory(state, e, options);
 }
 BENCHMARK(BM_FitAttas)->Unit(benchmark::kMillisecond);
+
+// The lateral p-r model with sideslip as a measured input
+// (datasets/models/lateral_pr_beta_input.yaml; Klein & Morelli 2006, sec.
+// 6.5): 12 primed derivatives and biases, 2 maneuvers x 1500 samples at 25 Hz
+// (60 s), outputs p, r, pdot, rdot, start values 20 % off (the zero ones at
+// zero).
+flightid::Experiment LateralPrBetaInput() {
+  flightid::SyntheticExperimentOptions o;
+  o.model = flightid::io::ReadModelFile(
+      Source("datasets/models/lateral_pr_beta_input.yaml"));
+  for (const auto& p : o.model.parameters) {
+    o.truth.push_back(p.value);
+    o.start.push_back(1.2 * p.value);
+  }
+  o.noise_sigma = {0.001, 0.001, 0.01, 0.01};
+  o.segments = 2;
+  o.dt = 0.04;
+  o.duration_s = 1499 * 0.04;
+  return flightid::MakeSyntheticExperiment(o);
+}
+
+void BM_FitLateralPrBetaInput(benchmark::State& state) {
+  const flightid::Experiment e = LateralPrBetaInput();
+  const auto s =
+      flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
+  state.SetLabel(std::to_string(s.solver_iterations) + " iterations");
+  Fit(state, e);
+}
+BENCHMARK(BM_FitLateralPrBetaInput)->Unit(benchmark::kMillisecond);
+
+// Instruction counts of the headline fits, which do not drift with the load of
+// a shared machine as wall times do: exactly kInstructionFits fits of case
+// arg (0 hard start, 1 ATTAS, 2 lateral p-r), with callgrind collecting only
+// inside them when run as
+//   valgrind --tool=callgrind --collect-atstart=no identify_benchmark
+//       --benchmark_filter=BM_Instructions/<arg>
+// (bench/run.sh divides the total by kInstructionFits). Outside valgrind the
+// client requests do nothing.
+constexpr int kInstructionFits = 5;
+void BM_Instructions(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const std::string attas =
+      Source("datasets/experiments/attas-short-period/experiment.yaml");
+  if (which == 1 &&
+      !std::filesystem::exists(
+          Source("../shared/flight-data/attas-short-period/attas_elv1.csv"))) {
+    state.SkipWithError("../shared/flight-data is absent");
+    return;
+  }
+  const flightid::Experiment e = which == 0   ? HardStart()
+                                 : which == 1 ? flightid::LoadExperiment(attas)
+                                              : LateralPrBetaInput();
+  // The options of the timed cases above.
+  const auto options = which == 1
+                           ? flightid::OutputErrorOptions::From(e.spec.fit, e)
+                           : flightid::OutputErrorOptions();
+  for (auto _ : state) {
+    CALLGRIND_TOGGLE_COLLECT;
+    for (int i = 0; i < kInstructionFits; ++i)
+      benchmark::DoNotOptimize(
+          flightid::EstimateOutputError(e, options).estimates.size());
+    CALLGRIND_TOGGLE_COLLECT;
+  }
+}
+BENCHMARK(BM_Instructions)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FitSamples(benchmark::State& state) {
   Fit(state, Longitudinal(static_cast<int>(state.range(0)), 0.01, 1, false));
@@ -188,6 +318,43 @@ void BM_FitManeuversAllCores(benchmark::State& state) {
 BENCHMARK(BM_FitManeuversAllCores)
     ->Arg(10)
     ->Arg(100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// `flightid batch` (flightid/pipeline/batch_pipeline.h): 8 fits of the
+// bundled NT-33A longitudinal experiment (1501 samples, 10 derivatives, the
+// three output files each) with arg fits at once. The speed-up is the ratio of
+// /1 to /2 (wall time); each iteration starts from empty output folders.
+void BM_Batch(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("flightid_bench_batch_" + std::to_string(state.range(0)));
+  std::vector<flightid::BatchRow> rows;
+  for (int i = 0; i < 8; ++i) {
+    flightid::BatchRow row;
+    row.experiment =
+        Source("datasets/experiments/nt33a-longitudinal/experiment.yaml");
+    row.out = (dir / ("fit" + std::to_string(i))).string();
+    row.line = i + 2;
+    rows.push_back(row);
+  }
+  flightid::BatchOptions options;
+  options.jobs = static_cast<int>(state.range(0));
+  int failed = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    state.ResumeTiming();
+    failed += flightid::RunBatch(rows, options).failed();
+  }
+  fs::remove_all(dir);
+  if (failed > 0) state.SkipWithError("a fit of the batch failed");
+}
+BENCHMARK(BM_Batch)
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -38,9 +38,37 @@ tmp=$(mktemp)
   echo "## Headline fits (median of 7 runs)"
   echo
   echo '```'
-  "$build"/bench/identify_benchmark --benchmark_filter='Longitudinal6000|Nonlinear600|Attas' \
+  "$build"/bench/identify_benchmark \
+    --benchmark_filter='Longitudinal6000|Nonlinear600|NonlinearHardStart|Attas|LateralPrBetaInput' \
     --benchmark_repetitions=7 --benchmark_report_aggregates_only=true 2>/dev/null | grep -E 'Benchmark|---|median'
   echo '```'
+  echo
+  echo "## Instruction counts of the headline fits (callgrind)"
+  echo
+  echo "Instructions executed per fit (Ir), counted by \`valgrind --tool=callgrind\` inside five"
+  echo "fits of each case (BM_Instructions in bench/identify_benchmark.cc): independent of the load"
+  echo "of the machine, unlike the wall times."
+  echo
+  if command -v valgrind >/dev/null; then
+    cg=$(mktemp -d)
+    echo "| case | instructions per fit |"
+    echo "|---|---:|"
+    for c in "0 point-mass, hard start" "1 ATTAS short period" "2 lateral p-r, beta input"; do
+      arg=${c%% *}
+      valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$cg/out" \
+        "$build"/bench/identify_benchmark --benchmark_filter="BM_Instructions/$arg\$" \
+        >/dev/null 2>&1 || true
+      ir=$(awk '/^(summary|totals):/{print $2; exit}' "$cg/out" 2>/dev/null || true)
+      if [ -n "$ir" ]; then
+        echo "| ${c#* } | $(awk -v n="$ir" 'BEGIN{printf "%.4g", n / 5}') |"
+      else
+        echo "| ${c#* } | (not measured) |"
+      fi
+    done
+    rm -rf "$cg"
+  else
+    echo "(valgrind is not installed)"
+  fi
   for b in "$build"/bench/*_benchmark; do
     echo
     echo "## $(basename "$b")"

@@ -80,7 +80,13 @@ OutputErrorOptions Schedule(NoiseSchedule schedule, double convergence) {
 // below eps leaves L within (N/2) eps of its minimum and each unknown within
 // sqrt(N eps) standard errors of the optimum: with eps = 1e-10 and N = 600
 // or 1000 samples, 2.5e-4 and 3.2e-4 sigma. The estimates are compared at
-// 1e-3 sigma and det R at 1e-9 (twice eps, and rounding).
+// 1e-3 sigma and det R at 1e-9 (twice eps, and rounding). The standard
+// errors scale with sqrt(R_j); a move d with d^T M d <= N eps (M the
+// information) changes ln c_j by at most 2 |J_j d| / |v_j| <=
+// 2 sqrt(d^T M d / N) = 2 sqrt(eps) (Cauchy-Schwarz, A_j / R_j <= M), so the
+// information M = sum_j A_j / R_j by a relative 2 sqrt(eps) and each
+// standard error by sqrt(eps) = 1e-5 at most, to first order; as much again
+// is allowed for the change of the sensitivities A_j along d: 2e-5.
 void ExpectSameOptimum(const Experiment& e) {
   const FitSummary gn =
       EstimateOutputError(e, Schedule(NoiseSchedule::kGaussNewton, 1e-10));
@@ -99,7 +105,7 @@ void ExpectSameOptimum(const Experiment& e) {
     EXPECT_LT(std::abs(a.value - b.value), 1e-3 * b.standard_error)
         << a.name << " " << a.segment << ": " << a.value << " against "
         << b.value << " +- " << b.standard_error;
-    EXPECT_NEAR(a.standard_error / b.standard_error, 1.0, 1e-6) << a.name;
+    EXPECT_NEAR(a.standard_error / b.standard_error, 1.0, 2e-5) << a.name;
   }
   std::printf(
       "  %d Gauss-Newton iterations against %d solver iterations in "
@@ -172,10 +178,32 @@ TEST(GaussNewtonWithNoise, BoundsAndPriors) {
   EXPECT_NE(gn.message.find("Gauss-Newton step"), std::string::npos);
   EXPECT_EQ(gn.estimates[6].value, -2.2);
   EXPECT_TRUE(gn.estimates[6].at_bound);
+  for (size_t i = 0; i < gn.estimates.size(); ++i)
+    std::printf("DEBUG %s %.8g %.8g se %.3g %d %d\n",
+                gn.estimates[i].name.c_str(), gn.estimates[i].value,
+                relaxed.estimates[i].value, relaxed.estimates[i].standard_error,
+                gn.estimates[i].at_bound, relaxed.estimates[i].at_bound);
+  ASSERT_TRUE(relaxed.converged()) << relaxed.FullReport();
+  // Here the relaxation, its Ceres passes stopped by the parameter tolerance
+  // against the active bound, ends at a worse likelihood (det R 2.44e-11
+  // against 2.34e-11 from seed 8): the Gauss-Newton schedule must do at
+  // least as well, to the rounding of det R.
+  EXPECT_LE(DetR(gn), DetR(relaxed) * (1 + 1e-9));
+  // And its end is an optimum of the relaxation too: restarted there, the
+  // relaxation stays within 1e-3 sigma (the tolerance argument of
+  // ExpectSameOptimum) and keeps det R.
+  ASSERT_EQ(gn.estimates.size(), e.parameters.size());
+  Experiment again = e;
+  for (size_t i = 0; i < e.parameters.size(); ++i)
+    again.parameters[i].value = gn.estimates[i].value;
+  const FitSummary from_gn =
+      EstimateOutputError(again, Schedule(NoiseSchedule::kRelaxation, 1e-10));
+  ASSERT_TRUE(from_gn.converged()) << from_gn.FullReport();
+  EXPECT_NEAR(DetR(from_gn) / DetR(gn), 1.0, 1e-9);
   for (size_t i = 0; i < gn.estimates.size(); ++i) {
     if (i == 6) continue;  // at the bound: no standard error to compare with
-    EXPECT_LT(std::abs(gn.estimates[i].value - relaxed.estimates[i].value),
-              1e-3 * relaxed.estimates[i].standard_error)
+    EXPECT_LT(std::abs(gn.estimates[i].value - from_gn.estimates[i].value),
+              1e-3 * from_gn.estimates[i].standard_error)
         << gn.estimates[i].name;
   }
 }
