@@ -56,7 +56,7 @@ tmp=$(mktemp)
     for c in "0 point-mass, hard start" "1 ATTAS short period" "2 lateral p-r, beta input"; do
       arg=${c%% *}
       valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$cg/out" \
-        "$build"/bench/identify_benchmark --benchmark_filter="BM_Instructions/$arg\$" \
+        "$build"/bench/identify_benchmark --benchmark_filter="BM_Instructions/$arg/" \
         >/dev/null 2>&1 || true
       ir=$(awk '/^(summary|totals):/{print $2; exit}' "$cg/out" 2>/dev/null || true)
       if [ -n "$ir" ]; then
