@@ -21,6 +21,45 @@ struct FitCommand {
 };
 int RunFit(const FitCommand& command, std::ostream& out, std::ostream& err);
 
+// `flightid fit --recursive`: the real-time frequency-domain estimator
+// replayed over the maneuvers, its estimates and sigmas every interval_s.
+struct RecursiveFitCommand {
+  std::string experiment;
+  double interval_s = 1.0;
+};
+int RunRecursiveFit(const RecursiveFitCommand& command,
+                    std::ostream& out,
+                    std::ostream& err);
+
+// `flightid frequency-response`: non-parametric frequency responses against
+// a model's transfer functions and an optional low-order equivalent system.
+struct FrequencyResponseCommand {
+  std::string experiment;
+  std::string out;         // folder for the CSV files; empty: print only
+  std::string band;        // "f0,f1" Hz; empty: the experiment's or default
+  int frequencies = 100;   // log-spaced
+  std::string windows;     // "20,10,5" s; empty: T/2, T/4, T/8
+  double coherence = 0.6;  // gamma^2 warning threshold
+  std::string equivalent;  // "q/de:1/2[,band=w0-w1]"; empty: none
+  // A fit's folder: the model compared at its estimates; empty: the
+  // experiment's model at its file values.
+  std::string parameters;
+  bool resolution_spaced = false;  // every 3/T_w instead of log-spaced
+};
+int RunFrequencyResponse(const FrequencyResponseCommand& command,
+                         std::ostream& out,
+                         std::ostream& err);
+// Flight-path reconstruction (flightid/pipeline/reconstruct_pipeline.h).
+struct ReconstructCommand {
+  std::string experiment;
+  std::string out;     // folder for the corrected log; empty: print only
+  bool quiet = false;  // the one-line summary only
+  int threads = 0;     // for a multi-maneuver fit; 0: every core
+};
+int RunReconstruct(const ReconstructCommand& command,
+                   std::ostream& out,
+                   std::ostream& err);
+
 // An experiment, model, maneuver or reference table file checked without
 // fitting.
 int RunCheck(const std::string& path, std::ostream& out, std::ostream& err);
@@ -45,6 +84,10 @@ int RunValidate(const ValidateCommand& command,
 struct ReportCommand {
   std::string folder;  // the fit's folder
   std::string html;    // default folder/report.html; .md beside it
+  // A low-order equivalent system, as flightid frequency-response
+  // --equivalent (output/input:numerator/denominator[,band=w0-w1]); empty:
+  // the default for a frequency-domain fit, none otherwise.
+  std::string equivalent;
 };
 int RunReport(const ReportCommand& command,
               std::ostream& out,
@@ -125,6 +168,16 @@ struct BatchCommand {
 };
 // Progress goes to `err`.
 int RunBatch(const BatchCommand& command, std::ostream& out, std::ostream& err);
+
+// `flightid init`: an experiment file for a user's log and model
+// (flightid/pipeline/init_pipeline.h), checked by loading it.
+struct InitCommand {
+  std::string logs;        // comma-separated CSV logs
+  std::string model;       // model file
+  std::string experiment;  // file to write (default <log>.experiment.yaml)
+  std::string time;        // the time column (default: guessed)
+};
+int RunInit(const InitCommand& command, std::ostream& out, std::ostream& err);
 
 struct DemoCommand {
   std::string datasets = "datasets";

@@ -11,9 +11,9 @@
 
 #include "command.h"
 #include "commands.h"
-#include "flightid/core/atomic_file.h"
 #include "flightid/core/error.h"
 #include "flightid/core/names.h"
+#include "flightid/core/output_set.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
 #include "flightid/io/state_space_file.h"
@@ -21,6 +21,7 @@
 #include "flightid/models/linearize.h"
 #include "flightid/pipeline/fitted_model.h"
 #include "flightid/report/linear_report.h"
+#include "flightid/trim/operating_point.h"
 
 DEFINE_string(at,
               "",
@@ -51,23 +52,7 @@ void ReadPoint(const std::string& at,
     const io::ParameterTable table = io::ReadParameterTable(at);
     for (const auto& e : table.entries()) point[e.name] = e.value;
   }
-  const ModelDefinition& d = model.definition();
-  x->assign(d.states.size(), 0.0);
-  u->assign(d.inputs.size(), 0.0);
-  for (const auto& [name, value] : point) {
-    const int i = model.FindState(name), j = model.FindInput(name);
-    if (i >= 0) {
-      (*x)[static_cast<size_t>(i)] = value;
-    } else if (j >= 0) {
-      (*u)[static_cast<size_t>(j)] = value;
-    } else {
-      std::vector<std::string> names;
-      for (const auto& q : d.states) names.push_back(q.name);
-      for (const auto& q : d.inputs) names.push_back(q.name);
-      throw InputError("--at: '" + name + "' is neither a state nor an " +
-                       "input of " + d.file + DidYouMean(name, names));
-    }
-  }
+  NamedOperatingPoint(model, point, "--at", x, u);
 }
 
 }  // namespace
@@ -83,27 +68,18 @@ int RunLinearize(const LinearizeCommand& c,
     return kExitBadInput;
   }
   return Guarded("linearize", err, [&]() -> int {
-    std::shared_ptr<const CompiledModel> model;
-    std::vector<double> values, x, u;
-    std::string source = c.model, at = c.at;
-    if (!c.parameters.empty()) {
-      const FittedModel fitted = LoadFittedModel(c.parameters);
-      model = c.model.empty() ? fitted.model : LoadModelFile(c.model);
-      values = ParameterValuesFor(*model, fitted.fit);
-      if (source.empty()) source = fitted.fit.experiment.model_file;
-      source += " with the estimates of " + c.parameters;
-      if (at.empty()) {
-        const OperatingPoint point = OperatingPointOf(fitted);
-        x = point.x, u = point.u;
-        at = "the fit's operating point (" + point.description + ")";
-      }
-    } else {
-      model = LoadModelFile(c.model);
-      for (const auto& p : model->definition().parameters)
-        values.push_back(p.value);
+    const ModelAtValues m = LoadModelAtValues(c.model, c.parameters);
+    const CompiledModel& model = *m.model;
+    const std::string& source = m.description;
+    std::vector<double> x, u;
+    std::string at = c.at;
+    if (m.fitted && at.empty()) {
+      const OperatingPoint point = OperatingPointOf(*m.fitted);
+      x = point.x, u = point.u;
+      at = "the fit's operating point (" + point.description + ")";
     }
-    if (!c.at.empty()) ReadPoint(c.at, *model, &x, &u);
-    const StateSpaceModel ss = LinearizeModel(*model, values, x, u);
+    if (!c.at.empty()) ReadPoint(c.at, model, &x, &u);
+    const StateSpaceModel ss = LinearizeModel(model, m.values, x, u);
     std::string text = FormatStateSpace(
         ss, "linearization of " + source + " at " + at +
                 " (automatic differentiation: exact to rounding; SI units)");
@@ -113,8 +89,9 @@ int RunLinearize(const LinearizeCommand& c,
       text += std::string("\n(no aircraft blocks: ") + e.what() + ")\n";
     }
     if (!c.state_space.empty()) {
-      WriteFilesAtomically(
-          {{c.state_space,
+      WriteOutputFiles(
+          "linearize",
+          {{c.state_space, "--state_space",
             io::FormatStateSpaceFile(ss, "linearization of " + source + " at " +
                                              at + " (flightid linearize)")}});
       text += "\nwrote " + c.state_space + "\n";

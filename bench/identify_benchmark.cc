@@ -23,6 +23,7 @@
 #include <ceres/jet.h>
 #include <valgrind/callgrind.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -36,6 +37,7 @@
 #include "flightid/pipeline/batch_pipeline.h"
 #include "flightid/simulate/model_simulation.h"
 #include "heap_tracker.h"
+#include "point_mass_case.h"
 
 namespace {
 
@@ -98,9 +100,7 @@ void CountMemory(benchmark::State& state,
 
 void Fit(benchmark::State& state,
          const flightid::Experiment& e,
-         int threads = 1) {
-  flightid::OutputErrorOptions options;
-  options.solver.num_threads = threads;
+         const flightid::OutputErrorOptions& options) {
   bool converged = true;
   for (auto _ : state) {
     const auto s = flightid::EstimateOutputError(e, options);
@@ -109,6 +109,35 @@ void Fit(benchmark::State& state,
   }
   if (!converged) state.SkipWithError("a fit did not converge");
   CountMemory(state, e, options);
+}
+
+void Fit(benchmark::State& state,
+         const flightid::Experiment& e,
+         int threads = 1) {
+  flightid::OutputErrorOptions options;
+  options.solver.num_threads = threads;
+  Fit(state, e, options);
+}
+
+// The noise schedule of arg `schedule` (0 the default kAuto, 1 kRelaxation,
+// 2 kGaussNewton), and a label with the schedule that ran, the solver
+// iterations and det R of a fit with them.
+flightid::OutputErrorOptions WithSchedule(benchmark::State& state,
+                                          const flightid::Experiment& e,
+                                          int64_t schedule) {
+  flightid::OutputErrorOptions options;
+  options.schedule = schedule == 1   ? flightid::NoiseSchedule::kRelaxation
+                     : schedule == 2 ? flightid::NoiseSchedule::kGaussNewton
+                                     : flightid::NoiseSchedule::kAuto;
+  const auto s = flightid::EstimateOutputError(e, options);
+  char det[32];
+  std::snprintf(det, sizeof(det), "%.9e", s.noise_variance.prod());
+  const bool gauss_newton = s.message.find("Gauss-Newton") != std::string::npos;
+  state.SetLabel(std::string(gauss_newton ? "gauss-newton" : "relaxation") +
+                 ", " + std::to_string(s.solver_iterations) + " iterations, " +
+                 std::to_string(s.relaxations) + " R updates, det R " + det);
+  state.counters["iterations"] = s.solver_iterations;
+  return options;
 }
 
 void BM_FitLongitudinal6000(benchmark::State& state) {
@@ -121,81 +150,37 @@ BENCHMARK(BM_FitLongitudinal6000)->Unit(benchmark::kMillisecond);
 // samples (60 s at 10 Hz), 7 outputs, elevator and thrust 3-2-1-1, start values
 // 20 % off: the case of tests/identify/nonlinear_model_test.cc.
 void BM_FitNonlinear600(benchmark::State& state) {
-  flightid::SyntheticExperimentOptions o;
-  o.model = flightid::io::ReadModelFile(
-      Source("datasets/models/longitudinal_point_mass.yaml"));
-  for (const auto& p : o.model.parameters) {
-    o.truth.push_back(p.value);
-    o.start.push_back(0.01 * static_cast<double>(state.range(0)) * p.value);
-  }
-  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
-  o.duration_s = 59.9;
-  o.dt = 0.1;
-  o.input_scale = {1.0, 40000.0};
-  o.initial_state = {104.67, 0.05, 0.05, 0.0};
-  o.input_offset = {-0.02, 8000.0};
-  const flightid::Experiment e = flightid::MakeSyntheticExperiment(o);
-  const auto s =
-      flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
-  state.SetLabel(flightid::ToString(s.method) + ", " +
-                 std::to_string(s.solver_iterations) + " iterations");
-  Fit(state, e);
+  const flightid::Experiment e =
+      flightid::MakeSyntheticExperiment(flightid::bench::PointMass600(
+          FLIGHTID_SOURCE_DIR, 0.01 * static_cast<double>(state.range(0))));
+  Fit(state, e, WithSchedule(state, e, state.range(1)));
 }
 BENCHMARK(BM_FitNonlinear600)
-    ->Arg(105)
-    ->Arg(110)
-    ->Arg(120)
+    ->ArgsProduct({{105, 110, 120}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 // The same flight from the textbook-hard start of issue 20: each coefficient
-// (CD0 CDV CDa CL0 CLV CLa Cm0 CmV Cma Cmq Cmde) times these factors. Arg 0:
-// the default schedule (Gauss-Newton with R re-estimated at every iterate,
-// after the start phase on the simulation restarted from the measured
-// states; OutputErrorOptions::schedule); arg 1: the relaxation (Ceres to
-// convergence for each R). The label has the iterations and det R.
+// (CD0 CDV CDa CL0 CLV CLa Cm0 CmV Cma Cmq Cmde) times these factors; the
+// arg is the schedule (WithSchedule: 0 the default, which takes Gauss-Newton
+// with R re-estimated at every iterate from here, 1 the relaxation, 2
+// Gauss-Newton).
 flightid::Experiment HardStart() {
   const double kFactors[] = {0.05, -0.15, 2.9, 1.55,  0.72, 1.67,
                              0.37, -1.36, 0.5, 0.955, 0.69};
-  flightid::SyntheticExperimentOptions o;
-  o.model = flightid::io::ReadModelFile(
-      Source("datasets/models/longitudinal_point_mass.yaml"));
-  for (size_t i = 0; i < o.model.parameters.size(); ++i) {
-    o.truth.push_back(o.model.parameters[i].value);
-    o.start.push_back(kFactors[i] * o.model.parameters[i].value);
-  }
-  o.noise_sigma = {0.1, 0.001, 0.001, 0.001, 0.005, 0.05, 0.05};
-  o.duration_s = 59.9;
-  o.dt = 0.1;
-  o.input_scale = {1.0, 40000.0};
-  o.initial_state = {104.67, 0.05, 0.05, 0.0};
-  o.input_offset = {-0.02, 8000.0};
+  flightid::SyntheticExperimentOptions o =
+      flightid::bench::PointMass600(FLIGHTID_SOURCE_DIR, 1.0);
+  for (size_t i = 0; i < o.start.size(); ++i) o.start[i] *= kFactors[i];
   return flightid::MakeSyntheticExperiment(o);
 }
 
 void BM_FitNonlinearHardStart(benchmark::State& state) {
   const flightid::Experiment e = HardStart();
-  flightid::OutputErrorOptions options;
-  if (state.range(0) == 1)
-    options.schedule = flightid::NoiseSchedule::kRelaxation;
-  const auto s = flightid::EstimateOutputError(e, options);
-  char det[32];
-  std::snprintf(det, sizeof(det), "%.9e", s.noise_variance.prod());
-  state.SetLabel(
-      std::string(state.range(0) == 1 ? "relaxation" : "gauss-newton") + ", " +
-      std::to_string(s.solver_iterations) + " iterations, " +
-      std::to_string(s.relaxations) + " R updates, det R " + det);
-  state.counters["iterations"] = s.solver_iterations;
-  bool converged = true;
-  for (auto _ : state) {
-    const auto fit = flightid::EstimateOutputError(e, options);
-    converged = converged && fit.converged();
-    benchmark::DoNotOptimize(fit.estimates.size());
-  }
-  if (!converged) state.SkipWithError("a fit did not converge");
+  Fit(state, e, WithSchedule(state, e, state.range(0)));
 }
 BENCHMARK(BM_FitNonlinearHardStart)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond);
 
 void BM_FitAttas(benchmark::State& state) {

@@ -10,6 +10,9 @@ add_test(NAME apps/cli_demo_model COMMAND $<TARGET_FILE:flightid_cli> modes
          --model=datasets/aircraft/nt33a/derivatives.csv WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_demo_model PROPERTIES PASS_REGULAR_EXPRESSION "short period wn \\(rad/s\\)")
 flightid_add_test(apps fit_command_test DEPS flightid_commands)
+flightid_add_test(apps init_command_test DEPS flightid_commands)
+# frequency-response and fit --recursive
+flightid_add_test(apps frequency_response_command_test DEPS flightid_commands)
 # The main job end to end, as `make demo` runs it.
 add_test(NAME apps/demo_main_job COMMAND $<TARGET_FILE:flightid_cli> demo --datasets=datasets
          --demo_out=${CMAKE_BINARY_DIR}/test-demo WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
@@ -18,7 +21,7 @@ set_tests_properties(apps/demo_main_job PROPERTIES PASS_REGULAR_EXPRESSION "12 o
 add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/run.sh $<TARGET_FILE:flightid_cli>
          ${PROJECT_SOURCE_DIR}/tests/data/bad)
 # A misspelled flag is a usage error: exit 2 and the closest flag of the command.
-add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err.txt; code=$?; grep -q \"did you mean 'json'\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err_unknown_flag.txt; code=$?; grep -q \"did you mean 'json'\" err_unknown_flag.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # `flightid trim` of the point-mass model file at its design point (alpha 0.05 rad, de -0.02 rad,
 # FE 8000 N: datasets/models/longitudinal_point_mass.yaml), and a bad --given refused with exit 2.
@@ -28,7 +31,7 @@ add_test(NAME apps/cli_trim COMMAND $<TARGET_FILE:flightid_cli> trim
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps/cli_trim PROPERTIES PASS_REGULAR_EXPRESSION
   "input    FE +7999\\.99[0-9]* +N +\\(solved\\).*phugoid")
-add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err.txt; code=$?; grep -q \"is not name=value\" err.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+add_test(NAME apps/cli_trim_bad_value COMMAND bash -c "\"$0\" trim x.yaml --given=V=fast --free=V --zero=V_dot 2> err_trim_bad_value.txt; code=$?; grep -q \"is not name=value\" err_trim_bad_value.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME apps/cli_montecarlo COMMAND $<TARGET_FILE:flightid_cli> montecarlo
          datasets/experiments/nt33a-longitudinal/experiment.yaml --runs=20
@@ -63,7 +66,7 @@ add_test(NAME apps/cli_design COMMAND bash -c "\"$0\" design --inputs=de,da,dr -
 # `flightid trim` writes the operating point of the 6-DOF model, `flightid linearize` reads it:
 # stability-axis blocks that decouple (wings level), the Dutch roll among their modes, and a
 # state-space file that `flightid modes` reads back.
-add_test(NAME apps/cli_trim_linearize COMMAND bash -c "\"$0\" trim \"$1/datasets/models/six_dof.yaml\" --given=u=100,theta=0.05,FE=1000 --free=u,w,de,FE --zero=u_dot,w_dot,q_dot --hold=V=104.67 --operating_point=op.csv > /dev/null && \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=op.csv --state_space=ss.csv > lin.txt && grep -q 'Dutch roll' lin.txt && grep -q 'short period' lin.txt && grep -q '^  Lp. .* 1/s$' lin.txt && grep -q 'they are the whole linear model' lin.txt && \"$0\" modes --model=ss.csv | grep -q '0.1525 .* 1.711j' && { \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=thteta=0.1 2> err.txt; test $? -eq 2 && grep -q \"did you mean 'theta'\" err.txt; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+add_test(NAME apps/cli_trim_linearize COMMAND bash -c "\"$0\" trim \"$1/datasets/models/six_dof.yaml\" --given=u=100,theta=0.05,FE=1000 --free=u,w,de,FE --zero=u_dot,w_dot,q_dot --hold=V=104.67 --operating_point=op.csv > /dev/null && \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=op.csv --state_space=ss.csv > lin.txt && grep -q 'Dutch roll' lin.txt && grep -q 'short period' lin.txt && grep -q '^  Lp. .* 1/s$' lin.txt && grep -q 'they are the whole linear model' lin.txt && \"$0\" modes --model=ss.csv | grep -q '0.1525 .* 1.711j' && { \"$0\" linearize \"$1/datasets/models/six_dof.yaml\" --at=thteta=0.1 2> err_trim_linearize.txt; test $? -eq 2 && grep -q \"did you mean 'theta'\" err_trim_linearize.txt; }" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # `flightid simulate --aircraft`: the bundled 3-2-1-1 maneuver flown by the model file it names,
 # given explicitly, gives the bundled log byte for byte and says so in the truth file.
@@ -71,4 +74,48 @@ add_test(NAME apps/cli_simulate_aircraft COMMAND bash -c "cd \"$1\" && \"$0\" si
 # `fit` with method stepwise_regression: a simulated short-period flight (tests/data/stepwise), the
 # regression's steps and the chosen terms per equation, then the equation-error estimates.
 add_test(NAME apps/cli_fit_stepwise COMMAND bash -c "rm -rf stepwise && mkdir stepwise && \"$0\" simulate --maneuver=\"$1/tests/data/stepwise/maneuver.yaml\" --log=stepwise/log.csv > /dev/null && sed \"s|../../../datasets|$1/datasets|\" \"$1/tests/data/stepwise/experiment.yaml\" > stepwise/experiment.yaml && \"$0\" fit stepwise/experiment.yaml --out=stepwise/out > stepwise/fit.txt && grep -q 'stepwise regression (partial F' stepwise/fit.txt && grep -q 'q_dot: R^2 = .*kept: .*Mde' stepwise/fit.txt && grep -q 'stepwise regression, then equation error' stepwise/fit.txt && test -f stepwise/out/estimates.csv" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The checks of `flightid fit` on the closed-loop trap (identify/cross_check.h).
+flightid_add_test(apps fit_checks_test DEPS flightid_commands)
+# Issue 19. `flightid check log.ulg`: the shared PX4 sample logs' info (sample.ulg and the
+# appended sample_appended_multiple.ulg, the two with a reference ulog_info output), topics with multi ids,
+# message sizes and data points, byte for byte pyulog's ulog_info output (sample_info.txt)
+# between the "ulog:" and "ok:" lines; skipped (77) when ../shared is absent.
+add_test(NAME apps/cli_check_ulog COMMAND bash -c "f=\"$1/../shared/real-logs/px4-ulog\"; test -f \"$f/sample.ulg\" || exit 77; for n in sample sample_appended_multiple; do \"$0\" check \"$f/$n.ulg\" > check_ulog.txt && sed '1d;$d' check_ulog.txt | cmp - \"$f/$n\"_info.txt && tail -1 check_ulog.txt | grep -q '^ok: the log reads' || exit 1; done" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(apps/cli_check_ulog PROPERTIES SKIP_RETURN_CODE 77)
+# `flightid reconstruct` of the simulated nose-boom flight: the corrected log with the recorded
+# columns and rows (1501 samples), the note with the alpha vane's delay, the fit's files.
+add_test(NAME apps/cli_reconstruct COMMAND bash -c "rm -rf fpr && \"$0\" reconstruct \"$1/datasets/experiments/fpr-six-dof/experiment.yaml\" --out=fpr > fpr.txt && head -1 fpr/log.csv | grep -q '^time_s,elevator_deg,ax_mps2,' && test $(wc -l < fpr/log.csv) -eq 1502 && grep -q 'shift_alpha = -0.0[45]' fpr/reconstruction.txt && test -f fpr/fit.json && grep -q 'flight-path reconstruction (output error): converged' fpr.txt" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A flag value its type cannot hold is a usage error: exit 2 and the flag named (gflags alone
+# would exit 1).
+add_test(NAME apps/cli_bad_flag_value COMMAND bash -c "\"$0\" montecarlo x.yaml --runs=abc 2> bad_value.txt; code=$?; grep -q -- '--runs=abc is not a valid int32' bad_value.txt && [ $code -eq 2 ] && { \"$0\" montecarlo x.yaml --seed=-1 2> bad_value.txt; test $? -eq 2 && grep -q -- '--seed=-1 is not a valid uint64' bad_value.txt; }" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# validate, report and predict on a fit's folder, moved and from another working directory.
+flightid_add_test(apps validate_report_command_test DEPS flightid_commands)
+# trim, linearize and simulate in C++: the written files checked against the model itself.
+flightid_add_test(apps model_commands_test DEPS flightid_commands)
+# design and batch in C++.
+flightid_add_test(apps design_batch_command_test DEPS flightid_commands)
+# Issue 21: `flightid fit --out=DIR` killed with SIGINT or SIGKILL at seeded moments (four folders
+# at once); each kill leaves DIR with the old or the new complete set. 40 kills in the default suite
+# (about 3 s of CPU), the 200 of the issue under the label long.
+flightid_add_test(apps fit_kill_test)
+set_property(TEST apps/fit_kill_test APPEND PROPERTY ENVIRONMENT "FLIGHTID_FIT_KILLS=40")
+add_test(NAME apps/fit_kill_test_200 COMMAND test_apps_fit_kill_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/fit_kill_test_200)
+set_tests_properties(apps/fit_kill_test_200 PROPERTIES LABELS long
+  ENVIRONMENT "FLIGHTID_SOURCE_DIR=${PROJECT_SOURCE_DIR};TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/fit_kill_test_200/;FLIGHTID_FIT_KILLS=200")
+add_dependencies(test_apps_fit_kill_test flightid_cli)
+target_compile_definitions(test_apps_fit_kill_test PRIVATE FLIGHTID_CLI="$<TARGET_FILE:flightid_cli>")
+target_link_libraries(test_apps_fit_kill_test PRIVATE flightid_core)
+# Issue 21: every command that writes refuses an output that is one of its inputs, and one that
+# fails with its output set open leaves the old set as it was (tests/apps/output_is_input.sh).
+add_test(NAME apps/output_is_input COMMAND bash ${PROJECT_SOURCE_DIR}/tests/apps/output_is_input.sh
+         $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR})
+# Issue 21: 46 free parameters through multiple shooting (tests/data/many_parameters) end in exit 0
+# or 1 (here 1: five iterations do not converge), with the fit's folder written and readable, not
+# in SIGFPE or SIGABRT.
+add_test(NAME apps/cli_fit_many_parameters COMMAND bash -c "rm -rf many_parameters && \"$0\" fit \"$1/tests/data/many_parameters/experiment.yaml\" --out=many_parameters > many_parameters.txt; code=$?; [ $code -le 1 ] && grep -q 'multiple shooting: 4 pieces' many_parameters.txt && \"$0\" report many_parameters > /dev/null" $<TARGET_FILE:flightid_cli> ${PROJECT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

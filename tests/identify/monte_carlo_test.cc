@@ -144,6 +144,89 @@ TEST(MonteCarlo, APlannedManeuverIsUnbiasedAndItsSigmasAreRight) {
   EXPECT_LE(mc.coverage, 0.99);
 }
 
+// Filter error in turbulence: the bundled flight in moderate Dryden
+// turbulence (datasets/flights/nt33a-longitudinal-turbulence/maneuver.yaml)
+// flown 100 times, each with its own turbulence and sensor noise, and fitted
+// by the bundled filter-error experiment (the Dryden gust states, F
+// estimated). The Cramer-Rao bounds of the innovations must describe the
+// scatter (scatter/sigma 0.8-1.25, issue 17; the sample standard deviation
+// of 100 runs is itself uncertain by 1/sqrt(2 x 99) = 7 %) and the 95 %
+// intervals must cover the truth 90-99 % of the time. As above, the
+// elevator's sensor noise is set to zero (input errors are not modelled).
+// NOT YET PASSING (disabled, run with --gtest_also_run_disabled_tests; 44 s
+// on 2 threads): 100 of 100 runs converge and the coverage is 0.928, but Zu
+// scatters 1.28 times its mean sigma (Xu 1.24, the other eight 0.93-1.17).
+// Not the neglected dependence of B on the unknowns: the full Fisher
+// information (with N/2 tr(B^-1 dB B^-1 dB) and every ln R_j as an unknown)
+// made the bounds smaller still (coverage 0.914); the cause is not traced.
+TEST(MonteCarlo, DISABLED_FilterErrorInTurbulenceHasTheRightSigmas) {
+  const ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-longitudinal-turbulence/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.model_name == "de") channel.noise = 0;
+  }
+  const MonteCarloSummary mc = RunPlannedMonteCarlo(spec, maneuver, {100, 41});
+  std::printf("  converged runs %d of %d\n", mc.converged_runs, mc.runs);
+  EXPECT_GE(mc.converged_runs, 95);
+  ASSERT_EQ(mc.parameters.size(), 10u);
+  for (const auto& p : mc.parameters) {
+    const double ratio = p.scatter / p.mean_sigma;
+    std::printf(
+        "  %-4s truth %+.5g mean %+.5g scatter %.3g sigma %.3g ratio %.2f "
+        "coverage %.2f\n",
+        p.name.c_str(), p.truth, p.mean, p.scatter, p.mean_sigma, ratio,
+        p.coverage);
+    EXPECT_GE(ratio, 0.8) << p.name;
+    EXPECT_LE(ratio, 1.25) << p.name;
+  }
+  std::printf("  coverage over all parameters %.3f\n", mc.coverage);
+  EXPECT_GE(mc.coverage, 0.90);
+  EXPECT_LE(mc.coverage, 0.99);
+}
+
+// An estimated time shift (shift: estimate) is part of the truth: the
+// bundled elevator-delay experiment (the elevator channel lags 60 ms,
+// datasets/flights/nt33a-multisine-elevator-delay) in both kinds of Monte
+// Carlo, 30 runs each. Checking its fit, the clean outputs are those of the
+// fitted model driven by the elevator as the fit shifted it, so the refits
+// must find the fitted shift_de again; flying the maneuver, the truth is
+// minus the sensor's planted delay. Each time shift_de is in the table and
+// its mean within 4 standard errors of the mean (scatter / sqrt(30)) of the
+// truth. (Before, the shift was left out of the table and the check
+// simulated the unshifted elevator.) As above, the planned flight's elevator
+// noise is set to zero.
+TEST(MonteCarlo, AnEstimatedTimeShiftIsRecovered) {
+  constexpr int kRuns = 30;
+  const std::string file = testing::SourcePath(
+      "datasets/experiments/nt33a-multisine-elevator-delay/experiment.yaml");
+  const Experiment e = LoadExperiment(file);
+  const OutputErrorOptions options = OutputErrorOptions::From(e.spec.fit, e);
+  const FitSummary fit = EstimateOutputError(e, options);
+  ASSERT_TRUE(fit.converged()) << fit.message;
+  ManeuverSpec maneuver = ReadManeuverFile(testing::SourcePath(
+      "datasets/flights/nt33a-multisine-elevator-delay/maneuver.yaml"));
+  for (auto& channel : maneuver.channels) {
+    if (channel.model_name == "de") channel.noise = 0;
+  }
+  const MonteCarloSummary check = RunMonteCarlo(e, options, fit, {kRuns, 5});
+  const MonteCarloSummary planned =
+      RunPlannedMonteCarlo(io::ReadExperimentFile(file), maneuver, {kRuns, 5});
+  for (const MonteCarloSummary* mc : {&check, &planned}) {
+    EXPECT_EQ(mc->converged_runs, kRuns);
+    const MonteCarloParameter* shift = nullptr;
+    for (const auto& p : mc->parameters) {
+      if (p.name == "shift_de") shift = &p;
+    }
+    ASSERT_NE(shift, nullptr);
+    EXPECT_EQ(shift->unit, "s");
+    EXPECT_NEAR(shift->mean, shift->truth,
+                4 * shift->scatter / std::sqrt(double{kRuns}));
+  }
+  EXPECT_EQ(planned.parameters.back().truth, -0.06);
+}
+
 // A maneuver whose model lacks a free parameter of the fitted model has no
 // truth for it: refused, naming the parameter.
 TEST(MonteCarlo, APlannedManeuverNeedsATruthForEveryFreeParameter) {

@@ -139,11 +139,36 @@ TEST(GaussNewtonWithNoise, HardStartInAFewIterations) {
               relaxed.relaxations);
 }
 
+// kAuto: from a start where the whole-record simulation is near-linear along
+// the first Gauss-Newton step (10 % off) the schedule declines and the fit is
+// the relaxation's, bit for bit (the bundled experiments' published digits
+// stay as they are); from the hard start it is the Gauss-Newton schedule's.
+TEST(GaussNewtonWithNoise, AutoRelaxesFromNearStarts) {
+  const Experiment near = PointMass(nullptr, 1.1);
+  const FitSummary automatic = EstimateOutputError(near, OutputErrorOptions());
+  OutputErrorOptions relaxation;
+  relaxation.schedule = NoiseSchedule::kRelaxation;
+  const FitSummary relaxed = EstimateOutputError(near, relaxation);
+  ASSERT_TRUE(automatic.converged()) << automatic.FullReport();
+  EXPECT_EQ(automatic.message, relaxed.message);
+  EXPECT_EQ(automatic.solver_iterations, relaxed.solver_iterations);
+  ASSERT_EQ(automatic.estimates.size(), relaxed.estimates.size());
+  for (size_t i = 0; i < relaxed.estimates.size(); ++i) {
+    EXPECT_EQ(automatic.estimates[i].value, relaxed.estimates[i].value)
+        << relaxed.estimates[i].name;
+  }
+  const FitSummary hard =
+      EstimateOutputError(PointMass(kHardFactors, 0.0), OutputErrorOptions());
+  EXPECT_NE(hard.message.find("Gauss-Newton step"), std::string::npos)
+      << hard.message;
+}
+
 // With multiple shooting off there is no restarted phase (a shooting method);
 // plain Gauss-Newton with halved steps still reaches the optimum.
 TEST(GaussNewtonWithNoise, NoRestartsWithMultipleShootingOff) {
   const Experiment e = PointMass(kHardFactors, 0.0);
   OutputErrorOptions plain;
+  plain.schedule = NoiseSchedule::kGaussNewton;  // kAuto relaxes without them
   plain.multiple_shooting = MultipleShootingMode::kNever;
   const FitSummary s = EstimateOutputError(e, plain);
   ASSERT_TRUE(s.converged()) << s.FullReport();
@@ -178,11 +203,6 @@ TEST(GaussNewtonWithNoise, BoundsAndPriors) {
   EXPECT_NE(gn.message.find("Gauss-Newton step"), std::string::npos);
   EXPECT_EQ(gn.estimates[6].value, -2.2);
   EXPECT_TRUE(gn.estimates[6].at_bound);
-  for (size_t i = 0; i < gn.estimates.size(); ++i)
-    std::printf("DEBUG %s %.8g %.8g se %.3g %d %d\n",
-                gn.estimates[i].name.c_str(), gn.estimates[i].value,
-                relaxed.estimates[i].value, relaxed.estimates[i].standard_error,
-                gn.estimates[i].at_bound, relaxed.estimates[i].at_bound);
   ASSERT_TRUE(relaxed.converged()) << relaxed.FullReport();
   // Here the relaxation, its Ceres passes stopped by the parameter tolerance
   // against the active bound, ends at a worse likelihood (det R 2.44e-11
@@ -213,6 +233,7 @@ TEST(GaussNewtonWithNoise, BoundsAndPriors) {
 TEST(GaussNewtonWithNoise, RelaxationContinuesWhereItStops) {
   const Experiment e = PointMass(nullptr, 1.1);
   OutputErrorOptions limited;
+  limited.schedule = NoiseSchedule::kGaussNewton;
   limited.max_relaxations = 2;
   const FitSummary s = EstimateOutputError(e, limited);
   EXPECT_NE(s.message.find("relaxation after 2 Gauss-Newton iterations"),

@@ -16,6 +16,7 @@ constexpr EnumName<FitTermination> kTerminations[] = {
     {FitTermination::kConverged, "converged"},
     {FitTermination::kNoConvergence, "no_convergence"},
     {FitTermination::kFailure, "failure"},
+    {FitTermination::kFailedCheck, "failed_check"},
 };
 }  // namespace
 
@@ -65,6 +66,22 @@ ParameterSet FitSummary::FittedParameters() const {
   return set;
 }
 
+ParameterSet FitSummary::MovedTo(const ParameterSet& start) const {
+  ParameterSet moved = start;
+  for (const auto& e : estimates) {
+    if (e.kind == ParameterKind::kModel) moved.SetValue(e.name, e.value);
+    if (e.kind == ParameterKind::kShift) {  // a channel's time shift
+      const int i = moved.Find(e.name, ParameterKind::kShift);
+      if (i >= 0) {
+        moved[i].value = e.value;
+      } else {
+        moved.Add(e);
+      }
+    }
+  }
+  return moved;
+}
+
 const EstimatedParameter* FitSummary::Find(const std::string& name) const {
   for (const auto& e : estimates) {
     if (e.kind == ParameterKind::kModel && e.name == name) return &e;
@@ -74,15 +91,30 @@ const EstimatedParameter* FitSummary::Find(const std::string& name) const {
 
 std::string FitSummary::BriefReport() const {
   std::ostringstream o;
-  if (method != FitMethod::kOutputError) {  // equation error, after stepwise
-                                            // or not
+  if (IsFrequencyDomain(method)) {  // flightid/identify/frequency_estimators.h
+    o << (method == FitMethod::kFrequencyEquationError
+              ? "frequency-domain equation error: "
+              : "frequency-domain output error: ")
+      << (converged() ? "" : "NOT converged: ") << message << ", "
+      << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
+    return o.str();
+  }
+  if (method == FitMethod::kEquationError ||
+      method == FitMethod::kStepwiseRegression) {
     o << (method == FitMethod::kEquationError ? ""
                                               : "stepwise regression, then ")
       << "equation error: " << message << ", "
       << FormatNumber("%.3g", wall_time_s * 1000.0) << " ms";
     return o.str();
   }
-  o << "output error: " << (converged() ? "converged" : "NOT converged")
+  o << (method == FitMethod::kFlightPathReconstruction
+            ? "flight-path reconstruction (output error): "
+        : method == FitMethod::kFilterError ? "filter error: "
+                                            : "output error: ")
+    << (converged() ? "converged"
+        : termination == FitTermination::kFailedCheck
+            ? "converged, but NOT TO BE TRUSTED"
+            : "NOT converged")
     << " after " << relaxations << " noise relaxations, " << solver_iterations
     << " solver iterations, " << FormatNumber("%.3g", wall_time_s * 1000.0)
     << " ms; " << message;

@@ -76,6 +76,10 @@ enum class FitTermination {
   kConverged,      // "converged": the convergence test was met
   kNoConvergence,  // "no_convergence": an iteration or relaxation limit
   kFailure,        // "failure": the solver failed (a diverging simulation...)
+  // "failed_check": the solver converged, but a check of the result against
+  // the data failed (flightid/identify/cross_check.h): the message names it.
+  // The estimates are kept, and `flightid fit` exits 1.
+  kFailedCheck,
 };
 std::string ToString(FitTermination termination);
 bool FromString(std::string_view name, FitTermination* termination);
@@ -142,6 +146,11 @@ struct FitSummary {
   std::vector<FileRecord> files;
   std::vector<std::string> notes;
   std::string version;
+  // When the fit was made (UTC, ISO 8601: "2026-12-17T09:44:17Z") and what
+  // made it ("flightid fit exp.yaml --out=DIR", a Python call): the
+  // pipeline sets the date, the caller the command line.
+  std::string date;
+  std::string command_line;
 
   bool converged() const { return termination == FitTermination::kConverged; }
   // Converged, and every free estimate identifiable.
@@ -150,6 +159,10 @@ struct FitSummary {
   Eigen::MatrixXd Correlation() const;
   // The model parameters at their estimates (free and bounds as declared).
   ParameterSet FittedParameters() const;
+  // `start` with each model parameter and time shift moved to its estimate
+  // (free, bounds and priors as in `start`): where a following fit starts.
+  // Only values change; the model stays as compiled.
+  ParameterSet MovedTo(const ParameterSet& start) const;
   // The estimate of a model parameter, or null.
   const EstimatedParameter* Find(const std::string& name) const;
 

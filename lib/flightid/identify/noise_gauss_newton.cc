@@ -38,12 +38,28 @@
 // better than the whole one, L is that of the restarted simulation; the
 // iteration leaves the phase at the first iterate where the whole record
 // fits at least as well, and ends on the plain likelihood.
+//
+// The choice (NoiseSchedule::kAuto, ScheduleOf). The relaxation converges in
+// a few passes from a start in the region where the whole-record simulation
+// is close to linear in theta along a Gauss-Newton step: each pass is then
+// Gauss-Newton on a nearly quadratic cost, and its result is the published
+// one of every bundled experiment. Far from the optimum the schedule pays
+// (the hard start of issue 20: 7 iterations against 33 in 5 relaxations).
+// kAuto therefore takes the first Gauss-Newton step (one simulation with Jets,
+// one with doubles) and looks at the ratio of the decrease of L it achieves
+// to the decrease it predicts: at least kNonlinear (or a start that has
+// converged already), and the step is declined, the problem left as it was
+// and the relaxation runs from the start values, exactly as with
+// kRelaxation; below it, the start is far (the full step of a drifting
+// simulation achieves little or increases L) and the schedule goes on, into
+// the start phase. The same test opens the start phase in kGaussNewton, so
+// the two schedules part where the restarts would begin. The price of a
+// near start is that first step, about one solver iteration.
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include "flightid/core/format.h"
 #include "flightid/identify/internal/output_error_core.h"
@@ -62,23 +78,6 @@ constexpr int kMaxRestartedIterations = 10;
 // L it predicts starts the restarted phase.
 constexpr double kNonlinear = 0.25;
 
-// f(0) .. f(n - 1) on up to `threads` threads.
-template <typename F>
-void ParallelFor(int n, int threads, const F& f) {
-  if (threads <= 1 || n <= 1) {
-    for (int i = 0; i < n; ++i) f(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i = next++; i < n; i = next++) f(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
-
 // The unknowns: shared theta, then each segment's local block.
 struct Point {
   std::vector<double> theta;
@@ -95,13 +94,14 @@ struct SegmentSums {
 
 class Iteration {
  public:
-  Iteration(OutputErrorProblem* problem, const OutputErrorOptions& options)
-      : costs_(problem->costs()),
-        layout_(problem->layout()),
+  Iteration(const OutputErrorProblem& problem,
+            const OutputErrorOptions& options)
+      : costs_(problem.costs()),
+        layout_(problem.layout()),
         k_(layout_.num_shared()),
-        ny_(problem->num_outputs()),
+        ny_(problem.num_outputs()),
         threads_(std::max(1, options.solver.num_threads)) {
-    const Experiment& e = problem->experiment();
+    const Experiment& e = problem.experiment();
     for (size_t s = 0; s < costs_.size(); ++s) {
       samples_ += e.segments[s].samples();
       int interval = 0;
@@ -113,9 +113,13 @@ class Iteration {
       restart_intervals_.push_back(interval);
       restartable_ = restartable_ || interval > 0;
     }
+    const int model_shared = static_cast<int>(layout_.shared().size());
     for (int i = 0; i < k_; ++i) {
+      // The model parameters, then the shifts (bounds, no priors).
       const Parameter& p =
-          layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]];
+          i < model_shared
+              ? layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]]
+              : layout_.shifts()[static_cast<size_t>(i - model_shared)];
       lower_.push_back(p.lower ? *p.lower
                                : -std::numeric_limits<double>::infinity());
       upper_.push_back(p.upper ? *p.upper
@@ -162,15 +166,22 @@ class Iteration {
     std::atomic<bool> ok{true};
     ParallelFor(static_cast<int>(costs_.size()), threads_, [&](int s) {
       SegmentSums& out = (*sums)[static_cast<size_t>(s)];
-      OutputNormalSums accumulate(*costs_[static_cast<size_t>(s)], &out.A,
-                                  &out.b, &out.c);
-      if (!costs_[static_cast<size_t>(s)]->SimulateRows(
-              u.theta.data(), u.local[static_cast<size_t>(s)].data(),
-              &accumulate, Interval(s, restarted))) {
+      const SegmentCost& cost = *costs_[static_cast<size_t>(s)];
+      // Per output, without the output weights (R changes at every iterate).
+      NormalSums accumulate(ny_, cost.num_unknowns(), cost.segment_samples(),
+                            true, cost.row_weights(false), &out.A, &out.b,
+                            &out.c);
+      const int interval = Interval(s, restarted);
+      if (!AccumulateRows(
+              ny_, cost.num_unknowns(), cost.num_residuals(),
+              [&](SampleRows* rows) {
+                return cost.SimulateRows(u.theta.data(),
+                                         u.local[static_cast<size_t>(s)].data(),
+                                         rows, interval);
+              },
+              &accumulate)) {
         ok = false;
-        return;
       }
-      accumulate.Flush();
     });
     if (!ok) return false;
     *c = Eigen::VectorXd::Zero(ny_);
@@ -397,7 +408,7 @@ class Iteration {
 RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
                                       const OutputErrorOptions& options) {
   RelaxationResult result;
-  const Iteration iteration(problem, options);
+  const Iteration iteration(*problem, options);
   const double N = iteration.samples();
   // Restarts are a shooting method: not with multiple shooting off.
   bool may_restart = iteration.restartable() &&
@@ -442,6 +453,13 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
         if (h == 0 && predicted > 0) full_step_ratio = (merit - m) / predicted;
       }
       if (!accepted) ++record.rejected_steps;
+    }
+    if (it == 0 && options.schedule == NoiseSchedule::kAuto &&
+        (last || full_step_ratio >= kNonlinear)) {
+      // kAuto: the whole-record simulation is near-linear along the first
+      // step (or the start has converged): the relaxation's region. Declined,
+      // the problem untouched.
+      return RelaxationResult();
     }
     if (accepted) {
       u = std::move(next);
@@ -522,6 +540,45 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
   }
   problem->SetNoiseVariance(result.noise_variance);
   return result;
+}
+
+NoiseSchedule ScheduleOf(const OutputErrorProblem& problem,
+                         const OutputErrorOptions& options,
+                         bool continuity) {
+  if (continuity || !options.estimate_noise ||
+      options.robust_loss != RobustLoss::kNone ||
+      options.schedule == NoiseSchedule::kRelaxation)
+    return NoiseSchedule::kRelaxation;
+  if (options.schedule == NoiseSchedule::kGaussNewton)
+    return NoiseSchedule::kGaussNewton;
+  const Iteration iteration(problem, options);
+  if (!iteration.restartable() ||
+      options.multiple_shooting == MultipleShootingMode::kNever)
+    return NoiseSchedule::kRelaxation;
+  return NoiseSchedule::kGaussNewton;
+}
+
+RelaxationResult IterateThetaAndNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options,
+                                      bool continuity) {
+  if (ScheduleOf(*problem, options, continuity) != NoiseSchedule::kGaussNewton)
+    return RelaxNoise(problem, options);
+  RelaxationResult gauss_newton = GaussNewtonWithNoise(problem, options);
+  if (gauss_newton.solver_iterations == 0) return RelaxNoise(problem, options);
+  if (gauss_newton.termination == FitTermination::kConverged)
+    return gauss_newton;
+  // The relaxation from the last iterate.
+  RelaxationResult relaxed = RelaxNoise(problem, options);
+  relaxed.message += " (relaxation after " +
+                     std::to_string(gauss_newton.solver_iterations) +
+                     " Gauss-Newton iterations with R re-estimated at each: " +
+                     gauss_newton.message + ")";
+  relaxed.solver_iterations += gauss_newton.solver_iterations;
+  relaxed.relaxations += gauss_newton.relaxations;
+  gauss_newton.history.insert(gauss_newton.history.end(),
+                              relaxed.history.begin(), relaxed.history.end());
+  relaxed.history = std::move(gauss_newton.history);
+  return relaxed;
 }
 
 }  // namespace flightid::internal

@@ -11,76 +11,31 @@
 
 namespace flightid {
 
-OutputErrorOptions::OutputErrorOptions() {
-  solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  // Gauss-Newton on the normal equations (the information matrix J^T W J), as
-  // in the classic output-error programs (Maine & Iliff 1986; SIDPAC oe.m);
-  // Ceres' Jacobi column scaling keeps them well conditioned.
-  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = 100;
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-12;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-}
-
 bool OutputErrorOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& s) {
     if (why) *why = s;
     return false;
   };
-  if (max_relaxations < 1) return fail("max_relaxations must be at least 1");
+  if (!RelaxationOptions::IsValid(why)) return false;
   if (robust_loss != RobustLoss::kNone && !estimate_noise) {
     return fail(
         "a robust loss reweights between noise relaxations: it needs the noise "
         "covariance estimated (fit: noise: estimate)");
   }
   if (robust_scale < 0) return fail("robust_scale must be positive");
-  if (!(convergence > 0 && convergence < 1))
-    return fail("convergence must be in (0, 1)");
   if (!(restart_interval_s >= 0) || !std::isfinite(restart_interval_s))
     return fail("restart_interval_s must be positive (0: no restarts)");
-  if (!estimate_noise &&
-      (noise_variance.size() == 0 || !(noise_variance.array() > 0).all())) {
-    return fail(
-        "a fixed noise covariance needs a positive variance for every fitted "
-        "output");
-  }
-  std::string solver_why;
-  if (!solver.IsValid(&solver_why))
-    return fail("solver options: " + solver_why);
   return true;
 }
 
 OutputErrorOptions OutputErrorOptions::From(const FitOptions& f,
                                             const Experiment& e) {
   OutputErrorOptions o;
-  o.solver.max_num_iterations = f.max_iterations;
-  o.convergence = f.convergence;
-  o.interpolation = f.interpolation;
-  o.estimate_noise = f.estimate_noise;
+  o.SetFrom(f, e);
   o.robust_loss = f.robust_loss;
   o.robust_scale = f.robust_scale;
   o.multiple_shooting = f.multiple_shooting;
   o.shooting_interval_s = f.shooting_interval_s;
-  if (!f.estimate_noise) {
-    o.noise_variance.resize(static_cast<Eigen::Index>(e.fit_outputs.size()));
-    for (size_t j = 0; j < e.fit_outputs.size(); ++j) {
-      const std::string& name =
-          e.model->definition()
-              .outputs[static_cast<size_t>(e.fit_outputs[j])]
-              .name;
-      const auto it = f.noise_variance.find(name);
-      if (it == f.noise_variance.end()) {
-        throw InputError(
-            e.spec.path, f.source_line, 0,
-            "fit: noise: gives no variance for output '" + name + "'");
-      }
-      o.noise_variance[static_cast<Eigen::Index>(j)] = it->second;
-    }
-  }
   return o;
 }
 
@@ -99,29 +54,8 @@ FitSummary EstimateOutputErrorCore(const Experiment& e,
     throw NumericalError(*diverged);
   }
   OutputErrorProblem problem(e, start, options, continuity);
-  RelaxationResult relaxation;
-  if (options.schedule == NoiseSchedule::kGaussNewton &&
-      continuity.pairs.empty() && options.estimate_noise &&
-      options.robust_loss == RobustLoss::kNone) {
-    relaxation = GaussNewtonWithNoise(&problem, options);
-    if (relaxation.termination != FitTermination::kConverged) {
-      // Relaxation from the last iterate.
-      RelaxationResult relaxed = RelaxNoise(&problem, options);
-      relaxed.message += " (relaxation after " +
-                         std::to_string(relaxation.solver_iterations) +
-                         " Gauss-Newton iterations with R re-estimated at "
-                         "each: " +
-                         relaxation.message + ")";
-      relaxed.solver_iterations += relaxation.solver_iterations;
-      relaxed.relaxations += relaxation.relaxations;
-      relaxation.history.insert(relaxation.history.end(),
-                                relaxed.history.begin(), relaxed.history.end());
-      relaxed.history = std::move(relaxation.history);
-      relaxation = std::move(relaxed);
-    }
-  } else {
-    relaxation = RelaxNoise(&problem, options);
-  }
+  const RelaxationResult relaxation =
+      IterateThetaAndNoise(&problem, options, !continuity.pairs.empty());
   // The FFTs of the colored-residual correction and the fit metrics share
   // their plans.
   const FftPlanScope fft_plans;
@@ -145,20 +79,10 @@ namespace {
 using internal::EstimateOutputErrorCore;
 using internal::MultipleShootingFit;
 
-// The start values moved to a fit's estimates of the model parameters (free,
-// bounds and priors as they were): plain output error again, from where
-// multiple shooting ended. Only values change; the model stays as compiled.
-ParameterSet StartingFrom(const ParameterSet& start, const FitSummary& fit) {
-  ParameterSet moved = start;
-  for (const auto& est : fit.estimates) {
-    if (est.kind == ParameterKind::kModel) moved.SetValue(est.name, est.value);
-  }
-  return moved;
-}
-
 // A multiple-shooting fit without uncertainty is a start for plain output
-// error: only its estimates are used (StartingFrom, WithUncertainty). Its time
-// histories and fit metrics over every piece go before the plain fit runs.
+// error: only its estimates are used (FitSummary::MovedTo, WithUncertainty).
+// Its time histories and fit metrics over every piece go before the plain fit
+// runs.
 void KeepEstimatesOnly(FitSummary* s) {
   FitSummary slim;
   slim.estimates = std::move(s->estimates);
@@ -174,17 +98,15 @@ FitSummary WithUncertainty(const Experiment& e,
                            const ParameterSet& start,
                            const OutputErrorOptions& options,
                            const FitSummary& ms) {
-  return MultipleShootingFit(e, StartingFrom(start, ms), options, true, &ms);
+  return MultipleShootingFit(e, ms.MovedTo(start), options, true, &ms);
 }
-
-}  // namespace
 
 // The choice between plain output error and multiple shooting
 // (OutputErrorOptions::multiple_shooting), decided by the simulation from the
 // start values and by the usability of the plain solution.
-FitSummary EstimateOutputError(const Experiment& e,
-                               const ParameterSet& start,
-                               const OutputErrorOptions& options) {
+FitSummary ChooseAndEstimate(const Experiment& e,
+                             const ParameterSet& start,
+                             const OutputErrorOptions& options) {
   using Mode = MultipleShootingMode;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("output-error options: " + why);
@@ -204,7 +126,7 @@ FitSummary EstimateOutputError(const Experiment& e,
     FitSummary ms = MultipleShootingFit(e, start, options, false, nullptr);
     if (!ms.converged()) return plain;
     KeepEstimatesOnly(&ms);
-    const ParameterSet retry = StartingFrom(start, ms);
+    const ParameterSet retry = ms.MovedTo(start);
     if (!internal::StartDivergence(e, retry, options.interpolation)) {
       FitSummary again = EstimateOutputErrorCore(e, retry, options, {});
       if (again.IsSolutionUsable()) {
@@ -234,7 +156,7 @@ FitSummary EstimateOutputError(const Experiment& e,
   }
   // Plain output error again, from the multiple-shooting estimates.
   KeepEstimatesOnly(&ms);
-  const ParameterSet retry = StartingFrom(start, ms);
+  const ParameterSet retry = ms.MovedTo(start);
   why = *diverged;
   if (!internal::StartDivergence(e, retry, options.interpolation)) {
     FitSummary s = EstimateOutputErrorCore(e, retry, options, {});
@@ -257,6 +179,21 @@ FitSummary EstimateOutputError(const Experiment& e,
                      "multiple-shooting fit. " +
                          why);
   return ms;
+}
+
+}  // namespace
+
+// The wall time of the fit is that of the whole path: the multiple-shooting
+// stages and every plain pass, not only the pass whose estimates are kept.
+FitSummary EstimateOutputError(const Experiment& e,
+                               const ParameterSet& start,
+                               const OutputErrorOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  FitSummary s = ChooseAndEstimate(e, start, options);
+  s.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return s;
 }
 
 FitSummary EstimateOutputError(const Experiment& e,

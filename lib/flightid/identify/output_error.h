@@ -37,37 +37,21 @@
 #include "flightid/core/fit_summary.h"
 #include "flightid/core/parameter_set.h"
 #include "flightid/identify/experiment.h"
+#include "flightid/identify/relaxation_options.h"
 
 namespace flightid {
 
 // How output error iterates on the parameters and the noise covariance R
 // (OutputErrorOptions::schedule).
 enum class NoiseSchedule {
+  kAuto,         // kGaussNewton from a far start, else kRelaxation
   kGaussNewton,  // one Gauss-Newton step per estimate of R
   kRelaxation,   // theta to convergence for each R, then R again
 };
 
-struct OutputErrorOptions {
-  // The solver of each relaxation pass; the constructor sets Gauss-Newton on
-  // the normal equations (Levenberg-Marquardt from an undamped start,
-  // DENSE_NORMAL_CHOLESKY; the per-segment blocks are eliminated by Schur
-  // complement when there are any), 100 iterations, tolerances 1e-12.
-  ceres::Solver::Options solver;
-  // Noise relaxations (R updates) at most.
-  int max_relaxations = 30;
-  // Relative change of det R between relaxations that ends them.
-  double convergence = 1e-6;
-  // Relax R (the maximum-likelihood estimate); or keep `noise_variance`.
-  bool estimate_noise = true;
-  // Per fitted output, when not estimated (SI^2).
-  Eigen::VectorXd noise_variance;
-  InputInterpolation interpolation = InputInterpolation::kLinear;
-  // |correlation| above which a pair of estimates is warned about.
-  double correlation_warning = 0.95;
-  // Lags of the residual autocorrelation used by the colored-residual
-  // correction of the standard errors (Morelli & Klein 1997); 0 turns the
-  // correction off (reported as NaN).
-  int colored_residual_lags = 200;
+// The solver, relaxation, noise and uncertainty settings are those of
+// RelaxationOptions (flightid/identify/relaxation_options.h).
+struct OutputErrorOptions : RelaxationOptions {
   // Robust estimation against outlying samples (spikes, dropouts): an
   // M-estimator by iteratively reweighted least squares. After each noise
   // relaxation every residual e = v / sigma_j gets the weight psi(e)/e of the
@@ -88,26 +72,25 @@ struct OutputErrorOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   double shooting_interval_s = 1.0;
   double continuity_weight = 1000.0;
-  // The iteration on theta and R. kGaussNewton (plain output error with R
-  // estimated and no robust loss; the others relax): one Gauss-Newton step
-  // per R, R = diag((1/N) sum v v^T) at every iterate, which minimizes the
-  // likelihood with R concentrated out, (N/2) ln det R(theta); the steps are
-  // halved until that decreases (Jategaonkar 2015, sec. 4.10-4.11). Converged
-  // when the step at an iterate predicts a relative change of det R below
-  // `convergence`. While the simulation over the whole record fits worse
-  // than one restarted from the measured states every restart_interval_s
-  // (0: never), the iterations fit the restarted simulation: a start far from
-  // the optimum lets a long simulation drift (a slow phugoid), which makes
-  // the outputs very nonlinear in theta, and the restarts keep every piece
-  // near the data, as the measured initial values of multiple shooting do
-  // (Bock & Plitt 1984). Where this stalls (no decrease after the halvings,
-  // or max_relaxations steps), kRelaxation continues from its last iterate:
-  // theta solved by Ceres for fixed R, then R re-estimated, until det R
-  // changes by less than `convergence`.
-  NoiseSchedule schedule = NoiseSchedule::kGaussNewton;
+  // The iteration on theta and R. kRelaxation: theta solved by Ceres for
+  // fixed R, then R = diag((1/N) sum v v^T), until det R changes by less than
+  // `convergence` (Iliff & Maine 1976). kGaussNewton (plain output error with
+  // R estimated and no robust loss; the others relax): one Gauss-Newton step
+  // per R, R re-estimated at every iterate, which minimizes the likelihood
+  // with R concentrated out, (N/2) ln det R(theta); the steps are halved
+  // until that decreases (Jategaonkar 2015, sec. 4.10-4.11). While the
+  // simulation over the whole record fits worse than one restarted from the
+  // measured states every restart_interval_s (0: never), the iterations fit
+  // the restarted simulation: a start far from the optimum lets a long
+  // simulation drift (a slow phugoid), which makes the outputs very
+  // nonlinear in theta, and the restarts keep every piece near the data, as
+  // the measured initial values of multiple shooting do (Bock & Plitt 1984).
+  // Where it stalls the relaxation continues from its last iterate. kAuto
+  // chooses between the two by the start values (noise_gauss_newton.cc,
+  // ScheduleOf, has the rule and its reasons).
+  NoiseSchedule schedule = NoiseSchedule::kAuto;
   double restart_interval_s = 2.0;
 
-  OutputErrorOptions();
   // The options an experiment's fit: block asks for; `experiment` gives the
   // fitted outputs for fit: noise: (InputError when one has no variance).
   static OutputErrorOptions From(const FitOptions& fit,

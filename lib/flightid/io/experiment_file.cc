@@ -27,7 +27,7 @@ class ExperimentReader : public YamlReader {
       Fail(root,
            "an experiment file is a YAML mapping (model:, data:, channels:, "
            "fit:)");
-    CheckKeys(root, {"model", "time", "data", "channels", "fit"},
+    CheckKeys(root, {"model", "time", "data", "channels", "fit", "parameters"},
               "the experiment file");
     ExperimentSpec e;
     e.path = path();
@@ -51,6 +51,7 @@ class ExperimentReader : public YamlReader {
         e.channels.push_back(Channel(kv.first, kv.second));
     }
     if (const YAML::Node fit = root["fit"]) e.fit = Fit(fit);
+    if (const YAML::Node p = root["parameters"]) e.parameters = Parameters(p);
     return e;
   }
 
@@ -67,9 +68,32 @@ class ExperimentReader : public YamlReader {
       Fail(item,
            "a data item is a file name or {name:, file:, window:, "
            "initial_state:}");
-    CheckKeys(item, {"name", "file", "window", "initial_state"}, "a data item");
-    if (!item["file"]) Fail(item, "a data item needs a file");
-    d.file = ResolvePath(path(), Scalar(item["file"], "file"));
+    CheckKeys(item,
+              {"name", "file", "files", "window", "initial_state", "topics",
+               "resample_hz"},
+              "a data item");
+    if (!item["file"] == !item["files"])
+      Fail(item,
+           "a data item needs a file (file: log.csv) or recordings to "
+           "concatenate (files: [a.csv, b.csv]), not both");
+    if (item["file"]) {
+      d.file = ResolvePath(path(), Scalar(item["file"], "file"));
+    } else {
+      const std::vector<std::string> files = StringList(item["files"], "files");
+      if (files.empty()) Fail(item["files"], "files: lists no file");
+      d.file = ResolvePath(path(), files.front());
+      for (size_t i = 1; i < files.size(); ++i)
+        d.more_files.push_back(ResolvePath(path(), files[i]));
+    }
+    if (const YAML::Node topics = item["topics"]) Topics(topics, &d);
+    if (const YAML::Node r = item["resample_hz"]) {
+      d.resample_hz = Number(r, "resample_hz");
+      if (!(d.resample_hz > 0)) Fail(r, "resample_hz must be positive (Hz)");
+      if (d.topics.empty())
+        Fail(r,
+             "resample_hz: in a data item puts the topics of a ULog on one "
+             "clock (topics:); for a CSV log use fit: resample_hz:");
+    }
     d.name = item["name"] ? Scalar(item["name"], "name")
                           : "segment" + std::to_string(index + 1);
     if (const YAML::Node w = item["window"]) {
@@ -117,8 +141,95 @@ class ExperimentReader : public YamlReader {
       c.unit_text = Scalar(value["unit"], "unit");
       c.to_si = ParseUnitAt(value["unit"], c.unit_text).to_si;
     }
-    if (value["shift"]) c.shift = Number(value["shift"], "shift");
+    if (const YAML::Node shift = value["shift"]) Shift(shift, &c);
     return c;
+  }
+
+  // shift: seconds, or `estimate`, or {start: s, bounds: [lo, hi]} (an
+  // estimated shift).
+  void Shift(const YAML::Node& shift, ChannelSpec* c) const {
+    if (shift.IsScalar() && shift.Scalar() == "estimate") {
+      c->estimate_shift = true;
+    } else if (shift.IsMap()) {
+      CheckKeys(shift, {"start", "bounds"}, "shift of " + c->model_name);
+      c->estimate_shift = true;
+      if (shift["start"]) c->shift = Number(shift["start"], "shift start");
+      if (const YAML::Node b = shift["bounds"]) {
+        if (!b.IsSequence() || b.size() != 2)
+          Fail(b, "shift bounds are [lower, upper] in seconds");
+        c->shift_lower = Number(b[0], "lower shift bound");
+        c->shift_upper = Number(b[1], "upper shift bound");
+        if (!(c->shift_lower < c->shift_upper))
+          Fail(b, "the lower shift bound must be below the upper one");
+      }
+      if (!(c->shift >= c->shift_lower && c->shift <= c->shift_upper))
+        Fail(shift, "the shift start is outside its bounds");
+    } else {
+      c->shift = Number(shift, "shift (s, or 'estimate')");
+    }
+  }
+
+  // topics: {topic: [field, ...] | all, "topic@1": [...]}
+  void Topics(const YAML::Node& topics, DataSpec* d) const {
+    if (!topics.IsMap() || topics.size() == 0)
+      Fail(topics,
+           "topics must map ULog topics to their fields, e.g. topics: "
+           "{vehicle_attitude: [phi, theta, psi], sensor_combined: "
+           "[gyro_rad[0]]} (or a topic to 'all')");
+    for (const auto& kv : topics) {
+      const std::string topic = Scalar(kv.first, "topic");
+      std::vector<std::string> fields;
+      if (kv.second.IsScalar() && kv.second.Scalar() == "all") {
+        // every field of the topic
+      } else {
+        if (!kv.second.IsSequence() || kv.second.size() == 0)
+          Fail(kv.second, "topic " + topic +
+                              ": list its fields ([q[0], q[1]]) or write all");
+        fields = StringList(kv.second, "fields of " + topic);
+      }
+      d->topics.emplace_back(topic, std::move(fields));
+    }
+  }
+
+  // parameters: {name: value | {value:, free:, bounds:}}: changes to the
+  // model's parameters for this experiment.
+  std::vector<ParameterOverride> Parameters(const YAML::Node& node) const {
+    if (!node.IsMap())
+      Fail(node,
+           "parameters must map model parameters to a value or {value:, "
+           "free:, bounds:}");
+    std::vector<ParameterOverride> out;
+    for (const auto& kv : node) {
+      ParameterOverride o;
+      o.name = Scalar(kv.first, "parameter name");
+      o.line = kv.first.Mark().line + 1;
+      const YAML::Node v = kv.second;
+      if (v.IsScalar()) {
+        o.value = Number(v, "value of " + o.name);
+      } else if (v.IsMap()) {
+        CheckKeys(v, {"value", "free", "bounds"}, "parameter " + o.name);
+        if (v["value"]) o.value = Number(v["value"], "value of " + o.name);
+        if (const YAML::Node f = v["free"]) {
+          const std::string text = Scalar(f, "free");
+          if (text != "true" && text != "false")
+            Fail(f, "free must be true or false");
+          o.free = text == "true";
+        }
+        if (const YAML::Node b = v["bounds"]) {
+          if (!b.IsSequence() || b.size() != 2)
+            Fail(b, "bounds are [lower, upper] (SI)");
+          o.lower = Number(b[0], "lower bound");
+          o.upper = Number(b[1], "upper bound");
+          if (!(*o.lower < *o.upper))
+            Fail(b, "the lower bound must be below the upper one");
+        }
+      } else {
+        Fail(v,
+             "parameter " + o.name + ": a value or {value:, free:, bounds:}");
+      }
+      out.push_back(std::move(o));
+    }
+    return out;
   }
 
   // An enumerated option: its name must be one of the enum's.
@@ -138,7 +249,11 @@ class ExperimentReader : public YamlReader {
               {"method", "outputs", "initial_state", "noise", "biases",
                "interpolation", "max_iterations", "convergence", "resample_hz",
                "start_values", "robust_loss", "robust_scale", "f_in", "f_out",
-               "multiple_shooting", "shooting_interval"},
+               "multiple_shooting", "shooting_interval", "cross_check",
+               // frequency-domain analysis
+               "band", "frequency_spacing",
+               // filter error
+               "process_noise", "process_noise_fixed"},
               "fit");
     Enum(fit, "method", &f.method);
     for (const char* key : {"f_in", "f_out"}) {
@@ -210,9 +325,80 @@ class ExperimentReader : public YamlReader {
         Fail(fit["shooting_interval"],
              "shooting_interval must be positive (s)");
     }
+    if (const YAML::Node n = fit["cross_check"]) {
+      if (!n.IsScalar() || !YAML::convert<bool>::decode(n, f.cross_check))
+        Fail(n, "cross_check must be true or false");
+    }
+    // Frequency-domain analysis: the band in Hz and the spacing of the
+    // analysis frequencies (flightid/core/fit_options.h).
+    if (const YAML::Node b = fit["band"]) {
+      if (!b.IsSequence() || b.size() != 2)
+        Fail(b, "band must be [f0, f1] in Hz");
+      f.band_min_hz = Number(b[0], "band f0");
+      f.band_max_hz = Number(b[1], "band f1");
+      if (!(f.band_min_hz >= 0)) Fail(b[0], "band f0 must be >= 0 Hz");
+      if (!(f.band_max_hz > f.band_min_hz))
+        Fail(b[1], "band f1 must be above f0 (Hz)");
+    }
+    if (const YAML::Node d = fit["frequency_spacing"]) {
+      f.frequency_spacing_hz = Number(d, "frequency_spacing");
+      if (!(f.frequency_spacing_hz >= 0))
+        Fail(d,
+             "frequency_spacing must be positive (Hz; 0 = the record "
+             "resolution)");
+    }
+    if (IsFrequencyDomain(f.method) && !f.has_band())
+      Fail(fit["method"], "method " + ToString(f.method) +
+                              " needs the frequency band: band: [f0, f1] (Hz)");
+    ProcessNoise(fit, &f);
     std::string why;
     if (!f.IsValid(&why)) Fail(fit, why);
     return f;
+  }
+
+  // Filter error: `process_noise: [q, alpha]` (the states, default starts) or
+  // `process_noise: {q: 0.01, alpha: 0.001}` (start values, (state
+  // unit)/sqrt(s)); `process_noise_fixed: true` keeps them. The names are
+  // checked against the model's states when the experiment is fitted.
+  void ProcessNoise(const YAML::Node& fit, FitOptions* f) const {
+    const YAML::Node n = fit["process_noise"];
+    if (n) {
+      f->process_noise_line = n.Mark().line + 1;
+      if (n.IsSequence()) {
+        f->process_noise = StringList(n, "process_noise");
+      } else if (n.IsMap()) {
+        for (const auto& kv : n) {
+          const std::string name = kv.first.as<std::string>();
+          const double v = Number(kv.second, "process noise");
+          if (!(v >= 0))
+            Fail(kv.second,
+                 "a process-noise value is >= 0 ((state unit)/sqrt(s))");
+          f->process_noise.push_back(name);
+          f->process_noise_start[name] = v;
+        }
+      } else {
+        Fail(n,
+             "process_noise must be a list of states or {state: start "
+             "value, ...}");
+      }
+      for (size_t a = 0; a < f->process_noise.size(); ++a) {
+        for (size_t b = a + 1; b < f->process_noise.size(); ++b) {
+          if (f->process_noise[a] == f->process_noise[b])
+            Fail(n, "process_noise names '" + f->process_noise[a] + "' twice");
+        }
+      }
+    }
+    if (const YAML::Node fixed = fit["process_noise_fixed"]) {
+      const std::string text = Scalar(fixed, "process_noise_fixed");
+      if (text != "true" && text != "false")
+        Fail(fixed, "process_noise_fixed must be true or false");
+      f->process_noise_fixed = text == "true";
+    }
+    if ((n || fit["process_noise_fixed"]) &&
+        f->method != FitMethod::kFilterError)
+      Fail(n ? n : fit["process_noise_fixed"],
+           "process_noise is an option of method filter_error (method: "
+           "filter_error)");
   }
 };
 

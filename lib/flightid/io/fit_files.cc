@@ -1,5 +1,6 @@
 #include "flightid/io/fit_files.h"
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -8,7 +9,9 @@
 
 #include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/core/json_writer.h"
+#include "flightid/core/output_set.h"
 #include "flightid/io/flight_log.h"
 
 namespace flightid::io {
@@ -25,12 +28,25 @@ std::string PathRelativeTo(const std::string& path, const std::string& folder) {
   return relative.empty() ? p.string() : relative.string();
 }
 
-std::string ResolveInFolder(const std::string& path,
-                            const std::string& folder) {
-  if (path.empty() || fs::path(path).is_absolute()) return path;
-  return (fs::path(folder.empty() ? "." : folder) / path)
+std::string AbsoluteFolder(const std::string& folder) {
+  std::error_code ec;
+  return fs::absolute(folder.empty() ? "." : folder, ec)
       .lexically_normal()
       .string();
+}
+
+std::string ResolveInFolder(const std::string& path,
+                            const std::string& folder,
+                            const std::string& written_in) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  // Absolute, so what a report prints names the file from anywhere.
+  std::error_code ec;
+  const std::string here =
+      (fs::path(AbsoluteFolder(folder)) / path).lexically_normal().string();
+  if (written_in.empty() || fs::exists(here, ec)) return here;
+  const std::string there =
+      (fs::path(written_in) / path).lexically_normal().string();
+  return fs::exists(there, ec) ? there : here;
 }
 
 namespace {
@@ -96,7 +112,20 @@ void WriteOptions(JsonWriter& j, const FitOptions& o) {
       .Field("f_in", o.f_in)
       .Field("f_out", o.f_out)
       .Field("multiple_shooting", ToString(o.multiple_shooting))
-      .Field("shooting_interval_s", o.shooting_interval_s);
+      .Field("shooting_interval_s", o.shooting_interval_s)
+      .Field("cross_check", o.cross_check);
+  // Frequency-domain analysis.
+  j.Field("band_min_hz", o.band_min_hz)
+      .Field("band_max_hz", o.band_max_hz)
+      .Field("frequency_spacing_hz", o.frequency_spacing_hz);
+  // Filter error.
+  j.Key("process_noise").BeginArray();
+  for (const auto& s : o.process_noise) j.String(s);
+  j.EndArray();
+  j.Key("process_noise_start").BeginObject();
+  for (const auto& [name, v] : o.process_noise_start) j.Field(name, v);
+  j.EndObject();
+  j.Field("process_noise_fixed", o.process_noise_fixed);
   j.EndObject();
 }
 
@@ -156,11 +185,31 @@ FitOptions ReadOptions(const YAML::Node& n) {
   o.f_out = D(n["f_out"]);
   o.multiple_shooting = Enum(n["multiple_shooting"], o.multiple_shooting);
   o.shooting_interval_s = D(n["shooting_interval_s"]);
+  if (n["cross_check"]) o.cross_check = n["cross_check"].as<bool>();
+  // Frequency-domain analysis (absent in fits of earlier versions: none).
+  for (auto [key, value] :
+       {std::pair{"band_min_hz", &o.band_min_hz},
+        std::pair{"band_max_hz", &o.band_max_hz},
+        std::pair{"frequency_spacing_hz", &o.frequency_spacing_hz}}) {
+    if (n[key]) *value = D(n[key]);
+  }
+  // Filter error (absent from the fits of other methods' versions).
+  if (n["process_noise"]) o.process_noise = Strings(n["process_noise"]);
+  for (const auto& kv : n["process_noise_start"])
+    o.process_noise_start[kv.first.as<std::string>()] = D(kv.second);
+  if (n["process_noise_fixed"])
+    o.process_noise_fixed = n["process_noise_fixed"].as<bool>();
   return o;
 }
 
 FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   FitSummary s;
+  // The folder's files are named relative to it; a folder moved away from
+  // them finds them where the fit wrote it ("written_in").
+  const std::string written_in = S(root["written_in"]);
+  auto resolve = [&](const YAML::Node& n) {
+    return ResolveInFolder(S(n), folder, written_in);
+  };
   const std::string format = S(root["format"]);
   if (format != kFormat) {
     throw InputError(folder + "/fit.json", 0, 0,
@@ -169,6 +218,8 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
                          "'): run the fit again");
   }
   s.version = S(root["version"]);
+  s.date = S(root["date"]);  // "" in the fit.json of earlier versions
+  s.command_line = S(root["command_line"]);
   s.model_name = S(root["model"]);
   s.method = Enum(root["method"], s.method);
   s.termination = Enum(root["termination"], s.termination);
@@ -265,7 +316,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   for (const auto& seg : root["segments"]) {
     SegmentTimeHistory t;
     t.name = S(seg["name"]);
-    t.file = ResolveInFolder(S(seg["file"]), folder);
+    t.file = resolve(seg["file"]);
     t.dt = D(seg["dt_s"]);
     std::vector<double> x0;
     for (const auto& v : seg["initial_state"]) x0.push_back(D(v));
@@ -277,8 +328,8 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   s.warnings = Strings(root["warnings"]);
   // The experiment as used.
   ExperimentSpec& x = s.experiment;
-  x.path = ResolveInFolder(S(root["experiment"]), folder);
-  x.model_file = ResolveInFolder(S(root["model_file"]), folder);
+  x.path = resolve(root["experiment"]);
+  x.model_file = resolve(root["model_file"]);
   x.time_column = S(root["time_column"]);
   for (const auto& c : root["channels"]) {
     ChannelSpec ch;
@@ -288,12 +339,13 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
     ch.unit_text = S(c["unit"]) == "SI" ? "" : S(c["unit"]);
     ch.to_si = c["to_si"] ? D(c["to_si"]) : 1.0;
     ch.shift = D(c["shift_s"]);
+    ch.estimate_shift = c["shift_estimated"] && c["shift_estimated"].as<bool>();
     x.channels.push_back(ch);
   }
   for (const auto& d : root["data"]) {
     DataSpec item;
     item.name = S(d["name"]);
-    item.file = ResolveInFolder(S(d["file"]), folder);
+    item.file = resolve(d["file"]);
     if (d["window"] && d["window"].IsSequence() && d["window"].size() == 2) {
       item.window_begin = D(d["window"][0]);
       item.window_end = D(d["window"][1]);
@@ -304,8 +356,7 @@ FitSummary ParseFitJson(const YAML::Node& root, const std::string& folder) {
   }
   x.fit = ReadOptions(root["options"]);
   for (const auto& f : root["files"]) {
-    s.files.push_back(
-        {S(f["role"]), ResolveInFolder(S(f["path"]), folder), S(f["sha256"])});
+    s.files.push_back({S(f["role"]), resolve(f["path"]), S(f["sha256"])});
   }
   return s;
 }
@@ -342,6 +393,9 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
   j.BeginObject();
   j.Field("format", kFormat)
       .Field("version", s.version)
+      .Field("date", s.date)
+      .Field("command_line", s.command_line)
+      .Field("written_in", AbsoluteFolder(folder))
       .Field("experiment", rel(s.experiment.path))
       .Field("model_file", rel(s.experiment.model_file))
       .Field("model", s.model_name)
@@ -427,8 +481,11 @@ std::string FitJson(const FitSummary& s, const std::string& folder) {
         .Field("expression", c.expression)
         .Field("unit", c.unit_text.empty() ? std::string("SI") : c.unit_text)
         .Field("to_si", c.to_si)
-        .Field("shift_s", c.shift)
-        .EndObject();
+        .Field("shift_s", c.shift);
+    // An estimated shift: shift_s is its start, the estimate is with the
+    // other estimates (kind "shift").
+    if (c.estimate_shift) j.Field("shift_estimated", true);
+    j.EndObject();
   }
   j.EndArray();
   j.Key("data").BeginArray();
@@ -512,7 +569,12 @@ FitSummary ReadFitJson(const std::string& folder) {
   const std::string path = folder + "/fit.json";
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
-    return ParseFitJson(root, folder);
+    FitSummary fit = ParseFitJson(root, folder);
+    // The files the fit was made from are inputs of whatever is made from
+    // it: no output of validate, predict, report, batch, simulate
+    // --parameters, ... may replace them (flightid/core/inputs_read.h).
+    for (const auto& f : fit.files) NoteInputRead(f.path);
+    return fit;
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1,
                      "malformed fit result: " + e.msg);
@@ -520,6 +582,12 @@ FitSummary ReadFitJson(const std::string& folder) {
 }
 
 FitSummary ReadFitFolder(const std::string& folder) {
+  // A folder with the record of its set (flightid/core/output_set.h) must
+  // match it: no file missing or of another size (a folder of a flightid
+  // that wrote no record is read as it is).
+  struct stat st;
+  if (::stat((folder + "/" + kOutputSetRecordName).c_str(), &st) == 0)
+    OpenOutputFolder(folder, {"fit.json", "timehistories.csv"});
   FitSummary s = ReadFitJson(folder);
   const std::string path = folder + "/timehistories.csv";
   const FlightLog th = ReadFlightLog(path);
@@ -583,7 +651,8 @@ std::optional<ValidationRequest> ReadValidationRequest(
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
     ValidationRequest r;
-    r.reference = ResolveInFolder(S(root["reference"]), folder);
+    r.reference =
+        ResolveInFolder(S(root["reference"]), folder, S(root["written_in"]));
     r.sigma_limit = D(root["sigma_limit"]);
     return r;
   } catch (const YAML::Exception& e) {
@@ -597,7 +666,8 @@ std::optional<std::string> ReadPredictionRequest(const std::string& folder) {
   if (!fs::exists(path)) return std::nullopt;
   const YAML::Node root = LoadJsonFile(path, folder);
   try {
-    return ResolveInFolder(S(root["experiment"]), folder);
+    return ResolveInFolder(S(root["experiment"]), folder,
+                           S(root["written_in"]));
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, e.mark.column + 1,
                      "malformed prediction result: " + e.msg);
@@ -610,6 +680,7 @@ std::string PredictionJson(const std::string& experiment,
                            const std::string& folder) {
   JsonWriter j;
   j.BeginObject()
+      .Field("written_in", AbsoluteFolder(folder))
       .Field("experiment", PathRelativeTo(experiment, folder))
       .Field("parameters_from", ".");
   j.Key("parameters_not_given").BeginArray();

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "flightid/core/csv_writer.h"
@@ -12,14 +13,16 @@
 #include "flightid/core/format.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/io/fit_files.h"
+#include "flightid/io/input_file.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
 
 namespace flightid {
 
 std::vector<BatchRow> ReadManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, 0, "cannot read the manifest");
+  // Through io/ (a regular file within the YAML size limit, noted as read).
+  std::istringstream in(
+      io::ReadTextFile(path, "manifest", io::ReadLimits::FromEnvironment()));
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   std::string line;
   std::vector<BatchRow> rows;
@@ -59,11 +62,9 @@ int BatchSummary::failed() const {
   return n;
 }
 
-namespace {
-
 // One row: the fit of its experiment into its folder, as `flightid fit
 // --quiet` would make it.
-BatchRowResult FitRow(const BatchRow& row) {
+BatchRowResult FitBatchRow(const BatchRow& row) {
   BatchRowResult result;
   result.row = row;
   if (std::filesystem::exists(row.out + "/fit.json")) {
@@ -73,12 +74,16 @@ BatchRowResult FitRow(const BatchRow& row) {
   }
   try {
     const Experiment e = LoadExperiment(row.experiment);
+    const std::unique_ptr<OutputFolder> folder =
+        OpenFitFolder(row.out, "batch", "");
     FitPipelineOptions options;
     options.fit = e.spec.fit;
     options.threads = 1;
-    FittedModel fitted =
-        FittedModelOf(FitExperiment(e, options), e.model, row.out);
-    WriteFitFolder(fitted, false);
+    FitSummary summary = FitExperiment(e, options);
+    summary.command_line = "batch row: " + row.experiment + " (manifest line " +
+                           std::to_string(row.line) + ")";
+    FittedModel fitted = FittedModelOf(std::move(summary), e.model, row.out);
+    WriteFitFolder(fitted, false, folder.get());
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;
   } catch (const InputError& e) {
@@ -91,9 +96,12 @@ BatchRowResult FitRow(const BatchRow& row) {
   return result;
 }
 
+namespace {
+
 // The table and the long form of the fits that left a fit.json.
 void Summarize(BatchSummary* summary) {
-  std::vector<std::string> names, units;  // free model parameters, in order
+  // The free model parameters and estimated time shifts, in order.
+  std::vector<std::string> names, units;
   std::vector<FitSummary> fits(summary->rows.size());
   std::vector<bool> read(summary->rows.size(), false);
   CsvWriter csv;
@@ -123,7 +131,9 @@ void Summarize(BatchSummary* summary) {
           .Number(e.free ? e.standard_error : 0.0, "%.6g")
           .Number(e.free ? e.corrected_standard_error : 0.0, "%.6g")
           .EndRow();
-      if (e.kind != ParameterKind::kModel || !e.free ||
+      if ((e.kind != ParameterKind::kModel &&
+           e.kind != ParameterKind::kShift) ||
+          !e.free ||
           std::find(names.begin(), names.end(), e.name) != names.end())
         continue;
       names.push_back(e.name);
@@ -143,7 +153,12 @@ void Summarize(BatchSummary* summary) {
         fits[i].converged() ? "yes" : "NO"};
     for (const auto& name : names) {
       std::string cell = "-";
-      const EstimatedParameter* e = fits[i].Find(name);
+      const EstimatedParameter* e = nullptr;
+      for (const auto& est : fits[i].estimates) {
+        if (est.name == name && (est.kind == ParameterKind::kModel ||
+                                 est.kind == ParameterKind::kShift))
+          e = &est;
+      }
       if (e && e->free)
         cell = FormatNumber("%.5g", e->value) + " (" +
                FormatNumber("%.2g", e->standard_error) + ")";
@@ -157,7 +172,8 @@ void Summarize(BatchSummary* summary) {
       width[c] = std::max(width[c], line[c].size());
   }
   std::string text =
-      "\nestimates (standard error) of the free model parameters:\n";
+      "\nestimates (standard error) of the free model parameters and "
+      "time shifts:\n";
   for (const auto& line : table) {
     for (size_t c = 0; c < line.size(); ++c) {
       const std::string pad(width[c] - line[c].size(), ' ');
@@ -191,7 +207,7 @@ BatchSummary RunBatch(
   std::mutex lock;
   auto worker = [&] {
     for (size_t i = next++; i < rows.size(); i = next++) {
-      summary.rows[i] = FitRow(rows[i]);
+      summary.rows[i] = FitBatchRow(rows[i]);
       const std::lock_guard<std::mutex> guard(lock);
       ++done;
       if (progress) progress(done, rows.size(), rows[i]);
@@ -201,6 +217,13 @@ BatchSummary RunBatch(
   for (int t = 0; t < std::min<int>(jobs, static_cast<int>(rows.size())); ++t)
     threads.emplace_back(worker);
   for (auto& t : threads) t.join();
+  Summarize(&summary);
+  return summary;
+}
+
+BatchSummary SummarizeBatch(std::vector<BatchRowResult> rows) {
+  BatchSummary summary;
+  summary.rows = std::move(rows);
   Summarize(&summary);
   return summary;
 }

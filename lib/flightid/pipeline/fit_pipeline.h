@@ -8,6 +8,8 @@
 //   method output_error          output error from the model file's values,
 //                                or (start_values: equation_error) from an
 //                                equation-error fit's estimates
+//   method filter_error          filter error (process noise estimated), from
+//                                the same start values
 //
 // The result is one FitSummary whatever the path, with the data, the
 // experiment as used and the input files with their SHA-256 attached: what
@@ -38,8 +40,13 @@ struct FitPipelineOptions {
 FitSummary FitExperiment(const Experiment& experiment,
                          const FitPipelineOptions& options);
 
-// The data, experiment, model name, input files (with SHA-256) and version of
-// a summary, from the experiment it was fitted to.
+// The data, experiment, model name, input files (with SHA-256), version and
+// date (now, UTC) of a summary, from the experiment it was fitted to.
 void AttachProvenance(const Experiment& experiment, FitSummary* summary);
+
+// A segment's data as a fit records them (name, file, dt, time, inputs,
+// measured outputs, the initial state it starts from), without the model's
+// outputs.
+SegmentTimeHistory TimeHistoryOf(const Segment& segment);
 
 }  // namespace flightid

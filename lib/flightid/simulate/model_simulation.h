@@ -8,6 +8,11 @@
 // the start of a step, (u_k+u_k+1)/2 at the two midpoints and u_k+1 at the end;
 // with zero-order hold u_k throughout. Outputs at sample k are computed from
 // the state at sample k.
+//
+// The input history is anything with rows() and inputs(k, i) of a type
+// `Scalar` (an Eigen matrix of doubles; or a view whose samples are Jets, as
+// for inputs with an estimated time shift, flightid/identify/channel_shift.h,
+// whose sensitivity then flows through the simulation).
 #pragma once
 
 #include <ceres/jet.h>
@@ -26,8 +31,9 @@ namespace flightid {
 
 // The default restart of SimulateModel: none. A restart functor is called as
 // restart(k, x) at the start of every sample k >= 1 with the state x there; it
-// may overwrite components of x (flightid/identify/output_error.h restarts
-// the simulation from measured states in its start phase).
+// may overwrite components of x (output error restarts the simulation from
+// the measured states in the start phase of its Gauss-Newton schedule,
+// flightid/identify/noise_gauss_newton.cc).
 struct NoRestart {
   template <typename T>
   void operator()(Eigen::Index, T*) const {}
@@ -35,10 +41,47 @@ struct NoRestart {
 
 namespace internal {
 
+// The stages k2, k3, k4 of the Runge-Kutta step from sample k at state x,
+// given k1 = f(x, u_k), on a bound workspace; the step is then
+// x += dt/6 (k1 + 2 (k2 + k3) + k4) (RungeKuttaUpdate). `tmp` holds n and `u`
+// m scalars of scratch (of the inputs' scalar). The filter-error method's
+// prediction (flightid/identify/filter_error.h) takes the same step.
+template <typename T, typename Inputs, typename U>
+[[gnu::always_inline]] inline void RungeKuttaStages(const CompiledModel& model,
+                                                    const Inputs& inputs,
+                                                    Eigen::Index k,
+                                                    double dt,
+                                                    bool linear,
+                                                    T* w,
+                                                    const T* x,
+                                                    const T* k1,
+                                                    T* k2,
+                                                    T* k3,
+                                                    T* k4,
+                                                    T* tmp,
+                                                    U* u) {
+  const int n = model.num_states(), m = model.num_inputs();
+  const double half_dt = 0.5 * dt;
+  for (int i = 0; i < m; ++i)
+    u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
+  for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k1[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k2);
+  for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k2[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k3);
+  if (linear) {
+    for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
+  }
+  for (int i = 0; i < n; ++i) Axpy(x[i], dt, k3[i], &tmp[i]);
+  model.BoundDerivatives(tmp, u, w, k4);
+}
+
 // Runge-Kutta over the tape: four model evaluations per step.
-template <typename T, typename Sink, typename Restart = NoRestart>
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
 int SimulateRungeKutta(const CompiledModel& model,
-                       const Eigen::MatrixXd& inputs,
+                       const Inputs& inputs,
                        double dt,
                        InputInterpolation interpolation,
                        const std::vector<int>& outputs,
@@ -53,9 +96,9 @@ int SimulateRungeKutta(const CompiledModel& model,
   const Eigen::Index samples = inputs.rows();
   std::vector<T> x(x0, x0 + n), k1(n), k2(n), k3(n), k4(n), tmp(n),
       all_outputs(static_cast<size_t>(model.num_outputs())), yk(ny);
-  std::vector<double> u(static_cast<size_t>(m));
+  std::vector<typename Inputs::Scalar> u(static_cast<size_t>(m));
   const bool linear = interpolation == InputInterpolation::kLinear;
-  const double half_dt = 0.5 * dt, sixth_dt = dt / 6.0;
+  const double sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
     if (k > 0) restart(k, x.data());
     for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
@@ -71,17 +114,8 @@ int SimulateRungeKutta(const CompiledModel& model,
     if (k + 1 == samples) break;
     // k1 at (x, u_k): the output pass above already evaluated the derivatives.
     model.ReadDerivatives(w, k1.data());
-    for (int i = 0; i < m; ++i)
-      u[i] = linear ? 0.5 * (inputs(k, i) + inputs(k + 1, i)) : inputs(k, i);
-    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k1[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k2.data());
-    for (int i = 0; i < n; ++i) Axpy(x[i], half_dt, k2[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k3.data());
-    if (linear) {
-      for (int i = 0; i < m; ++i) u[i] = inputs(k + 1, i);
-    }
-    for (int i = 0; i < n; ++i) Axpy(x[i], dt, k3[i], &tmp[i]);
-    model.BoundDerivatives(tmp.data(), u.data(), w, k4.data());
+    RungeKuttaStages(model, inputs, k, dt, linear, w, x.data(), k1.data(),
+                     k2.data(), k3.data(), k4.data(), tmp.data(), u.data());
     for (int i = 0; i < n; ++i) {
       RungeKuttaUpdate(sixth_dt, k1[i], k2[i], k3[i], k4[i], &x[i]);
       if (!isfinite(x[i])) {
@@ -100,30 +134,41 @@ int SimulateRungeKutta(const CompiledModel& model,
 // is linear in (x, w0, wm, w1), w = B u + c:
 //   x+ = Phi x + G0 w0 + Gm wm + G1 w1,
 // with Phi = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and G0, Gm, G1 its input
-// weights. The matrices are formed once (exactly, from the tape's affine
-// decomposition) and each step costs two small matrix-vector products.
-template <typename T, typename Sink, typename Restart = NoRestart>
-int SimulateAffine(const CompiledModel& model,
-                   const Eigen::MatrixXd& inputs,
-                   double dt,
-                   InputInterpolation interpolation,
-                   const std::vector<int>& outputs,
-                   T* w,
-                   const T* x0,
-                   Sink&& sink,
-                   T* final_state,
-                   Restart&& restart = Restart()) {
-  using std::isfinite;
+// weights; with linear interpolation (w_m the mean of the ends)
+//   x+ = Phi x + P u_k + Q u_k+1 + g,   P = (G0 + Gm/2) B, Q = (Gm/2 + G1) B,
+// under zero-order hold P = (G0 + Gm + G1) B, Q = 0; g = (G0 + Gm + G1) c.
+// The matrices are formed once per parameter set (exactly, from the tape's
+// affine decomposition) by AffineTransitionOf; the simulation below and the
+// filter-error method's prediction (flightid/identify/filter_error.h) step
+// with the same matrices.
+template <typename T>
+struct AffineTransition {
   using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  Matrix A, B, C, D;  // x' = A x + B u + c, y = C x + D u + e (the outputs
+  Vector c, e;        // asked for)
+  Matrix Phi, P, Q;   // x+ = Phi x + P u_k + Q u_k+1 + g
+  Vector g;
+};
+
+// The transition of a bound affine model (BindParameters on `w`) at step dt,
+// for the model outputs `outputs`.
+template <typename T>
+AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
+                                       const T* w,
+                                       double dt,
+                                       InputInterpolation interpolation,
+                                       const std::vector<int>& outputs) {
+  using Matrix = typename AffineTransition<T>::Matrix;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
-  const Eigen::Index samples = inputs.rows();
+  AffineTransition<T> t;
+  Matrix &A = t.A, &B = t.B, &C = t.C, &D = t.D;
   // The affine decomposition BindParameters formed.
   const T* K = model.AffineCoefficients(w);
   const int stride = 1 + n + m;
-  Matrix A(n, n), B(n, m), C(ny, n), D(ny, m);
-  Vector c(n), e(ny);
+  A.resize(n, n), B.resize(n, m), C.resize(ny, n), D.resize(ny, m);
+  t.c.resize(n), t.e.resize(ny);
   auto fill = [&](const T* row, T* constant, auto&& state, auto&& input) {
     *constant = row[0];
     for (int i = 0; i < n; ++i) state(i) = row[1 + i];
@@ -131,12 +176,12 @@ int SimulateAffine(const CompiledModel& model,
   };
   for (int r = 0; r < n; ++r) {
     fill(
-        K + r * stride, &c[r], [&](int i) -> T& { return A(r, i); },
+        K + r * stride, &t.c[r], [&](int i) -> T& { return A(r, i); },
         [&](int i) -> T& { return B(r, i); });
   }
   for (int j = 0; j < ny; ++j) {
     fill(
-        K + (n + outputs[static_cast<size_t>(j)]) * stride, &e[j],
+        K + (n + outputs[static_cast<size_t>(j)]) * stride, &t.e[j],
         [&](int i) -> T& { return C(j, i); },
         [&](int i) -> T& { return D(j, i); });
   }
@@ -154,17 +199,43 @@ int SimulateAffine(const CompiledModel& model,
     return x_in + sixth * (k1 + T(2.0) * (k2 + k3) + k4);
   };
   const Matrix I = Matrix::Identity(n, n), Z = Matrix::Zero(n, n);
-  const Matrix Phi = step(I, Z, Z, Z), G0 = step(Z, I, Z, Z),
-               Gm = step(Z, Z, I, Z), G1 = step(Z, Z, Z, I);
-  const Vector g = (G0 + Gm + G1).lazyProduct(c);
-  // x+ = Phi x + P u_k + Q u_k+1 + g (linear interpolation: u_m is the mean).
-  Matrix P, Q;
+  t.Phi = step(I, Z, Z, Z);
+  const Matrix G0 = step(Z, I, Z, Z), Gm = step(Z, Z, I, Z),
+               G1 = step(Z, Z, Z, I);
+  t.g = (G0 + Gm + G1).lazyProduct(t.c);
   if (interpolation == InputInterpolation::kLinear) {
-    P = (G0 + T(0.5) * Gm).lazyProduct(B);
-    Q = (T(0.5) * Gm + G1).lazyProduct(B);
+    t.P = (G0 + T(0.5) * Gm).lazyProduct(B);
+    t.Q = (T(0.5) * Gm + G1).lazyProduct(B);
   } else {
-    P = (G0 + Gm + G1).lazyProduct(B), Q = Matrix::Zero(n, m);
+    t.P = (G0 + Gm + G1).lazyProduct(B), t.Q = Matrix::Zero(n, m);
   }
+  return t;
+}
+
+// The affine simulation: the transition matrices of AffineTransitionOf, each
+// step two small matrix-vector products.
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
+int SimulateAffine(const CompiledModel& model,
+                   const Inputs& inputs,
+                   double dt,
+                   InputInterpolation interpolation,
+                   const std::vector<int>& outputs,
+                   T* w,
+                   const T* x0,
+                   Sink&& sink,
+                   T* final_state,
+                   Restart&& restart = Restart()) {
+  using std::isfinite;
+  const int n = model.num_states(), m = model.num_inputs(),
+            ny = static_cast<int>(outputs.size());
+  const Eigen::Index samples = inputs.rows();
+  const AffineTransition<T> t =
+      AffineTransitionOf(model, w, dt, interpolation, outputs);
+  const auto &C = t.C, &D = t.D, &Phi = t.Phi, &P = t.P, &Q = t.Q;
+  const auto &e = t.e, &g = t.g;
   // The per-sample products as lists of nonzero terms, split into those with
   // derivatives and those without (kept as doubles: half the work of a Jet
   // product). Outputs that are states make C a constant selection: one term
@@ -198,7 +269,10 @@ int SimulateAffine(const CompiledModel& model,
   }
   std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
       yk(static_cast<size_t>(ny));
-  std::vector<double> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+  using U = typename Inputs::Scalar;
+  static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
+                "inputs are doubles, or of the simulation's scalar");
+  std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
   for (Eigen::Index k = 0; k < samples; ++k) {
     if (k > 0) restart(k, xk.data());
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
@@ -283,9 +357,12 @@ T* BindWorkspace(const CompiledModel& model,
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
 // the stage-by-stage evaluation. `restart` (NoRestart) may reset the state at
 // the start of each sample.
-template <typename T, typename Sink, typename Restart = NoRestart>
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
 int SimulateModel(const CompiledModel& model,
-                  const Eigen::MatrixXd& inputs,
+                  const Inputs& inputs,
                   double dt,
                   InputInterpolation interpolation,
                   const T* parameters,
@@ -308,9 +385,9 @@ int SimulateModel(const CompiledModel& model,
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model
 // outputs `outputs`. Returns the first sample index at which the state or an
 // output is not finite, or -1.
-template <typename T>
+template <typename T, typename Inputs>
 int SimulateOutputs(const CompiledModel& model,
-                    const Eigen::MatrixXd& inputs,
+                    const Inputs& inputs,
                     double dt,
                     InputInterpolation interpolation,
                     const T* parameters,

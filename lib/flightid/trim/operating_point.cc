@@ -5,9 +5,45 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
+#include "flightid/core/names.h"
 #include "flightid/models/linearize.h"
 
 namespace flightid {
+
+OperatingPoint ZeroOperatingPoint(const CompiledModel& model) {
+  OperatingPoint zero;
+  zero.x.assign(static_cast<size_t>(model.num_states()), 0.0);
+  zero.u.assign(static_cast<size_t>(model.num_inputs()), 0.0);
+  zero.description = "zero (a linear model: the same everywhere)";
+  return zero;
+}
+
+MeanFlightConditionSums::MeanFlightConditionSums(int states, int inputs)
+    : states_(states),
+      inputs_(inputs),
+      sum_(Eigen::VectorXd::Zero(states + inputs)),
+      sum2_(Eigen::VectorXd::Zero(states + inputs)) {}
+
+void MeanFlightConditionSums::Add(const Eigen::VectorXd& z) {
+  FLIGHTID_CHECK(z.size() == sum_.size());
+  sum_ += z;
+  sum2_ += z.cwiseProduct(z);
+  count_ += 1;
+}
+
+MeanFlightCondition MeanFlightConditionSums::Condition() const {
+  FLIGHTID_CHECK(count_ > 0);
+  const Eigen::VectorXd mean = sum_ / count_;
+  const Eigen::VectorXd deviation =
+      (sum2_ / count_ - mean.cwiseProduct(mean)).cwiseMax(0.0).cwiseSqrt();
+  const int n = states_, m = inputs_;
+  MeanFlightCondition c;
+  c.state_mean.assign(mean.data(), mean.data() + n);
+  c.state_deviation.assign(deviation.data(), deviation.data() + n);
+  c.input_mean.assign(mean.data() + n, mean.data() + n + m);
+  c.input_deviation.assign(deviation.data() + n, deviation.data() + n + m);
+  return c;
+}
 
 OperatingPoint TrimNearMeanCondition(const CompiledModel& model,
                                      const std::vector<double>& parameters,
@@ -104,6 +140,31 @@ OperatingPoint TrimNearMeanCondition(const CompiledModel& model,
       " near the data's mean flight condition (residual " +
       FormatNumber("%.3g", point.residual_norm) +
       " SI after 50 iterations): give the operating point (--at)");
+}
+
+void NamedOperatingPoint(const CompiledModel& model,
+                         const std::map<std::string, double>& values,
+                         const std::string& source,
+                         std::vector<double>* x,
+                         std::vector<double>* u) {
+  const ModelDefinition& d = model.definition();
+  x->assign(d.states.size(), 0.0);
+  u->assign(d.inputs.size(), 0.0);
+  for (const auto& [name, value] : values) {
+    const int i = model.FindState(name), j = model.FindInput(name);
+    if (i >= 0) {
+      (*x)[static_cast<size_t>(i)] = value;
+    } else if (j >= 0) {
+      (*u)[static_cast<size_t>(j)] = value;
+    } else {
+      std::vector<std::string> names;
+      for (const auto& q : d.states) names.push_back(q.name);
+      for (const auto& q : d.inputs) names.push_back(q.name);
+      throw InputError(source + ": '" + name +
+                       "' is neither a state nor an input of " + d.file +
+                       DidYouMean(name, names));
+    }
+  }
 }
 
 }  // namespace flightid

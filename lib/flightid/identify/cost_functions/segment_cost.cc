@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "flightid/core/error.h"
+
 namespace flightid {
 
 namespace {
@@ -39,7 +41,19 @@ SegmentCost::SegmentCost(const SharedProblem* shared,
       segment_(segment),
       layout_(std::move(layout)),
       weights_(std::move(weights)),
-      num_free_(static_cast<int>(shared->free_parameters.size())) {
+      num_free_(static_cast<int>(shared->free_parameters.size() +
+                                 shared->shifts.size())),
+      num_model_(static_cast<int>(shared->free_parameters.size())) {
+  output_shift_.assign(shared->outputs.size(), -1);
+  for (size_t i = 0; i < shared->shifts.size(); ++i) {
+    const ChannelShift& shift = shared->shifts[i];
+    FLIGHTID_CHECK(segment->shift_sources.size() == shared->shifts.size());
+    if (shift.input) {
+      input_shifts_ = true;
+    } else {
+      output_shift_[static_cast<size_t>(shift.index)] = static_cast<int>(i);
+    }
+  }
   set_num_residuals(segment->samples() *
                     static_cast<int>(shared->outputs.size()));
   if (num_free_ > 0) mutable_parameter_block_sizes()->push_back(num_free_);
@@ -68,6 +82,40 @@ Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
   return r;
 }
 
+template <typename Sink>
+int SegmentCost::SimulateDoubles(const double* theta,
+                                 const std::vector<double>& p,
+                                 const std::vector<double>& x0,
+                                 Sink&& sink,
+                                 int restart_interval) const {
+  const SharedProblem& s = *shared_;
+  std::vector<double> workspace;
+  const MeasuredStateRestart restart(*segment_, restart_interval);
+  if (input_shifts_) {
+    return SimulateModel(
+        *s.model, InputsWithShifts(*segment_, s.shifts, theta + num_model_),
+        segment_->dt, s.interpolation, p.data(), x0.data(), s.outputs,
+        workspace, sink, static_cast<double*>(nullptr), true, restart);
+  }
+  return SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                       s.interpolation, p.data(), x0.data(), s.outputs,
+                       workspace, sink, static_cast<double*>(nullptr), true,
+                       restart);
+}
+
+Eigen::MatrixXd SegmentCost::Measured(const double* theta) const {
+  Eigen::MatrixXd z = segment_->measured;
+  for (int j = 0; j < z.cols(); ++j) {
+    const int q = output_shift_[static_cast<size_t>(j)];
+    if (q < 0) continue;
+    for (int k = 0; k < segment_->samples(); ++k) {
+      z(k, j) = ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                              k, segment_->dt, theta[num_model_ + q]);
+    }
+  }
+  return z;
+}
+
 bool SegmentCost::HasMeasuredStates() const {
   return segment_->measured_states.array().isFinite().any();
 }
@@ -81,24 +129,26 @@ bool SegmentCost::WeightedResiduals(const double* theta,
   const int ny = static_cast<int>(s.outputs.size());
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
-  std::vector<double> workspace;
-  const size_t width = static_cast<size_t>(ny);
-  if (SimulateModel(
-          *s.model, segment_->inputs, segment_->dt, s.interpolation, p.data(),
-          x0.data(), s.outputs, workspace,
+  const size_t width = s.outputs.size();
+  if (SimulateDoubles(
+          theta, p, x0,
           [residuals, width](Eigen::Index k, const double* yk) {
             std::copy(yk, yk + width,
                       residuals + static_cast<size_t>(k) * width);
           },
-          static_cast<double*>(nullptr), true,
-          MeasuredStateRestart(*segment_, restart_interval)) >= 0) {
+          restart_interval) >= 0) {
     return false;
   }
+  const RowWeights w = weighted ? row_weights(true) : RowWeights{};
   for (int k = 0; k < segment_->samples(); ++k) {
     for (int j = 0; j < ny; ++j) {
       double& r = residuals[k * ny + j];
-      r = RowWeight(k * ny + j, weighted) *
-          (segment_->measured(k, j) - (r + bias[static_cast<size_t>(j)]));
+      const int q = output_shift_[static_cast<size_t>(j)];
+      const double z =
+          q < 0 ? segment_->measured(k, j)
+                : ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                                k, segment_->dt, theta[num_model_ + q]);
+      r = w(k * ny + j, j) * (z - (r + bias[static_cast<size_t>(j)]));
     }
   }
   return true;
@@ -111,7 +161,7 @@ void SegmentCost::Unknowns(const double* theta,
                            std::vector<double>* bias) const {
   const SharedProblem& s = *shared_;
   *p = s.parameter_values;
-  for (int i = 0; i < num_free_; ++i)
+  for (int i = 0; i < num_model_; ++i)
     (*p)[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
         theta[i];
   x0->assign(segment_->initial_state.data(),
@@ -131,10 +181,12 @@ int SegmentCost::FirstNonFiniteSample(const double* theta,
   const SharedProblem& s = *shared_;
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
-  std::vector<double> y(static_cast<size_t>(num_residuals())), workspace;
-  const int bad =
-      SimulateOutputs(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace, y.data());
+  std::vector<double> y(static_cast<size_t>(num_residuals()));
+  const size_t width = s.outputs.size();
+  const int bad = SimulateDoubles(
+      theta, p, x0, [&y, width](Eigen::Index k, const double* yk) {
+        std::copy(yk, yk + width, y.data() + static_cast<size_t>(k) * width);
+      });
   if (bad >= 0 || !envelope) return bad;
   // The envelope: an output more than 10 x its measured range away from the
   // data has run away.
@@ -181,8 +233,15 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       d(static_cast<size_t>(ny * N));
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(s.parameter_values[i]);
-    for (int i = 0; i < num_free_; ++i) {
+    for (int i = 0; i < num_model_; ++i) {
       J& v = p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])];
+      v = J(theta[i]);
+      if (i >= chunk && i < chunk + N) v.v[i - chunk] = 1.0;
+    }
+    // The shifts, unknowns num_model_ .. num_free_ - 1.
+    std::vector<J> shifts(s.shifts.size());
+    for (int i = num_model_; i < num_free_; ++i) {
+      J& v = shifts[static_cast<size_t>(i - num_model_)];
       v = J(theta[i]);
       if (i >= chunk && i < chunk + N) v.v[i - chunk] = 1.0;
     }
@@ -210,19 +269,37 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       for (int j = 0; j < ny; ++j) {
         const J& y = yk[j];
         const J& b = bias[static_cast<size_t>(j)];
-        r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
         double* out = d.data() + j * width;
-        for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
+        const int q = output_shift_[static_cast<size_t>(j)];
+        if (q < 0) {
+          r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
+          for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
+        } else {
+          // A shifted output: z(t_k - s) carries d/ds.
+          const J z =
+              ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
+                            static_cast<int>(k), segment_->dt,
+                            shifts[static_cast<size_t>(q)]);
+          r[static_cast<size_t>(j)] = z.a - (y.a + b.a);
+          for (int c = 0; c < width; ++c) out[c] = z.v[c] - (y.v[c] + b.v[c]);
+        }
       }
       rows->Sample(static_cast<int>(k), chunk, c1,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
-    if (SimulateModel(*s.model, segment_->inputs, segment_->dt, s.interpolation,
-                      p.data(), x0.data(), s.outputs, workspace, sink,
-                      static_cast<J*>(nullptr), true,
-                      MeasuredStateRestart(*segment_, restart_interval)) >= 0) {
-      return false;
-    }
+    const MeasuredStateRestart restart(*segment_, restart_interval);
+    const int bad =
+        input_shifts_
+            ? SimulateModel(
+                  *s.model,
+                  InputsWithShifts(*segment_, s.shifts, shifts.data()),
+                  segment_->dt, s.interpolation, p.data(), x0.data(), s.outputs,
+                  workspace, sink, static_cast<J*>(nullptr), true, restart)
+            : SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                            s.interpolation, p.data(), x0.data(), s.outputs,
+                            workspace, sink, static_cast<J*>(nullptr), true,
+                            restart);
+    if (bad >= 0) return false;
   }
   return true;
 }
@@ -231,127 +308,17 @@ bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
                                SampleRows* rows,
                                int restart_interval) const {
-  // Jet widths in steps of two up to 12 (the SSE2 vector of the portable
-  // build holds two doubles: a wider Jet than needed is wasted work in every
-  // operation), then coarser.
-  const int total = num_unknowns();
-  if (total <= 4)
-    return EvaluateWithJets<4>(theta, local, rows, restart_interval);
-  if (total <= 6)
-    return EvaluateWithJets<6>(theta, local, rows, restart_interval);
-  if (total <= 8)
-    return EvaluateWithJets<8>(theta, local, rows, restart_interval);
-  if (total <= 10)
-    return EvaluateWithJets<10>(theta, local, rows, restart_interval);
-  if (total <= 12)
-    return EvaluateWithJets<12>(theta, local, rows, restart_interval);
-  if (total <= 16)
-    return EvaluateWithJets<16>(theta, local, rows, restart_interval);
-  if (total <= 24)
-    return EvaluateWithJets<24>(theta, local, rows, restart_interval);
-  return EvaluateWithJets<32>(theta, local, rows, restart_interval);
+  return WithJetWidth(num_unknowns(), [&](auto width) {
+    return EvaluateWithJets<decltype(width)::value>(theta, local, rows,
+                                                    restart_interval);
+  });
 }
-
-double SegmentCost::RowWeight(int row, bool weighted) const {
-  if (!weighted) return 1.0;
-  const int ny = static_cast<int>(shared_->outputs.size());
-  return OutputWeight(row % ny) * SampleWeight(row);
-}
-
-namespace {
-
-// Weighted rows into Ceres' blocks [shared] and [local] (either may be null:
-// a constant block), or with `combined` into one row-major matrix on all the
-// unknowns.
-class WeightedRows : public SampleRows {
- public:
-  WeightedRows(const SegmentCost& cost,
-               int ny,
-               int shared,
-               double* residuals,
-               double* shared_block,
-               double* local_block,
-               bool combined)
-      : cost_(cost),
-        ny_(ny),
-        shared_(combined ? cost.num_unknowns() : shared),
-        local_(cost.num_unknowns() - shared_),
-        residuals_(residuals),
-        shared_block_(shared_block),
-        local_block_(local_block) {}
-
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const size_t row = static_cast<size_t>(k * ny_ + j);
-      const double w = cost_.RowWeight(static_cast<int>(row), true);
-      if (residuals) residuals_[row] = w * residuals[j];
-      const double* g = derivatives + j * width;
-      for (int c = c0; c < c1; ++c) {
-        if (c < shared_) {
-          if (shared_block_)
-            shared_block_[row * static_cast<size_t>(shared_) +
-                          static_cast<size_t>(c)] = w * g[c - c0];
-        } else if (local_block_) {
-          local_block_[row * static_cast<size_t>(local_) +
-                       static_cast<size_t>(c - shared_)] = w * g[c - c0];
-        }
-      }
-    }
-  }
-
- private:
-  const SegmentCost& cost_;
-  const int ny_;
-  const int shared_, local_;
-  double* residuals_;
-  double* shared_block_;
-  double* local_block_;
-};
-
-// Weighted rows into one column per output and unknown.
-class WeightedColumnRows : public SampleRows {
- public:
-  WeightedColumnRows(const SegmentCost& cost, SegmentCost::Columns* columns)
-      : cost_(cost), ny_(cost.num_outputs()), columns_(*columns) {
-    columns_.assign(static_cast<size_t>(ny_),
-                    std::vector<std::vector<double>>(
-                        static_cast<size_t>(cost.num_unknowns()),
-                        std::vector<double>(static_cast<size_t>(
-                            cost.num_residuals() / std::max(ny_, 1)))));
-  }
-
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double*,
-              const double* derivatives) override {
-    const int width = c1 - c0;
-    for (int j = 0; j < ny_; ++j) {
-      const double w = cost_.RowWeight(k * ny_ + j, true);
-      for (int c = c0; c < c1; ++c) {
-        columns_[static_cast<size_t>(j)][static_cast<size_t>(c)]
-                [static_cast<size_t>(k)] = w * derivatives[j * width + c - c0];
-      }
-    }
-  }
-
- private:
-  const SegmentCost& cost_;
-  const int ny_;
-  SegmentCost::Columns& columns_;
-};
-
-}  // namespace
 
 bool SegmentCost::WeightedColumns(const double* theta,
                                   const double* local,
                                   Columns* columns) const {
-  WeightedColumnRows rows(*this, columns);
+  ColumnRows rows(num_outputs(), num_unknowns(), segment_samples(),
+                  row_weights(true), columns);
   return SimulateRows(theta, local, &rows);
 }
 
@@ -363,18 +330,9 @@ bool SegmentCost::Evaluate(double const* const* parameters,
   if (jacobians == nullptr)
     return WeightedResiduals(theta, local, residuals, true);
   const int nl = layout_.size();
-  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
-                    residuals, num_free_ > 0 ? jacobians[0] : nullptr,
-                    nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr, false);
-  return SimulateRows(theta, local, &rows);
-}
-
-bool SegmentCost::WeightedJacobian(const double* theta,
-                                   const double* local,
-                                   double* residuals,
-                                   double* jacobian) const {
-  WeightedRows rows(*this, static_cast<int>(shared_->outputs.size()), num_free_,
-                    residuals, jacobian, nullptr, true);
+  BlockRows rows(num_outputs(), num_free_, nl, row_weights(true), residuals,
+                 num_free_ > 0 ? jacobians[0] : nullptr,
+                 nl > 0 ? jacobians[num_free_ > 0 ? 1 : 0] : nullptr);
   return SimulateRows(theta, local, &rows);
 }
 

@@ -2,10 +2,13 @@
 // (flightid/identify/output_error.h).
 //
 // SegmentCost: the residuals v_k = z_k - (y_k(theta, x0) + b) of one maneuver,
-// on the parameter blocks [free model parameters] and [this segment's free
-// initial states and biases]. The Jacobian is exact: the simulation runs with
-// ceres::Jet<double, N>, N the smallest compiled size that holds the unknowns
-// (more unknowns are taken in chunks of 32, one simulation each). With
+// on the parameter blocks [free model parameters, estimated channel shifts]
+// and [this segment's free initial states and biases]. A shifted input is
+// interpolated in the simulation, a shifted output in z_k
+// (flightid/identify/channel_shift.h), both in the scalar of the evaluation,
+// so d v / d shift is exact too. The Jacobian is exact: the simulation runs
+// with ceres::Jet<double, N>, N the smallest compiled size that holds the
+// unknowns (more unknowns are taken in chunks of 32, one simulation each). With
 // `weights` the residual of output j is multiplied by w_j = 1/sqrt(R_jj), the
 // measurement-noise weighting (the weights are shared and updated between
 // noise relaxations).
@@ -34,13 +37,17 @@
 #include <memory>
 #include <vector>
 
+#include "flightid/identify/channel_shift.h"
+#include "flightid/identify/cost_functions/sample_rows.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/identify/parameter_layout.h"
 #include "flightid/simulate/model_simulation.h"
 
 namespace flightid {
 
-struct SharedProblem {
+// What the segments of a time-domain fit share about the model (output
+// error's SharedProblem, filter error's FilterShared).
+struct SharedModel {
   const CompiledModel* model = nullptr;
   std::vector<int> outputs;          // model output index per fitted output
   std::vector<int> free_parameters;  // model parameter index per shared unknown
@@ -49,18 +56,29 @@ struct SharedProblem {
   InputInterpolation interpolation = InputInterpolation::kLinear;
 };
 
-// Receives the simulated rows of one sample k: the ny unweighted residuals
-// (first chunk only, else null) and d(residual)/d(unknown) for the unknown
-// columns [c0, c1), row-major ny x (c1 - c0).
-class SampleRows {
- public:
-  virtual ~SampleRows() = default;
-  virtual void Sample(int k,
-                      int c0,
-                      int c1,
-                      const double* residuals,
-                      const double* derivatives) = 0;
+struct SharedProblem : SharedModel {
+  // The estimated shifts (Experiment::shifts): shared unknowns after the
+  // free model parameters.
+  std::vector<ChannelShift> shifts;
 };
+
+// A segment's inputs with the input shifts among `shifts` at `values` (one per
+// shift, seconds).
+template <typename T>
+ShiftedInputs<T> InputsWithShifts(const Segment& segment,
+                                  const std::vector<ChannelShift>& shifts,
+                                  const T* values) {
+  const size_t m = static_cast<size_t>(segment.inputs.cols());
+  std::vector<const ShiftSource*> sources(m, nullptr);
+  std::vector<T> at(m, T(0.0));
+  for (size_t i = 0; i < shifts.size(); ++i) {
+    if (!shifts[i].input) continue;
+    sources[static_cast<size_t>(shifts[i].index)] = &segment.shift_sources[i];
+    at[static_cast<size_t>(shifts[i].index)] = values[i];
+  }
+  return ShiftedInputs<T>(segment.inputs, segment.dt, std::move(sources),
+                          std::move(at));
+}
 
 class SegmentCost : public ceres::CostFunction {
  public:
@@ -76,6 +94,9 @@ class SegmentCost : public ceres::CostFunction {
   const SegmentLayout& layout() const { return layout_; }
   int num_unknowns() const { return num_free_ + layout_.size(); }
   int num_shared() const { return num_free_; }
+  // The measured outputs (samples x outputs) at the shifts in `theta`: the
+  // segment's own where no output is shifted.
+  Eigen::MatrixXd Measured(const double* theta) const;
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
   int segment_samples() const { return num_residuals() / num_outputs(); }
   // Per-row factors on top of the output weights (robust reweighting, the
@@ -83,25 +104,19 @@ class SegmentCost : public ceres::CostFunction {
   void set_sample_weights(std::shared_ptr<const std::vector<double>> weights) {
     sample_weights_ = std::move(weights);
   }
-  // The factor of residual row k * ny + j: w_j times the row's robust weight.
-  double RowWeight(int row, bool weighted) const;
-  double SampleWeight(int row) const {
-    return sample_weights_ ? (*sample_weights_)[static_cast<size_t>(row)] : 1.0;
+  // The factors of the residual rows: w_j times the row's robust weight, or
+  // (without `output_weights`) the robust weight alone.
+  RowWeights row_weights(bool output_weights) const {
+    return {output_weights ? weights_.get() : nullptr, sample_weights_.get()};
   }
   double OutputWeight(int j) const {
     return weights_ ? (*weights_)[static_cast<size_t>(j)] : 1.0;
   }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
-  // The weighted residuals (num_residuals()) and their Jacobian on all the
-  // unknowns, [shared | local], row-major num_residuals() x num_unknowns().
-  bool WeightedJacobian(const double* theta,
-                        const double* local,
-                        double* residuals,
-                        double* jacobian) const;
   // The weighted Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = w d(residual of output j at sample k)/du_c.
-  using Columns = std::vector<std::vector<std::vector<double>>>;
+  using Columns = SensitivityColumns;
   bool WeightedColumns(const double* theta,
                        const double* local,
                        Columns* columns) const;
@@ -145,42 +160,24 @@ class SegmentCost : public ceres::CostFunction {
                 std::vector<double>* x0,
                 std::vector<double>* bias) const;
 
+  // Simulates with doubles at the unknowns, the inputs shifted as theta says.
+  template <typename Sink>
+  int SimulateDoubles(const double* theta,
+                      const std::vector<double>& p,
+                      const std::vector<double>& x0,
+                      Sink&& sink,
+                      int restart_interval = 0) const;
+
   const SharedProblem* shared_;
   const Segment* segment_;
   SegmentLayout layout_;
   std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
-  int num_free_;  // shared unknowns
-};
-
-// Accumulates, per fitted output j over the segment's rows, A_j = sum g g^T
-// (lower triangle), b_j = sum g r and c_j = sum r^2, with g = s dr/du and
-// r = s * residual (s the robust sample weight, 1 without), for every unknown
-// of the segment. The rows are gathered in blocks of kBlock samples and added
-// to A_j with one rank-k update (a BLAS-3 product instead of one outer
-// product per row); call Flush() after the simulation.
-class OutputNormalSums : public SampleRows {
- public:
-  static constexpr int kBlock = 64;
-  OutputNormalSums(const SegmentCost& cost,
-                   std::vector<Eigen::MatrixXd>* A,
-                   std::vector<Eigen::VectorXd>* b,
-                   std::vector<double>* c);
-  void Sample(int k,
-              int c0,
-              int c1,
-              const double* residuals,
-              const double* derivatives) override;
-  void Flush();
-
- private:
-  const SegmentCost& cost_;
-  const int ny_, p_;
-  std::vector<Eigen::MatrixXd>& A_;
-  std::vector<Eigen::VectorXd>& b_;
-  std::vector<double>& c_;
-  std::vector<Eigen::MatrixXd> G_;  // p x kBlock per output
-  std::vector<Eigen::VectorXd> r_;
-  int filled_ = 0, block_ = kBlock;
+  int num_free_;   // shared unknowns: the free model parameters and shifts
+  int num_model_;  // the free model parameters among them
+  bool input_shifts_ = false;
+  // Per fitted output, the index of its shift in SharedProblem::shifts, or
+  // -1.
+  std::vector<int> output_shift_;
 };
 
 class CompressedSegmentCost : public ceres::CostFunction {
@@ -196,6 +193,12 @@ class CompressedSegmentCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters,
                 double* residuals,
                 double** jacobians) const override;
+
+  // Forms the sums at (theta, local) unless they are there already, so that
+  // the next Evaluate there only combines them; nothing for combined sums,
+  // which are not kept. For OutputErrorProblem's evaluation callback, which
+  // prepares every segment in parallel. False when the simulation fails.
+  bool Prepare(const double* theta, const double* local) const;
 
   // The sums depend on the robust sample weights: call after changing them.
   // (The output weights are applied when the residuals are formed: the sums
@@ -215,6 +218,8 @@ class CompressedSegmentCost : public ceres::CostFunction {
     std::vector<double> c;
   };
   bool Accumulate(const double* theta, const double* local) const;
+  // Whether the sums are those at (theta, local).
+  bool HoldsSumsAt(const double* theta, const double* local) const;
 
   const SegmentCost* cost_;
   const bool combine_outputs_;
@@ -237,9 +242,10 @@ class ContinuityFunctor {
   bool operator()(T const* const* parameters, T* residuals) const {
     const SharedProblem& s = *shared_;
     const int k = static_cast<int>(s.free_parameters.size());
-    const T* theta = k > 0 ? parameters[0] : nullptr;
-    const T* mine = parameters[k > 0 ? 1 : 0];
-    const T* theirs = parameters[k > 0 ? 2 : 1];
+    const bool shared_block = k + s.shifts.size() > 0;
+    const T* theta = shared_block ? parameters[0] : nullptr;
+    const T* mine = parameters[shared_block ? 1 : 0];
+    const T* theirs = parameters[shared_block ? 2 : 1];
     std::vector<T> p(s.parameter_values.size());
     for (size_t i = 0; i < p.size(); ++i) p[i] = T(s.parameter_values[i]);
     for (int i = 0; i < k; ++i)
@@ -258,11 +264,16 @@ class ContinuityFunctor {
       next0[static_cast<size_t>(next_layout_.free_states[q])] = theirs[q];
     std::vector<T> y(static_cast<size_t>(piece_->samples()) * s.outputs.size()),
         workspace;
-    if (SimulateOutputs(*s.model, piece_->inputs, piece_->dt, s.interpolation,
-                        p.data(), x0.data(), s.outputs, workspace, y.data(),
-                        xf.data()) >= 0) {
-      return false;
-    }
+    const int bad =
+        s.shifts.empty()
+            ? SimulateOutputs(*s.model, piece_->inputs, piece_->dt,
+                              s.interpolation, p.data(), x0.data(), s.outputs,
+                              workspace, y.data(), xf.data())
+            : SimulateOutputs(*s.model,
+                              InputsWithShifts(*piece_, s.shifts, theta + k),
+                              piece_->dt, s.interpolation, p.data(), x0.data(),
+                              s.outputs, workspace, y.data(), xf.data());
+    if (bad >= 0) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       residuals[i] = T(weights_[i]) * (xf[static_cast<size_t>(i)] -
                                        next0[static_cast<size_t>(i)]);

@@ -8,7 +8,8 @@
 //                        bounds, priors, continuity between pieces
 //   GaussNewtonWithNoise the classic iteration: one Gauss-Newton step per
 //                        estimate of R, after a start phase on the simulation
-//                        restarted from the measured states
+//                        restarted from the measured states (ScheduleOf
+//                        chooses it or RelaxNoise)
 //   RelaxNoise           the relaxation loop: Gauss-Newton for fixed R, then
 //                        R = diag((1/N) sum v v^T), until det R settles
 //   EstimateUncertainty  Fisher information, Cramer-Rao and colored-residual
@@ -19,9 +20,12 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -31,6 +35,24 @@
 #include "flightid/identify/parameter_layout.h"
 
 namespace flightid::internal {
+
+// f(0) .. f(n - 1) on up to `threads` threads, each index taken once by the
+// next free thread (the segments of a fit, in parallel).
+template <typename F>
+void ParallelFor(int n, int threads, const F& f) {
+  if (threads <= 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
 
 // Consecutive pieces (a, b) tied by continuity residuals, with one weight per
 // state.
@@ -105,12 +127,38 @@ class OutputErrorProblem {
   SharedProblem shared_problem_;
   std::vector<double> theta_;
   std::vector<std::vector<double>> local_;
+  // The per-segment unknowns as Ceres holds them: one array, segment after
+  // segment. Ceres orders the blocks it eliminates first by their addresses
+  // (a std::set of pointers), and the order of the segments in the Schur
+  // complement's sums would otherwise follow the heap: results differing in
+  // their last bits with what ran before in the process. local_ is copied in
+  // before each solve and out after it.
+  std::vector<double> local_storage_;
+  std::vector<double*> local_blocks_;  // per segment; null when it has none
+  void CopyLocalToBlocks();
   std::shared_ptr<std::vector<double>> weights_;
   std::vector<std::unique_ptr<SegmentCost>> costs_;
   std::vector<std::unique_ptr<CompressedSegmentCost>> compressed_;
   std::vector<std::unique_ptr<ceres::CostFunction>> owned_;
   std::vector<std::shared_ptr<std::vector<double>>> root_weights_;
   std::vector<ceres::ResidualBlockId> other_blocks_;
+  // Evaluates the segments' sums on `threads` threads before Ceres asks for
+  // the Jacobian (output_error_problem.cc), so that Ceres itself runs on one
+  // thread: its parallel Schur elimination adds the blocks' contributions in
+  // the order the threads arrive, and the results would vary in their last
+  // bits from run to run.
+  class ParallelSegments : public ceres::EvaluationCallback {
+   public:
+    explicit ParallelSegments(OutputErrorProblem* problem)
+        : problem_(problem) {}
+    void PrepareForEvaluation(bool evaluate_jacobians,
+                              bool new_evaluation_point) override;
+    int threads = 1;
+
+   private:
+    OutputErrorProblem* problem_;
+  };
+  ParallelSegments parallel_segments_{this};
   ceres::Problem problem_;
   ceres::Solver::Options solver_;
   OutputErrorOptions options_;
@@ -125,7 +173,39 @@ struct RelaxationResult {
   std::vector<RelaxationStep> history;
   Eigen::VectorXd noise_variance;
   double downweighted_fraction = 0.0;
+  std::vector<std::string> warnings;
 };
+// A summary of `method` with the relaxation's termination, message, counts,
+// history and R.
+FitSummary SummaryOfRelaxation(FitMethod method,
+                               const RelaxationResult& relaxation);
+// One relaxation pass: the solver settings (Gauss-Newton steps from the
+// start, the last pass's trust-region radius when that was smaller, loose
+// tolerances while the noise still moves), the radius it leaves for the next
+// pass, and its entry in the history. Output error and filter error relax
+// the same way.
+ceres::Solver::Options RelaxationPassOptions(
+    const ceres::Solver::Options& solver, double carried_radius, bool loose);
+double CarriedRadius(const ceres::Solver::Summary& s, double carried);
+RelaxationStep RelaxationStepOf(const ceres::Solver::Summary& s);
+// The verdict on a relaxation pass (solver summary `s`) after which the
+// determinant of the noise covariance (`determinant`: "det(R)", or "det(B)
+// of the innovations") changed by the relative `change`. Below
+// `convergence` on a loose pass, one tight pass is to confirm it
+// (kConfirm); on a tight one the relaxation has converged (kConverged, with
+// its termination and message); else kNext, and on the `last` pass the
+// termination and message of a relaxation that did not settle.
+enum class PassVerdict { kNext, kConfirm, kConverged };
+PassVerdict JudgeRelaxationPass(double change,
+                                bool loose,
+                                bool last,
+                                int relaxations,
+                                double convergence,
+                                const ceres::Solver::Summary& s,
+                                const std::string& determinant,
+                                FitTermination* termination,
+                                std::string* message);
+
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options);
 // NoiseSchedule::kGaussNewton (noise_gauss_newton.cc) for plain output error
@@ -134,6 +214,17 @@ RelaxationResult RelaxNoise(OutputErrorProblem* problem,
 // relaxation should continue from there.
 RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
                                       const OutputErrorOptions& options);
+// The schedule options.schedule asks for on this problem (kAuto resolved from
+// the start values; kRelaxation where the Gauss-Newton schedule does not
+// apply: a robust loss, R fixed, or `continuity` between pieces).
+NoiseSchedule ScheduleOf(const OutputErrorProblem& problem,
+                         const OutputErrorOptions& options,
+                         bool continuity);
+// The iteration on theta and R of that schedule: GaussNewtonWithNoise, and
+// RelaxNoise from its end where it did not converge; or RelaxNoise.
+RelaxationResult IterateThetaAndNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options,
+                                      bool continuity);
 
 struct Uncertainty {
   Eigen::MatrixXd covariance;        // Cramer-Rao, of the free unknowns
@@ -154,6 +245,34 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
                                 const Uncertainty* uncertainty,
                                 const OutputErrorOptions& options);
 
+// The fitted outputs and the inputs of `e`, names and display units, appended
+// to `summary`.
+void SetSignalNames(const Experiment& e, FitSummary* summary);
+// The model outputs, the data's measured outputs minus the `residuals` (or
+// the filter's innovations; samples x fitted outputs per segment), as the
+// summary's segment time histories, and their fit metrics.
+void SetModelOutputs(const Experiment& data,
+                     const std::vector<Eigen::MatrixXd>& residuals,
+                     FitSummary* summary);
+// Whether an estimate lies on its bound (to 1e-9 of max(1, |value|)).
+bool IsAtBound(const EstimatedParameter& estimate);
+// The covariance, standard errors (Cramer-Rao; colored-residual where
+// `corrected`) and identifiability of the free estimates of `summary`.
+void FillUncertainty(FitSummary* summary,
+                     const Uncertainty& uncertainty,
+                     bool corrected);
+
+// The warnings a reviewer must read about the free estimates of `summary`
+// (its covariance filled): unidentifiable ones (for a process-noise term: no
+// process noise on that state), ones at a bound, pairs correlated above
+// `correlation_warning`; and, in AddConvergenceWarning, a fit that did not
+// converge. Output error and filter error both end with them.
+void AddEstimateWarnings(FitSummary* summary, double correlation_warning);
+void AddConvergenceWarning(FitSummary* summary);
+// A warning for each estimated shift of a fitted output (ChannelShift::input
+// false): that estimator is biased toward half-sample delays.
+void AddOutputShiftWarnings(const Experiment& e, FitSummary* summary);
+
 // The stages in order. With `uncertainty` false the information matrix and
 // everything from it (standard errors, correlations, identifiability) are
 // left out: multiple shooting's estimates are usually only the start of a
@@ -173,6 +292,10 @@ struct SegmentJacobian {
   // ColoredResidualMiddle
   std::vector<std::vector<std::vector<double>>> columns;
 };
+// The block of a segment with nl unknowns of its own after the k shared ones:
+// its columns are [0, k) and [*column, *column + nl) of the covariance order
+// [shared | local[0] | local[1] | ...]; *column moves past them.
+SegmentJacobian SegmentBlock(int k, int nl, int* column);
 
 // F += J^T J of the segment's columns (`samples` rows per output), on its
 // global columns.
@@ -192,5 +315,15 @@ Eigen::MatrixXd ColoredResidualMiddle(
     const std::vector<double>& weights,             // per output
     Eigen::Index p,
     Eigen::Index max_lag);
+
+// The Cramer-Rao bounds of the information matrix F (AnalyzeInformation:
+// rank-revealing, with the unidentifiable unknowns named) and, for lags > 0,
+// their colored-residual correction F^-1 M F^-1 (ColoredResidualMiddle, which
+// consumes the blocks' columns), else NaN.
+Uncertainty UncertaintyOf(const Eigen::MatrixXd& F,
+                          std::vector<SegmentJacobian>* blocks,
+                          const std::vector<Eigen::MatrixXd>& residuals,
+                          const std::vector<double>& weights,
+                          int lags);
 
 }  // namespace flightid::internal

@@ -1,0 +1,613 @@
+// The filter-error method (filter_error.h): the relaxation of R and of the
+// weighting, the concentrated fit, the uncertainty, the summary; the problem
+// is in internal/filter_error_problem.h.
+#include "flightid/identify/filter_error.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "flightid/core/error.h"
+#include "flightid/core/format.h"
+#include "flightid/identify/cost_functions/filter_cost.h"
+#include "flightid/identify/information.h"
+#include "flightid/identify/internal/filter_error_problem.h"
+#include "flightid/identify/internal/output_error_core.h"
+#include "flightid/identify/parameter_layout.h"
+
+namespace flightid {
+
+bool FilterErrorOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& s) {
+    if (why) *why = s;
+    return false;
+  };
+  if (!RelaxationOptions::IsValid(why)) return false;
+  if (!process_noise_start.empty() &&
+      process_noise_start.size() != process_noise.size())
+    return fail("one process-noise start value per process-noise term");
+  for (double v : process_noise_start) {
+    if (!(v >= 0) && !std::isnan(v))
+      return fail("process-noise start values must be >= 0");
+  }
+  for (size_t a = 0; a < process_noise.size(); ++a) {
+    for (size_t b = a + 1; b < process_noise.size(); ++b) {
+      if (process_noise[a] == process_noise[b])
+        return fail("'" + process_noise[a] +
+                    "' is named twice in process_noise");
+    }
+  }
+  if (!(minimum_noise_fraction > 0 && minimum_noise_fraction < 1))
+    return fail("minimum_noise_fraction must be in (0, 1)");
+  return true;
+}
+
+FilterErrorOptions FilterErrorOptions::From(const FitOptions& f,
+                                            const Experiment& e) {
+  FilterErrorOptions o;
+  o.SetFrom(f, e);
+  o.estimate_process_noise = !f.process_noise_fixed;
+  const int line =
+      f.process_noise_line > 0 ? f.process_noise_line : f.source_line;
+  for (const std::string& name : f.process_noise) {
+    if (e.model->FindState(name) < 0 && e.model->FindInput(name) < 0) {
+      std::string known;
+      for (const auto& s : e.model->definition().states)
+        known += (known.empty() ? "" : ", ") + s.name;
+      std::string inputs;
+      for (const auto& u : e.model->definition().inputs)
+        inputs += (inputs.empty() ? "" : ", ") + u.name;
+      throw InputError(e.spec.path, line, 0,
+                       "process_noise: '" + name +
+                           "' is neither a state nor an input of the model "
+                           "(states: " +
+                           known + "; inputs: " + inputs + ")");
+    }
+    o.process_noise.push_back(name);
+    const auto it = f.process_noise_start.find(name);
+    o.process_noise_start.push_back(
+        it == f.process_noise_start.end()
+            ? std::numeric_limits<double>::quiet_NaN()
+            : it->second);
+  }
+  for (const auto& [name, value] : f.process_noise_start) {
+    if (std::find(f.process_noise.begin(), f.process_noise.end(), name) ==
+        f.process_noise.end())
+      throw InputError(e.spec.path, line, 0,
+                       "process_noise: '" + name + "' has no entry");
+  }
+  return o;
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using internal::FilterErrorProblem;
+using internal::FilterPass;
+using internal::InputNoiseUnit;
+using internal::NoiseTermName;
+using internal::NoiseUnit;
+using internal::ProblemOptions;
+using internal::RelaxationResult;
+
+// The relative sizes of the default starts of the process noise
+// (FilterErrorOptions::process_noise_start): for a state 0.1 std(x_i) /
+// sqrt(1 s), from the state's measured channel where there is one, else from
+// the states predicted from the start values (with no process noise: the
+// simulation); for an input the smallest F_j whose column df/du_j gives some
+// state that much; 1 (SI) where neither moves (a gust state). `columns` are
+// the distribution columns (states x terms) of the start's filter.
+std::vector<double> DefaultNoiseStart(
+    const Experiment& e,
+    const std::vector<int>& states,
+    const Eigen::MatrixXd& columns,
+    const std::vector<Eigen::MatrixXd>& simulated) {
+  const int n = e.model->num_states();
+  std::vector<double> sigma(static_cast<size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0, sum2 = 0, count = 0;
+    for (size_t s = 0; s < e.segments.size(); ++s) {
+      const Segment& seg = e.segments[s];
+      const bool measured = seg.measured_states.cols() > i &&
+                            seg.measured_states.rows() == seg.samples() &&
+                            seg.measured_states.col(i).allFinite();
+      const Eigen::VectorXd x =
+          measured ? Eigen::VectorXd(seg.measured_states.col(i))
+                   : (s < simulated.size() && simulated[s].cols() > i
+                          ? Eigen::VectorXd(simulated[s].col(i))
+                          : Eigen::VectorXd());
+      if (x.size() == 0 || !x.allFinite()) continue;
+      sum += x.sum(), sum2 += x.squaredNorm();
+      count += static_cast<double>(x.size());
+    }
+    const double variance =
+        count > 1 ? (sum2 - sum * sum / count) / (count - 1) : 0.0;
+    sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, variance));
+  }
+  std::vector<double> start;
+  for (size_t t = 0; t < states.size(); ++t) {
+    double f = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const double b =
+          states[t] >= 0
+              ? (i == states[t] ? 1.0 : 0.0)
+              : (columns.cols() > static_cast<Eigen::Index>(t)
+                     ? std::abs(columns(i, static_cast<Eigen::Index>(t)))
+                     : 0.0);
+      if (b > 0 && sigma[static_cast<size_t>(i)] > 0)
+        f = std::min(f, 0.1 * sigma[static_cast<size_t>(i)] / b);
+    }
+    start.push_back(std::isfinite(f) ? f : 1.0);
+  }
+  return start;
+}
+
+// Steps 1 and 2 of the relaxation (filter_error.h) at `pass`: the new R, and
+// the free F_i rescaled. Returns the outputs whose R_j was held at the floor.
+std::vector<int> UpdateNoise(FilterErrorProblem* problem,
+                             const FilterPass& pass,
+                             const FilterErrorOptions& options,
+                             Eigen::VectorXd* R) {
+  std::vector<int> held;
+  if (!options.estimate_noise) return held;
+  const int ny = problem->num_outputs();
+  double c = 1.0;
+  const bool any_free_noise = !problem->shared().free_noise.empty();
+  if (any_free_noise) {
+    c = (pass.B.ldlt().solve(pass.S)).trace() / ny;
+    if (!(c > 0) || !std::isfinite(c)) c = 1.0;
+    problem->ScaleFreeNoise(std::sqrt(c));
+  }
+  for (int j = 0; j < ny; ++j) {
+    const double explained = any_free_noise ? c * pass.M(j, j) : pass.M(j, j);
+    const double floor = options.minimum_noise_fraction * pass.S(j, j);
+    double r = pass.S(j, j) - explained;
+    if (r < floor) {
+      r = floor;
+      held.push_back(j);
+    }
+    (*R)[j] = r > 0 ? r : 1e-300;
+  }
+  problem->SetMeasurementNoise(*R);
+  return held;
+}
+
+RelaxationResult Relax(FilterErrorProblem* problem,
+                       const FilterErrorOptions& options,
+                       Eigen::VectorXd* R,
+                       FilterPass* current) {
+  RelaxationResult result;
+  const ceres::Solver::Options& solver = problem->solver_options();
+  const ModelDefinition& def = problem->experiment().model->definition();
+  double det_b = current->det_b;
+  double last_change = 1.0;
+  double carried_radius = std::numeric_limits<double>::infinity();
+  std::vector<int> held;
+  for (int relax = 0; relax < options.max_relaxations; ++relax) {
+    problem->SetWeighting(current->filters);
+    // As output error: Gauss-Newton steps from the start of each pass, the
+    // last pass's radius carried when it was smaller; loose passes while the
+    // noise still moves (flightid/identify/noise_relaxation.cc).
+    const bool loose = last_change > 1e-2;
+    ceres::Solver::Summary s;
+    problem->Solve(
+        internal::RelaxationPassOptions(solver, carried_radius, loose), &s);
+    carried_radius = internal::CarriedRadius(s, carried_radius);
+    result.solver_iterations += static_cast<int>(s.iterations.size());
+    result.relaxations = relax + 1;
+    RelaxationStep step = internal::RelaxationStepOf(s);
+    if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable()) {
+      result.termination = FitTermination::kFailure;
+      result.message = "solver failed: " + s.message;
+      result.history.push_back(step);
+      return result;
+    }
+    FilterPass after = problem->Run();
+    if (!after.ok) {
+      result.termination = FitTermination::kFailure;
+      result.message = after.failure;
+      result.history.push_back(step);
+      return result;
+    }
+    held = UpdateNoise(problem, after, options, R);
+    FilterPass next = problem->Run();
+    if (!next.ok) {
+      result.termination = FitTermination::kFailure;
+      result.message = next.failure;
+      result.history.push_back(step);
+      return result;
+    }
+    step.det_r = next.det_b;
+    result.history.push_back(step);
+    const double change = std::abs(next.det_b - det_b) / det_b;
+    last_change = change;
+    det_b = next.det_b;
+    *current = std::move(next);
+    const internal::PassVerdict verdict = internal::JudgeRelaxationPass(
+        change, loose, relax + 1 == options.max_relaxations,
+        options.max_relaxations, options.convergence, s,
+        "det(B) of the innovations", &result.termination, &result.message);
+    if (verdict == internal::PassVerdict::kConfirm) {
+      last_change = 0.0;  // converged on a loose pass: confirm with a tight one
+      continue;
+    }
+    if (verdict == internal::PassVerdict::kConverged) break;
+    if (!options.estimate_noise && problem->shared().free_noise.empty()) {
+      // Nothing relaxes: the weighting follows the parameters only.
+      if (change < 1e-12) break;
+    }
+  }
+  for (int j : held) {
+    result.warnings.push_back(
+        "the measurement noise of " +
+        def
+            .outputs[static_cast<size_t>(
+                problem->experiment().fit_outputs[static_cast<size_t>(j)])]
+            .name +
+        " is held at " + FormatNumber("%.3g", options.minimum_noise_fraction) +
+        " of its innovation variance: the process noise would explain "
+        "more than there is (the compatibility condition of F and R); "
+        "check the process-noise states");
+  }
+  return result;
+}
+
+// The concentrated maximum likelihood (filter_error.h): one Gauss-Newton /
+// Levenberg-Marquardt solve of sum_k |r_k|^2 with the weighting of each
+// evaluation's own filter over theta, F, ln R_j (j > 0) and the per-segment
+// unknowns; then the common scale c of F^2 and R at its closed-form optimum
+// c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change), and R
+// held for the uncertainty. `current` receives the filter at the solution.
+RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
+                                 Eigen::VectorXd* R,
+                                 FilterPass* current) {
+  RelaxationResult result;
+  problem->SetConcentrated(true);
+  ceres::Solver::Options solve = problem->solver_options();
+  solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
+  ceres::Solver::Summary s;
+  problem->Solve(solve, &s);
+  problem->SetConcentrated(false);
+  result.relaxations = 1;
+  result.solver_iterations = static_cast<int>(s.iterations.size());
+  RelaxationStep step = internal::RelaxationStepOf(s);
+  auto fail = [&](const std::string& why) {
+    result.termination = FitTermination::kFailure;
+    result.message = why;
+    result.history.push_back(step);
+    return result;
+  };
+  if (s.termination_type == ceres::FAILURE || !s.IsSolutionUsable())
+    return fail("solver failed: " + s.message);
+  const FilterPass solved = problem->Run();
+  if (!solved.ok) return fail(solved.failure);
+  const int ny = problem->num_outputs();
+  double weighted = 0, samples = 0;
+  for (size_t k = 0; k < solved.innovations.size(); ++k) {
+    const Eigen::MatrixXd& nu = solved.innovations[k];
+    const Eigen::MatrixXd& B = solved.filters[k].innovation_covariance;
+    weighted += B.ldlt().solve(nu.transpose() * nu).trace();
+    samples += static_cast<double>(nu.rows());
+  }
+  const double c = weighted / (samples * ny);
+  if (!(c > 0) || !std::isfinite(c))
+    return fail("the innovations' scale is not finite");
+  *R = c * problem->MeasurementNoise();
+  problem->HoldMeasurementNoise(*R);
+  problem->ScaleFreeNoise(std::sqrt(c));
+  FilterPass final_pass = problem->Run();
+  if (!final_pass.ok) return fail(final_pass.failure);
+  step.det_r = final_pass.det_b;
+  result.history.push_back(step);
+  *current = std::move(final_pass);
+  const bool converged = s.termination_type == ceres::CONVERGENCE;
+  result.termination =
+      converged ? FitTermination::kConverged : FitTermination::kNoConvergence;
+  result.message = std::string("concentrated likelihood ") +
+                   (converged ? "converged" : "NOT converged") + " (" +
+                   s.message + "; noise scale c = " + FormatNumber("%.4g", c) +
+                   ")";
+  return result;
+}
+
+// The covariance, corrected covariance and identifiability of output error.
+using FilterUncertainty = internal::Uncertainty;
+
+// Cramer-Rao bounds from the innovations and the colored-residual
+// correction, in the order [shared | local[0] | local[1] | ...].
+FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
+                              const FilterErrorOptions& options) {
+  const ParameterLayout& layout = problem.layout();
+  const int k = problem.shared().num_shared();
+  const Eigen::Index p = k + layout.num_local_total();
+  const int ny = problem.num_outputs();
+  std::vector<internal::SegmentJacobian> blocks;
+  std::vector<Eigen::MatrixXd> whitened;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
+  int column = k;
+  const auto& costs = problem.costs();
+  for (size_t s = 0; s < costs.size(); ++s) {
+    internal::SegmentJacobian b =
+        internal::SegmentBlock(k, costs[s]->layout().size(), &column);
+    if (!costs[s]->WhitenedColumns(problem.theta().data(),
+                                   problem.local()[s].data(), &b.columns)) {
+      throw NumericalError("the filter of segment '" +
+                           problem.experiment().segments[s].name +
+                           "' failed at the solution (sensitivities)");
+    }
+    const int samples = costs[s]->segment().samples();
+    AddSegmentInformation(b, samples, &F);
+    std::vector<double> r(static_cast<size_t>(samples * ny));
+    costs[s]->WhitenedResiduals(problem.theta().data(),
+                                problem.local()[s].data(), r.data());
+    whitened.push_back(
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                       Eigen::RowMajor>>(r.data(), samples,
+                                                         ny));
+    blocks.push_back(std::move(b));
+  }
+  // Gaussian priors: 1/sigma^2 on their diagonal.
+  for (int i = 0; i < layout.num_shared(); ++i) {
+    const Parameter& q =
+        layout.parameters()[layout.shared()[static_cast<size_t>(i)]];
+    if (q.prior_mean) F(i, i) += 1.0 / (*q.prior_sigma * *q.prior_sigma);
+  }
+  return internal::UncertaintyOf(F, &blocks, whitened,
+                                 std::vector<double>(ny, 1.0),
+                                 options.colored_residual_lags);
+}
+
+FitSummary Summarize(const FilterErrorProblem& problem,
+                     const RelaxationResult& relaxation,
+                     const FilterPass& pass,
+                     const Eigen::VectorXd& R,
+                     const FilterUncertainty* uncertainty,
+                     const FilterErrorOptions& options) {
+  const Experiment& e = problem.experiment();
+  const ModelDefinition& def = e.model->definition();
+  const ParameterLayout& layout = problem.layout();
+  const FilterShared& shared = problem.shared();
+  FitSummary summary =
+      internal::SummaryOfRelaxation(FitMethod::kFilterError, relaxation);
+  summary.noise_variance = R;
+  internal::SetSignalNames(e, &summary);
+  // Estimates: the model parameters and per-segment unknowns of the layout,
+  // then the F_i; covariance order [model | F | per-segment].
+  std::vector<int> layout_free;
+  summary.estimates =
+      layout.Estimates(problem.theta().data(), problem.local(), &layout_free);
+  const size_t km = static_cast<size_t>(layout.num_shared());
+  summary.free_indices.assign(layout_free.begin(), layout_free.begin() + km);
+  const std::vector<double> noise = problem.NoiseValues();
+  for (size_t t = 0; t < shared.noise_states.size(); ++t) {
+    Parameter p;
+    p.kind = ParameterKind::kNoise;
+    p.name = "F_" + NoiseTermName(def, shared, t);
+    const int state = shared.noise_states[t];
+    p.unit =
+        state >= 0
+            ? NoiseUnit(def.states[static_cast<size_t>(state)].DisplayUnit())
+            : InputNoiseUnit(
+                  def.inputs[static_cast<size_t>(shared.noise_inputs[t])]
+                      .DisplayUnit());
+    p.index = state;
+    p.value = noise[t];
+    p.free = std::find(shared.free_noise.begin(), shared.free_noise.end(),
+                       static_cast<int>(t)) != shared.free_noise.end();
+    p.lower = 0.0;
+    EstimatedParameter est = EstimatedParameter::Declared(p);
+    est.start = shared.noise_values[t];
+    est.value = noise[t];
+    if (p.free)
+      summary.free_indices.push_back(
+          static_cast<int>(summary.estimates.size()));
+    summary.estimates.push_back(est);
+  }
+  summary.free_indices.insert(summary.free_indices.end(),
+                              layout_free.begin() + km, layout_free.end());
+  for (int a : summary.free_indices) {
+    EstimatedParameter& est = summary.estimates[static_cast<size_t>(a)];
+    if (est.kind == ParameterKind::kInitialState ||
+        est.kind == ParameterKind::kBias)
+      continue;
+    est.at_bound = internal::IsAtBound(est);
+  }
+  if (uncertainty)
+    internal::FillUncertainty(&summary, *uncertainty,
+                              options.colored_residual_lags > 0);
+  // The filter's predicted outputs and the fit quality of the innovations.
+  internal::SetModelOutputs(e, pass.innovations, &summary);
+  summary.warnings = relaxation.warnings;
+  if (uncertainty)
+    internal::AddEstimateWarnings(&summary, options.correlation_warning);
+  internal::AddConvergenceWarning(&summary);
+  // What the filter found, for the log.
+  std::string log = "filter error: innovation covariance B (diagonal):";
+  for (Eigen::Index j = 0; j < pass.B.rows(); ++j)
+    log += " " + summary.output_names[static_cast<size_t>(j)] + " " +
+           FormatNumber("%.4g", pass.B(j, j));
+  log += "; det B " + FormatNumber("%.6g", pass.det_b) + "; det R " +
+         FormatNumber("%.6g", R.prod()) + "; process noise";
+  for (size_t t = 0; t < noise.size(); ++t)
+    log += " F_" + NoiseTermName(def, shared, t) + " " +
+           FormatNumber("%.4g", noise[t]);
+  if (!pass.filters.empty()) {
+    log += "; states in the Riccati equation:";
+    for (int i : pass.filters.front().filtered_states)
+      log += " " + def.states[static_cast<size_t>(i)].name;
+  }
+  summary.log = log + "\n";
+  return summary;
+}
+
+}  // namespace
+
+FitSummary EstimateFilterError(const Experiment& e,
+                               const ParameterSet& start,
+                               const FilterErrorOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("filter-error options: " + why);
+  const int ny = static_cast<int>(e.fit_outputs.size());
+  if (!options.estimate_noise && options.noise_variance.size() != ny)
+    throw InputError("filter-error options: one noise variance per output");
+  // The terms: a state, or an input.
+  std::vector<int> states, inputs;
+  for (const std::string& name : options.process_noise) {
+    const int state = e.model->FindState(name);
+    const int input = state < 0 ? e.model->FindInput(name) : -1;
+    if (state < 0 && input < 0)
+      throw InputError("filter-error options: process noise on '" + name +
+                       "', which is neither a state nor an input of " +
+                       e.model->definition().name);
+    states.push_back(state);
+    inputs.push_back(input);
+  }
+  // The simulation from the start (no process noise yet): R0 from its
+  // residuals, the default F from its states.
+  FilterErrorProblem probe(e, start, options);
+  probe.SetUp(states, inputs, std::vector<double>(states.size(), 0.0), false);
+  std::vector<Eigen::MatrixXd> simulated;
+  const FilterPass simulation = probe.Run(&simulated);
+  Eigen::VectorXd R(ny);
+  if (simulation.ok) {
+    R = simulation.S.diagonal();
+  } else {
+    // A start that diverges (an unstable aircraft): the noise from the
+    // measured outputs' first differences, var(dz)/2.
+    R.setZero();
+    double n = 0;
+    for (const Segment& seg : e.segments) {
+      const Eigen::MatrixXd dz = seg.measured.bottomRows(seg.samples() - 1) -
+                                 seg.measured.topRows(seg.samples() - 1);
+      R += dz.colwise().squaredNorm().transpose() / 2.0;
+      n += static_cast<double>(dz.rows());
+    }
+    R /= std::max(1.0, n);
+  }
+  for (Eigen::Index j = 0; j < ny; ++j) {
+    if (!(R[j] > 0) || !std::isfinite(R[j])) R[j] = 1e-12;
+  }
+  if (!options.estimate_noise) R = options.noise_variance;
+  // The distribution columns and, without named terms, the states the
+  // outputs depend on, from the filter's linearization at the start (every
+  // state given noise).
+  std::vector<double> noise_values;
+  {
+    FilterErrorProblem all(e, start, options);
+    std::vector<int> every_state = states, every_input = inputs;
+    if (states.empty()) {
+      for (int i = 0; i < e.model->num_states(); ++i) {
+        every_state.push_back(i);
+        every_input.push_back(-1);
+      }
+    }
+    all.SetUp(every_state, every_input,
+              std::vector<double>(every_state.size(), 1.0), false);
+    all.SetMeasurementNoise(R);
+    const FilterPass linearized = all.Run();
+    if (!linearized.ok || linearized.filters.empty())
+      throw NumericalError(
+          "filter error: the model's linearization at the start values has "
+          "no steady-state filter (" +
+          linearized.failure + ")");
+    if (states.empty()) {
+      for (int i : linearized.filters.front().filtered_states) {
+        states.push_back(i);
+        inputs.push_back(-1);
+      }
+    }
+    std::vector<double> noise_start = options.process_noise_start;
+    noise_start.resize(states.size(), kNaN);
+    const Eigen::MatrixXd columns =
+        options.process_noise.empty()
+            ? Eigen::MatrixXd()
+            : linearized.filters.front().noise_columns;
+    const std::vector<double> shape = DefaultNoiseStart(
+        e, states, columns,
+        simulation.ok ? simulated : std::vector<Eigen::MatrixXd>());
+    // The terms without a start value: the shape above times the common
+    // factor at which the filter's predicted-output variance C P C^T equals
+    // the measurement noise R on average (a gain of about 1/2), by bisection
+    // on its logarithm.
+    std::vector<bool> given(states.size());
+    for (size_t t = 0; t < states.size(); ++t)
+      given[t] = !std::isnan(noise_start[t]);
+    if (std::find(given.begin(), given.end(), false) != given.end()) {
+      FilterErrorProblem scale(e, start, options);
+      auto trial = [&](double factor) {
+        std::vector<double> values = noise_start;
+        for (size_t t = 0; t < states.size(); ++t) {
+          if (!given[t]) values[t] = factor * shape[t];
+        }
+        return values;
+      };
+      scale.SetUp(states, inputs, trial(1.0), false);
+      scale.SetMeasurementNoise(R);
+      double lo = std::log(1e-8), hi = std::log(1e8);
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        scale.SetNoise(trial(std::exp(mid)));
+        const FilterPass pass = scale.Run();
+        const double ratio =
+            pass.ok ? (pass.M.diagonal().array() / R.array()).mean() : 1e300;
+        (ratio > 1.0 ? hi : lo) = mid;
+      }
+      noise_start = trial(std::exp(0.5 * (lo + hi)));
+    }
+    noise_values = std::move(noise_start);
+  }
+  FilterErrorProblem problem(e, start, options);
+  // Both noises estimated: the concentrated likelihood; else the relaxation.
+  const bool concentrated = options.estimate_noise &&
+                            options.estimate_process_noise && !states.empty();
+  problem.SetUp(states, inputs, noise_values, options.estimate_process_noise,
+                concentrated ? &R : nullptr);
+  problem.SetMeasurementNoise(R);
+  FilterPass current = problem.Run();
+  if (!current.ok)
+    throw NumericalError("filter error at the start values: " +
+                         current.failure);
+  RelaxationResult relaxation;
+  if (concentrated) {
+    relaxation = ConcentratedFit(&problem, &R, &current);
+  } else {
+    // The start's noise made consistent (relaxation steps 1 and 2), so the
+    // first pass weights with the innovation covariance of its own filter.
+    UpdateNoise(&problem, current, options, &R);
+    current = problem.Run();
+    if (!current.ok)
+      throw NumericalError("filter error at the start values: " +
+                           current.failure);
+    relaxation = Relax(&problem, options, &R, &current);
+  }
+  if (relaxation.termination == FitTermination::kFailure) {
+    // The values where the solver stopped, if the filter still runs there.
+    FilterPass last = problem.Run();
+    if (last.ok) current = std::move(last);
+  }
+  problem.SetWeighting(current.filters);
+  const FftPlanScope fft_plans;
+  FitSummary summary;
+  if (relaxation.termination != FitTermination::kFailure) {
+    const FilterUncertainty uncertainty = Uncertainty(problem, options);
+    summary = Summarize(problem, relaxation, current, R, &uncertainty, options);
+  } else {
+    summary = Summarize(problem, relaxation, current, R, nullptr, options);
+  }
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+          .count();
+  return summary;
+}
+
+FitSummary EstimateFilterError(const Experiment& e,
+                               const FilterErrorOptions& options) {
+  return EstimateFilterError(e, e.parameters, options);
+}
+
+}  // namespace flightid
