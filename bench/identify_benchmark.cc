@@ -148,7 +148,9 @@ BENCHMARK(BM_FitLongitudinal6000)->Unit(benchmark::kMillisecond);
 // The nonlinear longitudinal point-mass model file
 // (datasets/models/longitudinal_point_mass.yaml), 11 free coefficients, 600
 // samples (60 s at 10 Hz), 7 outputs, elevator and thrust 3-2-1-1, start values
-// 20 % off: the case of tests/identify/nonlinear_model_test.cc.
+// 5, 10 and 20 % off (20 %: the case of
+// tests/identify/nonlinear_model_test.cc), under the noise schedule of the
+// second arg (WithSchedule).
 void BM_FitNonlinear600(benchmark::State& state) {
   const flightid::Experiment e =
       flightid::MakeSyntheticExperiment(flightid::bench::PointMass600(
@@ -156,7 +158,7 @@ void BM_FitNonlinear600(benchmark::State& state) {
   Fit(state, e, WithSchedule(state, e, state.range(1)));
 }
 BENCHMARK(BM_FitNonlinear600)
-    ->ArgsProduct({{105, 110, 120}, {0, 1}})
+    ->ArgsProduct({{105, 110, 120}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 // The same flight from the textbook-hard start of issue 20: each coefficient
