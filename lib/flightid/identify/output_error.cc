@@ -23,6 +23,8 @@ bool OutputErrorOptions::IsValid(std::string* why) const {
         "covariance estimated (fit: noise: estimate)");
   }
   if (robust_scale < 0) return fail("robust_scale must be positive");
+  if (!(restart_interval_s >= 0) || !std::isfinite(restart_interval_s))
+    return fail("restart_interval_s must be positive (0: no restarts)");
   return true;
 }
 
@@ -52,7 +54,8 @@ FitSummary EstimateOutputErrorCore(const Experiment& e,
     throw NumericalError(*diverged);
   }
   OutputErrorProblem problem(e, start, options, continuity);
-  const RelaxationResult relaxation = RelaxNoise(&problem, options);
+  const RelaxationResult relaxation =
+      IterateThetaAndNoise(&problem, options, !continuity.pairs.empty());
   // The FFTs of the colored-residual correction and the fit metrics share
   // their plans.
   const FftPlanScope fft_plans;

@@ -41,6 +41,14 @@
 
 namespace flightid {
 
+// How output error iterates on the parameters and the noise covariance R
+// (OutputErrorOptions::schedule).
+enum class NoiseSchedule {
+  kAuto,         // kGaussNewton from a far start, else kRelaxation
+  kGaussNewton,  // one Gauss-Newton step per estimate of R
+  kRelaxation,   // theta to convergence for each R, then R again
+};
+
 // The solver, relaxation, noise and uncertainty settings are those of
 // RelaxationOptions (flightid/identify/relaxation_options.h).
 struct OutputErrorOptions : RelaxationOptions {
@@ -64,6 +72,24 @@ struct OutputErrorOptions : RelaxationOptions {
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   double shooting_interval_s = 1.0;
   double continuity_weight = 1000.0;
+  // The iteration on theta and R. kRelaxation: theta solved by Ceres for
+  // fixed R, then R = diag((1/N) sum v v^T), until det R changes by less than
+  // `convergence` (Iliff & Maine 1976). kGaussNewton (plain output error with
+  // R estimated and no robust loss; the others relax): one Gauss-Newton step
+  // per R, R re-estimated at every iterate, which minimizes the likelihood
+  // with R concentrated out, (N/2) ln det R(theta); the steps are halved
+  // until that decreases (Jategaonkar 2015, sec. 4.10-4.11). While the
+  // simulation over the whole record fits worse than one restarted from the
+  // measured states every restart_interval_s (0: never), the iterations fit
+  // the restarted simulation: a start far from the optimum lets a long
+  // simulation drift (a slow phugoid), which makes the outputs very
+  // nonlinear in theta, and the restarts keep every piece near the data, as
+  // the measured initial values of multiple shooting do (Bock & Plitt 1984).
+  // Where it stalls the relaxation continues from its last iterate. kAuto
+  // chooses between the two by the start values (noise_gauss_newton.cc,
+  // ScheduleOf, has the rule and its reasons).
+  NoiseSchedule schedule = NoiseSchedule::kAuto;
+  double restart_interval_s = 2.0;
 
   // The options an experiment's fit: block asks for; `experiment` gives the
   // fitted outputs for fit: noise: (InputError when one has no variance).

@@ -3,10 +3,8 @@
 // bounds, priors and continuity blocks, and the solver that eliminates the
 // per-segment blocks.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
 
 #include "flightid/core/error.h"
@@ -64,21 +62,13 @@ void OutputErrorProblem::ParallelSegments::PrepareForEvaluation(
   // theta_ and the local blocks.
   const auto& compressed = problem_->compressed_;
   if (!evaluate_jacobians || threads <= 1 || compressed.size() < 2) return;
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    // A failed simulation leaves the sums invalid; Evaluate then tries again
-    // and reports it to Ceres.
-    for (size_t s = next++; s < compressed.size(); s = next++) {
-      compressed[s]->Prepare(problem_->theta_.data(),
-                             problem_->local_blocks_[s]);
-    }
-  };
-  std::vector<std::thread> pool;
-  const size_t n =
-      std::min(compressed.size(), static_cast<size_t>(threads)) - 1;
-  for (size_t t = 0; t < n; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  // A failed simulation leaves the sums invalid; Evaluate then tries again
+  // and reports it to Ceres.
+  ParallelFor(static_cast<int>(compressed.size()), threads, [&](int s) {
+    compressed[static_cast<size_t>(s)]->Prepare(
+        problem_->theta_.data(),
+        problem_->local_blocks_[static_cast<size_t>(s)]);
+  });
 }
 
 OutputErrorProblem::OutputErrorProblem(const Experiment& e,
@@ -207,6 +197,19 @@ std::vector<Eigen::MatrixXd> OutputErrorProblem::Residuals() const {
   for (size_t s = 0; s < costs_.size(); ++s)
     out.push_back(costs_[s]->Residuals(theta_.data(), local_[s].data()));
   return out;
+}
+
+void OutputErrorProblem::SetValues(
+    const std::vector<double>& shared,
+    const std::vector<std::vector<double>>& local) {
+  // In place: Ceres holds the addresses of these blocks.
+  FLIGHTID_CHECK(shared.size() == theta_.size() &&
+                 local.size() == local_.size());
+  std::copy(shared.begin(), shared.end(), theta_.begin());
+  for (size_t s = 0; s < local_.size(); ++s) {
+    FLIGHTID_CHECK(local[s].size() == local_[s].size());
+    std::copy(local[s].begin(), local[s].end(), local_[s].begin());
+  }
 }
 
 void OutputErrorProblem::SetNoiseVariance(const Eigen::VectorXd& R) {

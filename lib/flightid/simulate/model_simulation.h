@@ -29,6 +29,16 @@
 
 namespace flightid {
 
+// The default restart of SimulateModel: none. A restart functor is called as
+// restart(k, x) at the start of every sample k >= 1 with the state x there; it
+// may overwrite components of x (output error restarts the simulation from
+// the measured states in the start phase of its Gauss-Newton schedule,
+// flightid/identify/noise_gauss_newton.cc).
+struct NoRestart {
+  template <typename T>
+  void operator()(Eigen::Index, T*) const {}
+};
+
 namespace internal {
 
 // The stages k2, k3, k4 of the Runge-Kutta step from sample k at state x,
@@ -66,7 +76,10 @@ template <typename T, typename Inputs, typename U>
 }
 
 // Runge-Kutta over the tape: four model evaluations per step.
-template <typename T, typename Inputs, typename Sink>
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
 int SimulateRungeKutta(const CompiledModel& model,
                        const Inputs& inputs,
                        double dt,
@@ -75,7 +88,8 @@ int SimulateRungeKutta(const CompiledModel& model,
                        T* w,
                        const T* x0,
                        Sink&& sink,
-                       T* final_state) {
+                       T* final_state,
+                       Restart&& restart = Restart()) {
   using std::isfinite;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
@@ -86,6 +100,7 @@ int SimulateRungeKutta(const CompiledModel& model,
   const bool linear = interpolation == InputInterpolation::kLinear;
   const double sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, x.data());
     for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
     model.BoundOutputs(x.data(), u.data(), w, all_outputs.data());
     for (int j = 0; j < ny; ++j) {
@@ -199,7 +214,10 @@ AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
 
 // The affine simulation: the transition matrices of AffineTransitionOf, each
 // step two small matrix-vector products.
-template <typename T, typename Inputs, typename Sink>
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
 int SimulateAffine(const CompiledModel& model,
                    const Inputs& inputs,
                    double dt,
@@ -208,7 +226,8 @@ int SimulateAffine(const CompiledModel& model,
                    T* w,
                    const T* x0,
                    Sink&& sink,
-                   T* final_state) {
+                   T* final_state,
+                   Restart&& restart = Restart()) {
   using std::isfinite;
   const int n = model.num_states(), m = model.num_inputs(),
             ny = static_cast<int>(outputs.size());
@@ -255,6 +274,7 @@ int SimulateAffine(const CompiledModel& model,
                 "inputs are doubles, or of the simulation's scalar");
   std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
   for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, xk.data());
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
     for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
     apply(c_var, c_con, xk, &yk);
@@ -335,8 +355,12 @@ T* BindWorkspace(const CompiledModel& model,
 // end, or on failure the state that was not finite (or whose outputs were
 // not). Models affine in (x, u) take the transition-matrix
 // form of the same scheme (internal::SimulateAffine); `affine = false` forces
-// the stage-by-stage evaluation.
-template <typename T, typename Inputs, typename Sink>
+// the stage-by-stage evaluation. `restart` (NoRestart) may reset the state at
+// the start of each sample.
+template <typename T,
+          typename Inputs,
+          typename Sink,
+          typename Restart = NoRestart>
 int SimulateModel(const CompiledModel& model,
                   const Inputs& inputs,
                   double dt,
@@ -347,14 +371,15 @@ int SimulateModel(const CompiledModel& model,
                   std::vector<T>& workspace,
                   Sink&& sink,
                   T* final_state = nullptr,
-                  bool affine = true) {
+                  bool affine = true,
+                  Restart&& restart = Restart()) {
   T* w = internal::BindWorkspace(model, parameters, workspace);
   if (affine && model.is_affine()) {
     return internal::SimulateAffine(model, inputs, dt, interpolation, outputs,
-                                    w, x0, sink, final_state);
+                                    w, x0, sink, final_state, restart);
   }
   return internal::SimulateRungeKutta(model, inputs, dt, interpolation, outputs,
-                                      w, x0, sink, final_state);
+                                      w, x0, sink, final_state, restart);
 }
 
 // Fills y (samples x outputs.size(), row-major: y[k * ny + j]) with model

@@ -1,11 +1,37 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "flightid/core/error.h"
 
 namespace flightid {
+
+namespace {
+
+// Every `interval` samples the measured states replace the simulated ones
+// (constants: no sensitivity), where they are finite.
+class MeasuredStateRestart {
+ public:
+  MeasuredStateRestart(const Segment& segment, int interval)
+      : states_(segment.measured_states),
+        interval_(states_.rows() > 0 ? interval : 0) {}
+  template <typename T>
+  void operator()(Eigen::Index k, T* x) const {
+    if (interval_ <= 0 || k % interval_ != 0) return;
+    for (Eigen::Index i = 0; i < states_.cols(); ++i) {
+      const double v = states_(k, i);
+      if (std::isfinite(v)) x[i] = T(v);
+    }
+  }
+
+ private:
+  const Eigen::MatrixXd& states_;
+  const int interval_;
+};
+
+}  // namespace
 
 SegmentCost::SegmentCost(const SharedProblem* shared,
                          const Segment* segment,
@@ -60,18 +86,21 @@ template <typename Sink>
 int SegmentCost::SimulateDoubles(const double* theta,
                                  const std::vector<double>& p,
                                  const std::vector<double>& x0,
-                                 Sink&& sink) const {
+                                 Sink&& sink,
+                                 int restart_interval) const {
   const SharedProblem& s = *shared_;
   std::vector<double> workspace;
+  const MeasuredStateRestart restart(*segment_, restart_interval);
   if (input_shifts_) {
     return SimulateModel(
         *s.model, InputsWithShifts(*segment_, s.shifts, theta + num_model_),
         segment_->dt, s.interpolation, p.data(), x0.data(), s.outputs,
-        workspace, sink);
+        workspace, sink, static_cast<double*>(nullptr), true, restart);
   }
   return SimulateModel(*s.model, segment_->inputs, segment_->dt,
                        s.interpolation, p.data(), x0.data(), s.outputs,
-                       workspace, sink);
+                       workspace, sink, static_cast<double*>(nullptr), true,
+                       restart);
 }
 
 Eigen::MatrixXd SegmentCost::Measured(const double* theta) const {
@@ -87,20 +116,27 @@ Eigen::MatrixXd SegmentCost::Measured(const double* theta) const {
   return z;
 }
 
+bool SegmentCost::HasMeasuredStates() const {
+  return segment_->measured_states.array().isFinite().any();
+}
+
 bool SegmentCost::WeightedResiduals(const double* theta,
                                     const double* local,
                                     double* residuals,
-                                    bool weighted) const {
+                                    bool weighted,
+                                    int restart_interval) const {
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
   const size_t width = s.outputs.size();
-  if (SimulateDoubles(theta, p, x0,
-                      [residuals, width](Eigen::Index k, const double* yk) {
-                        std::copy(yk, yk + width,
-                                  residuals + static_cast<size_t>(k) * width);
-                      }) >= 0) {
+  if (SimulateDoubles(
+          theta, p, x0,
+          [residuals, width](Eigen::Index k, const double* yk) {
+            std::copy(yk, yk + width,
+                      residuals + static_cast<size_t>(k) * width);
+          },
+          restart_interval) >= 0) {
     return false;
   }
   const RowWeights w = weighted ? row_weights(true) : RowWeights{};
@@ -184,7 +220,8 @@ ContinuityFunctor::ContinuityFunctor(const SharedProblem* shared,
 template <int N>
 bool SegmentCost::EvaluateWithJets(const double* theta,
                                    const double* local,
-                                   SampleRows* rows) const {
+                                   SampleRows* rows,
+                                   int restart_interval) const {
   using J = ceres::Jet<double, N>;
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
@@ -250,15 +287,18 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       rows->Sample(static_cast<int>(k), chunk, c1,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
-    const int bad = input_shifts_
-                        ? SimulateModel(*s.model,
-                                        InputsWithShifts(*segment_, s.shifts,
-                                                         shifts.data()),
-                                        segment_->dt, s.interpolation, p.data(),
-                                        x0.data(), s.outputs, workspace, sink)
-                        : SimulateModel(*s.model, segment_->inputs,
-                                        segment_->dt, s.interpolation, p.data(),
-                                        x0.data(), s.outputs, workspace, sink);
+    const MeasuredStateRestart restart(*segment_, restart_interval);
+    const int bad =
+        input_shifts_
+            ? SimulateModel(
+                  *s.model,
+                  InputsWithShifts(*segment_, s.shifts, shifts.data()),
+                  segment_->dt, s.interpolation, p.data(), x0.data(), s.outputs,
+                  workspace, sink, static_cast<J*>(nullptr), true, restart)
+            : SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                            s.interpolation, p.data(), x0.data(), s.outputs,
+                            workspace, sink, static_cast<J*>(nullptr), true,
+                            restart);
     if (bad >= 0) return false;
   }
   return true;
@@ -266,9 +306,11 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
 
 bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
-                               SampleRows* rows) const {
+                               SampleRows* rows,
+                               int restart_interval) const {
   return WithJetWidth(num_unknowns(), [&](auto width) {
-    return EvaluateWithJets<decltype(width)::value>(theta, local, rows);
+    return EvaluateWithJets<decltype(width)::value>(theta, local, rows,
+                                                    restart_interval);
   });
 }
 

@@ -121,26 +121,37 @@ class SegmentCost : public ceres::CostFunction {
                        const double* local,
                        Columns* columns) const;
   // Simulates the sensitivities and hands every sample's rows to `rows`.
+  // With `restart_interval` > 0 the simulation restarts every that many
+  // samples from the measured states (Segment::measured_states, where finite;
+  // the other states carry on): the start phase of output error
+  // (flightid/identify/internal/output_error_core.h, GaussNewtonWithNoise).
   bool SimulateRows(const double* theta,
                     const double* local,
-                    SampleRows* rows) const;
+                    SampleRows* rows,
+                    int restart_interval = 0) const;
   // -1, or the first sample where the simulation is not finite or leaves the
   // envelope (an output more than 10 x its measured range away from the data).
   int FirstNonFiniteSample(const double* theta,
                            const double* local,
                            bool envelope = true) const;
-  // The weighted (or not) residuals from a simulation with doubles.
+  // The weighted (or not) residuals from a simulation with doubles;
+  // `restart_interval` as in SimulateRows.
   bool WeightedResiduals(const double* theta,
                          const double* local,
                          double* residuals,
-                         bool weighted) const;
+                         bool weighted,
+                         int restart_interval = 0) const;
+  // True when some state of the segment is measured (restarts change the
+  // simulation).
+  bool HasMeasuredStates() const;
   const double* Local(double const* const* parameters) const;
 
  private:
   template <int N>
   bool EvaluateWithJets(const double* theta,
                         const double* local,
-                        SampleRows* rows) const;
+                        SampleRows* rows,
+                        int restart_interval) const;
   // The model parameters, initial state and output biases of the current
   // unknowns (double).
   void Unknowns(const double* theta,
@@ -154,7 +165,8 @@ class SegmentCost : public ceres::CostFunction {
   int SimulateDoubles(const double* theta,
                       const std::vector<double>& p,
                       const std::vector<double>& x0,
-                      Sink&& sink) const;
+                      Sink&& sink,
+                      int restart_interval = 0) const;
 
   const SharedProblem* shared_;
   const Segment* segment_;

@@ -6,6 +6,10 @@
 //   OutputErrorProblem   set-up: the unknowns (ParameterLayout), one residual
 //                        block per segment in square-root information form,
 //                        bounds, priors, continuity between pieces
+//   GaussNewtonWithNoise the classic iteration: one Gauss-Newton step per
+//                        estimate of R, after a start phase on the simulation
+//                        restarted from the measured states (ScheduleOf
+//                        chooses it or RelaxNoise)
 //   RelaxNoise           the relaxation loop: Gauss-Newton for fixed R, then
 //                        R = diag((1/N) sum v v^T), until det R settles
 //   EstimateUncertainty  Fisher information, Cramer-Rao and colored-residual
@@ -16,9 +20,12 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -28,6 +35,24 @@
 #include "flightid/identify/parameter_layout.h"
 
 namespace flightid::internal {
+
+// f(0) .. f(n - 1) on up to `threads` threads, each index taken once by the
+// next free thread (the segments of a fit, in parallel).
+template <typename F>
+void ParallelFor(int n, int threads, const F& f) {
+  if (threads <= 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
 
 // Consecutive pieces (a, b) tied by continuity residuals, with one weight per
 // state.
@@ -78,6 +103,9 @@ class OutputErrorProblem {
   // eliminates the per-segment blocks).
   const ceres::Solver::Options& solver_options() const { return solver_; }
 
+  // Moves the current values (sizes as shared() and local()).
+  void SetValues(const std::vector<double>& shared,
+                 const std::vector<std::vector<double>>& local);
   // The current values.
   const std::vector<double>& shared() const { return theta_; }
   const std::vector<std::vector<double>>& local() const { return local_; }
@@ -180,6 +208,23 @@ PassVerdict JudgeRelaxationPass(double change,
 
 RelaxationResult RelaxNoise(OutputErrorProblem* problem,
                             const OutputErrorOptions& options);
+// NoiseSchedule::kGaussNewton (noise_gauss_newton.cc) for plain output error
+// with R estimated and no robust loss. Leaves the problem at its last iterate
+// with R estimated there; a termination other than kConverged means the
+// relaxation should continue from there.
+RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options);
+// The schedule options.schedule asks for on this problem (kAuto resolved from
+// the start values; kRelaxation where the Gauss-Newton schedule does not
+// apply: a robust loss, R fixed, or `continuity` between pieces).
+NoiseSchedule ScheduleOf(const OutputErrorProblem& problem,
+                         const OutputErrorOptions& options,
+                         bool continuity);
+// The iteration on theta and R of that schedule: GaussNewtonWithNoise, and
+// RelaxNoise from its end where it did not converge; or RelaxNoise.
+RelaxationResult IterateThetaAndNoise(OutputErrorProblem* problem,
+                                      const OutputErrorOptions& options,
+                                      bool continuity);
 
 struct Uncertainty {
   Eigen::MatrixXd covariance;        // Cramer-Rao, of the free unknowns
