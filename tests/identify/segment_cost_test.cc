@@ -3,6 +3,9 @@
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
+
 #include "synthetic.h"
 
 namespace flightid {
@@ -88,6 +91,66 @@ TEST(SegmentCost, ChunkedJacobianMatches) {
       << results.error_log;
 }
 
+// The short-period flight with an estimated shift on fitted output 0 (q, or
+// whichever the model fits first): the shift is the shared unknown after the
+// eight parameters, and the residual of that output compares the recorded
+// sample with the simulated output at t_k + s (channel_shift.h).
+struct ShiftedOutput : ShortPeriod {
+  ShiftedOutput() : ShortPeriod(0.0015, 6.0) {
+    ChannelShift shift;
+    shift.channel = "y0";
+    shift.input = false;
+    shift.index = 0;
+    shared.shifts.push_back(shift);
+    Segment& seg = experiment.segments[0];
+    seg.shift_sources.push_back(ShiftSource{
+        std::make_shared<const Eigen::VectorXd>(seg.measured.col(0)), 0});
+  }
+};
+
+// GradientChecker on [parameters, shift] and [initial states, bias] at shifts
+// of -1.34 and +2.28 samples (dt = 0.04 s; the spline's fractional part away
+// from the whole samples, where it is C1 only): d r / d shift through the
+// spline's weights, and d r / d theta through the Jets of the simulated
+// samples the spline combines. The residuals of the two evaluations (doubles
+// and Jets) must agree to rounding.
+TEST(SegmentCost, OutputShiftJacobianAgreesWithFiniteDifferences) {
+  const ShiftedOutput sp;
+  const double dt = sp.experiment.segments[0].dt;
+  ASSERT_DOUBLE_EQ(dt, 0.04);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  layout.bias_outputs = {1};
+  auto weights = std::make_shared<std::vector<double>>(
+      std::vector<double>{1.0 / 0.0015, 1.0 / 0.003});
+  const SegmentCost cost(&sp.shared, &sp.experiment.segments[0], layout,
+                         weights);
+  for (const double samples : {-1.34, 2.28}) {
+    std::vector<double> theta = sp.options.truth, local = {0.01, -0.02, 0.001};
+    theta.push_back(samples * dt);
+    std::vector<double*> blocks = {theta.data(), local.data()};
+    ceres::GradientChecker::ProbeResults results;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+        ceres::NumericDiffOptions());
+    EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+        << samples << " samples: " << results.error_log;
+    // The shift's column is not zero: the output moves.
+    double shift_column = 0;
+    for (int i = 0; i < cost.num_residuals(); ++i)
+      shift_column += std::abs(results.jacobians[0](i, 8));
+    EXPECT_GT(shift_column, 0.0) << samples;
+    const int m = cost.num_residuals();
+    Eigen::VectorXd with_doubles(m), with_jets(m);
+    Eigen::MatrixXd Jt(m, 9), Jl(m, 3);
+    ASSERT_TRUE(cost.Evaluate(blocks.data(), with_doubles.data(), nullptr));
+    double* jacobians[2] = {Jt.data(), Jl.data()};
+    ASSERT_TRUE(cost.Evaluate(blocks.data(), with_jets.data(), jacobians));
+    EXPECT_LT((with_doubles - with_jets).norm(), 1e-12 * with_doubles.norm())
+        << samples;
+  }
+}
+
 // CompressedSegmentCost's Jacobian is that of the Gauss-Newton model, not the
 // derivative of its residuals (segment_cost.h), so GradientChecker does not
 // apply; what must hold is the algebra: with (r, J) the weighted residuals
@@ -149,6 +212,21 @@ TEST(CompressedSegmentCost, SameCostGradientAndGaussNewtonModel) {
   // carry them.
   (*weights)[0] *= 3.0;
   ExpectSameModel(cost, 11, {theta.data(), local.data()}, true);
+}
+
+// The same algebra with an estimated output shift (its rows follow the
+// simulation by a few samples), at -1.34 samples.
+TEST(CompressedSegmentCost, SameModelWithAnOutputShift) {
+  const ShiftedOutput sp;
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  layout.bias_outputs = {1};
+  const SegmentCost cost(&sp.shared, &sp.experiment.segments[0], layout);
+  std::vector<double> theta = sp.options.truth, local = {0.01, -0.02, 0.001};
+  for (double& v : theta) v *= 1.1;
+  theta.push_back(-1.34 * sp.experiment.segments[0].dt);
+  ExpectSameModel(cost, 12, {theta.data(), local.data()});
+  ExpectSameModel(cost, 12, {theta.data(), local.data()}, true);
 }
 
 TEST(CompressedSegmentCost, ChunkedAndSingular) {

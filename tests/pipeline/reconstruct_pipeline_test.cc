@@ -115,25 +115,13 @@ TEST(Reconstruction, ConstantWindIsRecoveredWithinThreeSigma) {
   }
 }
 
-// The same flight with the vanes lagging 40 ms, two whole samples at 50 Hz,
-// in place of 50 ms: each shift must again be within 3 sigma of -0.04 s.
-// NOT YET PASSING (disabled; run with --gtest_also_run_disabled_tests, 2 s):
-// shift_alpha = -0.0334 +- 0.0002 s and shift_beta = -0.0347 +- 0.0002 s,
-// 30 sigma off, pulled towards -0.03 s, half a sample. An output's shift is
-// applied to the noisy measurement by Catmull-Rom interpolation, which
-// averages neighbouring samples' noise (at half a sample, weights -1/16,
-// 9/16, 9/16, -1/16: 0.64 of the variance): between samples the shifted
-// record is less noisy and the cost lower, which draws the estimate to
-// half-sample shifts. The bundled flight's 50 ms is 2.5 samples, such a
-// point, so the bias does not show there. Input shifts are not affected (the
-// planned Monte Carlo of the elevator-delay experiment with 40 and 50 ms lags:
-// mean -0.0401 and -0.0498 s, sigma 0.0006 s). The cure is to interpolate
-// the smooth model output at t + s instead of the measurement at t - s.
-TEST(Reconstruction, DISABLED_WholeSampleOutputDelaysAreRecovered) {
+// The simulated flight again (seed 2026) with both vanes lagging `delay` s in
+// place of the bundled flight's 50 ms.
+ReconstructionSummary WithVaneDelay(double delay) {
   ManeuverSpec maneuver = ReadManeuverFile(
       testing::SourcePath("datasets/flights/fpr-six-dof/maneuver.yaml"));
   for (auto& channel : maneuver.channels) {
-    if (channel.delay != 0) channel.delay = 0.04;
+    if (channel.delay != 0) channel.delay = delay;
   }
   ExperimentSpec spec = io::ReadExperimentFile(
       testing::SourcePath("datasets/experiments/fpr-six-dof/experiment.yaml"));
@@ -143,9 +131,32 @@ TEST(Reconstruction, DISABLED_WholeSampleOutputDelaysAreRecovered) {
   FitPipelineOptions options;
   options.fit = e.spec.fit;
   options.threads = 1;
-  const ReconstructionSummary r = ReconstructFlightPath(e, options);
+  return ReconstructFlightPath(e, options);
+}
+
+// The vanes lagging 40 ms, two whole samples at 50 Hz: each shift within 3
+// sigma of -0.04 s. An output's shift moves the simulated output, y(t_k + s)
+// against the recorded z(t_k) (flightid/identify/channel_shift.h); before,
+// it moved the noisy measurement, whose interpolation between samples
+// averages the noise and drew the estimate toward half a sample (-0.0334 +-
+// 0.0002 s here, 30 sigma off; the bundled 50 ms, 2.5 samples, is such a
+// point and hid it).
+TEST(Reconstruction, WholeSampleOutputDelaysAreRecovered) {
+  const ReconstructionSummary r = WithVaneDelay(0.04);
   ASSERT_TRUE(r.fit.converged()) << r.fit.message;
   constexpr Planted kDelays[] = {{"shift_alpha", -0.04}, {"shift_beta", -0.04}};
+  ExpectWithinThreeSigma(r.fit, kDelays);
+}
+
+// A delay that is neither whole nor half a sample: 33 ms, 1.65 samples. The
+// simulation delays the vanes by linear interpolation of its samples and the
+// estimator interpolates the model by the Catmull-Rom spline; on these slow
+// angles the two differ by far less than the vane noise (0.05 deg).
+TEST(Reconstruction, FractionalSampleOutputDelaysAreRecovered) {
+  const ReconstructionSummary r = WithVaneDelay(0.033);
+  ASSERT_TRUE(r.fit.converged()) << r.fit.message;
+  constexpr Planted kDelays[] = {{"shift_alpha", -0.033},
+                                 {"shift_beta", -0.033}};
   ExpectWithinThreeSigma(r.fit, kDelays);
 }
 

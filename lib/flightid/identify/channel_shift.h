@@ -7,25 +7,38 @@
 // the `delay:` of flightid/simulate/maneuver_file.h) is corrected by
 // s = -tau.
 //
-// An input's shift enters the simulation, an output's the residual
-//   u_i(t_k) = u_i,rec(t_k - s_i),    v_jk = z_j,rec(t_k - s_j) - y_j(t_k),
-// with the recorded samples interpolated by the cubic Hermite spline of
-// Catmull and Rom (tangents (y_(n+1) - y_(n-1)) / 2; Keys 1981 with a = -1/2):
-// at x = n + f samples, 0 <= f < 1,
+// An input's shift enters the simulation, an output's the residual:
+//   u_i(t_k) = u_i,rec(t_k - s_i),    v_jk = z_j(t_k) - y_j(t_k + s_j),
+// the same relation z_j(t_k - s_j) ~ y_j(t_k) on the output's side read the
+// other way: the recorded input is interpolated between its samples, and for
+// an output the simulated (smooth) output y_j, never the noisy measurement.
+// Interpolating the measurement would average the noise of neighbouring
+// samples (at half a sample the spline below keeps 0.64 of its variance),
+// lower the cost between samples and draw the estimate toward half-sample
+// shifts. Both are interpolated by the cubic Hermite spline of Catmull and
+// Rom (tangents (y_(n+1) - y_(n-1)) / 2; Keys 1981 with a = -1/2): at
+// x = n + f samples, 0 <= f < 1,
 //   y(x) = y_n + f m_n + f^2 (-3 y_n - 2 m_n + 3 y_(n+1) - m_(n+1))
 //          + f^3 (2 y_n + m_n - 2 y_(n+1) + m_(n+1)),
 //   m_n = (y_(n+1) - y_(n-1)) / 2,
 // which passes through the samples and has a continuous slope, so the cost is
 // continuously differentiable in s (linear interpolation, used for a fixed
-// shift, has kinks at whole samples). The position x = o + k - s/dt is formed
-// in the scalar type T: with ceres::Jet the sensitivity dy/ds =
-// -(dy/dx)/dt is exact, without finite differences. Before the first sample
-// and after the last the value is held (slope 0); the end tangents use the
-// end sample itself for the missing neighbour.
+// shift, has kinks at whole samples). The position (x = o + k - s/dt for an
+// input, k + s/dt for a model output) is formed in the scalar type T: with
+// ceres::Jet the sensitivity dy/ds = -+(dy/dx)/dt is exact, without finite
+// differences, and a simulated output's samples carry their own Jets (its
+// sensitivities to every other unknown), so the product rule through the
+// spline's weights gives d v / d theta too. Before the first sample and after
+// the last the value is held (slope 0); the end tangents use the end sample
+// itself for the missing neighbour. For an output the record is the
+// simulation's: the model is held at its first sample where t_k + s falls
+// before it, at its last where after.
 //
 // A channel is shifted within its own record: a segment's samples (or, for
 // the pieces of multiple shooting, the whole segment they were cut from) are
 // the source, so a shift never reaches across a gap into another recording.
+// (For an output in multiple shooting the record held is the piece's
+// simulation.)
 #pragma once
 
 #include <ceres/jet.h>
@@ -34,6 +47,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace flightid {
@@ -65,22 +79,31 @@ inline double Floor(const ceres::Jet<S, N>& x) {
 }
 }  // namespace internal
 
-// The record y (n samples, step dt) at sample position `position` (fractional
-// samples from its first), by the Catmull-Rom spline above, held at the ends.
-template <typename T>
-T CatmullRom(const double* y, int n, const T& position) {
-  if (n == 1) return T(y[0]);
+// The record y(i), i = 0 .. n - 1 (a callable: double samples, or Jets of a
+// simulated output carrying their own sensitivities), at sample position
+// `position` (fractional samples from its first), by the Catmull-Rom spline
+// above, held at the ends. R: the result type (T, or the Jet of the samples).
+template <typename R, typename SampleAt, typename T>
+R CatmullRomOf(const SampleAt& y, int n, const T& position) {
+  using S = std::decay_t<decltype(y(0))>;
+  if (n == 1) return R(y(0));
   const double x0 = internal::Floor(position);
-  if (x0 < 0.0) return T(y[0]);
-  if (x0 >= n - 1) return T(y[n - 1]);
+  if (x0 < 0.0) return R(y(0));
+  if (x0 >= n - 1) return R(y(n - 1));
   const int i = static_cast<int>(x0);
   const T f = position - x0;
-  const double ym = y[i > 0 ? i - 1 : 0], y0 = y[i], y1 = y[i + 1],
-               y2 = y[i + 2 < n ? i + 2 : n - 1];
-  const double m0 = 0.5 * (y1 - ym), m1 = 0.5 * (y2 - y0);
-  const double c2 = -3.0 * y0 - 2.0 * m0 + 3.0 * y1 - m1;
-  const double c3 = 2.0 * y0 + m0 - 2.0 * y1 + m1;
+  const S ym = y(i > 0 ? i - 1 : 0), y0 = y(i), y1 = y(i + 1),
+          y2 = y(i + 2 < n ? i + 2 : n - 1);
+  const S m0 = 0.5 * (y1 - ym), m1 = 0.5 * (y2 - y0);
+  const S c2 = -3.0 * y0 - 2.0 * m0 + 3.0 * y1 - m1;
+  const S c3 = 2.0 * y0 + m0 - 2.0 * y1 + m1;
   return y0 + f * (m0 + f * (c2 + f * c3));
+}
+
+// The record y (n samples) at `position`, as CatmullRomOf.
+template <typename T>
+T CatmullRom(const double* y, int n, const T& position) {
+  return CatmullRomOf<T>([y](int i) { return y[i]; }, n, position);
 }
 
 // Sample k of a segment shifted by s (T: double or a Jet carrying ds).

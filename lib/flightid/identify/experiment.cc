@@ -916,12 +916,14 @@ std::string DescribeExperiment(const Experiment& e) {
 }
 
 Experiment WithShiftsApplied(const Experiment& e,
-                             const std::vector<double>& values) {
+                             const std::vector<double>& values,
+                             ShiftedChannels which) {
   FLIGHTID_CHECK(values.size() == e.shifts.size());
   Experiment out = e;
   for (Segment& s : out.segments) {
     for (size_t i = 0; i < e.shifts.size(); ++i) {
       const ChannelShift& shift = e.shifts[i];
+      if (!shift.input && which == ShiftedChannels::kInputs) continue;
       Eigen::MatrixXd& m = shift.input ? s.inputs : s.measured;
       for (int k = 0; k < s.samples(); ++k) {
         m(k, shift.index) =

@@ -110,13 +110,20 @@ DataRecord ReadDataRecord(const ExperimentSpec& spec, const DataSpec& item);
 // parameters.
 std::string DescribeExperiment(const Experiment& experiment);
 
+// Which channels WithShiftsApplied moves: the inputs alone (the data as an
+// output-error fit compares them: an output's shift moves the model output,
+// channel_shift.h), or the fitted outputs' records too (the measurement put
+// on the model's clock: a corrected log, a prediction).
+enum class ShiftedChannels { kInputs, kInputsAndOutputs };
+
 // The experiment with its estimated shifts applied at `values` (one per
-// Experiment::shifts, s): every segment's shifted inputs and fitted outputs
-// interpolated as the estimator interpolates them, the sources dropped. The
-// data a fit with those shifts was compared with; the same experiment when
-// there are none.
+// Experiment::shifts, s): every segment's shifted inputs, and with
+// kInputsAndOutputs its shifted fitted outputs, interpolated by the spline of
+// channel_shift.h, the sources dropped; the same experiment when there are
+// none.
 Experiment WithShiftsApplied(const Experiment& experiment,
-                             const std::vector<double>& values);
+                             const std::vector<double>& values,
+                             ShiftedChannels which);
 // The values of the shifts in `parameters` (kShift entries, by name), or
 // their starts where it has none.
 std::vector<double> ShiftValues(const Experiment& experiment,

@@ -120,12 +120,13 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
     if (est.kind == ParameterKind::kShift) fitted_shifts.Add(est);
   }
   const std::vector<double> shift = ShiftValues(e, fitted_shifts);
-  const Experiment shifted = WithShiftsApplied(e, shift);
+  const Experiment shifted =
+      WithShiftsApplied(e, shift, ShiftedChannels::kInputs);
   std::vector<Eigen::MatrixXd> clean;
-  // Per segment and estimated shift of a fitted output, the record the
-  // estimator shifts: the clean output moved back by the shift, src(t) =
-  // y(t + s), so that the estimator's src(t - s) is y(t) (inputs keep their
-  // recorded samples, the truth's inputs).
+  // Per segment and estimated shift of a fitted output, its clean record: the
+  // clean output moved back by the shift, src(t) = y(t + s), which the
+  // estimator compares with the model at t + s (inputs keep their recorded
+  // samples, the truth's inputs).
   std::vector<std::vector<Eigen::VectorXd>> clean_sources;
   for (const Segment& seg : shifted.segments) {
     Eigen::VectorXd x0 = seg.initial_state;
@@ -158,6 +159,11 @@ MonteCarloSummary RunMonteCarlo(const Experiment& e,
         sources[q][k] = CatmullRom(y_j.data(), static_cast<int>(y_j.size()),
                                    static_cast<double>(k) + shift[q] / seg.dt);
       }
+    }
+    // The estimator compares the recorded sample with the model at t + s:
+    // the record of a shifted output is that source itself.
+    for (size_t q = 0; q < e.shifts.size(); ++q) {
+      if (!e.shifts[q].input) z.col(e.shifts[q].index) = sources[q];
     }
     clean.push_back(z);
     clean_sources.push_back(std::move(sources));

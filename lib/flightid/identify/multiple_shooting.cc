@@ -46,7 +46,8 @@ void JoinPieces(const Experiment& e,
   }
   const Experiment shifted = e.shifts.empty()
                                  ? Experiment()
-                                 : WithShiftsApplied(e, ShiftValues(e, shifts));
+                                 : WithShiftsApplied(e, ShiftValues(e, shifts),
+                                                     ShiftedChannels::kInputs);
   s->fits = ComputeFitMetrics(e.shifts.empty() ? e : shifted, model_outputs,
                               s->output_names, s->output_units);
   for (size_t g = 0; g < e.segments.size(); ++g)

@@ -160,45 +160,19 @@ FitSummary SummarizeOutputError(const OutputErrorProblem& problem,
   if (uncertainty)
     FillUncertainty(&summary, *uncertainty, options.colored_residual_lags > 0);
   // The model outputs and the fit quality per output and segment, against
-  // the data as the fit used them (shifted where a shift is estimated).
+  // the data as the fit used them: inputs shifted where a shift is
+  // estimated, outputs as recorded (a shifted output's model is the
+  // simulation at t + s).
   const Experiment shifted =
-      e.shifts.empty()
-          ? Experiment()
-          : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)));
+      e.shifts.empty() ? Experiment()
+                       : WithShiftsApplied(e, ShiftValues(e, ShiftSet(summary)),
+                                           ShiftedChannels::kInputs);
   const Experiment& data = e.shifts.empty() ? e : shifted;
   SetModelOutputs(data, residuals, &summary);
   // Warnings: identifiability, correlations, bounds.
   if (uncertainty) AddEstimateWarnings(&summary, options.correlation_warning);
   AddConvergenceWarning(&summary);
-  AddOutputShiftWarnings(e, &summary);
   return summary;
-}
-
-void AddOutputShiftWarnings(const Experiment& e, FitSummary* summary) {
-  // A fitted output's shift moves the measurement z(t_k - s), interpolated
-  // between its samples: between samples the interpolation averages the
-  // noise (at half a sample it keeps 0.64 of its variance), which lowers the
-  // cost and draws the estimate toward half-sample delays, by far more than
-  // its sigma (tests/pipeline/reconstruct_pipeline_test.cc,
-  // DISABLED_WholeSampleOutputDelaysAreRecovered). An input's shift
-  // interpolates the input only and is unbiased.
-  if (e.segments.empty()) return;
-  const double dt = e.segments.front().dt;
-  for (const ChannelShift& shift : e.shifts) {
-    if (shift.input) continue;
-    for (const EstimatedParameter& est : summary->estimates) {
-      if (est.kind != ParameterKind::kShift || est.name != shift.Name())
-        continue;
-      summary->warnings.push_back(
-          est.name + " = " + FormatNumber("%.4g", est.value) + " s (" +
-          FormatNumber("%.3g", est.value / dt) +
-          " samples): the delay of a measured output is estimated by "
-          "interpolating its noisy samples, which draws it toward half a "
-          "sample by more than its standard error shows; estimate the "
-          "sensor's delay on an input where the model allows, or fix the "
-          "shift at a known value");
-    }
-  }
 }
 
 }  // namespace flightid::internal

@@ -13,7 +13,8 @@ PredictionSummary Predict(const Experiment& experiment,
   const Experiment shifted =
       experiment.shifts.empty()
           ? Experiment()
-          : WithShiftsApplied(experiment, ShiftValues(experiment, parameters));
+          : WithShiftsApplied(experiment, ShiftValues(experiment, parameters),
+                              ShiftedChannels::kInputsAndOutputs);
   const Experiment& e = experiment.shifts.empty() ? experiment : shifted;
   const CompiledModel& model = *e.model;
   const ModelDefinition& def = model.definition();

@@ -305,8 +305,8 @@ SegmentTimeHistory TimeHistoryOf(const Segment& seg) {
 
 void AttachProvenance(const Experiment& experiment, FitSummary* s) {
   FLIGHTID_CHECK(s->segments.size() == experiment.segments.size());
-  // The data as the fit saw them: channels with an estimated shift shifted
-  // by its estimate.
+  // The data as the fit saw them: inputs with an estimated shift shifted by
+  // its estimate, outputs as recorded (their shift moves the model).
   ParameterSet shifts;
   for (const auto& est : s->estimates) {
     if (est.kind == ParameterKind::kShift) shifts.Add(est);
@@ -314,7 +314,8 @@ void AttachProvenance(const Experiment& experiment, FitSummary* s) {
   const Experiment shifted =
       experiment.shifts.empty()
           ? Experiment()
-          : WithShiftsApplied(experiment, ShiftValues(experiment, shifts));
+          : WithShiftsApplied(experiment, ShiftValues(experiment, shifts),
+                              ShiftedChannels::kInputs);
   const Experiment& e = experiment.shifts.empty() ? experiment : shifted;
   const ModelDefinition& def = e.model->definition();
   s->input_names.clear();

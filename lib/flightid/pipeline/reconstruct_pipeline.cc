@@ -110,7 +110,8 @@ ReconstructionSummary ReconstructFlightPath(const Experiment& e,
   for (const auto& est : fit.estimates) {
     if (est.kind == ParameterKind::kShift) shift_values.Add(est);
   }
-  const Experiment shifted = WithShiftsApplied(e, ShiftValues(e, shift_values));
+  const Experiment shifted = WithShiftsApplied(
+      e, ShiftValues(e, shift_values), ShiftedChannels::kInputsAndOutputs);
   std::vector<double> p = e.parameters.ModelValues();
   for (const auto& est : fit.estimates) {
     if (est.kind == ParameterKind::kModel && est.index >= 0)

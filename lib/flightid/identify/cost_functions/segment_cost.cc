@@ -1,11 +1,59 @@
 #include "flightid/identify/cost_functions/segment_cost.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <utility>
 
 #include "flightid/core/error.h"
 
 namespace flightid {
+namespace {
+
+// The simulated outputs of the last samples, for the residuals of outputs
+// with an estimated shift: output j's row k compares z_j(t_k) with the model
+// at t_k + s_j, the Catmull-Rom spline over the simulated samples around
+// position k + s_j / dt (channel_shift.h), samples floor(s_j / dt) - 1 ..
+// floor(s_j / dt) + 2 from k (one more each way for the rounding of the
+// position). Row k can be formed once sample k + lead() is simulated (or the
+// simulation has ended); the window keeps lead() + lag + 1 samples, a ring.
+template <typename T>
+class OutputWindow {
+ public:
+  // offsets: s_j / dt of each shifted output (samples).
+  OutputWindow(int ny, int samples, const std::vector<double>& offsets)
+      : ny_(ny), samples_(samples) {
+    int lag = 0;
+    for (double offset : offsets) {
+      const int whole = static_cast<int>(std::floor(offset));
+      lead_ = std::max(lead_, whole + 3);
+      lag = std::max(lag, 2 - whole);
+    }
+    size_ = std::min(lead_ + lag + 1, std::max(samples, 1));
+    window_.resize(static_cast<size_t>(size_) * static_cast<size_t>(ny));
+  }
+
+  int lead() const { return lead_; }
+  void Push(int k, const T* yk) {
+    std::copy(yk, yk + ny_, window_.begin() + Slot(k));
+  }
+  const T& At(int k, int j) const { return window_[Slot(k) + j]; }
+  // Output j at sample position `position` (within the window).
+  T Shifted(int j, const T& position) const {
+    return CatmullRomOf<T>([&](int i) -> const T& { return At(i, j); },
+                           samples_, position);
+  }
+
+ private:
+  std::ptrdiff_t Slot(int k) const {
+    return static_cast<std::ptrdiff_t>(k % size_) * ny_;
+  }
+  const int ny_, samples_;
+  int lead_ = 0, size_ = 1;
+  std::vector<T> window_;
+};
+
+}  // namespace
 
 SegmentCost::SegmentCost(const SharedProblem* shared,
                          const Segment* segment,
@@ -26,6 +74,7 @@ SegmentCost::SegmentCost(const SharedProblem* shared,
       input_shifts_ = true;
     } else {
       output_shift_[static_cast<size_t>(shift.index)] = static_cast<int>(i);
+      output_shifts_ = true;
     }
   }
   set_num_residuals(segment->samples() *
@@ -74,17 +123,12 @@ int SegmentCost::SimulateDoubles(const double* theta,
                        workspace, sink);
 }
 
-Eigen::MatrixXd SegmentCost::Measured(const double* theta) const {
-  Eigen::MatrixXd z = segment_->measured;
-  for (int j = 0; j < z.cols(); ++j) {
-    const int q = output_shift_[static_cast<size_t>(j)];
-    if (q < 0) continue;
-    for (int k = 0; k < segment_->samples(); ++k) {
-      z(k, j) = ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
-                              k, segment_->dt, theta[num_model_ + q]);
-    }
+std::vector<double> SegmentCost::ShiftOffsets(const double* theta) const {
+  std::vector<double> offsets;
+  for (int q : output_shift_) {
+    if (q >= 0) offsets.push_back(theta[num_model_ + q] / segment_->dt);
   }
-  return z;
+  return offsets;
 }
 
 bool SegmentCost::WeightedResiduals(const double* theta,
@@ -103,16 +147,29 @@ bool SegmentCost::WeightedResiduals(const double* theta,
                       }) >= 0) {
     return false;
   }
+  // A shifted output's model record, read at t_k + s before the residuals
+  // overwrite it.
+  const int n = segment_->samples();
+  std::vector<std::vector<double>> shifted(width);
+  for (int j = 0; j < ny; ++j) {
+    if (output_shift_[static_cast<size_t>(j)] < 0) continue;
+    std::vector<double>& y = shifted[static_cast<size_t>(j)];
+    y.resize(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k)
+      y[static_cast<size_t>(k)] = residuals[k * ny + j];
+  }
   const RowWeights w = weighted ? row_weights(true) : RowWeights{};
-  for (int k = 0; k < segment_->samples(); ++k) {
+  for (int k = 0; k < n; ++k) {
     for (int j = 0; j < ny; ++j) {
       double& r = residuals[k * ny + j];
       const int q = output_shift_[static_cast<size_t>(j)];
-      const double z =
-          q < 0 ? segment_->measured(k, j)
-                : ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
-                                k, segment_->dt, theta[num_model_ + q]);
-      r = w(k * ny + j, j) * (z - (r + bias[static_cast<size_t>(j)]));
+      const double y =
+          q < 0 ? r
+                : CatmullRom(shifted[static_cast<size_t>(j)].data(), n,
+                             static_cast<double>(k) +
+                                 theta[num_model_ + q] / segment_->dt);
+      r = w(k * ny + j, j) *
+          (segment_->measured(k, j) - (y + bias[static_cast<size_t>(j)]));
     }
   }
   return true;
@@ -224,41 +281,62 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
                                  layout_.free_states.size()])] = v;
       }
     }
-    // Each sample's rows go out as the simulation produces them (no history
-    // of Jets is kept). Columns [chunk, c1) of the unknowns: the shared ones,
-    // then this segment's; d(residual)/d(unknown) = -(dy + dbias).
+    // Each sample's rows go out as the simulation produces them. Columns
+    // [chunk, c1) of the unknowns: the shared ones, then this segment's;
+    // d(residual)/d(unknown) = -(dy + dbias).
     const int c1 = std::min(total, chunk + N), width = c1 - chunk;
-    auto sink = [&](Eigen::Index k, const J* yk) {
-      for (int j = 0; j < ny; ++j) {
-        const J& y = yk[j];
-        const J& b = bias[static_cast<size_t>(j)];
-        double* out = d.data() + j * width;
-        const int q = output_shift_[static_cast<size_t>(j)];
-        if (q < 0) {
-          r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
-          for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
-        } else {
-          // A shifted output: z(t_k - s) carries d/ds.
-          const J z =
-              ShiftedSample(segment_->shift_sources[static_cast<size_t>(q)],
-                            static_cast<int>(k), segment_->dt,
-                            shifts[static_cast<size_t>(q)]);
-          r[static_cast<size_t>(j)] = z.a - (y.a + b.a);
-          for (int c = 0; c < width; ++c) out[c] = z.v[c] - (y.v[c] + b.v[c]);
-        }
-      }
-      rows->Sample(static_cast<int>(k), chunk, c1,
-                   chunk == 0 ? r.data() : nullptr, d.data());
+    auto put = [&](int k, int j, const J& y) {
+      const J& b = bias[static_cast<size_t>(j)];
+      double* out = d.data() + j * width;
+      r[static_cast<size_t>(j)] = segment_->measured(k, j) - (y.a + b.a);
+      for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
     };
-    const int bad = input_shifts_
-                        ? SimulateModel(*s.model,
-                                        InputsWithShifts(*segment_, s.shifts,
-                                                         shifts.data()),
-                                        segment_->dt, s.interpolation, p.data(),
-                                        x0.data(), s.outputs, workspace, sink)
-                        : SimulateModel(*s.model, segment_->inputs,
-                                        segment_->dt, s.interpolation, p.data(),
-                                        x0.data(), s.outputs, workspace, sink);
+    auto emit = [&](int k) {
+      rows->Sample(k, chunk, c1, chunk == 0 ? r.data() : nullptr, d.data());
+    };
+    auto simulate = [&](auto&& sink) {
+      return input_shifts_
+                 ? SimulateModel(
+                       *s.model,
+                       InputsWithShifts(*segment_, s.shifts, shifts.data()),
+                       segment_->dt, s.interpolation, p.data(), x0.data(),
+                       s.outputs, workspace, sink)
+                 : SimulateModel(*s.model, segment_->inputs, segment_->dt,
+                                 s.interpolation, p.data(), x0.data(),
+                                 s.outputs, workspace, sink);
+    };
+    int bad = -1;
+    if (!output_shifts_) {
+      // No history of Jets is kept.
+      bad = simulate([&](Eigen::Index k, const J* yk) {
+        for (int j = 0; j < ny; ++j) put(static_cast<int>(k), j, yk[j]);
+        emit(static_cast<int>(k));
+      });
+    } else {
+      // A shifted output's row n needs the model at t_n + s, up to
+      // window.lead() samples later: the rows follow the simulation by that
+      // many samples, and the end's come after it.
+      const int n = segment_->samples();
+      OutputWindow<J> window(ny, n, ShiftOffsets(theta));
+      auto row = [&](int k) {
+        for (int j = 0; j < ny; ++j) {
+          const int q = output_shift_[static_cast<size_t>(j)];
+          put(k, j,
+              q < 0 ? window.At(k, j)
+                    : window.Shifted(j, J(static_cast<double>(k)) +
+                                            shifts[static_cast<size_t>(q)] /
+                                                segment_->dt));
+        }
+        emit(k);
+      };
+      bad = simulate([&](Eigen::Index k, const J* yk) {
+        window.Push(static_cast<int>(k), yk);
+        if (k >= window.lead()) row(static_cast<int>(k) - window.lead());
+      });
+      if (bad < 0) {
+        for (int k = std::max(0, n - window.lead()); k < n; ++k) row(k);
+      }
+    }
     if (bad >= 0) return false;
   }
   return true;

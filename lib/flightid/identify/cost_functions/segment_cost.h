@@ -4,7 +4,8 @@
 // SegmentCost: the residuals v_k = z_k - (y_k(theta, x0) + b) of one maneuver,
 // on the parameter blocks [free model parameters, estimated channel shifts]
 // and [this segment's free initial states and biases]. A shifted input is
-// interpolated in the simulation, a shifted output in z_k
+// interpolated in the simulation; for a shifted output the simulated output is
+// interpolated at t_k + s and compared with the sample z_k as recorded
 // (flightid/identify/channel_shift.h), both in the scalar of the evaluation,
 // so d v / d shift is exact too. The Jacobian is exact: the simulation runs
 // with ceres::Jet<double, N>, N the smallest compiled size that holds the
@@ -94,9 +95,6 @@ class SegmentCost : public ceres::CostFunction {
   const SegmentLayout& layout() const { return layout_; }
   int num_unknowns() const { return num_free_ + layout_.size(); }
   int num_shared() const { return num_free_; }
-  // The measured outputs (samples x outputs) at the shifts in `theta`: the
-  // segment's own where no output is shifted.
-  Eigen::MatrixXd Measured(const double* theta) const;
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
   int segment_samples() const { return num_residuals() / num_outputs(); }
   // Per-row factors on top of the output weights (robust reweighting, the
@@ -149,6 +147,9 @@ class SegmentCost : public ceres::CostFunction {
                 std::vector<double>* x0,
                 std::vector<double>* bias) const;
 
+  // s_j / dt of each shifted output at the shifts in theta (samples).
+  std::vector<double> ShiftOffsets(const double* theta) const;
+
   // Simulates with doubles at the unknowns, the inputs shifted as theta says.
   template <typename Sink>
   int SimulateDoubles(const double* theta,
@@ -162,7 +163,7 @@ class SegmentCost : public ceres::CostFunction {
   std::shared_ptr<const std::vector<double>> weights_, sample_weights_;
   int num_free_;   // shared unknowns: the free model parameters and shifts
   int num_model_;  // the free model parameters among them
-  bool input_shifts_ = false;
+  bool input_shifts_ = false, output_shifts_ = false;
   // Per fitted output, the index of its shift in SharedProblem::shifts, or
   // -1.
   std::vector<int> output_shift_;

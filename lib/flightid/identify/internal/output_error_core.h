@@ -224,9 +224,6 @@ void FillUncertainty(FitSummary* summary,
 // converge. Output error and filter error both end with them.
 void AddEstimateWarnings(FitSummary* summary, double correlation_warning);
 void AddConvergenceWarning(FitSummary* summary);
-// A warning for each estimated shift of a fitted output (ChannelShift::input
-// false): that estimator is biased toward half-sample delays.
-void AddOutputShiftWarnings(const Experiment& e, FitSummary* summary);
 
 // The stages in order. With `uncertainty` false the information matrix and
 // everything from it (standard errors, correlations, identifiability) are
