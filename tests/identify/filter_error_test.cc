@@ -196,5 +196,22 @@ TEST(FilterError, UnknownProcessNoiseName) {
       << message;
 }
 
+// An estimated shift is output error's: filter error refuses it, naming the
+// experiment file and the channel's line, before any filtering.
+TEST(FilterError, RefusesAnEstimatedShift) {
+  const Experiment e = LoadExperiment(testing::SourcePath(
+      "datasets/experiments/nt33a-multisine-elevator-delay/experiment.yaml"));
+  ASSERT_EQ(e.shifts.size(), 1u);
+  const std::string message = testing::MessageOf<InputError>(
+      [&] { EstimateFilterError(e, FilterErrorOptions()); });
+  EXPECT_NE(
+      message.find("experiment.yaml:" + std::to_string(e.shifts.front().line)),
+      std::string::npos)
+      << message;
+  EXPECT_NE(message.find("channel de: shift: estimate needs output error"),
+            std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace flightid

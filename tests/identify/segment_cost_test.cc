@@ -29,6 +29,16 @@ struct ShortPeriod {
   SharedProblem shared;
 };
 
+// GradientChecker with central differences at `blocks`, to a relative 1e-6.
+bool ProbeJacobians(const ceres::CostFunction& cost,
+                    std::vector<double*> blocks,
+                    ceres::GradientChecker::ProbeResults* results) {
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      ceres::NumericDiffOptions());
+  return checker.Probe(blocks.data(), 1e-6, results);
+}
+
 // ceres::GradientChecker compares the Jet Jacobians with central differences on
 // every block: shared parameters, initial states and biases, and the noise
 // weighting.
@@ -82,12 +92,8 @@ TEST(SegmentCost, ChunkedJacobianMatches) {
   for (int i = 0; i < 26; ++i) layout.bias_outputs.push_back(i % 2);
   const SegmentCost cost(&shared, &e.segments[0], layout);
   std::vector<double> theta = o.truth, local(28, 0.001);
-  std::vector<double*> blocks = {theta.data(), local.data()};
   ceres::GradientChecker::ProbeResults results;
-  const ceres::GradientChecker checker(
-      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
-      ceres::NumericDiffOptions());
-  EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+  EXPECT_TRUE(ProbeJacobians(cost, {theta.data(), local.data()}, &results))
       << results.error_log;
 }
 
@@ -130,10 +136,7 @@ TEST(SegmentCost, OutputShiftJacobianAgreesWithFiniteDifferences) {
     theta.push_back(samples * dt);
     std::vector<double*> blocks = {theta.data(), local.data()};
     ceres::GradientChecker::ProbeResults results;
-    const ceres::GradientChecker checker(
-        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
-        ceres::NumericDiffOptions());
-    EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
+    EXPECT_TRUE(ProbeJacobians(cost, blocks, &results))
         << samples << " samples: " << results.error_log;
     // The shift's column is not zero: the output moves.
     double shift_column = 0;

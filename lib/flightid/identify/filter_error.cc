@@ -452,6 +452,15 @@ FitSummary EstimateFilterError(const Experiment& e,
   const auto started = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why)) throw InputError("filter-error options: " + why);
+  // The filter's residuals are the innovations of the samples as recorded:
+  // an estimated shift (channel_shift.h) is output error's alone.
+  if (!e.shifts.empty()) {
+    throw InputError(e.spec.path, e.shifts.front().line, 0,
+                     "channel " + e.shifts.front().channel +
+                         ": shift: estimate needs output error (fit: method: "
+                         "output_error); filter error uses the samples as "
+                         "they are: fix the shift (shift: <seconds>)");
+  }
   const int ny = static_cast<int>(e.fit_outputs.size());
   if (!options.estimate_noise && options.noise_variance.size() != ny)
     throw InputError("filter-error options: one noise variance per output");
