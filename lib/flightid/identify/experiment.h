@@ -32,8 +32,9 @@
 //
 // Estimated shifts (`shift: estimate`, flightid/identify/channel_shift.h): each
 // becomes a ChannelShift of the experiment, and every segment keeps the
-// unshifted samples of that channel (ShiftSource) for the estimator to
-// interpolate.
+// unshifted samples of that channel (ShiftSource): an input's for the
+// estimator to interpolate, an output's for WithShiftsApplied (the estimator
+// interpolates the model output instead).
 #pragma once
 
 #include <Eigen/Core>
