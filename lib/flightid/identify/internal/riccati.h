@@ -204,9 +204,12 @@ bool SolveStein(DynamicMatrix<T> M,
 
 // Newton steps on the Riccati equation above from the stabilizing
 // approximation *P, until P changes by less than `tolerance` (values; the
-// derivative parts 100 times that), at most `max_steps`; *P is left as it was
-// when a step fails (a closed loop that is not stable, a singular B). The
-// number of steps taken, or -1.
+// derivative parts 100 times that), at most `max_steps`. Where rounding keeps
+// the last steps from going below that, a change within 1000 times the
+// tolerance after `max_steps` is accepted too (Newton converges
+// quadratically, so by then it has reached its rounding floor). *P is left as
+// it was when a step fails (a closed loop that is not stable, a singular B)
+// or the steps do not settle. The number of steps taken, or -1.
 template <typename T>
 int RefineRiccati(const DynamicMatrix<T>& Phi,
                   const DynamicMatrix<T>& C,
@@ -216,6 +219,7 @@ int RefineRiccati(const DynamicMatrix<T>& Phi,
                   double tolerance = 1e-15,
                   int max_steps = 8) {
   DynamicMatrix<T> current = *P;
+  double value = 0, derivative = 0;
   for (int step = 1; step <= max_steps; ++step) {
     const DynamicMatrix<T> CP = C.lazyProduct(current);
     DynamicMatrix<T> B = CP.lazyProduct(DynamicMatrix<T>(C.transpose())) + R;
@@ -229,13 +233,16 @@ int RefineRiccati(const DynamicMatrix<T>& Phi,
         Q;
     DynamicMatrix<T> next;
     if (!SolveStein(closed, forcing, &next)) return -1;
-    double value = 0, derivative = 0;
     RelativeChange(next, current, &value, &derivative);
     current = std::move(next);
     if (value <= tolerance && derivative <= 1e2 * tolerance) {
       *P = std::move(current);
       return step;
     }
+  }
+  if (value <= 1e3 * tolerance && derivative <= 1e5 * tolerance) {
+    *P = std::move(current);
+    return max_steps;
   }
   return -1;
 }
