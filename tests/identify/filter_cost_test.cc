@@ -90,11 +90,12 @@ TEST(FilterRiccati, DoublingSolvesTheEquation) {
 // same systems in states x' = T^-1 x of sizes 1e3 to 1e-3 (a gust in m/s
 // beside an angle in rad) and outputs z' = D z, D = diag(1e3, 1e-2) (a rate
 // gyro's R of 1e-7 beside an airspeed's), whose exact solution is
-// T^-1 P T^-T. W = I + G H of the doubling then reaches 1e12 and the doubling
-// alone lost up to 3 % of P on the bundled Dryden flight; the Newton
-// refinement (riccati.h) keeps every entry within 1e-10 of the scale
-// sqrt(P'_ii P'_jj) (the conditioning of the Stein equations, 1 / (1 -
-// rho^2) < 1e2 here, times the rounding of the unscaled problem).
+// T^-1 P T^-T: every entry within 1e-10 of the scale sqrt(P'_ii P'_jj) (the
+// conditioning of the Stein equations of the refinement, 1 / (1 - rho^2)
+// < 1e2 here, times the rounding of the unscaled problem). An invariance
+// test: on these 4-state systems the doubling alone meets it too; the loss
+// the refinement repairs shows on the Dryden flight
+// (FilterSegmentCost.DrydenLikelihoodIsSmoothAtTheEstimates).
 TEST(FilterRiccati, BadlyScaledUnitsGiveTheSameSolution) {
   const Eigen::Vector4d t(1e3, 1.0, 1e-2, 1e-3);
   const Eigen::Vector2d d(1e3, 1e-2);

@@ -13,8 +13,8 @@
 namespace flightid {
 namespace {
 
-// One solver iteration per noise pass, and few passes: the files must agree whatever the
-// fit reached, and this keeps the test to a fraction of a second.
+// One solver iteration per noise pass, and few passes: the files must agree
+// whatever the fit reached, and this keeps the test to a fraction of a second.
 FitPipelineOptions Short(const Experiment& e) {
   FitPipelineOptions options;
   options.fit = e.spec.fit;
