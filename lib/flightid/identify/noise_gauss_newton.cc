@@ -113,13 +113,8 @@ class Iteration {
       restart_intervals_.push_back(interval);
       restartable_ = restartable_ || interval > 0;
     }
-    const int model_shared = static_cast<int>(layout_.shared().size());
     for (int i = 0; i < k_; ++i) {
-      // The model parameters, then the shifts (bounds, no priors).
-      const Parameter& p =
-          i < model_shared
-              ? layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]]
-              : layout_.shifts()[static_cast<size_t>(i - model_shared)];
+      const Parameter& p = layout_.SharedUnknown(i);
       lower_.push_back(p.lower ? *p.lower
                                : -std::numeric_limits<double>::infinity());
       upper_.push_back(p.upper ? *p.upper

@@ -164,13 +164,8 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
   }
   if (k > 0) {
     ordering->AddElementToGroup(theta_.data(), 1);
-    const int model_shared = static_cast<int>(layout_.shared().size());
     for (int i = 0; i < k; ++i) {
-      // The model parameters, then the shifts (bounds, no priors).
-      const Parameter& p =
-          i < model_shared
-              ? layout_.parameters()[layout_.shared()[static_cast<size_t>(i)]]
-              : layout_.shifts()[static_cast<size_t>(i - model_shared)];
+      const Parameter& p = layout_.SharedUnknown(i);
       if (p.lower) problem_.SetParameterLowerBound(theta_.data(), i, *p.lower);
       if (p.upper) problem_.SetParameterUpperBound(theta_.data(), i, *p.upper);
       if (p.prior_mean) {

@@ -60,6 +60,13 @@ class ParameterLayout {
   }
   // The model parameters as given (values of the fixed ones, bounds, priors).
   const ParameterSet& parameters() const { return parameters_; }
+  // Shared unknown i: the free model parameters (shared()), then the shifts;
+  // its bounds and prior.
+  const Parameter& SharedUnknown(int i) const {
+    const int model = static_cast<int>(shared().size());
+    return i < model ? parameters_[shared()[static_cast<size_t>(i)]]
+                     : shifts_[static_cast<size_t>(i - model)];
+  }
 
   // The start: the shared values, and each segment's local values (its initial
   // states as the experiment gives them, biases 0).
