@@ -34,6 +34,7 @@ option(FLIGHTID_BUILD_FUZZERS "Build the libFuzzer targets (clang only; see test
 # Ceres before glog (Ceres 2.1 brings its own glog/gflags targets).
 find_package(Ceres 2.1 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog QUIET CONFIG)
 find_package(yaml-cpp REQUIRED)

@@ -12,7 +12,9 @@
 //    sensor noise (BM_FitNonlinear600's case at its truth), process noise on
 //    alpha and q, the gain of the linearization at the initial state
 //    (extended Kalman filter, steady-state). Target: <= 100 ms per fit.
-// The label gives the fit's termination and solver iterations.
+// The arg is the threads of the fit (2: both cores, as `flightid fit` uses
+// them here; the one segment's sensitivities as two half-width filter runs at
+// once). The label gives the fit's termination and solver iterations.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -45,17 +47,29 @@ void BM_FilterErrorLinear1500(benchmark::State& state) {
   spec.model_file = Source("datasets/models/nt33a_longitudinal_body.yaml");
   spec.fit.process_noise = {"u", "w"};
   const flightid::Experiment e = flightid::LoadExperiment(spec);
-  Fit(state, e, flightid::FilterErrorOptions::From(e.spec.fit, e));
+  flightid::FilterErrorOptions options =
+      flightid::FilterErrorOptions::From(e.spec.fit, e);
+  options.solver.num_threads = static_cast<int>(state.range(0));
+  Fit(state, e, options);
 }
-BENCHMARK(BM_FilterErrorLinear1500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FilterErrorLinear1500)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FilterErrorNonlinear600(benchmark::State& state) {
   const flightid::Experiment e = flightid::MakeSyntheticExperiment(
       flightid::bench::PointMass600(FLIGHTID_SOURCE_DIR, 1.0));
   flightid::FilterErrorOptions options;
   options.process_noise = {"alpha", "q"};
+  options.solver.num_threads = static_cast<int>(state.range(0));
   Fit(state, e, options);
 }
-BENCHMARK(BM_FilterErrorNonlinear600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FilterErrorNonlinear600)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -181,14 +181,21 @@ flightid::Experiment HardStart() {
   return flightid::MakeSyntheticExperiment(o);
 }
 
+// The second arg is the threads of the fit: 2, both cores of the machine,
+// is what `flightid fit` uses there (the one segment's sensitivities as two
+// half-width simulations at once, SegmentCost::set_column_threads).
 void BM_FitNonlinearHardStart(benchmark::State& state) {
   const flightid::Experiment e = HardStart();
-  Fit(state, e, WithSchedule(state, e, state.range(0)));
+  flightid::OutputErrorOptions options = WithSchedule(state, e, state.range(0));
+  options.solver.num_threads = static_cast<int>(state.range(1));
+  Fit(state, e, options);
 }
 BENCHMARK(BM_FitNonlinearHardStart)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgNames({"schedule", "threads"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({0, 2})
     ->Unit(benchmark::kMillisecond);
 
 void BM_FitAttas(benchmark::State& state) {
@@ -200,13 +207,19 @@ void BM_FitAttas(benchmark::State& state) {
     return;
   }
   const flightid::Experiment e = flightid::LoadExperiment(exp);
-  const auto options = flightid::OutputErrorOptions::From(e.spec.fit, e);
+  auto options = flightid::OutputErrorOptions::From(e.spec.fit, e);
+  // Arg: the threads (2: the two maneuvers at once, as `flightid fit` here).
+  options.solver.num_threads = static_cast<int>(state.range(0));
   for (auto _ : state)
     benchmark::DoNotOptimize(
         flightid::EstimateOutputError(e, options).estimates.size());
   CountMemory(state, e, options);
 }
-BENCHMARK(BM_FitAttas)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitAttas)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 // The lateral p-r model with sideslip as a measured input
 // (datasets/models/lateral_pr_beta_input.yaml; Klein & Morelli 2006, sec.
@@ -233,9 +246,13 @@ void BM_FitLateralPrBetaInput(benchmark::State& state) {
   const auto s =
       flightid::EstimateOutputError(e, flightid::OutputErrorOptions());
   state.SetLabel(std::to_string(s.solver_iterations) + " iterations");
-  Fit(state, e);
+  Fit(state, e, static_cast<int>(state.range(0)));
 }
-BENCHMARK(BM_FitLateralPrBetaInput)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitLateralPrBetaInput)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 // Instruction counts of the headline fits, which do not drift with the load of
 // a shared machine as wall times do: exactly kInstructionFits fits of case

@@ -6,6 +6,7 @@ flightid_add_test(core atomic_file_test)
 flightid_add_test(core json_writer_test)
 flightid_add_test(core sha256_test)
 flightid_add_test(core csv_writer_test)
+flightid_add_test(core parallel_for_test)
 flightid_add_test(core output_set_test)
 # The kill test starts output_set_writer and kills it 200 times: about 20 s of CPU (62 s on two
 # cores shared with a load average of 12; the figures are printed), under the label long; the

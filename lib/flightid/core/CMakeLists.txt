@@ -1,6 +1,7 @@
 flightid_add_library(core
-  SOURCES cleanup_on_signal.cc csv_writer.cc error.cc experiment_spec.cc expression.cc fit_options.cc fit_summary.cc format.cc inputs_read.cc json_writer.cc memory.cc model_definition.cc names.cc output_set.cc parameter_set.cc sha256.cc state_space.cc units.cc
-  DEPS Eigen3::Eigen)
+  SOURCES cleanup_on_signal.cc csv_writer.cc error.cc experiment_spec.cc expression.cc fit_options.cc fit_summary.cc format.cc inputs_read.cc json_writer.cc memory.cc model_definition.cc names.cc output_set.cc parallel_for.cc parameter_set.cc sha256.cc state_space.cc units.cc
+  DEPS Eigen3::Eigen
+  PRIVATE_DEPS Threads::Threads)
 
 # flightid/core/version.h: the project version and the commit of the source tree, refreshed at
 # every build (cmake/write_version.cmake).

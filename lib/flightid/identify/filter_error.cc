@@ -365,9 +365,9 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
         layout.parameters()[layout.shared()[static_cast<size_t>(i)]];
     if (q.prior_mean) F(i, i) += 1.0 / (*q.prior_sigma * *q.prior_sigma);
   }
-  return internal::UncertaintyOf(F, &blocks, whitened,
-                                 std::vector<double>(ny, 1.0),
-                                 options.colored_residual_lags);
+  return internal::UncertaintyOf(
+      F, &blocks, whitened, std::vector<double>(ny, 1.0),
+      options.colored_residual_lags, problem.solver_options().num_threads);
 }
 
 FitSummary Summarize(const FilterErrorProblem& problem,

@@ -116,10 +116,15 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
         &shared_problem_, &e.segments[static_cast<size_t>(s)],
         layout_.segment(s), weights_));
   }
+  // Fewer segments than threads: each segment's sensitivities on the
+  // threads the segments leave (SegmentCost::set_column_threads).
+  const int threads = std::max(1, options.solver.num_threads);
   for (auto& cost : costs_) {
     root_weights_.push_back(std::make_shared<std::vector<double>>(
         static_cast<size_t>(cost->num_residuals()), 1.0));
     if (robust_) cost->set_sample_weights(root_weights_.back());
+    if (static_cast<int>(costs_.size()) < threads)
+      cost->set_column_threads(threads);
   }
 
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();

@@ -43,20 +43,31 @@ Eigen::MatrixXd ColoredResidualMiddle(
     const std::vector<Eigen::MatrixXd>& residuals,
     const std::vector<double>& weights,
     Eigen::Index p,
-    Eigen::Index max_lag) {
-  Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
+    Eigen::Index max_lag,
+    int threads) {
+  // One product per segment and output, on the threads; summed in their
+  // order, so the result does not depend on the threads.
+  std::vector<std::pair<size_t, Eigen::Index>> terms;
   for (size_t s = 0; s < jacobians->size(); ++s) {
-    SegmentJacobian& segment = (*jacobians)[s];
+    for (Eigen::Index j = 0; j < residuals[s].cols(); ++j)
+      terms.emplace_back(s, j);
+  }
+  std::vector<Eigen::MatrixXd> products(terms.size());
+  ParallelFor(static_cast<int>(terms.size()), threads, [&](int t) {
+    const auto [s, j] = terms[static_cast<size_t>(t)];
     const Eigen::MatrixXd& e = residuals[s];
-    const Eigen::Index n = e.rows(), ny = e.cols(),
-                       c = static_cast<Eigen::Index>(segment.cols.size());
-    const Eigen::Index lags = std::min<Eigen::Index>(n - 1, max_lag);
+    const Eigen::Index lags = std::min<Eigen::Index>(e.rows() - 1, max_lag);
+    products[static_cast<size_t>(t)] = ColoredResidualProduct(
+        std::move((*jacobians)[s].columns[static_cast<size_t>(j)]),
+        weights[static_cast<size_t>(j)] * e.col(j), lags);
+  });
+  Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(p, p);
+  for (size_t s = 0, t = 0; s < jacobians->size(); ++s) {
+    const SegmentJacobian& segment = (*jacobians)[s];
+    const Eigen::Index c = static_cast<Eigen::Index>(segment.cols.size());
     Eigen::MatrixXd local = Eigen::MatrixXd::Zero(c, c);
-    for (Eigen::Index j = 0; j < ny; ++j) {
-      local += ColoredResidualProduct(
-          std::move(segment.columns[static_cast<size_t>(j)]),
-          weights[static_cast<size_t>(j)] * e.col(j), lags);
-    }
+    for (Eigen::Index j = 0; j < residuals[s].cols(); ++j, ++t)
+      local += products[t];
     for (Eigen::Index a = 0; a < c; ++a) {
       for (Eigen::Index b = 0; b < c; ++b)
         middle(segment.cols[static_cast<size_t>(a)],
@@ -78,23 +89,27 @@ Uncertainty EstimateUncertainty(OutputErrorProblem* problem,
   // unknowns: its J is kept by output and column on those (memory ~ rows x
   // (k + local)) and F assembled from the blocks; continuity and prior rows
   // are added from a sparse evaluation of those residual blocks alone.
-  std::vector<SegmentJacobian> blocks;
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
-  int column = k;
+  // The segments on the fit's threads (one segment's columns on them
+  // otherwise: SegmentCost::set_column_threads).
+  const int threads = std::max(1, options.solver.num_threads);
   const auto& costs = problem->costs();
-  for (size_t seg = 0; seg < costs.size(); ++seg) {
-    const int rows = costs[seg]->num_residuals();
-    SegmentJacobian b = SegmentBlock(k, costs[seg]->layout().size(), &column);
-    if (!costs[seg]->WeightedColumns(problem->shared().data(),
-                                     problem->local()[seg].data(),
-                                     &b.columns)) {
+  std::vector<SegmentJacobian> blocks;
+  int column = k;
+  for (size_t seg = 0; seg < costs.size(); ++seg)
+    blocks.push_back(SegmentBlock(k, costs[seg]->layout().size(), &column));
+  ParallelFor(static_cast<int>(costs.size()), threads, [&](int seg) {
+    const size_t q = static_cast<size_t>(seg);
+    if (!costs[q]->WeightedColumns(problem->shared().data(),
+                                   problem->local()[q].data(),
+                                   &blocks[q].columns)) {
       throw NumericalError("the simulation of segment '" +
-                           problem->experiment().segments[seg].name +
+                           problem->experiment().segments[q].name +
                            "' failed at the solution (sensitivities)");
     }
-    AddSegmentInformation(b, rows / ny, &F);
-    blocks.push_back(std::move(b));
-  }
+  });
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(p, p);
+  for (size_t seg = 0; seg < costs.size(); ++seg)
+    AddSegmentInformation(blocks[seg], costs[seg]->num_residuals() / ny, &F);
   if (!problem->other_blocks().empty()) {
     ceres::Problem::EvaluateOptions eval;
     eval.parameter_blocks = problem->ParameterBlocks();
@@ -115,7 +130,7 @@ Uncertainty EstimateUncertainty(OutputErrorProblem* problem,
     }
   }
   return UncertaintyOf(F, &blocks, residuals, problem->output_weights(),
-                       options.colored_residual_lags);
+                       options.colored_residual_lags, threads);
 }
 
 SegmentJacobian SegmentBlock(int k, int nl, int* column) {
@@ -130,19 +145,21 @@ Uncertainty UncertaintyOf(const Eigen::MatrixXd& F,
                           std::vector<SegmentJacobian>* blocks,
                           const std::vector<Eigen::MatrixXd>& residuals,
                           const std::vector<double>& weights,
-                          int lags) {
+                          int lags,
+                          int threads) {
   const Eigen::Index p = F.rows();
   const InformationAnalysis information = AnalyzeInformation(F);
   Uncertainty u;
   u.covariance = information.covariance;
   u.unidentifiable = information.unidentifiable;
-  u.corrected = lags > 0
-                    ? Eigen::MatrixXd(u.covariance *
-                                      ColoredResidualMiddle(blocks, residuals,
-                                                            weights, p, lags) *
-                                      u.covariance)
-                    : Eigen::MatrixXd::Constant(
-                          p, p, std::numeric_limits<double>::quiet_NaN());
+  u.corrected =
+      lags > 0
+          ? Eigen::MatrixXd(u.covariance *
+                            ColoredResidualMiddle(blocks, residuals, weights, p,
+                                                  lags, threads) *
+                            u.covariance)
+          : Eigen::MatrixXd::Constant(p, p,
+                                      std::numeric_limits<double>::quiet_NaN());
   return u;
 }
 

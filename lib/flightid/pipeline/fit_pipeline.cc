@@ -208,14 +208,14 @@ FitSummary FitExperiment(const Experiment& e,
   ParameterSet start = e.parameters;
   FitSummary summary;
   std::string log;
-  // Several maneuvers: output error forms their sums on every core, Ceres
-  // itself runs on one thread (internal/output_error_core.h; bench/RESULTS.md,
-  // BM_FitManeuversAllCores); filter error's blocks are evaluated by Ceres on
-  // every core. `batch` runs whole fits in parallel instead and asks for one
-  // thread each.
+  // Every core: output error forms the sums of several maneuvers in
+  // parallel, and one maneuver's sensitivities as two half-width simulations
+  // at once (SegmentCost::set_column_threads); Ceres itself runs on one thread
+  // (internal/output_error_core.h; bench/RESULTS.md, BM_FitManeuversAllCores).
+  // Filter error's blocks are evaluated by Ceres on every core. `batch` runs
+  // whole fits in parallel instead and asks for one thread each.
   const int solver_threads =
-      e.segments.size() < 2 ? 1
-      : options.threads > 0
+      options.threads > 0
           ? options.threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   if (fit.method == FitMethod::kStepwiseRegression) {

@@ -128,18 +128,20 @@ bool FilterSegmentCost::WhitenedResiduals(const double* shared,
 template <int N>
 bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                                          const double* local,
-                                         SampleRows* rows) const {
+                                         SampleRows* rows,
+                                         int c0,
+                                         int c1) const {
   using J = ceres::Jet<double, N>;
   const FilterShared& s = *shared_;
   const int ny = num_outputs(), ks = static_cast<int>(s.free_parameters.size());
-  const int total = num_unknowns(), nl = layout_.size();
+  const int nl = layout_.size();
   Unknowns<double> base;
   FillUnknowns(s, *segment_, layout_, shared, local, &base);
   const Eigen::MatrixXd& L = whitening_;
   DynamicMatrix<J> W;  // the concentrated weighting of this chunk's run
   std::vector<double> r(static_cast<size_t>(ny)),
       d(static_cast<size_t>(ny * N));
-  for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
+  for (int chunk = c0; chunk < std::max(c1, c0 + 1); chunk += N) {
     auto seed = [&](double value, int column) {
       J v(value);
       if (column >= chunk && column < chunk + N) v.v[column - chunk] = 1.0;
@@ -178,7 +180,7 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                                  layout_.free_states.size()])] = v;
       }
     }
-    const int c1 = std::min(total, chunk + N), width = c1 - chunk;
+    const int end = std::min(c1, chunk + N), width = end - chunk;
     auto sink = [&](Eigen::Index k, const J* nu) {
       for (int j = 0; j < ny; ++j) {
         J acc(0.0);
@@ -191,7 +193,7 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
         double* out = d.data() + j * width;
         for (int c = 0; c < width; ++c) out[c] = acc.v[c];
       }
-      rows->Sample(static_cast<int>(k), chunk, c1,
+      rows->Sample(static_cast<int>(k), chunk, end,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
     auto covariance = [&](const DynamicMatrix<J>& B) {
@@ -207,9 +209,15 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
                                      SampleRows* rows) const {
-  return WithJetWidth(num_unknowns(), [&](auto width) {
-    return EvaluateWithJets<decltype(width)::value>(shared, local, rows);
-  });
+  return SimulateRowsOnThreads(
+      num_outputs(), num_unknowns(), segment_->samples(), column_threads_,
+      [&](SampleRows* sink, int c0, int c1) {
+        return WithJetWidth(c1 - c0, [&](auto width) {
+          return EvaluateWithJets<decltype(width)::value>(shared, local, sink,
+                                                          c0, c1);
+        });
+      },
+      rows);
 }
 
 bool FilterSegmentCost::WhitenedColumns(const double* shared,

@@ -137,10 +137,12 @@ class FilterSegmentCost : public ceres::CostFunction {
                          const double* local,
                          double* residuals) const;
   // The whitened innovations' Jacobian by row: each sample's rows to `rows`
-  // (residuals with the first chunk of columns only), as SegmentCost does.
+  // (residuals with the first chunk of columns only), as SegmentCost does,
+  // on column_threads() threads as SegmentCost::SimulateRows.
   bool SimulateRows(const double* shared,
                     const double* local,
                     SampleRows* rows) const;
+  void set_column_threads(int threads) { column_threads_ = threads; }
   // The whitened Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = d r_j,k / du_c.
   bool WhitenedColumns(const double* shared,
@@ -148,16 +150,20 @@ class FilterSegmentCost : public ceres::CostFunction {
                        SegmentCost::Columns* columns) const;
 
  private:
+  // The rows with the unknown columns [c0, c1) seeded.
   template <int N>
   bool EvaluateWithJets(const double* shared,
                         const double* local,
-                        SampleRows* rows) const;
+                        SampleRows* rows,
+                        int c0,
+                        int c1) const;
 
   const FilterShared* shared_;
   const Segment* segment_;
   SegmentLayout layout_;
   Eigen::MatrixXd whitening_;
   Eigen::VectorXd mean_input_;  // the linearization's input
+  int column_threads_ = 1;
 };
 
 class CompressedFilterCost : public ceres::CostFunction {

@@ -26,6 +26,77 @@ void BlockRows::Sample(
   }
 }
 
+SplitRows::SplitRows(int ny, int p, int h, int samples, SampleRows* sink)
+    : ny_(ny),
+      p_(p),
+      h_(h),
+      ring_samples_(static_cast<int>(std::clamp<size_t>(
+          kRingBytes / (sizeof(double) * static_cast<size_t>(ny) *
+                        static_cast<size_t>(std::max(1, p - h))),
+          1,
+          static_cast<size_t>(std::max(1, samples))))),
+      sink_(sink),
+      ring_(new double[static_cast<size_t>(ring_samples_) *
+                       static_cast<size_t>(ny) * static_cast<size_t>(p - h)]),
+      row_(static_cast<size_t>(ny) * static_cast<size_t>(p)) {}
+
+void SplitRows::EndFront(bool ok) {
+  front_ok_ = ok;
+  front_ended_.store(true, std::memory_order_release);
+}
+
+void SplitRows::EndBack(bool ok) {
+  back_ok_ = ok;
+  back_ended_.store(true, std::memory_order_release);
+}
+
+bool SplitRows::ok() const {
+  return front_ok_ && back_ok_ && !lost_ &&
+         consumed_.load(std::memory_order_acquire) ==
+             produced_.load(std::memory_order_acquire);
+}
+
+void SplitRows::Back::Sample(
+    int k, int c0, int c1, const double*, const double* d) {
+  SplitRows& s = *split_;
+  // A slot is free once the front has passed the row ring_samples_ before
+  // it; a front that ended (failed) takes nothing more.
+  SpinUntil([&] {
+    return k - s.consumed_.load(std::memory_order_acquire) < s.ring_samples_ ||
+           s.front_ended_.load(std::memory_order_acquire);
+  });
+  if (s.front_ended_.load(std::memory_order_acquire)) return;
+  const size_t width = static_cast<size_t>(c1 - c0);
+  std::copy(d, d + static_cast<size_t>(s.ny_) * width,
+            s.ring_.get() + static_cast<size_t>(k % s.ring_samples_) *
+                                static_cast<size_t>(s.ny_) * width);
+  s.produced_.store(k + 1, std::memory_order_release);
+}
+
+void SplitRows::Front::Sample(
+    int k, int c0, int c1, const double* r, const double* d) {
+  SplitRows& s = *split_;
+  SpinUntil([&] {
+    return s.produced_.load(std::memory_order_acquire) > k ||
+           s.back_ended_.load(std::memory_order_acquire);
+  });
+  if (s.produced_.load(std::memory_order_acquire) <= k) {
+    s.lost_ = true;  // the back ended without this row (it failed)
+    return;
+  }
+  const int front = c1 - c0, back = s.p_ - s.h_;
+  const double* b = s.ring_.get() + static_cast<size_t>(k % s.ring_samples_) *
+                                        static_cast<size_t>(s.ny_) *
+                                        static_cast<size_t>(back);
+  for (int j = 0; j < s.ny_; ++j) {
+    double* out = s.row_.data() + j * s.p_;
+    std::copy(d + j * front, d + (j + 1) * front, out);
+    std::copy(b + j * back, b + (j + 1) * back, out + front);
+  }
+  s.consumed_.store(k + 1, std::memory_order_release);
+  s.sink_->Sample(k, 0, s.p_, r, s.row_.data());
+}
+
 ColumnRows::ColumnRows(int ny,
                        int unknowns,
                        int samples,

@@ -18,9 +18,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <memory>
 #include <type_traits>
 #include <vector>
+
+#include "flightid/core/parallel_for.h"
 
 namespace flightid {
 
@@ -169,6 +174,90 @@ bool AccumulateRows(
   }
   sums->Flush();
   return true;
+}
+
+// One segment's sensitivities on two threads: two simulations of the same
+// rows, one seeding the unknown columns [0, h), the other [h, p), each in a
+// Jet of about half the width. Every Jet operation is elementwise in the
+// derivative part, so each column comes out the same to the bit as from one
+// simulation of all columns; only the values are computed twice, and a Jet
+// of half the width costs a little over half as much per operation. The
+// second simulation's rows pass through a ring buffer to the first's thread,
+// which hands each whole row, in order, to `sink`: any SampleRows receives
+// exactly what one simulation would have given it. The buffer holds the
+// whole record up to kRingBytes (8 MB: 10^5 samples of 10 derivatives on one
+// output), so the two simulations rarely wait for each other even when the
+// machine has more threads to run than cores.
+class SplitRows {
+ public:
+  static constexpr size_t kRingBytes = size_t{8} << 20;
+
+  SplitRows(int ny, int p, int h, int samples, SampleRows* sink);
+
+  // The rows of the two simulations: the front (columns [0, h), with the
+  // residuals) on the thread that owns the sink, the back ([h, p)) on the
+  // other.
+  SampleRows* front() { return &front_; }
+  SampleRows* back() { return &back_; }
+  // Each simulation's end (its result); the other side then stops waiting.
+  void EndFront(bool ok);
+  void EndBack(bool ok);
+  // Whether every row reached the sink.
+  bool ok() const;
+
+ private:
+  class Front : public SampleRows {
+   public:
+    explicit Front(SplitRows* split) : split_(split) {}
+    void Sample(
+        int k, int c0, int c1, const double* r, const double* d) override;
+
+   private:
+    SplitRows* split_;
+  };
+  class Back : public SampleRows {
+   public:
+    explicit Back(SplitRows* split) : split_(split) {}
+    void Sample(
+        int k, int c0, int c1, const double* r, const double* d) override;
+
+   private:
+    SplitRows* split_;
+  };
+
+  const int ny_, p_, h_, ring_samples_;
+  SampleRows* sink_;
+  Front front_{this};
+  Back back_{this};
+  // ring_samples_ x ny x (p - h), not zeroed (only written slots are read)
+  std::unique_ptr<double[]> ring_;
+  std::vector<double> row_;  // ny x p, one whole row
+  std::atomic<int> produced_{0}, consumed_{0};
+  std::atomic<bool> front_ended_{false}, back_ended_{false};
+  bool front_ok_ = false, back_ok_ = false, lost_ = false;
+};
+
+// The rows of `simulate(SampleRows*, c0, c1)` (one simulation seeding the
+// unknown columns [c0, c1)) of `samples` samples on ny outputs and p unknowns
+// into `sink`: with `threads` >= 2, p >= 8 and a pool worker free, as two
+// half-width simulations at once (SplitRows), else as one.
+template <typename SimulateColumns>
+bool SimulateRowsOnThreads(int ny,
+                           int p,
+                           int samples,
+                           int threads,
+                           SimulateColumns&& simulate,
+                           SampleRows* sink) {
+  if (threads >= 2 && p >= 8 && p <= 64) {
+    // The front takes the even width at or above half (the Jet widths are
+    // even up to 12), and the sink's work besides.
+    const int h = std::min(32, ((p + 1) / 2 + 1) / 2 * 2);
+    SplitRows split(ny, p, h, samples, sink);
+    if (RunConcurrently([&] { split.EndFront(simulate(split.front(), 0, h)); },
+                        [&] { split.EndBack(simulate(split.back(), h, p)); }))
+      return split.ok();
+  }
+  return simulate(sink, 0, p);
 }
 
 // The square-root information residuals of a least-squares term with normal

@@ -277,17 +277,19 @@ template <int N>
 bool SegmentCost::EvaluateWithJets(const double* theta,
                                    const double* local,
                                    SampleRows* rows,
-                                   int restart_interval) const {
+                                   int restart_interval,
+                                   int c0,
+                                   int c1) const {
   using J = ceres::Jet<double, N>;
   const SharedProblem& s = *shared_;
   const int ny = static_cast<int>(s.outputs.size());
-  const int nl = layout_.size(), total = num_free_ + nl;
+  const int nl = layout_.size();
   std::vector<J> p(s.parameter_values.size()),
       x0(static_cast<size_t>(s.model->num_states()));
   std::vector<J> workspace;
   std::vector<double> r(static_cast<size_t>(ny)),
       d(static_cast<size_t>(ny * N));
-  for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
+  for (int chunk = c0; chunk < std::max(c1, c0 + 1); chunk += N) {
     for (size_t i = 0; i < p.size(); ++i) p[i] = J(s.parameter_values[i]);
     for (int i = 0; i < num_model_; ++i) {
       J& v = p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])];
@@ -320,7 +322,7 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
     // Each sample's rows go out as the simulation produces them. Columns
     // [chunk, c1) of the unknowns: the shared ones, then this segment's;
     // d(residual)/d(unknown) = -(dy + dbias).
-    const int c1 = std::min(total, chunk + N), width = c1 - chunk;
+    const int end = std::min(c1, chunk + N), width = end - chunk;
     auto put = [&](int k, int j, const J& y) {
       const J& b = bias[static_cast<size_t>(j)];
       double* out = d.data() + j * width;
@@ -328,7 +330,7 @@ bool SegmentCost::EvaluateWithJets(const double* theta,
       for (int c = 0; c < width; ++c) out[c] = -(y.v[c] + b.v[c]);
     };
     auto emit = [&](int k) {
-      rows->Sample(k, chunk, c1, chunk == 0 ? r.data() : nullptr, d.data());
+      rows->Sample(k, chunk, end, chunk == 0 ? r.data() : nullptr, d.data());
     };
     const MeasuredStateRestart restart(*segment_, restart_interval);
     auto simulate = [&](auto&& sink) {
@@ -385,10 +387,15 @@ bool SegmentCost::SimulateRows(const double* theta,
                                const double* local,
                                SampleRows* rows,
                                int restart_interval) const {
-  return WithJetWidth(num_unknowns(), [&](auto width) {
-    return EvaluateWithJets<decltype(width)::value>(theta, local, rows,
-                                                    restart_interval);
-  });
+  return SimulateRowsOnThreads(
+      num_outputs(), num_unknowns(), segment_samples(), column_threads_,
+      [&](SampleRows* sink, int c0, int c1) {
+        return WithJetWidth(c1 - c0, [&](auto width) {
+          return EvaluateWithJets<decltype(width)::value>(
+              theta, local, sink, restart_interval, c0, c1);
+        });
+      },
+      rows);
 }
 
 bool SegmentCost::WeightedColumns(const double* theta,

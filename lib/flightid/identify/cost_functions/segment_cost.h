@@ -123,10 +123,17 @@ class SegmentCost : public ceres::CostFunction {
   // samples from the measured states (Segment::measured_states, where finite;
   // the other states carry on): the start phase of output error
   // (flightid/identify/internal/output_error_core.h, GaussNewtonWithNoise).
+  // With column_threads() >= 2 the sensitivities come from two half-width
+  // simulations at once (SimulateRowsOnThreads), the same rows to the bit.
   bool SimulateRows(const double* theta,
                     const double* local,
                     SampleRows* rows,
                     int restart_interval = 0) const;
+  // The threads SimulateRows may use for one evaluation (1: this one). For a
+  // fit with fewer segments than threads, whose segments are not evaluated
+  // in parallel.
+  void set_column_threads(int threads) { column_threads_ = threads; }
+  int column_threads() const { return column_threads_; }
   // -1, or the first sample where the simulation is not finite or leaves the
   // envelope (an output more than 10 x its measured range away from the data).
   int FirstNonFiniteSample(const double* theta,
@@ -145,11 +152,15 @@ class SegmentCost : public ceres::CostFunction {
   const double* Local(double const* const* parameters) const;
 
  private:
+  // The rows with the unknown columns [c0, c1) seeded (the residuals with
+  // the chunk that starts at column 0).
   template <int N>
   bool EvaluateWithJets(const double* theta,
                         const double* local,
                         SampleRows* rows,
-                        int restart_interval) const;
+                        int restart_interval,
+                        int c0,
+                        int c1) const;
   // The model parameters, initial state and output biases of the current
   // unknowns (double).
   void Unknowns(const double* theta,
@@ -176,6 +187,7 @@ class SegmentCost : public ceres::CostFunction {
   int num_free_;   // shared unknowns: the free model parameters and shifts
   int num_model_;  // the free model parameters among them
   bool input_shifts_ = false, output_shifts_ = false;
+  int column_threads_ = 1;
   // Per fitted output, the index of its shift in SharedProblem::shifts, or
   // -1.
   std::vector<int> output_shift_;

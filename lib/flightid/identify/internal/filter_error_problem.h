@@ -139,6 +139,10 @@ class FilterErrorProblem {
     for (int s = 0; s < layout_.num_segments(); ++s) {
       costs_.push_back(std::make_unique<FilterSegmentCost>(
           &shared_, &e_.segments[static_cast<size_t>(s)], layout_.segment(s)));
+      // Ceres evaluates the segments on solver_.num_threads threads; with
+      // fewer segments than threads each one's sensitivities take the rest.
+      if (layout_.num_segments() < solver_.num_threads)
+        costs_.back()->set_column_threads(solver_.num_threads);
       compressed_.push_back(
           std::make_unique<CompressedFilterCost>(costs_.back().get()));
       std::vector<double*> blocks;

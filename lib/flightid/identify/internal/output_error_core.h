@@ -25,34 +25,16 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "flightid/core/fit_summary.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/identify/cost_functions/segment_cost.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/identify/parameter_layout.h"
 
 namespace flightid::internal {
-
-// f(0) .. f(n - 1) on up to `threads` threads, each index taken once by the
-// next free thread (the segments of a fit, in parallel).
-template <typename F>
-void ParallelFor(int n, int threads, const F& f) {
-  if (threads <= 1 || n <= 1) {
-    for (int i = 0; i < n; ++i) f(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i = next++; i < n; i = next++) f(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-}
 
 // Consecutive pieces (a, b) tied by continuity residuals, with one weight per
 // state.
@@ -311,16 +293,18 @@ Eigen::MatrixXd ColoredResidualMiddle(
     const std::vector<Eigen::MatrixXd>& residuals,  // samples x ny, unweighted
     const std::vector<double>& weights,             // per output
     Eigen::Index p,
-    Eigen::Index max_lag);
+    Eigen::Index max_lag,
+    int threads = 1);
 
 // The Cramer-Rao bounds of the information matrix F (AnalyzeInformation:
 // rank-revealing, with the unidentifiable unknowns named) and, for lags > 0,
 // their colored-residual correction F^-1 M F^-1 (ColoredResidualMiddle, which
-// consumes the blocks' columns), else NaN.
+// consumes the blocks' columns, on `threads` threads), else NaN.
 Uncertainty UncertaintyOf(const Eigen::MatrixXd& F,
                           std::vector<SegmentJacobian>* blocks,
                           const std::vector<Eigen::MatrixXd>& residuals,
                           const std::vector<double>& weights,
-                          int lags);
+                          int lags,
+                          int threads = 1);
 
 }  // namespace flightid::internal

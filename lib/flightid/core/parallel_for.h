@@ -1,0 +1,63 @@
+// Work on several cores: f(0) .. f(n - 1) on this thread and the workers of
+// one process-wide pool.
+//
+// An estimator's parallel work comes in short bursts: the segments of one
+// Jacobian evaluation, the two halves of one segment's sensitivities, the
+// outputs of the colored-residual correction, each a fraction of a
+// millisecond to a few milliseconds, tens of them per fit. Starting a thread
+// for each costs about 60 us on a virtual machine and waking a sleeping one
+// about 25 us (bench/RESULTS.md), as much as the work of a small fit's burst.
+// The pool's workers are started once, at the first parallel call, and
+// after each burst wait for the next one spinning for a while (as OpenMP
+// runtimes do, GOMP_SPINCOUNT) before they sleep.
+//
+// One burst at a time: a call made while the pool is busy (from a worker, or
+// from another thread of the program) runs its work on the calling thread,
+// so nesting cannot deadlock and batch's whole-fit threads are not disturbed.
+// Every index is run exactly once; which thread runs it is not defined, so
+// f must write only to what belongs to its index.
+#pragma once
+
+#include <functional>
+#include <thread>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace flightid {
+
+// f(0) .. f(n - 1) on up to `threads` threads (this one included); returns
+// when all are done. With threads <= 1, n <= 1 or the pool busy, in order on
+// this thread.
+void ParallelFor(int n, int threads, const std::function<void(int)>& f);
+
+// Runs `here` on this thread and `there` on a pool worker at the same time,
+// as two halves of one computation that wait for each other (a producer and
+// its consumer); returns when both are done. Returns false, having run
+// neither, when no worker is free (the pool busy or the machine with one
+// core): the caller then takes its one-thread path.
+bool RunConcurrently(const std::function<void()>& here,
+                     const std::function<void()>& there);
+
+// The workers the pool has or would start: hardware threads - 1.
+int PoolWorkers();
+
+// Waits for `done()` (another thread's progress, expected within
+// microseconds): spinning, then yielding the core, in case the other thread
+// was descheduled.
+template <typename Done>
+void SpinUntil(Done&& done) {
+  for (int spins = 0; !done(); ++spins) {
+    if (spins < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+      _mm_pause();
+#else
+      std::this_thread::yield();
+#endif
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace flightid

@@ -1,0 +1,99 @@
+// The worker pool (flightid/core/parallel_for.h): every index runs exactly
+// once, an exception reaches the caller, work nested inside a burst runs on
+// its own thread, RunConcurrently really runs its halves at the same time,
+// and bursts from several program threads at once do not interfere.
+#include "flightid/core/parallel_for.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace flightid {
+namespace {
+
+TEST(ParallelFor, RunsEveryIndexExactlyOnce) {
+  for (int threads : {1, 2, 8}) {
+    for (int n : {0, 1, 2, 3, 100}) {
+      std::vector<std::atomic<int>> runs(static_cast<size_t>(n));
+      for (int burst = 0; burst < 50; ++burst)
+        ParallelFor(n, threads, [&](int i) { ++runs[static_cast<size_t>(i)]; });
+      for (int i = 0; i < n; ++i)
+        EXPECT_EQ(runs[static_cast<size_t>(i)].load(), 50)
+            << "index " << i << " of " << n << " on " << threads;
+    }
+  }
+}
+
+TEST(ParallelFor, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
+  EXPECT_THROW(ParallelFor(16, 2,
+                           [](int i) {
+                             if (i == 7) throw std::runtime_error("seven");
+                           }),
+               std::runtime_error);
+  std::atomic<int> sum{0};
+  ParallelFor(10, 2, [&](int i) { sum += i; });
+  EXPECT_EQ(sum.load(), 45);
+}
+
+TEST(ParallelFor, NestedWorkRunsOnItsOwnThread) {
+  std::vector<int> inner(4 * 8, 0);
+  ParallelFor(4, 2, [&](int i) {
+    const std::thread::id outer = std::this_thread::get_id();
+    ParallelFor(8, 2, [&](int j) {
+      EXPECT_EQ(std::this_thread::get_id(), outer);
+      inner[static_cast<size_t>(i * 8 + j)] += 1;
+    });
+    // Nothing is free inside a burst: the caller's one-thread path.
+    EXPECT_FALSE(RunConcurrently([] {}, [] {}));
+  });
+  EXPECT_EQ(std::accumulate(inner.begin(), inner.end(), 0), 32);
+}
+
+TEST(RunConcurrently, TheTwoHalvesRunAtTheSameTime) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread: no worker";
+  // Each half waits for the other to have started: run one after the other,
+  // they would never return.
+  for (int round = 0; round < 100; ++round) {
+    std::atomic<bool> here_started{false}, there_started{false};
+    std::thread::id here_id, there_id;
+    ASSERT_TRUE(RunConcurrently(
+        [&] {
+          here_id = std::this_thread::get_id();
+          here_started = true;
+          SpinUntil([&] { return there_started.load(); });
+        },
+        [&] {
+          there_id = std::this_thread::get_id();
+          there_started = true;
+          SpinUntil([&] { return here_started.load(); });
+        }));
+    EXPECT_NE(here_id, there_id);
+  }
+}
+
+TEST(ParallelFor, BurstsFromSeveralThreadsAtOnce) {
+  // Program threads (as batch's) compete for the pool: the losers run their
+  // bursts alone; every sum is still complete.
+  std::vector<std::thread> callers;
+  std::vector<long> sums(4, 0);
+  for (int c = 0; c < 4; ++c) {
+    callers.emplace_back([&sums, c] {
+      for (int burst = 0; burst < 200; ++burst) {
+        std::vector<long> parts(32, 0);
+        ParallelFor(32, 2,
+                    [&](int i) { parts[static_cast<size_t>(i)] = i + 1; });
+        sums[static_cast<size_t>(c)] +=
+            std::accumulate(parts.begin(), parts.end(), 0L);
+      }
+    });
+  }
+  for (auto& t : callers) t.join();
+  for (long s : sums) EXPECT_EQ(s, 200L * 528);
+}
+
+}  // namespace
+}  // namespace flightid
