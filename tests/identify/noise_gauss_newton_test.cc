@@ -163,6 +163,32 @@ TEST(GaussNewtonWithNoise, AutoRelaxesFromNearStarts) {
       << hard.message;
 }
 
+// On two threads (the one segment's sensitivities as two half-width
+// simulations, the start phase's plain cost beside its restarted trial) the
+// hard start takes the same iterations to the same bits.
+TEST(GaussNewtonWithNoise, HardStartIsTheSameOnTwoThreads) {
+  const Experiment e = PointMass(kHardFactors, 0.0);
+  OutputErrorOptions two;
+  two.solver.num_threads = 2;
+  const FitSummary a = EstimateOutputError(e, OutputErrorOptions()),
+                   b = EstimateOutputError(e, two);
+  ASSERT_TRUE(a.converged()) << a.FullReport();
+  EXPECT_EQ(a.solver_iterations, b.solver_iterations);
+  EXPECT_EQ(a.message, b.message);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    // ==, not near: the same operations on the same numbers.
+    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value)
+        << a.estimates[i].name;
+    EXPECT_EQ(a.estimates[i].standard_error, b.estimates[i].standard_error)
+        << a.estimates[i].name;
+    EXPECT_EQ(a.estimates[i].corrected_standard_error,
+              b.estimates[i].corrected_standard_error)
+        << a.estimates[i].name;
+  }
+  EXPECT_EQ(DetR(a), DetR(b));
+}
+
 // With multiple shooting off there is no restarted phase (a shooting method);
 // plain Gauss-Newton with halved steps still reaches the optimum.
 TEST(GaussNewtonWithNoise, NoRestartsWithMultipleShootingOff) {

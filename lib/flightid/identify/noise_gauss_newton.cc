@@ -60,6 +60,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "flightid/core/format.h"
 #include "flightid/identify/internal/output_error_core.h"
@@ -124,6 +125,10 @@ class Iteration {
   }
 
   bool restartable() const { return restartable_; }
+  // A thread the segments leave free (fewer segments than threads).
+  bool spare_thread() const {
+    return static_cast<int>(costs_.size()) < threads_;
+  }
   double samples() const { return static_cast<double>(samples_); }
 
   // c_j summed over the segments; false when a simulation is not finite.
@@ -440,9 +445,28 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
     Point next;
     bool accepted = false;
     double alpha = 1.0, full_step_ratio = 0.0;
+    // In the start phase the plain L at the iterate decides whether the phase
+    // ends: with a spare thread, that of the full step is simulated beside
+    // its restarted trial (the same numbers as after it).
+    Eigen::VectorXd c_plain_ahead;
+    std::optional<bool> plain_ahead;
     for (int h = 0; h <= kMaxHalvings && !accepted; ++h, alpha *= 0.5) {
       next = iteration.Advance(u, d, alpha);
-      if (iteration.Costs(next, restarted, &c_new)) {
+      bool finite = false;
+      if (h == 0 && restarted && iteration.spare_thread()) {
+        bool ahead = false;
+        ParallelFor(2, 2, [&](int i) {
+          if (i == 0) {
+            finite = iteration.Costs(next, true, &c_new);
+          } else {
+            ahead = iteration.Costs(next, false, &c_plain_ahead);
+          }
+        });
+        plain_ahead = ahead;
+      } else {
+        finite = iteration.Costs(next, restarted, &c_new);
+      }
+      if (finite) {
         const double m = iteration.Merit(next, c_new);
         accepted = last ? m <= merit : m < merit;
         if (h == 0 && predicted > 0) full_step_ratio = (merit - m) / predicted;
@@ -501,7 +525,11 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
       // one's (the long simulation no longer drifts away as theta moves), or
       // where the phase stalled or took its share of iterations.
       Eigen::VectorXd c_plain;
-      const bool finite = iteration.Costs(u, false, &c_plain);
+      const bool at_full_step = accepted && record.rejected_steps == 0;
+      const bool finite = at_full_step && plain_ahead
+                              ? *plain_ahead
+                              : iteration.Costs(u, false, &c_plain);
+      if (at_full_step && plain_ahead) c_plain = c_plain_ahead;
       const double plain_new = finite ? iteration.Merit(u, c_plain)
                                       : std::numeric_limits<double>::infinity();
       if (finite &&

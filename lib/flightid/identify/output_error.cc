@@ -49,10 +49,8 @@ FitSummary EstimateOutputErrorCore(const Experiment& e,
   const auto started = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why)) throw InputError("output-error options: " + why);
-  if (const auto diverged = StartDivergence(e, start, options.interpolation,
-                                            continuity.pairs.empty())) {
-    throw NumericalError(*diverged);
-  }
+  // The callers have simulated the start (StartDivergence) to choose the
+  // path: a second simulation here would be the same.
   OutputErrorProblem problem(e, start, options, continuity);
   const RelaxationResult relaxation =
       IterateThetaAndNoise(&problem, options, !continuity.pairs.empty());

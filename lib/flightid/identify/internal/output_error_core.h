@@ -256,8 +256,10 @@ void AddConvergenceWarning(FitSummary* summary);
 // everything from it (standard errors, correlations, identifiability) are
 // left out: multiple shooting's estimates are usually only the start of a
 // plain fit, and its information matrix over every piece's initial state is
-// the largest thing such a fit would hold. The start must simulate
-// (StartDivergence); a NumericalError otherwise.
+// the largest thing such a fit would hold. The caller has checked that the
+// start simulates (StartDivergence, with the envelope test for plain output
+// error and without it for multiple shooting's pieces), as each path does to
+// choose the next.
 FitSummary EstimateOutputErrorCore(const Experiment& experiment,
                                    const ParameterSet& start,
                                    const OutputErrorOptions& options,
