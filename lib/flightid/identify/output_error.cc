@@ -106,12 +106,16 @@ FitSummary WithUncertainty(const Experiment& e,
 // start values and by the usability of the plain solution.
 FitSummary ChooseAndEstimate(const Experiment& e,
                              const ParameterSet& start,
-                             const OutputErrorOptions& options) {
+                             const OutputErrorOptions& options,
+                             OutputErrorPath* path) {
   using Mode = MultipleShootingMode;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("output-error options: " + why);
-  if (options.multiple_shooting == Mode::kAlways)
+  *path = OutputErrorPath::kPlain;
+  if (options.multiple_shooting == Mode::kAlways) {
+    *path = OutputErrorPath::kMultipleShooting;
     return MultipleShootingFit(e, start, options, true, nullptr);
+  }
   const std::optional<std::string> diverged =
       internal::StartDivergence(e, start, options.interpolation);
   if (!diverged) {
@@ -134,11 +138,13 @@ FitSummary ChooseAndEstimate(const Experiment& e,
                               "switched to multiple shooting, then back to "
                               "plain output error from its estimates: " +
                                   why);
+        *path = OutputErrorPath::kPlainFromMultipleShooting;
         return again;
       }
     }
     ms = WithUncertainty(e, start, options, ms);
     if (!ms.IsSolutionUsable()) return plain;
+    *path = OutputErrorPath::kMultipleShooting;
     ms.warnings.insert(
         ms.warnings.begin(),
         "switched to multiple shooting (" + why +
@@ -165,12 +171,14 @@ FitSummary ChooseAndEstimate(const Experiment& e,
                       "output error from its estimates: " +
                           why);
     s.solver_iterations += ms.solver_iterations;
+    *path = OutputErrorPath::kPlainFromMultipleShooting;
     return s;
   }
   const int iterations = ms.solver_iterations;
   ms = WithUncertainty(e, start, options, ms);
   if (ms.estimates.empty()) throw NumericalError(why + "; " + ms.message);
   ms.solver_iterations += iterations;
+  *path = OutputErrorPath::kMultipleShooting;
   ms.warnings.insert(ms.warnings.begin(),
                      "switched to multiple shooting, and plain output "
                      "error still diverges from its estimates "
@@ -187,9 +195,12 @@ FitSummary ChooseAndEstimate(const Experiment& e,
 // stages and every plain pass, not only the pass whose estimates are kept.
 FitSummary EstimateOutputError(const Experiment& e,
                                const ParameterSet& start,
-                               const OutputErrorOptions& options) {
+                               const OutputErrorOptions& options,
+                               OutputErrorPath* path) {
   const auto started = std::chrono::steady_clock::now();
-  FitSummary s = ChooseAndEstimate(e, start, options);
+  OutputErrorPath taken = OutputErrorPath::kPlain;
+  FitSummary s = ChooseAndEstimate(e, start, options, &taken);
+  if (path) *path = taken;
   s.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
           .count();

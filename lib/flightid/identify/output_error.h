@@ -98,14 +98,28 @@ struct OutputErrorOptions : RelaxationOptions {
   bool IsValid(std::string* why) const;
 };
 
+// Which of output error's paths gave the result (MultipleShootingMode):
+// plain output error (from the start values, with or without multiple
+// shooting tried on the way), plain output error from the estimates of
+// multiple shooting, or the multiple-shooting fit itself (asked for with
+// kAlways, or under kAuto because plain output error still diverges from its
+// estimates, or gives no usable solution there: an aircraft too unstable
+// for one simulation over the record).
+enum class OutputErrorPath {
+  kPlain,
+  kPlainFromMultipleShooting,
+  kMultipleShooting,
+};
+
 // Output error from `start` (the model parameters: values, free/fixed,
 // bounds, priors). Throws InputError for inconsistent options, NumericalError
 // when the start values already make the simulation diverge and multiple
 // shooting is off or diverges too (the message names the segment, the time
-// and the state).
+// and the state). `path`, if given, receives the path taken.
 FitSummary EstimateOutputError(const Experiment& experiment,
                                const ParameterSet& start,
-                               const OutputErrorOptions& options);
+                               const OutputErrorOptions& options,
+                               OutputErrorPath* path = nullptr);
 // From the experiment's own parameters (experiment.parameters).
 FitSummary EstimateOutputError(const Experiment& experiment,
                                const OutputErrorOptions& options);

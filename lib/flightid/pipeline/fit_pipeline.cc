@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <complex>
 #include <ctime>
 #include <optional>
 #include <set>
@@ -62,13 +64,15 @@ void FlyRegression(const Experiment& e,
 }
 
 // Output error from `start`, or the NumericalError's message when it cannot
-// run (a start that diverges with multiple shooting off, or with it too).
+// run (a start that diverges with multiple shooting off, or with it too);
+// `path` receives output error's path (OutputErrorPath).
 std::optional<FitSummary> TryOutputError(const Experiment& e,
                                          const ParameterSet& start,
                                          const OutputErrorOptions& oe,
-                                         std::string* error) {
+                                         std::string* error,
+                                         OutputErrorPath* path) {
   try {
-    return EstimateOutputError(e, start, oe);
+    return EstimateOutputError(e, start, oe, path);
   } catch (const NumericalError& failure) {
     *error = failure.what();
     return std::nullopt;
@@ -83,6 +87,198 @@ std::string DescribeFit(const FitSummary& fit) {
          " x the Cramer-Rao bound" + (name.empty() ? "" : " (" + name + ")");
 }
 
+// The residual whiteness of a fit: its largest colored-residual sigma over
+// the Cramer-Rao bound (cross_check.h), in words.
+std::string DescribeWhiteness(const FitSummary& fit) {
+  std::string name;
+  const double ratio = LargestColoredRatio(fit, &name);
+  return "colored-residual sigma up to " + FormatNumber("%.3g", ratio) +
+         " x the Cramer-Rao bound" + (name.empty() ? "" : " (" + name + ")");
+}
+
+// Where output error's automatic path ended, for the filter-error remedy.
+struct OutputErrorOutcome {
+  const FitSummary* fit = nullptr;  // null: output error could not run
+  OutputErrorPath path = OutputErrorPath::kPlain;
+  std::string failure;  // why it could not run
+  bool stability_disagrees = false;
+};
+
+// The filter-error method as the last remedy of the automatic choice for an
+// unstable aircraft (Jategaonkar 2015, ch. 9: output error, multiple
+// shooting, then filter error, sec. 9.4; README, "The methods"). It applies
+// under multiple_shooting: auto when output error's automatic path has no
+// usable result: it cannot run from any start (the simulation diverges, and
+// multiple shooting's too), or its solution is not usable, or the result is
+// the multiple-shooting fit because plain output error still diverges from
+// its estimates, or the equation-error cross-check still contradicts its
+// stability; and the aircraft is unstable (such a path, or an unstable mode
+// of the start, equation-error or output-error model over the record). The
+// process noise goes on every state, and is tried only when every state has
+// a channel in every segment: each state equation then carries its own
+// white noise F_i (the filter-error model, Maine & Iliff 1986, ch. 7), the
+// pair (A, C) is detectable and (A, F) stabilizable for any parameters on
+// the way, so the Riccati equation has a stabilizing solution and the
+// filter's one-step prediction x_k+1 = Phi x_k + K nu_k stays bounded where
+// output error's open-loop simulation grows as e^(lambda t). The filter runs
+// from output error's estimates where there are some, else from the
+// equation-error ones, else from `start`.
+//
+// Which result is kept: a usable one (converged, every free estimate
+// identifiable) before an unusable one; between two usable ones, the one
+// whose residuals are whiter (the lower largest colored-residual sigma over
+// its Cramer-Rao bound, Morelli & Klein 1997): filter error's innovations
+// against the multiple-shooting residuals. Their likelihoods are not one
+// cost (one-step predictions against a simulation restarted every piece),
+// and plain output error has none over a record its simulation cannot fly,
+// so whiteness decides: the residuals of a model that holds the data's
+// dynamics are white. Returns the filter-error fit when it is kept, with
+// `note` the warning that says the path and why; otherwise nothing, with
+// `note` a warning saying what was tried (empty when filter error was not
+// tried) and `failure` why filter error could not run.
+std::optional<FitSummary> FilterErrorRemedy(const Experiment& e,
+                                            const ParameterSet& start,
+                                            const OutputErrorOptions& oe,
+                                            const FitOptions& fit,
+                                            const CrossCheck& check,
+                                            const OutputErrorOutcome& outcome,
+                                            std::string* note,
+                                            std::string* failure,
+                                            std::string* log) {
+  if (oe.multiple_shooting != MultipleShootingMode::kAuto) return std::nullopt;
+  const FitSummary* result = outcome.fit;
+  const bool usable = result && result->IsSolutionUsable() &&
+                      outcome.path != OutputErrorPath::kMultipleShooting &&
+                      !outcome.stability_disagrees;
+  if (usable) return std::nullopt;
+  const double duration = LongestSegment(e);
+  auto unstable = [&](const ParameterSet& p) {
+    return !UnstableModes(ModelEigenvalues(e, p), duration).empty();
+  };
+  const bool unstable_aircraft =
+      !result || outcome.path == OutputErrorPath::kMultipleShooting ||
+      unstable(start) || unstable(result->FittedParameters()) ||
+      (check.available && unstable(check.regression_parameters));
+  if (!unstable_aircraft) return std::nullopt;
+  std::string why;
+  if (!result) {
+    why = "output error cannot run: " + outcome.failure;
+  } else if (outcome.path == OutputErrorPath::kMultipleShooting) {
+    why =
+        "plain output error diverges from the multiple-shooting estimates "
+        "(an unstable aircraft over this record)";
+  } else if (!result->IsSolutionUsable()) {
+    why = "output error gave no usable solution (" + result->message + ")";
+  } else {
+    why =
+        "the equation-error cross-check still contradicts output error's "
+        "stability";
+  }
+  // Every state, each with a channel in every segment.
+  std::vector<std::string> states;
+  std::string missing;
+  for (int i = 0; i < e.model->num_states() && missing.empty(); ++i) {
+    const std::string& name =
+        e.model->definition().states[static_cast<size_t>(i)].name;
+    for (const Segment& seg : e.segments) {
+      if (seg.measured_states.cols() <= i ||
+          seg.measured_states.rows() != seg.samples() ||
+          !seg.measured_states.col(i).allFinite()) {
+        missing = "state '" + name + "' has no channel in segment " + seg.name;
+        break;
+      }
+    }
+    states.push_back(name);
+  }
+  if (!missing.empty() || !e.shifts.empty()) {
+    *log +=
+        "filter error not tried automatically (" + why + "): " +
+        (missing.empty() ? "an estimated shift needs output error" : missing) +
+        "; ask for it with fit: method: filter_error, process_noise: "
+        "[states]\n";
+    return std::nullopt;
+  }
+  std::string list;
+  for (const std::string& name : states)
+    list += (list.empty() ? "" : ", ") + name;
+  const std::string what = "filter error with process noise on " + list;
+  *log += "automatic choice: " + what + ", because " + why + "\n";
+  FitOptions options = fit;
+  options.method = FitMethod::kFilterError;
+  options.process_noise = states;
+  options.process_noise_start.clear();
+  options.process_noise_fixed = false;
+  FilterErrorOptions fe = FilterErrorOptions::From(options, e);
+  fe.solver.num_threads = oe.solver.num_threads;
+  const ParameterSet from = result            ? result->MovedTo(start)
+                            : check.available ? check.regression_parameters
+                                              : start;
+  std::optional<FitSummary> filtered;
+  try {
+    filtered = EstimateFilterError(e, from, fe);
+  } catch (const NumericalError& error) {
+    *failure = error.what();
+  } catch (const InputError& error) {
+    *failure = error.what();
+  }
+  if (filtered && filtered->termination == FitTermination::kFailure) {
+    *failure = filtered->message;
+    filtered.reset();
+  }
+  if (!filtered) {
+    if (result) *note = what + " was tried too and fails: " + *failure;
+    return std::nullopt;
+  }
+  std::string noise;
+  for (const EstimatedParameter& p : filtered->estimates) {
+    if (p.kind == ParameterKind::kNoise)
+      noise +=
+          ", " + p.name + " = " + FormatNumber("%.4g", p.value) + " " + p.unit;
+  }
+  const std::string described =
+      what + " (innovations: " + DescribeWhiteness(*filtered) + noise + ")";
+  std::string against, reason;
+  const bool oe_usable = result && result->IsSolutionUsable();
+  if (!result) {
+    reason = "output error has no result";
+  } else if (!filtered->IsSolutionUsable()) {
+    reason.clear();
+  } else if (!oe_usable) {
+    against = "output error (" + result->message + ")";
+    reason = "output error's solution is not usable";
+  } else {
+    std::string name_oe, name_fe;
+    const double ratio_oe = LargestColoredRatio(*result, &name_oe);
+    const double ratio_fe = LargestColoredRatio(*filtered, &name_fe);
+    against = std::string(outcome.path == OutputErrorPath::kMultipleShooting
+                              ? "the multiple-shooting fit"
+                              : "output error") +
+              " (" + DescribeWhiteness(*result) + ")";
+    if (ratio_fe < ratio_oe)
+      reason =
+          "its innovations are whiter (the one-step predictions of a filter "
+          "and an output-error simulation have no common cost, so the "
+          "residuals' whiteness decides)";
+  }
+  if (reason.empty() && result) {
+    *note = described + " was tried too and not taken: " +
+            (filtered->IsSolutionUsable()
+                 ? "its innovations are not whiter than " + against
+                 : "it gave no usable solution (" + filtered->message + ")");
+    return std::nullopt;
+  }
+  *note = "path taken: " + described +
+          (against.empty() ? "" : ", not " + against) +
+          (reason.empty() ? "" : ": " + reason) +
+          "; why filter error was tried: " + why +
+          "; process noise on every state, each measured: the filter's "
+          "Riccati equation then has a stabilizing solution for any "
+          "parameters on the way and its one-step prediction stays bounded "
+          "where output error's simulation grows as e^(lambda t) "
+          "(Jategaonkar 2015, sec. 9.4)";
+  return filtered;
+}
+
 // Output error with the checks of flightid/identify/cross_check.h (README,
 // "The methods"): an unstable start model is named; where the states are
 // measured, equation error runs too and the two are compared (stability of
@@ -91,10 +287,12 @@ std::string DescribeFit(const FitSummary& fit) {
 // `never`, output error runs again from the other start (`other`: the
 // equation-error estimates, or the model's values when `start` already came
 // from equation error) and the fit keeps the path of the lower output-error
-// cost N/2 ln det R, saying which and why. A stability disagreement that
-// remains makes the termination kFailedCheck. Residuals far from white and an
-// unstable identified model are warnings, and after a disagreement so are
-// inputs the measured states explain (a possible feedback).
+// cost N/2 ln det R, saying which and why. Where that leaves no usable
+// result for an unstable aircraft, filter error is tried
+// (FilterErrorRemedy). A stability disagreement that remains makes the
+// termination kFailedCheck. Residuals far from white and an unstable
+// identified model are warnings, and after a disagreement so are inputs the
+// measured states explain (a possible feedback).
 FitSummary CheckedOutputError(const Experiment& e,
                               const ParameterSet& start,
                               const OutputErrorOptions& oe,
@@ -116,9 +314,9 @@ FitSummary CheckedOutputError(const Experiment& e,
   const bool may_switch =
       check.available && oe.multiple_shooting != MultipleShootingMode::kNever;
   std::string error;
+  OutputErrorPath path = OutputErrorPath::kPlain;
   std::optional<FitSummary> result =
-      may_switch ? TryOutputError(e, start, oe, &error)
-                 : std::optional<FitSummary>(EstimateOutputError(e, start, oe));
+      TryOutputError(e, start, oe, &error, &path);
   if (result) CompareWithIndependentEstimate(e, *result, &check);
   const bool contradicted = check.disagrees();
   if (may_switch && (!result || check.disagrees())) {
@@ -134,35 +332,77 @@ FitSummary CheckedOutputError(const Experiment& e,
         result ? check.Warning()
                : "output error from " + first + " cannot run: " + error;
     std::string other_error;
+    OutputErrorPath other_path = OutputErrorPath::kPlain;
     std::optional<FitSummary> alternative =
-        TryOutputError(e, other, oe, &other_error);
+        TryOutputError(e, other, oe, &other_error, &other_path);
     if (!result && !alternative) {
-      throw NumericalError(error + "; from " + second + " too: " + other_error);
-    }
-    const bool take_other = alternative && alternative->IsSolutionUsable() &&
-                            (!result || OutputErrorCost(*alternative) <
-                                            OutputErrorCost(*result) - 0.5);
-    std::string path;
-    if (take_other) {
-      path = "path taken: output error from " + second + " (" +
-             DescribeFit(*alternative) + ")" +
-             (result ? ", not from " + first + " (" + DescribeFit(*result) +
-                           "): its output-error cost is lower"
-                     : "") +
-             "; why another path was tried: " + reason;
-      result = std::move(alternative);
-      CompareWithIndependentEstimate(e, *result, &check);
+      error += "; from " + second + " too: " + other_error;
     } else {
-      path = "path kept: output error from " + first + " (" +
-             DescribeFit(*result) + "); output error from " + second +
-             (alternative ? " (" + DescribeFit(*alternative) +
-                                ") does not lower the cost"
-                          : " cannot run: " + other_error) +
-             "; why another path was tried: " + reason;
+      // Without a result from `start` the other path's is the only one,
+      // usable or not.
+      const bool take_other =
+          alternative && (!result || (alternative->IsSolutionUsable() &&
+                                      OutputErrorCost(*alternative) <
+                                          OutputErrorCost(*result) - 0.5));
+      std::string taken;
+      if (take_other) {
+        taken = "path taken: output error from " + second + " (" +
+                DescribeFit(*alternative) + ")" +
+                (result ? ", not from " + first + " (" + DescribeFit(*result) +
+                              "): its output-error cost is lower"
+                        : "") +
+                "; why another path was tried: " + reason;
+        result = std::move(alternative);
+        path = other_path;
+        CompareWithIndependentEstimate(e, *result, &check);
+      } else {
+        taken = "path kept: output error from " + first + " (" +
+                DescribeFit(*result) + "); output error from " + second +
+                (alternative ? " (" + DescribeFit(*alternative) +
+                                   ") does not lower the cost"
+                             : " cannot run: " + other_error) +
+                "; why another path was tried: " + reason;
+      }
+      warnings.push_back(taken);
     }
-    warnings.push_back(path);
+  }
+  // Filter error where output error leaves an unstable aircraft without a
+  // usable result.
+  OutputErrorOutcome outcome;
+  outcome.fit = result ? &*result : nullptr;
+  outcome.path = path;
+  outcome.failure = error;
+  outcome.stability_disagrees = check.stability_disagrees;
+  std::string note, filter_failure;
+  std::optional<FitSummary> filtered = FilterErrorRemedy(
+      e, start, oe, fit, check, outcome, &note, &filter_failure, log);
+  if (!result && !filtered) {
+    throw NumericalError(
+        error + (filter_failure.empty()
+                     ? ""
+                     : "; filter error with process noise on every state "
+                       "(tried automatically) fails too: " +
+                           filter_failure +
+                           "; give start values closer to the aircraft, or "
+                           "put the control law in the model (README, \"The "
+                           "methods\")"));
+  }
+  if (filtered) {
+    // The output-error path behind it goes to the log; the checks below
+    // look at the filter-error fit.
+    for (const std::string& w : warnings) {
+      if (w.rfind("path ", 0) == 0) *log += "output error: " + w + "\n";
+    }
+    warnings.erase(std::remove_if(warnings.begin(), warnings.end(),
+                                  [](const std::string& w) {
+                                    return w.rfind("path ", 0) == 0;
+                                  }),
+                   warnings.end());
+    result = std::move(filtered);
+    if (check.available) CompareWithIndependentEstimate(e, *result, &check);
   }
   FitSummary& s = *result;
+  if (!note.empty()) warnings.push_back(note);
   if (check.disagrees()) warnings.push_back(check.Warning());
   if (check.stability_disagrees && s.converged()) {
     s.termination = FitTermination::kFailedCheck;
@@ -172,9 +412,24 @@ FitSummary CheckedOutputError(const Experiment& e,
         "start_values: equation_error, multiple_shooting: always or the "
         "control law in the model (README, \"The methods\")";
   }
-  if (auto w =
-          UnstableModelWarning(e, s.FittedParameters(), "the identified model"))
+  if (s.method == FitMethod::kFilterError) {
+    const std::vector<std::complex<double>> modes = UnstableModes(
+        ModelEigenvalues(e, s.FittedParameters()), LongestSegment(e));
+    if (!modes.empty()) {
+      std::string list;
+      for (const auto& mode : modes)
+        list += (list.empty() ? "" : "; ") + DescribeMode(mode);
+      warnings.push_back(
+          "the identified model is unstable (modes " + list +
+          "): the filter keeps its prediction bounded; flown open loop over "
+          "the record it grows by e^(lambda T) = " +
+          FormatNumber("%.2g",
+                       std::exp(modes.front().real() * LongestSegment(e))));
+    }
+  } else if (auto w = UnstableModelWarning(e, s.FittedParameters(),
+                                           "the identified model")) {
     warnings.push_back(*w);
+  }
   if (auto w = WhitenessWarning(s)) warnings.push_back(*w);
   if (contradicted || check.disagrees()) {
     for (std::string& w : ClosedLoopWarnings(e))
