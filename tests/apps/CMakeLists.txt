@@ -77,6 +77,8 @@ add_test(NAME apps/cli_fit_stepwise COMMAND bash -c "rm -rf stepwise && mkdir st
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The checks of `flightid fit` on the closed-loop trap (identify/cross_check.h).
 flightid_add_test(apps fit_checks_test DEPS flightid_commands)
+# Filter error as the last remedy of the automatic choice for an unstable aircraft.
+flightid_add_test(apps fit_unstable_filter_error_test DEPS flightid_commands)
 # Issue 19. `flightid check log.ulg`: the shared PX4 sample logs' info (sample.ulg and the
 # appended sample_appended_multiple.ulg, the two with a reference ulog_info output), topics with multi ids,
 # message sizes and data points, byte for byte pyulog's ulog_info output (sample_info.txt)

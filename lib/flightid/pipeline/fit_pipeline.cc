@@ -377,15 +377,18 @@ FitSummary CheckedOutputError(const Experiment& e,
   std::optional<FitSummary> filtered = FilterErrorRemedy(
       e, start, oe, fit, check, outcome, &note, &filter_failure, log);
   if (!result && !filtered) {
+    if (filter_failure.empty()) throw NumericalError(error);
+    // Every method of the automatic choice tried, and why each failed.
     throw NumericalError(
-        error + (filter_failure.empty()
-                     ? ""
-                     : "; filter error with process noise on every state "
-                       "(tried automatically) fails too: " +
-                           filter_failure +
-                           "; give start values closer to the aircraft, or "
-                           "put the control law in the model (README, \"The "
-                           "methods\")"));
+        "no method of the automatic choice for an unstable aircraft runs "
+        "from these start values: output error, with multiple shooting "
+        "(fit: multiple_shooting: auto): " +
+        error + "; then filter error with process noise on every state: " +
+        filter_failure +
+        "; give start values closer to the aircraft (fit: start_values: "
+        "equation_error, where the states are measured), shorter pieces "
+        "(shooting_interval:) or the control law in the model (README, \"The "
+        "methods\")");
   }
   if (filtered) {
     // The output-error path behind it goes to the log; the checks below
