@@ -115,10 +115,6 @@ struct FitOptions {
   double robust_scale = 0.0;
   // Stepwise regression: partial F to enter and to stay.
   double f_in = 4.0, f_out = 4.0;
-  // kAuto, under `flightid fit` (pipeline/fit_pipeline.cc): where output
-  // error's path leaves an unstable aircraft without a usable result and
-  // every state is measured, filter error with process noise on every state
-  // is tried last (README, "The methods").
   MultipleShootingMode multiple_shooting = MultipleShootingMode::kAuto;
   // The length of a multiple-shooting piece, s.
   double shooting_interval_s = 1.0;
