@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "flightid/core/error.h"
 #include "flightid/core/format.h"
 #include "flightid/identify/fit_metrics.h"
 #include "flightid/identify/internal/output_error_core.h"
@@ -139,6 +140,12 @@ FitSummary MultipleShootingFit(const Experiment& e,
     failed.termination = FitTermination::kFailure;
     failed.message = *diverged;
     return failed;
+  }
+  // One piece has no continuity to hold it: its simulation must also stay
+  // within the envelope, as plain output error's (an error, as there).
+  if (continuity.pairs.empty()) {
+    if (auto diverged = StartDivergence(pieces, start, options.interpolation))
+      throw NumericalError(*diverged);
   }
   FitSummary s =
       EstimateOutputErrorCore(pieces, start, options, continuity, uncertainty);
