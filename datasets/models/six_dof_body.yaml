@@ -6,10 +6,12 @@
 # Inputs: elevator, aileron, rudder; the thrust, as a measured force FE and/or from the throttle
 # dT by T = kT rho (V/VT)^lamT dT (lamT = 0 for a jet, about -1 for a propeller; VT = 1 m/s
 # makes the power dimensionless, so kT is in N m^3/kg whatever lamT is), along a line inclined
-# by sigmaT to the body x axis and zT below the c.g. (pitching moment zT T cos(sigmaT)); and the
-# gust velocities ug vg wg and rates pg qg rg (body axes; zero in still air, Dryden turbulence
-# from `turbulence:` in a maneuver file): the aerodynamics see the air-relative velocity
-# (u - ug, v - vg, w - wg) and rates (p - pg, q - qg, r - rg).
+# by sigmaT to the body x axis and zT below the c.g. (pitching moment zT T cos(sigmaT)). The
+# aerodynamics see the air-relative velocity (u - ug, v - vg, w - wg) and rates (p - pg, q - qg,
+# r - rg), with the gust velocities ug vg wg and rates pg qg rg in body axes; the including files
+# declare them: as inputs (six_dof_gust_inputs.yaml: zero in still air, Dryden turbulence from
+# `turbulence:` in a maneuver file) or from the states of the Dryden forming filters
+# (six_dof_dryden.yaml, which filter error fits).
 #   forces  X = qbar S (-CD cos(alpha) + CL sin(alpha)),  Y = qbar S CY,
 #           Z = qbar S (-CD sin(alpha) - CL cos(alpha))   (CD, CL in stability axes, CY body)
 #   moments L = qbar S b Cl,  M = qbar S cbar Cm,  N = qbar S b Cn
@@ -31,12 +33,6 @@ inputs:
   dr: rad
   FE: N
   dT: "-"
-  ug: m/s
-  vg: m/s
-  wg: m/s
-  pg: rad/s
-  qg: rad/s
-  rg: rad/s
 parameters:
   CD0:  {value: 0.0431717, unit: "-"}
   CDa:  {value: 0.3, unit: 1/rad}

@@ -6,7 +6,7 @@
 # changing the exact solution (Stevens et al. 2016, sec. 1.8). The Euler angles are outputs.
 name: six_dof_quaternion
 description: Nonlinear 6-DOF rigid-body model with Ixz and quaternion attitude, coefficients CD CL Cm CY Cl Cn
-include: six_dof_body.yaml
+include: [six_dof_body.yaml, six_dof_gust_inputs.yaml]
 states:
   q0: "-"
   q1: "-"
