@@ -9,6 +9,8 @@ flightid_add_test(identify segment_cost_test DEPS flightid_test_synthetic)
 # (turbulence_fit_test) take 1-2 s here but about 107 s each under the sanitizers, most of the
 # Sanitize half of `make test`. That half skips the label (Makefile SANITIZE_CTEST_ARGS); their
 # code paths run sanitized in cli_montecarlo, cli_montecarlo_plan and nonlinear_model_test.
+# turbulence_fit_test also has the filter-error fit of the same flight with 20 states (8 of
+# them Dryden gust states) and 4 process-noise terms: about 17 s of CPU in Release.
 # The filter-error Monte Carlo in turbulence (100 filter-error fits, about 45 s) is its own
 # entry, so that ctest -j runs it beside the others.
 flightid_add_test(identify monte_carlo_test DEPS flightid_test_synthetic LABELS long
