@@ -20,6 +20,7 @@
 #include "flightid/identify/output_error.h"
 #include "flightid/io/model_file.h"
 #include "flightid/io/parameter_table.h"
+#include "flightid/simulate/turbulence.h"
 #include "test_util.h"
 
 namespace flightid {
@@ -59,7 +60,9 @@ TEST(TurbulenceFit, CorrectedStandardErrorsCoverTheTruth) {
 // bounds from the innovations are the errors' own; 3 sigma per coefficient.
 // The truth of the 22 coefficients is the flight's truth table; that of the
 // process noise the unit-intensity gains of MIL-F-8785C light turbulence at
-// h = 150 m, V = 104.67 m/s (six_dof_dryden.yaml): F_ug = sigma_u
+// h = 150 m, V = 104.67 m/s, b = 14.5 m (the flight's maneuver.yaml; the
+// intensities and scale lengths from flightid/simulate/turbulence.h, which
+// flew it; the gains as six_dof_dryden.yaml derives them): F_ug = sigma_u
 // sqrt(2 V/Lu), F_vg1 = sigma_v sqrt(V/Lv), F_wg1 = sigma_w sqrt(V/Lw), F_pg =
 // sqrt(pi) H_p(0)/tp.
 TEST(TurbulenceFit, FilterErrorWithDrydenStatesCoversTheTruth) {
@@ -87,15 +90,15 @@ TEST(TurbulenceFit, FilterErrorWithDrydenStatesCoversTheTruth) {
   EXPECT_EQ(compared, 22);
   std::printf("  worst %.2f Cramer-Rao sigma\n", worst);
   constexpr double kPi = 3.14159265358979323846;
-  const double V = 104.67, b = 14.5, Lu = 287.18784233443364, Lw = 150,
-               sigma_u = 0.9581967008230412, sigma_w = 0.7716666666666667,
-               tp = 4 * b / (kPi * V),
-               Hp0 = sigma_w * std::sqrt(0.8 / V) *
-                     std::pow(kPi / (4 * b), 1.0 / 6) / std::cbrt(Lw);
+  const DrydenTurbulence t = DrydenLowAltitude("light", 150.0, 104.67, 14.5);
+  const double V = t.airspeed, tp = 4 * t.span / (kPi * V),
+               Hp0 = t.sigma_w * std::sqrt(0.8 / V) *
+                     std::pow(kPi / (4 * t.span), 1.0 / 6) /
+                     std::cbrt(t.length_w);
   const std::pair<const char*, double> dryden[] = {
-      {"F_ug", sigma_u * std::sqrt(2 * V / Lu)},
-      {"F_vg1", sigma_u * std::sqrt(V / Lu)},
-      {"F_wg1", sigma_w * std::sqrt(V / Lw)},
+      {"F_ug", t.sigma_u * std::sqrt(2 * V / t.length_u)},
+      {"F_vg1", t.sigma_v * std::sqrt(V / t.length_v)},
+      {"F_wg1", t.sigma_w * std::sqrt(V / t.length_w)},
       {"F_pg", std::sqrt(kPi) * Hp0 / tp}};
   for (const auto& [name, value] : dryden) {
     const EstimatedParameter* f = nullptr;

@@ -2,7 +2,8 @@
 // forming filters carry the spectra of the specification (checked by
 // integrating the specification's spectra numerically), the discrete
 // histories have the specified variances and correlation, and a seed fixes
-// the history.
+// the history; the model file with the Dryden gust states has the time
+// constants of the bundled turbulence flight's filters.
 #include "flightid/simulate/turbulence.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,8 @@
 #include <complex>
 
 #include "flightid/core/error.h"
+#include "flightid/io/model_file.h"
+#include "test_util.h"
 
 namespace flightid {
 namespace {
@@ -145,6 +148,30 @@ TEST(Dryden, LowAltitudeIntensities) {
   EXPECT_EQ(t.sigma_u, t.sigma_v);
   EXPECT_THROW(DrydenLowAltitude("moderate", 500.0, 60.0, 10.0), InputError);
   EXPECT_THROW(DrydenLowAltitude("choppy", 50.0, 60.0, 10.0), InputError);
+}
+
+// datasets/models/six_dof_dryden.yaml writes the forming filters of the
+// light turbulence of datasets/flights/six-dof-turbulence (maneuver.yaml:
+// h = 150 m, V = 104.67 m/s, b = 14.5 m) with their time constants as
+// constants: tau = L/V for u, v, w, 4b/(pi V) for p and q, 3b/(pi V) for r
+// (MIL-F-8785C 3.7.2), the same doubles to rounding (1e-15 relative).
+TEST(Dryden, TheGustStateModelHasTheFlightsTimeConstants) {
+  const DrydenTurbulence t = DrydenLowAltitude("light", 150.0, 104.67, 14.5);
+  const ModelDefinition model = io::ReadModelFile(
+      testing::SourcePath("datasets/models/six_dof_dryden.yaml"));
+  const double V = t.airspeed, b = t.span;
+  const std::pair<const char*, double> expected[] = {
+      {"tau_u", t.length_u / V}, {"tau_v", t.length_v / V},
+      {"tau_w", t.length_w / V}, {"tp", 4 * b / (kPi * V)},
+      {"tr", 3 * b / (kPi * V)}, {"Vg", V}};
+  for (const auto& [name, value] : expected) {
+    const ConstantDeclaration* found = nullptr;
+    for (const auto& c : model.constants) {
+      if (c.name == name) found = &c;
+    }
+    ASSERT_NE(found, nullptr) << name;
+    EXPECT_NEAR(found->value, value, 1e-15 * value) << name;
+  }
 }
 
 }  // namespace
