@@ -9,6 +9,7 @@
 
 #include "flightid/identify/output_error.h"
 #include "flightid/io/model_file.h"
+#include "same_fit.h"
 #include "synthetic.h"
 #include "test_util.h"
 
@@ -170,23 +171,9 @@ TEST(GaussNewtonWithNoise, HardStartIsTheSameOnTwoThreads) {
   const Experiment e = PointMass(kHardFactors, 0.0);
   OutputErrorOptions two;
   two.solver.num_threads = 2;
-  const FitSummary a = EstimateOutputError(e, OutputErrorOptions()),
-                   b = EstimateOutputError(e, two);
-  ASSERT_TRUE(a.converged()) << a.FullReport();
-  EXPECT_EQ(a.solver_iterations, b.solver_iterations);
-  EXPECT_EQ(a.message, b.message);
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (size_t i = 0; i < a.estimates.size(); ++i) {
-    // ==, not near: the same operations on the same numbers.
-    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value)
-        << a.estimates[i].name;
-    EXPECT_EQ(a.estimates[i].standard_error, b.estimates[i].standard_error)
-        << a.estimates[i].name;
-    EXPECT_EQ(a.estimates[i].corrected_standard_error,
-              b.estimates[i].corrected_standard_error)
-        << a.estimates[i].name;
-  }
-  EXPECT_EQ(DetR(a), DetR(b));
+  const FitSummary one = EstimateOutputError(e, OutputErrorOptions());
+  ASSERT_TRUE(one.converged()) << one.FullReport();
+  testing::ExpectSameFit(one, EstimateOutputError(e, two));
 }
 
 // With multiple shooting off there is no restarted phase (a shooting method);

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <memory>
 
+#include "flightid/core/parallel_for.h"
 #include "synthetic.h"
 
 namespace flightid {
@@ -331,6 +334,96 @@ TEST(SegmentCost, RestartedSimulation) {
   // Before the first restart the two simulations are the same.
   for (int q = 0; q < 2 * interval; ++q)
     EXPECT_EQ(r[static_cast<size_t>(q)], plain[static_cast<size_t>(q)]);
+}
+
+// One segment's sensitivities on two threads (set_column_threads, SplitRows in
+// sample_rows.h): two half-width Jet simulations give the rows one full-width
+// simulation gives, to the bit (Jet arithmetic is elementwise in the
+// derivatives), for the plain simulation, an output shift and a restarted
+// one; a failing simulation fails on either path.
+// Every row of cost.SimulateRows (residuals and the row-major Jacobian on all
+// unknowns), on `threads` threads.
+bool Rows(SegmentCost* cost,
+          const std::vector<double>& theta,
+          const std::vector<double>& local,
+          int threads,
+          int restart_interval,
+          std::vector<double>* r,
+          std::vector<double>* J) {
+  cost->set_column_threads(threads);
+  const int p = cost->num_unknowns(), m = cost->num_residuals();
+  r->assign(static_cast<size_t>(m), std::numeric_limits<double>::quiet_NaN());
+  J->assign(static_cast<size_t>(m) * static_cast<size_t>(p),
+            std::numeric_limits<double>::quiet_NaN());
+  BlockRows rows(cost->num_outputs(), p, 0, RowWeights{}, r->data(), J->data(),
+                 nullptr);
+  return cost->SimulateRows(theta.data(), local.data(), &rows,
+                            restart_interval);
+}
+
+// memcmp: the same bits (NaN never equals itself under ==).
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+void ExpectSameRows(SegmentCost* cost,
+                    const std::vector<double>& theta,
+                    const std::vector<double>& local,
+                    int restart_interval) {
+  std::vector<double> r1, J1, r2, J2;
+  ASSERT_TRUE(Rows(cost, theta, local, 1, restart_interval, &r1, &J1));
+  ASSERT_TRUE(Rows(cost, theta, local, 2, restart_interval, &r2, &J2));
+  EXPECT_TRUE(SameBits(r1, r2));
+  EXPECT_TRUE(SameBits(J1, J2));
+  for (double v : J1) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(SegmentCost, TwoThreadsGiveTheRowsOfOneSimulation) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread";
+  ShortPeriod sp(0.0015, 8.0);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  layout.bias_outputs = {0, 1};
+  // 12 unknowns: two Jets of 6 instead of one of 12.
+  SegmentCost cost(&sp.shared, &sp.experiment.segments[0], layout);
+  ASSERT_EQ(cost.num_unknowns(), 12);
+  std::vector<double> theta = sp.options.truth, local = {0.01, -0.02, 1e-3, 0};
+  for (double& v : theta) v *= 1.1;
+  ExpectSameRows(&cost, theta, local, 0);
+  // Restarted from the measured states every second.
+  ASSERT_TRUE(cost.HasMeasuredStates());
+  ExpectSameRows(&cost, theta, local, 25);
+}
+
+TEST(SegmentCost, TwoThreadsWithAnOutputShift) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread";
+  ShiftedOutput sp;
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  const Segment& seg = sp.experiment.segments[0];
+  SegmentCost cost(&sp.shared, &seg, layout);
+  ASSERT_EQ(cost.num_unknowns(), 11);  // halves of 6 and 5 columns
+  std::vector<double> theta = sp.options.truth, local = {0.01, -0.02};
+  theta.push_back(-1.34 * seg.dt);
+  ExpectSameRows(&cost, theta, local, 0);
+}
+
+TEST(SegmentCost, AFailingSimulationFailsOnOneAndTwoThreads) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread";
+  ShortPeriod sp(0.0015, 8.0);
+  SegmentLayout layout;
+  layout.free_states = {0, 1};
+  SegmentCost cost(&sp.shared, &sp.experiment.segments[0], layout);
+  // A pitch damping of +1e150 1/s overflows within a few steps.
+  std::vector<double> theta = sp.options.truth, local = {0.0, 0.0};
+  theta[6] = 1e150;
+  std::vector<double> r, J;
+  EXPECT_FALSE(Rows(&cost, theta, local, 1, 0, &r, &J));
+  EXPECT_FALSE(Rows(&cost, theta, local, 2, 0, &r, &J));
+  // And the pool is free again afterwards.
+  theta = sp.options.truth;
+  ExpectSameRows(&cost, theta, local, 0);
 }
 
 }  // namespace
