@@ -278,6 +278,20 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
   // iterations (1.55 times fewer instructions), the linear one 42 -> 37 at the
   // same instruction count; the estimates agree within the tolerances.
   solve.line_search_interpolation_type = ceres::QUADRATIC;
+  // The line search also shortens a step that reaches less than half the
+  // decrease its Gauss-Newton model predicts (Armijo's constant 1/4 along
+  // the step d = -A^-1 g, whose slope is g^T d = -2 x the predicted
+  // decrease): to the minimum of the quadratic through the cost at the start,
+  // its slope and the cost at the full step, 1/(2 - rho) of the step for a
+  // quality ratio rho. The concentrated cost's curvature exceeds the model's
+  // where the innovations are not those of the model (the model's second
+  // derivatives of the innovations times them, which Gauss-Newton drops, do
+  // not average out), and there the full steps overshoot and the iterates
+  // zigzag at a steady rho (about 0.23 on the body model in turbulence).
+  // bench/filter_error_benchmark with the weighting's curvature
+  // (filter_cost.cc): the linear case 44 -> 24 iterations, the nonlinear one
+  // 12 either way.
+  solve.line_search_sufficient_function_decrease = 0.25;
   ceres::Solver::Summary s;
   problem->Solve(solve, &s);
   problem->SetConcentrated(false);

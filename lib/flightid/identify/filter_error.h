@@ -34,7 +34,9 @@
 // Levenberg-Marquardt solve (Ceres) of that sum over theta, F, ln R_j of every
 // output but the first (the common scale fixed by holding R_1) and the
 // initial states and biases, with exact Jacobians (Jets through the Riccati
-// solution, B, its Cholesky factor and determinant); then c scales F^2 and R.
+// solution, B, its Cholesky factor and determinant) and, added to the
+// Gauss-Newton normal matrix, the expected curvature of the weighting that it
+// lacks (filter_cost.h); then c scales F^2 and R.
 // The result is the maximum-likelihood estimate of (theta, F, R) of the
 // steady-state filter itself (for several maneuvers each weighting carries its
 // own det B: exact where the maneuvers share B, as those of an affine model

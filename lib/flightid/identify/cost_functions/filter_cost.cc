@@ -128,7 +128,8 @@ bool FilterSegmentCost::WhitenedResiduals(const double* shared,
 template <int N>
 bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                                          const double* local,
-                                         SampleRows* rows) const {
+                                         SampleRows* rows,
+                                         InnovationCovariance* out) const {
   using J = ceres::Jet<double, N>;
   const FilterShared& s = *shared_;
   const int ny = num_outputs(), ks = static_cast<int>(s.free_parameters.size());
@@ -195,6 +196,17 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
     auto covariance = [&](const DynamicMatrix<J>& B) {
+      if (out) {
+        if (chunk == 0) {
+          out->B.resize(ny, ny);
+          out->derivatives.resize(ny * ny, total);
+          for (Eigen::Index i = 0; i < B.size(); ++i) out->B(i) = B(i).a;
+        }
+        for (Eigen::Index i = 0; i < B.size(); ++i) {
+          for (int c = 0; c < width; ++c)
+            out->derivatives(i, chunk + c) = B(i).v[c];
+        }
+      }
       return !s.concentrated || ConcentratedWeighting(B, &W);
     };
     if (RunFilter(s, *segment_, mean_input_, p.data(), x0.data(), bias.data(),
@@ -206,9 +218,11 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
 
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
-                                     SampleRows* rows) const {
+                                     SampleRows* rows,
+                                     InnovationCovariance* covariance) const {
   return WithJetWidth(num_unknowns(), [&](auto width) {
-    return EvaluateWithJets<decltype(width)::value>(shared, local, rows);
+    return EvaluateWithJets<decltype(width)::value>(shared, local, rows,
+                                                    covariance);
   });
 }
 
@@ -233,6 +247,54 @@ bool FilterSegmentCost::Evaluate(double const* const* parameters,
   return SimulateRows(shared, local, &rows);
 }
 
+namespace {
+
+// The curvature of the concentrated weighting that Gauss-Newton misses
+// (filter_cost.h). Per sample q = nu^T W^T W nu with W^T W = d B^-1,
+// d = (det B)^(1/ny). For innovations of covariance c B (c the common scale)
+// the expected Hessian of q is, with G_u = B^-1 dB/du,
+//   c d [tr(G_u G_v) - tr G_u tr G_v / ny]
+// (the Fisher information of B's shape: the second derivatives of B cancel,
+// as in the information of a covariance parameter, N/2 tr(G_u G_v); Maine &
+// Iliff, NASA RP-1168, 1986, ch. 5), while the expectation of the part
+// |d(W) nu|^2 that J^T J holds falls short of it by
+//   c d / 2 [sum_j X_u,jj X_v,jj - tr X_u tr X_v / ny],
+// X_u = L^-1 (dB/du) L^-T, B = L L^T: the diagonal of the whitened
+// derivatives at half weight (W = d^1/2 L^-1 is triangular; the off-diagonal
+// terms are complete). Without it the steps in the directions that change B
+// (ln R_j, F, and the model parameters through the gain) are twice Newton's
+// and the iterates oscillate about the optimum. Adds the shortfall summed
+// over the samples, N c d ~ sum q / ny = r2 / ny, times 1/2 (Ceres' cost is
+// half the sum of squares), to the lower triangle of A; it is positive
+// semidefinite, so A stays a valid model and the gradient b is unchanged
+// (the same optimum).
+void AddWeightingCurvature(const InnovationCovariance& covariance,
+                           double r2,
+                           Eigen::MatrixXd* A) {
+  const Eigen::Index ny = covariance.B.rows(),
+                     p = covariance.derivatives.cols();
+  const Eigen::LLT<Eigen::MatrixXd> llt(covariance.B);
+  if (llt.info() != Eigen::Success || !(r2 > 0) || !std::isfinite(r2)) return;
+  const Eigen::MatrixXd L = llt.matrixL();
+  Eigen::MatrixXd diagonal(ny, p);  // the diagonal of X_u, by column
+  for (Eigen::Index u = 0; u < p; ++u) {
+    const Eigen::Map<const Eigen::MatrixXd> dB(
+        covariance.derivatives.col(u).data(), ny, ny);
+    const Eigen::MatrixXd Y =
+        L.triangularView<Eigen::Lower>().solve(dB);  // L^-1 dB
+    const Eigen::MatrixXd X =
+        L.triangularView<Eigen::Lower>().solve(Y.transpose());
+    diagonal.col(u) = X.diagonal();
+  }
+  const Eigen::VectorXd trace = diagonal.colwise().sum().transpose();
+  const double scale = r2 / (4.0 * static_cast<double>(ny));
+  A->triangularView<Eigen::Lower>() +=
+      scale * (diagonal.transpose() * diagonal -
+               trace * trace.transpose() / static_cast<double>(ny));
+}
+
+}  // namespace
+
 CompressedFilterCost::CompressedFilterCost(const FilterSegmentCost* cost)
     : cost_(cost) {
   set_num_residuals(cost->num_unknowns() + 1);
@@ -249,13 +311,16 @@ bool CompressedFilterCost::Accumulate(const double* shared,
   // All outputs together: the whitening is inside the rows.
   NormalSums sums(ny, p, cost_->segment().samples(), false, RowWeights{}, &s.A,
                   &s.b, &s.c);
+  InnovationCovariance covariance;
+  InnovationCovariance* with_b = cost_->concentrated() ? &covariance : nullptr;
   if (!AccumulateRows(
           ny, p, cost_->num_residuals(),
           [&](SampleRows* rows) {
-            return cost_->SimulateRows(shared, local, rows);
+            return cost_->SimulateRows(shared, local, rows, with_b);
           },
           &sums))
     return false;
+  if (with_b) AddWeightingCurvature(covariance, s.c[0], &s.A[0]);
   s.valid = true;
   return true;
 }

@@ -47,6 +47,11 @@
 // CompressedFilterCost: the same term in square-root information form
 // (segment_cost.h: p + 1 residuals [R^-T J^T r ; |r_perp|] with Jacobian
 // [R ; 0], R^T R = J^T J), accumulated while the sensitivities are computed.
+// With the concentrated weighting R^T R = J^T J + the expected curvature of
+// the weighting that J^T J lacks (filter_cost.cc, AddWeightingCurvature): the
+// gradient J^T r and the cost are those of the term, so the optimum is too;
+// only the steps change (Gauss-Newton's are twice Newton's in the directions
+// that change B, and the iterates zigzag).
 #pragma once
 
 #include <ceres/ceres.h>
@@ -101,6 +106,12 @@ struct FilterDiagnostics {
   int riccati_iterations = 0;
 };
 
+// The innovation covariance of an evaluation and its derivatives.
+struct InnovationCovariance {
+  Eigen::MatrixXd B;            // ny x ny
+  Eigen::MatrixXd derivatives;  // ny^2 x unknowns, column c = vec(dB/du_c)
+};
+
 class FilterSegmentCost : public ceres::CostFunction {
  public:
   FilterSegmentCost(const FilterShared* shared,
@@ -121,6 +132,7 @@ class FilterSegmentCost : public ceres::CostFunction {
   int num_shared() const { return shared_->num_shared(); }
   int num_unknowns() const { return num_shared() + layout_.size(); }
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
+  bool concentrated() const { return shared_->concentrated; }
   const double* Local(double const* const* parameters) const;
 
   // The unweighted innovations (samples x outputs) from a run with doubles,
@@ -138,9 +150,12 @@ class FilterSegmentCost : public ceres::CostFunction {
                          double* residuals) const;
   // The whitened innovations' Jacobian by row: each sample's rows to `rows`
   // (residuals with the first chunk of columns only), as SegmentCost does.
+  // `covariance`, when given, receives the innovation covariance B (ny x ny)
+  // and its derivative by every unknown (ny^2 x unknowns, column-major B).
   bool SimulateRows(const double* shared,
                     const double* local,
-                    SampleRows* rows) const;
+                    SampleRows* rows,
+                    InnovationCovariance* covariance = nullptr) const;
   // The whitened Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = d r_j,k / du_c.
   bool WhitenedColumns(const double* shared,
@@ -151,7 +166,8 @@ class FilterSegmentCost : public ceres::CostFunction {
   template <int N>
   bool EvaluateWithJets(const double* shared,
                         const double* local,
-                        SampleRows* rows) const;
+                        SampleRows* rows,
+                        InnovationCovariance* covariance) const;
 
   const FilterShared* shared_;
   const Segment* segment_;
