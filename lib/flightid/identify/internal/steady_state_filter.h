@@ -423,26 +423,61 @@ int RunFilter(const FilterShared& s,
         gain_terms.push_back({r, j});
     }
   }
+  const bool linear = s.interpolation == InputInterpolation::kLinear;
+  // An affine model's filter in closed loop, the correction folded into the
+  // prediction:
+  //   x_pred,k+1 = Phi (I - K C) x_pred,k + Phi K z_k + (P - Phi K D) u_k
+  //                + Q u_k+1 + g - Phi K (e + b),
+  // hoisted out of the sample loop: per sample one product by the n x n
+  // closed-loop transition and one by the measurements (doubles) instead of
+  // the gain's with the innovations and the transition's with the corrected
+  // state. The products as lists of their nonzero terms (SplitTerms), those
+  // without a derivative as doubles: outputs that are states make C a
+  // constant selection.
+  std::vector<Term<T>> c_var, d_var, a_var, z_var, u_var, q_var;
+  std::vector<Term<double>> c_con, d_con, a_con, z_con, u_con, q_con;
+  std::vector<T> closed_g(static_cast<size_t>(n));
+  if (affine) {
+    const DynamicMatrix<T> PhiK = t.Phi.lazyProduct(K);
+    const DynamicMatrix<T> closed =
+        t.Phi - DynamicMatrix<T>(PhiK.lazyProduct(t.C));
+    const DynamicMatrix<T> closed_u =
+        t.P - DynamicMatrix<T>(PhiK.lazyProduct(t.D));
+    for (int r = 0; r < n; ++r) {
+      T acc = t.g[r];
+      for (int j = 0; j < ny; ++j)
+        MultiplyAdd(-PhiK(r, j), t.e[j] + bias[j], &acc);
+      closed_g[static_cast<size_t>(r)] = acc;
+    }
+    SplitTerms(t.C, &c_var, &c_con), SplitTerms(t.D, &d_var, &d_con);
+    SplitTerms(closed, &a_var, &a_con), SplitTerms(PhiK, &z_var, &z_con);
+    SplitTerms(closed_u, &u_var, &u_con);
+    if (linear) SplitTerms(t.Q, &q_var, &q_con);
+  }
+  auto apply = [](const auto& var, const auto& con, const auto& source,
+                  std::vector<T>* out) {
+    for (const auto& term : var)
+      MultiplyAdd(term.value, source[static_cast<size_t>(term.col)],
+                  &(*out)[static_cast<size_t>(term.row)]);
+    for (const auto& term : con)
+      MultiplyAdd(term.value, source[static_cast<size_t>(term.col)],
+                  &(*out)[static_cast<size_t>(term.row)]);
+  };
   std::vector<T> xp(x0, x0 + n), xh(static_cast<size_t>(n)),
       nu(static_cast<size_t>(ny)), y(static_cast<size_t>(model.num_outputs())),
       k1(static_cast<size_t>(n)), k2(static_cast<size_t>(n)),
       k3(static_cast<size_t>(n)), k4(static_cast<size_t>(n)),
       tmp(static_cast<size_t>(n));
-  std::vector<double> u(static_cast<size_t>(m)), un(static_cast<size_t>(m));
-  const bool linear = s.interpolation == InputInterpolation::kLinear;
+  std::vector<double> u(static_cast<size_t>(m)), un(static_cast<size_t>(m)),
+      z(static_cast<size_t>(ny));
   const double sixth_dt = dt / 6.0;
   for (Eigen::Index k = 0; k < samples; ++k) {
     for (int i = 0; i < m; ++i) u[static_cast<size_t>(i)] = seg.inputs(k, i);
     // The predicted outputs and the innovations.
     if (affine) {
-      for (int j = 0; j < ny; ++j) {
-        T yj = t.e[j];
-        for (int i = 0; i < n; ++i)
-          MultiplyAdd(t.C(j, i), xp[static_cast<size_t>(i)], &yj);
-        for (int i = 0; i < m; ++i)
-          MultiplyAdd(t.D(j, i), u[static_cast<size_t>(i)], &yj);
-        y[static_cast<size_t>(j)] = yj;
-      }
+      for (int j = 0; j < ny; ++j) y[static_cast<size_t>(j)] = t.e[j];
+      apply(c_var, c_con, xp, &y);
+      apply(d_var, d_con, u, &y);
     } else {
       std::vector<T>& all = y;
       model.BoundOutputs(xp.data(), u.data(), w, all.data());
@@ -463,25 +498,24 @@ int RunFilter(const FilterShared& s,
       }
     }
     if (k + 1 == samples) break;
-    // The correction, then the prediction to the next sample.
-    xh = xp;
-    for (const GainTerm& g : gain_terms)
-      MultiplyAdd(K(g.row, g.col), nu[static_cast<size_t>(g.col)],
-                  &xh[static_cast<size_t>(g.row)]);
     if (affine) {
+      // The closed-loop prediction to the next sample (above).
       for (int i = 0; i < m; ++i)
         un[static_cast<size_t>(i)] = seg.inputs(k + 1, i);
-      for (int r = 0; r < n; ++r) {
-        T acc = t.g[r];
-        for (int c = 0; c < n; ++c)
-          MultiplyAdd(t.Phi(r, c), xh[static_cast<size_t>(c)], &acc);
-        for (int i = 0; i < m; ++i) {
-          MultiplyAdd(t.P(r, i), u[static_cast<size_t>(i)], &acc);
-          if (linear) MultiplyAdd(t.Q(r, i), un[static_cast<size_t>(i)], &acc);
-        }
-        xp[static_cast<size_t>(r)] = acc;
-      }
+      for (int j = 0; j < ny; ++j)
+        z[static_cast<size_t>(j)] = seg.measured(k, j);
+      xh = closed_g;
+      apply(a_var, a_con, xp, &xh);
+      apply(z_var, z_con, z, &xh);
+      apply(u_var, u_con, u, &xh);
+      apply(q_var, q_con, un, &xh);
+      xp.swap(xh);
     } else {
+      // The correction, then the prediction to the next sample.
+      xh = xp;
+      for (const GainTerm& g : gain_terms)
+        MultiplyAdd(K(g.row, g.col), nu[static_cast<size_t>(g.col)],
+                    &xh[static_cast<size_t>(g.row)]);
       model.BoundDerivatives(xh.data(), u.data(), w, k1.data());
       internal::RungeKuttaStages(model, seg.inputs, k, dt, linear, w, xh.data(),
                                  k1.data(), k2.data(), k3.data(), k4.data(),
