@@ -580,16 +580,25 @@ FitSummary EstimateFilterError(const Experiment& e,
       };
       scale.SetUp(states, inputs, trial(1.0), false);
       scale.SetMeasurementNoise(R);
-      double lo = std::log(1e-8), hi = std::log(1e8);
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        scale.SetNoise(trial(std::exp(mid)));
-        const FilterPass pass = scale.Run();
-        const double ratio =
-            pass.ok ? (pass.M.diagonal().array() / R.array()).mean() : 1e300;
-        (ratio > 1.0 ? hi : lo) = mid;
-      }
-      noise_start = trial(std::exp(0.5 * (lo + hi)));
+      // C P C^T needs the Riccati solution only; a factor where the filter's
+      // run fails counts as too large. The bisection first on the Riccati
+      // equation alone, then, should the run fail at its result, again with
+      // the runs (the same factor wherever they all succeed).
+      auto bisect = [&](bool with_runs) {
+        double lo = std::log(1e-8), hi = std::log(1e8);
+        for (int i = 0; i < 40; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          scale.SetNoise(trial(std::exp(mid)));
+          const FilterPass pass = with_runs ? scale.Run() : scale.SteadyState();
+          const double ratio =
+              pass.ok ? (pass.M.diagonal().array() / R.array()).mean() : 1e300;
+          (ratio > 1.0 ? hi : lo) = mid;
+        }
+        return trial(std::exp(0.5 * (lo + hi)));
+      };
+      noise_start = bisect(false);
+      scale.SetNoise(noise_start);
+      if (!scale.Run().ok) noise_start = bisect(true);
     }
     noise_values = std::move(noise_start);
   }

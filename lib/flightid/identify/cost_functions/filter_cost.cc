@@ -100,6 +100,24 @@ bool FilterSegmentCost::Innovations(const double* shared,
   return bad == -1;
 }
 
+bool FilterSegmentCost::SteadyState(const double* shared,
+                                    const double* local,
+                                    FilterDiagnostics* diagnostics) const {
+  Unknowns<double> u;
+  FillUnknowns(*shared_, *segment_, layout_, shared, local, &u);
+  bool solved = false;
+  // The run ends where the covariance is known (the callback's false).
+  RunFilter(
+      *shared_, *segment_, mean_input_, u.p.data(), u.x0.data(), u.bias.data(),
+      u.noise, u.R,
+      [&](const DynamicMatrix<double>&) {
+        solved = true;
+        return false;
+      },
+      [](Eigen::Index, const double*) {}, diagnostics);
+  return solved;
+}
+
 bool FilterSegmentCost::WhitenedResiduals(const double* shared,
                                           const double* local,
                                           double* residuals) const {

@@ -144,6 +144,11 @@ class FilterSegmentCost : public ceres::CostFunction {
                    Eigen::MatrixXd* innovations,
                    FilterDiagnostics* diagnostics = nullptr,
                    Eigen::MatrixXd* predicted_states = nullptr) const;
+  // The filter's covariances and gain alone (no run over the samples); false
+  // when the Riccati equation has no stabilizing solution.
+  bool SteadyState(const double* shared,
+                   const double* local,
+                   FilterDiagnostics* diagnostics) const;
   // The whitened innovations (num_residuals()) from a run with doubles.
   bool WhitenedResiduals(const double* shared,
                          const double* local,

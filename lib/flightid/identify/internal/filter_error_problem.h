@@ -285,6 +285,36 @@ class FilterErrorProblem {
     return pass;
   }
 
+  // The steady-state filter of every segment without the runs over the
+  // samples: B, M and det B of Run (no innovations, S unset); not ok when a
+  // Riccati equation has no stabilizing solution.
+  FilterPass SteadyState() const {
+    FilterPass pass;
+    const int ny = num_outputs();
+    pass.B = Eigen::MatrixXd::Zero(ny, ny);
+    pass.M = Eigen::MatrixXd::Zero(ny, ny);
+    double total = 0;
+    for (size_t s = 0; s < costs_.size(); ++s) {
+      FilterDiagnostics d;
+      if (!costs_[s]->SteadyState(theta_.data(), local_[s].data(), &d)) {
+        pass.failure = "segment '" + e_.segments[s].name +
+                       "': no stabilizing solution of the Riccati equation";
+        return pass;
+      }
+      const double n = static_cast<double>(e_.segments[s].samples());
+      pass.B += n * d.innovation_covariance;
+      pass.M += n * d.output_covariance;
+      total += n;
+      pass.filters.push_back(std::move(d));
+    }
+    pass.B /= total;
+    pass.M /= total;
+    pass.det_b = pass.B.determinant();
+    pass.ok = std::isfinite(pass.det_b) && pass.det_b > 0;
+    if (!pass.ok) pass.failure = "the innovation covariance is singular";
+    return pass;
+  }
+
   void Solve(const ceres::Solver::Options& options,
              ceres::Solver::Summary* summary) {
     ceres::Solve(options, &problem_, summary);
