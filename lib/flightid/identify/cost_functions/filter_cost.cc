@@ -356,10 +356,22 @@ bool CompressedFilterCost::Evaluate(double const* const* parameters,
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
     // The cost alone: one run with doubles; |r| as the first residual.
-    return NormOfResiduals(
+    Cost& last = last_cost_;
+    if (last.valid &&
+        std::equal(last.shared.begin(), last.shared.end(), shared) &&
+        std::equal(last.local.begin(), last.local.end(), local)) {
+      residuals[0] = last.norm;
+      return true;
+    }
+    last.valid = NormOfResiduals(
         cost_->num_residuals(),
         [&](double* r) { return cost_->WhitenedResiduals(shared, local, r); },
         residuals);
+    if (!last.valid) return false;
+    last.shared.assign(shared, shared + k);
+    last.local.assign(local, local + nl);
+    last.norm = residuals[0];
+    return true;
   }
   if (!cached && !Accumulate(shared, local)) return false;
   if (!std::isfinite(sums_.c[0])) return false;

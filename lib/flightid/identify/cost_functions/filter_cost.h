@@ -191,7 +191,10 @@ class CompressedFilterCost : public ceres::CostFunction {
                 double** jacobians) const override;
 
   // The sums depend on the weighting and on R: call after changing either.
-  void Invalidate() const { sums_.valid = false; }
+  void Invalidate() const {
+    sums_.valid = false;
+    last_cost_.valid = false;
+  }
 
  private:
   // A = sum g g^T, b = sum g r, c = sum r^2 over the whitened rows at
@@ -206,8 +209,18 @@ class CompressedFilterCost : public ceres::CostFunction {
   };
   bool Accumulate(const double* shared, const double* local) const;
 
+  // The last cost-only evaluation: Ceres' projected line search evaluates
+  // the cost at the full step, and the trust-region step evaluates it there
+  // again when the line search keeps it.
+  struct Cost {
+    bool valid = false;
+    std::vector<double> shared, local;
+    double norm = 0;
+  };
+
   const FilterSegmentCost* cost_;
   mutable Sums sums_;
+  mutable Cost last_cost_;
 };
 
 }  // namespace flightid
