@@ -571,5 +571,81 @@ TEST(CompressedFilterCost, SameGaussNewtonModel) {
             1e-9 * (J.transpose() * r).norm());
 }
 
+// With the concentrated weighting the compressed term's normal matrix is
+// J^T J plus the weighting's expected curvature that J^T J lacks
+// (filter_cost.cc, AddWeightingCurvature): for each pair of unknowns
+//   |r|^2 / (4 ny) [sum_j X_u,jj X_v,jj - tr X_u tr X_v / ny],
+// X_u = L^-1 (dB/du) L^-T, B = L L^T; here with dB/du by central
+// differences of the filter's B (step 1e-5 of the unknown's scale:
+// truncation ~1e-10, rounding of the Riccati solution ~1e-11 relative to B,
+// so 1e-6 of the largest entry). The cost and the gradient stay those of the
+// full rows (1e-9 as above): the same optimum.
+TEST(CompressedFilterCost, ConcentratedModelAddsTheWeightingCurvature) {
+  FilterFixture f = Linear();
+  f.shared.concentrated = true;
+  f.shared.free_measurement_noise = {1, 2, 3, 4};
+  SegmentLayout layout;
+  layout.free_states = {0};
+  layout.bias_outputs = {2};
+  FilterSegmentCost full(&f.shared, &f.experiment.segments[0], layout);
+  const CompressedFilterCost compressed(&full);
+  std::vector<double> shared = f.Shared(), local = {0.05, 0.0002};
+  for (int j : f.shared.free_measurement_noise)
+    shared.push_back(std::log(f.shared.measurement_variance[j]));
+  std::vector<double*> blocks = {shared.data(), local.data()};
+  const int m = full.num_residuals(), k = full.num_shared(), nl = layout.size(),
+            p = k + nl, ny = 5;
+  Eigen::VectorXd r(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jk(m,
+                                                                            k),
+      Jl(m, nl);
+  double* jacobians[] = {Jk.data(), Jl.data()};
+  ASSERT_TRUE(full.Evaluate(blocks.data(), r.data(), jacobians));
+  Eigen::MatrixXd J(m, p);
+  J << Jk, Jl;
+  Eigen::VectorXd c(p + 1);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Rk(
+      p + 1, k),
+      Rl(p + 1, nl);
+  double* compressed_jacobians[] = {Rk.data(), Rl.data()};
+  ASSERT_TRUE(
+      compressed.Evaluate(blocks.data(), c.data(), compressed_jacobians));
+  Eigen::MatrixXd R(p + 1, p);
+  R << Rk, Rl;
+  EXPECT_NEAR(c.squaredNorm(), r.squaredNorm(), 1e-9 * r.squaredNorm());
+  EXPECT_LT((R.transpose() * c - J.transpose() * r).norm(),
+            1e-9 * (J.transpose() * r).norm());
+  // The expected curvature from differences of B.
+  auto covariance = [&](int u, double h) {
+    std::vector<double> s = shared, l = local;
+    (u < k ? s[static_cast<size_t>(u)] : l[static_cast<size_t>(u - k)]) += h;
+    Eigen::MatrixXd nu;
+    FilterDiagnostics d;
+    EXPECT_TRUE(full.Innovations(s.data(), l.data(), &nu, &d));
+    return d.innovation_covariance;
+  };
+  const Eigen::MatrixXd B = covariance(0, 0.0);
+  const Eigen::MatrixXd L = B.llt().matrixL();
+  Eigen::MatrixXd diagonal(ny, p);
+  for (int u = 0; u < p; ++u) {
+    const double value = u < k ? shared[static_cast<size_t>(u)]
+                               : local[static_cast<size_t>(u - k)];
+    const double h = 1e-5 * std::max(std::abs(value), 1e-3);
+    const Eigen::MatrixXd dB = (covariance(u, h) - covariance(u, -h)) / (2 * h);
+    const Eigen::MatrixXd Y = L.triangularView<Eigen::Lower>().solve(dB);
+    diagonal.col(u) =
+        L.triangularView<Eigen::Lower>().solve(Y.transpose()).diagonal();
+  }
+  const Eigen::VectorXd trace = diagonal.colwise().sum().transpose();
+  const Eigen::MatrixXd expected =
+      r.squaredNorm() / (4.0 * ny) *
+      (diagonal.transpose() * diagonal - trace * trace.transpose() / ny);
+  const Eigen::MatrixXd added = R.transpose() * R - J.transpose() * J;
+  EXPECT_GT(expected.cwiseAbs().maxCoeff(), 1e-3 * (J.transpose() * J).norm())
+      << "the weighting's curvature is not negligible here";
+  EXPECT_LT((added - expected).cwiseAbs().maxCoeff(),
+            1e-6 * expected.cwiseAbs().maxCoeff());
+}
+
 }  // namespace
 }  // namespace flightid
