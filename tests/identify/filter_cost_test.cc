@@ -532,6 +532,26 @@ TEST(FilterSegmentCost, NoProcessNoiseIsOutputError) {
   EXPECT_LT((innovations - residuals).cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
 
+// The residuals (rows) and the Jacobian [k | nl] of a cost on the blocks
+// [shared, local].
+bool EvaluateBlocks(const ceres::CostFunction& cost,
+                    const std::vector<double*>& blocks,
+                    int rows,
+                    int k,
+                    int nl,
+                    Eigen::VectorXd* r,
+                    Eigen::MatrixXd* J) {
+  using RowMajor =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor Jk(rows, k), Jl(rows, nl);
+  double* jacobians[] = {Jk.data(), Jl.data()};
+  r->resize(rows);
+  if (!cost.Evaluate(blocks.data(), r->data(), jacobians)) return false;
+  J->resize(rows, k + nl);
+  *J << Jk, Jl;
+  return true;
+}
+
 // The square-root information form: |c|^2 = |r|^2, R^T R = J^T J and
 // R^T c = J^T r against the full whitened rows (whose Jacobian the checks
 // above verify). Rounding of sums over 1250 rows: 1e-9 relative.
@@ -547,23 +567,10 @@ TEST(CompressedFilterCost, SameGaussNewtonModel) {
   std::vector<double*> blocks = {shared.data(), local.data()};
   const int m = full.num_residuals(), k = full.num_shared(), nl = layout.size(),
             p = k + nl;
-  Eigen::VectorXd r(m);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jk(m,
-                                                                            k),
-      Jl(m, nl);
-  double* jacobians[] = {Jk.data(), Jl.data()};
-  ASSERT_TRUE(full.Evaluate(blocks.data(), r.data(), jacobians));
-  Eigen::MatrixXd J(m, p);
-  J << Jk, Jl;
-  Eigen::VectorXd c(p + 1);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Rk(
-      p + 1, k),
-      Rl(p + 1, nl);
-  double* compressed_jacobians[] = {Rk.data(), Rl.data()};
-  ASSERT_TRUE(
-      compressed.Evaluate(blocks.data(), c.data(), compressed_jacobians));
-  Eigen::MatrixXd R(p + 1, p);
-  R << Rk, Rl;
+  Eigen::VectorXd r, c;
+  Eigen::MatrixXd J, R;
+  ASSERT_TRUE(EvaluateBlocks(full, blocks, m, k, nl, &r, &J));
+  ASSERT_TRUE(EvaluateBlocks(compressed, blocks, p + 1, k, nl, &c, &R));
   const Eigen::MatrixXd JtJ = J.transpose() * J;
   EXPECT_NEAR(c.squaredNorm(), r.squaredNorm(), 1e-9 * r.squaredNorm());
   EXPECT_LT((R.transpose() * R - JtJ).norm(), 1e-9 * JtJ.norm());
@@ -595,23 +602,10 @@ TEST(CompressedFilterCost, ConcentratedModelAddsTheWeightingCurvature) {
   std::vector<double*> blocks = {shared.data(), local.data()};
   const int m = full.num_residuals(), k = full.num_shared(), nl = layout.size(),
             p = k + nl, ny = 5;
-  Eigen::VectorXd r(m);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Jk(m,
-                                                                            k),
-      Jl(m, nl);
-  double* jacobians[] = {Jk.data(), Jl.data()};
-  ASSERT_TRUE(full.Evaluate(blocks.data(), r.data(), jacobians));
-  Eigen::MatrixXd J(m, p);
-  J << Jk, Jl;
-  Eigen::VectorXd c(p + 1);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Rk(
-      p + 1, k),
-      Rl(p + 1, nl);
-  double* compressed_jacobians[] = {Rk.data(), Rl.data()};
-  ASSERT_TRUE(
-      compressed.Evaluate(blocks.data(), c.data(), compressed_jacobians));
-  Eigen::MatrixXd R(p + 1, p);
-  R << Rk, Rl;
+  Eigen::VectorXd r, c;
+  Eigen::MatrixXd J, R;
+  ASSERT_TRUE(EvaluateBlocks(full, blocks, m, k, nl, &r, &J));
+  ASSERT_TRUE(EvaluateBlocks(compressed, blocks, p + 1, k, nl, &c, &R));
   EXPECT_NEAR(c.squaredNorm(), r.squaredNorm(), 1e-9 * r.squaredNorm());
   EXPECT_LT((R.transpose() * c - J.transpose() * r).norm(),
             1e-9 * (J.transpose() * r).norm());

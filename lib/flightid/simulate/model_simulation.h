@@ -247,15 +247,6 @@ int SimulateAffine(const CompiledModel& model,
     SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
     SplitTerms(Q, &q_var, &q_con);
   }
-  auto apply = [](const auto& var, const auto& con, const auto& source,
-                  std::vector<T>* out) {
-    for (const auto& t : var)
-      MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
-                  &(*out)[static_cast<size_t>(t.row)]);
-    for (const auto& t : con)
-      MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
-                  &(*out)[static_cast<size_t>(t.row)]);
-  };
   const bool zoh = interpolation != InputInterpolation::kLinear;
   std::vector<double> dense_phi, dense_p, dense_q;
   if constexpr (std::is_same_v<T, double>) {
@@ -277,8 +268,8 @@ int SimulateAffine(const CompiledModel& model,
     if (k > 0) restart(k, xk.data());
     for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
     for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
-    apply(c_var, c_con, xk, &yk);
-    apply(d_var, d_con, uk, &yk);
+    ApplyTerms(c_var, c_con, xk, &yk);
+    ApplyTerms(d_var, d_con, uk, &yk);
     for (int j = 0; j < ny; ++j) {
       if (!isfinite(yk[static_cast<size_t>(j)])) {
         if (final_state) std::copy(xk.begin(), xk.end(), final_state);
@@ -315,9 +306,9 @@ int SimulateAffine(const CompiledModel& model,
       }
     } else {
       for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
-      apply(phi_var, phi_con, xk, &next);
-      apply(p_var, p_con, uk, &next);
-      apply(q_var, q_con, un, &next);
+      ApplyTerms(phi_var, phi_con, xk, &next);
+      ApplyTerms(p_var, p_con, uk, &next);
+      ApplyTerms(q_var, q_con, un, &next);
     }
     for (int r = 0; r < n; ++r) {
       if (!isfinite(next[static_cast<size_t>(r)])) {

@@ -270,19 +270,12 @@ class FilterErrorProblem {
       }
       const double n = static_cast<double>(nu.rows());
       pass.S += nu.transpose() * nu;
-      pass.B += n * d.innovation_covariance;
-      pass.M += n * d.output_covariance;
+      AddFilter(n, std::move(d), &pass);
       total += n;
       pass.innovations.push_back(std::move(nu));
-      pass.filters.push_back(std::move(d));
     }
     pass.S /= total;
-    pass.B /= total;
-    pass.M /= total;
-    pass.det_b = pass.B.determinant();
-    pass.ok = std::isfinite(pass.det_b) && pass.det_b > 0;
-    if (!pass.ok) pass.failure = "the innovation covariance is singular";
-    return pass;
+    return Pooled(total, std::move(pass));
   }
 
   // The steady-state filter of every segment without the runs over the
@@ -302,17 +295,10 @@ class FilterErrorProblem {
         return pass;
       }
       const double n = static_cast<double>(e_.segments[s].samples());
-      pass.B += n * d.innovation_covariance;
-      pass.M += n * d.output_covariance;
+      AddFilter(n, std::move(d), &pass);
       total += n;
-      pass.filters.push_back(std::move(d));
     }
-    pass.B /= total;
-    pass.M /= total;
-    pass.det_b = pass.B.determinant();
-    pass.ok = std::isfinite(pass.det_b) && pass.det_b > 0;
-    if (!pass.ok) pass.failure = "the innovation covariance is singular";
-    return pass;
+    return Pooled(total, std::move(pass));
   }
 
   void Solve(const ceres::Solver::Options& options,
@@ -321,6 +307,22 @@ class FilterErrorProblem {
   }
 
  private:
+  // A segment's filter (n samples) into the pass's sums of B and M.
+  static void AddFilter(double n, FilterDiagnostics&& d, FilterPass* pass) {
+    pass->B += n * d.innovation_covariance;
+    pass->M += n * d.output_covariance;
+    pass->filters.push_back(std::move(d));
+  }
+  // The sample-weighted means of B and M over `total` samples, and det B.
+  static FilterPass Pooled(double total, FilterPass pass) {
+    pass.B /= total;
+    pass.M /= total;
+    pass.det_b = pass.B.determinant();
+    pass.ok = std::isfinite(pass.det_b) && pass.det_b > 0;
+    if (!pass.ok) pass.failure = "the innovation covariance is singular";
+    return pass;
+  }
+
   void Invalidate() {
     for (auto& c : compressed_) c->Invalidate();
   }

@@ -454,15 +454,6 @@ int RunFilter(const FilterShared& s,
     SplitTerms(closed_u, &u_var, &u_con);
     if (linear) SplitTerms(t.Q, &q_var, &q_con);
   }
-  auto apply = [](const auto& var, const auto& con, const auto& source,
-                  std::vector<T>* out) {
-    for (const auto& term : var)
-      MultiplyAdd(term.value, source[static_cast<size_t>(term.col)],
-                  &(*out)[static_cast<size_t>(term.row)]);
-    for (const auto& term : con)
-      MultiplyAdd(term.value, source[static_cast<size_t>(term.col)],
-                  &(*out)[static_cast<size_t>(term.row)]);
-  };
   std::vector<T> xp(x0, x0 + n), xh(static_cast<size_t>(n)),
       nu(static_cast<size_t>(ny)), y(static_cast<size_t>(model.num_outputs())),
       k1(static_cast<size_t>(n)), k2(static_cast<size_t>(n)),
@@ -476,8 +467,8 @@ int RunFilter(const FilterShared& s,
     // The predicted outputs and the innovations.
     if (affine) {
       for (int j = 0; j < ny; ++j) y[static_cast<size_t>(j)] = t.e[j];
-      apply(c_var, c_con, xp, &y);
-      apply(d_var, d_con, u, &y);
+      ApplyTerms(c_var, c_con, xp, &y);
+      ApplyTerms(d_var, d_con, u, &y);
     } else {
       std::vector<T>& all = y;
       model.BoundOutputs(xp.data(), u.data(), w, all.data());
@@ -505,10 +496,10 @@ int RunFilter(const FilterShared& s,
       for (int j = 0; j < ny; ++j)
         z[static_cast<size_t>(j)] = seg.measured(k, j);
       xh = closed_g;
-      apply(a_var, a_con, xp, &xh);
-      apply(z_var, z_con, z, &xh);
-      apply(u_var, u_con, u, &xh);
-      apply(q_var, q_con, un, &xh);
+      ApplyTerms(a_var, a_con, xp, &xh);
+      ApplyTerms(z_var, z_con, z, &xh);
+      ApplyTerms(u_var, u_con, u, &xh);
+      ApplyTerms(q_var, q_con, un, &xh);
       xp.swap(xh);
     } else {
       // The correction, then the prediction to the next sample.

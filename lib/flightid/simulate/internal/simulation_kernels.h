@@ -129,6 +129,21 @@ void SplitTerms(const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>& M,
   }
 }
 
+// out[row] += value * source[col] for the terms with a derivative, then for
+// those without (SplitTerms).
+template <typename Var, typename Con, typename Source, typename Out>
+inline void ApplyTerms(const Var& var,
+                       const Con& con,
+                       const Source& source,
+                       Out* out) {
+  for (const auto& t : var)
+    MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
+                &(*out)[static_cast<size_t>(t.row)]);
+  for (const auto& t : con)
+    MultiplyAdd(t.value, source[static_cast<size_t>(t.col)],
+                &(*out)[static_cast<size_t>(t.row)]);
+}
+
 // next = g + Phi x + P u + Q un (Q left out under zero-order hold) with dense
 // row-major matrices, for doubles; NN > 0 fixes n at compile time so the
 // loops unroll. Row by row the terms are added in the order of the term
