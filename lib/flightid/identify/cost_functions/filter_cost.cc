@@ -158,6 +158,10 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
   DynamicMatrix<J> W;  // the concentrated weighting of this chunk's run
   std::vector<double> r(static_cast<size_t>(ny)),
       d(static_cast<size_t>(ny * N));
+  if (out) {  // sized before the chunks, which fill their own columns
+    out->B.resize(ny, ny);
+    out->derivatives.resize(ny * ny, total);
+  }
   for (int chunk = 0; chunk < std::max(total, 1); chunk += N) {
     auto seed = [&](double value, int column) {
       J v(value);
@@ -216,8 +220,6 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
     auto covariance = [&](const DynamicMatrix<J>& B) {
       if (out) {
         if (chunk == 0) {
-          out->B.resize(ny, ny);
-          out->derivatives.resize(ny * ny, total);
           for (Eigen::Index i = 0; i < B.size(); ++i) out->B(i) = B(i).a;
         }
         for (Eigen::Index i = 0; i < B.size(); ++i) {
