@@ -100,6 +100,24 @@ bool FilterSegmentCost::Innovations(const double* shared,
   return bad == -1;
 }
 
+bool FilterSegmentCost::SteadyState(const double* shared,
+                                    const double* local,
+                                    FilterDiagnostics* diagnostics) const {
+  Unknowns<double> u;
+  FillUnknowns(*shared_, *segment_, layout_, shared, local, &u);
+  bool solved = false;
+  // The run ends where the covariance is known (the callback's false).
+  RunFilter(
+      *shared_, *segment_, mean_input_, u.p.data(), u.x0.data(), u.bias.data(),
+      u.noise, u.R,
+      [&](const DynamicMatrix<double>&) {
+        solved = true;
+        return false;
+      },
+      [](Eigen::Index, const double*) {}, diagnostics);
+  return solved;
+}
+
 bool FilterSegmentCost::WhitenedResiduals(const double* shared,
                                           const double* local,
                                           double* residuals) const {
@@ -130,7 +148,8 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                                          const double* local,
                                          SampleRows* rows,
                                          int c0,
-                                         int c1) const {
+                                         int c1,
+                                         InnovationCovariance* out) const {
   using J = ceres::Jet<double, N>;
   const FilterShared& s = *shared_;
   const int ny = num_outputs(), ks = static_cast<int>(s.free_parameters.size());
@@ -141,6 +160,8 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
   DynamicMatrix<J> W;  // the concentrated weighting of this chunk's run
   std::vector<double> r(static_cast<size_t>(ny)),
       d(static_cast<size_t>(ny * N));
+  // `out` is sized by SimulateRows: the chunks (and the two threads) fill
+  // their own columns.
   for (int chunk = c0; chunk < std::max(c1, c0 + 1); chunk += N) {
     auto seed = [&](double value, int column) {
       J v(value);
@@ -197,6 +218,15 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
                    chunk == 0 ? r.data() : nullptr, d.data());
     };
     auto covariance = [&](const DynamicMatrix<J>& B) {
+      if (out) {
+        if (chunk == 0) {
+          for (Eigen::Index i = 0; i < B.size(); ++i) out->B(i) = B(i).a;
+        }
+        for (Eigen::Index i = 0; i < B.size(); ++i) {
+          for (int c = 0; c < width; ++c)
+            out->derivatives(i, chunk + c) = B(i).v[c];
+        }
+      }
       return !s.concentrated || ConcentratedWeighting(B, &W);
     };
     if (RunFilter(s, *segment_, mean_input_, p.data(), x0.data(), bias.data(),
@@ -208,13 +238,19 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
 
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
-                                     SampleRows* rows) const {
+                                     SampleRows* rows,
+                                     InnovationCovariance* covariance) const {
+  if (covariance) {
+    const int ny = num_outputs();
+    covariance->B.resize(ny, ny);
+    covariance->derivatives.resize(ny * ny, num_unknowns());
+  }
   return SimulateRowsOnThreads(
       num_outputs(), num_unknowns(), segment_->samples(), column_threads_,
       [&](SampleRows* sink, int c0, int c1) {
         return WithJetWidth(c1 - c0, [&](auto width) {
           return EvaluateWithJets<decltype(width)::value>(shared, local, sink,
-                                                          c0, c1);
+                                                          c0, c1, covariance);
         });
       },
       rows);
@@ -241,6 +277,54 @@ bool FilterSegmentCost::Evaluate(double const* const* parameters,
   return SimulateRows(shared, local, &rows);
 }
 
+namespace {
+
+// The curvature of the concentrated weighting that Gauss-Newton misses
+// (filter_cost.h). Per sample q = nu^T W^T W nu with W^T W = d B^-1,
+// d = (det B)^(1/ny). For innovations of covariance c B (c the common scale)
+// the expected Hessian of q is, with G_u = B^-1 dB/du,
+//   c d [tr(G_u G_v) - tr G_u tr G_v / ny]
+// (the Fisher information of B's shape: the second derivatives of B cancel,
+// as in the information of a covariance parameter, N/2 tr(G_u G_v); Maine &
+// Iliff, NASA RP-1168, 1986, ch. 5), while the expectation of the part
+// |d(W) nu|^2 that J^T J holds falls short of it by
+//   c d / 2 [sum_j X_u,jj X_v,jj - tr X_u tr X_v / ny],
+// X_u = L^-1 (dB/du) L^-T, B = L L^T: the diagonal of the whitened
+// derivatives at half weight (W = d^1/2 L^-1 is triangular; the off-diagonal
+// terms are complete). Without it the steps in the directions that change B
+// (ln R_j, F, and the model parameters through the gain) are twice Newton's
+// and the iterates oscillate about the optimum. Adds the shortfall summed
+// over the samples, N c d ~ sum q / ny = r2 / ny, times 1/2 (Ceres' cost is
+// half the sum of squares), to the lower triangle of A; it is positive
+// semidefinite, so A stays a valid model and the gradient b is unchanged
+// (the same optimum).
+void AddWeightingCurvature(const InnovationCovariance& covariance,
+                           double r2,
+                           Eigen::MatrixXd* A) {
+  const Eigen::Index ny = covariance.B.rows(),
+                     p = covariance.derivatives.cols();
+  const Eigen::LLT<Eigen::MatrixXd> llt(covariance.B);
+  if (llt.info() != Eigen::Success || !(r2 > 0) || !std::isfinite(r2)) return;
+  const Eigen::MatrixXd L = llt.matrixL();
+  Eigen::MatrixXd diagonal(ny, p);  // the diagonal of X_u, by column
+  for (Eigen::Index u = 0; u < p; ++u) {
+    const Eigen::Map<const Eigen::MatrixXd> dB(
+        covariance.derivatives.col(u).data(), ny, ny);
+    const Eigen::MatrixXd Y =
+        L.triangularView<Eigen::Lower>().solve(dB);  // L^-1 dB
+    const Eigen::MatrixXd X =
+        L.triangularView<Eigen::Lower>().solve(Y.transpose());
+    diagonal.col(u) = X.diagonal();
+  }
+  const Eigen::VectorXd trace = diagonal.colwise().sum().transpose();
+  const double scale = r2 / (4.0 * static_cast<double>(ny));
+  A->triangularView<Eigen::Lower>() +=
+      scale * (diagonal.transpose() * diagonal -
+               trace * trace.transpose() / static_cast<double>(ny));
+}
+
+}  // namespace
+
 CompressedFilterCost::CompressedFilterCost(const FilterSegmentCost* cost)
     : cost_(cost) {
   set_num_residuals(cost->num_unknowns() + 1);
@@ -257,13 +341,16 @@ bool CompressedFilterCost::Accumulate(const double* shared,
   // All outputs together: the whitening is inside the rows.
   NormalSums sums(ny, p, cost_->segment().samples(), false, RowWeights{}, &s.A,
                   &s.b, &s.c);
+  InnovationCovariance covariance;
+  InnovationCovariance* with_b = cost_->concentrated() ? &covariance : nullptr;
   if (!AccumulateRows(
           ny, p, cost_->num_residuals(),
           [&](SampleRows* rows) {
-            return cost_->SimulateRows(shared, local, rows);
+            return cost_->SimulateRows(shared, local, rows, with_b);
           },
           &sums))
     return false;
+  if (with_b) AddWeightingCurvature(covariance, s.c[0], &s.A[0]);
   s.valid = true;
   return true;
 }
@@ -281,10 +368,22 @@ bool CompressedFilterCost::Evaluate(double const* const* parameters,
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
     // The cost alone: one run with doubles; |r| as the first residual.
-    return NormOfResiduals(
+    Cost& last = last_cost_;
+    if (last.valid &&
+        std::equal(last.shared.begin(), last.shared.end(), shared) &&
+        std::equal(last.local.begin(), last.local.end(), local)) {
+      residuals[0] = last.norm;
+      return true;
+    }
+    last.valid = NormOfResiduals(
         cost_->num_residuals(),
         [&](double* r) { return cost_->WhitenedResiduals(shared, local, r); },
         residuals);
+    if (!last.valid) return false;
+    last.shared.assign(shared, shared + k);
+    last.local.assign(local, local + nl);
+    last.norm = residuals[0];
+    return true;
   }
   if (!cached && !Accumulate(shared, local)) return false;
   if (!std::isfinite(sums_.c[0])) return false;

@@ -47,6 +47,11 @@
 // CompressedFilterCost: the same term in square-root information form
 // (segment_cost.h: p + 1 residuals [R^-T J^T r ; |r_perp|] with Jacobian
 // [R ; 0], R^T R = J^T J), accumulated while the sensitivities are computed.
+// With the concentrated weighting R^T R = J^T J + the expected curvature of
+// the weighting that J^T J lacks (filter_cost.cc, AddWeightingCurvature): the
+// gradient J^T r and the cost are those of the term, so the optimum is too;
+// only the steps change (Gauss-Newton's are twice Newton's in the directions
+// that change B, and the iterates zigzag).
 #pragma once
 
 #include <ceres/ceres.h>
@@ -101,6 +106,12 @@ struct FilterDiagnostics {
   int riccati_iterations = 0;
 };
 
+// The innovation covariance of an evaluation and its derivatives.
+struct InnovationCovariance {
+  Eigen::MatrixXd B;            // ny x ny
+  Eigen::MatrixXd derivatives;  // ny^2 x unknowns, column c = vec(dB/du_c)
+};
+
 class FilterSegmentCost : public ceres::CostFunction {
  public:
   FilterSegmentCost(const FilterShared* shared,
@@ -121,6 +132,7 @@ class FilterSegmentCost : public ceres::CostFunction {
   int num_shared() const { return shared_->num_shared(); }
   int num_unknowns() const { return num_shared() + layout_.size(); }
   int num_outputs() const { return static_cast<int>(shared_->outputs.size()); }
+  bool concentrated() const { return shared_->concentrated; }
   const double* Local(double const* const* parameters) const;
 
   // The unweighted innovations (samples x outputs) from a run with doubles,
@@ -132,6 +144,11 @@ class FilterSegmentCost : public ceres::CostFunction {
                    Eigen::MatrixXd* innovations,
                    FilterDiagnostics* diagnostics = nullptr,
                    Eigen::MatrixXd* predicted_states = nullptr) const;
+  // The filter's covariances and gain alone (no run over the samples); false
+  // when the Riccati equation has no stabilizing solution.
+  bool SteadyState(const double* shared,
+                   const double* local,
+                   FilterDiagnostics* diagnostics) const;
   // The whitened innovations (num_residuals()) from a run with doubles.
   bool WhitenedResiduals(const double* shared,
                          const double* local,
@@ -139,9 +156,12 @@ class FilterSegmentCost : public ceres::CostFunction {
   // The whitened innovations' Jacobian by row: each sample's rows to `rows`
   // (residuals with the first chunk of columns only), as SegmentCost does,
   // on column_threads() threads as SegmentCost::SimulateRows.
+  // `covariance`, when given, receives the innovation covariance B (ny x ny)
+  // and its derivative by every unknown (ny^2 x unknowns, column-major B).
   bool SimulateRows(const double* shared,
                     const double* local,
-                    SampleRows* rows) const;
+                    SampleRows* rows,
+                    InnovationCovariance* covariance = nullptr) const;
   void set_column_threads(int threads) { column_threads_ = threads; }
   // The whitened Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = d r_j,k / du_c.
@@ -156,7 +176,8 @@ class FilterSegmentCost : public ceres::CostFunction {
                         const double* local,
                         SampleRows* rows,
                         int c0,
-                        int c1) const;
+                        int c1,
+                        InnovationCovariance* covariance) const;
 
   const FilterShared* shared_;
   const Segment* segment_;
@@ -176,7 +197,10 @@ class CompressedFilterCost : public ceres::CostFunction {
                 double** jacobians) const override;
 
   // The sums depend on the weighting and on R: call after changing either.
-  void Invalidate() const { sums_.valid = false; }
+  void Invalidate() const {
+    sums_.valid = false;
+    last_cost_.valid = false;
+  }
 
  private:
   // A = sum g g^T, b = sum g r, c = sum r^2 over the whitened rows at
@@ -191,8 +215,18 @@ class CompressedFilterCost : public ceres::CostFunction {
   };
   bool Accumulate(const double* shared, const double* local) const;
 
+  // The last cost-only evaluation: Ceres' projected line search evaluates
+  // the cost at the full step, and the trust-region step evaluates it there
+  // again when the line search keeps it.
+  struct Cost {
+    bool valid = false;
+    std::vector<double> shared, local;
+    double norm = 0;
+  };
+
   const FilterSegmentCost* cost_;
   mutable Sums sums_;
+  mutable Cost last_cost_;
 };
 
 }  // namespace flightid
