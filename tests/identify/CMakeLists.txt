@@ -35,4 +35,4 @@ flightid_add_test(identify channel_shift_test)
 # The filter-error method.
 flightid_add_test(identify filter_cost_test DEPS flightid_test_synthetic)
 flightid_add_test(identify filter_error_test DEPS flightid_pipeline)
-flightid_add_test(identify column_threads_test)
+flightid_add_test(identify column_threads_test DEPS flightid_test_synthetic)

@@ -57,17 +57,22 @@ ceres::Problem::Options ProblemOptions(ceres::EvaluationCallback* callback) {
 
 void OutputErrorProblem::ParallelSegments::PrepareForEvaluation(
     bool evaluate_jacobians, bool /*new_evaluation_point*/) {
-  // The cost alone (a trial step) is one simulation with doubles per segment,
-  // left to Ceres; the sums need the Jets. Ceres has copied the point into
-  // theta_ and the local blocks.
+  // The sums (with Jets) or, for a trial step, the cost alone (one
+  // simulation with doubles) of every segment at once; Ceres then only
+  // combines them, in order, on its one thread. Ceres has copied the point
+  // into theta_ and the local blocks.
   const auto& compressed = problem_->compressed_;
-  if (!evaluate_jacobians || threads <= 1 || compressed.size() < 2) return;
-  // A failed simulation leaves the sums invalid; Evaluate then tries again
-  // and reports it to Ceres.
+  if (threads <= 1 || compressed.size() < 2) return;
+  // A failed simulation leaves its cache invalid or failed; Evaluate then
+  // reports it to Ceres.
   ParallelFor(static_cast<int>(compressed.size()), threads, [&](int s) {
-    compressed[static_cast<size_t>(s)]->Prepare(
-        problem_->theta_.data(),
-        problem_->local_blocks_[static_cast<size_t>(s)]);
+    const CompressedSegmentCost& c = *compressed[static_cast<size_t>(s)];
+    const double* local = problem_->local_blocks_[static_cast<size_t>(s)];
+    if (evaluate_jacobians) {
+      c.Prepare(problem_->theta_.data(), local);
+    } else {
+      c.PrepareCost(problem_->theta_.data(), local);
+    }
   });
 }
 
@@ -193,9 +198,12 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
 }
 
 std::vector<Eigen::MatrixXd> OutputErrorProblem::Residuals() const {
-  std::vector<Eigen::MatrixXd> out;
-  for (size_t s = 0; s < costs_.size(); ++s)
-    out.push_back(costs_[s]->Residuals(theta_.data(), local_[s].data()));
+  std::vector<Eigen::MatrixXd> out(costs_.size());
+  ParallelFor(static_cast<int>(costs_.size()), options_.solver.num_threads,
+              [&](int s) {
+                const size_t q = static_cast<size_t>(s);
+                out[q] = costs_[q]->Residuals(theta_.data(), local_[q].data());
+              });
   return out;
 }
 

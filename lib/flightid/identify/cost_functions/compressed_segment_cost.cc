@@ -64,6 +64,39 @@ bool CompressedSegmentCost::HoldsSumsAt(const double* theta,
          std::equal(sums_.local.begin(), sums_.local.end(), local);
 }
 
+bool CompressedSegmentCost::PrepareCost(const double* theta,
+                                        const double* local) const {
+  CostCache& c = cost_cache_;
+  if (HoldsCostAt(theta, local)) return c.ok;
+  c.valid = false;
+  c.ok = NormOfResiduals(
+      cost_->num_residuals(),
+      [&](double* r) {
+        return cost_->WeightedResiduals(theta, local, r, true);
+      },
+      &c.norm);
+  c.theta.assign(theta, theta + cost_->num_shared());
+  c.local.assign(local, local + cost_->layout().size());
+  c.weights.resize(static_cast<size_t>(cost_->num_outputs()));
+  for (int j = 0; j < cost_->num_outputs(); ++j)
+    c.weights[static_cast<size_t>(j)] = cost_->OutputWeight(j);
+  c.valid = true;
+  return c.ok;
+}
+
+bool CompressedSegmentCost::HoldsCostAt(const double* theta,
+                                        const double* local) const {
+  const CostCache& c = cost_cache_;
+  if (!c.valid || !std::equal(c.theta.begin(), c.theta.end(), theta) ||
+      !std::equal(c.local.begin(), c.local.end(), local))
+    return false;
+  for (int j = 0; j < cost_->num_outputs(); ++j) {
+    if (c.weights[static_cast<size_t>(j)] != cost_->OutputWeight(j))
+      return false;
+  }
+  return true;
+}
+
 bool CompressedSegmentCost::Evaluate(double const* const* parameters,
                                      double* residuals,
                                      double** jacobians) const {
@@ -73,13 +106,11 @@ bool CompressedSegmentCost::Evaluate(double const* const* parameters,
   const bool cached = HoldsSumsAt(theta, local);
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
-    // The cost alone: one simulation with doubles; |r| as the first residual.
-    return NormOfResiduals(
-        cost_->num_residuals(),
-        [&](double* r) {
-          return cost_->WeightedResiduals(theta, local, r, true);
-        },
-        residuals);
+    // The cost alone: one simulation with doubles (or the one prepared for
+    // this point); |r| as the first residual.
+    if (!PrepareCost(theta, local)) return false;
+    residuals[0] = cost_cache_.norm;
+    return true;
   }
   if (!cached && !Accumulate(theta, local)) return false;
   // Combined sums are formed again at each evaluation (a short segment's

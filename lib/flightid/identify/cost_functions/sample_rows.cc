@@ -30,11 +30,15 @@ SplitRows::SplitRows(int ny, int p, int h, int samples, SampleRows* sink)
     : ny_(ny),
       p_(p),
       h_(h),
-      ring_samples_(static_cast<int>(std::clamp<size_t>(
-          kRingBytes / (sizeof(double) * static_cast<size_t>(ny) *
-                        static_cast<size_t>(std::max(1, p - h))),
-          1,
-          static_cast<size_t>(std::max(1, samples))))),
+      // At least 2 kPublish rows (or the record), so that the sides' reports
+      // every kPublish rows always let the other go on.
+      ring_samples_(std::min(
+          std::max(1, samples),
+          std::max(2 * kPublish,
+                   static_cast<int>(std::min<size_t>(
+                       kRingBytes / (sizeof(double) * static_cast<size_t>(ny) *
+                                     static_cast<size_t>(std::max(1, p - h))),
+                       size_t{1} << 30))))),
       sink_(sink),
       ring_(new double[static_cast<size_t>(ring_samples_) *
                        static_cast<size_t>(ny) * static_cast<size_t>(p - h)]),
@@ -42,11 +46,13 @@ SplitRows::SplitRows(int ny, int p, int h, int samples, SampleRows* sink)
 
 void SplitRows::EndFront(bool ok) {
   front_ok_ = ok;
+  consumed_.store(taken_, std::memory_order_release);
   front_ended_.store(true, std::memory_order_release);
 }
 
 void SplitRows::EndBack(bool ok) {
   back_ok_ = ok;
+  produced_.store(written_, std::memory_order_release);
   back_ended_.store(true, std::memory_order_release);
 }
 
@@ -61,28 +67,40 @@ void SplitRows::Back::Sample(
   SplitRows& s = *split_;
   // A slot is free once the front has passed the row ring_samples_ before
   // it; a front that ended (failed) takes nothing more.
-  SpinUntil([&] {
-    return k - s.consumed_.load(std::memory_order_acquire) < s.ring_samples_ ||
-           s.front_ended_.load(std::memory_order_acquire);
-  });
-  if (s.front_ended_.load(std::memory_order_acquire)) return;
+  if (k - s.seen_consumed_ >= s.ring_samples_) {
+    bool ended = false;
+    SpinUntil([&] {
+      s.seen_consumed_ = s.consumed_.load(std::memory_order_acquire);
+      ended = s.front_ended_.load(std::memory_order_acquire);
+      return k - s.seen_consumed_ < s.ring_samples_ || ended;
+    });
+    if (ended) return;
+  }
   const size_t width = static_cast<size_t>(c1 - c0);
   std::copy(d, d + static_cast<size_t>(s.ny_) * width,
             s.ring_.get() + static_cast<size_t>(k % s.ring_samples_) *
                                 static_cast<size_t>(s.ny_) * width);
-  s.produced_.store(k + 1, std::memory_order_release);
+  s.written_ = k + 1;
+  if (s.written_ % kPublish == 0)
+    s.produced_.store(s.written_, std::memory_order_release);
 }
 
 void SplitRows::Front::Sample(
     int k, int c0, int c1, const double* r, const double* d) {
   SplitRows& s = *split_;
-  SpinUntil([&] {
-    return s.produced_.load(std::memory_order_acquire) > k ||
-           s.back_ended_.load(std::memory_order_acquire);
-  });
-  if (s.produced_.load(std::memory_order_acquire) <= k) {
-    s.lost_ = true;  // the back ended without this row (it failed)
-    return;
+  if (k >= s.seen_produced_) {
+    bool ended = false;
+    SpinUntil([&] {
+      s.seen_produced_ = s.produced_.load(std::memory_order_acquire);
+      ended = s.back_ended_.load(std::memory_order_acquire);
+      return s.seen_produced_ > k || ended;
+    });
+    // The back's last count is stored before its end: read it again.
+    if (ended) s.seen_produced_ = s.produced_.load(std::memory_order_acquire);
+    if (k >= s.seen_produced_) {
+      s.lost_ = true;  // the back ended without this row (it failed)
+      return;
+    }
   }
   const int front = c1 - c0, back = s.p_ - s.h_;
   const double* b = s.ring_.get() + static_cast<size_t>(k % s.ring_samples_) *
@@ -93,7 +111,9 @@ void SplitRows::Front::Sample(
     std::copy(d + j * front, d + (j + 1) * front, out);
     std::copy(b + j * back, b + (j + 1) * back, out + front);
   }
-  s.consumed_.store(k + 1, std::memory_order_release);
+  s.taken_ = k + 1;
+  if (s.taken_ % kPublish == 0)
+    s.consumed_.store(s.taken_, std::memory_order_release);
   s.sink_->Sample(k, 0, s.p_, r, s.row_.data());
 }
 

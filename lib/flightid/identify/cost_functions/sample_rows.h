@@ -187,10 +187,13 @@ bool AccumulateRows(
 // exactly what one simulation would have given it. The buffer holds the
 // whole record up to kRingBytes (8 MB: 10^5 samples of 10 derivatives on one
 // output), so the two simulations rarely wait for each other even when the
-// machine has more threads to run than cores.
+// machine has more threads to run than cores. Each side tells the other its
+// progress every kPublish samples, on a cache line of its own: a sample of a
+// small model takes about 100 ns, as long as moving a line between cores.
 class SplitRows {
  public:
   static constexpr size_t kRingBytes = size_t{8} << 20;
+  static constexpr int kPublish = 32;
 
   SplitRows(int ny, int p, int h, int samples, SampleRows* sink);
 
@@ -232,8 +235,14 @@ class SplitRows {
   // ring_samples_ x ny x (p - h), not zeroed (only written slots are read)
   std::unique_ptr<double[]> ring_;
   std::vector<double> row_;  // ny x p, one whole row
-  std::atomic<int> produced_{0}, consumed_{0};
-  std::atomic<bool> front_ended_{false}, back_ended_{false};
+  // Written by the back: rows in the buffer (every kPublish, and at its end).
+  alignas(64) std::atomic<int> produced_{0};
+  // Written by the front: rows taken from it (likewise).
+  alignas(64) std::atomic<int> consumed_{0};
+  alignas(64) std::atomic<bool> front_ended_{false}, back_ended_{false};
+  // Each side's own counts, and what it last read of the other's.
+  alignas(64) int written_ = 0, seen_consumed_ = 0;
+  alignas(64) int taken_ = 0, seen_produced_ = 0;
   bool front_ok_ = false, back_ok_ = false, lost_ = false;
 };
 

@@ -213,10 +213,20 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // prepares every segment in parallel. False when the simulation fails.
   bool Prepare(const double* theta, const double* local) const;
 
+  // The cost alone at (theta, local), kept for the next Evaluate there
+  // without Jacobians: the evaluation callback forms every segment's in
+  // parallel before Ceres evaluates a trial point (one simulation with
+  // doubles each), and a point Ceres evaluates twice is simulated once.
+  // False when the simulation fails.
+  bool PrepareCost(const double* theta, const double* local) const;
+
   // The sums depend on the robust sample weights: call after changing them.
   // (The output weights are applied when the residuals are formed: the sums
   // of a relaxation pass's start point serve the next pass too.)
-  void Invalidate() const { sums_.valid = false; }
+  void Invalidate() const {
+    sums_.valid = false;
+    cost_cache_.valid = false;
+  }
 
  private:
   // Per fitted output j over its rows: A_j = sum g g^T, b_j = sum g r,
@@ -234,9 +244,20 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // Whether the sums are those at (theta, local).
   bool HoldsSumsAt(const double* theta, const double* local) const;
 
+  // |r| (the first residual of a cost-only evaluation) at (theta, local) for
+  // the output weights `weights`.
+  struct CostCache {
+    bool valid = false;
+    std::vector<double> theta, local, weights;
+    bool ok = false;
+    double norm = 0;
+  };
+  bool HoldsCostAt(const double* theta, const double* local) const;
+
   const SegmentCost* cost_;
   const bool combine_outputs_;
   mutable Sums sums_;
+  mutable CostCache cost_cache_;
 };
 // Multiple shooting: w_i (x_end,i(theta, x0 of this piece) - x0_i(next piece)),
 // on the blocks [shared parameters], [this piece's unknowns], [the next piece's
