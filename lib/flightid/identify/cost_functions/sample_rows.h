@@ -262,8 +262,19 @@ bool SimulateRowsOnThreads(int ny,
     // even up to 12), and the sink's work besides.
     const int h = std::min(32, ((p + 1) / 2 + 1) / 2 * 2);
     SplitRows split(ny, p, h, samples, sink);
-    if (RunConcurrently([&] { split.EndFront(simulate(split.front(), 0, h)); },
-                        [&] { split.EndBack(simulate(split.back(), h, p)); }))
+    // Each side ends, thrown out of or not, so that the other stops waiting.
+    auto side = [&](SampleRows* rows, int c0, int c1, bool front) {
+      bool ok = false;
+      try {
+        ok = simulate(rows, c0, c1);
+      } catch (...) {
+        front ? split.EndFront(false) : split.EndBack(false);
+        throw;
+      }
+      front ? split.EndFront(ok) : split.EndBack(ok);
+    };
+    if (RunConcurrently([&] { side(split.front(), 0, h, true); },
+                        [&] { side(split.back(), h, p, false); }))
       return split.ok();
   }
   return simulate(sink, 0, p);
