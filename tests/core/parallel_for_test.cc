@@ -5,6 +5,8 @@
 #include "flightid/core/parallel_for.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <numeric>
@@ -93,6 +95,27 @@ TEST(ParallelFor, BurstsFromSeveralThreadsAtOnce) {
   }
   for (auto& t : callers) t.join();
   for (long s : sums) EXPECT_EQ(s, 200L * 528);
+}
+
+// A child of fork() has no workers (only the forking thread is copied): its
+// bursts run on its one thread instead of waiting for a worker that is not
+// there. The child kills itself after 10 s if it waits anyway.
+TEST(ParallelFor, AForkedChildRunsItsWorkAlone) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread";
+  ParallelFor(8, 2, [](int) {});  // the pool has started
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    alarm(10);
+    std::atomic<int> sum{0};
+    ParallelFor(10, 2, [&](int i) { sum += i; });
+    const bool concurrent = RunConcurrently([] {}, [] {});
+    _exit(sum == 45 && !concurrent && PoolWorkers() == 0 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child was killed (it waited)";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 }  // namespace

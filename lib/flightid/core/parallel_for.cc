@@ -1,5 +1,7 @@
 #include "flightid/core/parallel_for.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -69,7 +71,7 @@ class Pool {
     return *pool;
   }
 
-  int size() const { return size_; }
+  int size() const { return forked_ ? 0 : size_; }
 
   // The burst lock: one burst at a time; false when another holds it.
   std::unique_lock<std::mutex> TryAcquire() {
@@ -95,7 +97,11 @@ class Pool {
  private:
   Pool()
       : size_(std::max(
-            0, static_cast<int>(std::thread::hardware_concurrency()) - 1)) {}
+            0, static_cast<int>(std::thread::hardware_concurrency()) - 1)) {
+    // A child of fork() has the forking thread only: its pool has no
+    // workers (the Python module's users fork with multiprocessing).
+    ::pthread_atfork(nullptr, nullptr, [] { forked_ = true; });
+  }
 
   void Work() {
     in_parallel = true;
@@ -136,6 +142,7 @@ class Pool {
     return burst_;
   }
 
+  static inline std::atomic<bool> forked_{false};
   const int size_;
   std::once_flag started_;
   std::mutex busy_;
