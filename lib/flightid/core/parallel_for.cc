@@ -122,11 +122,7 @@ class Pool {
     const Clock::time_point until = Clock::now() + kSpin;
     for (int spins = 0; generation_.load(std::memory_order_acquire) == *seen;
          ++spins) {
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#else
-      std::this_thread::yield();
-#endif
+      CpuRelax();
       if ((spins & 255) == 255 && Clock::now() > until) {
         std::unique_lock<std::mutex> lock(mutex_);
         ++sleeping_;

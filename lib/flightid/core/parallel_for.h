@@ -45,15 +45,20 @@ int PoolWorkers();
 // Waits for `done()` (another thread's progress, expected within
 // microseconds): spinning, then yielding the core, in case the other thread
 // was descheduled.
+// One turn of a spin-wait: the processor's pause hint where it has one.
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
 template <typename Done>
 void SpinUntil(Done&& done) {
   for (int spins = 0; !done(); ++spins) {
     if (spins < 4096) {
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#else
-      std::this_thread::yield();
-#endif
+      CpuRelax();
     } else {
       std::this_thread::yield();
     }

@@ -68,6 +68,8 @@ bool CompressedSegmentCost::PrepareCost(const double* theta,
                                         const double* local) const {
   CostCache& c = cost_cache_;
   if (HoldsCostAt(theta, local)) return c.ok;
+  // Sums held at this point give Evaluate the cost already.
+  if (HoldsSumsAt(theta, local)) return true;
   c.valid = false;
   c.ok = NormOfResiduals(
       cost_->num_residuals(),
