@@ -41,6 +41,7 @@ find_package(yaml-cpp REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FlightidHelpers)
+include(FlightidStaticLink)
 include(GNUInstallDirs)
 
 add_subdirectory(lib/flightid)

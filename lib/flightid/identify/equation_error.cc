@@ -14,23 +14,6 @@
 
 namespace flightid {
 
-namespace {
-
-// Regressors of one sample: rows = states, columns = free parameters; and the
-// constant part (flightid/identify/internal/state_regressors.h).
-void Regressors(const CompiledModel& model,
-                const std::vector<int>& free,
-                std::vector<double> values,
-                const double* x,
-                const double* u,
-                Eigen::MatrixXd* phi,
-                Eigen::VectorXd* constant) {
-  internal::StateRegressors(model, free, std::move(values))
-      .Evaluate(x, u, phi, constant);
-}
-
-}  // namespace
-
 EquationRegression BuildEquationRegression(const Experiment& e,
                                            const ParameterSet& parameters) {
   const CompiledModel& model = *e.model;
@@ -60,19 +43,30 @@ EquationRegression BuildEquationRegression(const Experiment& e,
   }
   // Rows: every state equation at every interior sample (two samples are lost
   // at each end).
-  std::vector<Eigen::MatrixXd> phi_rows;
-  std::vector<Eigen::VectorXd> y_rows, xdot_rows;
-  std::vector<double> perturbed = values;
-  for (int j : free)
-    perturbed[static_cast<size_t>(j)] =
-        values[static_cast<size_t>(j)] + 0.37 + 0.1 * j;
+  Eigen::Index rows = 0;
   for (const Segment& s : e.segments) {
     if (s.samples() < 5)
       throw InputError(
           e.spec.path, 0, 0,
           "segment " + s.name +
               " is too short for numerical differentiation (5 samples)");
-    for (int t = 2; t + 2 < s.samples(); ++t) {
+    rows += s.samples() - 4;
+  }
+  EquationRegression out;
+  out.rows = rows;
+  out.states = n;
+  out.free = free;
+  out.Phi.resize(out.rows * n, k);
+  out.Y.resize(out.rows * n);
+  out.Xdot.resize(out.rows * n);
+  // One set of regressor buffers for every sample (the tape's workspace is
+  // initialized once).
+  const internal::StateRegressors regressors(model, free, values);
+  Eigen::MatrixXd phi;
+  Eigen::VectorXd c;
+  Eigen::Index r = 0;
+  for (const Segment& s : e.segments) {
+    for (int t = 2; t + 2 < s.samples(); ++t, ++r) {
       const Eigen::VectorXd x = s.measured_states.row(t).transpose();
       const Eigen::VectorXd u = s.inputs.row(t).transpose();
       const Eigen::VectorXd xdot =
@@ -80,48 +74,19 @@ EquationRegression BuildEquationRegression(const Experiment& e,
            s.measured_states.row(t + 1) + 2 * s.measured_states.row(t + 2))
               .transpose() /
           (10 * s.dt);
-      Eigen::MatrixXd phi;
-      Eigen::VectorXd c;
-      Regressors(model, free, values, x.data(), u.data(), &phi, &c);
-      {  // every sample: a parameter may multiply a signal that is zero at the
-         // first ones
-        Eigen::MatrixXd phi2;
-        Eigen::VectorXd c2;
-        // Regressors at other parameter values (theta = 0 is imposed inside):
-        // compare df/dtheta.
-        std::vector<double> moved = perturbed;
-        Regressors(model, {}, moved, x.data(), u.data(), &phi2,
-                   &c2);  // f at perturbed theta
-        const Eigen::VectorXd theta = [&] {
-          Eigen::VectorXd v(k);
-          for (int j = 0; j < k; ++j)
-            v[j] = perturbed[static_cast<size_t>(free[static_cast<size_t>(j)])];
-          return v;
-        }();
-        const Eigen::VectorXd predicted = c + phi * theta;
-        if ((predicted - c2).norm() > 1e-8 * (1 + c2.norm())) {
-          throw InputError(def.file, 0, 0,
-                           "equation error needs state equations linear in the "
-                           "free parameters; " +
-                               def.name + " is not (use method: output_error)");
-        }
+      regressors.Evaluate(x.data(), u.data(), &phi, &c);
+      // At every sample: a parameter may multiply a signal that is zero at
+      // the first ones.
+      if (!regressors.IsLinearAt(x.data(), u.data(), phi, c)) {
+        throw InputError(def.file, 0, 0,
+                         "equation error needs state equations linear in the "
+                         "free parameters; " +
+                             def.name + " is not (use method: output_error)");
       }
-      phi_rows.push_back(phi);
-      y_rows.push_back(xdot - c);
-      xdot_rows.push_back(xdot);
+      out.Phi.middleRows(r * n, n) = phi;
+      out.Y.segment(r * n, n) = xdot - c;
+      out.Xdot.segment(r * n, n) = xdot;
     }
-  }
-  EquationRegression out;
-  out.rows = static_cast<Eigen::Index>(phi_rows.size());
-  out.states = n;
-  out.free = free;
-  out.Phi.resize(out.rows * n, k);
-  out.Y.resize(out.rows * n);
-  out.Xdot.resize(out.rows * n);
-  for (Eigen::Index r = 0; r < out.rows; ++r) {
-    out.Phi.middleRows(r * n, n) = phi_rows[static_cast<size_t>(r)];
-    out.Y.segment(r * n, n) = y_rows[static_cast<size_t>(r)];
-    out.Xdot.segment(r * n, n) = xdot_rows[static_cast<size_t>(r)];
   }
   return out;
 }
