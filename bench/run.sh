@@ -47,6 +47,14 @@ tmp=$(mktemp)
     --benchmark_repetitions=7 --benchmark_report_aggregates_only=true 2>/dev/null | grep -E 'Benchmark|---|median'
   echo '```'
   echo
+  echo "## Whole commands (process start to exit)"
+  echo
+  echo "\`bench/whole_commands.py $build/apps/flightid\`: each command as a whole process, start-up,"
+  echo "reading its files and writing its output folder included (issue #20)."
+  echo
+  /usr/bin/python3 bench/whole_commands.py "$build/apps/flightid" ||
+    echo "(whole commands not timed: see the message above)"
+  echo
   echo "## Instruction counts of the headline fits (callgrind)"
   echo
   echo "Instructions executed per fit (Ir), counted by \`valgrind --tool=callgrind\` inside five"

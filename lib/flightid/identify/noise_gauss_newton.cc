@@ -477,7 +477,13 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
         (last || full_step_ratio >= kNonlinear)) {
       // kAuto: the whole-record simulation is near-linear along the first
       // step (or the start has converged): the relaxation's region. Declined,
-      // the problem untouched.
+      // the problem's values untouched; the sums at them, the relaxation's
+      // first Jacobian, are handed over (the same numbers its first
+      // evaluation would form: one simulation with Jets less).
+      for (size_t s = 0; s < sums.size(); ++s) {
+        problem->AdoptSums(static_cast<int>(s), std::move(sums[s].A),
+                           std::move(sums[s].b), std::move(sums[s].c));
+      }
       return RelaxationResult();
     }
     if (accepted) {

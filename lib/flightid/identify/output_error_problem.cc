@@ -242,6 +242,15 @@ void OutputErrorProblem::Solve(const ceres::Solver::Options& options,
   }
 }
 
+void OutputErrorProblem::AdoptSums(int s,
+                                   std::vector<Eigen::MatrixXd> A,
+                                   std::vector<Eigen::VectorXd> b,
+                                   std::vector<double> c) {
+  const size_t i = static_cast<size_t>(s);
+  compressed_[i]->AdoptSums(theta_.data(), local_[i].data(), std::move(A),
+                            std::move(b), std::move(c));
+}
+
 void OutputErrorProblem::CopyLocalToBlocks() {
   for (size_t s = 0; s < local_.size(); ++s)
     std::copy(local_[s].begin(), local_[s].end(), local_blocks_[s]);

@@ -51,6 +51,21 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
   return true;
 }
 
+void CompressedSegmentCost::AdoptSums(const double* theta,
+                                      const double* local,
+                                      std::vector<Eigen::MatrixXd> A,
+                                      std::vector<Eigen::VectorXd> b,
+                                      std::vector<double> c) const {
+  if (combine_outputs_) return;
+  Sums& s = sums_;
+  s.theta.assign(theta, theta + cost_->num_shared());
+  s.local.assign(local, local + cost_->layout().size());
+  s.A = std::move(A);
+  s.b = std::move(b);
+  s.c = std::move(c);
+  s.valid = true;
+}
+
 bool CompressedSegmentCost::Prepare(const double* theta,
                                     const double* local) const {
   if (combine_outputs_) return true;

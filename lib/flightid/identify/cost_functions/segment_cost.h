@@ -220,6 +220,18 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // False when the simulation fails.
   bool PrepareCost(const double* theta, const double* local) const;
 
+  // Takes per-output sums formed elsewhere at (theta, local) as its own, as
+  // Accumulate would have formed them: A_j (lower triangle), b_j, c_j over the
+  // segment's rows with the robust sample weights and without the output
+  // weights (what the Gauss-Newton schedule's linearization forms: its probe
+  // hands its start point's sums to the relaxation that runs from there).
+  // Nothing for combined sums.
+  void AdoptSums(const double* theta,
+                 const double* local,
+                 std::vector<Eigen::MatrixXd> A,
+                 std::vector<Eigen::VectorXd> b,
+                 std::vector<double> c) const;
+
   // The sums depend on the robust sample weights: call after changing them.
   // (The output weights are applied when the residuals are formed: the sums
   // of a relaxation pass's start point serve the next pass too.)

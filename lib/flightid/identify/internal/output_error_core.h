@@ -88,6 +88,13 @@ class OutputErrorProblem {
   // Moves the current values (sizes as shared() and local()).
   void SetValues(const std::vector<double>& shared,
                  const std::vector<std::vector<double>>& local);
+  // Segment s's per-output sums at the current values, formed outside the
+  // problem in the form of CompressedSegmentCost::AdoptSums: the next
+  // evaluation there with Jacobians combines them instead of simulating.
+  void AdoptSums(int s,
+                 std::vector<Eigen::MatrixXd> A,
+                 std::vector<Eigen::VectorXd> b,
+                 std::vector<double> c);
   // The current values.
   const std::vector<double>& shared() const { return theta_; }
   const std::vector<std::vector<double>>& local() const { return local_; }
