@@ -63,17 +63,16 @@ EquationRegression BuildEquationRegression(const Experiment& e,
   // initialized once).
   const internal::StateRegressors regressors(model, free, values);
   Eigen::MatrixXd phi;
-  Eigen::VectorXd c;
+  Eigen::VectorXd c, x(n), u, xdot(n);
   Eigen::Index r = 0;
   for (const Segment& s : e.segments) {
     for (int t = 2; t + 2 < s.samples(); ++t, ++r) {
-      const Eigen::VectorXd x = s.measured_states.row(t).transpose();
-      const Eigen::VectorXd u = s.inputs.row(t).transpose();
-      const Eigen::VectorXd xdot =
-          (-2 * s.measured_states.row(t - 2) - s.measured_states.row(t - 1) +
-           s.measured_states.row(t + 1) + 2 * s.measured_states.row(t + 2))
-              .transpose() /
-          (10 * s.dt);
+      x = s.measured_states.row(t).transpose();
+      u = s.inputs.row(t).transpose();
+      xdot = (-2 * s.measured_states.row(t - 2) - s.measured_states.row(t - 1) +
+              s.measured_states.row(t + 1) + 2 * s.measured_states.row(t + 2))
+                 .transpose() /
+             (10 * s.dt);
       regressors.Evaluate(x.data(), u.data(), &phi, &c);
       // At every sample: a parameter may multiply a signal that is zero at
       // the first ones.
@@ -109,13 +108,12 @@ FitSummary EstimateEquationError(const Experiment& e,
   const int k = static_cast<int>(free.size());
   // Two passes: unweighted, then weighted by each equation's residual variance.
   Eigen::VectorXd weight = Eigen::VectorXd::Ones(n), theta, variance(n);
+  // Row r of the stacked equations is state r % n's: its weight, repeated.
+  auto row_weights = [&] { return weight.replicate(rows, 1); };
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::MatrixXd A = Phi;
-    Eigen::VectorXd b = Y;
-    for (Eigen::Index r = 0; r < rows * n; ++r) {
-      A.row(r) *= weight[r % n];
-      b[r] *= weight[r % n];
-    }
+    const Eigen::VectorXd w = row_weights();
+    const Eigen::MatrixXd A = w.asDiagonal() * Phi;
+    const Eigen::VectorXd b = w.cwiseProduct(Y);
     theta = A.colPivHouseholderQr().solve(b);
     const Eigen::VectorXd v = Y - Phi * theta;
     for (int i = 0; i < n; ++i) {
@@ -125,8 +123,7 @@ FitSummary EstimateEquationError(const Experiment& e,
       weight[i] = 1.0 / std::sqrt(variance[i]);
     }
   }
-  Eigen::MatrixXd A = Phi;
-  for (Eigen::Index r = 0; r < rows * n; ++r) A.row(r) *= weight[r % n];
+  const Eigen::MatrixXd A = row_weights().asDiagonal() * Phi;
   const Eigen::MatrixXd F = A.transpose() * A;
   FitSummary s;
   s.method = FitMethod::kEquationError;
