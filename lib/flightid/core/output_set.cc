@@ -463,8 +463,17 @@ std::optional<InputFile> InputAt(const std::string& path,
                                  const std::vector<std::string>& listed) {
   struct stat st;
   if (!Lstat(path, &st)) return std::nullopt;
-  for (const InputFile& in : StatInputs(listed)) {
-    if (SameFile(in.st, st)) return in;
+  // StatInputs' first input that is this file, with its canonical path made
+  // for that one alone (one readlink per path component each).
+  std::vector<std::string> inputs = listed;
+  for (std::string& read : InputsRead()) inputs.push_back(std::move(read));
+  for (const std::string& given : inputs) {
+    InputFile in;
+    in.given = given;
+    if (::stat(given.c_str(), &in.st) != 0 || !SameFile(in.st, st)) continue;
+    std::error_code ec;
+    in.canonical = fs::canonical(given, ec).string();
+    if (!ec) return in;
   }
   return std::nullopt;
 }
