@@ -6,8 +6,9 @@
 #   libraries (SuiteSparse, LAPACK, ATLAS, gfortran, OpenMP, glog, gflags; yaml-cpp is ours), and
 #   the dynamic loader's work on them - mapping, relocating, one page fault per page it writes,
 #   about 13 us each on the VM of bench/RESULTS.md - was 9 of the 15 ms `flightid help` took
-#   (5.4 ms linked this way). The archives hold the same code; only the libraries without an
-#   archive on Debian 12 (libmetis, libunwind with its liblzma) and the C library stay shared.
+#   (6.4 ms linked this way, perf stat, the same minutes). The archives hold the same code; only
+#   the libraries without an archive on Debian 12 (libmetis, libunwind with its liblzma), the C
+#   library, and libgfortran where gfortran is not installed stay shared.
 #
 #   How: the archives are put at the front of Ceres::ceres's link interface under the generator
 #   expression $<TARGET_PROPERTY:FLIGHTID_STATIC_DEPENDENCIES>, which is evaluated on the target
@@ -38,14 +39,24 @@ if(FLIGHTID_STATIC_DEPENDENCIES AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
       list(APPEND _flightid_missing lib${name}.a)
     endif()
   endforeach()
-  # The compiler's own runtime archives (LAPACK is Fortran; CHOLMOD uses OpenMP).
-  foreach(name gfortran quadmath gomp)
+  # The compiler's runtime libraries (LAPACK is Fortran; CHOLMOD uses OpenMP): the archive
+  # where the compiler has it, else the shared runtime (libgfortran-12-dev, which holds
+  # libgfortran.a, comes with gfortran and is not among flightid's packages).
+  foreach(name_version gfortran:5 quadmath:0 gomp:1)
+    string(REPLACE ":" ";" name_version "${name_version}")
+    list(GET name_version 0 name)
+    list(GET name_version 1 version)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${name}.a
                     OUTPUT_VARIABLE archive OUTPUT_STRIP_TRAILING_WHITESPACE)
     if(IS_ABSOLUTE "${archive}" AND EXISTS "${archive}")
       list(APPEND FLIGHTID_STATIC_ARCHIVES ${archive})
     else()
-      list(APPEND _flightid_missing lib${name}.a)
+      find_library(FLIGHTID_RUNTIME_${name} NAMES lib${name}.so.${version} ${name} NO_CACHE)
+      if(FLIGHTID_RUNTIME_${name})
+        list(APPEND FLIGHTID_STATIC_ARCHIVES ${FLIGHTID_RUNTIME_${name}})
+      else()
+        list(APPEND _flightid_missing lib${name})
+      endif()
     endif()
   endforeach()
   find_library(FLIGHTID_METIS NAMES metis libmetis.so.5 NO_CACHE)  # Debian 12: no libmetis-dev link
