@@ -1,24 +1,32 @@
+// An experiment assembled from its file (flightid/identify/experiment.h): the
+// model and its parameter overrides, the fitted outputs and biases, the
+// channels checked against the model (names, units, estimated shifts), and
+// each data item's record (experiment_record.cc) cut to its window, checked
+// (time, sampling, NaN and absurd samples), split at its gaps or resampled,
+// and made into segments; the shifts applied to an experiment.
 #include "flightid/identify/experiment.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
 #include "flightid/core/names.h"
+#include "flightid/identify/internal/experiment_record.h"
 #include "flightid/io/experiment_file.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/io/input_file.h"
 #include "flightid/io/model_file.h"
-#include "flightid/io/ulog.h"
 
 namespace flightid {
+
+using internal::ChannelResolver;
+using internal::DataItemRecord;
+using internal::PlaceOf;
+using internal::ReadRecord;
+using internal::RowPlace;
 
 namespace {
 
@@ -38,102 +46,7 @@ double Interpolate(const std::vector<double>& t,
   return v[k - 1] + f * (v[k] - v[k - 1]);
 }
 
-std::string Rows(const std::vector<int>& lines) {
-  std::string s;
-  for (size_t i = 0; i < lines.size() && i < 5; ++i)
-    s += (i ? ", " : "") + std::to_string(lines[i]);
-  if (lines.size() > 5)
-    s += ", ... (" + std::to_string(lines.size()) + " in all)";
-  return s;
-}
-
-// A column's name as a channel expression writes it: each character an
-// identifier cannot hold (the '.', '[', ']' and '@' of the ULog columns
-// "topic@1.field[0]") becomes '_', a trailing one dropped. So
-// "vehicle_local_position.z" is vehicle_local_position_z and
-// "sensor_combined.gyro_rad[1]" sensor_combined_gyro_rad_1 in an expression.
-std::string IdentifierOf(const std::string& column) {
-  std::string id = column;
-  for (char& c : id) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
-  }
-  while (id.size() > 1 && id.back() == '_' && column.back() != '_')
-    id.pop_back();
-  return id;
-}
-
-// The channels of one log, mapped to model names, in SI.
-class ChannelResolver {
- public:
-  ChannelResolver(const ExperimentSpec& spec, const io::FlightLog& log)
-      : spec_(spec), log_(log) {}
-
-  const ChannelSpec* Spec(const std::string& model_name) const {
-    return spec_.Channel(model_name);
-  }
-
-  // The raw (unshifted, SI) samples of a model name; nullopt when not mapped
-  // and no column has that name.
-  std::vector<double> Raw(const std::string& model_name) const {
-    const ChannelSpec* c = Spec(model_name);
-    if (!c) {
-      const int col = log_.Find(model_name);
-      if (col < 0) {
-        throw InputError(spec_.path, 0, 0,
-                         "model name '" + model_name +
-                             "' has no channel: map it under channels: "
-                             "(no column of " +
-                             log_.path + " has that name" +
-                             DidYouMean(model_name, log_.columns) + ")");
-      }
-      return log_.data[static_cast<size_t>(col)];
-    }
-    std::vector<double> v;
-    if (!c->column.empty()) {
-      const int col = log_.Find(c->column);
-      if (col < 0) {
-        throw InputError(spec_.path, c->line, 0,
-                         "channel " + c->model_name + ": no column '" +
-                             c->column + "' in " + log_.path +
-                             DidYouMean(c->column, log_.columns));
-      }
-      v = log_.data[static_cast<size_t>(col)];
-    } else {
-      TapeBuilder builder(static_cast<int>(log_.columns.size()));
-      std::vector<std::string> identifiers;
-      for (const auto& column : log_.columns)
-        identifiers.push_back(IdentifierOf(column));
-      const int out = builder.Compile(
-          c->expression, c->expression_where,
-          [&](const std::string& name) {
-            const int exact = log_.Find(name);
-            if (exact >= 0) return exact;
-            const auto it =
-                std::find(identifiers.begin(), identifiers.end(), name);
-            return it == identifiers.end()
-                       ? -1
-                       : static_cast<int>(it - identifiers.begin());
-          },
-          identifiers);
-      const Tape tape = builder.Finish();
-      std::vector<double> slots(static_cast<size_t>(tape.num_slots));
-      LoadConstants(tape, slots.data());
-      v.resize(log_.rows());
-      for (size_t r = 0; r < log_.rows(); ++r) {
-        for (size_t k = 0; k < log_.columns.size(); ++k)
-          slots[k] = log_.data[k][r];
-        Evaluate(tape, slots.data());
-        v[r] = slots[static_cast<size_t>(out)];
-      }
-    }
-    for (double& x : v) x *= c->to_si;
-    return v;
-  }
-
- private:
-  const ExperimentSpec& spec_;
-  const io::FlightLog& log_;
-};
+std::string Seconds(double t) { return FormatNumber("%.6g", t) + " s"; }
 
 }  // namespace
 
@@ -147,221 +60,6 @@ std::vector<std::string> Experiment::FittedOutputNames() const {
 Experiment LoadExperiment(const ExperimentSpec& spec) {
   return LoadExperiment(spec, {});
 }
-
-namespace {
-
-bool IsULogFile(const std::string& path) {
-  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".ulg") == 0;
-}
-
-// The channels of a ULog data item: its topics' fields ("q" standing for
-// q[0], q[1], ...), or without topics: the columns the channel map names.
-std::vector<std::string> ULogChannelNames(const ExperimentSpec& spec,
-                                          const DataSpec& d,
-                                          const io::ULogFile& file) {
-  std::vector<std::string> channels;
-  auto add = [&](const std::string& c) {
-    if (std::find(channels.begin(), channels.end(), c) == channels.end())
-      channels.push_back(c);
-  };
-  for (const auto& [label, fields] : d.topics) {
-    std::string name = label;
-    int multi_id = 0;
-    if (const size_t at = label.find('@'); at != std::string::npos) {
-      name = label.substr(0, at);
-      multi_id = std::atoi(label.c_str() + at + 1);
-    }
-    const io::ULogTopic* topic = file.FindTopic(name, multi_id);
-    if (!topic) {
-      // FlightLogFromULog names the topics the log has.
-      add(label + "." + (fields.empty() ? "timestamp" : fields.front()));
-      continue;
-    }
-    if (fields.empty()) {
-      for (const auto& f : topic->fields) {
-        if (f.name != "timestamp") add(label + "." + f.name);
-      }
-      continue;
-    }
-    for (const auto& f : fields) {
-      if (topic->Find(f) < 0 && topic->Find(f + "[0]") >= 0) {
-        for (int i = 0; topic->Find(f + "[" + std::to_string(i) + "]") >= 0;
-             ++i)
-          add(label + "." + f + "[" + std::to_string(i) + "]");
-      } else {
-        add(label + "." + f);
-      }
-    }
-  }
-  if (d.topics.empty()) {
-    for (const auto& c : spec.channels) {
-      if (c.column.find('.') != std::string::npos) add(c.column);
-    }
-    if (channels.empty()) {
-      throw InputError(spec.path, d.line, 0,
-                       "data item " + d.name +
-                           ": name the topics to read "
-                           "from the ULog file " +
-                           d.file +
-                           " (topics: {vehicle_attitude: [phi, theta, psi], "
-                           "sensor_combined: [gyro_rad]}), or map channels to "
-                           "its fields (p: sensor_combined.gyro_rad[0])");
-    }
-  }
-  return channels;
-}
-
-// One data item's record: its files read (CSV, or ULog with its topics) and
-// concatenated in order.
-struct Record {
-  // The log: `owned` (a ULog's channels, concatenated recordings) or a
-  // single CSV log held by the caller's map.
-  const io::FlightLog& log() const { return view ? *view : owned; }
-  const io::FlightLog* view = nullptr;
-  io::FlightLog owned;
-  std::vector<std::string> files;
-  std::vector<bool> ulog;        // per file
-  std::vector<int> file_of_row;  // per row, into files
-  std::string time_column;
-};
-
-Record ReadRecord(const ExperimentSpec& spec,
-                  const DataSpec& d,
-                  std::map<std::string, io::FlightLog>* logs,
-                  std::vector<std::string>* notes) {
-  Record record;
-  uint64_t first_ulog_start = 0;
-  bool have_ulog_start = false;
-  const std::vector<std::string> files = d.Files();
-  if (files.size() == 1 && !IsULogFile(d.file)) {
-    // One CSV log: used where it is, not copied.
-    if (!logs->count(d.file)) logs->emplace(d.file, io::ReadFlightLog(d.file));
-    record.view = &logs->at(d.file);
-    record.files = {d.file};
-    record.ulog = {false};
-    record.time_column = spec.time_column;
-    if (record.view->Find(spec.time_column) < 0) {
-      throw InputError(spec.path, 0, 0,
-                       "no time column '" + spec.time_column + "' in " +
-                           d.file +
-                           DidYouMean(spec.time_column, record.view->columns) +
-                           " (set time: in the experiment)");
-    }
-    record.file_of_row.assign(record.view->rows(), 0);
-    return record;
-  }
-  for (const std::string& path : files) {
-    io::FlightLog log;
-    std::string time_column = spec.time_column;
-    const bool ulog = IsULogFile(path);
-    if (ulog) {
-      io::ULogReadOptions read;
-      for (const auto& [label, fields] : d.topics)
-        read.topics.push_back(label.substr(0, label.find('@')));
-      if (d.topics.empty()) {
-        for (const auto& c : spec.channels) {
-          if (c.column.find('.') != std::string::npos)
-            read.topics.push_back(c.column.substr(
-                0, std::min(c.column.find('.'), c.column.find('@'))));
-        }
-      }
-      const io::ULogFile file = io::ReadULog(path, read);
-      io::ULogChannelOptions options;
-      options.channels = ULogChannelNames(spec, d, file);
-      options.resample_hz =
-          d.resample_hz > 0 ? d.resample_hz : spec.fit.resample_hz;
-      io::ULogChannels channels = io::FlightLogFromULog(file, options);
-      log = std::move(channels.log);
-      time_column = "time_s";
-      // Recordings after the first continue its clock.
-      if (!have_ulog_start) {
-        first_ulog_start = channels.start_timestamp_us;
-        have_ulog_start = true;
-      }
-      const double offset = (static_cast<double>(channels.start_timestamp_us) -
-                             static_cast<double>(first_ulog_start)) *
-                            1e-6;
-      for (double& t : log.data[0]) t += offset;
-      for (const auto& n : channels.notes)
-        notes->push_back(d.name + " (" + path + "): " + n);
-    } else {
-      if (!logs->count(path)) logs->emplace(path, io::ReadFlightLog(path));
-      log = logs->at(path);
-    }
-    const int tcol = log.Find(time_column);
-    if (tcol < 0) {
-      throw InputError(spec.path, 0, 0,
-                       "no time column '" + time_column + "' in " + path +
-                           DidYouMean(time_column, log.columns) +
-                           " (set time: in the experiment)");
-    }
-    const int index = static_cast<int>(record.files.size());
-    record.files.push_back(path);
-    record.ulog.push_back(ulog);
-    if (index == 0) {
-      record.owned = std::move(log);
-      record.time_column = time_column;
-      record.file_of_row.assign(record.owned.rows(), 0);
-      continue;
-    }
-    // A later recording: the same channels, appended.
-    io::FlightLog& all = record.owned;
-    for (size_t c = 0; c < all.columns.size(); ++c) {
-      const std::string& name =
-          c == static_cast<size_t>(all.Find(record.time_column))
-              ? time_column
-              : all.columns[c];
-      const int from = log.Find(name);
-      if (from < 0) {
-        throw InputError(path, 0, 0,
-                         "recording " + std::to_string(index + 1) +
-                             " of data item " + d.name + " has no column '" +
-                             name + "' (the first, " + record.files.front() +
-                             ", has)" + DidYouMean(name, log.columns));
-      }
-      const auto& v = log.data[static_cast<size_t>(from)];
-      all.data[c].insert(all.data[c].end(), v.begin(), v.end());
-    }
-    all.line_of_row.insert(all.line_of_row.end(), log.line_of_row.begin(),
-                           log.line_of_row.end());
-    record.file_of_row.resize(all.line_of_row.size(), index);
-  }
-  if (record.files.size() > 1) {
-    std::string list;
-    for (const auto& f : record.files) list += (list.empty() ? "" : ", ") + f;
-    notes->push_back(d.name + ": " + std::to_string(record.files.size()) +
-                     " recordings concatenated (" + list + ")");
-  }
-  return record;
-}
-
-// Where rows of a record are, for messages: the file of the first, and the
-// lines (CSV) or sample numbers (ULog) of those in that file.
-struct RowPlace {
-  std::string file;
-  int line = 0;      // 0 for a ULog
-  std::string text;  // "lines 4, 5" or "samples 4, 5"
-};
-
-RowPlace PlaceOf(const Record& record, const std::vector<size_t>& rows) {
-  RowPlace place;
-  if (rows.empty()) return place;
-  const int f = record.file_of_row[rows.front()];
-  place.file = record.files[static_cast<size_t>(f)];
-  const bool ulog = record.ulog[static_cast<size_t>(f)];
-  std::vector<int> lines;
-  for (size_t r : rows) {
-    if (record.file_of_row[r] == f)
-      lines.push_back(record.log().line_of_row[r]);
-  }
-  place.line = ulog ? 0 : lines.front();
-  place.text = std::string(ulog ? "samples " : "lines ") + Rows(lines);
-  return place;
-}
-
-std::string Seconds(double t) { return FormatNumber("%.6g", t) + " s"; }
-
-}  // namespace
 
 Experiment LoadExperiment(const ExperimentSpec& spec,
                           const std::map<std::string, io::FlightLog>& given) {
@@ -516,7 +214,7 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
   const bool resample = spec.fit.resample_hz > 0.0;
   for (size_t item = 0; item < spec.data.size(); ++item) {
     const DataSpec& d = spec.data[item];
-    const Record record = ReadRecord(spec, d, &logs, &e.notes);
+    const DataItemRecord record = ReadRecord(spec, d, &logs, &e.notes);
     const io::FlightLog& log = record.log();
     const int tcol = log.Find(record.time_column);
     const std::vector<double>& t_all = log.data[static_cast<size_t>(tcol)];
@@ -825,94 +523,8 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
   return e;
 }
 
-DataRecord ReadDataRecord(const ExperimentSpec& spec, const DataSpec& item) {
-  std::map<std::string, io::FlightLog> logs;
-  std::vector<std::string> notes;
-  Record record = ReadRecord(spec, item, &logs, &notes);
-  DataRecord out;
-  out.log = record.view ? *record.view : std::move(record.owned);
-  out.time_column = record.time_column;
-  return out;
-}
-
 Experiment LoadExperiment(const std::string& experiment_file) {
   return LoadExperiment(io::ReadExperimentFile(experiment_file));
-}
-
-std::string DescribeExperiment(const Experiment& e) {
-  std::ostringstream o;
-  const ModelDefinition& m = e.model->definition();
-  char buf[256];
-  o << "experiment: " << e.spec.path << "\nmodel: " << m.name << " ("
-    << e.spec.model_file << ")\n";
-  auto list = [&](const char* what, const std::vector<DeclaredQuantity>& q) {
-    o << "  " << what << ":";
-    for (const auto& x : q)
-      o << " " << x.name << " (" << x.DisplayUnit() << ")";
-    o << "\n";
-  };
-  list("states", m.states);
-  list("inputs", m.inputs);
-  o << "  outputs fitted:";
-  for (int k : e.fit_outputs) {
-    o << " " << m.outputs[static_cast<size_t>(k)].name << " ("
-      << m.outputs[static_cast<size_t>(k)].DisplayUnit() << ")";
-  }
-  o << "\n  parameters (" << e.parameters.size() << "):\n";
-  for (const Parameter& p : e.parameters) {
-    std::snprintf(buf, sizeof(buf), "    %-10s %-6s start %-12.6g %s",
-                  p.name.c_str(), p.free ? "free" : "fixed", p.value,
-                  p.unit.c_str());
-    o << buf;
-    if (p.lower || p.upper) {
-      o << "  bounds [" << (p.lower ? std::to_string(*p.lower) : "-inf") << ", "
-        << (p.upper ? std::to_string(*p.upper) : "inf") << "]";
-    }
-    if (p.prior_mean)
-      o << "  prior " << *p.prior_mean << " +- " << *p.prior_sigma;
-    o << "\n";
-  }
-  o << "channels:\n";
-  std::vector<std::string> names;
-  for (const auto& s : m.inputs) names.push_back(s.name);
-  for (int k : e.fit_outputs)
-    names.push_back(m.outputs[static_cast<size_t>(k)].name);
-  for (const auto& n : names) {
-    const ChannelSpec* c = e.spec.Channel(n);
-    o << "  " << n << " <- ";
-    if (!c) {
-      o << "column '" << n << "' (same name, SI)";
-    } else {
-      o << (c->column.empty() ? "expression '" + c->expression + "'"
-                              : "column '" + c->column + "'");
-      o << (c->unit_text.empty() ? " (SI)" : " (" + c->unit_text + " -> SI)");
-      if (c->estimate_shift) {
-        o << ", shift estimated (start " << c->shift << " s)";
-      } else if (c->shift != 0.0) {
-        o << ", shifted " << c->shift << " s";
-      }
-    }
-    o << "\n";
-  }
-  o << "segments (" << e.segments.size() << "):\n";
-  for (const auto& s : e.segments) {
-    std::snprintf(
-        buf, sizeof(buf),
-        "  %-10s %5d samples  %.3f .. %.3f s  dt %.4g s (%.4g Hz)  %s\n",
-        s.name.c_str(), s.samples(), s.time.front(), s.time.back(), s.dt,
-        1.0 / s.dt, s.file.c_str());
-    o << buf;
-    o << "             initial state:";
-    for (int i = 0; i < e.model->num_states(); ++i) {
-      o << " " << m.states[static_cast<size_t>(i)].name << " = "
-        << s.initial_state[i]
-        << (s.initial_state_free[static_cast<size_t>(i)] ? " (estimated)"
-                                                         : " (fixed)");
-    }
-    o << "\n";
-  }
-  for (const auto& n : e.notes) o << "note: " << n << "\n";
-  return o.str();
 }
 
 Experiment WithShiftsApplied(const Experiment& e,
