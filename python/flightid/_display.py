@@ -1,5 +1,5 @@
 """Jupyter display: a Fit renders as its identification report (the tables and SVG plots of
-lib/flightid/report/html_report.cc), an Experiment as what `flightid check` prints.
+lib/flightid/report/html_report.h), an Experiment as what `flightid check` prints.
 
 The report is a whole HTML document with its own style sheet; it is shown in an iframe (srcdoc)
 so that its CSS does not restyle the notebook around it. It has no scripts and loads nothing."""
