@@ -236,6 +236,25 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
   return true;
 }
 
+namespace {
+
+// The filter's Jet widths: 8, 16 or 32 derivative components, where
+// WithJetWidth (sample_rows.h) has eight. Each width instantiates the filter
+// in Jets, its Riccati solution and gain with Eigen's products of Jet
+// matrices: most of this file's compile time (93 s and 2.4 GB for the eight
+// widths). Each derivative component's arithmetic is its own, so a wider Jet
+// gives the same numbers; its unused components cost arithmetic only (a fit
+// of 9 to 12 or 17 to 24 unknowns on one thread, and not the two half-width
+// runs of one segment on two threads, whose wider half sets the time).
+template <typename F>
+bool WithFilterJetWidth(int unknowns, F&& f) {
+  if (unknowns <= 8) return f(std::integral_constant<int, 8>{});
+  if (unknowns <= 16) return f(std::integral_constant<int, 16>{});
+  return f(std::integral_constant<int, 32>{});
+}
+
+}  // namespace
+
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
                                      SampleRows* rows,
@@ -248,7 +267,7 @@ bool FilterSegmentCost::SimulateRows(const double* shared,
   return SimulateRowsOnThreads(
       num_outputs(), num_unknowns(), segment_->samples(), column_threads_,
       [&](SampleRows* sink, int c0, int c1) {
-        return WithJetWidth(c1 - c0, [&](auto width) {
+        return WithFilterJetWidth(c1 - c0, [&](auto width) {
           return EvaluateWithJets<decltype(width)::value>(shared, local, sink,
                                                           c0, c1, covariance);
         });
