@@ -238,18 +238,19 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
 
 namespace {
 
-// The filter's Jet widths: 8, 16 or 32 derivative components, where
-// WithJetWidth (sample_rows.h) has eight. Each width instantiates the filter
-// in Jets, its Riccati solution and gain with Eigen's products of Jet
-// matrices: most of this file's compile time (93 s and 2.4 GB for the eight
-// widths). Each derivative component's arithmetic is its own, so a wider Jet
-// gives the same numbers; its unused components cost arithmetic only (a fit
-// of 9 to 12 or 17 to 24 unknowns on one thread, and not the two half-width
-// runs of one segment on two threads, whose wider half sets the time).
+// The filter's Jet widths: 8, 12, 16, 24 or 32 derivative components, where
+// WithJetWidth (sample_rows.h) also has 4, 6 and 10. Each width instantiates
+// the filter in Jets, its Riccati solution and gain with Eigen's products of
+// Jet matrices: most of this file's compile time (93 s and 2.4 GB for eight
+// widths, 49 s and 2.1 GB for these five, Release). Each derivative component's
+// arithmetic is its own, so a wider Jet gives the same numbers; its unused
+// components cost arithmetic only (fits of up to 10 unknowns, which are quick).
 template <typename F>
 bool WithFilterJetWidth(int unknowns, F&& f) {
   if (unknowns <= 8) return f(std::integral_constant<int, 8>{});
+  if (unknowns <= 12) return f(std::integral_constant<int, 12>{});
   if (unknowns <= 16) return f(std::integral_constant<int, 16>{});
+  if (unknowns <= 24) return f(std::integral_constant<int, 24>{});
   return f(std::integral_constant<int, 32>{});
 }
 
