@@ -73,10 +73,7 @@ EquationRegression BuildEquationRegression(const Experiment& e,
               s.measured_states.row(t + 1) + 2 * s.measured_states.row(t + 2))
                  .transpose() /
              (10 * s.dt);
-      regressors.Evaluate(x.data(), u.data(), &phi, &c);
-      // At every sample: a parameter may multiply a signal that is zero at
-      // the first ones.
-      if (!regressors.IsLinearAt(x.data(), u.data(), phi, c)) {
+      if (!regressors.EvaluateLinear(x.data(), u.data(), &phi, &c)) {
         throw InputError(def.file, 0, 0,
                          "equation error needs state equations linear in the "
                          "free parameters; " +

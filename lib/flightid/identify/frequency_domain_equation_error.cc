@@ -66,8 +66,7 @@ FitSummary EstimateFrequencyDomainEquationError(
     for (Eigen::Index t = 0; t < seg.samples(); ++t) {
       const Eigen::VectorXd xt = x.row(t).transpose();
       const Eigen::VectorXd ut = seg.inputs.row(t).transpose();
-      regressors.Evaluate(xt.data(), ut.data(), &phi, &c);
-      if (!regressors.IsLinearAt(xt.data(), ut.data(), phi, c)) {
+      if (!regressors.EvaluateLinear(xt.data(), ut.data(), &phi, &c)) {
         throw InputError(def.file, 0, 0,
                          "frequency_equation_error needs state equations "
                          "linear in the free parameters; " +

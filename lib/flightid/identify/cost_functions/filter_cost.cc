@@ -236,26 +236,6 @@ bool FilterSegmentCost::EvaluateWithJets(const double* shared,
   return true;
 }
 
-namespace {
-
-// The filter's Jet widths: 8, 12, 16, 24 or 32 derivative components, where
-// WithJetWidth (sample_rows.h) also has 4, 6 and 10. Each width instantiates
-// the filter in Jets, its Riccati solution and gain with Eigen's products of
-// Jet matrices: most of this file's compile time (93 s and 2.4 GB for eight
-// widths, 49 s and 2.1 GB for these five, Release). Each derivative component's
-// arithmetic is its own, so a wider Jet gives the same numbers; its unused
-// components cost arithmetic only (fits of up to 10 unknowns, which are quick).
-template <typename F>
-bool WithFilterJetWidth(int unknowns, F&& f) {
-  if (unknowns <= 8) return f(std::integral_constant<int, 8>{});
-  if (unknowns <= 12) return f(std::integral_constant<int, 12>{});
-  if (unknowns <= 16) return f(std::integral_constant<int, 16>{});
-  if (unknowns <= 24) return f(std::integral_constant<int, 24>{});
-  return f(std::integral_constant<int, 32>{});
-}
-
-}  // namespace
-
 bool FilterSegmentCost::SimulateRows(const double* shared,
                                      const double* local,
                                      SampleRows* rows,
@@ -268,7 +248,15 @@ bool FilterSegmentCost::SimulateRows(const double* shared,
   return SimulateRowsOnThreads(
       num_outputs(), num_unknowns(), segment_->samples(), column_threads_,
       [&](SampleRows* sink, int c0, int c1) {
-        return WithFilterJetWidth(c1 - c0, [&](auto width) {
+        // The filter's Jet widths: 8, 12, 16, 24 or 32 derivative components,
+        // without WithJetWidth's 4, 6 and 10. Each width instantiates the
+        // filter in Jets, its Riccati solution and gain with Eigen's products
+        // of Jet matrices: most of this file's compile time (93 s and 2.4 GB
+        // for eight widths, 49 s and 2.1 GB for these five, Release). Each
+        // derivative component's arithmetic is its own, so a wider Jet gives
+        // the same numbers; its unused components cost arithmetic only (fits
+        // of up to 10 unknowns, which are quick).
+        return WithJetWidthOf<8, 12, 16, 24, 32>(c1 - c0, [&](auto width) {
           return EvaluateWithJets<decltype(width)::value>(shared, local, sink,
                                                           c0, c1, covariance);
         });

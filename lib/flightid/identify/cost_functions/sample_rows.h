@@ -23,6 +23,7 @@
 #include <cmath>
 #include <memory>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "flightid/core/parallel_for.h"
@@ -299,16 +300,23 @@ void SquareRootInformationResiduals(const Eigen::MatrixXd& A,
 // (the SSE2 vector of the portable build holds two doubles: a wider Jet than
 // needed is wasted work in every operation), then coarser; past 32 unknowns,
 // 32 (the columns in chunks, one simulation each).
+//
+// WithJetWidthOf<W...>: the same over the widths W... (increasing; the last
+// for anything wider), for a cost that compiles fewer of them.
+template <int First, int... Rest, typename F>
+bool WithJetWidthOf(int unknowns, F&& f) {
+  if constexpr (sizeof...(Rest) == 0) {
+    return f(std::integral_constant<int, First>{});
+  } else {
+    if (unknowns <= First) return f(std::integral_constant<int, First>{});
+    return WithJetWidthOf<Rest...>(unknowns, std::forward<F>(f));
+  }
+}
+
 template <typename F>
 bool WithJetWidth(int unknowns, F&& f) {
-  if (unknowns <= 4) return f(std::integral_constant<int, 4>{});
-  if (unknowns <= 6) return f(std::integral_constant<int, 6>{});
-  if (unknowns <= 8) return f(std::integral_constant<int, 8>{});
-  if (unknowns <= 10) return f(std::integral_constant<int, 10>{});
-  if (unknowns <= 12) return f(std::integral_constant<int, 12>{});
-  if (unknowns <= 16) return f(std::integral_constant<int, 16>{});
-  if (unknowns <= 24) return f(std::integral_constant<int, 24>{});
-  return f(std::integral_constant<int, 32>{});
+  return WithJetWidthOf<4, 6, 8, 10, 12, 16, 24, 32>(unknowns,
+                                                     std::forward<F>(f));
 }
 
 // The cost alone as the first of a compressed term's residuals: |r| from the

@@ -46,6 +46,17 @@ class StateRegressors {
                   const Eigen::MatrixXd& phi,
                   const Eigen::VectorXd& constant) const;
 
+  // Evaluate, then IsLinearAt at every sample (a parameter may multiply a
+  // signal that is zero at the first ones): false where the equations are
+  // not linear in the free parameters at (x, u).
+  bool EvaluateLinear(const double* x,
+                      const double* u,
+                      Eigen::MatrixXd* phi,
+                      Eigen::VectorXd* constant) const {
+    Evaluate(x, u, phi, constant);
+    return IsLinearAt(x, u, *phi, *constant);
+  }
+
  private:
   static constexpr int kJet = 8;
   using Jet = ceres::Jet<double, kJet>;
