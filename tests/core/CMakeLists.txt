@@ -8,6 +8,7 @@ flightid_add_test(core sha256_test)
 flightid_add_test(core csv_writer_test)
 flightid_add_test(core parallel_for_test)
 flightid_add_test(core output_set_test)
+flightid_add_test(core output_set_writers_test)
 # The kill test starts output_set_writer and kills it 200 times: about 20 s of CPU (62 s on two
 # cores shared with a load average of 12; the figures are printed), under the label long; the
 # default suite kills it 40 times (20 per scheme of commit).
