@@ -29,10 +29,7 @@
 namespace flightid {
 namespace {
 
-namespace fs = std::filesystem;
-using namespace output_set_test;  // NOLINT(build/namespaces): the helpers
-using testing::MessageOf;
-using testing::ReadFile;
+using namespace output_set_test;  // NOLINT(build/namespaces): fs, helpers
 
 // The two schemes of Commit(): RENAME_EXCHANGE and the two renames.
 class OutputFolderScheme : public ::testing::TestWithParam<bool> {

@@ -20,6 +20,8 @@
 namespace flightid::output_set_test {
 
 namespace fs = std::filesystem;
+using testing::MessageOf;
+using testing::ReadFile;
 
 // A fresh folder of this test and process.
 inline std::string Fresh(const std::string& name) {

@@ -27,10 +27,7 @@
 namespace flightid {
 namespace {
 
-namespace fs = std::filesystem;
-using namespace output_set_test;  // NOLINT(build/namespaces): the helpers
-using testing::MessageOf;
-using testing::ReadFile;
+using namespace output_set_test;  // NOLINT(build/namespaces): fs, helpers
 
 TEST(OutputFiles, WritesSingleFilesThroughTheSameChecks) {
   const std::string parent = Fresh("files");

@@ -17,10 +17,8 @@ CompressedSegmentCost::CompressedSegmentCost(const SegmentCost* cost,
 bool CompressedSegmentCost::Accumulate(const double* theta,
                                        const double* local) const {
   Sums& s = sums_;
-  s.valid = false;
+  s.at.Clear();
   const int p = cost_->num_unknowns(), ny = cost_->num_outputs();
-  s.theta.assign(theta, theta + cost_->num_shared());
-  s.local.assign(local, local + cost_->layout().size());
   // Per output, with the robust sample weights and without the output
   // weights, which Evaluate applies.
   NormalSums sums(ny, p, cost_->segment_samples(), true,
@@ -47,7 +45,7 @@ bool CompressedSegmentCost::Accumulate(const double* theta,
     s.A.resize(1), s.b.resize(1), s.c.resize(1);
     s.A.shrink_to_fit(), s.b.shrink_to_fit(), s.c.shrink_to_fit();
   }
-  s.valid = true;
+  s.at.Set(theta, cost_->num_shared(), local, cost_->layout().size());
   return true;
 }
 
@@ -58,12 +56,10 @@ void CompressedSegmentCost::AdoptSums(const double* theta,
                                       std::vector<double> c) const {
   if (combine_outputs_) return;
   Sums& s = sums_;
-  s.theta.assign(theta, theta + cost_->num_shared());
-  s.local.assign(local, local + cost_->layout().size());
   s.A = std::move(A);
   s.b = std::move(b);
   s.c = std::move(c);
-  s.valid = true;
+  s.at.Set(theta, cost_->num_shared(), local, cost_->layout().size());
 }
 
 bool CompressedSegmentCost::Prepare(const double* theta,
@@ -74,9 +70,7 @@ bool CompressedSegmentCost::Prepare(const double* theta,
 
 bool CompressedSegmentCost::HoldsSumsAt(const double* theta,
                                         const double* local) const {
-  return sums_.valid &&
-         std::equal(sums_.theta.begin(), sums_.theta.end(), theta) &&
-         std::equal(sums_.local.begin(), sums_.local.end(), local);
+  return sums_.at.Is(theta, local);
 }
 
 bool CompressedSegmentCost::PrepareCost(const double* theta,
@@ -85,28 +79,24 @@ bool CompressedSegmentCost::PrepareCost(const double* theta,
   if (HoldsCostAt(theta, local)) return c.ok;
   // Sums held at this point give Evaluate the cost already.
   if (HoldsSumsAt(theta, local)) return true;
-  c.valid = false;
+  c.at.Clear();
   c.ok = NormOfResiduals(
       cost_->num_residuals(),
       [&](double* r) {
         return cost_->WeightedResiduals(theta, local, r, true);
       },
       &c.norm);
-  c.theta.assign(theta, theta + cost_->num_shared());
-  c.local.assign(local, local + cost_->layout().size());
   c.weights.resize(static_cast<size_t>(cost_->num_outputs()));
   for (int j = 0; j < cost_->num_outputs(); ++j)
     c.weights[static_cast<size_t>(j)] = cost_->OutputWeight(j);
-  c.valid = true;
+  c.at.Set(theta, cost_->num_shared(), local, cost_->layout().size());
   return c.ok;
 }
 
 bool CompressedSegmentCost::HoldsCostAt(const double* theta,
                                         const double* local) const {
   const CostCache& c = cost_cache_;
-  if (!c.valid || !std::equal(c.theta.begin(), c.theta.end(), theta) ||
-      !std::equal(c.local.begin(), c.local.end(), local))
-    return false;
+  if (!c.at.Is(theta, local)) return false;
   for (int j = 0; j < cost_->num_outputs(); ++j) {
     if (c.weights[static_cast<size_t>(j)] != cost_->OutputWeight(j))
       return false;

@@ -342,10 +342,8 @@ CompressedFilterCost::CompressedFilterCost(const FilterSegmentCost* cost)
 bool CompressedFilterCost::Accumulate(const double* shared,
                                       const double* local) const {
   Sums& s = sums_;
-  s.valid = false;
+  s.at.Clear();
   const int p = cost_->num_unknowns(), ny = cost_->num_outputs();
-  s.shared.assign(shared, shared + cost_->num_shared());
-  s.local.assign(local, local + cost_->layout().size());
   // All outputs together: the whitening is inside the rows.
   NormalSums sums(ny, p, cost_->segment().samples(), false, RowWeights{}, &s.A,
                   &s.b, &s.c);
@@ -359,7 +357,7 @@ bool CompressedFilterCost::Accumulate(const double* shared,
           &sums))
     return false;
   if (with_b) AddWeightingCurvature(covariance, s.c[0], &s.A[0]);
-  s.valid = true;
+  s.at.Set(shared, cost_->num_shared(), local, cost_->layout().size());
   return true;
 }
 
@@ -369,27 +367,24 @@ bool CompressedFilterCost::Evaluate(double const* const* parameters,
   const int k = cost_->num_shared(), p = cost_->num_unknowns(), nl = p - k;
   const double* shared = k > 0 ? parameters[0] : nullptr;
   const double* local = cost_->Local(parameters);
-  const bool cached =
-      sums_.valid &&
-      std::equal(sums_.shared.begin(), sums_.shared.end(), shared) &&
-      std::equal(sums_.local.begin(), sums_.local.end(), local);
+  const bool cached = sums_.at.Is(shared, local);
   std::fill(residuals, residuals + p + 1, 0.0);
   if (jacobians == nullptr && !cached) {
     // The cost alone: one run with doubles; |r| as the first residual.
     Cost& last = last_cost_;
-    if (last.valid &&
-        std::equal(last.shared.begin(), last.shared.end(), shared) &&
-        std::equal(last.local.begin(), last.local.end(), local)) {
+    if (last.at.Is(shared, local)) {
       residuals[0] = last.norm;
       return true;
     }
-    last.valid = NormOfResiduals(
-        cost_->num_residuals(),
-        [&](double* r) { return cost_->WhitenedResiduals(shared, local, r); },
-        residuals);
-    if (!last.valid) return false;
-    last.shared.assign(shared, shared + k);
-    last.local.assign(local, local + nl);
+    last.at.Clear();
+    if (!NormOfResiduals(
+            cost_->num_residuals(),
+            [&](double* r) {
+              return cost_->WhitenedResiduals(shared, local, r);
+            },
+            residuals))
+      return false;
+    last.at.Set(shared, k, local, nl);
     last.norm = residuals[0];
     return true;
   }

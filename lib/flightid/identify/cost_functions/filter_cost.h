@@ -198,8 +198,8 @@ class CompressedFilterCost : public ceres::CostFunction {
 
   // The sums depend on the weighting and on R: call after changing either.
   void Invalidate() const {
-    sums_.valid = false;
-    last_cost_.valid = false;
+    sums_.at.Clear();
+    last_cost_.at.Clear();
   }
 
  private:
@@ -207,8 +207,7 @@ class CompressedFilterCost : public ceres::CostFunction {
   // (shared, local). Ceres evaluates a residual block from one thread at a
   // time, so the cache needs no lock.
   struct Sums {
-    bool valid = false;
-    std::vector<double> shared, local;
+    EvaluationPoint at;
     std::vector<Eigen::MatrixXd> A;  // one group (NormalSums)
     std::vector<Eigen::VectorXd> b;
     std::vector<double> c;
@@ -219,8 +218,7 @@ class CompressedFilterCost : public ceres::CostFunction {
   // the cost at the full step, and the trust-region step evaluates it there
   // again when the line search keeps it.
   struct Cost {
-    bool valid = false;
-    std::vector<double> shared, local;
+    EvaluationPoint at;
     double norm = 0;
   };
 

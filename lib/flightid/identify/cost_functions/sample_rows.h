@@ -264,18 +264,20 @@ bool SimulateRowsOnThreads(int ny,
     const int h = std::min(32, ((p + 1) / 2 + 1) / 2 * 2);
     SplitRows split(ny, p, h, samples, sink);
     // Each side ends, thrown out of or not, so that the other stops waiting.
-    auto side = [&](SampleRows* rows, int c0, int c1, bool front) {
+    auto side = [&](SampleRows* rows, int c0, int c1,
+                    void (SplitRows::*end)(bool)) {
       bool ok = false;
       try {
         ok = simulate(rows, c0, c1);
       } catch (...) {
-        front ? split.EndFront(false) : split.EndBack(false);
+        (split.*end)(false);
         throw;
       }
-      front ? split.EndFront(ok) : split.EndBack(ok);
+      (split.*end)(ok);
     };
-    if (RunConcurrently([&] { side(split.front(), 0, h, true); },
-                        [&] { side(split.back(), h, p, false); }))
+    if (RunConcurrently(
+            [&] { side(split.front(), 0, h, &SplitRows::EndFront); },
+            [&] { side(split.back(), h, p, &SplitRows::EndBack); }))
       return split.ok();
   }
   return simulate(sink, 0, p);
@@ -318,6 +320,28 @@ bool WithJetWidth(int unknowns, F&& f) {
   return WithJetWidthOf<4, 6, 8, 10, 12, 16, 24, 32>(unknowns,
                                                      std::forward<F>(f));
 }
+
+// The point a compressed term's cached numbers were formed at: its shared
+// unknowns, then its segment's own. The terms keep their sums and their last
+// cost alone, which Ceres asks for again at the same point (a trial step
+// that is then accepted, a projected line search's full step).
+class EvaluationPoint {
+ public:
+  void Set(const double* shared, int k, const double* local, int nl) {
+    shared_.assign(shared, shared + k);
+    local_.assign(local, local + nl);
+    valid_ = true;
+  }
+  void Clear() { valid_ = false; }
+  bool Is(const double* shared, const double* local) const {
+    return valid_ && std::equal(shared_.begin(), shared_.end(), shared) &&
+           std::equal(local_.begin(), local_.end(), local);
+  }
+
+ private:
+  bool valid_ = false;
+  std::vector<double> shared_, local_;
+};
 
 // The cost alone as the first of a compressed term's residuals: |r| from the
 // m residuals that `residuals_of(double*)` fills (one run with doubles).

@@ -236,8 +236,8 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // (The output weights are applied when the residuals are formed: the sums
   // of a relaxation pass's start point serve the next pass too.)
   void Invalidate() const {
-    sums_.valid = false;
-    cost_cache_.valid = false;
+    sums_.at.Clear();
+    cost_cache_.at.Clear();
   }
 
  private:
@@ -246,8 +246,7 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // sample weight), at the unknowns (theta, local). Ceres evaluates a residual
   // block from one thread at a time, so the cache needs no lock.
   struct Sums {
-    bool valid = false;
-    std::vector<double> theta, local;
+    EvaluationPoint at;
     std::vector<Eigen::MatrixXd> A;
     std::vector<Eigen::VectorXd> b;
     std::vector<double> c;
@@ -259,8 +258,8 @@ class CompressedSegmentCost : public ceres::CostFunction {
   // |r| (the first residual of a cost-only evaluation) at (theta, local) for
   // the output weights `weights`.
   struct CostCache {
-    bool valid = false;
-    std::vector<double> theta, local, weights;
+    EvaluationPoint at;
+    std::vector<double> weights;
     bool ok = false;
     double norm = 0;
   };

@@ -412,12 +412,13 @@ int RunFilter(const FilterShared& s,
   if (!SteadyStateGain(A, C, Phi, Bn, noise, R, dt, &K, &B, diagnostics))
     return -2;
   if (!covariance(static_cast<const DynamicMatrix<T>&>(B))) return -2;
-  // The gain's nonzero entries (the states left out have none).
+  // A nonlinear model's correction by the gain's nonzero entries (the states
+  // left out have none); the affine closed loop below holds K in its products.
   struct GainTerm {
     int row, col;
   };
   std::vector<GainTerm> gain_terms;
-  for (int r = 0; r < n; ++r) {
+  for (int r = 0; r < n && !affine; ++r) {
     for (int j = 0; j < ny; ++j) {
       if (ScalarValue(K(r, j)) != 0.0 || internal::HasDerivative(K(r, j)))
         gain_terms.push_back({r, j});
