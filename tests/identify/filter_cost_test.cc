@@ -169,10 +169,11 @@ TEST(FilterSegmentCost, DrydenLikelihoodIsSmoothAtTheEstimates) {
   shared.noise_inputs = {-1, -1};
   for (const char* name : {"F_ug", "F_wg1"}) {
     for (const auto& est : fit.estimates) {
-      if (est.name == name) shared.noise_values.push_back(est.value);
+      if (est.name == name)
+        shared.noise_intensities.push_back(est.value * est.value);
     }
   }
-  ASSERT_EQ(shared.noise_values.size(), 2u);
+  ASSERT_EQ(shared.noise_intensities.size(), 2u);
   shared.free_noise = {0, 1};
   shared.measurement_variance = fit.noise_variance;
   shared.concentrated = true;
@@ -180,8 +181,8 @@ TEST(FilterSegmentCost, DrydenLikelihoodIsSmoothAtTheEstimates) {
   std::vector<double> theta;
   for (int i : shared.free_parameters)
     theta.push_back(shared.parameter_values[static_cast<size_t>(i)]);
-  theta.insert(theta.end(), shared.noise_values.begin(),
-               shared.noise_values.end());
+  theta.insert(theta.end(), shared.noise_intensities.begin(),
+               shared.noise_intensities.end());
   std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
   auto c = [&](const std::vector<double>& t) {
     EXPECT_TRUE(cost.WhitenedResiduals(t.data(), local.data(), r.data()));
@@ -288,7 +289,7 @@ struct FilterFixture {
     }
     shared.noise_states = noise_states;
     shared.noise_inputs = noise_inputs;
-    shared.noise_values = noise;
+    for (double f : noise) shared.noise_intensities.push_back(f * f);
     for (size_t t = 0; t < noise.size(); ++t)
       shared.free_noise.push_back(static_cast<int>(t));
     shared.measurement_variance = Eigen::VectorXd(noise_sigma.size());
@@ -296,12 +297,20 @@ struct FilterFixture {
       shared.measurement_variance[static_cast<Eigen::Index>(j)] =
           std::pow(2 * noise_sigma[j], 2);
   }
-  // The shared unknowns: the free model parameters, then the F.
+  // The shared unknowns: the free model parameters, then the q = F^2.
   std::vector<double> Shared() const {
     std::vector<double> v;
     for (int i : shared.free_parameters)
       v.push_back(shared.parameter_values[static_cast<size_t>(i)]);
-    for (double f : shared.noise_values) v.push_back(f);
+    for (double q : shared.noise_intensities) v.push_back(q);
+    return v;
+  }
+  // The same with F = sqrt(q) in place of the q (InNoiseDeviations).
+  std::vector<double> SharedWithDeviations() const {
+    std::vector<double> v = Shared();
+    const size_t k = shared.free_parameters.size();
+    for (size_t t = 0; t < shared.noise_intensities.size(); ++t)
+      v[k + t] = std::sqrt(v[k + t]);
     return v;
   }
   testing::SyntheticOptions options;
@@ -310,15 +319,55 @@ struct FilterFixture {
 };
 
 // The NT-33A linear longitudinal model (4 states, 5 outputs), 10 free
-// derivatives, process noise on w and q.
-FilterFixture Linear() {
+// derivatives, process noise F on w and q.
+FilterFixture Linear(std::vector<double> noise = {0.3, 0.02}) {
   return FilterFixture(
       "datasets/models/nt33a_longitudinal_body.yaml",
       {-0.0391, 0.0815, -0.248, -0.936, 0.00104331, -0.0271325, -0.694,
        0.157277, -4.08432, -4.19, -0.00498688, 0.0, 0.0},
-      {0.1, 0.001, 0.001, 0.001, 0.05}, {1, 2}, {-1, -1}, {0.3, 0.02}, 0.04,
-      10.0);
+      {0.1, 0.001, 0.001, 0.001, 0.05}, {1, 2}, {-1, -1}, std::move(noise),
+      0.04, 10.0);
 }
+
+// The cost with its process noise as F instead of q = F^2 (the unknowns
+// noise_first.. of the shared block): dr/dF = 2 F dr/dq. GradientChecker's
+// Ridders extrapolation steps by at least 1e-3 (its relative initial step
+// size is also the floor of its step) times 2^5 at the start, which takes an
+// intensity q = 0.02^2 below 0, where the Riccati equation has no solution;
+// in F the same probe stays where the filter is defined (F and -F give the
+// same filter).
+class InNoiseDeviations : public ceres::CostFunction {
+ public:
+  InNoiseDeviations(const ceres::CostFunction* cost,
+                    int noise_first,
+                    int noise_count)
+      : cost_(cost), first_(noise_first), count_(noise_count) {
+    set_num_residuals(cost->num_residuals());
+    *mutable_parameter_block_sizes() = cost->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* parameters,
+                double* residuals,
+                double** jacobians) const override {
+    const int k = parameter_block_sizes()[0];
+    std::vector<double> q(parameters[0], parameters[0] + k);
+    for (int t = first_; t < first_ + count_; ++t) q[t] *= q[t];
+    std::vector<const double*> blocks(
+        parameters, parameters + parameter_block_sizes().size());
+    blocks[0] = q.data();
+    if (!cost_->Evaluate(blocks.data(), residuals, jacobians)) return false;
+    if (jacobians && jacobians[0]) {
+      for (int i = 0; i < num_residuals(); ++i) {
+        for (int t = first_; t < first_ + count_; ++t)
+          jacobians[0][i * k + t] *= 2 * parameters[0][t];
+      }
+    }
+    return true;
+  }
+
+ private:
+  const ceres::CostFunction* cost_;
+  int first_, count_;
+};
 
 // A lower-triangular whitening with cross terms.
 Eigen::MatrixXd Whitening(int ny) {
@@ -348,7 +397,8 @@ ceres::NumericDiffOptions CheckerOptions() {
 // 1e-5 of an entry of 1e-8), and where its Ridders extrapolation returned a
 // column (F of the elevator noise, 0.002) wrong by a factor 10 that central
 // differences from 1e-1 |x| down to 1e-4 |x| converge away from as h^2: each
-// column against the central difference at h = 1e-3 max(|x|, 1e-3). Its
+// column against the central difference at h = 1e-3 |x| (1e-6 at x = 0; an
+// intensity q = F^2 of 4e-6 varies on its own scale, not on 1e-3). Its
 // truncation error, h^2/6 |f^(3)|, is ~1e-6 of the column's largest entry for
 // a function that varies on the scale of |x|, its rounding eps |r| / h below
 // 1e-9; the check asks 1e-5 of the column's largest entry (10 x the
@@ -368,7 +418,7 @@ void ExpectColumnsMatchCentralDifferences(const ceres::CostFunction& cost,
   for (size_t b = 0; b < sizes.size(); ++b) {
     for (int c = 0; c < sizes[b]; ++c) {
       double& x = blocks[b][c];
-      const double x0 = x, h = 1e-3 * std::max(std::abs(x0), 1e-3);
+      const double x0 = x, h = x0 != 0 ? 1e-3 * std::abs(x0) : 1e-6;
       x = x0 + h;
       ASSERT_TRUE(cost.Evaluate(blocks.data(), rp.data(), nullptr));
       x = x0 - h;
@@ -391,8 +441,8 @@ void ExpectColumnsMatchCentralDifferences(const ceres::CostFunction& cost,
 
 // ceres::GradientChecker: the Jet Jacobian of the whitened innovations, gain
 // and Riccati solution included, against central differences, on the shared
-// block (derivatives and F) and the segment's block (initial states and a
-// bias). Its default relative precision 1e-6 is that of Ceres' own checks;
+// block (derivatives and q = F^2) and the segment's block (initial states and
+// a bias). Its default relative precision 1e-6 is that of Ceres' own checks;
 // the filter is smooth in every unknown (the Riccati solution is analytic
 // where it is stabilizing).
 TEST(FilterSegmentCost, LinearJacobianAgreesWithFiniteDifferences) {
@@ -402,11 +452,13 @@ TEST(FilterSegmentCost, LinearJacobianAgreesWithFiniteDifferences) {
   layout.bias_outputs = {1};
   FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
   cost.SetWhitening(Whitening(5));
-  std::vector<double> shared = f.Shared(), local = {0.1, 0.001, 0.0005};
+  const InNoiseDeviations in_f(&cost, 10, 2);
+  std::vector<double> shared = f.SharedWithDeviations(),
+                      local = {0.1, 0.001, 0.0005};
   std::vector<double*> blocks = {shared.data(), local.data()};
   ceres::GradientChecker::ProbeResults results;
   const ceres::GradientChecker checker(
-      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      &in_f, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
       CheckerOptions());
   EXPECT_TRUE(checker.Probe(blocks.data(), 1e-6, &results))
       << results.error_log;
@@ -462,14 +514,15 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
   layout.free_states = {0, 2};
   layout.bias_outputs = {1};
   FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
-  std::vector<double> shared = f.Shared();
+  const InNoiseDeviations in_f(&cost, 10, 2);
+  std::vector<double> shared = f.SharedWithDeviations();
   for (int j : f.shared.free_measurement_noise)
     shared.push_back(std::log(f.shared.measurement_variance[j]));
   std::vector<double> local = {0.1, 0.001, 0.0005};
   std::vector<double*> blocks = {shared.data(), local.data()};
   ceres::GradientChecker::ProbeResults results;
   const ceres::GradientChecker checker(
-      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+      &in_f, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
       CheckerOptions());
   checker.Probe(blocks.data(), 1e-6, &results);
   // Every entry within 1e-6 of itself, as GradientChecker asks, or within
@@ -491,7 +544,9 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
     }
   }
   // The weighting is that of the filter: sum |r|^2 = (det B)^(1/ny)
-  // sum nu^T B^-1 nu with B from the filter's diagnostics (to rounding).
+  // sum nu^T B^-1 nu with B from the filter's diagnostics (to rounding), at
+  // the same point in the cost's own unknowns (q = F^2).
+  for (size_t t = 10; t < 12; ++t) shared[t] *= shared[t];
   std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
   ASSERT_TRUE(cost.WhitenedResiduals(shared.data(), local.data(), r.data()));
   Eigen::MatrixXd nu;
@@ -511,7 +566,7 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
 // scale), for the affine and the nonlinear model.
 TEST(FilterSegmentCost, NoProcessNoiseIsOutputError) {
   FilterFixture f = Linear();
-  f.shared.noise_values = {0.0, 0.0};
+  f.shared.noise_intensities = {0.0, 0.0};
   const FilterSegmentCost cost(&f.shared, &f.experiment.segments[0],
                                SegmentLayout());
   const std::vector<double> shared = f.Shared();

@@ -142,6 +142,45 @@ TEST(FilterError, LinearFlightInTurbulence) {
   std::printf("  %s\n", fe.BriefReport().c_str());
 }
 
+// The bound of a process-noise term (FilterShared): the body model of the
+// NT-33A (no gust states) on the turbulence flight, with process noise on u
+// and w: bench/filter_error_benchmark's linear case. Its iterates reach the
+// bound F_u = 0 at the third iteration. With F as the unknown the likelihood
+// is flat in F there (it depends on F^2), and the fit stopped at the optimum
+// of the model without F_u (det B 8.50e-18, F_u "not identifiable"); with
+// q = F^2 it leaves the bound again to the maximum with F_u > 0 (det B
+// 2.74e-18). Against the fit with process noise on w alone the
+// likelihood-ratio statistic N/2 ln(det B_w / det B_uw) exceeds 5.41, half
+// the 99.9 % point of chi^2 with 1 degree of freedom (Wilks), and F_u is
+// more than 3 sigma from 0.
+TEST(FilterError, ProcessNoiseLeavesItsBound) {
+  ExperimentSpec spec = io::ReadExperimentFile(testing::SourcePath(
+      "datasets/experiments/nt33a-longitudinal-turbulence/experiment.yaml"));
+  spec.model_file =
+      testing::SourcePath("datasets/models/nt33a_longitudinal_body.yaml");
+  spec.fit.process_noise = {"u", "w"};
+  const Experiment both = LoadExperiment(spec);
+  const FitSummary uw =
+      EstimateFilterError(both, FilterErrorOptions::From(both.spec.fit, both));
+  ASSERT_TRUE(uw.converged()) << uw.FullReport();
+  spec.fit.process_noise = {"w"};
+  const Experiment w_only = LoadExperiment(spec);
+  const FitSummary w = EstimateFilterError(
+      w_only, FilterErrorOptions::From(w_only.spec.fit, w_only));
+  ASSERT_TRUE(w.converged()) << w.FullReport();
+  const double N = static_cast<double>(both.segments[0].samples());
+  const double statistic =
+      N / 2 * std::log(w.history.back().det_r / uw.history.back().det_r);
+  std::printf("  det B: noise on u, w %.6g; on w %.6g; N/2 ln ratio %.1f\n",
+              uw.history.back().det_r, w.history.back().det_r, statistic);
+  EXPECT_GT(statistic, 5.41);
+  const EstimatedParameter* f_u = Noise(uw, "F_u");
+  ASSERT_NE(f_u, nullptr);
+  EXPECT_TRUE(f_u->identifiable);
+  EXPECT_GT(f_u->value, 3 * f_u->standard_error)
+      << f_u->value << " +- " << f_u->standard_error;
+}
+
 // The real ATTAS short-period data (Jategaonkar 2015 supplement): filter
 // error with process noise on alpha and q converges, and its estimates are
 // within 3 sigma (its own) of output error's. The note of the run gives det R,

@@ -22,9 +22,10 @@ inline void ExpectSameFit(const FitSummary& a, const FitSummary& b) {
     EXPECT_EQ(x.standard_error, y.standard_error) << x.name;
     // Both NaN (not computed) counts as the same.
     if (!(std::isnan(x.corrected_standard_error) &&
-          std::isnan(y.corrected_standard_error)))
+          std::isnan(y.corrected_standard_error))) {
       EXPECT_EQ(x.corrected_standard_error, y.corrected_standard_error)
           << x.name;
+    }
   }
   ASSERT_EQ(a.history.size(), b.history.size());
   for (size_t i = 0; i < a.history.size(); ++i)

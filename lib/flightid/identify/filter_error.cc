@@ -176,13 +176,29 @@ std::vector<int> UpdateNoise(FilterErrorProblem* problem,
   return held;
 }
 
+// The warning for output j's R_j held at its floor.
+std::string HeldNoiseWarning(const FilterErrorProblem& problem,
+                             double fraction,
+                             int j) {
+  const Experiment& e = problem.experiment();
+  return "the measurement noise of " +
+         e.model->definition()
+             .outputs[static_cast<size_t>(
+                 e.fit_outputs[static_cast<size_t>(j)])]
+             .name +
+         " is held at " + FormatNumber("%.3g", fraction) +
+         " of its innovation variance: the process noise would explain "
+         "more than there is (the compatibility condition of F and R); "
+         "check the process-noise states";
+}
+
 RelaxationResult Relax(FilterErrorProblem* problem,
                        const FilterErrorOptions& options,
                        Eigen::VectorXd* R,
                        FilterPass* current) {
   RelaxationResult result;
   const ceres::Solver::Options& solver = problem->solver_options();
-  const ModelDefinition& def = problem->experiment().model->definition();
+
   double det_b = current->det_b;
   double last_change = 1.0;
   double carried_radius = std::numeric_limits<double>::infinity();
@@ -241,18 +257,9 @@ RelaxationResult Relax(FilterErrorProblem* problem,
       if (change < 1e-12) break;
     }
   }
-  for (int j : held) {
+  for (int j : held)
     result.warnings.push_back(
-        "the measurement noise of " +
-        def
-            .outputs[static_cast<size_t>(
-                problem->experiment().fit_outputs[static_cast<size_t>(j)])]
-            .name +
-        " is held at " + FormatNumber("%.3g", options.minimum_noise_fraction) +
-        " of its innovation variance: the process noise would explain "
-        "more than there is (the compatibility condition of F and R); "
-        "check the process-noise states");
-  }
+        HeldNoiseWarning(*problem, options.minimum_noise_fraction, j));
   return result;
 }
 
@@ -262,11 +269,52 @@ RelaxationResult Relax(FilterErrorProblem* problem,
 // unknowns; then the common scale c of F^2 and R at its closed-form optimum
 // c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change), and R
 // held for the uncertainty. `current` receives the filter at the solution.
+// The concentrated likelihood's floor on an estimated R_j, as a fraction of
+// its innovation variance: far below any measurement noise a filter tells
+// apart (the relaxation's minimum_noise_fraction is 0.01), far above the
+// conditioning limit of the Riccati equation's R^-1 in doubles.
+constexpr double kConcentratedNoiseFloor = 1e-6;
+
+// The common scale c of F^2 and R at its closed-form optimum for the filter
+// of `pass`: c = sum_k nu_k^T B^-1 nu_k / (N ny) (not finite: NaN).
+double InnovationScale(const FilterPass& pass, int ny) {
+  double weighted = 0, samples = 0;
+  for (size_t k = 0; k < pass.innovations.size(); ++k) {
+    const Eigen::MatrixXd& nu = pass.innovations[k];
+    const Eigen::MatrixXd& B = pass.filters[k].innovation_covariance;
+    weighted += B.ldlt().solve(nu.transpose() * nu).trace();
+    samples += static_cast<double>(nu.rows());
+  }
+  const double c = weighted / (samples * ny);
+  return c > 0 && std::isfinite(c) ? c
+                                   : std::numeric_limits<double>::quiet_NaN();
+}
+
 RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
                                  Eigen::VectorXd* R,
                                  FilterPass* current) {
   RelaxationResult result;
   problem->SetConcentrated(true);
+  // The start at its optimal common scale of F^2 and R. The cost does not
+  // change (B scales with c, the gain does not), but the unknowns q_t = F_t^2
+  // take their size from the data instead of the start's guess, which Ceres'
+  // relative parameter tolerance needs: a start q of 2e11 (F of 4e5 from the
+  // default start on an unstable aircraft) made any step in the derivatives
+  // 1e-12 of |x| and ended the solve after one iteration.
+  {
+    const FilterPass start = problem->Run();
+    const double c = start.ok ? InnovationScale(start, problem->num_outputs())
+                              : std::numeric_limits<double>::quiet_NaN();
+    if (std::isfinite(c)) problem->ScaleConcentratedNoise(c);
+    // A floor on the estimated R_j, kConcentratedNoiseFloor of the start's
+    // innovation variance: where the process noise can explain an output
+    // whole, the likelihood grows as its R_j -> 0 (the filter takes the
+    // output as exact; ln R_az ran to -35 on the Dryden flight, where the
+    // filter at the solution then had no Riccati solution in doubles).
+    if (start.ok)
+      problem->SetMeasurementNoiseFloor(kConcentratedNoiseFloor *
+                                        start.S.diagonal());
+  }
   ceres::Solver::Options solve = problem->solver_options();
   solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
   // The bounds F >= 0 make Ceres follow each trust-region step by a line
@@ -308,17 +356,9 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
     return fail("solver failed: " + s.message);
   const FilterPass solved = problem->Run();
   if (!solved.ok) return fail(solved.failure);
-  const int ny = problem->num_outputs();
-  double weighted = 0, samples = 0;
-  for (size_t k = 0; k < solved.innovations.size(); ++k) {
-    const Eigen::MatrixXd& nu = solved.innovations[k];
-    const Eigen::MatrixXd& B = solved.filters[k].innovation_covariance;
-    weighted += B.ldlt().solve(nu.transpose() * nu).trace();
-    samples += static_cast<double>(nu.rows());
-  }
-  const double c = weighted / (samples * ny);
-  if (!(c > 0) || !std::isfinite(c))
-    return fail("the innovations' scale is not finite");
+  const double c = InnovationScale(solved, problem->num_outputs());
+  if (!std::isfinite(c)) return fail("the innovations' scale is not finite");
+  const std::vector<int> held = problem->MeasurementNoiseAtFloor();
   *R = c * problem->MeasurementNoise();
   problem->HoldMeasurementNoise(*R);
   problem->ScaleFreeNoise(std::sqrt(c));
@@ -327,6 +367,9 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
   step.det_r = final_pass.det_b;
   result.history.push_back(step);
   *current = std::move(final_pass);
+  for (int j : held)
+    result.warnings.push_back(
+        HeldNoiseWarning(*problem, kConcentratedNoiseFloor, j));
   const bool converged = s.termination_type == ceres::CONVERGENCE;
   result.termination =
       converged ? FitTermination::kConverged : FitTermination::kNoConvergence;
@@ -379,9 +422,29 @@ FilterUncertainty Uncertainty(const FilterErrorProblem& problem,
         layout.parameters()[layout.shared()[static_cast<size_t>(i)]];
     if (q.prior_mean) F(i, i) += 1.0 / (*q.prior_sigma * *q.prior_sigma);
   }
-  return internal::UncertaintyOf(
+  FilterUncertainty u = internal::UncertaintyOf(
       F, &blocks, whitened, std::vector<double>(ny, 1.0),
       options.colored_residual_lags, problem.solver_options().num_threads);
+  // The unknowns q_t = F_t^2 to the F_t: dF = dq / (2 F). At F_t = 0 (its
+  // bound) the first-order map does not exist: no standard error.
+  const int km = layout.num_shared();
+  const std::vector<double> noise = problem.NoiseValues();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(u.covariance.rows());
+  const std::vector<int>& free_noise = problem.shared().free_noise;
+  for (size_t i = 0; i < free_noise.size(); ++i) {
+    const double f = noise[static_cast<size_t>(free_noise[i])];
+    const Eigen::Index a = km + static_cast<Eigen::Index>(i);
+    if (f > 0) {
+      d[a] = 1.0 / (2.0 * f);
+    } else {
+      d[a] = 0.0;
+      u.unidentifiable[static_cast<size_t>(a)] = true;
+    }
+  }
+  u.covariance = d.asDiagonal() * u.covariance * d.asDiagonal();
+  if (u.corrected.size() == u.covariance.size())
+    u.corrected = d.asDiagonal() * u.corrected * d.asDiagonal();
+  return u;
 }
 
 FitSummary Summarize(const FilterErrorProblem& problem,
@@ -406,6 +469,7 @@ FitSummary Summarize(const FilterErrorProblem& problem,
   const size_t km = static_cast<size_t>(layout.num_shared());
   summary.free_indices.assign(layout_free.begin(), layout_free.begin() + km);
   const std::vector<double> noise = problem.NoiseValues();
+  const std::vector<double> start = problem.NoiseStart();
   for (size_t t = 0; t < shared.noise_states.size(); ++t) {
     Parameter p;
     p.kind = ParameterKind::kNoise;
@@ -423,7 +487,7 @@ FitSummary Summarize(const FilterErrorProblem& problem,
                        static_cast<int>(t)) != shared.free_noise.end();
     p.lower = 0.0;
     EstimatedParameter est = EstimatedParameter::Declared(p);
-    est.start = shared.noise_values[t];
+    est.start = start[t];
     est.value = noise[t];
     if (p.free)
       summary.free_indices.push_back(

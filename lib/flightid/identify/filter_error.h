@@ -31,12 +31,16 @@
 // is a monotone function of the sum of squares
 //   sum_k |r_k|^2,   r_k = (det B)^(1/(2 ny)) chol(B)^-1 nu_k,
 // with B = C P C^T + R of each evaluation's own filter. One Gauss-Newton /
-// Levenberg-Marquardt solve (Ceres) of that sum over theta, F, ln R_j of every
-// output but the first (the common scale fixed by holding R_1) and the
-// initial states and biases, with exact Jacobians (Jets through the Riccati
-// solution, B, its Cholesky factor and determinant) and, added to the
-// Gauss-Newton normal matrix, the expected curvature of the weighting that it
-// lacks (filter_cost.h); then c scales F^2 and R.
+// Levenberg-Marquardt solve (Ceres) of that sum over theta, the intensities
+// q_i = F_i^2 >= 0 (the likelihood is flat in F at F_i = 0, so a step
+// projected onto F_i = 0 could not leave it: FilterShared), ln R_j of every
+// output but the first (the common scale fixed by holding R_1; each R_j at
+// least 1e-6 of its innovation variance, with a warning when it ends there)
+// and the initial states and biases, from the start at its optimal common
+// scale, with exact Jacobians (Jets through the Riccati solution, B, its
+// Cholesky factor and determinant) and, added to the Gauss-Newton normal
+// matrix, the expected curvature of the weighting that it lacks
+// (filter_cost.h); then c scales F^2 and R.
 // The result is the maximum-likelihood estimate of (theta, F, R) of the
 // steady-state filter itself (for several maneuvers each weighting carries its
 // own det B: exact where the maneuvers share B, as those of an affine model

@@ -22,7 +22,8 @@ using internal::MultiplyAdd;
 using internal::RunFilter;
 using internal::ScalarValue;
 
-// The unknowns as model parameters, initial state, biases and noise terms.
+// The unknowns as model parameters, initial state, biases, process-noise
+// intensities q_t = F_t^2 and measurement noise.
 template <typename T>
 struct Unknowns {
   std::vector<T> p, x0, bias, noise, R;
@@ -40,7 +41,7 @@ void FillUnknowns(const FilterShared& s,
   for (int i = 0; i < k; ++i)
     u->p[static_cast<size_t>(s.free_parameters[static_cast<size_t>(i)])] =
         shared[i];
-  u->noise = s.noise_values;
+  u->noise = s.noise_intensities;
   for (size_t i = 0; i < s.free_noise.size(); ++i)
     u->noise[static_cast<size_t>(s.free_noise[i])] =
         shared[static_cast<size_t>(k) + i];

@@ -29,7 +29,7 @@
 // Phi = the RK4 transition of x' = A x (its Taylor polynomial of order 4), the
 // one-step process-noise covariance by Simpson's rule
 //   Q = h/6 (Phi Qc Phi^T + 4 Phi_h/2 Qc Phi_h/2^T + Qc),
-//   Qc = sum_t F_t^2 b_t b_t^T,
+//   Qc = sum_t q_t b_t b_t^T, q_t = F_t^2 (FilterShared),
 // b_t the unit vector of a state with process noise or the column df/du_j
 // of an input with noise (FilterShared),
 // and P, K, B from the discrete Riccati equation
@@ -72,11 +72,16 @@ struct FilterShared : SharedModel {
   // (x_i' = f_i + F_t w_t, F_t in (state unit)/sqrt(s)), or, when that is -1,
   // the input noise_inputs[t] (u_j + F_t w_t: x' = f + (df/du_j) F_t w_t,
   // F_t in (input unit) sqrt(s); a gust input that the data hold at zero).
-  // Their values F_t (the fixed ones are used as is), and the term of each
-  // free one (those follow the free model parameters in the shared block).
+  // Their intensities q_t = F_t^2 (the fixed ones are used as is), and the
+  // term of each free one (those follow the free model parameters in the
+  // shared block, as q_t >= 0). The likelihood is smooth in q, linear in it
+  // through Qc = sum_t q_t b_t b_t^T, also at q_t = 0; in F it is flat at
+  // F_t = 0 (its gradient and its Jacobian column vanish there), so a step
+  // projected onto the bound F_t = 0 could never leave it again, even where
+  // the cost falls as F_t grows: a saddle taken for the optimum.
   std::vector<int> noise_states;
   std::vector<int> noise_inputs;
-  std::vector<double> noise_values;
+  std::vector<double> noise_intensities;
   std::vector<int> free_noise;
   // R, the measurement-noise variance per fitted output (SI^2); the outputs
   // in free_measurement_noise take theirs from the shared block instead, as

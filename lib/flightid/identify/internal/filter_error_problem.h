@@ -104,7 +104,8 @@ class FilterErrorProblem {
   }
 
   // The process-noise terms (per term a state, or -1 and an input), their
-  // start values and whether they are estimated; with `measurement_noise`
+  // start values F_t and whether they are estimated (as q_t = F_t^2 >= 0,
+  // FilterShared); with `measurement_noise`
   // also the R_j of every output but the first as unknowns ln R_j (the
   // concentrated likelihood, filter_error.h), starting there. Then the costs
   // and the Ceres problem.
@@ -115,12 +116,12 @@ class FilterErrorProblem {
              const Eigen::VectorXd* measurement_noise = nullptr) {
     shared_.noise_states = states;
     shared_.noise_inputs = inputs;
-    shared_.noise_values = start;
+    shared_.noise_intensities = Intensities(start);
     shared_.free_noise.clear();
     if (estimate) {
       for (size_t t = 0; t < states.size(); ++t) {
         shared_.free_noise.push_back(static_cast<int>(t));
-        theta_.push_back(start[t]);
+        theta_.push_back(shared_.noise_intensities[t]);
       }
     }
     shared_.free_measurement_noise.clear();
@@ -170,7 +171,7 @@ class FilterErrorProblem {
                                     theta_.data());
         }
       }
-      // F_i >= 0: its sign is not identifiable (F F^T).
+      // q_t = F_t^2 >= 0.
       const int kf = km + static_cast<int>(shared_.free_noise.size());
       for (int i = km; i < kf; ++i)
         problem_.SetParameterLowerBound(theta_.data(), i, 0.0);
@@ -193,25 +194,70 @@ class FilterErrorProblem {
   const ceres::Solver::Options& solver_options() const { return solver_; }
   int num_outputs() const { return static_cast<int>(e_.fit_outputs.size()); }
 
-  // The current F_i (free ones from theta).
+  // The current F_t = sqrt(q_t) (free ones from theta).
   std::vector<double> NoiseValues() const {
-    std::vector<double> v = shared_.noise_values;
+    std::vector<double> v = shared_.noise_intensities;
     const size_t km = shared_.free_parameters.size();
     for (size_t i = 0; i < shared_.free_noise.size(); ++i)
       v[static_cast<size_t>(shared_.free_noise[i])] = theta_[km + i];
+    for (double& f : v) f = std::sqrt(std::max(0.0, f));
+    return v;
+  }
+  // The start values F_t.
+  std::vector<double> NoiseStart() const {
+    std::vector<double> v = shared_.noise_intensities;
+    for (double& f : v) f = std::sqrt(std::max(0.0, f));
     return v;
   }
   // Sets every F (the fixed values; for a problem without free ones).
   void SetNoise(const std::vector<double>& values) {
-    shared_.noise_values = values;
+    shared_.noise_intensities = Intensities(values);
     Invalidate();
   }
-  // Multiplies every free F_i by `factor`.
+  // Multiplies every free F_t by `factor` (q_t by its square).
   void ScaleFreeNoise(double factor) {
     const size_t km = shared_.free_parameters.size();
     for (size_t i = 0; i < shared_.free_noise.size(); ++i)
-      theta_[km + i] *= factor;
+      theta_[km + i] *= factor * factor;
     Invalidate();
+  }
+  // Multiplies every free q_t and R (the fixed R_j, and the estimated ones
+  // through ln R_j) by c: the concentrated likelihood's common scale.
+  void ScaleConcentratedNoise(double c) {
+    ScaleFreeNoise(std::sqrt(c));
+    shared_.measurement_variance *= c;
+    const size_t kr =
+        shared_.free_parameters.size() + shared_.free_noise.size();
+    for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i)
+      theta_[kr + i] += std::log(c);
+  }
+  // Lower bounds R_j >= floor[j] on the estimated R_j (as ln R_j), in the
+  // problem's current scale; each estimated R_j starts at least there.
+  void SetMeasurementNoiseFloor(const Eigen::VectorXd& floor) {
+    const size_t kr =
+        shared_.free_parameters.size() + shared_.free_noise.size();
+    floor_.assign(shared_.free_measurement_noise.size(),
+                  -std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i) {
+      const double f = floor[shared_.free_measurement_noise[i]];
+      if (!(f > 0) || !std::isfinite(f)) continue;
+      floor_[i] = std::log(f);
+      theta_[kr + i] = std::max(theta_[kr + i], floor_[i]);
+      problem_.SetParameterLowerBound(theta_.data(), static_cast<int>(kr + i),
+                                      floor_[i]);
+    }
+    Invalidate();
+  }
+  // The outputs whose estimated R_j is at its floor.
+  std::vector<int> MeasurementNoiseAtFloor() const {
+    std::vector<int> at;
+    const size_t kr =
+        shared_.free_parameters.size() + shared_.free_noise.size();
+    for (size_t i = 0; i < floor_.size(); ++i) {
+      if (theta_[kr + i] <= floor_[i] + 1e-9)
+        at.push_back(shared_.free_measurement_noise[i]);
+    }
+    return at;
   }
   void SetMeasurementNoise(const Eigen::VectorXd& R) {
     shared_.measurement_variance = R;
@@ -330,12 +376,19 @@ class FilterErrorProblem {
   void Invalidate() {
     for (auto& c : compressed_) c->Invalidate();
   }
+  static std::vector<double> Intensities(const std::vector<double>& F) {
+    std::vector<double> q(F.size());
+    for (size_t t = 0; t < F.size(); ++t) q[t] = F[t] * F[t];
+    return q;
+  }
 
   const Experiment& e_;
   ParameterLayout layout_;
   FilterShared shared_;
-  std::vector<double> theta_;  // [free model parameters | free F_i]
+  // [free model parameters | free q_t = F_t^2 | free ln R_j]
+  std::vector<double> theta_;
   std::vector<std::vector<double>> local_;
+  std::vector<double> floor_;  // ln of the estimated R_j's floors
   std::vector<std::unique_ptr<FilterSegmentCost>> costs_;
   std::vector<std::unique_ptr<CompressedFilterCost>> compressed_;
   std::vector<std::unique_ptr<ceres::CostFunction>> priors_;

@@ -221,13 +221,14 @@ std::vector<int> FilteredStates(const DynamicMatrix<T>& A,
 
 // The steady-state gain K (n x ny; zero rows for the states left out) and the
 // filter's covariances, for the linearization (A, C), RK4 transition Phi,
-// process-noise intensities F_i on `noise_states` and measurement noise R.
+// process-noise intensities q_t = F_t^2 of the columns `noise_columns` and
+// measurement noise R.
 template <typename T>
 bool SteadyStateGain(const DynamicMatrix<T>& A,
                      const DynamicMatrix<T>& C,
                      const DynamicMatrix<T>& Phi,
                      const DynamicMatrix<T>& noise_columns,
-                     const std::vector<T>& noise,
+                     const std::vector<T>& intensities,
                      const std::vector<T>& R,
                      double h,
                      DynamicMatrix<T>* K,
@@ -251,21 +252,20 @@ bool SteadyStateGain(const DynamicMatrix<T>& A,
     for (Eigen::Index j = 0; j < ny; ++j)
       Cf(j, a) = C(j, states[static_cast<size_t>(a)]);
   }
-  // Qc = sum_t F_t^2 b_t b_t^T on the filtered states.
+  // Qc = sum_t q_t b_t b_t^T on the filtered states.
   DynamicMatrix<T> Qc = DynamicMatrix<T>::Zero(nf, nf);
   bool any_noise = false;
   for (Eigen::Index t = 0; t < noise_columns.cols(); ++t) {
-    const T f2 = noise[static_cast<size_t>(t)] * noise[static_cast<size_t>(t)];
+    const T& q = intensities[static_cast<size_t>(t)];
     bool enters = false;
     for (Eigen::Index a = 0; a < nf; ++a) {
       const T& ba = noise_columns(states[static_cast<size_t>(a)], t);
       if (ScalarValue(ba) == 0.0 && !internal::HasDerivative(ba)) continue;
       enters = true;
       for (Eigen::Index b = 0; b < nf; ++b)
-        Qc(a, b) += f2 * ba * noise_columns(states[static_cast<size_t>(b)], t);
+        Qc(a, b) += q * ba * noise_columns(states[static_cast<size_t>(b)], t);
     }
-    any_noise = any_noise ||
-                (enters && ScalarValue(noise[static_cast<size_t>(t)]) != 0.0);
+    any_noise = any_noise || (enters && ScalarValue(q) != 0.0);
   }
   DynamicMatrix<T> P = DynamicMatrix<T>::Zero(nf, nf);
   int iterations = 0;
@@ -373,7 +373,7 @@ int RunFilter(const FilterShared& s,
               const T* p,
               const T* x0,
               const T* bias,
-              const std::vector<T>& noise,
+              const std::vector<T>& intensities,
               const std::vector<T>& R,
               Covariance&& covariance,
               Sink&& sink,
@@ -409,7 +409,7 @@ int RunFilter(const FilterShared& s,
     if (i >= 0) Bn(i, q) = T(1.0);
   }
   DynamicMatrix<T> K, B;
-  if (!SteadyStateGain(A, C, Phi, Bn, noise, R, dt, &K, &B, diagnostics))
+  if (!SteadyStateGain(A, C, Phi, Bn, intensities, R, dt, &K, &B, diagnostics))
     return -2;
   if (!covariance(static_cast<const DynamicMatrix<T>&>(B))) return -2;
   // A nonlinear model's correction by the gain's nonzero entries (the states
