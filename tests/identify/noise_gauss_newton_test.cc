@@ -225,10 +225,10 @@ TEST(GaussNewtonWithNoise, BoundsAndPriors) {
   // And its end is an optimum of the relaxation too: restarted there, the
   // relaxation stays within 1e-3 sigma (the tolerance argument of
   // ExpectSameOptimum) and keeps det R.
-  ASSERT_EQ(gn.estimates.size(), e.parameters.size());
+  ASSERT_EQ(gn.estimates.size(), static_cast<size_t>(e.parameters.size()));
   Experiment again = e;
-  for (size_t i = 0; i < e.parameters.size(); ++i)
-    again.parameters[i].value = gn.estimates[i].value;
+  for (int i = 0; i < e.parameters.size(); ++i)
+    again.parameters[i].value = gn.estimates[static_cast<size_t>(i)].value;
   const FitSummary from_gn =
       EstimateOutputError(again, Schedule(NoiseSchedule::kRelaxation, 1e-10));
   ASSERT_TRUE(from_gn.converged()) << from_gn.FullReport();

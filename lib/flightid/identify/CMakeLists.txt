@@ -5,7 +5,7 @@ flightid_add_library(identify
   recursive_frequency_estimator.cc internal/frequency_core.cc internal/frequency_fit_common.cc
   internal/state_regressors.cc
   # the filter-error method
-  filter_error.cc cost_functions/filter_cost.cc
+  filter_error.cc filter_error_summary.cc cost_functions/filter_cost.cc
   DEPS flightid::core flightid::io flightid::models flightid::simulate flightid::frequency
        Eigen3::Eigen Ceres::ceres
   PRIVATE_DEPS flightid::inputs flightid::trim)
