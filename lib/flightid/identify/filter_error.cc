@@ -319,7 +319,21 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
   }
   ceres::Solver::Options solve = problem->solver_options();
   solve.max_num_iterations = std::max(solve.max_num_iterations, 100);
-  // The bounds F >= 0 make Ceres follow each trust-region step by a line
+  // Converged when a step changes the likelihood by less than a change of
+  // 1e-3 sigma in the estimates does: the negative log-likelihood is
+  // N ny/2 ln(2 J) + const for Ceres' cost J = 1/2 sum |r_k|^2
+  // (filter_error.h), so a relative change dJ/J moves it by N ny/2 dJ/J, and a
+  // distance of d sigma from its minimum is worth d^2/2: dJ/J < 1e-6 / (N ny).
+  // The iterates near the optimum converge linearly here (the Gauss-Newton
+  // matrix is not the Hessian in the noise directions): on the benchmark's
+  // linear case the last iterations under 1e-12 moved the estimates by
+  // 1e-4 sigma each.
+  double values = 0;
+  for (const Segment& seg : problem->experiment().segments)
+    values += static_cast<double>(seg.samples()) * problem->num_outputs();
+  solve.function_tolerance =
+      std::max(solve.function_tolerance, 1e-6 / std::max(values, 1.0));
+  // The bounds q >= 0 make Ceres follow each trust-region step by a line
   // search along its projection on the box (Coleman & Li 1996). Its default
   // cubic interpolation evaluates the gradient, a whole Jacobian of the
   // filter, at every trial point; the quadratic one needs the gradient at the
