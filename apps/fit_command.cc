@@ -141,7 +141,7 @@ FLIGHTID_REGISTER_COMMAND(
     "fit",
     "estimate the free parameters of a model from flight data (output error, "
     "equation error, stepwise regression, frequency-domain equation and output "
-    "error)",
+    "error, filter error, flight-path reconstruction)",
     "flightid fit <experiment.yaml> [--out=DIR] [--report] [--quiet] | "
     "--recursive [--interval=1]",
     __FILE__,

@@ -18,7 +18,14 @@
 // algebraic Riccati equation of the model linearized at each maneuver's
 // initial state and mean input (exact for an affine model; for a nonlinear
 // one the steady-state gain at the trim, Jategaonkar sec. 5.7, with the
-// prediction and the outputs still the nonlinear ones). The negative
+// prediction and the outputs still the nonlinear ones). The time-varying
+// gain of an extended Kalman filter (the covariance propagated and the model
+// relinearized at every sample) is not offered: its innovation covariance
+// B_k changes from sample to sample, so the likelihood
+// sum_k [ln det B_k + nu_k^T B_k^-1 nu_k] has no common weighting to
+// concentrate and is no longer a sum of squares for Ceres (below), and its
+// Jacobian would carry the n x n covariance recursion and a nested-Jet
+// linearization per sample instead of one per maneuver. The negative
 // log-likelihood of the innovations is
 //   J = 1/2 sum_k nu_k^T B^-1 nu_k + N/2 ln det B,   B = C P C^T + R.
 //
