@@ -88,6 +88,9 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
     WriteFitFolder(fitted, false, folder.get());
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;
+    result.fitted = true;
+    result.converged = fitted.fit.converged();
+    result.estimates = fitted.fit.estimates;
   } catch (const InputError& e) {
     result.text = std::string("flightid fit: ") + e.what();
     result.exit_code = 2;
@@ -104,7 +107,11 @@ namespace {
 void Summarize(BatchSummary* summary) {
   // The free model parameters and estimated time shifts, in order.
   std::vector<std::string> names, units;
-  std::vector<FitSummary> fits(summary->rows.size());
+  struct Fit {
+    bool converged = false;
+    std::vector<EstimatedParameter> estimates;
+  };
+  std::vector<Fit> fits(summary->rows.size());
   std::vector<bool> read(summary->rows.size(), false);
   CsvWriter csv;
   for (const char* h :
@@ -113,18 +120,26 @@ void Summarize(BatchSummary* summary) {
     csv.Text(h);
   csv.EndRow();
   for (size_t i = 0; i < summary->rows.size(); ++i) {
-    const BatchRow& row = summary->rows[i].row;
-    if (!std::filesystem::exists(row.out + "/fit.json")) continue;
-    try {
-      fits[i] = io::ReadFitJson(row.out);
+    BatchRowResult& result = summary->rows[i];
+    const BatchRow& row = result.row;
+    if (result.fitted) {
+      fits[i] = {result.converged, std::move(result.estimates)};
+      result.estimates.clear();
       read[i] = true;
-    } catch (const InputError&) {
-      continue;  // reported with the row; the table has no line for it
+    } else {
+      if (!std::filesystem::exists(row.out + "/fit.json")) continue;
+      try {
+        FitSummary written = io::ReadFitJson(row.out);
+        fits[i] = {written.converged(), std::move(written.estimates)};
+        read[i] = true;
+      } catch (const InputError&) {
+        continue;  // reported with the row; the table has no line for it
+      }
     }
     for (const auto& e : fits[i].estimates) {
       csv.Text(row.experiment)
           .Text(row.out)
-          .Text(fits[i].converged() ? "yes" : "no")
+          .Text(fits[i].converged ? "yes" : "no")
           .Text(e.name)
           .Text(ToString(e.kind))
           .Text(e.segment)
@@ -152,7 +167,7 @@ void Summarize(BatchSummary* summary) {
     if (!read[i]) continue;
     std::vector<std::string> line = {
         std::filesystem::path(summary->rows[i].row.out).filename().string(),
-        fits[i].converged() ? "yes" : "NO"};
+        fits[i].converged ? "yes" : "NO"};
     for (const auto& name : names) {
       std::string cell = "-";
       const EstimatedParameter* e = nullptr;

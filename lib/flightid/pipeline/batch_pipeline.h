@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "flightid/core/fit_summary.h"
+
 namespace flightid {
 
 struct BatchRow {
@@ -39,6 +41,13 @@ struct BatchRowResult {
   bool skipped = false;
   int exit_code = 0;  // 0 converged, 1 not converged or failed, 2 bad input
   std::string text;   // the fit's one-line summary, or its error
+  // The estimates of the fit this run made and wrote, and whether it
+  // converged, for the table (fit.json is read back only for the rows
+  // skipped; reading the eight fit.json files of a batch back was 17 ms of a
+  // 77 ms batch on two cores, all of it after the fits).
+  bool fitted = false;
+  bool converged = false;
+  std::vector<EstimatedParameter> estimates;
 };
 
 struct BatchSummary {
