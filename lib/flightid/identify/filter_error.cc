@@ -200,7 +200,6 @@ RelaxationResult Relax(FilterErrorProblem* problem,
                        FilterPass* current) {
   RelaxationResult result;
   const ceres::Solver::Options& solver = problem->solver_options();
-
   double det_b = current->det_b;
   double last_change = 1.0;
   double carried_radius = std::numeric_limits<double>::infinity();
@@ -265,12 +264,6 @@ RelaxationResult Relax(FilterErrorProblem* problem,
   return result;
 }
 
-// The concentrated maximum likelihood (filter_error.h): one Gauss-Newton /
-// Levenberg-Marquardt solve of sum_k |r_k|^2 with the weighting of each
-// evaluation's own filter over theta, F, ln R_j (j > 0) and the per-segment
-// unknowns; then the common scale c of F^2 and R at its closed-form optimum
-// c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change), and R
-// held for the uncertainty. `current` receives the filter at the solution.
 // The concentrated likelihood's floor on an estimated R_j, as a fraction of
 // its innovation variance: far below any measurement noise a filter tells
 // apart (the relaxation's minimum_noise_fraction is 0.01), far above the
@@ -292,6 +285,13 @@ double InnovationScale(const FilterPass& pass, int ny) {
                                    : std::numeric_limits<double>::quiet_NaN();
 }
 
+// The concentrated maximum likelihood (filter_error.h): one Gauss-Newton /
+// Levenberg-Marquardt solve of sum_k |r_k|^2 with the weighting of each
+// evaluation's own filter over theta, q = F^2, ln R_j (j > 0) and the
+// per-segment unknowns; then the common scale c of F^2 and R at its closed-form
+// optimum c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change),
+// and R held for the uncertainty. `current` receives the filter at the
+// solution.
 RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
                                  Eigen::VectorXd* R,
                                  FilterPass* current) {
