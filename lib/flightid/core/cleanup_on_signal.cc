@@ -47,13 +47,16 @@ void RemoveRegistered() {
   }
 }
 
-// Async-signal-safe: unlink, rmdir, sigaction and raise only.
+// Async-signal-safe: unlink, rmdir, sigaction, signal and raise only.
 void CleanUpAndRaise(int signal_number) {
   const int saved_errno = errno;
   RemoveRegistered();
   if (signal_number > 0 && signal_number < 65 &&
       g_installed[signal_number].load()) {
     ::sigaction(signal_number, &g_previous[signal_number], nullptr);
+  } else {
+    // Never this handler again: the default action ends the process.
+    ::signal(signal_number, SIG_DFL);
   }
   g_pending_signal.store(0);
   ::raise(signal_number);
@@ -89,7 +92,15 @@ void Install() {
     sigemptyset(&action.sa_mask);
     for (int other : kSignals) sigaddset(&action.sa_mask, other);
     action.sa_flags = SA_RESTART;
-    if (::sigaction(s, &action, &g_previous[s]) == 0) g_installed[s] = true;
+    // The disposition to restore is known before the handler can run: a
+    // signal that arrived between the handler's installation and a later
+    // g_installed = true found nothing to restore, raised itself into its own
+    // handler again, and the process spun in that handler instead of ending
+    // (tests/core/output_set_kill_test: a writer killed with SIGINT just as it
+    // installed its handler ran on at full CPU until the test's timeout).
+    g_previous[s] = current;
+    g_installed[s] = true;
+    if (::sigaction(s, &action, nullptr) != 0) g_installed[s] = false;
   }
   ::pthread_atfork(nullptr, nullptr, &ClearInChild);
 }
