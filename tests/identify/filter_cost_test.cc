@@ -308,9 +308,8 @@ struct FilterFixture {
   // The same with F = sqrt(q) in place of the q (InNoiseDeviations).
   std::vector<double> SharedWithDeviations() const {
     std::vector<double> v = Shared();
-    const size_t k = shared.free_parameters.size();
-    for (size_t t = 0; t < shared.noise_intensities.size(); ++t)
-      v[k + t] = std::sqrt(v[k + t]);
+    for (size_t t = shared.free_parameters.size(); t < v.size(); ++t)
+      v[t] = std::sqrt(v[t]);
     return v;
   }
   testing::SyntheticOptions options;
@@ -329,19 +328,18 @@ FilterFixture Linear(std::vector<double> noise = {0.3, 0.02}) {
       0.04, 10.0);
 }
 
-// The cost with its process noise as F instead of q = F^2 (the unknowns
-// noise_first.. of the shared block): dr/dF = 2 F dr/dq. GradientChecker's
-// Ridders extrapolation steps by at least 1e-3 (its relative initial step
-// size is also the floor of its step) times 2^5 at the start, which takes an
-// intensity q = 0.02^2 below 0, where the Riccati equation has no solution;
-// in F the same probe stays where the filter is defined (F and -F give the
-// same filter).
+// The cost with its process noise as F instead of q = F^2 (after the free
+// model parameters of `shared`): dr/dF = 2 F dr/dq. GradientChecker's Ridders
+// extrapolation steps by at least 1e-3 (its relative initial step size is
+// also the floor of its step) times 2^5 at first, which takes q = 0.02^2
+// below 0, where the Riccati equation has no solution; in F the same probe
+// stays where the filter is defined (F and -F give the same filter).
 class InNoiseDeviations : public ceres::CostFunction {
  public:
-  InNoiseDeviations(const ceres::CostFunction* cost,
-                    int noise_first,
-                    int noise_count)
-      : cost_(cost), first_(noise_first), count_(noise_count) {
+  InNoiseDeviations(const ceres::CostFunction* cost, const FilterShared& shared)
+      : cost_(cost),
+        first_(static_cast<int>(shared.free_parameters.size())),
+        count_(static_cast<int>(shared.noise_intensities.size())) {
     set_num_residuals(cost->num_residuals());
     *mutable_parameter_block_sizes() = cost->parameter_block_sizes();
   }
@@ -452,7 +450,7 @@ TEST(FilterSegmentCost, LinearJacobianAgreesWithFiniteDifferences) {
   layout.bias_outputs = {1};
   FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
   cost.SetWhitening(Whitening(5));
-  const InNoiseDeviations in_f(&cost, 10, 2);
+  const InNoiseDeviations in_f(&cost, f.shared);
   std::vector<double> shared = f.SharedWithDeviations(),
                       local = {0.1, 0.001, 0.0005};
   std::vector<double*> blocks = {shared.data(), local.data()};
@@ -514,7 +512,7 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
   layout.free_states = {0, 2};
   layout.bias_outputs = {1};
   FilterSegmentCost cost(&f.shared, &f.experiment.segments[0], layout);
-  const InNoiseDeviations in_f(&cost, 10, 2);
+  const InNoiseDeviations in_f(&cost, f.shared);
   std::vector<double> shared = f.SharedWithDeviations();
   for (int j : f.shared.free_measurement_noise)
     shared.push_back(std::log(f.shared.measurement_variance[j]));
@@ -546,7 +544,9 @@ TEST(FilterSegmentCost, ConcentratedJacobianAgreesWithFiniteDifferences) {
   // The weighting is that of the filter: sum |r|^2 = (det B)^(1/ny)
   // sum nu^T B^-1 nu with B from the filter's diagnostics (to rounding), at
   // the same point in the cost's own unknowns (q = F^2).
-  for (size_t t = 10; t < 12; ++t) shared[t] *= shared[t];
+  const size_t k = f.shared.free_parameters.size();
+  for (size_t t = 0; t < f.shared.noise_intensities.size(); ++t)
+    shared[k + t] = f.shared.noise_intensities[t];
   std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
   ASSERT_TRUE(cost.WhitenedResiduals(shared.data(), local.data(), r.data()));
   Eigen::MatrixXd nu;

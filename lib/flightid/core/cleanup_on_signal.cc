@@ -47,16 +47,13 @@ void RemoveRegistered() {
   }
 }
 
-// Async-signal-safe: unlink, rmdir, sigaction, signal and raise only.
+// Async-signal-safe: unlink, rmdir, sigaction and raise only.
 void CleanUpAndRaise(int signal_number) {
   const int saved_errno = errno;
   RemoveRegistered();
   if (signal_number > 0 && signal_number < 65 &&
       g_installed[signal_number].load()) {
     ::sigaction(signal_number, &g_previous[signal_number], nullptr);
-  } else {
-    // Never this handler again: the default action ends the process.
-    ::signal(signal_number, SIG_DFL);
   }
   g_pending_signal.store(0);
   ::raise(signal_number);

@@ -290,8 +290,9 @@ double InnovationScale(const FilterPass& pass, int ny) {
 // evaluation's own filter over theta, q = F^2, ln R_j (j > 0) and the
 // per-segment unknowns; then the common scale c of F^2 and R at its closed-form
 // optimum c = sum_k nu_k^T B^-1 nu_k / (N ny) (the innovations do not change),
-// and R held for the uncertainty. `current` receives the filter at the
-// solution.
+// and R held for the uncertainty. `current` holds the filter at the start
+// values (its innovations do not depend on the weighting) and receives the
+// filter at the solution.
 RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
                                  Eigen::VectorXd* R,
                                  FilterPass* current) {
@@ -304,7 +305,7 @@ RelaxationResult ConcentratedFit(FilterErrorProblem* problem,
   // default start on an unstable aircraft) made any step in the derivatives
   // 1e-12 of |x| and ended the solve after one iteration.
   {
-    const FilterPass start = problem->Run();
+    const FilterPass& start = *current;  // the caller's filter at the start
     const double c = start.ok ? InnovationScale(start, problem->num_outputs())
                               : std::numeric_limits<double>::quiet_NaN();
     if (std::isfinite(c)) problem->ScaleConcentratedNoise(c);

@@ -196,18 +196,15 @@ class FilterErrorProblem {
 
   // The current F_t = sqrt(q_t) (free ones from theta).
   std::vector<double> NoiseValues() const {
-    std::vector<double> v = shared_.noise_intensities;
+    std::vector<double> q = shared_.noise_intensities;
     const size_t km = shared_.free_parameters.size();
     for (size_t i = 0; i < shared_.free_noise.size(); ++i)
-      v[static_cast<size_t>(shared_.free_noise[i])] = theta_[km + i];
-    for (double& f : v) f = std::sqrt(std::max(0.0, f));
-    return v;
+      q[static_cast<size_t>(shared_.free_noise[i])] = theta_[km + i];
+    return Deviations(q);
   }
   // The start values F_t.
   std::vector<double> NoiseStart() const {
-    std::vector<double> v = shared_.noise_intensities;
-    for (double& f : v) f = std::sqrt(std::max(0.0, f));
-    return v;
+    return Deviations(shared_.noise_intensities);
   }
   // Sets every F (the fixed values; for a problem without free ones).
   void SetNoise(const std::vector<double>& values) {
@@ -226,16 +223,15 @@ class FilterErrorProblem {
   void ScaleConcentratedNoise(double c) {
     ScaleFreeNoise(std::sqrt(c));
     shared_.measurement_variance *= c;
-    const size_t kr =
-        shared_.free_parameters.size() + shared_.free_noise.size();
+    const size_t kr = MeasurementNoiseOffset();
     for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i)
       theta_[kr + i] += std::log(c);
+    Invalidate();
   }
   // Lower bounds R_j >= floor[j] on the estimated R_j (as ln R_j), in the
   // problem's current scale; each estimated R_j starts at least there.
   void SetMeasurementNoiseFloor(const Eigen::VectorXd& floor) {
-    const size_t kr =
-        shared_.free_parameters.size() + shared_.free_noise.size();
+    const size_t kr = MeasurementNoiseOffset();
     floor_.assign(shared_.free_measurement_noise.size(),
                   -std::numeric_limits<double>::infinity());
     for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i) {
@@ -251,8 +247,7 @@ class FilterErrorProblem {
   // The outputs whose estimated R_j is at its floor.
   std::vector<int> MeasurementNoiseAtFloor() const {
     std::vector<int> at;
-    const size_t kr =
-        shared_.free_parameters.size() + shared_.free_noise.size();
+    const size_t kr = MeasurementNoiseOffset();
     for (size_t i = 0; i < floor_.size(); ++i) {
       if (theta_[kr + i] <= floor_[i] + 1e-9)
         at.push_back(shared_.free_measurement_noise[i]);
@@ -266,8 +261,7 @@ class FilterErrorProblem {
   // The current R (estimated ones from theta).
   Eigen::VectorXd MeasurementNoise() const {
     Eigen::VectorXd R = shared_.measurement_variance;
-    const size_t kr =
-        shared_.free_parameters.size() + shared_.free_noise.size();
+    const size_t kr = MeasurementNoiseOffset();
     for (size_t i = 0; i < shared_.free_measurement_noise.size(); ++i)
       R[shared_.free_measurement_noise[i]] = std::exp(theta_[kr + i]);
     return R;
@@ -380,6 +374,15 @@ class FilterErrorProblem {
     std::vector<double> q(F.size());
     for (size_t t = 0; t < F.size(); ++t) q[t] = F[t] * F[t];
     return q;
+  }
+  static std::vector<double> Deviations(const std::vector<double>& q) {
+    std::vector<double> F(q.size());
+    for (size_t t = 0; t < q.size(); ++t) F[t] = std::sqrt(std::max(0.0, q[t]));
+    return F;
+  }
+  // Where the estimated ln R_j begin in theta.
+  size_t MeasurementNoiseOffset() const {
+    return shared_.free_parameters.size() + shared_.free_noise.size();
   }
 
   const Experiment& e_;
