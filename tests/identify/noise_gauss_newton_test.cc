@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "flightid/identify/internal/output_error_core.h"
 #include "flightid/identify/output_error.h"
 #include "flightid/io/model_file.h"
 #include "same_fit.h"
@@ -239,6 +240,46 @@ TEST(GaussNewtonWithNoise, BoundsAndPriors) {
               1e-3 * from_gn.estimates[i].standard_error)
         << gn.estimates[i].name;
   }
+}
+
+// The fit's residuals are the last trial step's (OutputErrorProblem::
+// AdoptResiduals), not a simulation after the iteration: they must be those
+// of the solution to the bit, and a move of the values must drop them. From
+// the hard start, whose last steps are tried with Jets after full steps
+// (speculation) and the last one with doubles.
+TEST(GaussNewtonWithNoise, ResidualsAreThoseOfTheSolution) {
+  const Experiment e = PointMass(kHardFactors, 0.0);
+  const OutputErrorOptions options;
+  internal::OutputErrorProblem problem(e, e.parameters, options, {});
+  const internal::RelaxationResult r =
+      internal::GaussNewtonWithNoise(&problem, options);
+  ASSERT_EQ(r.termination, FitTermination::kConverged) << r.message;
+  auto fresh = [&problem]() {
+    std::vector<Eigen::MatrixXd> out;
+    for (size_t s = 0; s < problem.costs().size(); ++s) {
+      out.push_back(problem.costs()[s]->Residuals(problem.shared().data(),
+                                                  problem.local()[s].data()));
+    }
+    return out;
+  };
+  const std::vector<Eigen::MatrixXd> adopted = problem.Residuals();
+  const std::vector<Eigen::MatrixXd> simulated = fresh();
+  ASSERT_EQ(adopted.size(), simulated.size());
+  for (size_t s = 0; s < adopted.size(); ++s) {
+    ASSERT_EQ(adopted[s].rows(), simulated[s].rows());
+    ASSERT_EQ(adopted[s].cols(), simulated[s].cols());
+    EXPECT_TRUE((adopted[s].array() == simulated[s].array()).all())
+        << "segment " << s << ": largest difference "
+        << (adopted[s] - simulated[s]).cwiseAbs().maxCoeff();
+  }
+  // Moved: the residuals of the new values.
+  std::vector<double> moved = problem.shared();
+  moved[0] *= 1.5;
+  problem.SetValues(moved, problem.local());
+  const std::vector<Eigen::MatrixXd> after = problem.Residuals();
+  const std::vector<Eigen::MatrixXd> expected = fresh();
+  EXPECT_TRUE((after[0].array() == expected[0].array()).all());
+  EXPECT_GT((after[0] - adopted[0]).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // Stopped by its iteration limit (max_relaxations), the schedule hands over

@@ -18,10 +18,16 @@
 // after it,
 //   L_model(d) = (N/2) sum_j ln((c_j + 2 b_j^T d + d^T A_j d) / N) + priors,
 // cost p x p operations per output: one simulation with Jets per iteration,
-// one with doubles per trial step. The per-segment unknowns (initial states,
-// biases) are eliminated by their Schur complement; a bound on a parameter
-// that the step pushes against holds that parameter (active set), and steps
-// are projected onto the bounds.
+// one with doubles per trial step. Where a point is nearly always kept (the
+// start; the full step after a full step on the plain likelihood; the
+// iterate where the restarted phase begins) it is simulated with Jets only:
+// L there, and the sums of the next step if it is kept, from one
+// simulation. The last trial's residuals are the fit's
+// (OutputErrorProblem::AdoptResiduals): no simulation after the iteration
+// ends. The per-segment unknowns (initial states, biases) are eliminated by
+// their Schur complement; a bound on a parameter that the step pushes
+// against holds that parameter (active set), and steps are projected onto
+// the bounds.
 //
 // Converged when the step at an iterate predicts a relative change of det R,
 // (2/N)(L - L_model(d)), below the convergence tolerance: the step is taken
@@ -132,8 +138,14 @@ class Iteration {
   double samples() const { return static_cast<double>(samples_); }
 
   // c_j summed over the segments; false when a simulation is not finite.
-  bool Costs(const Point& u, bool restarted, Eigen::VectorXd* c) const {
+  // With `residuals`, each segment's residuals too, samples x outputs, as
+  // OutputErrorProblem::Residuals() forms them.
+  bool Costs(const Point& u,
+             bool restarted,
+             Eigen::VectorXd* c,
+             std::vector<Eigen::MatrixXd>* residuals = nullptr) const {
     std::vector<Eigen::VectorXd> per(costs_.size());
+    if (residuals) residuals->assign(costs_.size(), Eigen::MatrixXd());
     std::atomic<bool> ok{true};
     ParallelFor(static_cast<int>(costs_.size()), threads_, [&](int s) {
       const SegmentCost& cost = *costs_[static_cast<size_t>(s)];
@@ -149,6 +161,12 @@ class Iteration {
         sum[static_cast<Eigen::Index>(q % static_cast<size_t>(ny_))] +=
             r[q] * r[q];
       per[static_cast<size_t>(s)] = sum;
+      if (residuals) {
+        (*residuals)[static_cast<size_t>(s)] =
+            Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic,
+                                           Eigen::Dynamic, Eigen::RowMajor>>(
+                r.data(), cost.segment_samples(), ny_);
+      }
     });
     if (!ok) return false;
     *c = Eigen::VectorXd::Zero(ny_);
@@ -414,22 +432,28 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
   bool may_restart = iteration.restartable() &&
                      options.multiple_shooting != MultipleShootingMode::kNever;
   Point u{problem->shared(), problem->local()};
-  // L at u from a simulation with doubles (c_merit), which decides every
-  // step; the step itself comes from the sums of the simulation with Jets
-  // (c_linear: the same up to rounding).
+  // L at u (c_merit), which decides every step, from the simulation that
+  // tried u: with doubles, or with Jets where its sums were wanted too (at
+  // the start, and where Linearize tried a point). The step comes from the
+  // sums of the simulation with Jets at u (c_linear: c_merit up to rounding).
   Eigen::VectorXd c_merit, c_linear;
-  if (!iteration.Costs(u, false, &c_merit)) {
+  // The residuals of the whole record at u from a simulation with doubles,
+  // for OutputErrorProblem::AdoptResiduals; empty when none ran at u.
+  std::vector<Eigen::MatrixXd> residuals_at_u;
+  std::vector<SegmentSums> sums;
+  if (!iteration.Linearize(u, false, &sums, &c_linear)) {
     result.termination = FitTermination::kFailure;
     result.message = "the simulation from the start values is not finite";
     return result;
   }
+  c_merit = c_linear;
   double merit = iteration.Merit(u, c_merit);
   bool restarted = false;
   int restarted_iterations = 0;
   // The plain L at the iterate where the start phase last stood.
   double plain_merit = merit;
-  std::vector<SegmentSums> sums;
-  bool linearized = iteration.Linearize(u, false, &sums, &c_linear);
+  bool linearized = true;
+  bool full_step_taken = false;  // by the iteration before
   for (int it = 0; it < options.max_relaxations && linearized; ++it) {
     double predicted = 0;
     const Point d = iteration.Step(u, sums, c_linear, &predicted);
@@ -450,10 +474,23 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
     // its restarted trial (the same numbers as after it).
     Eigen::VectorXd c_plain_ahead;
     std::optional<bool> plain_ahead;
+    // The full step tried with Jets. On the plain likelihood, after a full
+    // step was taken, the next full step is nearly always taken too: its
+    // simulation with Jets then gives L at the trial point and the sums of
+    // the next iteration at once, one simulation with doubles less. Not for
+    // the last step (no sums are needed after it), nor in the first
+    // iteration, which may open the start phase.
+    const bool speculate = full_step_taken && !restarted && !last;
+    std::vector<SegmentSums> trial_sums;
+    Eigen::VectorXd c_trial;
+    std::vector<Eigen::MatrixXd> trial_residuals;
     for (int h = 0; h <= kMaxHalvings && !accepted; ++h, alpha *= 0.5) {
       next = iteration.Advance(u, d, alpha);
       bool finite = false;
-      if (h == 0 && restarted && iteration.spare_thread()) {
+      if (h == 0 && speculate) {
+        finite = iteration.Linearize(next, false, &trial_sums, &c_new);
+        c_trial = c_new;
+      } else if (h == 0 && restarted && iteration.spare_thread()) {
         bool ahead = false;
         ParallelFor(2, 2, [&](int i) {
           if (i == 0) {
@@ -464,7 +501,8 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
         });
         plain_ahead = ahead;
       } else {
-        finite = iteration.Costs(next, restarted, &c_new);
+        finite = iteration.Costs(next, restarted, &c_new,
+                                 restarted ? nullptr : &trial_residuals);
       }
       if (finite) {
         const double m = iteration.Merit(next, c_new);
@@ -486,11 +524,16 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
       }
       return RelaxationResult();
     }
+    // Accepted at the full step tried with Jets: its sums are those at u.
+    const bool trial_linearized =
+        speculate && accepted && record.rejected_steps == 0;
     if (accepted) {
       u = std::move(next);
       c_merit = c_new;
       merit = iteration.Merit(u, c_merit);
+      residuals_at_u = std::move(trial_residuals);
     }
+    full_step_taken = accepted && record.rejected_steps == 0;
     record.cost = 0.5 * N * (c_merit.array() / c_linear.array()).sum();
     record.det_r = (c_merit / N).prod();
     result.history.push_back(record);
@@ -516,14 +559,20 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
       // full step failed, or achieved less than kNonlinear of its predicted
       // decrease): the start phase, once, where the restarted simulation
       // fits better.
+      // Tried with Jets: the phase nearly always begins, and its first sums
+      // are then at hand.
       may_restart = false;
+      std::vector<SegmentSums> restarted_sums;
       Eigen::VectorXd c_restarted;
-      if (iteration.Costs(u, true, &c_restarted) &&
+      if (iteration.Linearize(u, true, &restarted_sums, &c_restarted) &&
           iteration.Merit(u, c_restarted) < merit) {
         restarted = true;
         plain_merit = merit;
         c_merit = c_restarted;
         merit = iteration.Merit(u, c_merit);
+        sums = std::move(restarted_sums);
+        c_linear = c_restarted;
+        continue;
       }
     } else if (restarted) {
       // Leave the start phase where the whole record fits at least as well,
@@ -553,7 +602,12 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
       result.message = "no decrease of det(R) along the Gauss-Newton step";
       break;
     }
-    linearized = iteration.Linearize(u, restarted, &sums, &c_linear);
+    if (trial_linearized && !restarted) {
+      sums = std::move(trial_sums);
+      c_linear = c_trial;
+    } else {
+      linearized = iteration.Linearize(u, restarted, &sums, &c_linear);
+    }
   }
   if (result.termination != FitTermination::kConverged &&
       result.message.empty()) {
@@ -562,7 +616,12 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
                      " Gauss-Newton iterations";
   }
   problem->SetValues(u.theta, u.local);
-  if (restarted && !iteration.Costs(u, false, &c_merit)) c_merit = c_linear;
+  if (restarted && !iteration.Costs(u, false, &c_merit, &residuals_at_u)) {
+    c_merit = c_linear;
+    residuals_at_u.clear();
+  }
+  if (!residuals_at_u.empty())
+    problem->AdoptResiduals(std::move(residuals_at_u));
   result.noise_variance = c_merit / N;
   for (Eigen::Index j = 0; j < result.noise_variance.size(); ++j) {
     if (!(result.noise_variance[j] > 0)) result.noise_variance[j] = 1e-12;

@@ -198,6 +198,9 @@ OutputErrorProblem::OutputErrorProblem(const Experiment& e,
 }
 
 std::vector<Eigen::MatrixXd> OutputErrorProblem::Residuals() const {
+  if (adopted_residuals_ && adopted_residuals_->theta == theta_ &&
+      adopted_residuals_->local == local_)
+    return adopted_residuals_->residuals;
   std::vector<Eigen::MatrixXd> out(costs_.size());
   ParallelFor(static_cast<int>(costs_.size()), options_.solver.num_threads,
               [&](int s) {
@@ -205,6 +208,12 @@ std::vector<Eigen::MatrixXd> OutputErrorProblem::Residuals() const {
                 out[q] = costs_[q]->Residuals(theta_.data(), local_[q].data());
               });
   return out;
+}
+
+void OutputErrorProblem::AdoptResiduals(
+    std::vector<Eigen::MatrixXd> residuals) {
+  FLIGHTID_CHECK(residuals.size() == costs_.size());
+  adopted_residuals_ = AdoptedResiduals{theta_, local_, std::move(residuals)};
 }
 
 void OutputErrorProblem::SetValues(

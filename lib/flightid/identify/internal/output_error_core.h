@@ -68,6 +68,10 @@ class OutputErrorProblem {
   // The unweighted residuals of every segment at the current values, samples x
   // outputs each.
   std::vector<Eigen::MatrixXd> Residuals() const;
+  // The residuals at the current values, simulated outside the problem as
+  // Residuals() simulates them (GaussNewtonWithNoise's last trial step):
+  // Residuals() returns them while the values stay where they are.
+  void AdoptResiduals(std::vector<Eigen::MatrixXd> residuals);
   // w_j = 1/sqrt(R_j).
   void SetNoiseVariance(const Eigen::VectorXd& R);
   // One Ceres solve from the current values.
@@ -131,6 +135,13 @@ class OutputErrorProblem {
   std::vector<std::unique_ptr<ceres::CostFunction>> owned_;
   std::vector<std::shared_ptr<std::vector<double>>> root_weights_;
   std::vector<ceres::ResidualBlockId> other_blocks_;
+  // AdoptResiduals' residuals and the values they belong to.
+  struct AdoptedResiduals {
+    std::vector<double> theta;
+    std::vector<std::vector<double>> local;
+    std::vector<Eigen::MatrixXd> residuals;
+  };
+  std::optional<AdoptedResiduals> adopted_residuals_;
   // Evaluates the segments' sums on `threads` threads before Ceres asks for
   // the Jacobian (output_error_problem.cc), so that Ceres itself runs on one
   // thread: its parallel Schur elimination adds the blocks' contributions in
