@@ -8,6 +8,7 @@
 #include "command.h"
 #include "commands.h"
 #include "flightid/core/error.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/pipeline/check_pipeline.h"
 #include "flightid/pipeline/fit_folder.h"
 #include "flightid/pipeline/fit_pipeline.h"
@@ -40,6 +41,7 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   return Guarded("fit", err, [&]() -> int {
+    StartParallelWorkers();  // while the inputs are read
     const Experiment experiment = LoadExperiment(c.experiment);
     // Opened once the inputs are read (they are then refused as outputs) and
     // before the fit (a refusal costs nothing).

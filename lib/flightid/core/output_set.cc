@@ -316,6 +316,8 @@ void OutputFolder::RemoveStaging() noexcept {
   if (staging_.empty()) return;
   CleanupGate gate;
   for (Staged& s : staged_) {
+    if (s.fd >= 0) ::close(s.fd);
+    s.fd = -1;
     ::unlink((staging_ + "/" + s.name).c_str());
     UnregisterForCleanup(s.registration);
     s.registration = -1;
@@ -351,8 +353,13 @@ void OutputFolder::Write(const std::string& name, std::string_view contents) {
     staged_.push_back({name, 0, "", -1});
     it = staged_.end() - 1;
   }
-  const int error = WriteNewFile(staging_ + "/" + name, contents, options_.sync,
-                                 &it->registration);
+  if (it->fd >= 0) ::close(it->fd);  // written again
+  it->fd = -1;
+  const std::string path = staging_ + "/" + name;
+  const int error =
+      options_.sync
+          ? WriteNewFileStartSync(path, contents, &it->registration, &it->fd)
+          : WriteNewFile(path, contents, false, &it->registration);
   if (error != 0) {
     throw InputError(Label(), 0, 0,
                      "cannot write " + name + " (in " + staging_ +
@@ -377,6 +384,7 @@ void OutputFolder::Drop(const std::string& name) {
   auto it = std::find_if(staged_.begin(), staged_.end(),
                          [&](const Staged& s) { return s.name == name; });
   if (it != staged_.end()) {
+    if (it->fd >= 0) ::close(it->fd);
     CleanupGate gate;
     ::unlink((staging_ + "/" + name).c_str());
     UnregisterForCleanup(it->registration);
@@ -387,6 +395,16 @@ void OutputFolder::Drop(const std::string& name) {
 void OutputFolder::Commit() {
   if (committed_ || staging_.empty()) {
     throw std::logic_error("OutputFolder::Commit twice");
+  }
+  // The written files on the disk (their write-back began as each was
+  // written).
+  for (Staged& s : staged_) {
+    const int error = FinishSync(&s.fd);
+    if (error != 0) {
+      throw InputError(Label(), 0, 0,
+                       "cannot write " + s.name + " (in " + staging_ +
+                           "): " + ErrnoText(error) + "; nothing was replaced");
+    }
   }
   // Kept files of an amended set: hard links into the staging folder (a
   // copy where the file system has none).

@@ -14,7 +14,8 @@
 //      PARENT (below) and creates the private staging folder
 //      PARENT/.DIR.flightid-stage-PID-RANDOM in the same file system (with
 //      DIR's permissions when DIR exists).
-//   2. Write() puts each file in the staging folder (written, fsync'ed).
+//   2. Write() puts each file in the staging folder (written, its write-back
+//      started; Commit() fsyncs it before anything else).
 //   3. Commit() writes the set's record DIR/.flightid-set last (format
 //      below: every file with its size and SHA-256), fsyncs, and makes the set
 //      visible in one step: rename(2) when DIR does not exist, otherwise
@@ -191,6 +192,9 @@ class OutputFolder {
     std::uint64_t size = 0;
     std::string sha256;
     int registration = -1;
+    // Open while its write-back runs (WriteNewFileStartSync); Commit() waits
+    // for it.
+    int fd = -1;
   };
   std::string Label() const;
   void RemoveStaging() noexcept;

@@ -79,11 +79,17 @@ class Pool {
     return lock;
   }
 
-  // Hands `burst` to the workers (the caller holds the burst lock).
-  void Publish(const std::shared_ptr<Burst>& burst) {
+  // Starts the workers, once.
+  void Start() {
+    if (forked_) return;
     std::call_once(started_, [this] {
       for (int i = 0; i < size_; ++i) std::thread([this] { Work(); }).detach();
     });
+  }
+
+  // Hands `burst` to the workers (the caller holds the burst lock).
+  void Publish(const std::shared_ptr<Burst>& burst) {
+    Start();
     bool wake = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -161,6 +167,8 @@ void Finish(Burst* burst) {
 }  // namespace
 
 int PoolWorkers() { return Pool::Get().size(); }
+
+void StartParallelWorkers() { Pool::Get().Start(); }
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
   auto serial = [&] {

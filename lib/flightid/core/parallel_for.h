@@ -7,9 +7,10 @@
 // millisecond to a few milliseconds, tens of them per fit. Starting a thread
 // for each costs about 60 us on a virtual machine and waking a sleeping one
 // about 25 us (bench/RESULTS.md), as much as the work of a small fit's burst.
-// The pool's workers are started once, at the first parallel call, and
-// after each burst wait for the next one spinning for a while (as OpenMP
-// runtimes do, GOMP_SPINCOUNT) before they sleep.
+// The pool's workers are started once, at the first parallel call (or
+// earlier: StartParallelWorkers), and after each burst wait for the next one
+// spinning for a while (as OpenMP runtimes do, GOMP_SPINCOUNT) before they
+// sleep.
 //
 // One burst at a time: a call made while the pool is busy (from a worker, or
 // from another thread of the program) runs its work on the calling thread,
@@ -41,6 +42,15 @@ bool RunConcurrently(const std::function<void()>& here,
 
 // The workers the pool has or would start: hardware threads - 1.
 int PoolWorkers();
+
+// Starts the pool's workers now, if they are not running, without waiting
+// for them. A new thread takes about 2.5 ms to run its first instruction on
+// the 2-core virtual machine of bench/RESULTS.md: started at the first
+// parallel call, the worker missed the first 16 of the 36 bursts of a
+// command-line ATTAS fit (about 2.5 ms of its 4), which the calling thread
+// then ran alone. A command that will fit calls this before it reads its
+// inputs, so that the start overlaps the reading.
+void StartParallelWorkers();
 
 // Waits for `done()` (another thread's progress, expected within
 // microseconds): spinning, then yielding the core, in case the other thread

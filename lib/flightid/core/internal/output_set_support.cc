@@ -272,6 +272,37 @@ int WriteNewFile(const std::string& path,
   return error;
 }
 
+int WriteNewFileStartSync(const std::string& path,
+                          std::string_view contents,
+                          int* registration,
+                          int* fd) {
+  {
+    CleanupGate gate;
+    if (*registration < 0) {
+      *registration = RegisterForCleanup(path, CleanupKind::kFile);
+    }
+    *fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  }
+  if (*fd < 0) return errno;
+  if (!WriteAll(*fd, contents)) {
+    const int error = errno;
+    ::close(*fd);
+    *fd = -1;
+    return error;
+  }
+  // Only a hint: the fsync of FinishSync is what makes the file durable.
+  ::sync_file_range(*fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+  return 0;
+}
+
+int FinishSync(int* fd) {
+  if (*fd < 0) return 0;
+  int error = ::fsync(*fd) == 0 ? 0 : errno;
+  if (::close(*fd) != 0 && error == 0) error = errno;
+  *fd = -1;
+  return error;
+}
+
 void ReleaseLock(const std::string& path, int* fd, int* registration) {
   if (*fd < 0) return;
   CleanupGate gate;

@@ -55,6 +55,20 @@ int WriteNewFile(const std::string& path,
                  int* registration,
                  bool keep_mode = false,
                  unsigned mode = 0);
+// Writes `contents` to a new file at `path` as WriteNewFile does and starts
+// its write-back without waiting for it (sync_file_range(2)); the file stays
+// open in *fd for FinishSync. The next file is made and written while this
+// one goes to the disk: the three files of `flightid fit --out` on ATTAS were
+// durable in about 0.7 ms less than with an fsync after each (the median
+// write phase of 31 runs, 5.3-5.8 ms against 4.6-4.9, the 2-core VM of
+// bench/RESULTS.md). Returns 0 or the errno.
+int WriteNewFileStartSync(const std::string& path,
+                          std::string_view contents,
+                          int* registration,
+                          int* fd);
+// fsync(2), then close(2), of a file WriteNewFileStartSync wrote; *fd is -1
+// after. Returns 0 or the errno.
+int FinishSync(int* fd);
 
 // Unlinks the lock file, then lets go of it.
 void ReleaseLock(const std::string& path, int* fd, int* registration);
