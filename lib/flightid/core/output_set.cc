@@ -316,8 +316,7 @@ void OutputFolder::RemoveStaging() noexcept {
   if (staging_.empty()) return;
   CleanupGate gate;
   for (Staged& s : staged_) {
-    if (s.fd >= 0) ::close(s.fd);
-    s.fd = -1;
+    CloseUnsynced(&s.fd);
     ::unlink((staging_ + "/" + s.name).c_str());
     UnregisterForCleanup(s.registration);
     s.registration = -1;
@@ -353,8 +352,7 @@ void OutputFolder::Write(const std::string& name, std::string_view contents) {
     staged_.push_back({name, 0, "", -1});
     it = staged_.end() - 1;
   }
-  if (it->fd >= 0) ::close(it->fd);  // written again
-  it->fd = -1;
+  CloseUnsynced(&it->fd);  // written again
   const std::string path = staging_ + "/" + name;
   const int error =
       options_.sync
@@ -384,7 +382,7 @@ void OutputFolder::Drop(const std::string& name) {
   auto it = std::find_if(staged_.begin(), staged_.end(),
                          [&](const Staged& s) { return s.name == name; });
   if (it != staged_.end()) {
-    if (it->fd >= 0) ::close(it->fd);
+    CloseUnsynced(&it->fd);
     CleanupGate gate;
     ::unlink((staging_ + "/" + name).c_str());
     UnregisterForCleanup(it->registration);

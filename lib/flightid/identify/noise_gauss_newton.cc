@@ -161,12 +161,8 @@ class Iteration {
         sum[static_cast<Eigen::Index>(q % static_cast<size_t>(ny_))] +=
             r[q] * r[q];
       per[static_cast<size_t>(s)] = sum;
-      if (residuals) {
-        (*residuals)[static_cast<size_t>(s)] =
-            Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic,
-                                           Eigen::Dynamic, Eigen::RowMajor>>(
-                r.data(), cost.segment_samples(), ny_);
-      }
+      if (residuals)
+        (*residuals)[static_cast<size_t>(s)] = cost.ResidualMatrix(r.data());
     });
     if (!ok) return false;
     *c = Eigen::VectorXd::Zero(ny_);
@@ -482,14 +478,12 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
     // iteration, which may open the start phase.
     const bool speculate = full_step_taken && !restarted && !last;
     std::vector<SegmentSums> trial_sums;
-    Eigen::VectorXd c_trial;
     std::vector<Eigen::MatrixXd> trial_residuals;
     for (int h = 0; h <= kMaxHalvings && !accepted; ++h, alpha *= 0.5) {
       next = iteration.Advance(u, d, alpha);
       bool finite = false;
       if (h == 0 && speculate) {
         finite = iteration.Linearize(next, false, &trial_sums, &c_new);
-        c_trial = c_new;
       } else if (h == 0 && restarted && iteration.spare_thread()) {
         bool ahead = false;
         ParallelFor(2, 2, [&](int i) {
@@ -604,7 +598,7 @@ RelaxationResult GaussNewtonWithNoise(OutputErrorProblem* problem,
     }
     if (trial_linearized && !restarted) {
       sums = std::move(trial_sums);
-      c_linear = c_trial;
+      c_linear = c_merit;  // the trial's, kept as u's
     } else {
       linearized = iteration.Linearize(u, restarted, &sums, &c_linear);
     }

@@ -246,36 +246,17 @@ bool ReadAll(int fd, std::string* bytes) {
   }
 }
 
-int WriteNewFile(const std::string& path,
-                 std::string_view contents,
-                 bool sync,
-                 int* registration,
-                 bool keep_mode,
-                 unsigned mode) {
-  int fd;
-  {
-    CleanupGate gate;
-    if (*registration < 0) {
-      *registration = RegisterForCleanup(path, CleanupKind::kFile);
-    }
-    fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  }
-  if (fd < 0) return errno;
-  if (keep_mode) ::fchmod(fd, static_cast<mode_t>(mode));
-  bool ok = WriteAll(fd, contents);
-  int error = ok ? 0 : errno;
-  if (ok && sync && ::fsync(fd) != 0) {
-    ok = false;
-    error = errno;
-  }
-  if (::close(fd) != 0 && ok) error = errno;
-  return error;
-}
+namespace {
 
-int WriteNewFileStartSync(const std::string& path,
-                          std::string_view contents,
-                          int* registration,
-                          int* fd) {
+// Creates the file at `path` (registered for cleanup before it is created),
+// writes `contents` and leaves it open in *fd; on an error it is closed (*fd
+// -1) and the errno returned.
+int CreateAndWrite(const std::string& path,
+                   std::string_view contents,
+                   int* registration,
+                   int* fd,
+                   bool keep_mode = false,
+                   unsigned mode = 0) {
   {
     CleanupGate gate;
     if (*registration < 0) {
@@ -284,15 +265,41 @@ int WriteNewFileStartSync(const std::string& path,
     *fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   }
   if (*fd < 0) return errno;
+  if (keep_mode) ::fchmod(*fd, static_cast<mode_t>(mode));
   if (!WriteAll(*fd, contents)) {
     const int error = errno;
     ::close(*fd);
     *fd = -1;
     return error;
   }
-  // Only a hint: the fsync of FinishSync is what makes the file durable.
-  ::sync_file_range(*fd, 0, 0, SYNC_FILE_RANGE_WRITE);
   return 0;
+}
+
+}  // namespace
+
+int WriteNewFile(const std::string& path,
+                 std::string_view contents,
+                 bool sync,
+                 int* registration,
+                 bool keep_mode,
+                 unsigned mode) {
+  int fd = -1;
+  int error =
+      CreateAndWrite(path, contents, registration, &fd, keep_mode, mode);
+  if (error != 0) return error;
+  if (sync && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  return error;
+}
+
+int WriteNewFileStartSync(const std::string& path,
+                          std::string_view contents,
+                          int* registration,
+                          int* fd) {
+  const int error = CreateAndWrite(path, contents, registration, fd);
+  // Only a hint: the fsync of FinishSync is what makes the file durable.
+  if (error == 0) ::sync_file_range(*fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+  return error;
 }
 
 int FinishSync(int* fd) {
@@ -301,6 +308,11 @@ int FinishSync(int* fd) {
   if (::close(*fd) != 0 && error == 0) error = errno;
   *fd = -1;
   return error;
+}
+
+void CloseUnsynced(int* fd) {
+  if (*fd >= 0) ::close(*fd);
+  *fd = -1;
 }
 
 void ReleaseLock(const std::string& path, int* fd, int* registration) {

@@ -69,6 +69,9 @@ int WriteNewFileStartSync(const std::string& path,
 // fsync(2), then close(2), of a file WriteNewFileStartSync wrote; *fd is -1
 // after. Returns 0 or the errno.
 int FinishSync(int* fd);
+// close(2) without the fsync (the file is written again, dropped or removed);
+// *fd is -1 after.
+void CloseUnsynced(int* fd);
 
 // Unlinks the lock file, then lets go of it.
 void ReleaseLock(const std::string& path, int* fd, int* registration);

@@ -116,18 +116,18 @@ const double* SegmentCost::Local(double const* const* parameters) const {
 
 Eigen::MatrixXd SegmentCost::Residuals(const double* theta,
                                        const double* local) const {
-  const int ny = static_cast<int>(shared_->outputs.size());
-  Eigen::MatrixXd r(segment_->samples(), ny);
   std::vector<double> flat(static_cast<size_t>(num_residuals()));
   if (!WeightedResiduals(theta, local, flat.data(), false)) {
-    r.setConstant(std::numeric_limits<double>::quiet_NaN());
-    return r;
+    return Eigen::MatrixXd::Constant(segment_->samples(), num_outputs(),
+                                     std::numeric_limits<double>::quiet_NaN());
   }
-  for (int k = 0; k < segment_->samples(); ++k) {
-    for (int j = 0; j < ny; ++j)
-      r(k, j) = flat[static_cast<size_t>(k * ny + j)];
-  }
-  return r;
+  return ResidualMatrix(flat.data());
+}
+
+Eigen::MatrixXd SegmentCost::ResidualMatrix(const double* rows) const {
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                        Eigen::RowMajor>>(
+      rows, segment_->samples(), num_outputs());
 }
 
 template <typename Sink>

@@ -112,6 +112,8 @@ class SegmentCost : public ceres::CostFunction {
   }
   // Unweighted residuals, samples x outputs.
   Eigen::MatrixXd Residuals(const double* theta, const double* local) const;
+  // The same from the rows WeightedResiduals wrote (sample after sample).
+  Eigen::MatrixXd ResidualMatrix(const double* rows) const;
   // The weighted Jacobian by output and unknown, [shared | local]:
   // (*columns)[j][c][k] = w d(residual of output j at sample k)/du_c.
   using Columns = SensitivityColumns;
