@@ -8,6 +8,7 @@
 #include "command.h"
 #include "commands.h"
 #include "flightid/core/error.h"
+#include "flightid/core/memory.h"
 #include "flightid/core/parallel_for.h"
 #include "flightid/pipeline/check_pipeline.h"
 #include "flightid/pipeline/fit_folder.h"
@@ -41,7 +42,10 @@ int RunFit(const FitCommand& c, std::ostream& out, std::ostream& err) {
     return kExitBadInput;
   }
   return Guarded("fit", err, [&]() -> int {
-    StartParallelWorkers();  // while the inputs are read
+    // The heap and stack the fit will use, mapped at once (core/memory.h),
+    // and the pool's worker started while the inputs are read.
+    PrefaultMemory(size_t{1} << 20, size_t{128} << 10);
+    StartParallelWorkers();
     const Experiment experiment = LoadExperiment(c.experiment);
     // Opened once the inputs are read (they are then refused as outputs) and
     // before the fit (a refusal costs nothing).

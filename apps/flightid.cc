@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cstring>
 #include <iostream>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "command.h"
 #include "flightid/core/memory.h"
@@ -67,10 +70,18 @@ void PrintCommandHelp(const Command& command) {
 }
 
 // A flag set on the command line that belongs to another command is a usage
-// error.
-bool CheckForeignFlags(const Command& command) {
-  std::vector<gflags::CommandLineFlagInfo> flags;
-  gflags::GetAllFlags(&flags);
+// error. `flags` are the flags that were set: those the arguments name, in
+// the order of gflags::GetAllFlags (by file, then name), or all flags where
+// the arguments read others from elsewhere (--flagfile, --fromenv); the
+// first of another command's is named.
+bool CheckForeignFlags(const Command& command,
+                       std::vector<gflags::CommandLineFlagInfo> flags) {
+  std::sort(flags.begin(), flags.end(),
+            [](const gflags::CommandLineFlagInfo& a,
+               const gflags::CommandLineFlagInfo& b) {
+              return std::tie(a.filename, a.name) <
+                     std::tie(b.filename, b.name);
+            });
   for (const auto& f : flags) {
     if (f.is_default || TakesFlag(command, f)) continue;
     for (const auto& other : Commands()) {
@@ -117,15 +128,21 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
   // An unknown flag is a usage error (exit 2) with the closest flag of this
-  // command; gflags alone would exit 1.
-  std::vector<std::string> own_flags;
-  {
+  // command; gflags alone would exit 1. Every flag is listed (GetAllFlags,
+  // which formats each one's value: four fifths of the instructions from
+  // main to the command) only for such a message, or where the arguments
+  // read flags from elsewhere.
+  auto own_flags = [&] {
     std::vector<gflags::CommandLineFlagInfo> flags;
     gflags::GetAllFlags(&flags);
+    std::vector<std::string> own;
     for (const auto& f : flags) {
-      if (TakesFlag(*command, f)) own_flags.push_back(f.name);
+      if (TakesFlag(*command, f)) own.push_back(f.name);
     }
-  }
+    return own;
+  };
+  std::vector<gflags::CommandLineFlagInfo> named;  // the flags set here
+  bool elsewhere = false;  // --flagfile, --fromenv or --tryfromenv
   for (int i = 2; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--") break;
@@ -140,10 +157,14 @@ int Main(int argc, char** argv) {
          info.type == "bool");
     if (!known) {
       std::cerr << "flightid " << command->name << ": unknown flag --" << name
-                << DidYouMean(name, own_flags) << " (see 'flightid help "
+                << DidYouMean(name, own_flags()) << " (see 'flightid help "
                 << command->name << "')\n";
       return kExitBadInput;
     }
+    elsewhere = elsewhere || info.name == "flagfile" ||
+                info.name == "fromenv" || info.name == "tryfromenv";
+    info.is_default = false;
+    named.push_back(info);
     // A value the flag's type cannot hold (--runs=abc, --seed=-1) is a usage
     // error too; gflags alone would exit 1. SetCommandLineOption parses it as
     // ParseCommandLineFlags will, without exiting.
@@ -168,7 +189,11 @@ int Main(int argc, char** argv) {
   int count = static_cast<int>(args.size());
   char** data = args.data();
   gflags::ParseCommandLineFlags(&count, &data, /*remove_flags=*/true);
-  if (!CheckForeignFlags(*command)) return kExitBadInput;
+  if (elsewhere) {
+    named.clear();
+    gflags::GetAllFlags(&named);
+  }
+  if (!CheckForeignFlags(*command, std::move(named))) return kExitBadInput;
   std::vector<std::string> positional(data + 1, data + count);
   return command->run(positional);
 }

@@ -7,7 +7,8 @@
 #   the dynamic loader's work on them - mapping, relocating, one page fault per page it writes,
 #   about 13 us each on the VM of bench/RESULTS.md - was 9 of the 15 ms `flightid help` took
 #   (6.4 ms linked this way, perf stat, the same minutes). The archives hold the same code; only
-#   the libraries without an archive on Debian 12 (libmetis, libunwind with its liblzma), the C
+#   libmetis (no archive on Debian 12), libunwind with its liblzma (their archives are not
+#   position-independent code: a PIE cannot hold them, R_X86_64_32S relocations), the C
 #   library, and libgfortran where gfortran is not installed stay shared.
 #
 #   How: the archives are put at the front of Ceres::ceres's link interface under the generator

@@ -23,6 +23,10 @@ add_test(NAME apps/bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/data/bad/
 # A misspelled flag is a usage error: exit 2 and the closest flag of the command.
 add_test(NAME apps/cli_unknown_flag COMMAND bash -c "\"$0\" modes --model=x --jsno 2> err_unknown_flag.txt; code=$?; grep -q \"did you mean 'json'\" err_unknown_flag.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A flag of another command is a usage error naming that command, whether given on the command
+# line or read from a --flagfile (apps/flightid.cc lists every flag only in the second case).
+add_test(NAME apps/cli_foreign_flag COMMAND bash -c "\"$0\" modes --model=x --threads=2 2> err_foreign_flag.txt; code=$?; grep -q \"is a flag of 'flightid montecarlo'\" err_foreign_flag.txt && [ $code -eq 2 ] && echo --threads=2 > foreign.flags && { \"$0\" modes --model=x --flagfile=foreign.flags 2> err_foreign_flagfile.txt; code=$?; } && grep -q \"is a flag of 'flightid montecarlo'\" err_foreign_flagfile.txt && [ $code -eq 2 ]" $<TARGET_FILE:flightid_cli>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # `flightid trim` of the point-mass model file at its design point (alpha 0.05 rad, de -0.02 rad,
 # FE 8000 N: datasets/models/longitudinal_point_mass.yaml), and a bad --given refused with exit 2.
 add_test(NAME apps/cli_trim COMMAND $<TARGET_FILE:flightid_cli> trim

@@ -7,6 +7,7 @@ flightid_add_test(core json_writer_test)
 flightid_add_test(core sha256_test)
 flightid_add_test(core csv_writer_test)
 flightid_add_test(core parallel_for_test)
+flightid_add_test(core memory_test)
 flightid_add_test(core output_set_test)
 flightid_add_test(core output_set_writers_test)
 # The kill test starts output_set_writer and kills it 200 times: about 20 s of CPU (62 s on two

@@ -1,14 +1,17 @@
 // The worker pool (flightid/core/parallel_for.h): every index runs exactly
 // once, an exception reaches the caller, work nested inside a burst runs on
 // its own thread, RunConcurrently really runs its halves at the same time,
-// and bursts from several program threads at once do not interfere.
+// bursts from several program threads at once do not interfere, and a worker
+// may run on every core the process may.
 #include "flightid/core/parallel_for.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -95,6 +98,34 @@ TEST(ParallelFor, BurstsFromSeveralThreadsAtOnce) {
   }
   for (auto& t : callers) t.join();
   for (long s : sums) EXPECT_EQ(s, 200L * 528);
+}
+
+// A worker is created to run on another core than its creator's (so that it
+// starts at once), then allows itself every core the process may use: left
+// as created, a worker would never run on its creator's core.
+TEST(ParallelFor, AWorkerMayRunOnEveryCoreOfTheProcess) {
+  if (PoolWorkers() == 0) GTEST_SKIP() << "one hardware thread: no worker";
+  cpu_set_t process;
+  ASSERT_EQ(sched_getaffinity(0, sizeof process, &process), 0);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> seen{false};
+  cpu_set_t worker;
+  CPU_ZERO(&worker);
+  // The caller may take every index of a burst before a worker joins: bursts
+  // of indices that each last long enough for one to join, until one has.
+  for (int burst = 0; burst < 1000 && !seen; ++burst) {
+    ParallelFor(2, 2, [&](int) {
+      if (std::this_thread::get_id() == caller) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      } else if (!seen.exchange(true)) {
+        sched_getaffinity(0, sizeof worker, &worker);
+      }
+    });
+  }
+  ASSERT_TRUE(seen) << "no worker joined in 1000 bursts";
+  EXPECT_TRUE(CPU_EQUAL(&worker, &process))
+      << "the worker may run on " << CPU_COUNT(&worker) << " of the "
+      << CPU_COUNT(&process) << " cores of the process";
 }
 
 // A child of fork() has no workers (only the forking thread is copied): its

@@ -10,6 +10,8 @@
 
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
+#include "flightid/core/inputs_read.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/io/ulog.h"
 #include "flightid/pipeline/fit_pipeline.h"
 #include "test_util.h"
@@ -113,6 +115,56 @@ TEST(Experiment, SamplingAndChannelErrorsNameTheRows) {
                     Experiment(kChannels))
                 .find("has 2 samples in its window; the fit needs at least 3"),
             std::string::npos);
+}
+
+// An experiment's logs are read at once on the pool (ReadLogsAhead), but
+// what a user sees is what reading them one after the other gives: the
+// first data item's error comes first whatever the second log holds, and the
+// logs are noted as read in the order of the experiment.
+TEST(Experiment, LogsReadAtOnceKeepTheOrderOfReadingThemInTurn) {
+  StartParallelWorkers();  // as flightid fit does: the logs are read ahead
+  const std::string exp =
+      "model: " + ModelPath() +
+      "\ntime: t\ndata:\n  - {name: a, file: order_a.csv}\n  - {name: b, "
+      "file: order_b.csv}\nchannels:\n" +
+      kChannels + "fit:\n  outputs: [alpha, q]\n";
+  const std::string good =
+      "t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,1,1,1,1\n0.2,1,1,1,1\n";
+  const std::string late =  // time does not increase on line 4
+      "t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,1,1,1,1\n0.1,1,1,1,1\n";
+  const std::string text =  // a cell that is no number on line 3
+      "t,aoa_deg,q,el,er\n0,1,1,1,1\n0.1,x,1,1,1\n0.2,1,1,1,1\n";
+  auto error_of = [&](const std::string& a, const std::string& b) {
+    Write("order_a.csv", a);
+    Write("order_b.csv", b);
+    Write("order.yaml", exp);
+    try {
+      LoadExperiment(Dir() + "order.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string a = Dir() + "order_a.csv", b = Dir() + "order_b.csv";
+  EXPECT_EQ(error_of(late, text),
+            a + ":4: time does not increase (duplicate or decreasing "
+                "stamps) on lines 4");
+  EXPECT_EQ(error_of(text, text),
+            a + ":3:5: cell 'x' of column 'aoa_deg' is not a number");
+  EXPECT_EQ(error_of(good, text),
+            b + ":3:5: cell 'x' of column 'aoa_deg' is not a number");
+  EXPECT_EQ(error_of(good, late),
+            b + ":4: time does not increase (duplicate or decreasing "
+                "stamps) on lines 4");
+  EXPECT_EQ(error_of(good, good), "");
+  Write("order.yaml", exp);
+  EXPECT_EQ(LoadExperiment(Dir() + "order.yaml").segments.size(), 2u);
+  const std::vector<std::string> read = InputsRead();
+  const auto at = [&](const std::string& path) {
+    return std::find(read.begin(), read.end(), path) - read.begin();
+  };
+  ASSERT_LT(at(b), static_cast<long>(read.size())) << b << " not noted";
+  EXPECT_LT(at(a), at(b));
 }
 
 // A channel expression names a column that is no identifier (a ULog field,

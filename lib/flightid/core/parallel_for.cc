@@ -1,6 +1,7 @@
 #include "flightid/core/parallel_for.h"
 
 #include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
@@ -10,8 +11,11 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
+
+#include "flightid/core/memory.h"
 
 namespace flightid {
 
@@ -83,9 +87,12 @@ class Pool {
   void Start() {
     if (forked_) return;
     std::call_once(started_, [this] {
-      for (int i = 0; i < size_; ++i) std::thread([this] { Work(); }).detach();
+      for (int i = 0; i < size_; ++i) StartWorker();
+      running_ = size_ > 0;
     });
   }
+
+  bool running() const { return running_ && !forked_; }
 
   // Hands `burst` to the workers (the caller holds the burst lock).
   void Publish(const std::shared_ptr<Burst>& burst) {
@@ -109,7 +116,64 @@ class Pool {
     ::pthread_atfork(nullptr, nullptr, [] { forked_ = true; });
   }
 
+  // Starts one worker on another core than this thread's, detached. The
+  // scheduler puts a new thread on its creator's core, where it waits until
+  // the creator blocks or is preempted: on the 2-core VM of
+  // bench/RESULTS.md, the worker of a command-line fit, whose creator goes
+  // on reading the inputs, ran its first instruction 0.9 to 4.5 ms after it
+  // was started (12 runs); created to run on the other core, 0.1 to 0.4 ms
+  // in a loop of starts, about 1 ms in the fit. Its first act is to allow
+  // itself every core the process may use again.
+  void StartWorker() {
+    struct Start {
+      Pool* pool;
+      cpu_set_t allowed;
+      bool restore;
+    };
+    auto start = std::make_unique<Start>();
+    start->pool = this;
+    start->restore = false;
+    pthread_attr_t attr;
+    ::pthread_attr_init(&attr);
+    ::pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+    const int here = ::sched_getcpu();
+    CPU_ZERO(&start->allowed);
+    if (here >= 0 &&
+        ::sched_getaffinity(0, sizeof start->allowed, &start->allowed) == 0) {
+      cpu_set_t elsewhere = start->allowed;
+      CPU_CLR(here, &elsewhere);
+      start->restore = CPU_COUNT(&elsewhere) > 0 &&
+                       ::pthread_attr_setaffinity_np(&attr, sizeof elsewhere,
+                                                     &elsewhere) == 0;
+    }
+    pthread_t thread;
+    const int error = ::pthread_create(
+        &thread, &attr,
+        [](void* arg) -> void* {
+          const std::unique_ptr<Start> start(static_cast<Start*>(arg));
+          if (start->restore) {
+            ::sched_setaffinity(0, sizeof start->allowed, &start->allowed);
+          }
+          start->pool->Work();
+          return nullptr;
+        },
+        start.get());
+    ::pthread_attr_destroy(&attr);
+    if (error != 0) {
+      throw std::system_error(error, std::generic_category(),
+                              "cannot start a worker thread");
+    }
+    start.release();  // the worker's now
+  }
+
   void Work() {
+    // The memory a worker's share of a fit uses, mapped at once
+    // (core/memory.h): its stack, and its malloc arena for the buffers of a
+    // log read ahead (identify/internal/experiment_record.h), its normal
+    // sums and its sensitivity columns. On the VM of bench/RESULTS.md, 512
+    // KiB made the reading of a command-line ATTAS fit 0.3 ms shorter than
+    // 256 KiB, and 1 MiB no shorter (61 runs each, in turns).
+    PrefaultMemory(size_t{512} << 10, size_t{64} << 10);
     in_parallel = true;
     std::uint64_t seen = 0;
     for (;;) {
@@ -145,6 +209,7 @@ class Pool {
   }
 
   static inline std::atomic<bool> forked_{false};
+  std::atomic<bool> running_{false};
   const int size_;
   std::once_flag started_;
   std::mutex busy_;
@@ -169,6 +234,8 @@ void Finish(Burst* burst) {
 int PoolWorkers() { return Pool::Get().size(); }
 
 void StartParallelWorkers() { Pool::Get().Start(); }
+
+bool ParallelWorkersStarted() { return Pool::Get().running(); }
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
   auto serial = [&] {

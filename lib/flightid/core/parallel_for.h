@@ -44,13 +44,18 @@ bool RunConcurrently(const std::function<void()>& here,
 int PoolWorkers();
 
 // Starts the pool's workers now, if they are not running, without waiting
-// for them. A new thread takes about 2.5 ms to run its first instruction on
-// the 2-core virtual machine of bench/RESULTS.md: started at the first
-// parallel call, the worker missed the first 16 of the 36 bursts of a
-// command-line ATTAS fit (about 2.5 ms of its 4), which the calling thread
-// then ran alone. A command that will fit calls this before it reads its
-// inputs, so that the start overlaps the reading.
+// for them. A new thread takes about 1 ms to run its first instruction on
+// the 2-core virtual machine of bench/RESULTS.md, even started on the other
+// core (parallel_for.cc): started at the first parallel call, the worker
+// missed the first 16 of the 36 bursts of a command-line ATTAS fit, which
+// the calling thread then ran alone. A command that will fit calls this
+// before it reads its inputs, so that the start overlaps the reading (and
+// the worker reads one of two logs: ReadLogsAhead).
 void StartParallelWorkers();
+
+// Whether the pool's workers have been started (by StartParallelWorkers or a
+// parallel call), so that work handed to them now costs no thread start.
+bool ParallelWorkersStarted();
 
 // Waits for `done()` (another thread's progress, expected within
 // microseconds): spinning, then yielding the core, in case the other thread

@@ -211,6 +211,7 @@ Experiment LoadExperiment(const ExperimentSpec& spec,
   }
 
   std::map<std::string, io::FlightLog> logs = given;
+  internal::ReadLogsAhead(spec, &logs);
   const bool resample = spec.fit.resample_hz > 0.0;
   for (size_t item = 0; item < spec.data.size(); ++item) {
     const DataSpec& d = spec.data[item];

@@ -10,10 +10,13 @@
 #include <cctype>
 #include <cstdlib>
 #include <map>
+#include <optional>
 
 #include "flightid/core/error.h"
 #include "flightid/core/expression.h"
+#include "flightid/core/inputs_read.h"
 #include "flightid/core/names.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/io/ulog.h"
@@ -273,6 +276,37 @@ DataItemRecord ReadRecord(const ExperimentSpec& spec,
                      " recordings concatenated (" + list + ")");
   }
   return record;
+}
+
+void ReadLogsAhead(const ExperimentSpec& spec,
+                   std::map<std::string, io::FlightLog>* logs) {
+  std::vector<std::string> paths;
+  for (const DataSpec& d : spec.data) {
+    for (const std::string& path : d.Files()) {
+      if (IsULogFile(path) || logs->count(path) ||
+          std::find(paths.begin(), paths.end(), path) != paths.end())
+        continue;
+      paths.push_back(path);
+    }
+  }
+  // Only where a worker runs already (a fit started it): starting one costs
+  // more than it saves on the logs (flightid check of the ATTAS experiment,
+  // which starts none, took 10 % longer so).
+  if (paths.size() < 2 || !ParallelWorkersStarted()) return;
+  for (const std::string& path : paths) NoteInputRead(path);
+  const int n = static_cast<int>(paths.size());
+  std::vector<std::optional<io::FlightLog>> read(paths.size());
+  ParallelFor(n, n, [&](int i) {
+    try {
+      read[static_cast<size_t>(i)] =
+          io::ReadFlightLog(paths[static_cast<size_t>(i)]);
+    } catch (...) {
+      // Left to ReadRecord, which reads it again in turn and throws there.
+    }
+  });
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (read[i]) logs->emplace(paths[i], std::move(*read[i]));
+  }
 }
 
 RowPlace PlaceOf(const DataItemRecord& record,

@@ -53,6 +53,17 @@ DataItemRecord ReadRecord(const ExperimentSpec& spec,
                           std::map<std::string, io::FlightLog>* logs,
                           std::vector<std::string>* notes);
 
+// Reads the CSV logs of `spec` that `logs` does not hold yet into it, at
+// once on the pool's threads (ParallelFor) where its workers run already,
+// before ReadRecord takes them in turn: a command-line fit's reading of two
+// ATTAS logs overlaps. Otherwise, and for one log, it does nothing. A log that
+// cannot be read is left out: ReadRecord reads it again where it comes in
+// turn and throws then, so the messages and their order are those of
+// reading one log after another. The paths are noted as read
+// (NoteInputRead) in their order in `spec`, as reading them in turn would.
+void ReadLogsAhead(const ExperimentSpec& spec,
+                   std::map<std::string, io::FlightLog>* logs);
+
 // Where rows of a record are, for messages: the file of the first, and the
 // lines (CSV) or sample numbers (ULog) of those in that file.
 struct RowPlace {
