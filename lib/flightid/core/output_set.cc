@@ -394,16 +394,6 @@ void OutputFolder::Commit() {
   if (committed_ || staging_.empty()) {
     throw std::logic_error("OutputFolder::Commit twice");
   }
-  // The written files on the disk (their write-back began as each was
-  // written).
-  for (Staged& s : staged_) {
-    const int error = FinishSync(&s.fd);
-    if (error != 0) {
-      throw InputError(Label(), 0, 0,
-                       "cannot write " + s.name + " (in " + staging_ +
-                           "): " + ErrnoText(error) + "; nothing was replaced");
-    }
-  }
   // Kept files of an amended set: hard links into the staging folder (a
   // copy where the file system has none).
   if (mode_ == Mode::kAmend) {
@@ -456,13 +446,31 @@ void OutputFolder::Commit() {
               return a.name < b.name;
             });
   staged_.push_back({kOutputSetRecordName, 0, "", -1});
-  const int error =
-      WriteNewFile(staging_ + "/" + kOutputSetRecordName, record.ToText(),
-                   options_.sync, &staged_.back().registration);
+  const std::string record_path = staging_ + "/" + kOutputSetRecordName;
+  const int error = options_.sync
+                        ? WriteNewFileStartSync(record_path, record.ToText(),
+                                                &staged_.back().registration,
+                                                &staged_.back().fd)
+                        : WriteNewFile(record_path, record.ToText(), false,
+                                       &staged_.back().registration);
   if (error != 0) {
     throw InputError(Label(), 0, 0,
                      std::string("cannot write ") + kOutputSetRecordName +
                          ": " + ErrnoText(error) + "; nothing was replaced");
+  }
+  // The written files and the record on the disk, each fsynced, before the
+  // folder that lists them. Their write-back began as each was written, and
+  // the record is written before the first fsync: the file system commits
+  // all of their creations at that fsync, where a record written after the
+  // files' fsyncs needed a commit of its own (0.8 ms of the 2 ms of a
+  // command-line fit's commit on the VM of bench/RESULTS.md).
+  for (Staged& s : staged_) {
+    const int sync_error = FinishSync(&s.fd);
+    if (sync_error != 0) {
+      throw InputError(Label(), 0, 0,
+                       "cannot write " + s.name + " (in " + staging_ + "): " +
+                           ErrnoText(sync_error) + "; nothing was replaced");
+    }
   }
   if (options_.sync) SyncPath(staging_);
 
