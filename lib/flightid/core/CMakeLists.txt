@@ -1,5 +1,5 @@
 flightid_add_library(core
-  SOURCES cleanup_on_signal.cc csv_writer.cc error.cc experiment_spec.cc expression.cc fit_options.cc fit_summary.cc format.cc inputs_read.cc json_writer.cc memory.cc model_definition.cc names.cc output_set.cc output_files.cc output_folder_reader.cc internal/output_set_support.cc parallel_for.cc parameter_set.cc sha256.cc state_space.cc units.cc
+  SOURCES cleanup_on_signal.cc csv_writer.cc error.cc experiment_spec.cc expression.cc fit_options.cc fit_summary.cc format.cc inputs_read.cc json_writer.cc internal/general_format.cc memory.cc model_definition.cc names.cc output_set.cc output_files.cc output_folder_reader.cc internal/output_set_support.cc parallel_for.cc parameter_set.cc sha256.cc state_space.cc units.cc
   DEPS Eigen3::Eigen
   PRIVATE_DEPS Threads::Threads)
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flightid/core/internal/general_format.h"
+
 namespace flightid {
 
 namespace {
@@ -86,6 +88,16 @@ CsvWriter& CsvWriter::Number(double value, const char* format) {
     std::chars_format kind{};
     int precision = 0;
     if (PlainFormat(format, &kind, &precision)) {
+      if (kind == std::chars_format::general) {
+        // The common %.12g of samples: the fast exact path where it can
+        // be sure of the digits (core/internal/general_format.h).
+        char* end = internal::FormatGeneral(
+            value, precision == 0 ? 1 : precision, buffer);
+        if (end) {
+          text_.append(buffer, end);
+          return *this;
+        }
+      }
       const std::to_chars_result written =
           std::to_chars(buffer, buffer + sizeof buffer, value, kind, precision);
       if (written.ec == std::errc()) {
