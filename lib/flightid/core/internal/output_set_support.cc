@@ -320,6 +320,14 @@ void ReleaseLock(const std::string& path, int* fd, int* registration) {
   CleanupGate gate;
   UnregisterForCleanup(*registration);
   *registration = -1;
+  // The text emptied first: on ext4 the last close of an unlinked file that
+  // still holds unwritten (delayed-allocation) data took 250 to 290 us, the
+  // truncation, unlink and close together about 20 us (50 releases each on
+  // the VM of bench/RESULTS.md). A writer refused in between names no
+  // process, as one that finds a lock before its text is written.
+  if (::ftruncate(*fd, 0) != 0) {
+    // Released all the same: the unlink and close below do that.
+  }
   ::unlink(path.c_str());
   ::close(*fd);
   *fd = -1;
