@@ -115,6 +115,39 @@ TEST(BatchCommand, FitsEveryRowReportsTheFailedOneAndResumes) {
   EXPECT_EQ(flightid::testing::ReadFile(dir + "/m.summary.csv"), text);
 }
 
+// The calling thread runs one job and the others run on threads of their
+// own: one, two or more jobs than cores, every row is fit once, and the
+// summary table is the same.
+TEST(BatchCommand, AnyNumberOfJobsFitsEachRowOnce) {
+  std::string table;
+  for (int jobs : {1, 2, 5}) {
+    const std::string dir = FreshFolder("batch_jobs_" + std::to_string(jobs));
+    const std::string manifest = dir + "/m.csv";
+    std::ofstream out(manifest);
+    out << "experiment,out\n";
+    for (int i = 0; i < 4; ++i) {
+      out << SourcePath("datasets/experiments/nt33a-lateral/experiment.yaml")
+          << ",fit" << i << "\n";
+    }
+    out.close();
+    BatchCommand b;
+    b.manifest = manifest;
+    b.jobs = jobs;
+    const Ran r = RunCommand(RunBatch, b);
+    EXPECT_EQ(r.code, kExitOk) << r.err;
+    EXPECT_NE(r.out.find("4 rows (shard 0/1), 0 failed"), std::string::npos)
+        << r.out;
+    for (int i = 0; i < 4; ++i)
+      EXPECT_TRUE(fs::exists(dir + "/fit" + std::to_string(i) + "/fit.json"));
+    // The table without the folders' names, which differ by jobs.
+    std::string text = flightid::testing::ReadFile(dir + "/m.summary.csv");
+    for (size_t at; (at = text.find(dir)) != std::string::npos;)
+      text.erase(at, dir.size());
+    if (jobs == 1) table = text;
+    EXPECT_EQ(text, table) << jobs << " jobs";
+  }
+}
+
 // An experiment with shift: estimate (the bundled elevator-delay one): its
 // estimated shift is a column of the table, with its standard error, and a
 // line of the summary, like the model parameters.

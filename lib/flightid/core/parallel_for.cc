@@ -116,54 +116,10 @@ class Pool {
     ::pthread_atfork(nullptr, nullptr, [] { forked_ = true; });
   }
 
-  // Starts one worker on another core than this thread's, detached. The
-  // scheduler puts a new thread on its creator's core, where it waits until
-  // the creator blocks or is preempted: on the 2-core VM of
-  // bench/RESULTS.md, the worker of a command-line fit, whose creator goes
-  // on reading the inputs, ran its first instruction 0.9 to 4.5 ms after it
-  // was started (12 runs); created to run on the other core, 0.1 to 0.4 ms
-  // in a loop of starts, about 1 ms in the fit. Its first act is to allow
-  // itself every core the process may use again.
+  // Starts one worker, detached, on another core than this thread's
+  // (StartElsewhere).
   void StartWorker() {
-    struct Start {
-      Pool* pool;
-      cpu_set_t allowed;
-      bool restore;
-    };
-    auto start = std::make_unique<Start>();
-    start->pool = this;
-    start->restore = false;
-    pthread_attr_t attr;
-    ::pthread_attr_init(&attr);
-    ::pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
-    const int here = ::sched_getcpu();
-    CPU_ZERO(&start->allowed);
-    if (here >= 0 &&
-        ::sched_getaffinity(0, sizeof start->allowed, &start->allowed) == 0) {
-      cpu_set_t elsewhere = start->allowed;
-      CPU_CLR(here, &elsewhere);
-      start->restore = CPU_COUNT(&elsewhere) > 0 &&
-                       ::pthread_attr_setaffinity_np(&attr, sizeof elsewhere,
-                                                     &elsewhere) == 0;
-    }
-    pthread_t thread;
-    const int error = ::pthread_create(
-        &thread, &attr,
-        [](void* arg) -> void* {
-          const std::unique_ptr<Start> start(static_cast<Start*>(arg));
-          if (start->restore) {
-            ::sched_setaffinity(0, sizeof start->allowed, &start->allowed);
-          }
-          start->pool->Work();
-          return nullptr;
-        },
-        start.get());
-    ::pthread_attr_destroy(&attr);
-    if (error != 0) {
-      throw std::system_error(error, std::generic_category(),
-                              "cannot start a worker thread");
-    }
-    start.release();  // the worker's now
+    StartElsewhere([this] { Work(); }, /*detached=*/true);
   }
 
   void Work() {
@@ -230,6 +186,48 @@ void Finish(Burst* burst) {
 }
 
 }  // namespace
+
+pthread_t StartElsewhere(std::function<void()> body, bool detached) {
+  struct Start {
+    std::function<void()> body;
+    cpu_set_t allowed;
+    bool restore = false;
+  };
+  auto start = std::make_unique<Start>();
+  start->body = std::move(body);
+  pthread_attr_t attr;
+  ::pthread_attr_init(&attr);
+  if (detached) ::pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+  const int here = ::sched_getcpu();
+  CPU_ZERO(&start->allowed);
+  if (here >= 0 &&
+      ::sched_getaffinity(0, sizeof start->allowed, &start->allowed) == 0) {
+    cpu_set_t elsewhere = start->allowed;
+    CPU_CLR(here, &elsewhere);
+    start->restore =
+        CPU_COUNT(&elsewhere) > 0 &&
+        ::pthread_attr_setaffinity_np(&attr, sizeof elsewhere, &elsewhere) == 0;
+  }
+  pthread_t thread;
+  const int error = ::pthread_create(
+      &thread, &attr,
+      [](void* arg) -> void* {
+        const std::unique_ptr<Start> start(static_cast<Start*>(arg));
+        if (start->restore) {
+          ::sched_setaffinity(0, sizeof start->allowed, &start->allowed);
+        }
+        start->body();
+        return nullptr;
+      },
+      start.get());
+  ::pthread_attr_destroy(&attr);
+  if (error != 0) {
+    throw std::system_error(error, std::generic_category(),
+                            "cannot start a thread");
+  }
+  start.release();  // the thread's now
+  return thread;
+}
 
 int PoolWorkers() { return Pool::Get().size(); }
 

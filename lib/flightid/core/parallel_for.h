@@ -19,6 +19,8 @@
 // f must write only to what belongs to its index.
 #pragma once
 
+#include <pthread.h>
+
 #include <functional>
 #include <thread>
 #if defined(__x86_64__) || defined(__i386__)
@@ -56,6 +58,18 @@ void StartParallelWorkers();
 // Whether the pool's workers have been started (by StartParallelWorkers or a
 // parallel call), so that work handed to them now costs no thread start.
 bool ParallelWorkersStarted();
+
+// Runs `body` on a new thread, created to start on another core than the
+// calling thread's where the process may use one, which then allows itself
+// every core the process may use. The scheduler puts a new thread on its
+// creator's core, where it waits until the creator blocks or is preempted:
+// on the 2-core VM of bench/RESULTS.md, the pool's worker of a command-line
+// fit, whose creator goes on reading the inputs, ran its first instruction
+// 0.9 to 4.5 ms after it was started (12 runs); started elsewhere, 0.1 to
+// 0.4 ms in a loop of starts, about 1 ms in the fit. `body` must not throw.
+// Join the thread with pthread_join unless `detached`. Throws
+// std::system_error if no thread can be started.
+pthread_t StartElsewhere(std::function<void()> body, bool detached);
 
 // Waits for `done()` (another thread's progress, expected within
 // microseconds): spinning, then yielding the core, in case the other thread

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -11,6 +12,7 @@
 #include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
 #include "flightid/core/format.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/identify/experiment.h"
 #include "flightid/io/fit_files.h"
 #include "flightid/io/input_file.h"
@@ -230,10 +232,21 @@ BatchSummary RunBatch(
       if (progress) progress(done, rows.size(), rows[i]);
     }
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(rows.size())); ++t)
-    threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
+  // The calling thread runs one job and the others start on other cores
+  // (StartElsewhere, core/parallel_for.h): created with std::thread, each
+  // began where the caller ran and waited for it to block in join.
+  const int n = std::min<int>(jobs, static_cast<int>(rows.size()));
+  std::vector<pthread_t> threads;
+  std::exception_ptr error;
+  try {
+    for (int t = 1; t < n; ++t)
+      threads.push_back(StartElsewhere(worker, false));
+    worker();
+  } catch (...) {
+    error = std::current_exception();
+  }
+  for (pthread_t t : threads) ::pthread_join(t, nullptr);
+  if (error) std::rethrow_exception(error);
   Summarize(&summary);
   return summary;
 }
