@@ -48,7 +48,7 @@ int PoolWorkers();
 // Starts the pool's workers now, if they are not running, without waiting
 // for them. A new thread takes about 1 ms to run its first instruction on
 // the 2-core virtual machine of bench/RESULTS.md, even started on the other
-// core (parallel_for.cc): started at the first parallel call, the worker
+// core (StartElsewhere): started at the first parallel call, the worker
 // missed the first 16 of the 36 bursts of a command-line ATTAS fit, which
 // the calling thread then ran alone. A command that will fit calls this
 // before it reads its inputs, so that the start overlaps the reading (and

@@ -52,10 +52,12 @@ char* FormatGeneral(double value, int precision, char* out) {
     return o;
   }
   // The decimal exponent x of a (10^x <= a < 10^(x+1)), estimated from the
-  // binary one e (2^e <= a < 2^(e+1)) as floor(e log10 2) (78913 / 2^18 is
-  // log10 2 to 6 digits, exact for |e| < 1650), which is x or x - 1, and
-  // corrected on the scaled value: s = a 10^(p-1-x) lies in [10^(p-1), 10^p)
-  // for the right x.
+  // binary one e (2^e <= a < 2^(e+1)) as floor(e log10 2), which is x or
+  // x - 1 (78913 / 2^18 for log10 2, as Ryu's log10Pow2, Adams 2018: exact
+  // for 0 <= e <= 1650, at most one less below 0), and corrected on the
+  // scaled value: s = a 10^(p-1-x) lies in [10^(p-1), 10^p) for the right x;
+  // an estimate that needs more than two corrections is left to the exact
+  // path.
   uint64_t bits;
   std::memcpy(&bits, &a, sizeof bits);
   const int e = static_cast<int>(bits >> 52) - 1023;  // subnormals: -1023
