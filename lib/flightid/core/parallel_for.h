@@ -65,8 +65,9 @@ bool ParallelWorkersStarted();
 // creator's core, where it waits until the creator blocks or is preempted:
 // on the 2-core VM of bench/RESULTS.md, the pool's worker of a command-line
 // fit, whose creator goes on reading the inputs, ran its first instruction
-// 0.9 to 4.5 ms after it was started (12 runs); started elsewhere, 0.1 to
-// 0.4 ms in a loop of starts, about 1 ms in the fit. `body` must not throw.
+// 0.6 to 4.2 ms after it was created (12 runs); created to start elsewhere,
+// 0.7 to 1.4 ms after (11 of 12 runs), and 0.1 to 0.4 ms in a loop of
+// starts. `body` must not throw.
 // Join the thread with pthread_join unless `detached`. Throws
 // std::system_error if no thread can be started.
 pthread_t StartElsewhere(std::function<void()> body, bool detached);
