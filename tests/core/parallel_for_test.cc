@@ -10,8 +10,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -126,6 +128,35 @@ TEST(ParallelFor, AWorkerMayRunOnEveryCoreOfTheProcess) {
   EXPECT_TRUE(CPU_EQUAL(&worker, &process))
       << "the worker may run on " << CPU_COUNT(&worker) << " of the "
       << CPU_COUNT(&process) << " cores of the process";
+}
+
+// RunOnThreads: the job runs once on each of its threads, this one among
+// them, and an exception of this thread's job comes out only after the other
+// threads' jobs have returned (they use the caller's data).
+TEST(RunOnThreads, EachThreadRunsTheJobOnceAndAnExceptionWaitsForTheOthers) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::mutex lock;
+  std::vector<std::thread::id> ran;
+  RunOnThreads(3, [&] {
+    const std::lock_guard<std::mutex> guard(lock);
+    ran.push_back(std::this_thread::get_id());
+  });
+  ASSERT_EQ(ran.size(), 3u);
+  EXPECT_EQ(std::count(ran.begin(), ran.end(), caller), 1);
+  EXPECT_NE(ran[0], ran[1]);
+  EXPECT_NE(ran[0], ran[2]);
+  EXPECT_NE(ran[1], ran[2]);
+  std::atomic<int> finished{0};
+  EXPECT_THROW(
+      RunOnThreads(3,
+                   [&] {
+                     if (std::this_thread::get_id() == caller)
+                       throw std::runtime_error("here");
+                     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                     ++finished;
+                   }),
+      std::runtime_error);
+  EXPECT_EQ(finished.load(), 2);
 }
 
 // A child of fork() has no workers (only the forking thread is copied): its

@@ -87,7 +87,8 @@ class Pool {
   void Start() {
     if (forked_) return;
     std::call_once(started_, [this] {
-      for (int i = 0; i < size_; ++i) StartWorker();
+      for (int i = 0; i < size_; ++i)
+        StartElsewhere([this] { Work(); }, /*detached=*/true);
       running_ = size_ > 0;
     });
   }
@@ -114,12 +115,6 @@ class Pool {
     // A child of fork() has the forking thread only: its pool has no
     // workers (the Python module's users fork with multiprocessing).
     ::pthread_atfork(nullptr, nullptr, [] { forked_ = true; });
-  }
-
-  // Starts one worker, detached, on another core than this thread's
-  // (StartElsewhere).
-  void StartWorker() {
-    StartElsewhere([this] { Work(); }, /*detached=*/true);
   }
 
   void Work() {
@@ -234,6 +229,20 @@ int PoolWorkers() { return Pool::Get().size(); }
 void StartParallelWorkers() { Pool::Get().Start(); }
 
 bool ParallelWorkersStarted() { return Pool::Get().running(); }
+
+void RunOnThreads(int threads, const std::function<void()>& job) {
+  std::vector<pthread_t> others;
+  std::exception_ptr error;
+  try {
+    for (int t = 1; t < threads; ++t)
+      others.push_back(StartElsewhere(job, /*detached=*/false));
+    job();
+  } catch (...) {
+    error = std::current_exception();
+  }
+  for (pthread_t t : others) ::pthread_join(t, nullptr);
+  if (error) std::rethrow_exception(error);
+}
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
   auto serial = [&] {

@@ -72,6 +72,14 @@ bool ParallelWorkersStarted();
 // std::system_error if no thread can be started.
 pthread_t StartElsewhere(std::function<void()> body, bool detached);
 
+// Runs `job` on `threads` threads at once, whole runs rather than bursts
+// (batch's fits, Monte Carlo's refits): this thread and threads - 1 started
+// with StartElsewhere, each calling `job` once (it takes its own share of the
+// work); returns when all have returned. An exception from this thread's
+// `job`, or from starting a thread, is rethrown once the others have ended;
+// `job` must not throw on the others.
+void RunOnThreads(int threads, const std::function<void()>& job);
+
 // Waits for `done()` (another thread's progress, expected within
 // microseconds): spinning, then yielding the core, in case the other thread
 // was descheduled.

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "flightid/core/error.h"
+#include "flightid/core/parallel_for.h"
 #include "flightid/identify/filter_error.h"
 #include "flightid/io/flight_log.h"
 #include "flightid/simulate/model_simulation.h"
@@ -64,10 +65,7 @@ MonteCarloSummary Reduce(MonteCarloSummary mc,
                   options.threads > 0
                       ? options.threads
                       : static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  RunOnThreads(threads, worker);
   if (failure) std::rethrow_exception(failure);
 
   const size_t p = index.size();

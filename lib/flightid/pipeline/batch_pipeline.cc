@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -232,21 +231,7 @@ BatchSummary RunBatch(
       if (progress) progress(done, rows.size(), rows[i]);
     }
   };
-  // The calling thread runs one job and the others start on other cores
-  // (StartElsewhere, core/parallel_for.h): created with std::thread, each
-  // began where the caller ran and waited for it to block in join.
-  const int n = std::min<int>(jobs, static_cast<int>(rows.size()));
-  std::vector<pthread_t> threads;
-  std::exception_ptr error;
-  try {
-    for (int t = 1; t < n; ++t)
-      threads.push_back(StartElsewhere(worker, false));
-    worker();
-  } catch (...) {
-    error = std::current_exception();
-  }
-  for (pthread_t t : threads) ::pthread_join(t, nullptr);
-  if (error) std::rethrow_exception(error);
+  RunOnThreads(std::min<int>(jobs, static_cast<int>(rows.size())), worker);
   Summarize(&summary);
   return summary;
 }
