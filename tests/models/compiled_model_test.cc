@@ -1,5 +1,6 @@
 #include "flightid/models/compiled_model.h"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,6 +65,56 @@ TEST(CompiledModel, DefinitionsInDependencyOrderAndDerivativesInOutputs) {
   EXPECT_DOUBLE_EQ(y[0], 50.0);
   EXPECT_NEAR(y[1], (2000 - D) / 1000,
               1e-12);  // the specific force along the path
+}
+
+// A model file's repeated sub-expressions are computed once, and the sine
+// and cosine of one angle by one sincos (compiled_model.cc): the tape holds
+// x + 0.1, its sine-cosine and one multiply-add in the dynamics, the
+// sine-cosine of x and two products in the outputs (the third output repeats
+// the first). The values are those of the operations in the file's order, to
+// the bit, with doubles and with Jets (Ceres' operators).
+TEST(CompiledModel, RepeatedExpressionsAndSineCosinePairsComputedOnce) {
+  const CompiledModel model = Compile(R"(states: {x: rad}
+inputs: {u: "-"}
+parameters: {k: {value: 2}}
+equations:
+  - x_dot = sin(x + 0.1)*cos(x + 0.1) + sin(x + 0.1)
+outputs:
+  a: {unit: "-", equation: sin(x)*k}
+  b: {unit: "-", equation: cos(x)*3}
+  c: {unit: "-", equation: sin(x)*k}
+)");
+  int sine_cosines = 0;
+  for (const Instruction& i : model.tape().code)
+    sine_cosines += i.op == OpCode::kSinCos;
+  EXPECT_EQ(sine_cosines, 2);
+  EXPECT_EQ(model.num_instructions(), 6u);
+  const double x[] = {0.4}, u[] = {0.0}, p[] = {2.0};
+  std::vector<double> w(static_cast<size_t>(model.workspace_size()));
+  model.InitializeWorkspace(w.data());
+  double xdot[1], y[3];
+  model.Outputs(x, u, p, w.data(), y);
+  model.ReadDerivatives(w.data(), xdot);
+  const double t = 0.4 + 0.1;
+  EXPECT_EQ(xdot[0], std::sin(t) * std::cos(t) + std::sin(t));
+  EXPECT_EQ(y[0], std::sin(0.4) * 2.0);
+  EXPECT_EQ(y[1], std::cos(0.4) * 3.0);
+  EXPECT_EQ(y[2], y[0]);
+  using Jet = ceres::Jet<double, 2>;
+  const Jet X(0.4, 0), U[] = {Jet(0.0)}, P[] = {Jet(2.0, 1)};
+  std::vector<Jet> jw(static_cast<size_t>(model.workspace_size()));
+  model.InitializeWorkspace(jw.data());
+  Jet jxdot[1], jy[3];
+  model.TapeOutputs(&X, U, P, jw.data(), jy, jxdot);
+  const Jet T = X + Jet(0.1);
+  const Jet expected[] = {sin(T) * cos(T) + sin(T), sin(X) * P[0],
+                          cos(X) * Jet(3.0)};
+  for (int r = 0; r < 3; ++r) {
+    const Jet& got = r == 0 ? jxdot[0] : jy[r - 1];
+    EXPECT_EQ(got.a, expected[r].a) << r;
+    EXPECT_EQ(got.v[0], expected[r].v[0]) << r;
+    EXPECT_EQ(got.v[1], expected[r].v[1]) << r;
+  }
 }
 
 TEST(CompiledModel, EachKindOfModelError) {

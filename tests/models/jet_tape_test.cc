@@ -8,6 +8,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -57,6 +58,36 @@ TEST(JetTape, EqualsTheOperatorsBitForBit) {
   CheckEveryOperation<6>();
   CheckEveryOperation<10>();
   CheckEveryOperation<12>();
+}
+
+// kSinCos (the compiled model's sine and cosine of one slot) writes two
+// slots: those of Ceres' sin and cos of the Jet, and of std::sin and std::cos
+// on doubles (the generic tape).
+template <int N>
+void CheckSineCosine() {
+  Tape tape;
+  tape.code.push_back({OpCode::kSinCos, 1, 0, 2, -1});
+  tape.num_slots = 3;
+  for (double x : {0.7, -1.3, 2.5, 1e-9, 123.456}) {
+    std::vector<ceres::Jet<double, N>> jets(3, ceres::Jet<double, N>(0.0));
+    jets[0] = Seed<N>(x, 0.3);
+    EvaluateRange(tape, 0, 1, jets.data());
+    EXPECT_TRUE(SameBits(jets[1], sin(jets[0])))
+        << "x = " << x << ", N = " << N;
+    EXPECT_TRUE(SameBits(jets[2], cos(jets[0])))
+        << "x = " << x << ", N = " << N;
+    std::vector<double> values = {x, 0.0, 0.0};
+    EvaluateRange(tape, 0, 1, values.data());
+    const double s = std::sin(x), c = std::cos(x);
+    EXPECT_EQ(std::memcmp(&values[1], &s, sizeof(double)), 0) << x;
+    EXPECT_EQ(std::memcmp(&values[2], &c, sizeof(double)), 0) << x;
+  }
+}
+
+TEST(JetTape, SineCosineEqualsSinAndCosBitForBit) {
+  CheckSineCosine<1>();
+  CheckSineCosine<6>();
+  CheckSineCosine<12>();
 }
 
 }  // namespace

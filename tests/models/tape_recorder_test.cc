@@ -56,9 +56,9 @@ TEST(TapeRecorder, RecordsTheNonlinearPointMass) {
   EXPECT_FALSE(native.is_affine());
   // The definitions the class computes again in Outputs (qbar, CD, CL)
   // repeat instructions of the dynamics and are removed, as are the
-  // sub-expressions the equations repeat (V / V0, alpha + sigmaT, m V), which
-  // the file computes each time: fewer instructions than the file's.
-  EXPECT_LT(native.num_instructions(), file.num_instructions());
+  // sub-expressions the equations repeat (V / V0, alpha + sigmaT, m V), from
+  // the file's tape too: the same number of instructions.
+  EXPECT_EQ(native.num_instructions(), file.num_instructions());
 }
 
 // x' of the short period with a dead zone on the elevator: a branch on u.

@@ -50,13 +50,16 @@ enum class OpCode : unsigned char {
   kMin,
   kMax,
   kMulAdd,
-  kTable  // dst = tables[c](a) or tables[c](a, b)
+  kTable,  // dst = tables[c](a) or tables[c](a, b)
+  kSinCos  // dst = sin(a) and b = cos(a): b is written, not read (made from a
+           // kSin and a kCos of one slot by the compiled model's tape passes)
 };
 
 struct Instruction {
   OpCode op;
   int dst, a, b, c;  // slots; kMulAdd: dst = a * b + c; kTable: c is the
-                     // table's index, b is -1 for a 1-D table
+                     // table's index, b is -1 for a 1-D table; kSinCos: b is
+                     // the second destination
 };
 
 // Where an expression came from, for error messages.
@@ -306,6 +309,14 @@ template <typename T>
     case OpCode::kMulAdd:
       d = a * slots[i.b] + slots[i.c];
       break;
+    case OpCode::kSinCos: {
+      // d and b are not a (new slots); glibc's sincos, which the compiler
+      // makes of the two calls, gives the bits of sin and of cos.
+      const T s = sin(a), c = cos(a);
+      slots[i.b] = c;
+      d = s;
+      break;
+    }
   }
 }
 

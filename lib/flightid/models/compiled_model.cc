@@ -25,14 +25,16 @@ const std::set<std::string>& ReservedNames() {
   return r;
 }
 
-// A recorded tape (native_model.h) with each instruction that repeats an
-// earlier one (the same operation on the same slots) removed and its readers
-// sent to the earlier slot: the definitions a C++ class computes again in
-// Outputs (qbar, the coefficients), which a model file names once. The
-// outputs section runs after the dynamics section (BoundOutputs), and the tape
-// is in SSA form, so the earlier slot holds the value. `derivatives` and
-// `outputs` are renamed too. The same values: the same operation on the same
-// operands.
+// A tape with each instruction that repeats an earlier one (the same
+// operation on the same slots) removed and its readers sent to the earlier
+// slot: the definitions a C++ class (native_model.h) computes again in Outputs
+// (qbar, the coefficients), which a model file names once, and the
+// sub-expressions equations repeat (a model file's sin(alpha) in two outputs,
+// its alpha + sigmaT under a sine and a cosine). The outputs section runs
+// after the dynamics section (BoundOutputs), and the tape is in SSA form, so
+// the earlier slot holds the value. `derivatives` and `outputs` are renamed
+// too. The same values: the same operation on the same operands. Before
+// FuseSineCosine (kSinCos writes its b).
 void RemoveRepeatedInstructions(Tape* tape,
                                 std::vector<int>* derivatives,
                                 std::vector<int>* outputs) {
@@ -64,11 +66,55 @@ void RemoveRepeatedInstructions(Tape* tape,
   for (int& s : *outputs) s = rename(s);
 }
 
-// A recorded tape (native_model.h) with every product used once, by a sum in
-// the same section, fused into one multiply-add (TapeBuilder::Finish fuses
-// only a product right before its sum, and the order in which C++ evaluates
-// the operands of a + b is the compiler's); `live` are the slots read after
-// the tape runs. The tape is in SSA form (each slot written once), so the
+// The sine and the cosine of one slot in one section computed by one kSinCos
+// where the first of the two was: aircraft equations take both of most angles
+// (alpha, theta, phi, gamma), and Ceres' sin and cos of a Jet each need both
+// values, so the Jet tape evaluated two sincos where one does (a tenth of a
+// nonlinear point-mass fit went into sin and cos, perf). glibc's sincos gives
+// the bits of sin and of cos (20 million arguments compared), so the values
+// are the same. The later instruction's slot is written earlier, which no
+// reader sees (SSA: nothing reads a slot before the instruction that wrote
+// it). After RemoveRepeatedInstructions, which leaves one sine and one cosine
+// of a slot.
+void FuseSineCosine(Tape* tape) {
+  std::vector<Instruction>& code = tape->code;
+  const size_t dynamics_end = tape->section_ends.front();
+  auto section = [&](size_t k) { return k < dynamics_end ? 0 : 1; };
+  // The first sine or cosine of (section, slot) not yet paired.
+  std::map<std::tuple<int, OpCode, int>, size_t> first;
+  std::vector<bool> removed(code.size(), false);
+  for (size_t k = 0; k < code.size(); ++k) {
+    const Instruction& i = code[k];
+    if (i.op != OpCode::kSin && i.op != OpCode::kCos) continue;
+    const OpCode other = i.op == OpCode::kSin ? OpCode::kCos : OpCode::kSin;
+    const auto it = first.find({section(k), other, i.a});
+    if (it == first.end()) {
+      first.emplace(std::make_tuple(section(k), i.op, i.a), k);
+      continue;
+    }
+    Instruction& pair = code[it->second];
+    const int sine = i.op == OpCode::kSin ? i.dst : pair.dst;
+    const int cosine = i.op == OpCode::kCos ? i.dst : pair.dst;
+    pair = {OpCode::kSinCos, sine, i.a, cosine, -1};
+    removed[k] = true;
+    first.erase(it);
+  }
+  std::vector<Instruction> kept;
+  size_t kept_dynamics = 0;
+  for (size_t k = 0; k < code.size(); ++k) {
+    if (removed[k]) continue;
+    kept.push_back(code[k]);
+    if (k < dynamics_end) kept_dynamics = kept.size();
+  }
+  code = std::move(kept);
+  tape->section_ends = {kept_dynamics, code.size()};
+}
+
+// A tape with every product used once, by a sum in the same section, fused
+// into one multiply-add (TapeBuilder::Finish fuses only a product right before
+// its sum, and the order in which C++ evaluates the operands of a + b in a
+// recorded class, native_model.h, is the compiler's); `live` are the slots read
+// after the tape runs. The tape is in SSA form (each slot written once), so the
 // operands of the product are still there at the sum.
 void FuseMultiplyAdds(Tape* tape, const std::vector<int>& live) {
   // uses[s]: the instructions reading slot s, and the derivative and output
@@ -297,6 +343,12 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
     if (!slot.count(e.target)) resolve(e.target);
   }
   tape_ = builder.Finish();
+  // Prepared as a recorded tape is (below).
+  RemoveRepeatedInstructions(&tape_, &derivative_slots_, &output_slots_);
+  std::vector<int> live = derivative_slots_;
+  live.insert(live.end(), output_slots_.begin(), output_slots_.end());
+  FuseMultiplyAdds(&tape_, live);
+  FuseSineCosine(&tape_);
   dynamics_end_ = tape_.section_ends.front();
   HoistInvariants();
 }
@@ -328,6 +380,7 @@ CompiledModel::CompiledModel(ModelDefinition d,
     std::vector<int> live = derivative_slots_;
     live.insert(live.end(), output_slots_.begin(), output_slots_.end());
     FuseMultiplyAdds(&tape_, live);
+    FuseSineCosine(&tape_);
     dynamics_end_ = tape_.section_ends.front();
     HoistInvariants();
     return;
@@ -376,6 +429,10 @@ void CompiledModel::HoistInvariants() {
         break;
       case OpCode::kDiv:
         d = b == kInvariant ? a : kNonlinear;
+        break;
+      case OpCode::kSinCos:  // b is the cosine, written here
+        d = a == kInvariant ? kInvariant : kNonlinear;
+        kind[static_cast<size_t>(i.b)] = d;
         break;
       default:  // functions, powers, min/max: invariant only when their
                 // arguments are

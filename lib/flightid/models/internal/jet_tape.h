@@ -5,8 +5,8 @@
 // slot directly, in Eigen's SIMD packets: each packet of derivative
 // coefficients is loaded from the operands before the same packet of the
 // destination is stored, so d may be a or b (the values are read first). The
-// sums and products are formed in the order of Ceres' operators, so the
-// results are the same to the last bit. The other operations run as in the
+// sums, products and quotients are formed in the order of Ceres' operators, so
+// the results are the same to the last bit. The other operations run as in the
 // generic EvaluateRange. Internal (not the API), but installed: the public
 // evaluation templates of compiled_model.h instantiate it.
 #pragma once
@@ -48,6 +48,27 @@ template <int N>
   for (; j < N; ++j) d[j] = alpha * x[j] + beta * y[j] + (z ? z[j] : 0.0);
 }
 
+// d[j] = (x[j] - q y[j]) s, j < N: the derivative part of Ceres' quotient
+// x / y, with s = 1 / y.a and q = x.a s.
+template <int N>
+[[gnu::always_inline]] inline void JetQuotient(
+    const double* x, double q, const double* y, double s, double* d) {
+  using Eigen::internal::ploadu;
+  using Eigen::internal::pmul;
+  using Eigen::internal::pset1;
+  using Eigen::internal::psub;
+  using Packet = Eigen::internal::packet_traits<double>::type;
+  constexpr int kSize = Eigen::internal::packet_traits<double>::size;
+  const Packet pq = pset1<Packet>(q), ps = pset1<Packet>(s);
+  int j = 0;
+  for (; j + kSize <= N; j += kSize) {
+    Eigen::internal::pstoreu(
+        d + j,
+        pmul(psub(ploadu<Packet>(x + j), pmul(pq, ploadu<Packet>(y + j))), ps));
+  }
+  for (; j < N; ++j) d[j] = (x[j] - q * y[j]) * s;
+}
+
 // d[j] = alpha x[j], j < N.
 template <int N>
 [[gnu::always_inline]] inline void JetScale(double alpha,
@@ -73,6 +94,7 @@ inline void EvaluateRange(const Tape& tape,
                           size_t end,
                           ceres::Jet<double, N>* slots) {
   using internal::JetCombine;
+  using internal::JetQuotient;
   using internal::JetScale;
   for (size_t k = begin; k < end; ++k) {
     const Instruction& i = tape.code[k];
@@ -103,6 +125,16 @@ inline void EvaluateRange(const Tape& tape,
         d.a = x * y;
         break;
       }
+      case OpCode::kDiv: {
+        // Ceres: s = 1 / b.a, q = a.a s, (a.v - q b.v) s. As an Eigen
+        // expression it was an out-of-line call per division: a tenth of the
+        // time of a nonlinear fit (perf).
+        const ceres::Jet<double, N>& b = slots[i.b];
+        const double s = 1.0 / b.a, q = a.a * s;
+        JetQuotient<N>(a.v.data(), q, b.v.data(), s, d.v.data());
+        d.a = q;
+        break;
+      }
       case OpCode::kMulAdd: {
         const ceres::Jet<double, N>& b = slots[i.b];
         const ceres::Jet<double, N>& c = slots[i.c];
@@ -128,6 +160,16 @@ inline void EvaluateRange(const Tape& tape,
         const double x = a.a;
         JetScale<N>(-std::sin(x), a.v.data(), d.v.data());
         d.a = std::cos(x);
+        break;
+      }
+      case OpCode::kSinCos: {
+        // Ceres' sin and cos of one Jet with one sincos; d and b are not a.
+        const double x = a.a, s = std::sin(x), c = std::cos(x);
+        ceres::Jet<double, N>& e = slots[i.b];
+        JetScale<N>(-s, a.v.data(), e.v.data());
+        e.a = c;
+        JetScale<N>(c, a.v.data(), d.v.data());
+        d.a = s;
         break;
       }
       default:
