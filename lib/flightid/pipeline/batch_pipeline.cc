@@ -1,12 +1,17 @@
 #include "flightid/pipeline/batch_pipeline.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "flightid/core/csv_writer.h"
 #include "flightid/core/error.h"
@@ -64,9 +69,13 @@ int BatchSummary::failed() const {
   return n;
 }
 
+namespace {
+
 // One row: the fit of its experiment into its folder, as `flightid fit
-// --quiet` would make it.
-BatchRowResult FitBatchRow(const BatchRow& row) {
+// --quiet` would make it; with `staged`, the folder is written but left to
+// the caller to commit (RunBatch).
+BatchRowResult FitRow(const BatchRow& row,
+                      std::unique_ptr<OutputFolder>* staged) {
   BatchRowResult result;
   result.row = row;
   if (std::filesystem::exists(row.out + "/fit.json")) {
@@ -76,8 +85,7 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
   }
   try {
     const Experiment e = LoadExperiment(row.experiment);
-    const std::unique_ptr<OutputFolder> folder =
-        OpenFitFolder(row.out, "batch", "");
+    std::unique_ptr<OutputFolder> folder = OpenFitFolder(row.out, "batch", "");
     FitPipelineOptions options;
     options.fit = e.spec.fit;
     options.threads = 1;
@@ -86,7 +94,12 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
                          "batch row: " + row.experiment + " (manifest line " +
                              std::to_string(row.line) + ")",
                          row.out);
-    WriteFitFolder(fitted, false, folder.get());
+    if (staged) {
+      StageFitFolder(fitted, false, folder.get());
+      *staged = std::move(folder);
+    } else {
+      WriteFitFolder(fitted, false, folder.get());
+    }
     result.text = fitted.fit.BriefReport();
     result.exit_code = fitted.fit.converged() ? 0 : 1;
     result.fitted = true;
@@ -101,6 +114,23 @@ BatchRowResult FitBatchRow(const BatchRow& row) {
   }
   return result;
 }
+
+// A staged row's commit: its result becomes the error when the set cannot
+// be made visible, as FitRow's would have.
+void CommitRow(OutputFolder* folder, BatchRowResult* result) {
+  try {
+    folder->Commit();
+  } catch (const std::exception& e) {
+    result->text = std::string("flightid fit: ") + e.what();
+    result->exit_code = 2;
+    result->fitted = result->converged = false;
+    result->estimates.clear();
+  }
+}
+
+}  // namespace
+
+BatchRowResult FitBatchRow(const BatchRow& row) { return FitRow(row, nullptr); }
 
 namespace {
 
@@ -221,17 +251,66 @@ BatchSummary RunBatch(
                        : std::max(1u, std::thread::hardware_concurrency());
   BatchSummary summary;
   summary.rows.resize(rows.size());
-  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> next{0};
+  size_t done = 0;
   std::mutex lock;
+  auto finished = [&](size_t i) {
+    const std::lock_guard<std::mutex> guard(lock);
+    ++done;
+    if (progress) progress(done, rows.size(), rows[i]);
+  };
+  // The commits (the fsyncs of the files and of the folders, the rename) on
+  // a thread of their own, in the order the fits end: a folder's files
+  // become durable while its job fits the next row. The fsyncs of a batch of
+  // 8 bundled NT-33A fits took 9.5 ms of its 76 ms on one job, and, where the
+  // two jobs waited on them in turn, 11.6 ms on two (strace -T).
+  std::deque<std::pair<size_t, std::unique_ptr<OutputFolder>>> staged;
+  std::condition_variable ready;
+  bool fitting = true;
+  const pthread_t committer = StartElsewhere(
+      [&] {
+        std::unique_lock<std::mutex> queue(lock);
+        for (;;) {
+          ready.wait(queue, [&] { return !fitting || !staged.empty(); });
+          if (staged.empty()) return;
+          auto [i, folder] = std::move(staged.front());
+          staged.pop_front();
+          queue.unlock();
+          CommitRow(folder.get(), &summary.rows[i]);
+          folder.reset();  // the lock released
+          finished(i);
+          queue.lock();
+        }
+      },
+      /*detached=*/false);
   auto worker = [&] {
     for (size_t i = next++; i < rows.size(); i = next++) {
-      summary.rows[i] = FitBatchRow(rows[i]);
+      std::unique_ptr<OutputFolder> folder;
+      summary.rows[i] = FitRow(rows[i], &folder);
+      if (!folder) {
+        finished(i);
+        continue;
+      }
       const std::lock_guard<std::mutex> guard(lock);
-      ++done;
-      if (progress) progress(done, rows.size(), rows[i]);
+      staged.emplace_back(i, std::move(folder));
+      ready.notify_one();
     }
   };
-  RunOnThreads(std::min<int>(jobs, static_cast<int>(rows.size())), worker);
+  auto end_commits = [&] {
+    {
+      const std::lock_guard<std::mutex> guard(lock);
+      fitting = false;
+    }
+    ready.notify_one();
+    ::pthread_join(committer, nullptr);
+  };
+  try {
+    RunOnThreads(std::min<int>(jobs, static_cast<int>(rows.size())), worker);
+  } catch (...) {
+    end_commits();
+    throw;
+  }
+  end_commits();
   Summarize(&summary);
   return summary;
 }

@@ -60,8 +60,9 @@ struct BatchSummary {
   std::string csv;
 };
 
-// `progress(done, total, row)` is called after each row (from the worker
-// threads, serialized).
+// `progress(done, total, row)` is called after each row, once its folder is
+// committed (from the worker threads and the thread of the commits,
+// serialized).
 BatchSummary RunBatch(
     const std::vector<BatchRow>& manifest,
     const BatchOptions& options,

@@ -48,6 +48,13 @@ std::unique_ptr<OutputFolder> AmendFitFolder(const std::string& dir,
 void WriteFitFolder(const FittedModel& fitted,
                     bool report,
                     OutputFolder* folder) {
+  StageFitFolder(fitted, report, folder);
+  folder->Commit();
+}
+
+void StageFitFolder(const FittedModel& fitted,
+                    bool report,
+                    OutputFolder* folder) {
   folder->Write("estimates.csv", io::EstimatesCsv(fitted.fit));
   folder->Write("fit.json", io::FitJson(fitted.fit, fitted.folder));
   folder->Write("timehistories.csv", io::TimeHistoriesCsv(fitted.fit));
@@ -60,7 +67,6 @@ void WriteFitFolder(const FittedModel& fitted,
     folder->Write("report.html", r.html);
     folder->Write("report.md", r.markdown);
   }
-  folder->Commit();
 }
 
 void WriteFitFolder(const FittedModel& fitted, bool report) {

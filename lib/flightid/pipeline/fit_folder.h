@@ -38,6 +38,11 @@ std::unique_ptr<OutputFolder> AmendFitFolder(const std::string& dir,
 void WriteFitFolder(const FittedModel& fitted,
                     bool report,
                     OutputFolder* folder);
+// The same without the commit (folder->Commit() makes the set visible):
+// batch commits on a thread of its own.
+void StageFitFolder(const FittedModel& fitted,
+                    bool report,
+                    OutputFolder* folder);
 // The same into fitted.folder, opened now; the files fitted.fit names as
 // those it was made from are inputs (core/inputs_read.h).
 void WriteFitFolder(const FittedModel& fitted, bool report);
