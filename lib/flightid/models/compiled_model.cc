@@ -66,6 +66,21 @@ void RemoveRepeatedInstructions(Tape* tape,
   for (int& s : *outputs) s = rename(s);
 }
 
+// The tape without the instructions marked `removed`, its end of the dynamics
+// section moved with them.
+void EraseInstructions(const std::vector<bool>& removed, Tape* tape) {
+  const size_t dynamics_end = tape->section_ends.front();
+  std::vector<Instruction> kept;
+  size_t kept_dynamics = 0;
+  for (size_t k = 0; k < tape->code.size(); ++k) {
+    if (removed[k]) continue;
+    kept.push_back(tape->code[k]);
+    if (k < dynamics_end) kept_dynamics = kept.size();
+  }
+  tape->code = std::move(kept);
+  tape->section_ends = {kept_dynamics, tape->code.size()};
+}
+
 // The sine and the cosine of one slot in one section computed by one kSinCos
 // where the first of the two was: aircraft equations take both of most angles
 // (alpha, theta, phi, gamma), and Ceres' sin and cos of a Jet each need both
@@ -99,15 +114,7 @@ void FuseSineCosine(Tape* tape) {
     removed[k] = true;
     first.erase(it);
   }
-  std::vector<Instruction> kept;
-  size_t kept_dynamics = 0;
-  for (size_t k = 0; k < code.size(); ++k) {
-    if (removed[k]) continue;
-    kept.push_back(code[k]);
-    if (k < dynamics_end) kept_dynamics = kept.size();
-  }
-  code = std::move(kept);
-  tape->section_ends = {kept_dynamics, code.size()};
+  EraseInstructions(removed, tape);
 }
 
 // A tape with every product used once, by a sum in the same section, fused
@@ -154,15 +161,7 @@ void FuseMultiplyAdds(Tape* tape, const std::vector<int>& live) {
       break;
     }
   }
-  std::vector<Instruction> kept;
-  size_t kept_dynamics = 0;
-  for (size_t k = 0; k < code.size(); ++k) {
-    if (removed[k]) continue;
-    kept.push_back(code[k]);
-    if (k < dynamics_end) kept_dynamics = kept.size();
-  }
-  code = std::move(kept);
-  tape->section_ends = {kept_dynamics, code.size()};
+  EraseInstructions(removed, tape);
 }
 
 }  // namespace
