@@ -23,9 +23,12 @@ tmp=$(mktemp)
   echo
   echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %,"
   echo "and whole runs of this script days apart by up to 70 % on code that did not change (the"
-  echo "CSV parser, modal analysis). The headline fits are therefore also run 7 times; their medians"
-  echo "are in the first table. To compare two builds, count instructions instead, which do not"
-  echo "depend on the machine's speed: valgrind --tool=callgrind build/apps/flightid fit ..."
+  echo "CSV parser, modal analysis), and its speed drifts by 1.3-1.6x within an hour, in stretches"
+  echo "of minutes. The headline fits and the batch are therefore also run 7 times each, the runs of"
+  echo "all the cases interleaved in random order (Google Benchmark's random interleaving), so that a"
+  echo "slow stretch falls on every case alike rather than on the cases it happens to meet; their"
+  echo "medians are in the table of the headline fits. To compare two builds, count instructions"
+  echo "instead, which do not depend on the machine's speed: valgrind --tool=callgrind build/apps/flightid fit ..."
   echo
   echo "## Peer comparison (headline)"
   echo
@@ -39,12 +42,18 @@ tmp=$(mktemp)
   /usr/bin/python3 bench/peer/compare.py "$build/apps/flightid" ||
     echo "(peer comparison not run: see the message above)"
   echo
-  echo "## Headline fits (median of 7 runs)"
+  echo "## Headline fits and batch (median of 7 runs, interleaved)"
+  echo
+  echo "The batch speed-up of issue #20 is the ratio of the BM_Batch/1 and BM_Batch/2 medians."
   echo
   echo '```'
-  "$build"/bench/identify_benchmark \
-    --benchmark_filter='Longitudinal6000|Nonlinear600|NonlinearHardStart|Attas|LateralPrBetaInput' \
-    --benchmark_repetitions=7 --benchmark_report_aggregates_only=true 2>/dev/null | grep -E 'Benchmark|---|median'
+  headline=$("$build"/bench/identify_benchmark \
+    --benchmark_filter='Longitudinal6000|Nonlinear600|NonlinearHardStart|Attas|LateralPrBetaInput|BM_Batch' \
+    --benchmark_repetitions=7 --benchmark_enable_random_interleaving=true \
+    --benchmark_report_aggregates_only=true 2>/dev/null)
+  # The medians sorted by name (interleaving reports them in its random order).
+  grep -E 'Benchmark|---' <<<"$headline" || true
+  grep -E 'median' <<<"$headline" | LC_ALL=C sort || true
   echo '```'
   echo
   echo "## Whole commands (process start to exit)"
