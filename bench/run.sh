@@ -23,8 +23,9 @@ tmp=$(mktemp)
   echo
   echo "The machine is a shared virtual machine: single runs of the same fit vary by up to 15 %,"
   echo "and whole runs of this script days apart by up to 70 % on code that did not change (the"
-  echo "CSV parser, modal analysis), and its speed drifts by 1.3-1.6x within an hour, in stretches"
-  echo "of minutes. The headline fits and the batch are therefore also run 7 times each, the runs of"
+  echo "CSV parser, modal analysis), and its speed drifts in stretches of minutes (on December 18,"
+  echo "one build's hard start took 9.5 and 12.4 ms, its ATTAS fit 2.4 and 3.5 ms, a quarter of an"
+  echo "hour apart). The headline fits and the batch are therefore also run 7 times each, the runs of"
   echo "all the cases interleaved in random order (Google Benchmark's random interleaving), so that a"
   echo "slow stretch falls on every case alike rather than on the cases it happens to meet; their"
   echo "medians are in the table of the headline fits. To compare two builds, count instructions"

@@ -78,7 +78,11 @@ void CheckSineCosine() {
         << "x = " << x << ", N = " << N;
     std::vector<double> values = {x, 0.0, 0.0};
     EvaluateRange(tape, 0, 1, values.data());
-    const double s = std::sin(x), c = std::cos(x);
+    // Each from its own call: the compiler pairs sin(x) and cos(x) of one
+    // value into a sincos, and the cosine's argument passes through a
+    // volatile so that they stay two calls here.
+    volatile double x_again = x;
+    const double s = std::sin(x), c = std::cos(x_again);
     EXPECT_EQ(std::memcmp(&values[1], &s, sizeof(double)), 0) << x;
     EXPECT_EQ(std::memcmp(&values[2], &c, sizeof(double)), 0) << x;
   }

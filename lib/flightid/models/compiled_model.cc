@@ -164,6 +164,19 @@ void FuseMultiplyAdds(Tape* tape, const std::vector<int>& live) {
   EraseInstructions(removed, tape);
 }
 
+// The passes a tape goes through before HoistInvariants, the same for a
+// model file's and a recorded class's: repeats removed, products fused into
+// their sums, sines and cosines of one slot paired.
+void PrepareTape(Tape* tape,
+                 std::vector<int>* derivatives,
+                 std::vector<int>* outputs) {
+  RemoveRepeatedInstructions(tape, derivatives, outputs);
+  std::vector<int> live = *derivatives;
+  live.insert(live.end(), outputs->begin(), outputs->end());
+  FuseMultiplyAdds(tape, live);
+  FuseSineCosine(tape);
+}
+
 }  // namespace
 
 CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
@@ -342,12 +355,7 @@ CompiledModel::CompiledModel(ModelDefinition d) : definition_(std::move(d)) {
     if (!slot.count(e.target)) resolve(e.target);
   }
   tape_ = builder.Finish();
-  // Prepared as a recorded tape is (below).
-  RemoveRepeatedInstructions(&tape_, &derivative_slots_, &output_slots_);
-  std::vector<int> live = derivative_slots_;
-  live.insert(live.end(), output_slots_.begin(), output_slots_.end());
-  FuseMultiplyAdds(&tape_, live);
-  FuseSineCosine(&tape_);
+  PrepareTape(&tape_, &derivative_slots_, &output_slots_);
   dynamics_end_ = tape_.section_ends.front();
   HoistInvariants();
 }
@@ -375,11 +383,7 @@ CompiledModel::CompiledModel(ModelDefinition d,
     tape_ = std::move(recorded->tape);
     derivative_slots_ = std::move(recorded->derivative_slots);
     output_slots_ = std::move(recorded->output_slots);
-    RemoveRepeatedInstructions(&tape_, &derivative_slots_, &output_slots_);
-    std::vector<int> live = derivative_slots_;
-    live.insert(live.end(), output_slots_.begin(), output_slots_.end());
-    FuseMultiplyAdds(&tape_, live);
-    FuseSineCosine(&tape_);
+    PrepareTape(&tape_, &derivative_slots_, &output_slots_);
     dynamics_end_ = tape_.section_ends.front();
     HoistInvariants();
     return;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -261,9 +262,10 @@ BatchSummary RunBatch(
   };
   // The commits (the fsyncs of the files and of the folders, the rename) on
   // a thread of their own, in the order the fits end: a folder's files
-  // become durable while its job fits the next row. The fsyncs of a batch of
-  // 8 bundled NT-33A fits took 9.5 ms of its 76 ms on one job, and, where the
-  // two jobs waited on them in turn, 11.6 ms on two (strace -T).
+  // become durable while its job fits the next row. The fsyncs of `flightid
+  // batch` of 8 bundled NT-33A fits took 9.5 ms on one job and, where the two
+  // jobs waited on them in turn, 11.6 ms on two (strace -T); BM_Batch of the
+  // same fits took 76 ms on one job.
   std::deque<std::pair<size_t, std::unique_ptr<OutputFolder>>> staged;
   std::condition_variable ready;
   bool fitting = true;
