@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <complex>
+#include <limits>
 #include <random>
+
+#include "flightid/identify/internal/real_fft.h"
 
 namespace flightid {
 namespace {
@@ -83,6 +88,87 @@ TEST(ColoredResidualProduct, WhiteResidualsGiveTheFisherTerm) {
   const double rho0 = e.squaredNorm() / 50.0;
   EXPECT_LT((Product(J, e, 0) - rho0 * J.transpose() * J).norm(),
             1e-13 * (J.transpose() * J).norm());
+}
+
+// The DFT of x (length N) by its definition, in long double, the angles
+// reduced exactly (f k mod N) before their exponentials are looked up.
+std::vector<std::complex<long double>> DirectTransform(
+    const std::vector<double>& x) {
+  const size_t N = x.size();
+  std::vector<std::complex<long double>> root(N);
+  for (size_t j = 0; j < N; ++j) {
+    const long double angle = -2.0L * 3.141592653589793238462643383279503L *
+                              static_cast<long double>(j) /
+                              static_cast<long double>(N);
+    root[j] = {std::cos(angle), std::sin(angle)};
+  }
+  std::vector<std::complex<long double>> X(N / 2 + 1);
+  for (size_t f = 0; f <= N / 2; ++f) {
+    for (size_t k = 0; k < N; ++k)
+      X[f] += static_cast<long double>(x[k]) * root[(f * k) % N];
+  }
+  return X;
+}
+
+// The norm-wise error bound of a radix-2 FFT (Higham, "Accuracy and Stability
+// of Numerical Algorithms", 2nd ed., 2002, Thm 24.2): |X^ - X| <= log2(N) eta
+// |X| / (1 - log2(N) eta), eta = mu + gamma_4 (sqrt(2) + mu), mu the error of
+// the twiddles (one cos and one sin: about 1 ulp); eta is then about 7 eps.
+// The real transform's last step adds two butterflies' worth (log2 N + 2).
+double FftBound(size_t N) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  return (std::log2(static_cast<double>(N)) + 2.0) * 7.0 * eps;
+}
+
+TEST(RealFft, ForwardEqualsTheDefinitionWithinHighamsBound) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  for (size_t N = 2; N <= 2048; N *= 2) {
+    // Full and zero-padded (n < N, odd and even n) sequences.
+    for (const size_t n : {N, N / 2 + 1, N / 2, size_t{1}}) {
+      std::vector<double> x(N, 0.0);
+      for (size_t k = 0; k < n; ++k) x[k] = normal(rng) + 0.5;
+      const internal::RealFft fft(static_cast<Eigen::Index>(N));
+      std::vector<std::complex<double>> X(N / 2 + 1);
+      fft.Forward(x.data(), static_cast<Eigen::Index>(n), X.data());
+      const auto exact = DirectTransform(x);
+      long double error = 0, norm = 0;
+      for (size_t f = 0; f <= N / 2; ++f) {
+        const std::complex<long double> d =
+            std::complex<long double>(X[f].real(), X[f].imag()) - exact[f];
+        error += std::norm(d), norm += std::norm(exact[f]);
+      }
+      EXPECT_LE(std::sqrt(static_cast<double>(error)),
+                FftBound(N) * std::sqrt(static_cast<double>(norm)))
+          << "N " << N << " n " << n;
+      EXPECT_EQ(X[0].imag(), 0.0);
+      EXPECT_EQ(X[N / 2].imag(), 0.0);
+    }
+  }
+}
+
+TEST(RealFft, InverseUndoesForwardWithinTwiceTheBound) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> normal;
+  for (size_t N = 2; N <= 4096; N *= 2) {
+    std::vector<double> x(N), back(N);
+    for (double& v : x) v = normal(rng);
+    const internal::RealFft fft(static_cast<Eigen::Index>(N));
+    std::vector<std::complex<double>> X(N / 2 + 1);
+    fft.Forward(x.data(), static_cast<Eigen::Index>(N), X.data());
+    fft.Inverse(X.data(), back.data());
+    double error = 0, norm = 0;
+    for (size_t k = 0; k < N; ++k)
+      error += std::pow(back[k] - x[k], 2), norm += x[k] * x[k];
+    EXPECT_LE(std::sqrt(error), 2.0 * FftBound(N) * std::sqrt(norm))
+        << "N " << N;
+  }
+}
+
+TEST(RealFft, RefusesLengthsThatAreNotPowersOfTwo) {
+  EXPECT_THROW(internal::RealFft(0), std::invalid_argument);
+  EXPECT_THROW(internal::RealFft(1), std::invalid_argument);
+  EXPECT_THROW(internal::RealFft(12), std::invalid_argument);
 }
 
 }  // namespace

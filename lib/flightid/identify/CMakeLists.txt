@@ -3,7 +3,7 @@ flightid_add_library(identify
   # frequency-domain identification
   frequency_estimators.cc frequency_domain_equation_error.cc frequency_domain_output_error.cc
   recursive_frequency_estimator.cc internal/frequency_core.cc internal/frequency_fit_common.cc
-  internal/state_regressors.cc
+  internal/state_regressors.cc internal/real_fft.cc
   # the filter-error method
   filter_error.cc filter_error_summary.cc cost_functions/filter_cost.cc
   DEPS flightid::core flightid::io flightid::models flightid::simulate flightid::frequency

@@ -6,7 +6,8 @@
 #include <complex>
 #include <limits>
 #include <memory>
-#include <unsupported/Eigen/FFT>
+
+#include "flightid/identify/internal/real_fft.h"
 
 namespace flightid {
 
@@ -43,9 +44,8 @@ InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& F) {
 namespace {
 
 // The lags that exist (at most n - 1) and the transform length for them: a
-// power of two N >= n + lags, so that circular lags up to `lags` equal the
-// linear ones (kissfft's radix-5 butterflies made the smaller 2^a 3^b 5^c
-// lengths slower, not faster).
+// power of two N >= n + lags (the lengths internal::RealFft runs), so that
+// circular lags up to `lags` equal the linear ones.
 Eigen::Index PaddedLength(Eigen::Index n,
                           Eigen::Index max_lag,
                           Eigen::Index* lags) {
@@ -55,31 +55,30 @@ Eigen::Index PaddedLength(Eigen::Index n,
   return N;
 }
 
-// The FFT of this thread while an FftPlanScope lives: Eigen's kissfft keeps
-// the plan (factors and twiddles) of every length it has run, so the
+// The transforms of this thread while an FftPlanScope lives, one per length
+// (a RealFft holds its twiddles and buffers: 3 N doubles), so that the
 // transforms of a fit compute their twiddles once instead of once per call;
-// the outermost scope's end frees them (a 10^6-sample record's plan is 16 MB).
+// the outermost scope's end frees them (a 10^6-sample record's, N = 2^21, is
+// 48 MB).
 thread_local int fft_scopes = 0;
-thread_local std::unique_ptr<Eigen::FFT<double>> thread_fft;
+thread_local std::vector<std::unique_ptr<internal::RealFft>> thread_ffts;
 
-Eigen::FFT<double>& ThreadFft() {
-  if (!thread_fft) {
-    thread_fft = std::make_unique<Eigen::FFT<double>>();
-    // Real sequences: the half spectrum, bins 0..N/2, holds everything.
-    thread_fft->SetFlag(Eigen::FFT<double>::HalfSpectrum);
+const internal::RealFft& ThreadFft(Eigen::Index N) {
+  for (const auto& fft : thread_ffts) {
+    if (fft->size() == N) return *fft;
   }
-  return *thread_fft;
+  thread_ffts.push_back(std::make_unique<internal::RealFft>(N));
+  return *thread_ffts.back();
 }
 
-// The half spectrum of the first n values of `values` padded with zeros to N
-// (padded is scratch of length N).
+// The half spectrum (N/2 + 1 bins) of the first n values of `values` padded
+// with zeros to N.
 void PaddedTransform(const double* values,
                      Eigen::Index n,
-                     std::vector<double>* padded,
+                     Eigen::Index N,
                      std::vector<std::complex<double>>* spectrum) {
-  std::copy(values, values + n, padded->begin());
-  std::fill(padded->begin() + n, padded->end(), 0.0);
-  ThreadFft().fwd(*spectrum, *padded);
+  spectrum->resize(static_cast<size_t>(N / 2 + 1));
+  ThreadFft(N).Forward(values, n, spectrum->data());
 }
 
 }  // namespace
@@ -87,7 +86,7 @@ void PaddedTransform(const double* values,
 FftPlanScope::FftPlanScope() { ++fft_scopes; }
 
 FftPlanScope::~FftPlanScope() {
-  if (--fft_scopes == 0) thread_fft.reset();
+  if (--fft_scopes == 0) thread_ffts.clear();
 }
 
 LagCorrelator::LagCorrelator(Eigen::Index n, Eigen::Index max_lag)
@@ -99,9 +98,8 @@ LagCorrelator::LagCorrelator(Eigen::Index n, Eigen::Index max_lag)
 LagCorrelator::Spectrum LagCorrelator::Transform(
     const Eigen::VectorXd& a) const {
   const FftPlanScope plans;
-  std::vector<double> padded(static_cast<size_t>(N_));
   Spectrum out;
-  PaddedTransform(a.data(), std::min(n_, a.size()), &padded, &out);
+  PaddedTransform(a.data(), std::min(n_, a.size()), N_, &out);
   return out;
 }
 
@@ -112,8 +110,8 @@ std::vector<double> LagCorrelator::Products(const Spectrum& a,
   // N >= n + lags the lags -lags..lags do not wrap.
   Spectrum ab(a.size());
   for (size_t f = 0; f < a.size(); ++f) ab[f] = std::conj(a[f]) * b[f];
-  std::vector<double> back;
-  ThreadFft().inv(back, ab, N_);
+  std::vector<double> back(static_cast<size_t>(N_));
+  ThreadFft(N_).Inverse(ab.data(), back.data());
   std::vector<double> out(static_cast<size_t>(2 * max_lag_ + 1), 0.0);
   for (Eigen::Index t = -lags_; t <= lags_; ++t) {
     out[static_cast<size_t>(max_lag_ + t)] =
@@ -138,14 +136,14 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   Eigen::Index lags = 0;
   const Eigen::Index N = PaddedLength(n, max_lag, &lags);
   const FftPlanScope plans;
-  Eigen::FFT<double>& fft = ThreadFft();
+  const internal::RealFft& fft = ThreadFft(N);
   // Autocovariance by the periodogram of the zero-padded residuals: with
   // N >= n + lags the circular lags 0..lags equal the linear ones.
-  std::vector<double> padded(static_cast<size_t>(N)), back;
+  std::vector<double> padded(static_cast<size_t>(N)), back(padded.size());
   std::vector<Complex> spectrum;
-  PaddedTransform(e.data(), n, &padded, &spectrum);
+  PaddedTransform(e.data(), n, N, &spectrum);
   for (auto& s : spectrum) s = std::norm(s);
-  fft.inv(back, spectrum, N);
+  fft.Inverse(spectrum.data(), back.data());
   // The symmetric kernel rho(|tau|), tau = -lags..lags, placed circularly.
   std::fill(padded.begin(), padded.end(), 0.0);
   for (Eigen::Index t = 0; t <= lags; ++t) {
@@ -153,8 +151,8 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
     padded[static_cast<size_t>(t)] = rho;
     if (t > 0) padded[static_cast<size_t>(N - t)] = rho;
   }
-  std::vector<Complex> kernel;
-  fft.fwd(kernel, padded);
+  std::vector<Complex> kernel(static_cast<size_t>(N / 2 + 1));
+  fft.Forward(padded.data(), N, kernel.data());
   std::vector<double>().swap(back);
   // Parseval: a^T (kernel * b) = (1/N) sum_f conj(A_f) K_f B_f over all N
   // bins; K is real and the bins f and N - f are conjugate, so the inner bins
@@ -178,13 +176,11 @@ Eigen::MatrixXd ColoredResidualProduct(std::vector<std::vector<double>> J,
   std::vector<Eigen::VectorXd> X(static_cast<size_t>(p));
   for (Eigen::Index a = 0; a < p; ++a) {
     std::vector<double>& column = J[static_cast<size_t>(a)];
-    std::copy(column.begin(), column.end(), padded.begin());
-    std::fill(padded.begin() + static_cast<Eigen::Index>(column.size()),
-              padded.end(), 0.0);
-    std::vector<double>().swap(column);
     Eigen::VectorXd& x = X[static_cast<size_t>(a)];
     x.resize(rows);
-    fft.fwd(reinterpret_cast<Complex*>(x.data()), padded.data(), N);
+    fft.Forward(column.data(), static_cast<Eigen::Index>(column.size()),
+                reinterpret_cast<Complex*>(x.data()));
+    std::vector<double>().swap(column);
   }
   // In blocks of rows gathered from the transforms (kept small).
   Eigen::MatrixXd product = Eigen::MatrixXd::Zero(p, p);

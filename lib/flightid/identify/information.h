@@ -19,10 +19,10 @@ struct InformationAnalysis {
 
 InformationAnalysis AnalyzeInformation(const Eigen::MatrixXd& fisher);
 
-// While one lives on a thread, the FFTs below keep their plans (kissfft's
-// factors and twiddles, per length) on that thread; the last one's end frees
-// them. A fit holds one across its transforms; each function below holds its
-// own, so without an outer one nothing outlives the call.
+// While one lives on a thread, the FFTs below keep their plans (twiddles and
+// buffers, per length: internal::RealFft) on that thread; the last one's end
+// frees them. A fit holds one across its transforms; each function below holds
+// its own, so without an outer one nothing outlives the call.
 class FftPlanScope {
  public:
   FftPlanScope();

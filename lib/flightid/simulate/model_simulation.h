@@ -249,7 +249,9 @@ int SimulateAffine(const CompiledModel& model,
   }
   const bool zoh = interpolation != InputInterpolation::kLinear;
   std::vector<double> dense_phi, dense_p, dense_q;
+  DenseAffineStepFunction dense_step = nullptr;
   if constexpr (std::is_same_v<T, double>) {
+    dense_step = DenseAffineStepFor(n, m);
     for (int r = 0; r < n; ++r) {
       for (int c = 0; c < n; ++c) dense_phi.push_back(Phi(r, c));
       for (int i = 0; i < m; ++i) {
@@ -281,29 +283,10 @@ int SimulateAffine(const CompiledModel& model,
     for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
     if constexpr (std::is_same_v<T, double>) {
       // The term lists' bookkeeping costs more than the zeros they skip at
-      // these sizes: dense products, unrolled for n <= 4.
-      const double* q = zoh ? nullptr : dense_q.data();
-      switch (n) {
-        case 2:
-          DenseAffineStep<2>(n, m, dense_phi.data(), dense_p.data(), q,
-                             g.data(), xk.data(), uk.data(), un.data(),
-                             next.data());
-          break;
-        case 3:
-          DenseAffineStep<3>(n, m, dense_phi.data(), dense_p.data(), q,
-                             g.data(), xk.data(), uk.data(), un.data(),
-                             next.data());
-          break;
-        case 4:
-          DenseAffineStep<4>(n, m, dense_phi.data(), dense_p.data(), q,
-                             g.data(), xk.data(), uk.data(), un.data(),
-                             next.data());
-          break;
-        default:
-          DenseAffineStep<-1>(n, m, dense_phi.data(), dense_p.data(), q,
-                              g.data(), xk.data(), uk.data(), un.data(),
-                              next.data());
-      }
+      // these sizes: dense products, unrolled for small n and m.
+      dense_step(n, m, dense_phi.data(), dense_p.data(),
+                 zoh ? nullptr : dense_q.data(), g.data(), xk.data(), uk.data(),
+                 un.data(), next.data());
     } else {
       for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
       ApplyTerms(phi_var, phi_con, xk, &next);

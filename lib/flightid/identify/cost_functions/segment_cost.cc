@@ -172,6 +172,23 @@ bool SegmentCost::WeightedResiduals(const double* theta,
   const int ny = static_cast<int>(s.outputs.size());
   std::vector<double> p, x0, bias;
   Unknowns(theta, local, &p, &x0, &bias);
+  const RowWeights w = weighted ? row_weights(true) : RowWeights{};
+  const Eigen::MatrixXd& measured = segment_->measured;
+  // r = w (z - (y + b)), sample by sample as the simulation hands them over;
+  // with shifted outputs, each output's record first (read at t_k + s).
+  auto residual = [&](Eigen::Index k, int j, double y) {
+    return w(static_cast<int>(k) * ny + j, j) *
+           (measured(k, j) - (y + bias[static_cast<size_t>(j)]));
+  };
+  if (!output_shifts_) {
+    return SimulateDoubles(
+               theta, p, x0,
+               [&](Eigen::Index k, const double* yk) {
+                 double* r = residuals + k * ny;
+                 for (int j = 0; j < ny; ++j) r[j] = residual(k, j, yk[j]);
+               },
+               restart_interval) < 0;
+  }
   const size_t width = s.outputs.size();
   if (SimulateDoubles(
           theta, p, x0,
@@ -193,18 +210,16 @@ bool SegmentCost::WeightedResiduals(const double* theta,
     for (int k = 0; k < n; ++k)
       y[static_cast<size_t>(k)] = residuals[k * ny + j];
   }
-  const RowWeights w = weighted ? row_weights(true) : RowWeights{};
   for (int k = 0; k < n; ++k) {
     for (int j = 0; j < ny; ++j) {
       double& r = residuals[k * ny + j];
       const int q = output_shift_[static_cast<size_t>(j)];
-      const double y =
-          q < 0 ? r
-                : CatmullRom(shifted[static_cast<size_t>(j)].data(), n,
-                             static_cast<double>(k) +
-                                 theta[num_model_ + q] / segment_->dt);
-      r = w(k * ny + j, j) *
-          (segment_->measured(k, j) - (y + bias[static_cast<size_t>(j)]));
+      r = residual(k, j,
+                   q < 0
+                       ? r
+                       : CatmullRom(shifted[static_cast<size_t>(j)].data(), n,
+                                    static_cast<double>(k) +
+                                        theta[num_model_ + q] / segment_->dt));
     }
   }
   return true;

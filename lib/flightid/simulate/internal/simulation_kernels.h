@@ -8,6 +8,7 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
+#include <type_traits>
 #include <vector>
 
 #include "flightid/models/internal/jet_tape.h"
@@ -145,12 +146,12 @@ inline void ApplyTerms(const Var& var,
 }
 
 // next = g + Phi x + P u + Q un (Q left out under zero-order hold) with dense
-// row-major matrices, for doubles; NN > 0 fixes n at compile time so the
-// loops unroll. Row by row the terms are added in the order of the term
-// lists of the Jet path: g, Phi, P, Q.
-template <int NN>
+// row-major matrices, for doubles; NN > 0 and MM > 0 fix n and m at compile
+// time so the loops unroll. Row by row the terms are added in the order of
+// the term lists of the Jet path: g, Phi, P, Q.
+template <int NN, int MM>
 inline void DenseAffineStep(int n_runtime,
-                            int m,
+                            int m_runtime,
                             const double* __restrict phi,
                             const double* __restrict p,
                             const double* __restrict q,
@@ -160,6 +161,7 @@ inline void DenseAffineStep(int n_runtime,
                             const double* __restrict un,
                             double* __restrict next) {
   const int n = NN > 0 ? NN : n_runtime;
+  const int m = MM > 0 ? MM : m_runtime;
   for (int r = 0; r < n; ++r) {
     double acc = g[r];
     for (int c = 0; c < n; ++c) acc += phi[r * n + c] * x[c];
@@ -168,6 +170,46 @@ inline void DenseAffineStep(int n_runtime,
       for (int i = 0; i < m; ++i) acc += q[r * m + i] * un[i];
     }
     next[r] = acc;
+  }
+}
+
+// The DenseAffineStep for n states and m inputs, chosen once per simulation:
+// n = 2, 3, 4 and m = 1, 2 unrolled (a short-period or roll-spiral model with
+// one or two inputs: the short-period step took 100 instructions with m left
+// to run time, 37 with it fixed), other sizes with loops.
+using DenseAffineStepFunction = void (*)(int,
+                                         int,
+                                         const double*,
+                                         const double*,
+                                         const double*,
+                                         const double*,
+                                         const double*,
+                                         const double*,
+                                         const double*,
+                                         double*);
+
+template <int NN>
+DenseAffineStepFunction DenseAffineStepWithStates(int m) {
+  switch (m) {
+    case 1:
+      return &DenseAffineStep<NN, 1>;
+    case 2:
+      return &DenseAffineStep<NN, 2>;
+    default:
+      return &DenseAffineStep<NN, -1>;
+  }
+}
+
+inline DenseAffineStepFunction DenseAffineStepFor(int n, int m) {
+  switch (n) {
+    case 2:
+      return DenseAffineStepWithStates<2>(m);
+    case 3:
+      return DenseAffineStepWithStates<3>(m);
+    case 4:
+      return DenseAffineStepWithStates<4>(m);
+    default:
+      return &DenseAffineStep<-1, -1>;
   }
 }
 
