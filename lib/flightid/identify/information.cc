@@ -56,10 +56,10 @@ Eigen::Index PaddedLength(Eigen::Index n,
 }
 
 // The transforms of this thread while an FftPlanScope lives, one per length
-// (a RealFft holds its twiddles and buffers: 3 N doubles), so that the
+// (a RealFft holds its twiddles and buffers: 4 N doubles), so that the
 // transforms of a fit compute their twiddles once instead of once per call;
 // the outermost scope's end frees them (a 10^6-sample record's, N = 2^21, is
-// 48 MB).
+// 64 MB).
 thread_local int fft_scopes = 0;
 thread_local std::vector<std::unique_ptr<internal::RealFft>> thread_ffts;
 

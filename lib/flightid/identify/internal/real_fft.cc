@@ -21,6 +21,22 @@ RealFft::RealFft(Eigen::Index N) : N_(N), M_(N / 2) {
   }
   const size_t m = static_cast<size_t>(M_);
   re_.resize(m), im_.resize(m), scratch_re_.resize(m), scratch_im_.resize(m);
+  // The passes' twiddles in the order Complex() uses them: W^(2 s r p) for
+  // each butterfly p of each pass and r = 1 .. radix - 1 (W^j = -W^(j - M)
+  // past M).
+  for (size_t n = m, s = 1; n > 1;) {
+    const size_t radix = n % 4 == 0 ? 4 : 2;
+    for (size_t p = 0; p < n / radix; ++p) {
+      for (size_t r = 1; r < radix; ++r) {
+        const size_t j = 2 * s * r * p;
+        const double sign = j > m ? -1.0 : 1.0;
+        const size_t index = j > m ? j - m : j;
+        twiddles_.push_back(sign * cos_[index]);
+        twiddles_.push_back(sign * sin_[index]);
+      }
+    }
+    n /= radix, s *= radix;
+  }
 }
 
 namespace {
@@ -98,35 +114,42 @@ void RealFft::Complex(double* re, double* im) const {
   // input r of butterfly (p, q), and its output r, times the twiddle
   // exp(-2 pi i r p / n) = W^(2 s r p), goes to q + s (radix p + r)
   // (Stockham's decimation in frequency). Radix 4 while n allows, then one
-  // radix-2 pass when log2 M is odd.
+  // radix-2 pass when log2 M is odd; the twiddles come in order from
+  // twiddles_.
   Lane source{re, im}, target{scratch_re_.data(), scratch_im_.data()};
-  // W^j for j = 0 .. 3 M / 2: W^j = -W^(j - M) past M.
-  auto twiddle = [&](Eigen::Index j, double* out) {
-    const double sign = j > M_ ? -1.0 : 1.0;
-    const size_t index = static_cast<size_t>(j > M_ ? j - M_ : j);
-    out[0] = sign * cos_[index], out[1] = sign * sin_[index];
-  };
-  for (Eigen::Index n = M_, s = 1; n > 1;) {
-    const int radix = n % 4 == 0 ? 4 : 2;
-    const Eigen::Index m = n / radix;
-    for (Eigen::Index p = 0; p < m; ++p) {
-      Lane x[4], y[4];
-      double w[3][2];
-      for (int r = 0; r < radix; ++r) {
-        x[r] = {source.re + s * (p + r * m), source.im + s * (p + r * m)};
-        y[r] = {target.re + s * (radix * p + r),
-                target.im + s * (radix * p + r)};
-        if (r > 0) twiddle(2 * s * r * p, w[r - 1]);
-      }
-      if (radix == 4) {
-        const Eigen::Index q = Butterflies<Packet, 4>(0, s, x, y, w);
+  const double(*w)[2] = reinterpret_cast<const double(*)[2]>(twiddles_.data());
+  for (Eigen::Index n = M_, s = 1; n > 1;
+       s *= n % 4 == 0 ? 4 : 2, n /= n % 4 == 0 ? 4 : 2) {
+    if (n % 4 == 0) {
+      const Eigen::Index m = n / 4;
+      for (Eigen::Index p = 0; p < m; ++p, w += 3) {
+        const Eigen::Index in = s * p, out = 4 * s * p;
+        const Lane x[4] = {
+            {source.re + in, source.im + in},
+            {source.re + in + s * m, source.im + in + s * m},
+            {source.re + in + 2 * s * m, source.im + in + 2 * s * m},
+            {source.re + in + 3 * s * m, source.im + in + 3 * s * m}};
+        const Lane y[4] = {{target.re + out, target.im + out},
+                           {target.re + out + s, target.im + out + s},
+                           {target.re + out + 2 * s, target.im + out + 2 * s},
+                           {target.re + out + 3 * s, target.im + out + 3 * s}};
+        // s = 1 (the first pass): one butterfly, no packet.
+        const Eigen::Index q =
+            s == 1 ? 0 : Butterflies<Packet, 4>(0, s, x, y, w);
         Butterflies<double, 4>(q, s, x, y, w);
-      } else {
+      }
+    } else {
+      const Eigen::Index m = n / 2;
+      for (Eigen::Index p = 0; p < m; ++p, ++w) {
+        const Eigen::Index in = s * p, out = 2 * s * p;
+        const Lane x[2] = {{source.re + in, source.im + in},
+                           {source.re + in + s * m, source.im + in + s * m}};
+        const Lane y[2] = {{target.re + out, target.im + out},
+                           {target.re + out + s, target.im + out + s}};
         const Eigen::Index q = Butterflies<Packet, 2>(0, s, x, y, w);
         Butterflies<double, 2>(q, s, x, y, w);
       }
     }
-    n = m, s *= radix;
     std::swap(source, target);
   }
   if (source.re != re) {

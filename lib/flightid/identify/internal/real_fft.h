@@ -16,9 +16,9 @@
 // needed, and the real and imaginary parts are kept in separate arrays, so
 // that the butterflies of a pass run in SIMD packets. The twiddles
 // exp(-2 pi i f / N) are computed once per length, each directly from its
-// angle (no recurrence: their error is that of one cos and one sin). In the
-// ATTAS fit (1024-point transforms) this took 41 % fewer instructions than
-// Eigen's kissfft.
+// angle (no recurrence: their error is that of one cos and one sin). The
+// transforms of the ATTAS fit (1024 points) took 14.0e6 instructions in five
+// fits against 31.1e6 with Eigen's kissfft.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,6 +53,9 @@ class RealFft {
   Eigen::Index N_, M_;
   // exp(-2 pi i f / N), f = 0 .. M_.
   std::vector<double> cos_, sin_;
+  // The complex transform's twiddles, (cos, sin) pairs in the order of its
+  // passes and butterflies (M - 1 pairs at most).
+  std::vector<double> twiddles_;
   // The complex transform's data and the other buffer of its passes.
   mutable std::vector<double> re_, im_, scratch_re_, scratch_im_;
 };

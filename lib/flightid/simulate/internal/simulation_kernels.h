@@ -174,9 +174,10 @@ inline void DenseAffineStep(int n_runtime,
 }
 
 // The DenseAffineStep for n states and m inputs, chosen once per simulation:
-// n = 2, 3, 4 and m = 1, 2 unrolled (a short-period or roll-spiral model with
-// one or two inputs: the short-period step took 100 instructions with m left
-// to run time, 37 with it fixed), other sizes with loops.
+// n = 2, 3, 4 and m = 1, 2, 3 unrolled (a short-period, roll-spiral or
+// lateral model with up to three inputs: the short-period step took 100
+// instructions with m left to run time, 37 with it fixed), other sizes with
+// loops.
 using DenseAffineStepFunction = void (*)(int,
                                          int,
                                          const double*,
@@ -195,6 +196,8 @@ DenseAffineStepFunction DenseAffineStepWithStates(int m) {
       return &DenseAffineStep<NN, 1>;
     case 2:
       return &DenseAffineStep<NN, 2>;
+    case 3:
+      return &DenseAffineStep<NN, 3>;
     default:
       return &DenseAffineStep<NN, -1>;
   }
