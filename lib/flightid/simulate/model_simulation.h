@@ -212,6 +212,101 @@ AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
   return t;
 }
 
+// The affine simulation's loop with doubles, NN states and MM inputs fixed
+// at compile time where > 0 (SimulateAffine chooses): the state, inputs and
+// outputs of a step in one buffer, and the step's products inlined, where
+// the loop with term lists and an out-of-line step took 300 instructions per
+// short-period sample, most of them reloading what the calls might have
+// changed. The same sums in the same order as the Jet loop (the term lists
+// of C and D, then DenseAffineStep).
+template <int NN, int MM, typename Inputs, typename Sink, typename Restart>
+#if defined(__GNUC__)
+// Everything it calls inlined (the sink, the restart, the step): with the
+// calls out of line the loop reloaded its pointers after each.
+__attribute__((flatten))
+#endif
+int AffineDoubles(int n_runtime,
+                  int m_runtime,
+                  int ny,
+                  const Inputs& inputs,
+                  const std::vector<Term<double>>& c_terms,
+                  const std::vector<Term<double>>& d_terms,
+                  const double* e,
+                  const double* phi,
+                  const double* p,
+                  const double* q,
+                  const double* g,
+                  const double* x0,
+                  Sink& sink,
+                  double* final_state,
+                  Restart& restart) {
+  const int n = NN > 0 ? NN : n_runtime, m = MM > 0 ? MM : m_runtime;
+  const Eigen::Index samples = inputs.rows();
+  std::vector<double> buffer(static_cast<size_t>(2 * n + 2 * m + ny));
+  double* x = buffer.data();
+  double* next = x + n;
+  double* u = next + n;
+  double* un = u + m;
+  double* y = un + m;
+  std::copy(x0, x0 + n, x);
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, x);
+    for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
+    for (int j = 0; j < ny; ++j) y[j] = e[j];
+    for (const Term<double>& t : c_terms) y[t.row] += t.value * x[t.col];
+    for (const Term<double>& t : d_terms) y[t.row] += t.value * u[t.col];
+    for (int j = 0; j < ny; ++j) {
+      if (!std::isfinite(y[j])) {
+        if (final_state) std::copy(x, x + n, final_state);
+        return static_cast<int>(k);
+      }
+    }
+    sink(k, static_cast<const double*>(y));
+    if (k + 1 == samples) break;
+    for (int i = 0; i < m; ++i) un[i] = inputs(k + 1, i);
+    DenseAffineStep<NN, MM>(n, m, phi, p, q, g, x, u, un, next);
+    for (int r = 0; r < n; ++r) {
+      if (!std::isfinite(next[r])) {
+        if (final_state) std::copy(next, next + n, final_state);
+        return static_cast<int>(k + 1);
+      }
+    }
+    std::swap(x, next);
+  }
+  if (final_state) std::copy(x, x + n, final_state);
+  return -1;
+}
+
+// AffineDoubles for n states and m inputs: n = 2, 3, 4 and m = 1, 2, 3
+// unrolled (short-period, roll-spiral and lateral models), other sizes with
+// loops.
+template <int NN, typename... Args>
+int AffineDoublesWithStates(int m, Args&&... args) {
+  switch (m) {
+    case 1:
+      return AffineDoubles<NN, 1>(std::forward<Args>(args)...);
+    case 2:
+      return AffineDoubles<NN, 2>(std::forward<Args>(args)...);
+    case 3:
+      return AffineDoubles<NN, 3>(std::forward<Args>(args)...);
+    default:
+      return AffineDoubles<NN, -1>(std::forward<Args>(args)...);
+  }
+}
+template <typename... Args>
+int AffineDoublesOfSize(int n, int m, Args&&... args) {
+  switch (n) {
+    case 2:
+      return AffineDoublesWithStates<2>(m, n, m, std::forward<Args>(args)...);
+    case 3:
+      return AffineDoublesWithStates<3>(m, n, m, std::forward<Args>(args)...);
+    case 4:
+      return AffineDoublesWithStates<4>(m, n, m, std::forward<Args>(args)...);
+    default:
+      return AffineDoubles<-1, -1>(n, m, std::forward<Args>(args)...);
+  }
+}
+
 // The affine simulation: the transition matrices of AffineTransitionOf, each
 // step two small matrix-vector products.
 template <typename T,
@@ -243,15 +338,15 @@ int SimulateAffine(const CompiledModel& model,
   std::vector<Term<T>> c_var, d_var, phi_var, p_var, q_var;
   std::vector<Term<double>> c_con, d_con, phi_con, p_con, q_con;
   SplitTerms(C, &c_var, &c_con), SplitTerms(D, &d_var, &d_con);
-  if constexpr (!std::is_same_v<T, double>) {  // doubles step densely below
+  if constexpr (!std::is_same_v<T, double>) {  // doubles: AffineDoubles
     SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
     SplitTerms(Q, &q_var, &q_con);
   }
-  const bool zoh = interpolation != InputInterpolation::kLinear;
-  std::vector<double> dense_phi, dense_p, dense_q;
-  DenseAffineStepFunction dense_step = nullptr;
   if constexpr (std::is_same_v<T, double>) {
-    dense_step = DenseAffineStepFor(n, m);
+    const bool zoh = interpolation != InputInterpolation::kLinear;
+    // The term lists' bookkeeping costs more than the zeros they skip at
+    // these sizes: dense row-major products for the step.
+    std::vector<double> dense_phi, dense_p, dense_q;
     for (int r = 0; r < n; ++r) {
       for (int c = 0; c < n; ++c) dense_phi.push_back(Phi(r, c));
       for (int i = 0; i < m; ++i) {
@@ -259,52 +354,49 @@ int SimulateAffine(const CompiledModel& model,
         dense_q.push_back(Q(r, i));
       }
     }
-  }
-  std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
-      yk(static_cast<size_t>(ny));
-  using U = typename Inputs::Scalar;
-  static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
-                "inputs are doubles, or of the simulation's scalar");
-  std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
-  for (Eigen::Index k = 0; k < samples; ++k) {
-    if (k > 0) restart(k, xk.data());
-    for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
-    for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
-    ApplyTerms(c_var, c_con, xk, &yk);
-    ApplyTerms(d_var, d_con, uk, &yk);
-    for (int j = 0; j < ny; ++j) {
-      if (!isfinite(yk[static_cast<size_t>(j)])) {
-        if (final_state) std::copy(xk.begin(), xk.end(), final_state);
-        return static_cast<int>(k);
+    return AffineDoublesOfSize(n, m, ny, inputs, c_con, d_con, e.data(),
+                               dense_phi.data(), dense_p.data(),
+                               zoh ? nullptr : dense_q.data(), g.data(), x0,
+                               sink, final_state, restart);
+  } else {
+    std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
+        yk(static_cast<size_t>(ny));
+    using U = typename Inputs::Scalar;
+    static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
+                  "inputs are doubles, or of the simulation's scalar");
+    std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+    for (Eigen::Index k = 0; k < samples; ++k) {
+      if (k > 0) restart(k, xk.data());
+      for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
+      for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
+      ApplyTerms(c_var, c_con, xk, &yk);
+      ApplyTerms(d_var, d_con, uk, &yk);
+      for (int j = 0; j < ny; ++j) {
+        if (!isfinite(yk[static_cast<size_t>(j)])) {
+          if (final_state) std::copy(xk.begin(), xk.end(), final_state);
+          return static_cast<int>(k);
+        }
       }
-    }
-    sink(k, yk.data());
-    if (k + 1 == samples) break;
-    for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
-    if constexpr (std::is_same_v<T, double>) {
-      // The term lists' bookkeeping costs more than the zeros they skip at
-      // these sizes: dense products, unrolled for small n and m.
-      dense_step(n, m, dense_phi.data(), dense_p.data(),
-                 zoh ? nullptr : dense_q.data(), g.data(), xk.data(), uk.data(),
-                 un.data(), next.data());
-    } else {
+      sink(k, yk.data());
+      if (k + 1 == samples) break;
+      for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
       for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
       ApplyTerms(phi_var, phi_con, xk, &next);
       ApplyTerms(p_var, p_con, uk, &next);
       ApplyTerms(q_var, q_con, un, &next);
-    }
-    for (int r = 0; r < n; ++r) {
-      if (!isfinite(next[static_cast<size_t>(r)])) {
-        if (final_state) std::copy(next.begin(), next.end(), final_state);
-        return static_cast<int>(k + 1);
+      for (int r = 0; r < n; ++r) {
+        if (!isfinite(next[static_cast<size_t>(r)])) {
+          if (final_state) std::copy(next.begin(), next.end(), final_state);
+          return static_cast<int>(k + 1);
+        }
       }
+      xk.swap(next);
     }
-    xk.swap(next);
+    if (final_state) {
+      for (int i = 0; i < n; ++i) final_state[i] = xk[i];
+    }
+    return -1;
   }
-  if (final_state) {
-    for (int i = 0; i < n; ++i) final_state[i] = xk[i];
-  }
-  return -1;
 }
 
 // The model's workspace, sized, initialized and bound to the parameters.

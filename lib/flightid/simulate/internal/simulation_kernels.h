@@ -8,7 +8,6 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
-#include <type_traits>
 #include <vector>
 
 #include "flightid/models/internal/jet_tape.h"
@@ -170,49 +169,6 @@ inline void DenseAffineStep(int n_runtime,
       for (int i = 0; i < m; ++i) acc += q[r * m + i] * un[i];
     }
     next[r] = acc;
-  }
-}
-
-// The DenseAffineStep for n states and m inputs, chosen once per simulation:
-// n = 2, 3, 4 and m = 1, 2, 3 unrolled (a short-period, roll-spiral or
-// lateral model with up to three inputs: the short-period step took 100
-// instructions with m left to run time, 37 with it fixed), other sizes with
-// loops.
-using DenseAffineStepFunction = void (*)(int,
-                                         int,
-                                         const double*,
-                                         const double*,
-                                         const double*,
-                                         const double*,
-                                         const double*,
-                                         const double*,
-                                         const double*,
-                                         double*);
-
-template <int NN>
-DenseAffineStepFunction DenseAffineStepWithStates(int m) {
-  switch (m) {
-    case 1:
-      return &DenseAffineStep<NN, 1>;
-    case 2:
-      return &DenseAffineStep<NN, 2>;
-    case 3:
-      return &DenseAffineStep<NN, 3>;
-    default:
-      return &DenseAffineStep<NN, -1>;
-  }
-}
-
-inline DenseAffineStepFunction DenseAffineStepFor(int n, int m) {
-  switch (n) {
-    case 2:
-      return DenseAffineStepWithStates<2>(m);
-    case 3:
-      return DenseAffineStepWithStates<3>(m);
-    case 4:
-      return DenseAffineStepWithStates<4>(m);
-    default:
-      return &DenseAffineStep<-1, -1>;
   }
 }
 
