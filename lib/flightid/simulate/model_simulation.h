@@ -217,8 +217,9 @@ AffineTransition<T> AffineTransitionOf(const CompiledModel& model,
 // outputs of a step in one buffer, and the step's products inlined, where
 // the loop with term lists and an out-of-line step took 300 instructions per
 // short-period sample, most of them reloading what the calls might have
-// changed. The same sums in the same order as the Jet loop (the term lists
-// of C and D, then DenseAffineStep).
+// changed. The same sums in the same order as that loop: the term lists of
+// C and D, then DenseAffineStep (g, Phi, P, Q, the order of the Jet loop's
+// term lists).
 template <int NN, int MM, typename Inputs, typename Sink, typename Restart>
 #if defined(__GNUC__)
 // Everything it calls inlined (the sink, the restart, the step): with the
