@@ -269,19 +269,34 @@ BatchSummary RunBatch(
   std::deque<std::pair<size_t, std::unique_ptr<OutputFolder>>> staged;
   std::condition_variable ready;
   bool fitting = true;
+  // The queued folders committed one after the other; called with `queue`
+  // locked, it leaves it locked.
+  auto commit_staged = [&](std::unique_lock<std::mutex>& queue) {
+    while (!staged.empty()) {
+      auto [i, folder] = std::move(staged.front());
+      staged.pop_front();
+      queue.unlock();
+      CommitRow(folder.get(), &summary.rows[i]);
+      folder.reset();  // the lock released
+      finished(i);
+      queue.lock();
+    }
+  };
   const pthread_t committer = StartElsewhere(
       [&] {
+        // A commit waits mostly on its fsyncs, and each wake-up of a normal
+        // thread preempted a job's fit on its core; a SCHED_BATCH thread's
+        // wake-ups wait for the running thread's time slice (sched(7)). What
+        // is still queued when the rows run out, the jobs commit beside this
+        // thread. BM_Batch, this and the build before it in turns, three
+        // rounds of 9 runs: 1.764 -> 1.788x on two jobs.
+        const sched_param batch{};
+        ::pthread_setschedparam(::pthread_self(), SCHED_BATCH, &batch);
         std::unique_lock<std::mutex> queue(lock);
         for (;;) {
           ready.wait(queue, [&] { return !fitting || !staged.empty(); });
           if (staged.empty()) return;
-          auto [i, folder] = std::move(staged.front());
-          staged.pop_front();
-          queue.unlock();
-          CommitRow(folder.get(), &summary.rows[i]);
-          folder.reset();  // the lock released
-          finished(i);
-          queue.lock();
+          commit_staged(queue);
         }
       },
       /*detached=*/false);
@@ -297,6 +312,8 @@ BatchSummary RunBatch(
       staged.emplace_back(i, std::move(folder));
       ready.notify_one();
     }
+    std::unique_lock<std::mutex> queue(lock);
+    commit_staged(queue);
   };
   auto end_commits = [&] {
     {
