@@ -252,6 +252,8 @@ int AffineDoubles(int n_runtime,
   std::copy(x0, x0 + n, x);
   for (Eigen::Index k = 0; k < samples; ++k) {
     if (k > 0) restart(k, x);
+    // Sample k's inputs read again rather than kept from the step before:
+    // swapping u and un took 0.6e6 more instructions in five ATTAS fits.
     for (int i = 0; i < m; ++i) u[i] = inputs(k, i);
     for (int j = 0; j < ny; ++j) y[j] = e[j];
     for (const Term<double>& t : c_terms) y[t.row] += t.value * x[t.col];
@@ -308,8 +310,69 @@ int AffineDoublesOfSize(int n, int m, Args&&... args) {
   }
 }
 
+// The affine simulation's loop with Jets: the per-sample products as lists
+// of nonzero terms, split into those with derivatives and those without
+// (kept as doubles: half the work of a Jet product). Outputs that are states
+// make C a constant selection: one term per output instead of a row of Jet
+// products.
+template <typename T, typename Inputs, typename Sink, typename Restart>
+int AffineJets(const AffineTransition<T>& t,
+               const Inputs& inputs,
+               const T* x0,
+               Sink& sink,
+               T* final_state,
+               Restart& restart) {
+  using std::isfinite;
+  const int n = static_cast<int>(t.Phi.rows()),
+            m = static_cast<int>(t.P.cols()), ny = static_cast<int>(t.C.rows());
+  const Eigen::Index samples = inputs.rows();
+  std::vector<Term<T>> c_var, d_var, phi_var, p_var, q_var;
+  std::vector<Term<double>> c_con, d_con, phi_con, p_con, q_con;
+  SplitTerms(t.C, &c_var, &c_con), SplitTerms(t.D, &d_var, &d_con);
+  SplitTerms(t.Phi, &phi_var, &phi_con), SplitTerms(t.P, &p_var, &p_con);
+  SplitTerms(t.Q, &q_var, &q_con);
+  std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
+      yk(static_cast<size_t>(ny));
+  using U = typename Inputs::Scalar;
+  static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
+                "inputs are doubles, or of the simulation's scalar");
+  std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    if (k > 0) restart(k, xk.data());
+    for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
+    for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = t.e[j];
+    ApplyTerms(c_var, c_con, xk, &yk);
+    ApplyTerms(d_var, d_con, uk, &yk);
+    for (int j = 0; j < ny; ++j) {
+      if (!isfinite(yk[static_cast<size_t>(j)])) {
+        if (final_state) std::copy(xk.begin(), xk.end(), final_state);
+        return static_cast<int>(k);
+      }
+    }
+    sink(k, yk.data());
+    if (k + 1 == samples) break;
+    for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
+    for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = t.g[r];
+    ApplyTerms(phi_var, phi_con, xk, &next);
+    ApplyTerms(p_var, p_con, uk, &next);
+    ApplyTerms(q_var, q_con, un, &next);
+    for (int r = 0; r < n; ++r) {
+      if (!isfinite(next[static_cast<size_t>(r)])) {
+        if (final_state) std::copy(next.begin(), next.end(), final_state);
+        return static_cast<int>(k + 1);
+      }
+    }
+    xk.swap(next);
+  }
+  if (final_state) {
+    for (int i = 0; i < n; ++i) final_state[i] = xk[i];
+  }
+  return -1;
+}
+
 // The affine simulation: the transition matrices of AffineTransitionOf, each
-// step two small matrix-vector products.
+// step two small matrix-vector products (AffineDoubles with doubles,
+// AffineJets with Jets).
 template <typename T,
           typename Inputs,
           typename Sink,
@@ -324,79 +387,31 @@ int SimulateAffine(const CompiledModel& model,
                    Sink&& sink,
                    T* final_state,
                    Restart&& restart = Restart()) {
-  using std::isfinite;
-  const int n = model.num_states(), m = model.num_inputs(),
-            ny = static_cast<int>(outputs.size());
-  const Eigen::Index samples = inputs.rows();
   const AffineTransition<T> t =
       AffineTransitionOf(model, w, dt, interpolation, outputs);
-  const auto &C = t.C, &D = t.D, &Phi = t.Phi, &P = t.P, &Q = t.Q;
-  const auto &e = t.e, &g = t.g;
-  // The per-sample products as lists of nonzero terms, split into those with
-  // derivatives and those without (kept as doubles: half the work of a Jet
-  // product). Outputs that are states make C a constant selection: one term
-  // per output instead of a row of Jet products.
-  std::vector<Term<T>> c_var, d_var, phi_var, p_var, q_var;
-  std::vector<Term<double>> c_con, d_con, phi_con, p_con, q_con;
-  SplitTerms(C, &c_var, &c_con), SplitTerms(D, &d_var, &d_con);
-  if constexpr (!std::is_same_v<T, double>) {  // doubles: AffineDoubles
-    SplitTerms(Phi, &phi_var, &phi_con), SplitTerms(P, &p_var, &p_con);
-    SplitTerms(Q, &q_var, &q_con);
-  }
   if constexpr (std::is_same_v<T, double>) {
-    const bool zoh = interpolation != InputInterpolation::kLinear;
-    // The term lists' bookkeeping costs more than the zeros they skip at
-    // these sizes: dense row-major products for the step.
+    const int n = model.num_states(), m = model.num_inputs(),
+              ny = static_cast<int>(outputs.size());
+    // The outputs' terms as lists (a state output is one term); the step's
+    // matrices dense and row-major: the term lists' bookkeeping costs more
+    // than the zeros they skip at these sizes.
+    std::vector<Term<double>> none, c_terms, d_terms;
+    SplitTerms(t.C, &none, &c_terms), SplitTerms(t.D, &none, &d_terms);
     std::vector<double> dense_phi, dense_p, dense_q;
     for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) dense_phi.push_back(Phi(r, c));
+      for (int c = 0; c < n; ++c) dense_phi.push_back(t.Phi(r, c));
       for (int i = 0; i < m; ++i) {
-        dense_p.push_back(P(r, i));
-        dense_q.push_back(Q(r, i));
+        dense_p.push_back(t.P(r, i));
+        dense_q.push_back(t.Q(r, i));
       }
     }
-    return AffineDoublesOfSize(n, m, ny, inputs, c_con, d_con, e.data(),
+    const bool zoh = interpolation != InputInterpolation::kLinear;
+    return AffineDoublesOfSize(n, m, ny, inputs, c_terms, d_terms, t.e.data(),
                                dense_phi.data(), dense_p.data(),
-                               zoh ? nullptr : dense_q.data(), g.data(), x0,
+                               zoh ? nullptr : dense_q.data(), t.g.data(), x0,
                                sink, final_state, restart);
   } else {
-    std::vector<T> xk(x0, x0 + n), next(static_cast<size_t>(n)),
-        yk(static_cast<size_t>(ny));
-    using U = typename Inputs::Scalar;
-    static_assert(std::is_same_v<U, double> || std::is_same_v<U, T>,
-                  "inputs are doubles, or of the simulation's scalar");
-    std::vector<U> uk(static_cast<size_t>(m)), un(static_cast<size_t>(m));
-    for (Eigen::Index k = 0; k < samples; ++k) {
-      if (k > 0) restart(k, xk.data());
-      for (int i = 0; i < m; ++i) uk[static_cast<size_t>(i)] = inputs(k, i);
-      for (int j = 0; j < ny; ++j) yk[static_cast<size_t>(j)] = e[j];
-      ApplyTerms(c_var, c_con, xk, &yk);
-      ApplyTerms(d_var, d_con, uk, &yk);
-      for (int j = 0; j < ny; ++j) {
-        if (!isfinite(yk[static_cast<size_t>(j)])) {
-          if (final_state) std::copy(xk.begin(), xk.end(), final_state);
-          return static_cast<int>(k);
-        }
-      }
-      sink(k, yk.data());
-      if (k + 1 == samples) break;
-      for (int i = 0; i < m; ++i) un[static_cast<size_t>(i)] = inputs(k + 1, i);
-      for (int r = 0; r < n; ++r) next[static_cast<size_t>(r)] = g[r];
-      ApplyTerms(phi_var, phi_con, xk, &next);
-      ApplyTerms(p_var, p_con, uk, &next);
-      ApplyTerms(q_var, q_con, un, &next);
-      for (int r = 0; r < n; ++r) {
-        if (!isfinite(next[static_cast<size_t>(r)])) {
-          if (final_state) std::copy(next.begin(), next.end(), final_state);
-          return static_cast<int>(k + 1);
-        }
-      }
-      xk.swap(next);
-    }
-    if (final_state) {
-      for (int i = 0; i < n; ++i) final_state[i] = xk[i];
-    }
-    return -1;
+    return AffineJets(t, inputs, x0, sink, final_state, restart);
   }
 }
 

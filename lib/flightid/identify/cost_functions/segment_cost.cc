@@ -189,12 +189,10 @@ bool SegmentCost::WeightedResiduals(const double* theta,
                },
                restart_interval) < 0;
   }
-  const size_t width = s.outputs.size();
   if (SimulateDoubles(
           theta, p, x0,
-          [residuals, width](Eigen::Index k, const double* yk) {
-            std::copy(yk, yk + width,
-                      residuals + static_cast<size_t>(k) * width);
+          [residuals, ny](Eigen::Index k, const double* yk) {
+            std::copy(yk, yk + ny, residuals + k * ny);
           },
           restart_interval) >= 0) {
     return false;
@@ -202,7 +200,7 @@ bool SegmentCost::WeightedResiduals(const double* theta,
   // A shifted output's model record, read at t_k + s before the residuals
   // overwrite it.
   const int n = segment_->samples();
-  std::vector<std::vector<double>> shifted(width);
+  std::vector<std::vector<double>> shifted(static_cast<size_t>(ny));
   for (int j = 0; j < ny; ++j) {
     if (output_shift_[static_cast<size_t>(j)] < 0) continue;
     std::vector<double>& y = shifted[static_cast<size_t>(j)];
